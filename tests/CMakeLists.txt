@@ -1,0 +1,24 @@
+# One GoogleTest executable per tests/test_*.cpp. Every test runs with the Vulkan validation
+# layer on (CANOPY_VALIDATION=1): any validation message fails it.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+set(CANOPY_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared)
+file(GLOB CANOPY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB CANOPY_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(canopy_test_support STATIC ${CANOPY_TEST_SUPPORT})
+target_link_libraries(canopy_test_support PUBLIC canopy_engine GTest::gtest canopy_warnings)
+target_include_directories(canopy_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(canopy_test_support PUBLIC
+  CANOPY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  CANOPY_SHARED_DIR="${CANOPY_SHARED_DIR}"
+  CANOPY_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  CANOPY_EXE="$<TARGET_FILE:canopy>")
+foreach(src ${CANOPY_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE canopy_test_support GTest::gtest_main canopy_warnings)
+  add_dependencies(${name} canopy)
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "CANOPY_VALIDATION=1" TIMEOUT 600)
+endforeach()

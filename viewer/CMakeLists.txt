@@ -1,0 +1,1 @@
+# The GLFW viewer arrives with its own issue; this stub keeps the layer in the build.
