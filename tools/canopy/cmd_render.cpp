@@ -1,6 +1,68 @@
-// canopy render (stub: being written)
+// canopy render SCENE -o OUT.png [options]: one frame, headless.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
 #include "commands.h"
 #include "engine/core/error.h"
+#include "engine/frame/aov.h"
+#include "engine/frame/frame.h"
+#include "engine/frame/stats_json.h"
+#include "engine/image/image.h"
+#include "frame_options.h"
+
 namespace canopy::cli {
-int runRender(int, char**) { throw Error("render: not implemented yet"); }
+
+int runRender(int argc, char** argv) {
+    auto valueOptions = frameValueOptions();
+    valueOptions.insert({"stats", "aov", "aov-prefix"});
+    Args args(argc, argv, 2, valueOptions, frameFlags());
+    if (args.positional().size() != 1) throw Error("render: expected one SCENE (canopy render SCENE -o OUT.png)");
+    auto out = args.get("o");
+    if (!out) throw Error("render: missing -o OUT.png");
+    FrameOptions options = parseFrameOptions(args);
+    std::vector<Aov> aovs;
+    if (args.has("aov")) {
+        aovs = parseAovList(*args.get("aov"));
+        if (!args.has("aov-prefix")) throw Error("option --aov: needs --aov-prefix PREFIX");
+    }
+
+    Scene scene = loadScene(args.positional()[0]);
+    for (auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    CameraPose pose = resolveCamera(options, scene);
+    gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);
+    reference::Bvh bvh = reference::buildLbvh(scene.triangles, options.lbvh);
+
+    ContextOptions contextOptions;
+    contextOptions.device = options.device;
+    contextOptions.validation = options.validate;
+    VulkanContext ctx = createContext(contextOptions);
+    int status = 0;
+    try {
+        Renderer renderer = createRenderer(ctx);
+        GpuScene gpuScene = createGpuScene(ctx, scene, bvh);
+        FrameTargets targets = createFrameTargets(ctx, options.width, options.height, gpuScene.lightCount);
+        FrameStats stats = renderFrame(ctx, renderer, gpuScene, targets, camera, FrameSettings{options.ambient});
+        writePng(*out, readFrameImage(ctx, targets));
+        if (!aovs.empty())
+            writeAovs(*args.get("aov-prefix"), aovs, scene, readPrimaryHits(ctx, targets), options.width, options.height);
+        if (auto statsPath = args.get("stats")) {
+            auto j = statsJson(ctx, scene, configJson(options, pose), stats, reference::bvhStats(bvh), options.width,
+                               options.height);
+            std::ofstream f(*statsPath);
+            if (!(f << j.dump(2) << "\n")) throw Error(*statsPath + ": cannot write");
+        }
+        std::printf("%s: %ux%u, %zu triangles, %.3f ms GPU on %s\n", out->c_str(), options.width, options.height,
+                    scene.triangles.size(), stats.gpuMs, ctx.deviceName.c_str());
+        destroyFrameTargets(ctx, targets);
+        destroyGpuScene(ctx, gpuScene);
+        destroyRenderer(ctx, renderer);
+        checkValidation(ctx);
+    } catch (...) {
+        destroyContext(ctx);
+        throw;
+    }
+    destroyContext(ctx);
+    return status;
 }
+
+} // namespace canopy::cli

@@ -1,0 +1,358 @@
+#include "vk_context.h"
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include "error.h"
+
+namespace canopy {
+namespace {
+
+std::atomic<uint32_t> gValidationMessages{0};
+std::mutex gValidationMutex;
+std::string gFirstValidationMessage; // since the last checkValidation
+
+VKAPI_ATTR VkBool32 VKAPI_CALL onDebugMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                              VkDebugUtilsMessageTypeFlagsEXT,
+                                              const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
+    if (severity < VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) return VK_FALSE;
+    const char* text = data && data->pMessage ? data->pMessage : "(no text)";
+    std::fprintf(stderr, "vulkan validation: %s\n", text);
+    gValidationMessages++;
+    std::lock_guard<std::mutex> lock(gValidationMutex);
+    if (gFirstValidationMessage.empty()) gFirstValidationMessage = text;
+    return VK_FALSE;
+}
+
+bool hasLayer(const char* name) {
+    uint32_t n = 0;
+    vkEnumerateInstanceLayerProperties(&n, nullptr);
+    std::vector<VkLayerProperties> layers(n);
+    vkEnumerateInstanceLayerProperties(&n, layers.data());
+    for (auto& l : layers)
+        if (!std::strcmp(l.layerName, name)) return true;
+    return false;
+}
+
+bool hasInstanceExtension(const char* name) {
+    uint32_t n = 0;
+    vkEnumerateInstanceExtensionProperties(nullptr, &n, nullptr);
+    std::vector<VkExtensionProperties> exts(n);
+    vkEnumerateInstanceExtensionProperties(nullptr, &n, exts.data());
+    for (auto& e : exts)
+        if (!std::strcmp(e.extensionName, name)) return true;
+    return false;
+}
+
+bool hasDeviceExtension(VkPhysicalDevice pd, const char* name) {
+    uint32_t n = 0;
+    vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, nullptr);
+    std::vector<VkExtensionProperties> exts(n);
+    vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, exts.data());
+    for (auto& e : exts)
+        if (!std::strcmp(e.extensionName, name)) return true;
+    return false;
+}
+
+VkInstance makeInstance(const ContextOptions& options, bool validation, bool sync, bool& debugUtils) {
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "canopy";
+    app.pEngineName = "canopy";
+    app.apiVersion = VK_API_VERSION_1_2;
+
+    std::vector<const char*> layers, exts;
+    for (auto& e : options.instanceExtensions) exts.push_back(e.c_str());
+    if (validation) {
+        if (!hasLayer("VK_LAYER_KHRONOS_validation"))
+            throw Error("validation requested but VK_LAYER_KHRONOS_validation is not installed "
+                        "(apt-get install vulkan-validationlayers)");
+        layers.push_back("VK_LAYER_KHRONOS_validation");
+    }
+    debugUtils = hasInstanceExtension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME) || validation;
+    if (debugUtils) exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+
+    VkValidationFeatureEnableEXT syncFeature = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = &syncFeature;
+
+    VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    info.pApplicationInfo = &app;
+    info.enabledLayerCount = uint32_t(layers.size());
+    info.ppEnabledLayerNames = layers.data();
+    info.enabledExtensionCount = uint32_t(exts.size());
+    info.ppEnabledExtensionNames = exts.data();
+    if (validation && sync) info.pNext = &features;
+    VkInstance instance = VK_NULL_HANDLE;
+    VkResult r = vkCreateInstance(&info, nullptr, &instance);
+    if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
+        throw Error("no Vulkan driver found (apt-get install mesa-vulkan-drivers for lavapipe)");
+    vkCheck(r, "vkCreateInstance");
+    return instance;
+}
+
+std::string deviceSelectionHelp(const std::vector<VkPhysicalDevice>& devices) {
+    std::string s;
+    for (size_t i = 0; i < devices.size(); ++i) {
+        VkPhysicalDeviceProperties p;
+        vkGetPhysicalDeviceProperties(devices[i], &p);
+        s += (i ? ", " : "") + std::to_string(i) + ": " + p.deviceName;
+    }
+    return s;
+}
+
+uint32_t pickDevice(const std::vector<VkPhysicalDevice>& devices, const std::string& want) {
+    auto type = [&](size_t i) {
+        VkPhysicalDeviceProperties p;
+        vkGetPhysicalDeviceProperties(devices[i], &p);
+        return p.deviceType;
+    };
+    if (devices.empty()) throw Error("no Vulkan device found (apt-get install mesa-vulkan-drivers for lavapipe)");
+    if (want == "auto" || want == "gpu") {
+        for (auto t : {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU,
+                       VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU})
+            for (size_t i = 0; i < devices.size(); ++i)
+                if (type(i) == t) return uint32_t(i);
+        if (want == "gpu")
+            throw Error("option --device gpu: no GPU among the Vulkan devices (" + deviceSelectionHelp(devices) + ")");
+        for (size_t i = 0; i < devices.size(); ++i)
+            if (type(i) == VK_PHYSICAL_DEVICE_TYPE_CPU) return uint32_t(i);
+        return 0;
+    }
+    if (want == "lavapipe" || want == "cpu") {
+        for (size_t i = 0; i < devices.size(); ++i)
+            if (type(i) == VK_PHYSICAL_DEVICE_TYPE_CPU) return uint32_t(i);
+        throw Error("option --device lavapipe: no CPU Vulkan device (apt-get install mesa-vulkan-drivers); have " +
+                    deviceSelectionHelp(devices));
+    }
+    char* end = nullptr;
+    long index = std::strtol(want.c_str(), &end, 10);
+    if (want.empty() || *end != '\0')
+        throw Error("option --device: '" + want + "' is not auto, gpu, lavapipe or a device index");
+    if (index < 0 || size_t(index) >= devices.size())
+        throw Error("option --device: index " + want + " out of range (" + deviceSelectionHelp(devices) + ")");
+    return uint32_t(index);
+}
+
+} // namespace
+
+void vkCheck(VkResult result, const char* what) {
+    if (result == VK_SUCCESS) return;
+    if (result == VK_ERROR_DEVICE_LOST)
+        throw Error(std::string(what) + ": the Vulkan device was lost (driver reset or GPU fault)");
+    if (result == VK_ERROR_OUT_OF_DEVICE_MEMORY || result == VK_ERROR_OUT_OF_HOST_MEMORY)
+        throw Error(std::string(what) + ": out of memory (VkResult " + std::to_string(int(result)) + ")");
+    throw Error(std::string(what) + " failed (VkResult " + std::to_string(int(result)) + ")");
+}
+
+uint32_t validationMessageCount() { return gValidationMessages.load(); }
+
+void checkValidation(const VulkanContext&) {
+    std::lock_guard<std::mutex> lock(gValidationMutex);
+    if (gFirstValidationMessage.empty()) return;
+    std::string first = gFirstValidationMessage;
+    gFirstValidationMessage.clear();
+    if (auto nl = first.find('\n'); nl != std::string::npos) first = first.substr(0, nl);
+    throw Error("Vulkan validation message: " + first);
+}
+
+std::vector<std::string> listDevices() {
+    bool debugUtils = false;
+    VkInstance instance = makeInstance(ContextOptions{}, false, false, debugUtils);
+    uint32_t n = 0;
+    vkEnumeratePhysicalDevices(instance, &n, nullptr);
+    std::vector<VkPhysicalDevice> devices(n);
+    vkEnumeratePhysicalDevices(instance, &n, devices.data());
+    std::vector<std::string> names;
+    for (auto d : devices) {
+        VkPhysicalDeviceProperties p;
+        vkGetPhysicalDeviceProperties(d, &p);
+        names.push_back(p.deviceName);
+    }
+    vkDestroyInstance(instance, nullptr);
+    return names;
+}
+
+VulkanContext createContext(const ContextOptions& options) {
+    VulkanContext ctx;
+    const char* env = std::getenv("CANOPY_VALIDATION");
+    bool envOn = env && *env && std::strcmp(env, "0") != 0;
+    bool sync = options.synchronizationValidation || (env && !std::strcmp(env, "sync"));
+    ctx.validation = options.validation || envOn;
+    ctx.instance = makeInstance(options, ctx.validation, sync, ctx.debugUtils);
+
+    if (ctx.debugUtils) {
+        auto createMessenger = (PFN_vkCreateDebugUtilsMessengerEXT)vkGetInstanceProcAddr(
+            ctx.instance, "vkCreateDebugUtilsMessengerEXT");
+        ctx.cmdBeginLabel = (PFN_vkCmdBeginDebugUtilsLabelEXT)vkGetInstanceProcAddr(ctx.instance, "vkCmdBeginDebugUtilsLabelEXT");
+        ctx.cmdEndLabel = (PFN_vkCmdEndDebugUtilsLabelEXT)vkGetInstanceProcAddr(ctx.instance, "vkCmdEndDebugUtilsLabelEXT");
+        ctx.setObjectName = (PFN_vkSetDebugUtilsObjectNameEXT)vkGetInstanceProcAddr(ctx.instance, "vkSetDebugUtilsObjectNameEXT");
+        if (ctx.validation && createMessenger) {
+            VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+            info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+            info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                               VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+            info.pfnUserCallback = onDebugMessage;
+            vkCheck(createMessenger(ctx.instance, &info, nullptr, &ctx.messenger), "vkCreateDebugUtilsMessengerEXT");
+        }
+    }
+
+    uint32_t n = 0;
+    vkEnumeratePhysicalDevices(ctx.instance, &n, nullptr);
+    std::vector<VkPhysicalDevice> devices(n);
+    vkEnumeratePhysicalDevices(ctx.instance, &n, devices.data());
+    ctx.deviceIndex = pickDevice(devices, options.device);
+    ctx.physical = devices[ctx.deviceIndex];
+
+    // Properties and limits.
+    VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+    VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+    driver.pNext = &subgroup;
+    VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    props.pNext = &driver;
+    vkGetPhysicalDeviceProperties2(ctx.physical, &props);
+    const VkPhysicalDeviceLimits& lim = props.properties.limits;
+    if (props.properties.apiVersion < VK_API_VERSION_1_2)
+        throw Error(std::string("device '") + props.properties.deviceName + "' supports only Vulkan " +
+                    std::to_string(VK_API_VERSION_MAJOR(props.properties.apiVersion)) + "." +
+                    std::to_string(VK_API_VERSION_MINOR(props.properties.apiVersion)) + "; Canopy needs 1.2");
+    ctx.deviceName = props.properties.deviceName;
+    ctx.driverName = driver.driverName;
+    ctx.driverInfo = driver.driverInfo;
+    ctx.isCpu = props.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
+    ctx.limits.subgroupSize = subgroup.subgroupSize;
+    ctx.limits.maxSharedMemory = lim.maxComputeSharedMemorySize;
+    ctx.limits.maxWorkgroupSize = lim.maxComputeWorkGroupInvocations;
+    ctx.limits.maxPushConstants = lim.maxPushConstantsSize;
+    ctx.limits.maxStorageBufferRange = lim.maxStorageBufferRange;
+    ctx.limits.timestampPeriodNs = lim.timestampPeriod;
+    VkPhysicalDeviceMaintenance3Properties m3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+    VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    props2.pNext = &m3;
+    vkGetPhysicalDeviceProperties2(ctx.physical, &props2);
+    ctx.limits.maxAllocation = m3.maxMemoryAllocationSize;
+    vkGetPhysicalDeviceMemoryProperties(ctx.physical, &ctx.memory);
+    for (uint32_t i = 0; i < ctx.memory.memoryHeapCount; ++i)
+        if (ctx.memory.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
+            ctx.limits.deviceLocalHeap = std::max<uint64_t>(ctx.limits.deviceLocalHeap, ctx.memory.memoryHeaps[i].size);
+
+    // A queue family with compute and timestamps.
+    uint32_t qn = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(ctx.physical, &qn, nullptr);
+    std::vector<VkQueueFamilyProperties> families(qn);
+    vkGetPhysicalDeviceQueueFamilyProperties(ctx.physical, &qn, families.data());
+    bool found = false;
+    for (uint32_t i = 0; i < qn && !found; ++i)
+        if ((families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) && (families[i].queueFlags & VK_QUEUE_GRAPHICS_BIT)) {
+            ctx.queueFamily = i;
+            found = true;
+        }
+    for (uint32_t i = 0; i < qn && !found; ++i)
+        if (families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) {
+            ctx.queueFamily = i;
+            found = true;
+        }
+    if (!found) throw Error("device '" + ctx.deviceName + "' has no compute queue");
+    ctx.limits.timestampValidBits = families[ctx.queueFamily].timestampValidBits;
+
+    // Features: device addresses and the scalar layout carry every buffer; fp64 is the fallback
+    // of the watertight triangle test.
+    VkPhysicalDeviceVulkan12Features have12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    VkPhysicalDeviceFeatures2 have{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    have.pNext = &have12;
+    vkGetPhysicalDeviceFeatures2(ctx.physical, &have);
+    auto need = [&](VkBool32 ok, const char* name) {
+        if (!ok) throw Error("device '" + ctx.deviceName + "' lacks the feature " + name + " that Canopy needs");
+    };
+    need(have12.bufferDeviceAddress, "bufferDeviceAddress");
+    need(have12.scalarBlockLayout, "scalarBlockLayout");
+    need(have.features.shaderInt64, "shaderInt64");
+    need(have.features.shaderFloat64, "shaderFloat64");
+    need(have12.hostQueryReset, "hostQueryReset");
+
+    VkPhysicalDeviceVulkan12Features on12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    on12.bufferDeviceAddress = VK_TRUE;
+    on12.scalarBlockLayout = VK_TRUE;
+    on12.hostQueryReset = VK_TRUE;
+    on12.shaderInt8 = have12.shaderInt8;
+    on12.storageBuffer8BitAccess = have12.storageBuffer8BitAccess;
+    VkPhysicalDeviceFeatures2 on{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    on.pNext = &on12;
+    on.features.shaderInt64 = VK_TRUE;
+    on.features.shaderFloat64 = VK_TRUE;
+
+    std::vector<const char*> devExts;
+    for (auto& e : options.deviceExtensions) {
+        if (!hasDeviceExtension(ctx.physical, e.c_str()))
+            throw Error("device '" + ctx.deviceName + "' lacks the extension " + e);
+        devExts.push_back(e.c_str());
+    }
+
+    float priority = 1.0f;
+    VkDeviceQueueCreateInfo queueInfo{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    queueInfo.queueFamilyIndex = ctx.queueFamily;
+    queueInfo.queueCount = 1;
+    queueInfo.pQueuePriorities = &priority;
+    VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    info.pNext = &on;
+    info.queueCreateInfoCount = 1;
+    info.pQueueCreateInfos = &queueInfo;
+    info.enabledExtensionCount = uint32_t(devExts.size());
+    info.ppEnabledExtensionNames = devExts.data();
+    vkCheck(vkCreateDevice(ctx.physical, &info, nullptr, &ctx.device), "vkCreateDevice");
+    vkGetDeviceQueue(ctx.device, ctx.queueFamily, 0, &ctx.queue);
+
+    VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    poolInfo.queueFamilyIndex = ctx.queueFamily;
+    vkCheck(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &ctx.commandPool), "vkCreateCommandPool");
+    checkValidation(ctx);
+    return ctx;
+}
+
+void destroyContext(VulkanContext& ctx) {
+    if (ctx.device) {
+        vkDeviceWaitIdle(ctx.device);
+        vkDestroyCommandPool(ctx.device, ctx.commandPool, nullptr);
+        vkDestroyDevice(ctx.device, nullptr);
+    }
+    if (ctx.messenger) {
+        auto destroyMessenger = (PFN_vkDestroyDebugUtilsMessengerEXT)vkGetInstanceProcAddr(
+            ctx.instance, "vkDestroyDebugUtilsMessengerEXT");
+        if (destroyMessenger) destroyMessenger(ctx.instance, ctx.messenger, nullptr);
+    }
+    if (ctx.instance) vkDestroyInstance(ctx.instance, nullptr);
+    ctx = VulkanContext{};
+}
+
+VkCommandBuffer beginCommands(const VulkanContext& ctx) {
+    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = ctx.commandPool;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    vkCheck(vkAllocateCommandBuffers(ctx.device, &alloc, &cmd), "vkAllocateCommandBuffers");
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    vkCheck(vkBeginCommandBuffer(cmd, &begin), "vkBeginCommandBuffer");
+    return cmd;
+}
+
+void submitAndWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
+    vkCheck(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
+    VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VkFence fence = VK_NULL_HANDLE;
+    vkCheck(vkCreateFence(ctx.device, &fenceInfo, nullptr, &fence), "vkCreateFence");
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmd;
+    VkResult r = vkQueueSubmit(ctx.queue, 1, &submit, fence);
+    if (r == VK_SUCCESS) r = vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX);
+    vkDestroyFence(ctx.device, fence, nullptr);
+    vkFreeCommandBuffers(ctx.device, ctx.commandPool, 1, &cmd);
+    vkCheck(r, "vkQueueSubmit");
+    checkValidation(ctx);
+}
+
+} // namespace canopy

@@ -1,0 +1,71 @@
+// The Vulkan context: instance (with the validation layer when asked), the chosen physical
+// device, one compute queue, and the device limits every pass sizes itself by.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+#include <vulkan/vulkan.h>
+
+namespace canopy {
+
+/// Limits read from the device, never assumed.
+struct DeviceLimits {
+    uint32_t subgroupSize = 0;
+    uint32_t maxSharedMemory = 0;       ///< bytes per workgroup
+    uint32_t maxWorkgroupSize = 0;      ///< invocations
+    uint32_t maxPushConstants = 0;      ///< bytes
+    uint64_t maxStorageBufferRange = 0; ///< bytes (descriptor path; we use device addresses)
+    uint64_t maxAllocation = 0;         ///< bytes per allocation
+    uint64_t deviceLocalHeap = 0;       ///< bytes of the largest device-local heap
+    double timestampPeriodNs = 0.0;
+    uint32_t timestampValidBits = 0;
+};
+
+struct ContextOptions {
+    std::string device = "auto";    ///< auto | gpu | lavapipe | N (index in enumeration order)
+    bool validation = false;        ///< VK_LAYER_KHRONOS_validation; also on with CANOPY_VALIDATION=1
+    bool synchronizationValidation = false; ///< also on with CANOPY_VALIDATION=sync
+    std::vector<std::string> instanceExtensions; ///< e.g. the window system's (viewer)
+    std::vector<std::string> deviceExtensions;
+};
+
+struct VulkanContext {
+    VkInstance instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+    VkPhysicalDevice physical = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    VkQueue queue = VK_NULL_HANDLE;
+    uint32_t queueFamily = 0;
+    VkCommandPool commandPool = VK_NULL_HANDLE;
+    uint32_t deviceIndex = 0;
+    std::string deviceName, driverName, driverInfo;
+    bool isCpu = false;             ///< lavapipe (or another CPU implementation)
+    bool validation = false;
+    bool debugUtils = false;        ///< labels available
+    DeviceLimits limits;
+    VkPhysicalDeviceMemoryProperties memory{};
+    PFN_vkCmdBeginDebugUtilsLabelEXT cmdBeginLabel = nullptr;
+    PFN_vkCmdEndDebugUtilsLabelEXT cmdEndLabel = nullptr;
+    PFN_vkSetDebugUtilsObjectNameEXT setObjectName = nullptr;
+};
+
+/// Throws canopy::Error (no device, bad --device, missing features).
+VulkanContext createContext(const ContextOptions& options);
+void destroyContext(VulkanContext& context);
+
+/// Throws canopy::Error carrying the first validation message seen since the last call, if any.
+void checkValidation(const VulkanContext& context);
+/// Number of validation messages seen by this process (tests assert it stays 0).
+uint32_t validationMessageCount();
+
+/// Throws canopy::Error naming `what` when result is not VK_SUCCESS; a lost device says so.
+void vkCheck(VkResult result, const char* what);
+
+/// Names of the devices the loader sees, in index order (for `canopy info --devices`).
+std::vector<std::string> listDevices();
+
+/// One-shot command buffers for uploads and headless frames.
+VkCommandBuffer beginCommands(const VulkanContext& context);
+void submitAndWait(const VulkanContext& context, VkCommandBuffer cmd);
+
+} // namespace canopy

@@ -1,0 +1,205 @@
+#include "frame.h"
+#include <algorithm>
+#include "core/error.h"
+
+namespace canopy {
+
+GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene, const reference::Bvh& bvh) {
+    GpuScene g;
+    g.triangleCount = uint32_t(scene.triangles.size());
+    g.lightCount = uint32_t(scene.lights.size());
+    g.nodeCount = uint32_t(bvh.nodes.size());
+    g.leafCount = uint32_t(bvh.leaves.size());
+    g.root = bvh.root;
+    g.sceneScale = std::max(glm::length(scene.boundsMax - scene.boundsMin), 1e-30f);
+    g.triangles = createBuffer(ctx, scene.triangles.size() * sizeof(gpu::Triangle), "triangles");
+    g.materials = createBuffer(ctx, scene.materials.size() * sizeof(gpu::Material), "materials");
+    g.lights = createBuffer(ctx, scene.lights.size() * sizeof(gpu::Light), "lights");
+    g.nodes = createBuffer(ctx, bvh.nodes.size() * sizeof(gpu::BvhNode), "bvh nodes");
+    g.leaves = createBuffer(ctx, bvh.leaves.size() * sizeof(gpu::BvhLeaf), "bvh leaves");
+    g.prims = createBuffer(ctx, bvh.primIndices.size() * sizeof(uint32_t), "bvh prim indices");
+    uploadVector(ctx, g.triangles, scene.triangles);
+    uploadVector(ctx, g.materials, scene.materials);
+    uploadVector(ctx, g.lights, scene.lights);
+    uploadVector(ctx, g.nodes, bvh.nodes);
+    uploadVector(ctx, g.leaves, bvh.leaves);
+    uploadVector(ctx, g.prims, bvh.primIndices);
+    return g;
+}
+
+void destroyGpuScene(const VulkanContext& ctx, GpuScene& g) {
+    for (GpuBuffer* b : {&g.triangles, &g.materials, &g.lights, &g.nodes, &g.leaves, &g.prims}) destroyBuffer(ctx, *b);
+    g = GpuScene{};
+}
+
+FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32_t height, uint32_t lightCount) {
+    FrameTargets t;
+    t.width = width;
+    t.height = height;
+    t.lightCount = lightCount;
+    uint64_t pixels = uint64_t(width) * height, shadows = pixels * lightCount;
+    if (shadows > 0xFFFFFFFFull) throw Error("image of " + std::to_string(width) + "x" + std::to_string(height) +
+                                             " with " + std::to_string(lightCount) + " lights: too many shadow rays for one frame");
+    t.rays = createBuffer(ctx, pixels * sizeof(gpu::Ray), "eye rays");
+    t.hits = createBuffer(ctx, pixels * sizeof(gpu::Hit), "eye hits");
+    t.shadowRays = createBuffer(ctx, shadows * sizeof(gpu::Ray), "shadow rays");
+    t.shadowHits = createBuffer(ctx, shadows * sizeof(gpu::Hit), "shadow hits");
+    t.shadowContribution = createBuffer(ctx, shadows * sizeof(glm::vec3), "shadow contributions");
+    t.image = createBuffer(ctx, pixels * sizeof(uint32_t), "image");
+    t.counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "frame counters");
+    return t;
+}
+
+void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
+    for (GpuBuffer* b : {&t.rays, &t.hits, &t.shadowRays, &t.shadowHits, &t.shadowContribution, &t.image, &t.counters})
+        destroyBuffer(ctx, *b);
+    t = FrameTargets{};
+}
+
+Renderer createRenderer(const VulkanContext& ctx) {
+    Renderer r;
+    r.programs = createFramePrograms(ctx);
+    r.timer = createPassTimer(ctx, 64);
+    return r;
+}
+
+void destroyRenderer(const VulkanContext& ctx, Renderer& r) {
+    destroyFramePrograms(ctx, r.programs);
+    destroyPassTimer(ctx, r.timer);
+}
+
+uint32_t traversalStepCap(const GpuScene& scene) {
+    // The stack traversal enters every node and leaf at most once per ray.
+    return 2u * (scene.nodeCount + scene.leafCount) + 16u;
+}
+
+static gpu::TraverseArgs traverseArgs(const GpuScene& s, const GpuBuffer& rays, const GpuBuffer& hits,
+                                      const GpuBuffer& counters, uint32_t count) {
+    gpu::TraverseArgs a{};
+    a.rays = rays.address;
+    a.hits = hits.address;
+    a.nodes = s.nodes.address;
+    a.leaves = s.leaves.address;
+    a.prims = s.prims.address;
+    a.triangles = s.triangles.address;
+    a.counters = counters.address;
+    a.rayCount = count;
+    a.root = s.root;
+    a.stepCap = traversalStepCap(s);
+    return a;
+}
+
+static void checkErrorFlags(const VulkanContext& ctx, const GpuBuffer& counters, gpu::FrameCounters& out) {
+    readbackBuffer(ctx, counters, &out, sizeof(out));
+    if (out.errorFlags & gpu::kErrorStepCap)
+        throw Error("traversal ran past its step cap (a malformed BVH?); frame abandoned");
+    if (out.errorFlags & gpu::kErrorStackOverflow)
+        throw Error("traversal stack overflowed (BVH deeper than " + std::to_string(gpu::kStackSize) + ")");
+}
+
+FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, FrameTargets& t,
+                       const gpu::CameraGpu& camera, const FrameSettings& settings) {
+    if (camera.width != t.width || camera.height != t.height) throw Error("renderFrame: camera and targets differ in size");
+    if (s.lightCount != t.lightCount) throw Error("renderFrame: targets sized for another light count");
+    uint32_t pixels = t.width * t.height;
+    VkCommandBuffer cmd = beginCommands(ctx);
+    resetPassTimer(cmd, r.timer);
+    vkCmdFillBuffer(cmd, t.counters.buffer, 0, VK_WHOLE_SIZE, 0);
+    computeBarrier(cmd);
+
+    gpu::RaygenArgs raygen{};
+    raygen.camera = camera;
+    raygen.rays = t.rays.address;
+    recordRaygen(ctx, cmd, r.timer, r.programs, raygen);
+
+    recordTraverseStack(ctx, cmd, r.timer, r.programs, false, traverseArgs(s, t.rays, t.hits, t.counters, pixels));
+
+    gpu::ShadeArgs shade{};
+    shade.rays = t.rays.address;
+    shade.hits = t.hits.address;
+    shade.triangles = s.triangles.address;
+    shade.materials = s.materials.address;
+    shade.lights = s.lights.address;
+    shade.shadowRays = t.shadowRays.address;
+    shade.shadowContribution = t.shadowContribution.address;
+    shade.counters = t.counters.address;
+    shade.pixelCount = pixels;
+    shade.lightCount = s.lightCount;
+    shade.sceneScale = s.sceneScale;
+    recordShade(ctx, cmd, r.timer, r.programs, shade);
+
+    recordTraverseStack(ctx, cmd, r.timer, r.programs, true,
+                        traverseArgs(s, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount));
+
+    gpu::ResolveArgs resolve{};
+    resolve.rays = t.rays.address;
+    resolve.hits = t.hits.address;
+    resolve.triangles = s.triangles.address;
+    resolve.materials = s.materials.address;
+    resolve.shadowHits = t.shadowHits.address;
+    resolve.shadowContribution = t.shadowContribution.address;
+    resolve.image = t.image.address;
+    resolve.pixelCount = pixels;
+    resolve.lightCount = s.lightCount;
+    resolve.ambient = settings.ambient;
+    recordResolve(ctx, cmd, r.timer, r.programs, resolve);
+
+    submitAndWait(ctx, cmd);
+    FrameStats stats;
+    stats.passes = readPassTimes(ctx, r.timer);
+    for (auto& p : stats.passes) stats.gpuMs += p.ms;
+    gpu::FrameCounters counters{};
+    checkErrorFlags(ctx, t.counters, counters);
+    stats.primaryRays = pixels;
+    stats.shadowRays = counters.shadowRays;
+    return stats;
+}
+
+Image8 readFrameImage(const VulkanContext& ctx, const FrameTargets& t) {
+    Image8 img;
+    img.width = t.width;
+    img.height = t.height;
+    img.rgba.resize(size_t(t.width) * t.height * 4);
+    readbackBuffer(ctx, t.image, img.rgba.data(), img.rgba.size());
+    return img;
+}
+
+std::vector<gpu::Hit> readPrimaryHits(const VulkanContext& ctx, const FrameTargets& t) {
+    return readbackVector<gpu::Hit>(ctx, t.hits, size_t(t.width) * t.height);
+}
+
+std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTargets& t) {
+    return readbackVector<gpu::Ray>(ctx, t.rays, size_t(t.width) * t.height);
+}
+
+std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
+                                const std::vector<gpu::Ray>& rays, bool anyHit) {
+    uint32_t n = uint32_t(rays.size());
+    GpuBuffer rayBuf = createBuffer(ctx, n * sizeof(gpu::Ray), "query rays");
+    GpuBuffer hitBuf = createBuffer(ctx, n * sizeof(gpu::Hit), "query hits");
+    GpuBuffer counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "query counters");
+    std::vector<gpu::Hit> hits;
+    try {
+        uploadVector(ctx, rayBuf, rays);
+        VkCommandBuffer cmd = beginCommands(ctx);
+        resetPassTimer(cmd, r.timer);
+        vkCmdFillBuffer(cmd, counters.buffer, 0, VK_WHOLE_SIZE, 0);
+        computeBarrier(cmd);
+        recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(s, rayBuf, hitBuf, counters, n));
+        submitAndWait(ctx, cmd);
+        gpu::FrameCounters c{};
+        checkErrorFlags(ctx, counters, c);
+        hits = readbackVector<gpu::Hit>(ctx, hitBuf, n);
+    } catch (...) {
+        destroyBuffer(ctx, rayBuf);
+        destroyBuffer(ctx, hitBuf);
+        destroyBuffer(ctx, counters);
+        throw;
+    }
+    destroyBuffer(ctx, rayBuf);
+    destroyBuffer(ctx, hitBuf);
+    destroyBuffer(ctx, counters);
+    return hits;
+}
+
+} // namespace canopy

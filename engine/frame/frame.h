@@ -1,0 +1,71 @@
+// The baseline GPU frame: the scene and its (CPU-built) LBVH uploaded once, then per frame
+// raygen -> traverse -> shade -> traverse_shadow -> resolve, timed pass by pass.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+#include "core/gpu_buffer.h"
+#include "core/pass_timer.h"
+#include "image/image.h"
+#include "passes/passes.h"
+#include "reference/cpu_lbvh.h"
+#include "scene/scene.h"
+
+namespace canopy {
+
+/// Scene buffers, sized once per scene.
+struct GpuScene {
+    GpuBuffer triangles, materials, lights, nodes, leaves, prims;
+    uint32_t triangleCount = 0, lightCount = 0, nodeCount = 0, leafCount = 0;
+    uint32_t root = gpu::kInvalid;
+    float sceneScale = 1.0f; ///< bounding-box diagonal
+};
+
+GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene, const reference::Bvh& bvh);
+void destroyGpuScene(const VulkanContext& ctx, GpuScene& gpuScene);
+
+/// Per-resolution buffers, sized once per (width, height, light count).
+struct FrameTargets {
+    uint32_t width = 0, height = 0, lightCount = 0;
+    GpuBuffer rays, hits, shadowRays, shadowHits, shadowContribution, image, counters;
+};
+
+FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32_t height, uint32_t lightCount);
+void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& targets);
+
+struct FrameSettings {
+    float ambient = 0.05f; ///< fraction of the albedo added everywhere (stands in for indirect light)
+};
+
+struct FrameStats {
+    std::vector<PassTime> passes;
+    double gpuMs = 0.0;
+    uint64_t primaryRays = 0, shadowRays = 0;
+};
+
+/// The per-frame engine state: programs and timer (nothing allocated per frame).
+struct Renderer {
+    FramePrograms programs;
+    PassTimer timer;
+};
+
+Renderer createRenderer(const VulkanContext& ctx);
+void destroyRenderer(const VulkanContext& ctx, Renderer& renderer);
+
+/// Records and runs one frame, waits for it, reads the timers. Throws canopy::Error when a
+/// traversal reports an error flag (step cap, stack overflow).
+FrameStats renderFrame(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, FrameTargets& targets,
+                       const gpu::CameraGpu& camera, const FrameSettings& settings);
+
+Image8 readFrameImage(const VulkanContext& ctx, const FrameTargets& targets);
+std::vector<gpu::Hit> readPrimaryHits(const VulkanContext& ctx, const FrameTargets& targets);
+std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTargets& targets);
+
+/// Traces arbitrary rays through the stack traversal (tests, bench): closest hit or any hit.
+std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene,
+                                const std::vector<gpu::Ray>& rays, bool anyHit);
+
+/// Traversal step cap: generous for any valid tree, finite so that lavapipe (no watchdog) never hangs.
+uint32_t traversalStepCap(const GpuScene& scene);
+
+} // namespace canopy

@@ -1,0 +1,48 @@
+#include "stats_json.h"
+#include <cctype>
+
+namespace canopy {
+
+nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlohmann::json& config,
+                         const FrameStats& frame, const reference::BvhStats& bvh, uint32_t width, uint32_t height) {
+    using nlohmann::json;
+    json passes = json::array();
+    for (auto& p : frame.passes) passes.push_back({{"name", p.name}, {"ms", p.ms}, {"dispatches", p.dispatches}});
+    uint64_t total = frame.primaryRays + frame.shadowRays;
+    json j;
+    j["device"] = {{"name", ctx.deviceName}, {"driver", ctx.driverName + " " + ctx.driverInfo},
+                   {"subgroup_size", ctx.limits.subgroupSize}};
+    j["scene"] = {{"path", scene.path},
+                  {"triangles", scene.triangles.size()},
+                  {"meshes", scene.meshCount},
+                  {"materials", scene.materials.empty() ? 0 : scene.materials.size() - 1}, // less the default
+                  {"textures", scene.textureCount},
+                  {"lights", scene.defaultLight ? 0 : scene.lights.size()},
+                  {"animated", scene.animated},
+                  {"features", nullptr}};
+    j["config"] = config;
+    j["frame"] = {{"width", width}, {"height", height}, {"gpu_ms", frame.gpuMs}, {"passes", passes}};
+    j["rays"] = {{"primary", frame.primaryRays},
+                 {"shadow", frame.shadowRays},
+                 {"reflection", 0}, // this frame traces no secondary rays yet
+                 {"refraction", 0},
+                 {"total", total},
+                 {"mrays_per_s", frame.gpuMs > 0.0 ? double(total) / (frame.gpuMs * 1e3) : 0.0}};
+    j["bvh"] = {{"nodes", bvh.nodes}, {"leaves", bvh.leaves}, {"max_leaf_size", bvh.maxLeafSize},
+                {"depth", bvh.depth}, {"sah_cost", bvh.sahCost}, {"treelets", nullptr}};
+    j["traversal"] = {{"warp_occupancy", nullptr}, {"nodes_per_ray", nullptr}, {"leaves_per_ray", nullptr},
+                      {"queue_rounds", nullptr}};
+    return j;
+}
+
+std::string deviceKey(const VulkanContext& ctx) {
+    std::string raw = ctx.deviceName + "_" + ctx.driverInfo, key;
+    for (char c : raw) {
+        if (std::isalnum((unsigned char)c) || c == '.' || c == '_') key += char(std::tolower((unsigned char)c));
+        else if (!key.empty() && key.back() != '-' && key.back() != '_') key += '-';
+    }
+    while (!key.empty() && key.back() == '-') key.pop_back();
+    return key;
+}
+
+} // namespace canopy

@@ -1,0 +1,19 @@
+#version 460
+// raygen: one eye ray per pixel through the pixel centre, by DESIGN.md's camera model
+// (row 0 at the top). Directions are normalised, so t is the distance from the eye.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/compute.glsl"
+#include "shared/intersect.glsl"
+
+layout(push_constant, scalar) uniform Push { RaygenArgs args; };
+
+void main() {
+    uint index = threadIndex();
+    CameraGpu cam = args.camera;
+    if (index >= cam.width * cam.height) return;
+    uint x = index % cam.width, y = index / cam.width;
+    float sx = ((float(x) + 0.5) / float(cam.width) * 2.0 - 1.0) * cam.tanHalfFov * cam.aspect;
+    float sy = (1.0 - (float(y) + 0.5) / float(cam.height) * 2.0) * cam.tanHalfFov;
+    vec3 dir = normalize(cam.forward + sx * cam.right + sy * cam.up);
+    args.rays.v[index] = Ray(cam.eye, 0.0, dir, kBig);
+}

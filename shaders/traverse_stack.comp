@@ -1,0 +1,78 @@
+#version 460
+// traverse_stack: the baseline traversal, one ray per thread with a per-ray stack over the whole
+// BVH (the reference the treelet traversal is checked and timed against). Closest hit, or with
+// ANY_HIT the first hit found (shadow rays). Rays with tmax < tmin are inactive and miss.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/compute.glsl"
+#include "shared/intersect.glsl"
+
+layout(constant_id = 1) const uint ANY_HIT = 0;
+
+layout(push_constant, scalar) uniform Push { TraverseArgs args; };
+
+void intersectLeaf(RaySetup rs, uint leafIndex, float tmin, inout Hit best) {
+    BvhLeaf leaf = args.leaves.v[leafIndex];
+    for (uint i = 0; i < leaf.count; ++i) {
+        uint prim = args.prims.v[leaf.first + i];
+        Triangle tri = args.triangles.v[prim];
+        float t, u, v;
+        if (intersectTriangle(rs, tri.v0, tri.v1, tri.v2, tmin, best.t, t, u, v)) {
+            best = Hit(t, prim, u, v);
+            if (ANY_HIT != 0) return;
+        }
+    }
+}
+
+void main() {
+    uint index = threadIndex();
+    if (index >= args.rayCount) return;
+    Ray ray = args.rays.v[index];
+    Hit best = Hit(ray.tmax, kInvalid, 0.0, 0.0);
+    if (args.root == kInvalid || !(ray.tmax >= ray.tmin)) {
+        args.hits.v[index] = Hit(kBig, kInvalid, 0.0, 0.0);
+        return;
+    }
+    RaySetup rs = setupRay(ray.origin, ray.dir);
+
+    uint stack[kStackSize];
+    uint sp = 0;
+    uint node = args.root;
+    uint steps = 0;
+    for (;;) {
+        if (++steps > args.stepCap) {
+            atomicOr(args.counters.c.errorFlags, kErrorStepCap);
+            break;
+        }
+        if ((node & kLeafBit) != 0) {
+            intersectLeaf(rs, node & ~kLeafBit, ray.tmin, best);
+            if (ANY_HIT != 0 && best.prim != kInvalid) break;
+            if (sp == 0) break;
+            node = stack[--sp];
+            continue;
+        }
+        BvhNode n = args.nodes.v[node];
+        float tl, tr;
+        bool hitL = intersectBox(rs, n.lmin, n.lmax, ray.tmin, best.t, tl);
+        bool hitR = intersectBox(rs, n.rmin, n.rmax, ray.tmin, best.t, tr);
+        if (hitL && hitR) {
+            // Nearer child first; the farther one waits on the stack.
+            uint nearChild = tl <= tr ? n.left : n.right;
+            uint farChild = tl <= tr ? n.right : n.left;
+            if (sp >= kStackSize) {
+                atomicOr(args.counters.c.errorFlags, kErrorStackOverflow);
+                break;
+            }
+            stack[sp++] = farChild;
+            node = nearChild;
+        } else if (hitL) {
+            node = n.left;
+        } else if (hitR) {
+            node = n.right;
+        } else {
+            if (sp == 0) break;
+            node = stack[--sp];
+        }
+    }
+    if (best.prim == kInvalid) best.t = kBig;
+    args.hits.v[index] = best;
+}

@@ -1,0 +1,133 @@
+#include "ray_sets.h"
+#include <cmath>
+#include <random>
+#include <sstream>
+#include "engine/frame/camera.h"
+#include "engine/reference/brute_force.h"
+#include "engine/reference/cpu_lbvh.h"
+
+namespace canopy::test {
+
+static glm::vec3 randomDirection(std::mt19937& rng) {
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (;;) {
+        glm::vec3 d(u(rng), u(rng), u(rng));
+        float l = glm::length(d);
+        if (l > 1e-3f && l <= 1.0f) return d / l;
+    }
+}
+
+std::vector<gpu::Ray> makeRays(const Scene& scene, RayKind kind, uint32_t count, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    glm::vec3 lo = scene.boundsMin, hi = scene.boundsMax, ext = hi - lo;
+    auto inBox = [&](float grow) {
+        glm::vec3 a = lo - ext * grow, b = hi + ext * grow;
+        return a + (b - a) * glm::vec3(unit(rng), unit(rng), unit(rng));
+    };
+    std::vector<gpu::Ray> rays(count);
+    CameraPose pose = defaultFraming(scene);
+    gpu::CameraGpu cam = cameraToGpu(pose, 1024, 1024);
+    for (uint32_t i = 0; i < count; ++i) {
+        gpu::Ray& r = rays[i];
+        r.tmin = 0.0f;
+        r.tmax = 3.0e38f;
+        switch (kind) {
+        case RayKind::Eye: {
+            float sx = (unit(rng) * 2.0f - 1.0f) * cam.tanHalfFov * cam.aspect;
+            float sy = (unit(rng) * 2.0f - 1.0f) * cam.tanHalfFov;
+            r.origin = cam.eye;
+            r.dir = glm::normalize(cam.forward + sx * cam.right + sy * cam.up);
+            break;
+        }
+        case RayKind::Random:
+            r.origin = inBox(0.25f);
+            r.dir = randomDirection(rng);
+            break;
+        case RayKind::Inside:
+            // From a random triangle's interior-ish point outward or inward: starts on the surface.
+            if (!scene.triangles.empty()) {
+                const gpu::Triangle& t = scene.triangles[rng() % scene.triangles.size()];
+                float a = unit(rng), b = unit(rng) * (1.0f - a);
+                r.origin = t.v0 + a * (t.v1 - t.v0) + b * (t.v2 - t.v0);
+                r.origin += (inBox(0.0f) - r.origin) * 0.01f;
+            } else {
+                r.origin = inBox(0.0f);
+            }
+            r.dir = randomDirection(rng);
+            break;
+        case RayKind::AxisParallel: {
+            r.origin = inBox(0.1f);
+            int axis = int(rng() % 3);
+            float sign = (rng() & 1) ? 1.0f : -1.0f;
+            r.dir = glm::vec3(0.0f);
+            r.dir[axis] = sign;
+            break;
+        }
+        }
+    }
+    return rays;
+}
+
+HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>& rays,
+                                const std::vector<gpu::Hit>& gpuHits, bool closest, double relTol) {
+    using namespace reference;
+    // The oracle: double-precision brute force, accelerated by a conservative CPU BVH (the
+    // reference tests show it returns exactly what plain brute force returns).
+    Bvh bvh = buildLbvh(scene.triangles, LbvhOptions{});
+    const double margin = 1e-6;
+    HitComparison c;
+    c.rays = uint32_t(rays.size());
+    auto note = [&](size_t i, const std::string& what) {
+        if (!c.firstMismatch.empty()) return;
+        std::ostringstream ss;
+        const gpu::Ray& r = rays[i];
+        ss << "ray " << i << " o=(" << r.origin.x << "," << r.origin.y << "," << r.origin.z << ") d=(" << r.dir.x
+           << "," << r.dir.y << "," << r.dir.z << "): " << what;
+        c.firstMismatch = ss.str();
+    };
+    for (size_t i = 0; i < rays.size(); ++i) {
+        const gpu::Hit& g = gpuHits[i];
+        if (closest) {
+            RefHit ref = closestHitBvh(bvh, scene.triangles, rays[i]);
+            if (ref.prim != gpu::kInvalid) c.hits++;
+            bool same = g.prim == ref.prim &&
+                        (ref.prim == gpu::kInvalid || std::abs(double(g.t) - ref.t) <= relTol * ref.t);
+            if (same) continue;
+            // A tie: the answer depends on a margin at an edge, or the GPU's triangle is hit at the same t.
+            RefHit grown = closestHitBvh(bvh, scene.triangles, rays[i], margin);
+            RefHit shrunk = closestHitBvh(bvh, scene.triangles, rays[i], -margin);
+            bool edgeTie = grown.prim != shrunk.prim;
+            bool depthTie = false;
+            if (g.prim != gpu::kInvalid && ref.prim != gpu::kInvalid && g.prim < scene.triangles.size()) {
+                RefHit alt;
+                if (intersectTriangle(scene.triangles[g.prim], rays[i], margin, alt))
+                    depthTie = std::abs(alt.t - ref.t) <= relTol * ref.t && std::abs(double(g.t) - alt.t) <= relTol * alt.t;
+            }
+            if (edgeTie || depthTie) {
+                c.ties++;
+                continue;
+            }
+            c.mismatches++;
+            std::ostringstream ss;
+            ss << "gpu prim " << g.prim << " t " << g.t << ", oracle prim " << ref.prim << " t " << ref.t;
+            note(i, ss.str());
+        } else {
+            bool ref = anyHitBvh(bvh, scene.triangles, rays[i]);
+            if (ref) c.hits++;
+            bool gpuBlocked = g.prim != gpu::kInvalid;
+            if (gpuBlocked == ref) continue;
+            bool grown = anyHitBvh(bvh, scene.triangles, rays[i], margin);
+            bool shrunk = anyHitBvh(bvh, scene.triangles, rays[i], -margin);
+            if (grown != shrunk) {
+                c.ties++;
+                continue;
+            }
+            c.mismatches++;
+            note(i, std::string("gpu ") + (gpuBlocked ? "blocked" : "clear") + ", oracle " + (ref ? "blocked" : "clear"));
+        }
+    }
+    return c;
+}
+
+} // namespace canopy::test

@@ -1,0 +1,27 @@
+// Seeded ray sets for traversal tests: coherent eye rays, incoherent random rays, rays that
+// start inside the scene, axis-parallel rays.
+#pragma once
+#include <cstdint>
+#include <vector>
+#include "engine/scene/scene.h"
+
+namespace canopy::test {
+
+enum class RayKind { Eye, Random, Inside, AxisParallel };
+
+/// count rays of one kind for the scene, reproducible from the seed.
+std::vector<gpu::Ray> makeRays(const Scene& scene, RayKind kind, uint32_t count, uint32_t seed);
+
+/// Result of checking GPU hits against the double-precision oracle.
+struct HitComparison {
+    uint32_t rays = 0, hits = 0, mismatches = 0, ties = 0;
+    std::string firstMismatch;
+};
+
+/// closest == true: same triangle and t within relTol relative (ties excepted: rays whose answer
+/// changes when triangles grow or shrink by a barycentric margin, or two triangles at the same t).
+/// closest == false: occluded or not must agree (ties excepted as above).
+HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>& rays,
+                                const std::vector<gpu::Hit>& gpuHits, bool closest, double relTol = 1e-5);
+
+} // namespace canopy::test

@@ -1,0 +1,69 @@
+#include "test_support.h"
+#include <gtest/gtest.h>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace canopy::test {
+namespace fs = std::filesystem;
+
+std::string sourcePath(const std::string& relative) { return std::string(CANOPY_SOURCE_DIR) + "/" + relative; }
+
+std::string sharedPath(const std::string& relative) {
+    std::string p = std::string(CANOPY_SHARED_DIR) + "/" + relative;
+    if (!fs::exists(p)) ADD_FAILURE() << "shared file missing: " << p << " (tests expect ../shared beside the repo)";
+    return p;
+}
+
+std::string binaryPath(const std::string& relative) { return std::string(CANOPY_BINARY_DIR) + "/" + relative; }
+
+std::string scenePath(const std::string& name) {
+    std::string base = std::string(CANOPY_SHARED_DIR) + "/scenes/" + name + "/" + name;
+    if (fs::exists(base + ".glb")) return base + ".glb";
+    return sharedPath("scenes/" + name + "/" + name + ".gltf");
+}
+
+std::string tempDir(const std::string& name) {
+    fs::path p = fs::path(CANOPY_BINARY_DIR) / "test-output" / name;
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p.string();
+}
+
+static std::string slurp(const std::string& path) {
+    std::ifstream f(path);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+CommandResult runCanopy(const std::string& args, int timeoutSeconds) {
+    static int counter = 0;
+    std::string dir = binaryPath("test-output/cli");
+    fs::create_directories(dir);
+    std::string stem = dir + "/run" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+    std::string cmd = "timeout " + std::to_string(timeoutSeconds) + " " + CANOPY_EXE + " " + args + " >" + stem +
+                      ".out 2>" + stem + ".err";
+    int status = std::system(cmd.c_str());
+    CommandResult r;
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = slurp(stem + ".out");
+    r.err = slurp(stem + ".err");
+    return r;
+}
+
+VulkanContext& lavapipe() {
+    static VulkanContext ctx = [] {
+        ContextOptions o;
+        o.device = "lavapipe";
+        o.validation = true;
+        return createContext(o);
+    }();
+    return ctx;
+}
+
+} // namespace canopy::test

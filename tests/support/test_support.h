@@ -1,0 +1,26 @@
+// Shared by the tests: paths to the repo, ../shared and the build, running the CLI, and one
+// Vulkan context per test binary on lavapipe with the validation layer on.
+#pragma once
+#include <string>
+#include "engine/core/vk_context.h"
+
+namespace canopy::test {
+
+std::string sourcePath(const std::string& relative);  ///< inside the repo
+std::string sharedPath(const std::string& relative);  ///< inside ../shared (fails the test if absent)
+std::string binaryPath(const std::string& relative);  ///< inside the build folder
+std::string scenePath(const std::string& name);       ///< ../shared/scenes/NAME/NAME.gl(b|tf)
+std::string tempDir(const std::string& name);         ///< a fresh folder under the build folder
+
+struct CommandResult {
+    int exitCode = -1;
+    std::string out, err;
+};
+/// Runs `canopy ARGS` (shell syntax) capturing stdout and stderr, under a timeout.
+CommandResult runCanopy(const std::string& args, int timeoutSeconds = 300);
+
+/// The lavapipe context of this test binary (validation on), created on first use. Tests check
+/// canopy::validationMessageCount() stays 0 through the GPU fixture below.
+VulkanContext& lavapipe();
+
+} // namespace canopy::test

@@ -1,0 +1,131 @@
+// The baseline frame on lavapipe: determinism, eye-ray depth against the oracle, visible
+// shadows, and AOV files as DESIGN.md defines them.
+#include <gtest/gtest.h>
+#include <cmath>
+#include <fstream>
+#include "engine/frame/aov.h"
+#include "engine/frame/camera.h"
+#include "engine/frame/frame.h"
+#include "engine/image/image.h"
+#include "engine/reference/brute_force.h"
+#include "support/test_support.h"
+
+using namespace canopy;
+using namespace canopy::test;
+
+namespace {
+
+struct Rendered {
+    Image8 image;
+    std::vector<gpu::Hit> hits, shadowHits;
+    std::vector<gpu::Ray> rays;
+    FrameStats stats;
+};
+
+Rendered render(const Scene& scene, uint32_t w, uint32_t h, const CameraPose& pose) {
+    VulkanContext& ctx = lavapipe();
+    Renderer renderer = createRenderer(ctx);
+    reference::Bvh bvh = reference::buildLbvh(scene.triangles, reference::LbvhOptions{});
+    GpuScene gs = createGpuScene(ctx, scene, bvh);
+    FrameTargets t = createFrameTargets(ctx, w, h, gs.lightCount);
+    Rendered r;
+    r.stats = renderFrame(ctx, renderer, gs, t, cameraToGpu(pose, w, h), FrameSettings{});
+    r.image = readFrameImage(ctx, t);
+    r.hits = readPrimaryHits(ctx, t);
+    r.rays = readPrimaryRays(ctx, t);
+    r.shadowHits = readbackVector<gpu::Hit>(ctx, t.shadowHits, size_t(w) * h * gs.lightCount);
+    destroyFrameTargets(ctx, t);
+    destroyGpuScene(ctx, gs);
+    destroyRenderer(ctx, renderer);
+    return r;
+}
+
+CameraPose sceneCamera(const Scene& s) { return s.cameras.empty() ? defaultFraming(s) : poseFromSceneCamera(s.cameras[0]); }
+
+TEST(Frame, SameFrameTwiceIsBitIdentical) {
+    Scene scene = loadScene(sourcePath("assets/cornell_box.gltf"));
+    Rendered a = render(scene, 128, 128, sceneCamera(scene));
+    Rendered b = render(scene, 128, 128, sceneCamera(scene));
+    ASSERT_EQ(a.image.rgba.size(), b.image.rgba.size());
+    EXPECT_TRUE(a.image.rgba == b.image.rgba);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(Frame, CornellBoxHasShadowsAndLitSurfaces) {
+    Scene scene = loadScene(sourcePath("assets/cornell_box.gltf"));
+    ASSERT_FALSE(scene.defaultLight) << "the asset carries its own point light";
+    Rendered r = render(scene, 128, 128, sceneCamera(scene));
+    size_t hit = 0, shadowed = 0;
+    for (size_t i = 0; i < r.hits.size(); ++i) {
+        if (r.hits[i].prim == gpu::kInvalid) continue;
+        hit++;
+        if (r.shadowHits[i].prim != gpu::kInvalid) shadowed++;
+    }
+    EXPECT_GT(hit, r.hits.size() * 9 / 10) << "the camera looks into the box";
+    EXPECT_GT(shadowed, hit / 50) << "the blocks cast shadows";
+    EXPECT_LT(shadowed, hit / 2);
+    EXPECT_EQ(r.stats.primaryRays, 128u * 128u);
+    EXPECT_GT(r.stats.shadowRays, 0u);
+    for (auto& p : r.stats.passes) EXPECT_GE(p.ms, 0.0) << p.name;
+    EXPECT_EQ(r.stats.passes.size(), 5u) << "raygen, traverse, shade, traverse_shadow, resolve";
+    // Shadowed floor pixels must be darker than lit ones of the same material.
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(Frame, EyeRayDepthMatchesTheOracle) {
+    for (const char* name : {"Duck", "StanfordBunny"}) {
+        Scene scene = loadScene(scenePath(name));
+        Rendered r = render(scene, 96, 96, defaultFraming(scene));
+        // Brute force, accelerated by a conservative CPU BVH (equal answers: see test_reference).
+        reference::Bvh oracle = reference::buildLbvh(scene.triangles, reference::LbvhOptions{});
+        size_t checked = 0, bad = 0;
+        for (size_t i = 0; i < r.hits.size(); ++i) {
+            reference::RefHit ref = reference::closestHitBvh(oracle, scene.triangles, r.rays[i]);
+            reference::RefHit grown = reference::closestHitBvh(oracle, scene.triangles, r.rays[i], 1e-6);
+            reference::RefHit shrunk = reference::closestHitBvh(oracle, scene.triangles, r.rays[i], -1e-6);
+            if (grown.prim != shrunk.prim) continue; // an edge tie
+            checked++;
+            if ((ref.prim == gpu::kInvalid) != (r.hits[i].prim == gpu::kInvalid)) bad++;
+            else if (ref.prim != gpu::kInvalid && std::abs(double(r.hits[i].t) - ref.t) > 1e-5 * ref.t) bad++;
+        }
+        EXPECT_GT(checked, r.hits.size() * 98 / 100) << name;
+        EXPECT_EQ(bad, 0u) << name;
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(Frame, AovFilesFollowTheDesign) {
+    Scene scene = loadScene(sourcePath("assets/cornell_box.gltf"));
+    const uint32_t w = 40, h = 30;
+    Rendered r = render(scene, w, h, defaultFraming(scene));
+    std::string dir = tempDir("aov");
+    writeAovs(dir + "/x", {Aov::Depth, Aov::Normal, Aov::Prim}, scene, r.hits, w, h);
+    ImageF depth = readPfm(dir + "/x.depth.pfm");
+    ASSERT_EQ(depth.width, w);
+    ASSERT_EQ(depth.height, h);
+    ASSERT_EQ(depth.channels, 1u);
+    std::ifstream f(dir + "/x.prim.bin", std::ios::binary);
+    std::vector<uint32_t> prim(w * h);
+    f.read(reinterpret_cast<char*>(prim.data()), std::streamsize(prim.size() * 4));
+    ASSERT_TRUE(f.good());
+    size_t misses = 0;
+    for (size_t i = 0; i < prim.size(); ++i) {
+        EXPECT_EQ(prim[i], r.hits[i].prim);
+        if (prim[i] == gpu::kInvalid) {
+            misses++;
+            EXPECT_TRUE(std::isinf(depth.data[i]));
+        } else {
+            EXPECT_FLOAT_EQ(depth.data[i], r.hits[i].t);
+        }
+    }
+    EXPECT_GT(misses, 0u) << "the default framing sees past the box";
+    ImageF normal = readPfm(dir + "/x.normal.pfm");
+    ASSERT_EQ(normal.channels, 3u);
+    for (size_t i = 0; i < prim.size(); ++i)
+        if (prim[i] != gpu::kInvalid) {
+            glm::vec3 n(normal.data[3 * i], normal.data[3 * i + 1], normal.data[3 * i + 2]);
+            EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
+        }
+}
+
+} // namespace

@@ -1,0 +1,85 @@
+#include "frame_options.h"
+#include "engine/core/error.h"
+
+namespace canopy::cli {
+
+std::set<std::string> frameValueOptions() {
+    return {"device", "width", "height", "camera", "eye", "target", "up", "fov", "traversal",
+            "morton-bits", "leaf-bits", "max-leaf-size", "ambient"};
+}
+
+std::set<std::string> frameFlags() { return {"validate"}; }
+
+FrameOptions parseFrameOptions(const Args& a) {
+    FrameOptions o;
+    o.device = a.getOr("device", "auto");
+    o.validate = a.has("validate");
+    o.width = uint32_t(a.getInt("width", 512, 1, 16384));
+    o.height = uint32_t(a.getInt("height", 512, 1, 16384));
+    if (a.has("camera")) o.camera = a.getInt("camera", 0, 0, 1 << 20);
+    o.eye = a.getVec3("eye");
+    o.target = a.getVec3("target");
+    o.up = a.getVec3("up");
+    if (a.has("fov")) {
+        o.fov = a.getDouble("fov", 45.0);
+        if (!(*o.fov > 0.0 && *o.fov < 180.0)) throw Error("option --fov: " + *a.get("fov") + " is not in (0, 180) degrees");
+    }
+    if (o.camera && (o.eye || o.target || o.up))
+        throw Error("option --camera: cannot be combined with --eye/--target/--up");
+    o.traversal = a.getOr("traversal", "stack");
+    if (o.traversal == "treelet")
+        throw Error("option --traversal: 'treelet' is not built yet; this version has 'stack'");
+    if (o.traversal != "stack") throw Error("option --traversal: '" + o.traversal + "' is not stack or treelet");
+    int bits = a.getInt("morton-bits", 30, 0, 64);
+    if (bits != 30 && bits != 63) throw Error("option --morton-bits: " + std::to_string(bits) + " is not 30 or 63");
+    o.lbvh.mortonBits = uint32_t(bits);
+    o.lbvh.leafBits = uint32_t(a.getInt("leaf-bits", bits, 1, bits));
+    o.lbvh.maxLeafSize = uint32_t(a.getInt("max-leaf-size", 4, 1, 64));
+    o.ambient = float(a.getDouble("ambient", 0.05));
+    if (o.ambient < 0.0f || o.ambient > 1.0f) throw Error("option --ambient: not in [0, 1]");
+    return o;
+}
+
+CameraPose resolveCamera(const FrameOptions& o, const Scene& scene) {
+    CameraPose pose = defaultFraming(scene);
+    if (o.camera) {
+        if (size_t(*o.camera) >= scene.cameras.size())
+            throw Error("option --camera: " + scene.path + " has " + std::to_string(scene.cameras.size()) +
+                        " cameras, no camera " + std::to_string(*o.camera));
+        const SceneCamera& c = scene.cameras[*o.camera];
+        if (c.orthographic)
+            throw Error("option --camera: camera " + std::to_string(*o.camera) + " of " + scene.path +
+                        " is orthographic; Canopy renders perspective cameras");
+        pose = poseFromSceneCamera(c);
+    } else if (o.eye || o.target || o.up) {
+        if (o.eye) pose.eye = *o.eye;
+        if (o.target) pose.target = *o.target;
+        if (o.up) pose.up = *o.up;
+    } else {
+        for (const SceneCamera& c : scene.cameras)
+            if (!c.orthographic) {
+                pose = poseFromSceneCamera(c);
+                break;
+            }
+    }
+    if (o.fov) pose.fovDegrees = float(*o.fov);
+    return pose;
+}
+
+nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
+    auto v3 = [](glm::vec3 v) { return nlohmann::json::array({v.x, v.y, v.z}); };
+    return {{"device", o.device},
+            {"width", o.width},
+            {"height", o.height},
+            {"camera", {{"eye", v3(pose.eye)}, {"target", v3(pose.target)}, {"up", v3(pose.up)}, {"fov", pose.fovDegrees}}},
+            {"traversal", o.traversal},
+            {"morton_bits", o.lbvh.mortonBits},
+            {"leaf_bits", o.lbvh.leafBits},
+            {"max_leaf_size", o.lbvh.maxLeafSize},
+            {"spp", 1},
+            {"depth", 1},
+            {"ambient", o.ambient},
+            {"bvh_build", "cpu"}};
+}
+
+} // namespace canopy::cli
