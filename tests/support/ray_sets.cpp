@@ -1,4 +1,5 @@
 #include "ray_sets.h"
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -69,6 +70,20 @@ std::vector<gpu::Ray> makeRays(const Scene& scene, RayKind kind, uint32_t count,
     return rays;
 }
 
+// |t_gpu - t_ref| allowed: relTol relative to t, plus 16 ulps of the largest coordinate involved
+// divided by the cosine between ray and triangle normal. A float ray cannot place a hit more
+// precisely than its coordinates (a ray 400 units from the origin carries ~3e-5 of absolute error
+// whatever its t), and a grazing ray's t is ill-conditioned by 1/cos.
+static double tTolerance(const gpu::Ray& ray, const gpu::Triangle& tri, double t, double relTol) {
+    float m = 0.0f;
+    for (const glm::vec3& v : {ray.origin, tri.v0, tri.v1, tri.v2})
+        m = std::max({m, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    glm::dvec3 n = glm::cross(glm::dvec3(tri.v1 - tri.v0), glm::dvec3(tri.v2 - tri.v0));
+    glm::dvec3 d(ray.dir);
+    double cosine = glm::length(n) > 0.0 ? std::abs(glm::dot(glm::normalize(n), glm::normalize(d))) : 0.0;
+    return relTol * t + 16.0 * 5.9604645e-8 * double(m) / (glm::length(d) * std::max(cosine, 1e-6));
+}
+
 HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>& rays,
                                 const std::vector<gpu::Hit>& gpuHits, bool closest, double relTol) {
     using namespace reference;
@@ -92,7 +107,8 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
             RefHit ref = closestHitBvh(bvh, scene.triangles, rays[i]);
             if (ref.prim != gpu::kInvalid) c.hits++;
             bool same = g.prim == ref.prim &&
-                        (ref.prim == gpu::kInvalid || std::abs(double(g.t) - ref.t) <= relTol * ref.t);
+                        (ref.prim == gpu::kInvalid ||
+                         std::abs(double(g.t) - ref.t) <= tTolerance(rays[i], scene.triangles[ref.prim], ref.t, relTol));
             if (same) continue;
             // A tie: the answer depends on a margin at an edge, or the GPU's triangle is hit at the same t.
             RefHit grown = closestHitBvh(bvh, scene.triangles, rays[i], margin);
@@ -102,7 +118,8 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
             if (g.prim != gpu::kInvalid && ref.prim != gpu::kInvalid && g.prim < scene.triangles.size()) {
                 RefHit alt;
                 if (intersectTriangle(scene.triangles[g.prim], rays[i], margin, alt))
-                    depthTie = std::abs(alt.t - ref.t) <= relTol * ref.t && std::abs(double(g.t) - alt.t) <= relTol * alt.t;
+                    depthTie = std::abs(alt.t - ref.t) <= tTolerance(rays[i], scene.triangles[ref.prim], ref.t, relTol) &&
+                               std::abs(double(g.t) - alt.t) <= tTolerance(rays[i], scene.triangles[g.prim], alt.t, relTol);
             }
             if (edgeTie || depthTie) {
                 c.ties++;

@@ -18,7 +18,8 @@ struct HitComparison {
     std::string firstMismatch;
 };
 
-/// closest == true: same triangle and t within relTol relative (ties excepted: rays whose answer
+/// closest == true: same triangle and t within relTol relative, plus 16 ulps of the largest
+/// coordinate of the ray origin and triangle (ties excepted: rays whose answer
 /// changes when triangles grow or shrink by a barycentric margin, or two triangles at the same t).
 /// closest == false: occluded or not must agree (ties excepted as above).
 HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>& rays,
