@@ -17,7 +17,7 @@ foreach(src ${CANOPY_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE canopy_test_support GTest::gtest_main canopy_warnings)
-  add_dependencies(${name} canopy)
+  add_dependencies(${name} canopy make_cornell_box)
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "CANOPY_VALIDATION=1" TIMEOUT 600)

@@ -1,6 +1,76 @@
-// canopy compare (stub: being written)
+// canopy compare A.png B.png [--json] [--diff OUT.png] [--tolerance RMSE] [--threshold T]
+// Image error metrics over RGB in [0,1] (alpha ignored). With --tolerance it is a regression
+// check: exit 1 when rmse > tolerance. --diff writes |A-B| scaled by kDiffGain.
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include "args.h"
 #include "commands.h"
 #include "engine/core/error.h"
+#include "engine/image/image.h"
+
 namespace canopy::cli {
-int runCompare(int, char**) { throw Error("compare: not implemented yet"); }
+
+// Pixels off by one or two 8-bit code values are normal between devices (float rounding before
+// quantisation, sRGB encode order), so by default only larger differences count as "over".
+static constexpr double kDefaultThreshold = 2.0 / 255.0;
+// Differences worth seeing are often a few code values; x4 makes them visible without a viewer.
+static constexpr double kDiffGain = 4.0;
+
+static double nonNegative(const Args& args, const std::string& name, double fallback) {
+    double v = args.getDouble(name, fallback);
+    if (v < 0.0) throw Error("option --" + name + ": must be >= 0, got " + *args.get(name));
+    return v;
 }
+
+int runCompare(int argc, char** argv) {
+    Args args(argc, argv, 2, {"diff", "tolerance", "threshold"}, {"json"});
+    if (args.positional().size() != 2)
+        throw Error("expected two images: canopy compare A.png B.png [--json] [--diff OUT.png] "
+                    "[--tolerance RMSE] [--threshold T]");
+    const std::string& pathA = args.positional()[0];
+    const std::string& pathB = args.positional()[1];
+    double threshold = nonNegative(args, "threshold", kDefaultThreshold);
+    bool hasTolerance = args.get("tolerance").has_value();
+    double tolerance = nonNegative(args, "tolerance", 0.0);
+
+    Image8 a = readPng(pathA);
+    Image8 b = readPng(pathB);
+    if (a.width != b.width || a.height != b.height)
+        throw Error(pathA + " (" + std::to_string(a.width) + "x" + std::to_string(a.height) + ") and " + pathB + " (" +
+                    std::to_string(b.width) + "x" + std::to_string(b.height) + ") differ in size");
+    ImageMetrics m = compareImages(a, b, threshold);
+    bool pass = !hasTolerance || m.rmse <= tolerance;
+
+    if (auto diffPath = args.get("diff")) writePng(*diffPath, differenceImage(a, b, kDiffGain));
+
+    if (args.has("json")) {
+        nlohmann::json j = {
+            {"a", pathA},           {"b", pathB},
+            {"width", a.width},     {"height", a.height},
+            {"rmse", m.rmse},       {"psnr", nullptr},
+            {"max_diff", m.maxDiff}, {"fraction_over", m.fractionOver},
+            {"threshold", threshold}, {"identical", m.rmse == 0.0},
+        };
+        if (std::isfinite(m.psnr)) j["psnr"] = m.psnr; // JSON has no infinity: identical -> null
+        if (hasTolerance) {
+            j["tolerance"] = tolerance;
+            j["pass"] = pass;
+        }
+        if (auto diffPath = args.get("diff")) j["diff"] = *diffPath;
+        std::printf("%s\n", j.dump(2).c_str());
+    } else {
+        char psnr[32] = "inf (identical)";
+        if (std::isfinite(m.psnr)) std::snprintf(psnr, sizeof psnr, "%.2f dB", m.psnr);
+        std::printf("rmse %.6f  psnr %s  max diff %.4f (%ld/255)  pixels over %.1f/255: %.4f%%\n", m.rmse, psnr,
+                    m.maxDiff, std::lround(m.maxDiff * 255.0), threshold * 255.0, m.fractionOver * 100.0);
+    }
+    if (!pass) {
+        std::fflush(stdout);
+        std::fprintf(stderr, "canopy compare: rmse %.6f exceeds --tolerance %g\n", m.rmse, tolerance);
+        return 1;
+    }
+    return 0;
+}
+
+} // namespace canopy::cli
