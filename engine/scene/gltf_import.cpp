@@ -1,0 +1,389 @@
+// loadScene: glTF -> flattened world-space Scene (see scene.h for the order).
+// File handling and the JSON pre-check are in gltf_source.cpp, accessor reading in
+// gltf_accessors.cpp; this file walks the node tree and builds triangles, lights and cameras.
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <new>
+#include <set>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <tiny_gltf.h>
+#include "engine/core/error.h"
+#include "gltf_accessors.h"
+#include "gltf_source.h"
+#include "scene.h"
+
+namespace canopy {
+
+namespace {
+
+using gltf::fail;
+
+constexpr uint64_t kMaxTriangles = 1ull << 31;
+constexpr double kPi = 3.14159265358979323846;
+
+std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+std::string named(const std::string& kind, size_t index, const std::string& name) {
+    return kind + " " + std::to_string(index) + (name.empty() ? "" : " '" + name + "'");
+}
+
+class Importer {
+public:
+    Importer(const tinygltf::Model& model, const std::string& file, Scene& scene)
+        : m_(model), file_(file), scene_(scene) {}
+
+    void run() {
+        readMaterials();
+        traverse();
+        finish();
+    }
+
+private:
+    const tinygltf::Model& m_;
+    const std::string& file_;
+    Scene& scene_;
+    uint32_t defaultMaterial_ = 0;
+    std::vector<bool> meshUsed_;
+    std::array<uint64_t, 4> skippedModes_{}; // POINTS, LINES, LINE_LOOP, LINE_STRIP
+    std::set<std::pair<int, size_t>> warnedPrimitives_;
+    // Decoded accessors, shared by every primitive and node instance that reuses them.
+    std::map<int, std::vector<glm::vec3>> positions_;
+    std::map<std::pair<int, int>, std::vector<uint32_t>> indices_; // (indices, POSITION) accessors
+
+    std::string nodeName(int i) const { return named("node", size_t(i), m_.nodes[size_t(i)].name); }
+    std::string meshName(int i) const { return named("mesh", size_t(i), m_.meshes[size_t(i)].name); }
+
+    void readMaterials() {
+        for (size_t i = 0; i < m_.materials.size(); ++i) {
+            const auto& f = m_.materials[i].pbrMetallicRoughness.baseColorFactor;
+            if (f.size() != 4)
+                fail(file_, named("material", i, m_.materials[i].name) + ": baseColorFactor has " +
+                                std::to_string(f.size()) + " values, expected 4");
+            scene_.materials.push_back({glm::vec4(float(f[0]), float(f[1]), float(f[2]), float(f[3]))});
+        }
+        // Always present, last: what primitives without a material use.
+        defaultMaterial_ = uint32_t(scene_.materials.size());
+        scene_.materials.push_back({glm::vec4(1.0f)});
+    }
+
+    // The default scene (`scene`), else scene 0; a file with no scenes at all shows every root
+    // node (a node that is nobody's child) in node order.
+    std::vector<int> rootNodes(std::string& owner) const {
+        if (m_.defaultScene != -1) {
+            if (m_.defaultScene < 0 || size_t(m_.defaultScene) >= m_.scenes.size())
+                fail(file_, "default scene " + std::to_string(m_.defaultScene) + " does not exist");
+            owner = "scene " + std::to_string(m_.defaultScene);
+            return m_.scenes[size_t(m_.defaultScene)].nodes;
+        }
+        if (!m_.scenes.empty()) {
+            owner = "scene 0";
+            return m_.scenes[0].nodes;
+        }
+        owner = "root nodes";
+        std::vector<bool> isChild(m_.nodes.size(), false);
+        for (const auto& n : m_.nodes)
+            for (int c : n.children)
+                if (c >= 0 && size_t(c) < m_.nodes.size()) isChild[size_t(c)] = true;
+        std::vector<int> roots;
+        for (size_t i = 0; i < m_.nodes.size(); ++i)
+            if (!isChild[i]) roots.push_back(int(i));
+        return roots;
+    }
+
+    void traverse() {
+        struct Item {
+            int node;
+            int parent; // -1 for a scene root
+            glm::dmat4 parentWorld;
+        };
+        std::string owner;
+        std::vector<int> roots = rootNodes(owner);
+        meshUsed_.assign(m_.meshes.size(), false);
+        std::vector<bool> visited(m_.nodes.size(), false);
+        std::vector<Item> stack; // explicit stack: a deep node chain must not overflow the C++ one
+        for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, -1, glm::dmat4(1.0)});
+        while (!stack.empty()) {
+            Item item = stack.back();
+            stack.pop_back();
+            if (item.node < 0 || size_t(item.node) >= m_.nodes.size())
+                fail(file_, (item.parent < 0 ? owner : nodeName(item.parent)) + ": node " +
+                                std::to_string(item.node) + " does not exist");
+            if (visited[size_t(item.node)])
+                fail(file_, nodeName(item.node) + " is reached twice (node cycle, or a node with two parents)");
+            visited[size_t(item.node)] = true;
+            glm::dmat4 world = item.parentWorld * localMatrix(item.node);
+            visitNode(item.node, world);
+            const auto& children = m_.nodes[size_t(item.node)].children;
+            for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back({*it, item.node, world});
+        }
+    }
+
+    void checkFinite(int node, const char* what, const std::vector<double>& v, size_t expected) const {
+        if (v.size() != expected)
+            fail(file_, nodeName(node) + ": " + what + " has " + std::to_string(v.size()) + " values, expected " +
+                            std::to_string(expected));
+        for (double x : v)
+            if (!std::isfinite(x)) fail(file_, nodeName(node) + ": " + what + " is not finite");
+    }
+
+    glm::dmat4 localMatrix(int i) const {
+        const auto& n = m_.nodes[size_t(i)];
+        if (!n.matrix.empty()) {
+            checkFinite(i, "matrix", n.matrix, 16);
+            return glm::make_mat4(n.matrix.data()); // both column-major
+        }
+        glm::dmat4 t(1.0), s(1.0);
+        glm::dquat q(1.0, 0.0, 0.0, 0.0);
+        if (!n.translation.empty()) {
+            checkFinite(i, "translation", n.translation, 3);
+            t[3] = glm::dvec4(n.translation[0], n.translation[1], n.translation[2], 1.0);
+        }
+        if (!n.rotation.empty()) {
+            checkFinite(i, "rotation", n.rotation, 4);
+            q = glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]); // glTF: x y z w
+            double len = glm::length(q);
+            if (len < 1e-12) fail(file_, nodeName(i) + ": rotation is a zero quaternion");
+            q = q / len; // exporters round; the spec wants unit quaternions
+        }
+        if (!n.scale.empty()) {
+            checkFinite(i, "scale", n.scale, 3);
+            s = glm::dmat4(glm::dvec4(n.scale[0], 0, 0, 0), glm::dvec4(0, n.scale[1], 0, 0),
+                           glm::dvec4(0, 0, n.scale[2], 0), glm::dvec4(0, 0, 0, 1));
+        }
+        return t * glm::mat4_cast(q) * s;
+    }
+
+    void visitNode(int i, const glm::dmat4& world) {
+        const auto& n = m_.nodes[size_t(i)];
+        if (n.mesh != -1) {
+            if (n.mesh < 0 || size_t(n.mesh) >= m_.meshes.size())
+                fail(file_, nodeName(i) + ": mesh " + std::to_string(n.mesh) + " does not exist");
+            meshUsed_[size_t(n.mesh)] = true;
+            emitMesh(n.mesh, i, world);
+        }
+        if (n.camera != -1) {
+            if (n.camera < 0 || size_t(n.camera) >= m_.cameras.size())
+                fail(file_, nodeName(i) + ": camera " + std::to_string(n.camera) + " does not exist");
+            addCamera(n.camera, i, world);
+        }
+        if (auto ext = n.extensions.find("KHR_lights_punctual"); ext != n.extensions.end()) {
+            const tinygltf::Value& v = ext->second;
+            if (!v.IsObject() || !v.Has("light") || !v.Get("light").IsNumber())
+                fail(file_, nodeName(i) + ": KHR_lights_punctual has no 'light' index");
+            double li = v.Get("light").GetNumberAsDouble();
+            if (li != std::floor(li)) fail(file_, nodeName(i) + ": KHR_lights_punctual 'light' is not an integer");
+            if (li < 0 || li >= double(m_.lights.size()))
+                fail(file_, nodeName(i) + ": light " + number(li) + " does not exist");
+            addLight(int(li), i, world);
+        }
+    }
+
+    const std::vector<glm::vec3>& positions(int accessor, const std::string& use) {
+        auto it = positions_.find(accessor);
+        if (it == positions_.end()) it = positions_.emplace(accessor, gltf::readPositions(m_, accessor, file_, use)).first;
+        return it->second;
+    }
+
+    const std::vector<uint32_t>& indices(int accessor, int positionAccessor, size_t vertexCount, const std::string& use) {
+        auto key = std::make_pair(accessor, positionAccessor);
+        auto it = indices_.find(key);
+        if (it == indices_.end())
+            it = indices_.emplace(key, gltf::readIndices(m_, accessor, vertexCount, file_, use)).first;
+        return it->second;
+    }
+
+    void warnOnce(int mesh, size_t prim, const std::string& text) {
+        if (warnedPrimitives_.insert({mesh, prim}).second) scene_.warnings.push_back(file_ + ": " + text);
+    }
+
+    void emitMesh(int meshIndex, int nodeIndex, const glm::dmat4& world) {
+        const auto& mesh = m_.meshes[size_t(meshIndex)];
+        // A mirroring transform turns counter-clockwise into clockwise: swap to stay front-facing.
+        const bool flip = glm::determinant(glm::dmat3(world)) < 0.0;
+        for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+            const auto& prim = mesh.primitives[pi];
+            const std::string where = meshName(meshIndex) + " primitive " + std::to_string(pi);
+            if (prim.mode >= 0 && prim.mode <= 3) {
+                ++skippedModes_[size_t(prim.mode)];
+                continue;
+            }
+            if (prim.mode < 4 || prim.mode > 6) fail(file_, where + ": invalid mode " + std::to_string(prim.mode));
+            uint32_t material = defaultMaterial_;
+            if (prim.material != -1) {
+                if (prim.material < 0 || size_t(prim.material) >= m_.materials.size())
+                    fail(file_, where + ": material " + std::to_string(prim.material) + " does not exist");
+                material = uint32_t(prim.material);
+            }
+            auto pos = prim.attributes.find("POSITION");
+            if (pos == prim.attributes.end()) {
+                warnOnce(meshIndex, pi, where + ": no POSITION attribute, skipped");
+                continue;
+            }
+            const auto& local = positions(pos->second, "POSITION of " + where);
+            const std::vector<uint32_t>* idx = nullptr;
+            if (prim.indices != -1) idx = &indices(prim.indices, pos->second, local.size(), "indices of " + where);
+            const size_t corners = idx ? idx->size() : local.size();
+
+            uint64_t tris = 0;
+            if (prim.mode == TINYGLTF_MODE_TRIANGLES) {
+                tris = corners / 3;
+                if (corners % 3)
+                    warnOnce(meshIndex, pi, where + ": " + std::to_string(corners) +
+                                                " vertices is not a multiple of 3, the last " +
+                                                std::to_string(corners % 3) + " ignored");
+            } else if (corners >= 3) {
+                tris = corners - 2;
+            }
+            if (scene_.triangles.size() + tris > kMaxTriangles)
+                fail(file_, "more than 2^31 triangles (at " + nodeName(nodeIndex) + ", " + where + ")");
+            if (tris == 0) continue;
+
+            std::vector<glm::vec3> wp(local.size());
+            for (size_t v = 0; v < local.size(); ++v) {
+                glm::dvec4 p = world * glm::dvec4(glm::dvec3(local[v]), 1.0);
+                wp[v] = glm::vec3(p);
+                if (!std::isfinite(wp[v].x) || !std::isfinite(wp[v].y) || !std::isfinite(wp[v].z))
+                    fail(file_, nodeName(nodeIndex) + ", " + where + ": world-space vertex " + std::to_string(v) +
+                                    " is not finite (transform overflow)");
+            }
+            auto corner = [&](size_t k) { return idx ? (*idx)[k] : uint32_t(k); };
+            for (uint64_t t = 0; t < tris; ++t) {
+                size_t a, b, c; // glTF 2.0 spec 3.7.2.1 for strips and fans
+                if (prim.mode == TINYGLTF_MODE_TRIANGLES) {
+                    a = 3 * t, b = 3 * t + 1, c = 3 * t + 2;
+                } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+                    a = t, b = t + 1 + t % 2, c = t + 2 - t % 2;
+                } else {
+                    a = t + 1, b = t + 2, c = 0;
+                }
+                if (flip) std::swap(b, c);
+                gpu::Triangle tri{};
+                tri.v0 = wp[corner(a)];
+                tri.v1 = wp[corner(b)];
+                tri.v2 = wp[corner(c)];
+                tri.material = material;
+                tri.mesh = uint32_t(meshIndex);
+                scene_.triangles.push_back(tri);
+            }
+        }
+    }
+
+    // World direction of the node's local axis, normalised; false when the transform kills it.
+    static bool axis(const glm::dmat4& world, glm::dvec3 localAxis, glm::vec3& out) {
+        glm::dvec3 d = glm::dvec3(world * glm::dvec4(localAxis, 0.0));
+        double len = glm::length(d);
+        if (!(len > 1e-300)) return false;
+        out = glm::vec3(d / len);
+        return true;
+    }
+
+    void addCamera(int ci, int node, const glm::dmat4& world) {
+        const auto& c = m_.cameras[size_t(ci)];
+        const std::string who = named("camera", size_t(ci), c.name);
+        SceneCamera sc;
+        sc.name = c.name.empty() ? m_.nodes[size_t(node)].name : c.name;
+        if (c.type == "orthographic") {
+            sc.orthographic = true;
+        } else if (c.type == "perspective") {
+            if (!(c.perspective.yfov > 0.0 && c.perspective.yfov < kPi))
+                fail(file_, who + ": yfov " + number(c.perspective.yfov) + " is not in (0, pi)");
+            sc.yfov = float(c.perspective.yfov);
+        } else {
+            fail(file_, who + ": type '" + c.type + "' is neither perspective nor orthographic");
+        }
+        sc.eye = glm::vec3(world[3]);
+        if (!axis(world, {0, 0, -1}, sc.forward) || !axis(world, {0, 1, 0}, sc.up))
+            fail(file_, nodeName(node) + ": camera transform is degenerate (zero scale)");
+        scene_.cameras.push_back(sc);
+    }
+
+    void addLight(int li, int node, const glm::dmat4& world) {
+        const auto& l = m_.lights[size_t(li)];
+        const std::string who = named("light", size_t(li), l.name);
+        gpu::Light g{};
+        if (l.type == "directional") g.type = gpu::kLightDirectional;
+        else if (l.type == "point") g.type = gpu::kLightPoint;
+        else if (l.type == "spot") g.type = gpu::kLightSpot;
+        else fail(file_, who + ": unknown type '" + l.type + "'");
+        g.color = glm::vec3(1.0f);
+        if (!l.color.empty()) {
+            if (l.color.size() != 3) fail(file_, who + ": color has " + std::to_string(l.color.size()) + " values, expected 3");
+            g.color = glm::vec3(float(l.color[0]), float(l.color[1]), float(l.color[2]));
+        }
+        if (!(l.intensity >= 0.0) || !std::isfinite(l.intensity)) fail(file_, who + ": intensity must be >= 0");
+        if (!(l.range >= 0.0)) fail(file_, who + ": range must be > 0");
+        g.intensity = float(l.intensity);
+        g.range = std::isfinite(l.range) ? float(l.range) : 0.0f;
+        if (g.type == gpu::kLightSpot) {
+            double inner = l.spot.innerConeAngle, outer = l.spot.outerConeAngle;
+            if (!(inner >= 0.0 && inner <= outer && outer <= kPi / 2 + 1e-6))
+                fail(file_, who + ": spot cone angles must satisfy 0 <= inner <= outer <= pi/2");
+            g.innerCos = float(std::cos(inner));
+            g.outerCos = float(std::cos(outer));
+        }
+        g.position = glm::vec3(world[3]);
+        if (!axis(world, {0, 0, -1}, g.direction)) {
+            if (g.type != gpu::kLightPoint) fail(file_, nodeName(node) + ": light transform is degenerate (zero scale)");
+            g.direction = glm::vec3(0, 0, -1); // a point light has no direction
+        }
+        scene_.lights.push_back(g);
+    }
+
+    void finish() {
+        static const char* kModeNames[4] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+        for (size_t mode = 0; mode < 4; ++mode)
+            if (skippedModes_[mode])
+                scene_.warnings.push_back(file_ + ": skipped " + std::to_string(skippedModes_[mode]) + " " +
+                                          kModeNames[mode] + " primitive(s) (only triangles are rendered)");
+        if (scene_.lights.empty()) {
+            // Lux pi: a white Lambertian surface facing the light shades to its albedo.
+            gpu::Light sun{};
+            sun.type = gpu::kLightDirectional;
+            // The direction light travels: it comes from above, front-right.
+            sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.5f));
+            sun.color = glm::vec3(1.0f);
+            sun.intensity = float(kPi);
+            scene_.lights.push_back(sun);
+            scene_.defaultLight = true;
+        }
+        for (bool used : meshUsed_) scene_.meshCount += used ? 1u : 0u;
+        scene_.textureCount = uint32_t(m_.textures.size());
+        scene_.animated = !m_.animations.empty();
+        if (!scene_.triangles.empty()) {
+            glm::vec3 lo(INFINITY), hi(-INFINITY);
+            for (const auto& t : scene_.triangles)
+                for (const glm::vec3& v : {t.v0, t.v1, t.v2}) lo = glm::min(lo, v), hi = glm::max(hi, v);
+            scene_.boundsMin = lo;
+            scene_.boundsMax = hi;
+        }
+    }
+};
+
+} // namespace
+
+Scene loadScene(const std::string& path) {
+    try {
+        Scene scene;
+        scene.path = path;
+        gltf::SourceFile src = gltf::readSource(path);
+        gltf::precheckJson(src, scene.warnings);
+        tinygltf::Model model;
+        gltf::parseModel(src, model, scene.warnings);
+        gltf::checkBufferViews(model, path);
+        Importer(model, path, scene).run();
+        return scene;
+    } catch (const std::bad_alloc&) {
+        throw Error(gltf::firstLine(path) + ": out of memory while importing (scene too large)");
+    } catch (const std::length_error&) {
+        throw Error(gltf::firstLine(path) + ": out of memory while importing (scene too large)");
+    }
+}
+
+} // namespace canopy
