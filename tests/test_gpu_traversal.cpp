@@ -62,7 +62,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, StackTraversal,
                          ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"Box"}, SceneCase{"Duck"},
                                            SceneCase{"StanfordBunny"}, SceneCase{"2CylinderEngine"},
                                            SceneCase{"NegativeScaleTest"}),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param) { return std::string(param.param.name); });
 
 TEST(StackTraversal, EmptySceneMissesEverything) {
     Scene scene;

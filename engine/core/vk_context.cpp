@@ -174,8 +174,20 @@ std::vector<std::string> listDevices() {
     return names;
 }
 
+static void initContext(VulkanContext& ctx, const ContextOptions& options);
+
 VulkanContext createContext(const ContextOptions& options) {
     VulkanContext ctx;
+    try {
+        initContext(ctx, options);
+    } catch (...) {
+        destroyContext(ctx); // whatever was made before the failure
+        throw;
+    }
+    return ctx;
+}
+
+static void initContext(VulkanContext& ctx, const ContextOptions& options) {
     const char* env = std::getenv("CANOPY_VALIDATION");
     bool envOn = env && *env && std::strcmp(env, "0") != 0;
     bool sync = options.synchronizationValidation || (env && !std::strcmp(env, "sync"));
@@ -308,13 +320,12 @@ VulkanContext createContext(const ContextOptions& options) {
     poolInfo.queueFamilyIndex = ctx.queueFamily;
     vkCheck(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &ctx.commandPool), "vkCreateCommandPool");
     checkValidation(ctx);
-    return ctx;
 }
 
 void destroyContext(VulkanContext& ctx) {
     if (ctx.device) {
         vkDeviceWaitIdle(ctx.device);
-        vkDestroyCommandPool(ctx.device, ctx.commandPool, nullptr);
+        if (ctx.commandPool) vkDestroyCommandPool(ctx.device, ctx.commandPool, nullptr);
         vkDestroyDevice(ctx.device, nullptr);
     }
     if (ctx.messenger) {

@@ -1,6 +1,7 @@
 #include "frame.h"
 #include <algorithm>
 #include "core/error.h"
+#include "core/scope_exit.h"
 
 namespace canopy {
 
@@ -178,28 +179,21 @@ std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const Gpu
     GpuBuffer rayBuf = createBuffer(ctx, n * sizeof(gpu::Ray), "query rays");
     GpuBuffer hitBuf = createBuffer(ctx, n * sizeof(gpu::Hit), "query hits");
     GpuBuffer counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "query counters");
-    std::vector<gpu::Hit> hits;
-    try {
-        uploadVector(ctx, rayBuf, rays);
-        VkCommandBuffer cmd = beginCommands(ctx);
-        resetPassTimer(cmd, r.timer);
-        vkCmdFillBuffer(cmd, counters.buffer, 0, VK_WHOLE_SIZE, 0);
-        computeBarrier(cmd);
-        recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(s, rayBuf, hitBuf, counters, n));
-        submitAndWait(ctx, cmd);
-        gpu::FrameCounters c{};
-        checkErrorFlags(ctx, counters, c);
-        hits = readbackVector<gpu::Hit>(ctx, hitBuf, n);
-    } catch (...) {
+    ScopeExit release([&] {
         destroyBuffer(ctx, rayBuf);
         destroyBuffer(ctx, hitBuf);
         destroyBuffer(ctx, counters);
-        throw;
-    }
-    destroyBuffer(ctx, rayBuf);
-    destroyBuffer(ctx, hitBuf);
-    destroyBuffer(ctx, counters);
-    return hits;
+    });
+    uploadVector(ctx, rayBuf, rays);
+    VkCommandBuffer cmd = beginCommands(ctx);
+    resetPassTimer(cmd, r.timer);
+    vkCmdFillBuffer(cmd, counters.buffer, 0, VK_WHOLE_SIZE, 0);
+    computeBarrier(cmd);
+    recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(s, rayBuf, hitBuf, counters, n));
+    submitAndWait(ctx, cmd);
+    gpu::FrameCounters c{};
+    checkErrorFlags(ctx, counters, c);
+    return readbackVector<gpu::Hit>(ctx, hitBuf, n);
 }
 
 } // namespace canopy

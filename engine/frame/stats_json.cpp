@@ -38,7 +38,8 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
 std::string deviceKey(const VulkanContext& ctx) {
     std::string raw = ctx.deviceName + "_" + ctx.driverInfo, key;
     for (char c : raw) {
-        if (std::isalnum((unsigned char)c) || c == '.' || c == '_') key += char(std::tolower((unsigned char)c));
+        if (c == '_' && !key.empty() && key.back() == '-') key.back() = '_';
+        else if (std::isalnum((unsigned char)c) || c == '.' || c == '_') key += char(std::tolower((unsigned char)c));
         else if (!key.empty() && key.back() != '-' && key.back() != '_') key += '-';
     }
     while (!key.empty() && key.back() == '-') key.pop_back();

@@ -70,29 +70,54 @@ std::vector<gpu::Ray> makeRays(const Scene& scene, RayKind kind, uint32_t count,
     return rays;
 }
 
-// |t_gpu - t_ref| allowed: relTol relative to t, plus 16 ulps of the largest coordinate involved
-// divided by the cosine between ray and triangle normal. A float ray cannot place a hit more
-// precisely than its coordinates (a ray 400 units from the origin carries ~3e-5 of absolute error
-// whatever its t), and a grazing ray's t is ill-conditioned by 1/cos.
+// |t_gpu - t_ref| allowed: relTol relative to t, plus a first-order forward error bound of the
+// float watertight test (16 ulps on each term):
+//  - the coordinates: a float ray cannot place a hit more precisely than its coordinates (a ray 400
+//    units from the origin carries ~3e-5 of absolute error whatever its t), and a grazing ray's t
+//    is ill-conditioned by 1/cos;
+//  - the edge functions: on a long sliver their products cancel, so det = U+V+W carries a relative
+//    error of eps * sum|products| / |det|, and t = T/det inherits it.
 static double tTolerance(const gpu::Ray& ray, const gpu::Triangle& tri, double t, double relTol) {
+    const double eps = 5.9604645e-8;
     float m = 0.0f;
     for (const glm::vec3& v : {ray.origin, tri.v0, tri.v1, tri.v2})
         m = std::max({m, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
-    glm::dvec3 n = glm::cross(glm::dvec3(tri.v1 - tri.v0), glm::dvec3(tri.v2 - tri.v0));
-    glm::dvec3 d(ray.dir);
+    glm::dvec3 d(ray.dir), n = glm::cross(glm::dvec3(tri.v1 - tri.v0), glm::dvec3(tri.v2 - tri.v0));
     double cosine = glm::length(n) > 0.0 ? std::abs(glm::dot(glm::normalize(n), glm::normalize(d))) : 0.0;
-    return relTol * t + 16.0 * 5.9604645e-8 * double(m) / (glm::length(d) * std::max(cosine, 1e-6));
+    // The shear of Woop et al. in double: kz the dominant axis of d.
+    glm::dvec3 ad = glm::abs(d);
+    int kz = ad.x > ad.y ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2), kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+    glm::dvec3 o(ray.origin), p[3] = {glm::dvec3(tri.v0) - o, glm::dvec3(tri.v1) - o, glm::dvec3(tri.v2) - o};
+    double x[3], y[3];
+    for (int i = 0; i < 3; ++i) {
+        x[i] = p[i][kx] - d[kx] / d[kz] * p[i][kz];
+        y[i] = p[i][ky] - d[ky] / d[kz] * p[i][kz];
+    }
+    double products = 0.0, det = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        int j = (i + 1) % 3, k = (i + 2) % 3;
+        products += std::abs(x[k] * y[j]) + std::abs(y[k] * x[j]);
+        det += x[k] * y[j] - y[k] * x[j];
+    }
+    double conditioning = std::abs(det) > 0.0 ? products / std::abs(det) : 1e30;
+    return relTol * t + 16.0 * eps * (double(m) / (glm::length(d) * std::max(cosine, 1e-6)) + t * conditioning);
 }
 
 HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>& rays,
-                                const std::vector<gpu::Hit>& gpuHits, bool closest, double relTol) {
+                                const std::vector<gpu::Hit>& gpuHits, bool closest, double relTol,
+                                double tieMargin) {
     using namespace reference;
     // The oracle: double-precision brute force, accelerated by a conservative CPU BVH (the
     // reference tests show it returns exactly what plain brute force returns).
     Bvh bvh = buildLbvh(scene.triangles, LbvhOptions{});
-    const double margin = 1e-6;
+    const double margin = tieMargin;
     HitComparison c;
     c.rays = uint32_t(rays.size());
+    if (std::string invalid = validateBvh(bvh, scene.triangles); !invalid.empty()) {
+        c.mismatches = c.rays; // an oracle on a broken tree proves nothing
+        c.firstMismatch = "the oracle's BVH is invalid: " + invalid;
+        return c;
+    }
     auto note = [&](size_t i, const std::string& what) {
         if (!c.firstMismatch.empty()) return;
         std::ostringstream ss;

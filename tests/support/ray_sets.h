@@ -23,6 +23,7 @@ struct HitComparison {
 /// changes when triangles grow or shrink by a barycentric margin, or two triangles at the same t).
 /// closest == false: occluded or not must agree (ties excepted as above).
 HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>& rays,
-                                const std::vector<gpu::Hit>& gpuHits, bool closest, double relTol = 1e-5);
+                                const std::vector<gpu::Hit>& gpuHits, bool closest, double relTol = 1e-5,
+                                double tieMargin = 1e-6);
 
 } // namespace canopy::test

@@ -4,6 +4,7 @@
 #include <fstream>
 #include "commands.h"
 #include "engine/core/error.h"
+#include "engine/core/scope_exit.h"
 #include "engine/frame/aov.h"
 #include "engine/frame/frame.h"
 #include "engine/frame/stats_json.h"
@@ -36,33 +37,27 @@ int runRender(int argc, char** argv) {
     contextOptions.device = options.device;
     contextOptions.validation = options.validate;
     VulkanContext ctx = createContext(contextOptions);
-    int status = 0;
-    try {
-        Renderer renderer = createRenderer(ctx);
-        GpuScene gpuScene = createGpuScene(ctx, scene, bvh);
-        FrameTargets targets = createFrameTargets(ctx, options.width, options.height, gpuScene.lightCount);
-        FrameStats stats = renderFrame(ctx, renderer, gpuScene, targets, camera, FrameSettings{options.ambient});
-        writePng(*out, readFrameImage(ctx, targets));
-        if (!aovs.empty())
-            writeAovs(*args.get("aov-prefix"), aovs, scene, readPrimaryHits(ctx, targets), options.width, options.height);
-        if (auto statsPath = args.get("stats")) {
-            auto j = statsJson(ctx, scene, configJson(options, pose), stats, reference::bvhStats(bvh), options.width,
-                               options.height);
-            std::ofstream f(*statsPath);
-            if (!(f << j.dump(2) << "\n")) throw Error(*statsPath + ": cannot write");
-        }
-        std::printf("%s: %ux%u, %zu triangles, %.3f ms GPU on %s\n", out->c_str(), options.width, options.height,
-                    scene.triangles.size(), stats.gpuMs, ctx.deviceName.c_str());
-        destroyFrameTargets(ctx, targets);
-        destroyGpuScene(ctx, gpuScene);
-        destroyRenderer(ctx, renderer);
-        checkValidation(ctx);
-    } catch (...) {
-        destroyContext(ctx);
-        throw;
+    ScopeExit closeContext([&] { destroyContext(ctx); });
+    Renderer renderer = createRenderer(ctx);
+    ScopeExit closeRenderer([&] { destroyRenderer(ctx, renderer); });
+    GpuScene gpuScene = createGpuScene(ctx, scene, bvh);
+    ScopeExit closeScene([&] { destroyGpuScene(ctx, gpuScene); });
+    FrameTargets targets = createFrameTargets(ctx, options.width, options.height, gpuScene.lightCount);
+    ScopeExit closeTargets([&] { destroyFrameTargets(ctx, targets); });
+
+    FrameStats stats = renderFrame(ctx, renderer, gpuScene, targets, camera, FrameSettings{options.ambient});
+    writePng(*out, readFrameImage(ctx, targets));
+    if (!aovs.empty())
+        writeAovs(*args.get("aov-prefix"), aovs, scene, readPrimaryHits(ctx, targets), options.width, options.height);
+    if (auto statsPath = args.get("stats")) {
+        auto j = statsJson(ctx, scene, configJson(options, pose), stats, reference::bvhStats(bvh), options.width,
+                           options.height);
+        std::ofstream f(*statsPath);
+        if (!(f << j.dump(2) << "\n")) throw Error(*statsPath + ": cannot write");
     }
-    destroyContext(ctx);
-    return status;
+    std::printf("%s: %ux%u, %zu triangles, %.3f ms GPU on %s\n", out->c_str(), options.width, options.height,
+                scene.triangles.size(), stats.gpuMs, ctx.deviceName.c_str());
+    return 0;
 }
 
 } // namespace canopy::cli
