@@ -13,6 +13,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer HitBuffer { 
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer NodeBuffer { BvhNode v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer LeafBuffer { BvhLeaf v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer UintBuffer { uint v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 8) buffer Uint64Buffer { uint64_t v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleBuffer { Triangle v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer MaterialBuffer { Material v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer LightBuffer { Light v[]; };

@@ -59,8 +59,11 @@ CommandResult runCanopy(const std::string& args, int timeoutSeconds) {
 VulkanContext& lavapipe() {
     static VulkanContext ctx = [] {
         ContextOptions o;
-        o.device = "lavapipe";
-        o.validation = true;
+        // CANOPY_TEST_DEVICE=gpu runs the same checks on a GPU (the device tool's machine).
+        const char* device = std::getenv("CANOPY_TEST_DEVICE");
+        o.device = device && *device ? device : "lavapipe";
+        const char* validation = std::getenv("CANOPY_VALIDATION");
+        o.validation = !(validation && std::string(validation) == "0");
         return createContext(o);
     }();
     return ctx;

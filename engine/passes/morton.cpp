@@ -1,0 +1,44 @@
+// morton: the first pass of the LBVH build (the report's III.B.1; Karras 2012).
+#include "morton.h"
+#include "passes.h"
+#include "shaders/shared/morton_args.h"
+
+namespace canopy {
+
+MortonPass createMortonPass(const VulkanContext& ctx) {
+    MortonPass p;
+    p.bounds = createProgram(ctx, "morton_bounds", sizeof(gpu::MortonBoundsArgs), gpu::kWorkgroupSize);
+    p.codes = createProgram(ctx, "morton", sizeof(gpu::MortonArgs), gpu::kWorkgroupSize);
+    p.centroidBounds = createBuffer(ctx, 6 * sizeof(uint32_t), "centroid bounds");
+    return p;
+}
+
+void destroyMortonPass(const VulkanContext& ctx, MortonPass& p) {
+    destroyProgram(ctx, p.bounds);
+    destroyProgram(ctx, p.codes);
+    destroyBuffer(ctx, p.centroidBounds);
+}
+
+void recordMorton(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, MortonPass& p,
+                  VkDeviceAddress triangles, uint32_t count, uint32_t mortonBits, VkDeviceAddress codes,
+                  VkDeviceAddress prims) {
+    // Identity of min is all ones, of max zero.
+    vkCmdFillBuffer(cmd, p.centroidBounds.buffer, 0, 12, 0xFFFFFFFFu);
+    vkCmdFillBuffer(cmd, p.centroidBounds.buffer, 12, 12, 0u);
+    computeBarrier(cmd);
+    gpu::MortonBoundsArgs b{};
+    b.triangles = triangles;
+    b.bounds = p.centroidBounds.address;
+    b.count = count;
+    recordPass(ctx, cmd, timer, "morton.bounds", p.bounds, count, b);
+    gpu::MortonArgs m{};
+    m.triangles = triangles;
+    m.bounds = p.centroidBounds.address;
+    m.codes = codes;
+    m.prims = prims;
+    m.count = count;
+    m.mortonBits = mortonBits;
+    recordPass(ctx, cmd, timer, "morton.codes", p.codes, count, m);
+}
+
+} // namespace canopy
