@@ -5,6 +5,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "shared/compute.glsl"
 #include "shared/intersect.glsl"
+#include "shared/lbvh_args.h"
 
 layout(constant_id = 1) const uint ANY_HIT = 0;
 
@@ -28,7 +29,8 @@ void main() {
     if (index >= args.rayCount) return;
     Ray ray = args.rays.v[index];
     Hit best = Hit(ray.tmax, kInvalid, 0.0, 0.0);
-    if (args.root == kInvalid || !(ray.tmax >= ray.tmin)) {
+    uint root = args.header.h.root;
+    if (root == kInvalid || !(ray.tmax >= ray.tmin)) {
         args.hits.v[index] = Hit(kBig, kInvalid, 0.0, 0.0);
         return;
     }
@@ -36,7 +38,7 @@ void main() {
 
     uint stack[kStackSize];
     uint sp = 0;
-    uint node = args.root;
+    uint node = root;
     uint steps = 0;
     for (;;) {
         if (++steps > args.stepCap) {

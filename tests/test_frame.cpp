@@ -1,9 +1,11 @@
 // The baseline frame on lavapipe: determinism, eye-ray depth against the oracle, visible
 // shadows, and AOV files as DESIGN.md defines them.
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include "engine/frame/aov.h"
+#include "engine/frame/bvh_builder.h"
 #include "engine/frame/camera.h"
 #include "engine/frame/frame.h"
 #include "engine/image/image.h"
@@ -25,16 +27,20 @@ struct Rendered {
 Rendered render(const Scene& scene, uint32_t w, uint32_t h, const CameraPose& pose) {
     VulkanContext& ctx = lavapipe();
     Renderer renderer = createRenderer(ctx);
-    reference::Bvh bvh = reference::buildLbvh(scene.triangles, reference::LbvhOptions{});
-    GpuScene gs = createGpuScene(ctx, scene, bvh);
+    GpuScene gs = createGpuScene(ctx, scene);
+    BvhBuilder builder = createBvhBuilder(ctx, gs.triangleCount, reference::LbvhOptions{});
     FrameTargets t = createFrameTargets(ctx, w, h, gs.lightCount);
     Rendered r;
-    r.stats = renderFrame(ctx, renderer, gs, t, cameraToGpu(pose, w, h), FrameSettings{});
+    r.stats = renderFrame(ctx, renderer, gs, viewOf(builder), t, cameraToGpu(pose, w, h), FrameSettings{},
+                          [&](VkCommandBuffer cmd) {
+                              recordBvhBuild(ctx, cmd, renderer.timer, builder, gs.triangles.address, gs.triangleCount);
+                          });
     r.image = readFrameImage(ctx, t);
     r.hits = readPrimaryHits(ctx, t);
     r.rays = readPrimaryRays(ctx, t);
     r.shadowHits = readbackVector<gpu::Hit>(ctx, t.shadowHits, size_t(w) * h * gs.lightCount);
     destroyFrameTargets(ctx, t);
+    destroyBvhBuilder(ctx, builder);
     destroyGpuScene(ctx, gs);
     destroyRenderer(ctx, renderer);
     return r;
@@ -67,7 +73,10 @@ TEST(Frame, CornellBoxHasShadowsAndLitSurfaces) {
     EXPECT_EQ(r.stats.primaryRays, 128u * 128u);
     EXPECT_GT(r.stats.shadowRays, 0u);
     for (auto& p : r.stats.passes) EXPECT_GE(p.ms, 0.0) << p.name;
-    EXPECT_EQ(r.stats.passes.size(), 5u) << "raygen, traverse, shade, traverse_shadow, resolve";
+    std::vector<std::string> names;
+    for (auto& p : r.stats.passes) names.push_back(p.name);
+    for (const char* pass : {"morton.codes", "raygen", "traverse", "shade", "traverse_shadow", "resolve"})
+        EXPECT_NE(std::find(names.begin(), names.end(), pass), names.end()) << pass;
     // Shadowed floor pixels must be darker than lit ones of the same material.
     EXPECT_EQ(validationMessageCount(), 0u);
 }

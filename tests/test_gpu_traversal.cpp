@@ -1,8 +1,9 @@
-// The GPU stack traversal against the double-precision oracle on seeded rays, on lavapipe with
-// the validation layer on: same triangle and t within 1e-5 relative (ties excepted), and
+// The GPU stack traversal, over the tree built on the GPU, against the double-precision oracle on
+// seeded rays, on lavapipe with the validation layer on: same triangle and t within 1e-5 relative (ties excepted), and
 // shadow any-hit agreeing with brute force.
 #include <gtest/gtest.h>
 #include "engine/frame/frame.h"
+#include "support/built_scene.h"
 #include "support/ray_sets.h"
 #include "support/test_support.h"
 
@@ -23,17 +24,14 @@ class StackTraversal : public ::testing::TestWithParam<SceneCase> {};
 
 TEST_P(StackTraversal, ClosestAndAnyHitMatchTheOracle) {
     Scene scene = loadScene(GetParam().path());
-    VulkanContext& ctx = lavapipe();
-    Renderer renderer = createRenderer(ctx);
-    reference::Bvh bvh = reference::buildLbvh(scene.triangles, reference::LbvhOptions{});
-    GpuScene gpuScene = createGpuScene(ctx, scene, bvh);
+    auto gpu = buildOnGpu(scene); // the tree the frame traverses: built on the GPU
 
     const uint32_t perKind = 25000; // 4 kinds: 10^5 closest-hit rays per scene
     uint32_t seed = 1;
     uint32_t totalHits = 0, totalRays = 0, totalTies = 0;
     for (RayKind kind : {RayKind::Eye, RayKind::Random, RayKind::Inside, RayKind::AxisParallel}) {
         std::vector<gpu::Ray> rays = makeRays(scene, kind, perKind, seed++);
-        std::vector<gpu::Hit> hits = traceRays(ctx, renderer, gpuScene, rays, false);
+        std::vector<gpu::Hit> hits = gpu->trace(rays, false);
         HitComparison c = compareWithOracle(scene, rays, hits, true);
         EXPECT_EQ(c.mismatches, 0u) << "kind " << int(kind) << ": " << c.firstMismatch;
         totalHits += c.hits;
@@ -48,13 +46,11 @@ TEST_P(StackTraversal, ClosestAndAnyHitMatchTheOracle) {
     std::vector<gpu::Ray> segments = makeRays(scene, RayKind::Random, perKind, 99);
     float diag = glm::length(scene.boundsMax - scene.boundsMin);
     for (size_t i = 0; i < segments.size(); ++i) segments[i].tmax = diag * (0.05f + 0.5f * float(i % 7) / 7.0f);
-    std::vector<gpu::Hit> any = traceRays(ctx, renderer, gpuScene, segments, true);
+    std::vector<gpu::Hit> any = gpu->trace(segments, true);
     HitComparison s = compareWithOracle(scene, segments, any, false);
     EXPECT_EQ(s.mismatches, 0u) << s.firstMismatch;
     EXPECT_GT(s.hits, 0u);
-
-    destroyGpuScene(ctx, gpuScene);
-    destroyRenderer(ctx, renderer);
+    gpu.reset();
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
@@ -66,15 +62,11 @@ INSTANTIATE_TEST_SUITE_P(Scenes, StackTraversal,
 
 TEST(StackTraversal, EmptySceneMissesEverything) {
     Scene scene;
-    VulkanContext& ctx = lavapipe();
-    Renderer renderer = createRenderer(ctx);
-    reference::Bvh bvh = reference::buildLbvh(scene.triangles, reference::LbvhOptions{});
-    GpuScene gpuScene = createGpuScene(ctx, scene, bvh);
+    auto gpu = buildOnGpu(scene);
     std::vector<gpu::Ray> rays(100, gpu::Ray{glm::vec3(0.0f), 0.0f, glm::vec3(0.0f, 0.0f, 1.0f), 1e30f});
-    auto hits = traceRays(ctx, renderer, gpuScene, rays, false);
+    auto hits = gpu->trace(rays, false);
     for (auto& h : hits) EXPECT_EQ(h.prim, gpu::kInvalid);
-    destroyGpuScene(ctx, gpuScene);
-    destroyRenderer(ctx, renderer);
+    gpu.reset();
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
@@ -87,14 +79,11 @@ TEST(StackTraversal, SingleTriangleIsHitAtTheExpectedDistance) {
     scene.triangles = {t};
     scene.boundsMin = {-1, -1, 5};
     scene.boundsMax = {1, 1, 5};
-    VulkanContext& ctx = lavapipe();
-    Renderer renderer = createRenderer(ctx);
-    reference::Bvh bvh = reference::buildLbvh(scene.triangles, reference::LbvhOptions{});
-    GpuScene gpuScene = createGpuScene(ctx, scene, bvh);
+    auto gpu = buildOnGpu(scene);
     std::vector<gpu::Ray> rays = {{glm::vec3(0, 0, 0), 0.0f, glm::vec3(0, 0, 1), 1e30f},
                                   {glm::vec3(0, 0, 0), 0.0f, glm::vec3(0, 0, -1), 1e30f},
                                   {glm::vec3(0, 0, 0), 0.0f, glm::vec3(0, 0, 1), 4.0f}};
-    auto hits = traceRays(ctx, renderer, gpuScene, rays, false);
+    auto hits = gpu->trace(rays, false);
     EXPECT_EQ(hits[0].prim, 0u);
     EXPECT_NEAR(hits[0].t, 5.0f, 1e-6f);
     // p = (0,0,5) = (1-u-v) v0 + u v1 + v v2 gives u = 0.25, v = 0.5.
@@ -102,8 +91,7 @@ TEST(StackTraversal, SingleTriangleIsHitAtTheExpectedDistance) {
     EXPECT_NEAR(hits[0].v, 0.5f, 1e-6f);
     EXPECT_EQ(hits[1].prim, gpu::kInvalid);
     EXPECT_EQ(hits[2].prim, gpu::kInvalid) << "tmax 4 ends before the triangle at 5";
-    destroyGpuScene(ctx, gpuScene);
-    destroyRenderer(ctx, renderer);
+    gpu.reset();
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 

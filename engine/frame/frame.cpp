@@ -2,35 +2,57 @@
 #include <algorithm>
 #include "core/error.h"
 #include "core/scope_exit.h"
+#include "shaders/shared/lbvh_args.h"
 
 namespace canopy {
 
-GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene, const reference::Bvh& bvh) {
+GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
     GpuScene g;
     g.triangleCount = uint32_t(scene.triangles.size());
     g.lightCount = uint32_t(scene.lights.size());
-    g.nodeCount = uint32_t(bvh.nodes.size());
-    g.leafCount = uint32_t(bvh.leaves.size());
-    g.root = bvh.root;
     g.sceneScale = std::max(glm::length(scene.boundsMax - scene.boundsMin), 1e-30f);
     g.triangles = createBuffer(ctx, scene.triangles.size() * sizeof(gpu::Triangle), "triangles");
     g.materials = createBuffer(ctx, scene.materials.size() * sizeof(gpu::Material), "materials");
     g.lights = createBuffer(ctx, scene.lights.size() * sizeof(gpu::Light), "lights");
-    g.nodes = createBuffer(ctx, bvh.nodes.size() * sizeof(gpu::BvhNode), "bvh nodes");
-    g.leaves = createBuffer(ctx, bvh.leaves.size() * sizeof(gpu::BvhLeaf), "bvh leaves");
-    g.prims = createBuffer(ctx, bvh.primIndices.size() * sizeof(uint32_t), "bvh prim indices");
     uploadVector(ctx, g.triangles, scene.triangles);
     uploadVector(ctx, g.materials, scene.materials);
     uploadVector(ctx, g.lights, scene.lights);
-    uploadVector(ctx, g.nodes, bvh.nodes);
-    uploadVector(ctx, g.leaves, bvh.leaves);
-    uploadVector(ctx, g.prims, bvh.primIndices);
     return g;
 }
 
 void destroyGpuScene(const VulkanContext& ctx, GpuScene& g) {
-    for (GpuBuffer* b : {&g.triangles, &g.materials, &g.lights, &g.nodes, &g.leaves, &g.prims}) destroyBuffer(ctx, *b);
+    for (GpuBuffer* b : {&g.triangles, &g.materials, &g.lights}) destroyBuffer(ctx, *b);
     g = GpuScene{};
+}
+
+UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh) {
+    UploadedBvh u;
+    u.triangles = uint32_t(bvh.primIndices.size());
+    u.nodes = createBuffer(ctx, bvh.nodes.size() * sizeof(gpu::BvhNode), "bvh nodes");
+    u.leaves = createBuffer(ctx, bvh.leaves.size() * sizeof(gpu::BvhLeaf), "bvh leaves");
+    u.prims = createBuffer(ctx, bvh.primIndices.size() * sizeof(uint32_t), "bvh prim indices");
+    u.header = createBuffer(ctx, sizeof(gpu::LbvhHeader), "bvh header");
+    uploadVector(ctx, u.nodes, bvh.nodes);
+    uploadVector(ctx, u.leaves, bvh.leaves);
+    uploadVector(ctx, u.prims, bvh.primIndices);
+    gpu::LbvhHeader h{};
+    h.leafCount = uint32_t(bvh.leaves.size());
+    h.nodeCount = uint32_t(bvh.nodes.size());
+    h.root = bvh.root;
+    h.primCount = u.triangles;
+    h.boundsMin = bvh.boundsMin;
+    h.boundsMax = bvh.boundsMax;
+    uploadBuffer(ctx, u.header, &h, sizeof(h));
+    return u;
+}
+
+void destroyUploadedBvh(const VulkanContext& ctx, UploadedBvh& u) {
+    for (GpuBuffer* b : {&u.nodes, &u.leaves, &u.prims, &u.header}) destroyBuffer(ctx, *b);
+    u = UploadedBvh{};
+}
+
+BvhView viewOf(const UploadedBvh& u) {
+    return BvhView{u.nodes.address, u.leaves.address, u.prims.address, u.header.address, u.triangles};
 }
 
 FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32_t height, uint32_t lightCount) {
@@ -60,7 +82,7 @@ void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
 Renderer createRenderer(const VulkanContext& ctx) {
     Renderer r;
     r.programs = createFramePrograms(ctx);
-    r.timer = createPassTimer(ctx, 64);
+    r.timer = createPassTimer(ctx, 128);
     return r;
 }
 
@@ -69,24 +91,25 @@ void destroyRenderer(const VulkanContext& ctx, Renderer& r) {
     destroyPassTimer(ctx, r.timer);
 }
 
-uint32_t traversalStepCap(const GpuScene& scene) {
-    // The stack traversal enters every node and leaf at most once per ray.
-    return 2u * (scene.nodeCount + scene.leafCount) + 16u;
+uint32_t traversalStepCap(const BvhView& bvh) {
+    // The stack traversal enters every node and leaf at most once per ray; a tree over N
+    // triangles has at most N leaves and N-1 nodes.
+    return 4u * bvh.maxTriangles + 16u;
 }
 
-static gpu::TraverseArgs traverseArgs(const GpuScene& s, const GpuBuffer& rays, const GpuBuffer& hits,
-                                      const GpuBuffer& counters, uint32_t count) {
+static gpu::TraverseArgs traverseArgs(const GpuScene& s, const BvhView& bvh, const GpuBuffer& rays,
+                                      const GpuBuffer& hits, const GpuBuffer& counters, uint32_t count) {
     gpu::TraverseArgs a{};
     a.rays = rays.address;
     a.hits = hits.address;
-    a.nodes = s.nodes.address;
-    a.leaves = s.leaves.address;
-    a.prims = s.prims.address;
+    a.nodes = bvh.nodes;
+    a.leaves = bvh.leaves;
+    a.prims = bvh.prims;
     a.triangles = s.triangles.address;
     a.counters = counters.address;
+    a.header = bvh.header;
     a.rayCount = count;
-    a.root = s.root;
-    a.stepCap = traversalStepCap(s);
+    a.stepCap = traversalStepCap(bvh);
     return a;
 }
 
@@ -98,8 +121,9 @@ static void checkErrorFlags(const VulkanContext& ctx, const GpuBuffer& counters,
         throw Error("traversal stack overflowed (BVH deeper than " + std::to_string(gpu::kStackSize) + ")");
 }
 
-FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, FrameTargets& t,
-                       const gpu::CameraGpu& camera, const FrameSettings& settings) {
+FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh,
+                       FrameTargets& t, const gpu::CameraGpu& camera, const FrameSettings& settings,
+                       const std::function<void(VkCommandBuffer)>& build) {
     if (camera.width != t.width || camera.height != t.height) throw Error("renderFrame: camera and targets differ in size");
     if (s.lightCount != t.lightCount) throw Error("renderFrame: targets sized for another light count");
     uint32_t pixels = t.width * t.height;
@@ -107,13 +131,14 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     resetPassTimer(cmd, r.timer);
     vkCmdFillBuffer(cmd, t.counters.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
+    if (build) build(cmd);
 
     gpu::RaygenArgs raygen{};
     raygen.camera = camera;
     raygen.rays = t.rays.address;
     recordRaygen(ctx, cmd, r.timer, r.programs, raygen);
 
-    recordTraverseStack(ctx, cmd, r.timer, r.programs, false, traverseArgs(s, t.rays, t.hits, t.counters, pixels));
+    recordTraverseStack(ctx, cmd, r.timer, r.programs, false, traverseArgs(s, bvh, t.rays, t.hits, t.counters, pixels));
 
     gpu::ShadeArgs shade{};
     shade.rays = t.rays.address;
@@ -130,7 +155,7 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     recordShade(ctx, cmd, r.timer, r.programs, shade);
 
     recordTraverseStack(ctx, cmd, r.timer, r.programs, true,
-                        traverseArgs(s, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount));
+                        traverseArgs(s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount));
 
     gpu::ResolveArgs resolve{};
     resolve.rays = t.rays.address;
@@ -173,7 +198,7 @@ std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTarge
     return readbackVector<gpu::Ray>(ctx, t.rays, size_t(t.width) * t.height);
 }
 
-std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
+std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh,
                                 const std::vector<gpu::Ray>& rays, bool anyHit) {
     uint32_t n = uint32_t(rays.size());
     GpuBuffer rayBuf = createBuffer(ctx, n * sizeof(gpu::Ray), "query rays");
@@ -189,7 +214,7 @@ std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const Gpu
     resetPassTimer(cmd, r.timer);
     vkCmdFillBuffer(cmd, counters.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
-    recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(s, rayBuf, hitBuf, counters, n));
+    recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(s, bvh, rayBuf, hitBuf, counters, n));
     submitAndWait(ctx, cmd);
     gpu::FrameCounters c{};
     checkErrorFlags(ctx, counters, c);

@@ -2,6 +2,7 @@
 // raygen -> traverse -> shade -> traverse_shadow -> resolve, timed pass by pass.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 #include "core/gpu_buffer.h"
@@ -15,14 +16,29 @@ namespace canopy {
 
 /// Scene buffers, sized once per scene.
 struct GpuScene {
-    GpuBuffer triangles, materials, lights, nodes, leaves, prims;
-    uint32_t triangleCount = 0, lightCount = 0, nodeCount = 0, leafCount = 0;
-    uint32_t root = gpu::kInvalid;
+    GpuBuffer triangles, materials, lights;
+    uint32_t triangleCount = 0, lightCount = 0;
     float sceneScale = 1.0f; ///< bounding-box diagonal
 };
 
-GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene, const reference::Bvh& bvh);
+GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene);
 void destroyGpuScene(const VulkanContext& ctx, GpuScene& gpuScene);
+
+/// Where a traversal finds its tree: the GPU build's buffers or an uploaded CPU tree. The root
+/// and counts live in the header on the GPU (gpu::LbvhHeader).
+struct BvhView {
+    VkDeviceAddress nodes = 0, leaves = 0, prims = 0, header = 0;
+    uint32_t maxTriangles = 0; ///< bounds the tree's size, for the traversal's step cap
+};
+
+/// A CPU-built tree uploaded as it is (the baseline that tests compare the GPU build with).
+struct UploadedBvh {
+    GpuBuffer nodes, leaves, prims, header;
+    uint32_t triangles = 0;
+};
+UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh);
+void destroyUploadedBvh(const VulkanContext& ctx, UploadedBvh& bvh);
+BvhView viewOf(const UploadedBvh& bvh);
 
 /// Per-resolution buffers, sized once per (width, height, light count).
 struct FrameTargets {
@@ -54,8 +70,10 @@ void destroyRenderer(const VulkanContext& ctx, Renderer& renderer);
 
 /// Records and runs one frame, waits for it, reads the timers. Throws canopy::Error when a
 /// traversal reports an error flag (step cap, stack overflow).
-FrameStats renderFrame(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, FrameTargets& targets,
-                       const gpu::CameraGpu& camera, const FrameSettings& settings);
+/// `build`, when given, is recorded first in the same command buffer (the per-frame rebuild).
+FrameStats renderFrame(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, const BvhView& bvh,
+                       FrameTargets& targets, const gpu::CameraGpu& camera, const FrameSettings& settings,
+                       const std::function<void(VkCommandBuffer)>& build = {});
 
 Image8 readFrameImage(const VulkanContext& ctx, const FrameTargets& targets);
 std::vector<gpu::Hit> readPrimaryHits(const VulkanContext& ctx, const FrameTargets& targets);
@@ -63,9 +81,9 @@ std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTarge
 
 /// Traces arbitrary rays through the stack traversal (tests, bench): closest hit or any hit.
 std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene,
-                                const std::vector<gpu::Ray>& rays, bool anyHit);
+                                const BvhView& bvh, const std::vector<gpu::Ray>& rays, bool anyHit);
 
 /// Traversal step cap: generous for any valid tree, finite so that lavapipe (no watchdog) never hangs.
-uint32_t traversalStepCap(const GpuScene& scene);
+uint32_t traversalStepCap(const BvhView& bvh);
 
 } // namespace canopy

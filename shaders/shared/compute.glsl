@@ -19,6 +19,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer MaterialBuff
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer LightBuffer { Light v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Vec3Buffer { vec3 v[]; };
 layout(buffer_reference) buffer CounterBuffer; // defined below, after FrameCounters
+layout(buffer_reference) buffer LbvhHeaderBuffer; // defined in lbvh_args.h
 
 #include "pass_args.h"
 

@@ -41,10 +41,9 @@ struct TraverseArgs {             // traverse_stack: closest hit or any hit per 
     CANOPY_REF(UintBuffer) prims;
     CANOPY_REF(TriangleBuffer) triangles;
     CANOPY_REF(CounterBuffer) counters;
+    CANOPY_REF(LbvhHeaderBuffer) header; // the root comes from the GPU build, never from the CPU
     uint rayCount;
-    uint root;
     uint stepCap;
-    uint pad;
 };
 
 struct ShadeArgs {                // shade: Lambert + one shadow ray per light

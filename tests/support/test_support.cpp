@@ -11,24 +11,30 @@
 namespace canopy::test {
 namespace fs = std::filesystem;
 
-std::string sourcePath(const std::string& relative) { return std::string(CANOPY_SOURCE_DIR) + "/" + relative; }
+// The compiled-in folders, unless the environment moves them (a bundle run on another machine).
+static std::string folder(const char* env, const char* compiled) {
+    const char* v = std::getenv(env);
+    return v && *v ? v : compiled;
+}
+
+std::string sourcePath(const std::string& relative) { return folder("CANOPY_SOURCE_DIR", CANOPY_SOURCE_DIR) + "/" + relative; }
 
 std::string sharedPath(const std::string& relative) {
-    std::string p = std::string(CANOPY_SHARED_DIR) + "/" + relative;
+    std::string p = folder("CANOPY_SHARED_DIR", CANOPY_SHARED_DIR) + "/" + relative;
     if (!fs::exists(p)) ADD_FAILURE() << "shared file missing: " << p << " (tests expect ../shared beside the repo)";
     return p;
 }
 
-std::string binaryPath(const std::string& relative) { return std::string(CANOPY_BINARY_DIR) + "/" + relative; }
+std::string binaryPath(const std::string& relative) { return folder("CANOPY_BINARY_DIR", CANOPY_BINARY_DIR) + "/" + relative; }
 
 std::string scenePath(const std::string& name) {
-    std::string base = std::string(CANOPY_SHARED_DIR) + "/scenes/" + name + "/" + name;
+    std::string base = folder("CANOPY_SHARED_DIR", CANOPY_SHARED_DIR) + "/scenes/" + name + "/" + name;
     if (fs::exists(base + ".glb")) return base + ".glb";
     return sharedPath("scenes/" + name + "/" + name + ".gltf");
 }
 
 std::string tempDir(const std::string& name) {
-    fs::path p = fs::path(CANOPY_BINARY_DIR) / "test-output" / name;
+    fs::path p = fs::path(binaryPath("test-output")) / name;
     fs::remove_all(p);
     fs::create_directories(p);
     return p.string();
@@ -46,7 +52,7 @@ CommandResult runCanopy(const std::string& args, int timeoutSeconds) {
     std::string dir = binaryPath("test-output/cli");
     fs::create_directories(dir);
     std::string stem = dir + "/run" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
-    std::string cmd = "timeout " + std::to_string(timeoutSeconds) + " " + CANOPY_EXE + " " + args + " >" + stem +
+    std::string cmd = "timeout " + std::to_string(timeoutSeconds) + " " + folder("CANOPY_EXE", CANOPY_EXE) + " " + args + " >" + stem +
                       ".out 2>" + stem + ".err";
     int status = std::system(cmd.c_str());
     CommandResult r;

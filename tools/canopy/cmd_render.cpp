@@ -6,6 +6,7 @@
 #include "engine/core/error.h"
 #include "engine/core/scope_exit.h"
 #include "engine/frame/aov.h"
+#include "engine/frame/bvh_builder.h"
 #include "engine/frame/frame.h"
 #include "engine/frame/stats_json.h"
 #include "engine/image/image.h"
@@ -31,7 +32,6 @@ int runRender(int argc, char** argv) {
     for (auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     CameraPose pose = resolveCamera(options, scene);
     gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);
-    reference::Bvh bvh = reference::buildLbvh(scene.triangles, options.lbvh);
 
     ContextOptions contextOptions;
     contextOptions.device = options.device;
@@ -40,16 +40,24 @@ int runRender(int argc, char** argv) {
     ScopeExit closeContext([&] { destroyContext(ctx); });
     Renderer renderer = createRenderer(ctx);
     ScopeExit closeRenderer([&] { destroyRenderer(ctx, renderer); });
-    GpuScene gpuScene = createGpuScene(ctx, scene, bvh);
+    GpuScene gpuScene = createGpuScene(ctx, scene);
     ScopeExit closeScene([&] { destroyGpuScene(ctx, gpuScene); });
+    BvhBuilder builder = createBvhBuilder(ctx, gpuScene.triangleCount, options.lbvh);
+    ScopeExit closeBuilder([&] { destroyBvhBuilder(ctx, builder); });
     FrameTargets targets = createFrameTargets(ctx, options.width, options.height, gpuScene.lightCount);
     ScopeExit closeTargets([&] { destroyFrameTargets(ctx, targets); });
 
-    FrameStats stats = renderFrame(ctx, renderer, gpuScene, targets, camera, FrameSettings{options.ambient});
+    // The frame builds its LBVH on the GPU, then traces it.
+    FrameStats stats = renderFrame(ctx, renderer, gpuScene, viewOf(builder), targets, camera,
+                                   FrameSettings{options.ambient}, [&](VkCommandBuffer cmd) {
+                                       recordBvhBuild(ctx, cmd, renderer.timer, builder, gpuScene.triangles.address,
+                                                      gpuScene.triangleCount);
+                                   });
     writePng(*out, readFrameImage(ctx, targets));
     if (!aovs.empty())
         writeAovs(*args.get("aov-prefix"), aovs, scene, readPrimaryHits(ctx, targets), options.width, options.height);
     if (auto statsPath = args.get("stats")) {
+        reference::Bvh bvh = readbackBuiltBvh(ctx, builder, gpuScene.triangleCount);
         auto j = statsJson(ctx, scene, configJson(options, pose), stats, reference::bvhStats(bvh), options.width,
                            options.height);
         std::ofstream f(*statsPath);

@@ -79,7 +79,7 @@ nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
             {"spp", 1},
             {"depth", 1},
             {"ambient", o.ambient},
-            {"bvh_build", "cpu"}};
+            {"bvh_build", "gpu"}};
 }
 
 } // namespace canopy::cli

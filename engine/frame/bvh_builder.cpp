@@ -1,0 +1,42 @@
+#include "bvh_builder.h"
+
+namespace canopy {
+
+BvhBuilder createBvhBuilder(const VulkanContext& ctx, uint32_t maxTriangles, const reference::LbvhOptions& options) {
+    BvhBuilder b;
+    b.maxTriangles = maxTriangles;
+    b.options = normalisedLbvhOptions(options);
+    b.morton = createMortonPass(ctx);
+    b.sort = createRadixSort(ctx, maxTriangles);
+    b.lbvh = createGpuLbvh(ctx, maxTriangles);
+    return b;
+}
+
+void destroyBvhBuilder(const VulkanContext& ctx, BvhBuilder& b) {
+    destroyMortonPass(ctx, b.morton);
+    destroyRadixSort(ctx, b.sort);
+    destroyGpuLbvh(ctx, b.lbvh);
+    b = BvhBuilder{};
+}
+
+void recordBvhBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, BvhBuilder& b,
+                    VkDeviceAddress triangles, uint32_t count) {
+    recordMorton(ctx, cmd, timer, b.morton, triangles, count, b.options.mortonBits, b.sort.keys[0].address,
+                 b.sort.values[0].address);
+    uint32_t r = recordRadixSort(ctx, cmd, timer, b.sort, count, b.options.mortonBits);
+    recordLbvhTopology(ctx, cmd, timer, b.lbvh, b.sort.keys[r].address, b.sort.values[r].address, triangles, count,
+                       b.options);
+}
+
+BvhView viewOf(const BvhBuilder& b) {
+    uint32_t r = radixSortResult(b.sort, b.options.mortonBits);
+    return BvhView{b.lbvh.nodes.address, b.lbvh.leaves.address, b.sort.values[r].address, b.lbvh.header.address,
+                   b.maxTriangles};
+}
+
+reference::Bvh readbackBuiltBvh(const VulkanContext& ctx, const BvhBuilder& b, uint32_t count) {
+    uint32_t r = radixSortResult(b.sort, b.options.mortonBits);
+    return readbackLbvh(ctx, b.lbvh, b.sort.keys[r], b.sort.values[r], count);
+}
+
+} // namespace canopy

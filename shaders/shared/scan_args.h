@@ -1,0 +1,31 @@
+// Push constants of the prefix scan (engine/passes/prefix_scan.cpp, shaders/scan_*.comp), shared
+// by C++ and GLSL. The tile of one workgroup is workgroup size x kScanItemsPerThread elements.
+#ifndef CANOPY_SCAN_ARGS_H
+#define CANOPY_SCAN_ARGS_H
+#include "pass_args.h"
+
+#ifdef __cplusplus
+namespace canopy::gpu {
+#endif
+
+// Elements per thread: 8 amortises the workgroup scan's two barriers over 8 loads; the tile
+// (256 x 8 = 2048) makes three levels enough for 2^33 elements.
+CANOPY_CONST uint kScanItemsPerThread = 8u;
+CANOPY_CONST uint kScanWorkgroupSize = 256u; // capped by the device's maxComputeWorkGroupInvocations
+
+struct ScanArgs {
+    CANOPY_REF(UintBuffer) src;
+    CANOPY_REF(UintBuffer) dst;       // scan_downsweep only; may equal src
+    CANOPY_REF(UintBuffer) tileSums;  // scan_reduce writes one sum per tile; scan_downsweep reads
+                                      // the tiles' exclusive prefixes (unused when hasTileSums == 0)
+    uint count;
+    uint inclusive;                   // 0: exclusive, 1: inclusive
+    uint hasTileSums;                 // 0: one tile, its prefix is 0
+    uint pad;
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(ScanArgs) == 40, "ScanArgs layout");
+} // namespace canopy::gpu
+#endif
+#endif

@@ -1,0 +1,25 @@
+#include "built_scene.h"
+#include "test_support.h"
+
+namespace canopy::test {
+
+BuiltScene::~BuiltScene() {
+    destroyBvhBuilder(*ctx, builder);
+    destroyGpuScene(*ctx, scene);
+    destroyRenderer(*ctx, renderer);
+}
+
+std::unique_ptr<BuiltScene> buildOnGpu(const Scene& scene, const reference::LbvhOptions& options) {
+    auto b = std::make_unique<BuiltScene>();
+    b->ctx = &lavapipe();
+    b->renderer = createRenderer(*b->ctx);
+    b->scene = createGpuScene(*b->ctx, scene);
+    b->builder = createBvhBuilder(*b->ctx, b->scene.triangleCount, options);
+    VkCommandBuffer cmd = beginCommands(*b->ctx);
+    resetPassTimer(cmd, b->renderer.timer);
+    recordBvhBuild(*b->ctx, cmd, b->renderer.timer, b->builder, b->scene.triangles.address, b->scene.triangleCount);
+    submitAndWait(*b->ctx, cmd);
+    return b;
+}
+
+} // namespace canopy::test

@@ -1,0 +1,85 @@
+// The whole GPU build (morton -> radix sort -> leaves -> hierarchy -> bounds) equals the CPU
+// reference tree exactly: same codes, same order, same topology, same bounds, and it is valid.
+#include <gtest/gtest.h>
+#include <random>
+#include "engine/reference/cpu_lbvh.h"
+#include "support/built_scene.h"
+#include "support/test_support.h"
+
+using namespace canopy;
+using namespace canopy::test;
+
+namespace {
+
+bool sameBox(glm::vec3 a, glm::vec3 b) { return a == b; }
+
+void expectSameTree(const Scene& scene, const reference::LbvhOptions& options, const std::string& what) {
+    auto gpu = buildOnGpu(scene, options);
+    reference::Bvh g = readbackBuiltBvh(*gpu->ctx, gpu->builder, gpu->scene.triangleCount);
+    reference::Bvh c = reference::buildLbvh(scene.triangles, options);
+    ASSERT_EQ(g.mortonCodes, c.mortonCodes) << what;
+    ASSERT_EQ(g.primIndices, c.primIndices) << what;
+    ASSERT_EQ(g.root, c.root) << what;
+    ASSERT_EQ(g.leaves.size(), c.leaves.size()) << what;
+    ASSERT_EQ(g.nodes.size(), c.nodes.size()) << what;
+    for (size_t i = 0; i < c.leaves.size(); ++i) {
+        ASSERT_EQ(g.leaves[i].first, c.leaves[i].first) << what << " leaf " << i;
+        ASSERT_EQ(g.leaves[i].count, c.leaves[i].count) << what << " leaf " << i;
+        ASSERT_TRUE(sameBox(g.leaves[i].bmin, c.leaves[i].bmin) && sameBox(g.leaves[i].bmax, c.leaves[i].bmax))
+            << what << " leaf " << i;
+    }
+    for (size_t i = 0; i < c.nodes.size(); ++i) {
+        const gpu::BvhNode &a = g.nodes[i], &b = c.nodes[i];
+        ASSERT_TRUE(a.left == b.left && a.right == b.right && a.parent == b.parent) << what << " node " << i;
+        ASSERT_TRUE(sameBox(a.lmin, b.lmin) && sameBox(a.lmax, b.lmax) && sameBox(a.rmin, b.rmin) &&
+                    sameBox(a.rmax, b.rmax))
+            << what << " node " << i;
+    }
+    EXPECT_EQ(g.leafParent, c.leafParent) << what;
+    EXPECT_TRUE(sameBox(g.boundsMin, c.boundsMin) && sameBox(g.boundsMax, c.boundsMax)) << what;
+    EXPECT_EQ(reference::validateBvh(g, scene.triangles), "") << what;
+}
+
+Scene soupScene(uint32_t n, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-10.0f, 10.0f), e(-0.2f, 0.2f);
+    Scene s;
+    s.triangles.resize(n);
+    for (auto& t : s.triangles) {
+        glm::vec3 c(u(rng), u(rng), u(rng));
+        t.v0 = c + glm::vec3(e(rng), e(rng), e(rng));
+        t.v1 = c + glm::vec3(e(rng), e(rng), e(rng));
+        t.v2 = c + glm::vec3(e(rng), e(rng), e(rng));
+    }
+    return s;
+}
+
+TEST(BvhBuildGpu, RealScenesEqualTheReference) {
+    for (const char* name : {"2CylinderEngine", "TransmissionTest", "StanfordBunny", "Duck"})
+        expectSameTree(loadScene(scenePath(name)), {}, name);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(BvhBuildGpu, OptionsAndSizesEqualTheReference) {
+    for (uint32_t n : {0u, 1u, 2u, 3u, 1000u, 65537u}) expectSameTree(soupScene(n, n + 7), {}, "soup " + std::to_string(n));
+    reference::LbvhOptions wide{63, 63, 4}, truncated{30, 18, 8}, single{30, 30, 1};
+    expectSameTree(soupScene(20000, 11), wide, "63-bit codes");
+    expectSameTree(soupScene(20000, 12), truncated, "leaf bits 18, leaves up to 8");
+    expectSameTree(soupScene(20000, 13), single, "one triangle per leaf");
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(BvhBuildGpu, SharedCentroidEqualsTheReference) {
+    Scene s;
+    s.triangles.resize(100000);
+    for (size_t i = 0; i < s.triangles.size(); ++i) {
+        float r = 0.001f * float(1 + i % 1000);
+        s.triangles[i].v0 = {-r, -r, 0};
+        s.triangles[i].v1 = {r, -r, 0};
+        s.triangles[i].v2 = {0, 2 * r, 0};
+    }
+    expectSameTree(s, {}, "10^5 triangles sharing a centroid");
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+} // namespace
