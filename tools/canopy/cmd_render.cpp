@@ -10,6 +10,7 @@
 #include "engine/frame/frame.h"
 #include "engine/frame/stats_json.h"
 #include "engine/image/image.h"
+#include "engine/scene/generated_scene.h"
 #include "frame_options.h"
 
 namespace canopy::cli {
@@ -28,7 +29,7 @@ int runRender(int argc, char** argv) {
         if (!args.has("aov-prefix")) throw Error("option --aov: needs --aov-prefix PREFIX");
     }
 
-    Scene scene = loadScene(args.positional()[0]);
+    Scene scene = loadAnyScene(args.positional()[0]);
     for (auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     CameraPose pose = resolveCamera(options, scene);
     gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);

@@ -7,5 +7,6 @@ namespace canopy::cli {
 int runRender(int argc, char** argv);
 int runInfo(int argc, char** argv);
 int runCompare(int argc, char** argv);
+int runBench(int argc, char** argv);
 
 } // namespace canopy::cli

@@ -10,6 +10,7 @@ static const char* kUsage =
     "usage: canopy <command> [args]\n"
     "  render  SCENE -o OUT.png [options]   one frame, headless\n"
     "  info    SCENE                        what the scene holds, or what is wrong\n"
+    "  bench   SCENE|soup:N [--frames N] [--warmup N] [--json F] [--csv F] [--build-only] [options]\n"
     "  compare A.png B.png [--json] [--diff OUT.png] [--tolerance RMSE] [--threshold T]\n"
     "see README.md for every option\n";
 
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
         if (command == "render") return canopy::cli::runRender(argc, argv);
         if (command == "info") return canopy::cli::runInfo(argc, argv);
         if (command == "compare") return canopy::cli::runCompare(argc, argv);
+        if (command == "bench") return canopy::cli::runBench(argc, argv);
         std::fprintf(stderr, "canopy: unknown command '%s'\n%s", command.c_str(), kUsage);
         return 2;
     } catch (const canopy::Error& e) {

@@ -1,0 +1,54 @@
+#include "generated_scene.h"
+#include <cstdlib>
+#include <random>
+#include "core/error.h"
+
+namespace canopy {
+
+std::optional<Scene> generatedScene(const std::string& name) {
+    if (name.rfind("soup:", 0) != 0) return std::nullopt;
+    std::string count = name.substr(5);
+    char* end = nullptr;
+    unsigned long long n = std::strtoull(count.c_str(), &end, 10);
+    if (count.empty() || *end != '\0' || n > (1ull << 26))
+        throw Error(name + ": expected soup:N with N in [0, 2^26]");
+    Scene s;
+    s.path = name;
+    s.triangles.resize(size_t(n));
+    // Triangles of edge ~ cube / cbrt(N), so the soup's density stays the same at every size.
+    std::mt19937 rng(12345u);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f), e(-1.0f, 1.0f);
+    float size = 2.0f / std::cbrt(float(std::max<unsigned long long>(n, 1)));
+    for (auto& t : s.triangles) {
+        glm::vec3 c(u(rng), u(rng), u(rng));
+        t.v0 = c + size * glm::vec3(e(rng), e(rng), e(rng));
+        t.v1 = c + size * glm::vec3(e(rng), e(rng), e(rng));
+        t.v2 = c + size * glm::vec3(e(rng), e(rng), e(rng));
+        t.material = 0;
+    }
+    s.materials.push_back(gpu::Material{glm::vec4(0.8f, 0.8f, 0.8f, 1.0f)});
+    gpu::Light sun{};
+    sun.type = gpu::kLightDirectional;
+    sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.5f));
+    sun.color = glm::vec3(1.0f);
+    sun.intensity = 3.14159265f;
+    s.lights.push_back(sun);
+    s.defaultLight = true;
+    s.meshCount = 1;
+    if (n) {
+        s.boundsMin = s.boundsMax = s.triangles[0].v0;
+        for (auto& t : s.triangles)
+            for (const glm::vec3& v : {t.v0, t.v1, t.v2}) {
+                s.boundsMin = glm::min(s.boundsMin, v);
+                s.boundsMax = glm::max(s.boundsMax, v);
+            }
+    }
+    return s;
+}
+
+Scene loadAnyScene(const std::string& name) {
+    if (auto g = generatedScene(name)) return std::move(*g);
+    return loadScene(name);
+}
+
+} // namespace canopy
