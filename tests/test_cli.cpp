@@ -1,6 +1,7 @@
 // The canopy command line: every error is one line naming the option or file, exit code 1;
 // render writes what it says it writes.
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -84,6 +85,54 @@ TEST(Cli, RenderWritesImageAovsAndStats) {
     EXPECT_EQ(j["device"]["subgroup_size"], 8) << "lavapipe's subgroup size, read from the device";
     EXPECT_GT(j["frame"]["passes"].size(), 0u);
     EXPECT_EQ(j["bvh"]["leaves"].get<int>(), j["bvh"]["nodes"].get<int>() + 1);
+}
+
+} // namespace
+
+namespace {
+
+TEST(Cli, BenchWritesJsonAndCsvWithMediansAndSpread) {
+    std::string dir = tempDir("cli-bench");
+    CommandResult r = runCanopy("bench " + cornell() + " --device lavapipe --validate --width 32 --height 32 --frames 3" +
+                                " --warmup 1 --json " + dir + "/b.json --csv " + dir + "/b.csv");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream f(dir + "/b.json");
+    nlohmann::json j = nlohmann::json::parse(f);
+    ASSERT_TRUE(j.is_array());
+    ASSERT_EQ(j.size(), 1u);
+    const nlohmann::json& rec = j[0];
+    EXPECT_EQ(rec["config"]["frames"], 3);
+    EXPECT_EQ(rec["bvh"]["leaves"], 30) << "one leaf per triangle of the Cornell box at 30-bit codes";
+    std::vector<std::string> names;
+    for (auto& p : rec["frame"]["passes"]) names.push_back(p["name"]);
+    for (const char* pass : {"morton.codes", "sort.scatter", "leaves", "hierarchy", "bounds", "traverse", "resolve"}) {
+        EXPECT_NE(std::find(names.begin(), names.end(), pass), names.end()) << pass;
+        EXPECT_TRUE(rec["frame"]["spread"].contains(pass)) << pass;
+        EXPECT_LE(rec["frame"]["spread"][pass]["min"].get<double>(), rec["frame"]["spread"][pass]["median"].get<double>());
+    }
+    EXPECT_GT(rec["frame"]["build_ms"].get<double>(), 0.0);
+    std::ifstream csv(dir + "/b.csv");
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_EQ(header, "scene,triangles,device,pass,median_ms,min_ms,max_ms,p25_ms,p75_ms");
+    size_t rows = 0;
+    for (std::string line; std::getline(csv, line);) rows++;
+    EXPECT_EQ(rows, names.size());
+}
+
+TEST(Cli, BenchBuildOnlyOnAGeneratedSoup) {
+    std::string dir = tempDir("cli-bench-soup");
+    CommandResult r = runCanopy("bench soup:5000 --device lavapipe --validate --build-only --frames 2 --warmup 0 --json " +
+                                dir + "/s.json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream f(dir + "/s.json");
+    nlohmann::json rec = nlohmann::json::parse(f)[0];
+    EXPECT_EQ(rec["scene"]["triangles"], 5000);
+    EXPECT_EQ(rec["rays"]["primary"], 0) << "--build-only traces nothing";
+    EXPECT_EQ(rec["bvh"]["nodes"].get<int>() + 1, rec["bvh"]["leaves"].get<int>());
+    CommandResult bad = runCanopy("bench soup:abc --device lavapipe");
+    EXPECT_EQ(bad.exitCode, 1);
+    EXPECT_NE(bad.err.find("soup:abc"), std::string::npos);
 }
 
 } // namespace
