@@ -1,6 +1,8 @@
 #version 460
-// morton_bounds: the centroid bounds of all triangles by a GPU reduction: subgroup min/max of
-// order-preserving uints, then one atomic per subgroup lane 0 (exact: min/max never round).
+// morton_bounds: the centroid bounds of all triangles by a GPU reduction. A bounded grid walks
+// the triangles (grid-stride), each invocation keeps its own min/max of order-preserving uints,
+// subgroups reduce, and one lane per subgroup adds six atomics: exact (min/max never round) and
+// with a few thousand atomics whatever the triangle count.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_basic : require
@@ -11,12 +13,13 @@
 layout(push_constant, scalar) uniform Push { MortonBoundsArgs args; };
 
 void main() {
-    uint index = threadIndex();
+    uint stride = gl_NumWorkGroups.x * gl_NumWorkGroups.y * gl_WorkGroupSize.x;
     uvec3 lo = uvec3(0xFFFFFFFFu), hi = uvec3(0u);
-    if (index < args.count) {
+    for (uint index = threadIndex(); index < args.count; index += stride) {
         vec3 c = centroidOf(args.triangles.v[index]);
-        lo = uvec3(orderedFromFloat(c.x), orderedFromFloat(c.y), orderedFromFloat(c.z));
-        hi = lo;
+        uvec3 o = uvec3(orderedFromFloat(c.x), orderedFromFloat(c.y), orderedFromFloat(c.z));
+        lo = min(lo, o);
+        hi = max(hi, o);
     }
     lo = subgroupMin(lo);
     hi = subgroupMax(hi);

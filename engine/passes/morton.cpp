@@ -1,5 +1,6 @@
 // morton: the first pass of the LBVH build (the report's III.B.1; Karras 2012).
 #include "morton.h"
+#include <algorithm>
 #include "passes.h"
 #include "shaders/shared/morton_args.h"
 
@@ -30,7 +31,10 @@ void recordMorton(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& time
     b.triangles = triangles;
     b.bounds = p.centroidBounds.address;
     b.count = count;
-    recordPass(ctx, cmd, timer, "morton.bounds", p.bounds, count, b);
+    // A bounded grid (grid-stride loop in the shader): enough invocations to fill any GPU here,
+    // few enough that the atomics stay cheap.
+    const uint32_t maxThreads = 256u * 1024u;
+    recordPass(ctx, cmd, timer, "morton.bounds", p.bounds, std::min(count, maxThreads), b);
     gpu::MortonArgs m{};
     m.triangles = triangles;
     m.bounds = p.centroidBounds.address;

@@ -13,13 +13,20 @@
 namespace canopy {
 namespace {
 
-// Defaults by measurement (the bench test RadixSort.DISABLED_Timings), 2^20..2^24 keys:
-// lavapipe (2 cores) runs fastest with 16 keys per invocation and no reorder (its "shared memory"
-// is ordinary cache, so the reorder is pure extra work); GPU: see kGpu* below.
+// Defaults by measurement (the bench test RadixSort.DISABLED_Timings; median of 5 after a warm-up).
+// GPU, NVIDIA H200 (subgroup 32), 30-bit keys at 2^20 / 2^22 / 2^24, workgroup 256:
+//   4 keys per invocation, reorder   0.26 / 0.67 / 5.7 ms   <- default
+//   8 keys per invocation, reorder   0.28 / 0.82 / 8.1 ms
+//   16 keys (workgroup 128), reorder 0.32 / 0.95 / 12.2 ms
+//   8 keys per invocation, no reorder 0.33 / 1.12 / 17.4 ms
+//   6-bit digits, 8 keys, reorder    0.32 / 0.90 / 10.1 ms
+// lavapipe (2 shared CPU cores, noisy): 16 keys per invocation and no reorder ran fastest, about
+// 2x over 8 keys, 1.3x over the reorder (its shared memory is ordinary cache: reordering is only
+// extra work there).
 constexpr uint32_t kDefaultWorkgroupSize = 256;
 constexpr uint32_t kCpuItemsPerThread = 16;
 constexpr bool kCpuReorder = false;
-constexpr uint32_t kGpuItemsPerThread = 8;
+constexpr uint32_t kGpuItemsPerThread = 4;
 constexpr bool kGpuReorder = true;
 
 uint32_t tilesOf(uint32_t count, uint32_t tileSize) { return count == 0 ? 0 : (count - 1) / tileSize + 1; }
