@@ -9,11 +9,11 @@
 #include <unistd.h>
 #include "commands.h"
 #include "engine/core/error.h"
-#include "engine/core/scope_exit.h"
 #include "engine/frame/bvh_builder.h"
 #include "engine/frame/stats_json.h"
 #include "engine/scene/generated_scene.h"
 #include "frame_options.h"
+#include "frame_session.h"
 
 namespace canopy::cli {
 namespace {
@@ -58,23 +58,9 @@ int runBench(int argc, char** argv) {
     Scene scene = loadAnyScene(args.positional()[0]);
     CameraPose pose = resolveCamera(options, scene);
     gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);
-    ContextOptions contextOptions;
-    contextOptions.device = options.device;
-    contextOptions.validation = options.validate;
-    VulkanContext ctx = createContext(contextOptions);
-    ScopeExit closeContext([&] { destroyContext(ctx); });
-    Renderer renderer = createRenderer(ctx);
-    ScopeExit closeRenderer([&] { destroyRenderer(ctx, renderer); });
-    GpuScene gpuScene = createGpuScene(ctx, scene);
-    ScopeExit closeScene([&] { destroyGpuScene(ctx, gpuScene); });
-    BvhBuilder builder = createBvhBuilder(ctx, gpuScene.triangleCount, options.lbvh);
-    ScopeExit closeBuilder([&] { destroyBvhBuilder(ctx, builder); });
-    FrameTargets targets = createFrameTargets(ctx, options.width, options.height, gpuScene.lightCount);
-    ScopeExit closeTargets([&] { destroyFrameTargets(ctx, targets); });
+    FrameSession session(options, scene);
+    VulkanContext& ctx = session.ctx;
 
-    auto build = [&](VkCommandBuffer cmd) {
-        recordBvhBuild(ctx, cmd, renderer.timer, builder, gpuScene.triangles.address, gpuScene.triangleCount);
-    };
     std::map<std::string, std::vector<double>> passMs;
     std::vector<std::string> order;
     std::vector<double> totalMs;
@@ -83,14 +69,13 @@ int runBench(int argc, char** argv) {
         FrameStats stats;
         if (buildOnly) {
             VkCommandBuffer cmd = beginCommands(ctx);
-            resetPassTimer(cmd, renderer.timer);
-            build(cmd);
+            resetPassTimer(cmd, session.renderer.timer);
+            session.recordBuild(cmd);
             submitAndWait(ctx, cmd);
-            stats.passes = readPassTimes(ctx, renderer.timer);
+            stats.passes = readPassTimes(ctx, session.renderer.timer);
             for (auto& p : stats.passes) stats.gpuMs += p.ms;
         } else {
-            stats = renderFrame(ctx, renderer, gpuScene, viewOf(builder), targets, camera,
-                                FrameSettings{options.ambient}, build);
+            stats = session.renderWithRebuild(camera, FrameSettings{options.ambient});
         }
         progress("bench", i + 1, warmup + frames);
         if (i < warmup) continue;
@@ -116,7 +101,7 @@ int runBench(int argc, char** argv) {
             if (m.name == p.name) m.dispatches = p.dispatches;
     median.gpuMs = spreadOf(totalMs).median;
     if (buildOnly) median.primaryRays = median.shadowRays = 0;
-    reference::Bvh bvh = readbackBuiltBvh(ctx, builder, gpuScene.triangleCount);
+    reference::Bvh bvh = readbackBuiltBvh(ctx, session.builder, session.scene.triangleCount);
     nlohmann::json config = configJson(options, pose);
     config["frames"] = frames;
     config["warmup"] = warmup;

@@ -4,7 +4,6 @@
 #include <fstream>
 #include "commands.h"
 #include "engine/core/error.h"
-#include "engine/core/scope_exit.h"
 #include "engine/frame/aov.h"
 #include "engine/frame/bvh_builder.h"
 #include "engine/frame/frame.h"
@@ -12,6 +11,7 @@
 #include "engine/image/image.h"
 #include "engine/scene/generated_scene.h"
 #include "frame_options.h"
+#include "frame_session.h"
 
 namespace canopy::cli {
 
@@ -34,31 +34,14 @@ int runRender(int argc, char** argv) {
     CameraPose pose = resolveCamera(options, scene);
     gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);
 
-    ContextOptions contextOptions;
-    contextOptions.device = options.device;
-    contextOptions.validation = options.validate;
-    VulkanContext ctx = createContext(contextOptions);
-    ScopeExit closeContext([&] { destroyContext(ctx); });
-    Renderer renderer = createRenderer(ctx);
-    ScopeExit closeRenderer([&] { destroyRenderer(ctx, renderer); });
-    GpuScene gpuScene = createGpuScene(ctx, scene);
-    ScopeExit closeScene([&] { destroyGpuScene(ctx, gpuScene); });
-    BvhBuilder builder = createBvhBuilder(ctx, gpuScene.triangleCount, options.lbvh);
-    ScopeExit closeBuilder([&] { destroyBvhBuilder(ctx, builder); });
-    FrameTargets targets = createFrameTargets(ctx, options.width, options.height, gpuScene.lightCount);
-    ScopeExit closeTargets([&] { destroyFrameTargets(ctx, targets); });
-
-    // The frame builds its LBVH on the GPU, then traces it.
-    FrameStats stats = renderFrame(ctx, renderer, gpuScene, viewOf(builder), targets, camera,
-                                   FrameSettings{options.ambient}, [&](VkCommandBuffer cmd) {
-                                       recordBvhBuild(ctx, cmd, renderer.timer, builder, gpuScene.triangles.address,
-                                                      gpuScene.triangleCount);
-                                   });
-    writePng(*out, readFrameImage(ctx, targets));
+    FrameSession session(options, scene);
+    VulkanContext& ctx = session.ctx;
+    FrameStats stats = session.renderWithRebuild(camera, FrameSettings{options.ambient});
+    writePng(*out, readFrameImage(ctx, session.targets));
     if (!aovs.empty())
-        writeAovs(*args.get("aov-prefix"), aovs, scene, readPrimaryHits(ctx, targets), options.width, options.height);
+        writeAovs(*args.get("aov-prefix"), aovs, scene, readPrimaryHits(ctx, session.targets), options.width, options.height);
     if (auto statsPath = args.get("stats")) {
-        reference::Bvh bvh = readbackBuiltBvh(ctx, builder, gpuScene.triangleCount);
+        reference::Bvh bvh = readbackBuiltBvh(ctx, session.builder, session.scene.triangleCount);
         auto j = statsJson(ctx, scene, configJson(options, pose), stats, reference::bvhStats(bvh), options.width,
                            options.height);
         std::ofstream f(*statsPath);
