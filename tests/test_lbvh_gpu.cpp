@@ -250,7 +250,7 @@ TEST(LbvhGpu, BoundsRaceIsDeterministic) {
     const gpu::LbvhHeader header = readLbvhHeader(ctx, lbvh);
     PassTimer timer = createPassTimer(ctx, 16);
     ScopeExit freeTimer([&] { destroyPassTimer(ctx, timer); });
-    for (int round = 0; round < 6; ++round) {
+    for (int round = 0; round < 12; ++round) {
         VkCommandBuffer cmd = beginCommands(ctx);
         resetPassTimer(cmd, timer);
         // Spoil the previous round's output; hierarchy and bounds must write all of it again.
@@ -261,8 +261,8 @@ TEST(LbvhGpu, BoundsRaceIsDeterministic) {
         recordBounds(ctx, cmd, timer, lbvh, in.count);
         submitAndWait(ctx, cmd);
         readbackBuffer(ctx, lbvh.nodes, again.data(), nodeBytes);
-        EXPECT_EQ(std::memcmp(first.data(), again.data(), nodeBytes), 0) << "round " << round;
         const gpu::LbvhHeader h = readLbvhHeader(ctx, lbvh);
+        EXPECT_EQ(std::memcmp(first.data(), again.data(), nodeBytes), 0) << "round " << round;
         EXPECT_EQ(std::memcmp(&h, &header, sizeof(h)), 0) << "round " << round;
     }
     Bvh gpu = readbackLbvh(ctx, lbvh, in.codes, in.prims, in.count);
@@ -282,12 +282,12 @@ TEST(LbvhGpu, MillionTriangles) {
     Input in = upload(ctx, cpu, tris);
     ScopeExit freeInput([&] { release(ctx, in); });
     std::vector<PassTime> times;
-    for (int run = 0; run < 2; ++run) times = build(ctx, lbvh, in, o); // the second run is timed warm
+    for (int run = 0; run < 3; ++run) times = build(ctx, lbvh, in, o); // the last run is timed warm
     Bvh gpu = readbackLbvh(ctx, lbvh, in.codes, in.prims, in.count);
     EXPECT_EQ(difference(cpu, gpu), "");
     EXPECT_EQ(reference::validateBvh(gpu, tris), "");
-    std::printf("[ lavapipe CPU timings, 2^20 triangles, %zu leaves ]", cpu.leaves.size());
-    for (const PassTime& t : times) std::printf(" %s %.2f ms (%u dispatches);", t.name.c_str(), t.ms, t.dispatches);
+    std::printf("[ %s, 2^20 triangles, %zu leaves ]", ctx.deviceName.c_str(), cpu.leaves.size());
+    for (const PassTime& t : times) std::printf(" %s %.3f ms (%u dispatches);", t.name.c_str(), t.ms, t.dispatches);
     std::printf("\n");
     EXPECT_EQ(validationMessageCount(), 0u);
 }
