@@ -22,3 +22,9 @@ foreach(src ${CANOPY_TEST_SOURCES})
     DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "CANOPY_VALIDATION=1" TIMEOUT 600)
 endforeach()
+
+# The GPU's memory path (device-local buffers, staging copies) exercised on lavapipe too.
+foreach(name test_frame test_bvh_build_gpu)
+  add_test(NAME ${name}_staging COMMAND ${name})
+  set_tests_properties(${name}_staging PROPERTIES ENVIRONMENT "CANOPY_VALIDATION=1;CANOPY_TEST_STAGING=1" TIMEOUT 600)
+endforeach()

@@ -14,7 +14,7 @@ uint32_t findMemoryType(const VulkanContext& ctx, uint32_t bits, VkMemoryPropert
 std::string mib(VkDeviceSize bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
 
 GpuBuffer createWithProperties(const VulkanContext& ctx, VkDeviceSize size, const std::string& name,
-                               VkMemoryPropertyFlags preferred, VkMemoryPropertyFlags fallback) {
+                               VkMemoryPropertyFlags preferred, VkMemoryPropertyFlags fallback, bool map) {
     GpuBuffer b;
     b.name = name;
     b.size = std::max<VkDeviceSize>(size, 16);
@@ -45,7 +45,7 @@ GpuBuffer createWithProperties(const VulkanContext& ctx, VkDeviceSize size, cons
                     " (scene too large for the device?)");
     }
     vkCheck(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0), "vkBindBufferMemory");
-    if (ctx.memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
+    if (map && (ctx.memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT))
         vkCheck(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
     VkBufferDeviceAddressInfo addr{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
     addr.buffer = b.buffer;
@@ -65,7 +65,7 @@ GpuBuffer createStaging(const VulkanContext& ctx, VkDeviceSize size) {
     return createWithProperties(ctx, size, "staging",
                                 VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT |
                                     VK_MEMORY_PROPERTY_HOST_CACHED_BIT,
-                                VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+                                VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, true);
 }
 
 void copy(const VulkanContext& ctx, VkBuffer src, VkDeviceSize srcOffset, VkBuffer dst, VkDeviceSize dstOffset, VkDeviceSize bytes) {
@@ -78,12 +78,15 @@ void copy(const VulkanContext& ctx, VkBuffer src, VkDeviceSize srcOffset, VkBuff
 } // namespace
 
 GpuBuffer createBuffer(const VulkanContext& ctx, VkDeviceSize size, const std::string& name) {
-    // Prefer device-local memory that is also host visible and coherent (lavapipe, ReBAR);
-    // otherwise plain device-local.
-    return createWithProperties(ctx, size, name,
-                                       VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT | VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
-                                           VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                                       VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    // CPU devices: memory that is device local, host visible and coherent, mapped (no copies).
+    // GPUs: plain device-local memory, reached through staging copies.
+    if (ctx.mapDeviceBuffers)
+        return createWithProperties(ctx, size, name,
+                                    VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT | VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
+                                        VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                                    VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, true);
+    return createWithProperties(ctx, size, name, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                                false);
 }
 
 void destroyBuffer(const VulkanContext& ctx, GpuBuffer& b) {

@@ -233,6 +233,9 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
     ctx.driverName = driver.driverName;
     ctx.driverInfo = driver.driverInfo;
     ctx.isCpu = props.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
+    // On a GPU, host-visible VRAM is small (without resizable BAR) and reads from it are uncached
+    // and slow: buffers stay device-local and copies go through staging buffers.
+    ctx.mapDeviceBuffers = ctx.isCpu && !options.stagingOnly;
     ctx.limits.subgroupSize = subgroup.subgroupSize;
     ctx.limits.maxSharedMemory = lim.maxComputeSharedMemorySize;
     ctx.limits.maxWorkgroupSize = lim.maxComputeWorkGroupInvocations;

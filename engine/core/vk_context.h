@@ -25,6 +25,7 @@ struct ContextOptions {
     std::string device = "auto";    ///< auto | gpu | lavapipe | N (index in enumeration order)
     bool validation = false;        ///< VK_LAYER_KHRONOS_validation; also on with CANOPY_VALIDATION=1
     bool synchronizationValidation = false; ///< also on with CANOPY_VALIDATION=sync
+    bool stagingOnly = false;       ///< never map device buffers (a GPU's path, testable on lavapipe)
     std::vector<std::string> instanceExtensions; ///< e.g. the window system's (viewer)
     std::vector<std::string> deviceExtensions;
 };
@@ -40,6 +41,7 @@ struct VulkanContext {
     uint32_t deviceIndex = 0;
     std::string deviceName, driverName, driverInfo;
     bool isCpu = false;             ///< lavapipe (or another CPU implementation)
+    bool mapDeviceBuffers = false;  ///< CPU devices: buffers live in mapped memory, no staging copies
     bool validation = false;
     bool debugUtils = false;        ///< labels available
     DeviceLimits limits;

@@ -70,6 +70,9 @@ VulkanContext& lavapipe() {
         o.device = device && *device ? device : "lavapipe";
         const char* validation = std::getenv("CANOPY_VALIDATION");
         o.validation = !(validation && std::string(validation) == "0");
+        // CANOPY_TEST_STAGING=1: buffers unmapped, copies through staging, as on a GPU.
+        const char* staging = std::getenv("CANOPY_TEST_STAGING");
+        o.stagingOnly = staging && std::string(staging) == "1";
         return createContext(o);
     }();
     return ctx;
