@@ -1,10 +1,28 @@
 #!/usr/bin/env bash
 # Builds Canopy (warnings are errors) and runs every test under ctest, on lavapipe with the
-# Vulkan validation layer on. Usage: tools/test.sh [BUILD_DIR]
+# Vulkan validation layer on; then the GPU tests again under synchronization validation, and
+# the CPU-side tests (import, CPU reference, images, malformed files) under ASan and UBSan.
+# Usage: tools/test.sh [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install_deps.sh
 build=${1:-build}
+jobs=$(nproc)
+
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCANOPY_WERROR=ON >/dev/null
-cmake --build "$build" -j"$(nproc)"
-ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 900
+cmake --build "$build" -j"$jobs"
+ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900
+
+echo "== GPU tests again with synchronization validation"
+CANOPY_VALIDATION=sync ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 \
+  -R '^(Frame|StackTraversal|Scenes/StackTraversal|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer)\.'
+
+echo "== CPU-side tests under AddressSanitizer and UndefinedBehaviorSanitizer"
+cpu_tests=(test_import test_reference test_image)
+[ -f tests/test_malformed.cpp ] && cpu_tests+=(test_malformed)
+cmake -S . -B "$build-sanitize" -DCMAKE_BUILD_TYPE=Debug -DCANOPY_SANITIZE=ON -DCANOPY_WERROR=ON \
+  -DCANOPY_BUILD_VIEWER=OFF >/dev/null
+cmake --build "$build-sanitize" -j"$jobs" --target canopy make_cornell_box "${cpu_tests[@]}"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  ctest --test-dir "$build-sanitize" --output-on-failure -j"$jobs" --timeout 900 \
+  -R '^(Import|Lbvh|Morton|Rays|Validate|ImageFiles|ImageMetrics|CompareCli|CornellBoxAsset|Malformed)\.'
