@@ -722,6 +722,11 @@ TEST_F(Import, MoreMalformedVariants) {
              g.doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 1000}, {"byteLength", 4}});
              g.doc["images"] = json::array({{{"bufferView", 2}, {"mimeType", "image/png"}}});
          }},
+        {"version", "glTF version '1.0' is not supported", [](GltfBuilder& g) { g.doc["asset"]["version"] = "1.0"; }},
+        {"negoffset", "bufferView 0: byteOffset -4 is not a non-negative integer",
+         [](GltfBuilder& g) { g.doc["bufferViews"][0]["byteOffset"] = -4; }},
+        {"negcount", "accessor 0: count -3 is not a non-negative integer",
+         [](GltfBuilder& g) { g.doc["accessors"][0]["count"] = -3; }},
         {"datauri", "unsupported data URI",
          [](GltfBuilder& g) {
              g.doc["buffers"] = json::array({{{"uri", "data:text/html,hello"}, {"byteLength", g.bin.size()}}});

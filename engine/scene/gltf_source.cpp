@@ -330,6 +330,37 @@ SourceFile readSource(const std::string& path) {
     }
     return s;
 }
+// glTF 2.0 only (asset.version "2.x"), and sizes and offsets that are non-negative integers:
+// tinygltf 2.7 reads a negative byteOffset as 0 and never looks at the version.
+static void checkVersionAndCounts(const SourceFile& src, const nlohmann::json& doc) {
+    auto asset = doc.find("asset");
+    if (asset == doc.end() || !asset->is_object()) fail(src.path, "invalid glTF: no 'asset' object");
+    auto version = asset->find("version");
+    if (version == asset->end() || !version->is_string())
+        fail(src.path, "invalid glTF: asset.version is missing or not a string");
+    std::string v = version->get<std::string>();
+    if (v.rfind("2.", 0) != 0) fail(src.path, "glTF version '" + v + "' is not supported (Canopy reads glTF 2.x)");
+    const std::pair<const char*, std::vector<const char*>> counted[] = {
+        {"buffers", {"byteLength"}},
+        {"bufferViews", {"byteOffset", "byteLength", "byteStride"}},
+        {"accessors", {"byteOffset", "count"}}};
+    for (const auto& [array, keys] : counted) {
+        auto list = doc.find(array);
+        if (list == doc.end() || !list->is_array()) continue;
+        std::string singular = std::string(array).substr(0, std::string(array).size() - 1);
+        for (size_t i = 0; i < list->size(); ++i) {
+            const nlohmann::json& item = (*list)[i];
+            if (!item.is_object()) continue;
+            for (const char* key : keys) {
+                auto f = item.find(key);
+                if (f != item.end() && !(f->is_number_unsigned() || (f->is_number_integer() && f->get<int64_t>() >= 0)))
+                    fail(src.path, singular + " " + std::to_string(i) + ": " + key + " " + f->dump() +
+                                       " is not a non-negative integer");
+            }
+        }
+    }
+}
+
 
 void precheckJson(const SourceFile& src, std::vector<std::string>& warnings) {
     checkNesting(src);
@@ -343,6 +374,7 @@ void precheckJson(const SourceFile& src, std::vector<std::string>& warnings) {
         fail(src.path, "invalid JSON: " + msg);
     }
     if (!doc.is_object()) fail(src.path, "invalid glTF: the JSON root is not an object");
+    checkVersionAndCounts(src, doc);
 
     if (auto req = doc.find("extensionsRequired"); req != doc.end() && req->is_array()) {
         for (const auto& e : *req) {
