@@ -14,9 +14,10 @@ run() { # name, extra args
     && python3 -c "import json,sys; [print(json.dumps(r)) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$OUT/lbvh.jsonl" \
     || echo "failed: $*" >&2
 }
+# CUB first: it is the comparison, and it must not be lost to the call's time limit.
+python3 tools/cub_sort_anchor.py > "$OUT/cub.json" || echo "CuPy run failed" >&2
 for bits in 30 63; do
   for e in 16 17 18 19 20 21 22 23 24; do run "soup:$((1 << e))" --morton-bits $bits; done
   for s in "$G"/shared/scenes/*/*.gl*; do run "$s" --morton-bits $bits; done
 done
-python3 tools/cub_sort_anchor.py > "$OUT/cub.json" || echo "CuPy run failed" >&2
 rm -rf "$OUT/tmp"
