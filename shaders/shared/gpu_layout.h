@@ -5,6 +5,14 @@
 #ifndef CANOPY_GPU_LAYOUT_H
 #define CANOPY_GPU_LAYOUT_H
 
+// CANOPY_REF(T): a buffer passed by device address: a buffer_reference of type T in GLSL, a
+// uint64_t in C++ (the headers of the passes' push constants use it).
+#ifdef __cplusplus
+#define CANOPY_REF(T) uint64_t
+#else
+#define CANOPY_REF(T) T
+#endif
+
 #ifdef __cplusplus
 #include <cstdint>
 #include <glm/glm.hpp>

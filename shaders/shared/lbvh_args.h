@@ -9,9 +9,6 @@
 
 #ifdef __cplusplus
 namespace canopy::gpu {
-#define CANOPY_REF(T) uint64_t
-#else
-#define CANOPY_REF(T) T
 #endif
 
 // What the build knows only on the GPU, written by its passes (no CPU round trip).

@@ -5,9 +5,6 @@
 
 #ifdef __cplusplus
 namespace canopy::gpu {
-#define CANOPY_REF(T) uint64_t
-#else
-#define CANOPY_REF(T) T
 #endif
 
 // Centroid bounds as order-preserving uints (so atomicMin/atomicMax reduce floats exactly):

@@ -7,9 +7,6 @@
 
 #ifdef __cplusplus
 namespace canopy::gpu {
-#define CANOPY_REF(T) uint64_t
-#else
-#define CANOPY_REF(T) T
 #endif
 
 // Workgroup sizes (specialization constant 0 of each program).
