@@ -5,7 +5,7 @@
 # Seeds: tests/data/malformed/* plus a few small scenes from ../shared/scenes (when present).
 # Findings land in build-fuzz/findings/ (crash-*, leak-*, timeout-*, oom-*); the log is
 # build-fuzz/fuzz.log. Exit status: 0 when the run ended without a finding.
-# Not part of CMake or CI on purpose.
+# tools/test.sh (and so CI) runs it for 30 s.
 set -euo pipefail
 SECONDS_TO_RUN="${1:-30}"
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds Canopy (warnings are errors) and runs every test under ctest, on lavapipe with the
 # Vulkan validation layer on; then the GPU tests again under synchronization validation, and
-# the CPU-side tests (import, CPU reference, images, malformed files) under ASan and UBSan.
+# the CPU-side tests (import, CPU reference, images, malformed files) under ASan and UBSan, and a
+# short libFuzzer run on the importer (any crash, sanitizer report or multi-line error fails it).
 # Usage: tools/test.sh [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,3 +27,7 @@ cmake --build "$build-sanitize" -j"$jobs" --target canopy make_cornell_box "${cp
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --test-dir "$build-sanitize" --output-on-failure -j"$jobs" --timeout 900 \
   -R '^(Import|Lbvh|Morton|Rays|Validate|ImageFiles|ImageMetrics|CompareCli|CornellBoxAsset|Malformed)\.'
+
+echo "== the importer under libFuzzer for 30 s"
+bash tools/fuzz_import.sh 30 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }
+tail -3 "$build/fuzz.log"
