@@ -18,6 +18,11 @@ echo "== GPU tests again with synchronization validation"
 CANOPY_VALIDATION=sync ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 \
   -R '^(Frame|StackTraversal|Scenes/StackTraversal|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer)\.'
 
+echo "== the importer under libFuzzer for 30 s"
+bash tools/fuzz_import.sh 30 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }
+tail -3 "$build/fuzz.log"
+
+# Last, so that ctest's summary closes the output.
 echo "== CPU-side tests under AddressSanitizer and UndefinedBehaviorSanitizer"
 cpu_tests=(test_import test_reference test_image)
 [ -f tests/test_malformed.cpp ] && cpu_tests+=(test_malformed)
@@ -27,7 +32,3 @@ cmake --build "$build-sanitize" -j"$jobs" --target canopy make_cornell_box "${cp
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --test-dir "$build-sanitize" --output-on-failure -j"$jobs" --timeout 900 \
   -R '^(Import|Lbvh|Morton|Rays|Validate|ImageFiles|ImageMetrics|CompareCli|CornellBoxAsset|Malformed)\.'
-
-echo "== the importer under libFuzzer for 30 s"
-bash tools/fuzz_import.sh 30 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }
-tail -3 "$build/fuzz.log"
