@@ -157,23 +157,6 @@ void checkValidation(const VulkanContext&) {
     throw Error("Vulkan validation message: " + first);
 }
 
-std::vector<std::string> listDevices() {
-    bool debugUtils = false;
-    VkInstance instance = makeInstance(ContextOptions{}, false, false, debugUtils);
-    uint32_t n = 0;
-    vkEnumeratePhysicalDevices(instance, &n, nullptr);
-    std::vector<VkPhysicalDevice> devices(n);
-    vkEnumeratePhysicalDevices(instance, &n, devices.data());
-    std::vector<std::string> names;
-    for (auto d : devices) {
-        VkPhysicalDeviceProperties p;
-        vkGetPhysicalDeviceProperties(d, &p);
-        names.push_back(p.deviceName);
-    }
-    vkDestroyInstance(instance, nullptr);
-    return names;
-}
-
 static void initContext(VulkanContext& ctx, const ContextOptions& options);
 
 VulkanContext createContext(const ContextOptions& options) {
@@ -284,12 +267,10 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
     need(have12.scalarBlockLayout, "scalarBlockLayout");
     need(have.features.shaderInt64, "shaderInt64");
     need(have.features.shaderFloat64, "shaderFloat64");
-    need(have12.hostQueryReset, "hostQueryReset");
 
     VkPhysicalDeviceVulkan12Features on12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     on12.bufferDeviceAddress = VK_TRUE;
     on12.scalarBlockLayout = VK_TRUE;
-    on12.hostQueryReset = VK_TRUE;
     on12.shaderInt8 = have12.shaderInt8;
     on12.storageBuffer8BitAccess = have12.storageBuffer8BitAccess;
     VkPhysicalDeviceFeatures2 on{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};

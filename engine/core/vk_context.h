@@ -63,9 +63,6 @@ uint32_t validationMessageCount();
 /// Throws canopy::Error naming `what` when result is not VK_SUCCESS; a lost device says so.
 void vkCheck(VkResult result, const char* what);
 
-/// Names of the devices the loader sees, in index order (for `canopy info --devices`).
-std::vector<std::string> listDevices();
-
 /// One-shot command buffers for uploads and headless frames.
 VkCommandBuffer beginCommands(const VulkanContext& context);
 void submitAndWait(const VulkanContext& context, VkCommandBuffer cmd);

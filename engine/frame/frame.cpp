@@ -10,7 +10,6 @@ GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
     GpuScene g;
     g.triangleCount = uint32_t(scene.triangles.size());
     g.lightCount = uint32_t(scene.lights.size());
-    g.sceneScale = std::max(glm::length(scene.boundsMax - scene.boundsMin), 1e-30f);
     g.triangles = createBuffer(ctx, scene.triangles.size() * sizeof(gpu::Triangle), "triangles");
     g.materials = createBuffer(ctx, scene.materials.size() * sizeof(gpu::Material), "materials");
     g.lights = createBuffer(ctx, scene.lights.size() * sizeof(gpu::Light), "lights");
@@ -151,7 +150,6 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     shade.counters = t.counters.address;
     shade.pixelCount = pixels;
     shade.lightCount = s.lightCount;
-    shade.sceneScale = s.sceneScale;
     recordShade(ctx, cmd, r.timer, r.programs, shade);
 
     recordTraverseStack(ctx, cmd, r.timer, r.programs, true,

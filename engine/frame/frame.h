@@ -18,7 +18,6 @@ namespace canopy {
 struct GpuScene {
     GpuBuffer triangles, materials, lights;
     uint32_t triangleCount = 0, lightCount = 0;
-    float sceneScale = 1.0f; ///< bounding-box diagonal
 };
 
 GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene);

@@ -54,8 +54,7 @@ struct ShadeArgs {                // shade: Lambert + one shadow ray per light
     CANOPY_REF(CounterBuffer) counters;
     uint pixelCount;
     uint lightCount;
-    float sceneScale;             // the scene's bounding-box diagonal: "far" for directional lights
-    uint pad;
+    uint pad0, pad1;
 };
 
 struct ResolveArgs {              // resolve: sum lit contributions, sky on a miss, sRGB to RGBA8
