@@ -48,8 +48,22 @@ struct FrameTargets {
 FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32_t height, uint32_t lightCount);
 void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& targets);
 
+enum class Traversal { Stack, Treelet };
+
+/// Tunables of the treelet traversal (DESIGN.md: --treelet-depth, --treelet-min, --batch, --ray-hash).
+struct TreeletSettings {
+    uint32_t depth = 4;       ///< a treelet root every `depth` levels of the LBVH (1..8)
+    uint32_t minNodes = 8;    ///< treelets with fewer internal nodes merge into the one above
+    uint32_t batch = 0;       ///< rays in flight per traversal (0: all rays of the pass at once)
+    bool rayHash = false;     ///< sort rays by a hash of origin and direction within each treelet
+};
+
 struct FrameSettings {
     float ambient = 0.05f; ///< fraction of the albedo added everywhere (stands in for indirect light)
+    Traversal traversal = Traversal::Stack;
+    TreeletSettings treelet;
+    bool zorder = true;    ///< eye rays in Z-order (Morton) pixel order
+    bool stats = false;    ///< compile in the traversal counters (warp occupancy, nodes, leaves per ray)
 };
 
 struct FrameStats {

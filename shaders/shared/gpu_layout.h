@@ -92,7 +92,57 @@ struct CameraGpu {
     vec3 up;      uint height;
 };
 
+
+// Treelets (the report's III.C and IV.C): the BVH cut into subtrees that each fit one workgroup's
+// shared memory. A treelet's internal nodes are stored contiguously, depth-first from its root
+// (local node 0); a child word tells in its top two bits what the child is.
+CANOPY_CONST uint kChildKindMask = 0xC0000000u;
+CANOPY_CONST uint kChildIndexMask = 0x3FFFFFFFu;
+CANOPY_CONST uint kChildInner = 0x00000000u;    // local node index in the same treelet
+CANOPY_CONST uint kChildLeaf = 0x40000000u;     // local index in the treelet's leaf table
+CANOPY_CONST uint kChildTreelet = 0x80000000u;  // id of a child treelet, entered at its root
+
+// Internal node of a treelet: the BvhNode's boxes with child words. total: 64 bytes
+struct TreeletNode {
+    vec3 lmin; uint left;
+    vec3 lmax; uint right;
+    vec3 rmin; uint parent;      // local index of the parent; kInvalid at the treelet's root
+    vec3 rmax; uint globalNode;  // index of this node in the LBVH (tests, debugging)
+};
+
+// One treelet. total: 32 bytes
+struct Treelet {
+    uint nodeBase;       // first TreeletNode
+    uint nodeCount;      // 0 only for the one-leaf tree (then leafCount = 1: the whole tree is a leaf)
+    uint leafBase;       // first TreeletLeaf
+    uint leafCount;
+    uint parentTreelet;  // kInvalid for the root treelet
+    uint parentNode;     // local index, in the parent treelet, of the node whose child is our root
+    uint rootNode;       // LBVH index of the root node
+    uint rootDepth;      // depth of the root in the LBVH (root = 0)
+};
+
+// A leaf as the treelet traversal needs it: a range of the sorted primitive indices. total: 8 bytes
+struct TreeletLeaf {
+    uint first; uint count;
+};
+
+// A ray's place in the treelet traversal between rounds. total: 24 bytes
+CANOPY_CONST uint kTreeletDone = 0xFFFFFFFFu;  // TraversalState.treelet of a finished ray
+struct TraversalState {
+    uint treelet;        // next treelet to visit, kTreeletDone when finished
+    uint node;           // kInvalid: enter at the treelet's root; else the local node to back-track from
+    uint from;           // child word (of `node`) the ray comes back up from
+    uint pad;
+    uvec2 trail;         // bit trail (Afra & Szirmay-Kalos 2013), 64 bits: x low, y high; bit 0 is
+                         // the level of `node` (1 = its other child is still to visit)
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(TreeletNode) == 64, "TreeletNode layout");
+static_assert(sizeof(Treelet) == 32, "Treelet layout");
+static_assert(sizeof(TreeletLeaf) == 8, "TreeletLeaf layout");
+static_assert(sizeof(TraversalState) == 24, "TraversalState layout");
 static_assert(sizeof(BvhNode) == 64, "BvhNode layout");
 static_assert(sizeof(BvhLeaf) == 32, "BvhLeaf layout");
 static_assert(sizeof(Triangle) == 48, "Triangle layout");
