@@ -86,4 +86,14 @@ void dispatchGroups(VkCommandBuffer cmd, const ComputeProgram& p, uint32_t group
     vkCmdDispatch(cmd, groupsX, groupsY, 1);
 }
 
+void dispatchIndirect(VkCommandBuffer cmd, const ComputeProgram& p, VkBuffer args, VkDeviceSize offset,
+                      const void* push, uint32_t pushBytes) {
+    if (pushBytes != p.pushSize)
+        throw Error("program '" + p.name + "': push constants of " + std::to_string(pushBytes) + " bytes, pipeline expects " +
+                    std::to_string(p.pushSize));
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+    if (pushBytes) vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);
+    vkCmdDispatchIndirect(cmd, args, offset);
+}
+
 } // namespace canopy

@@ -34,6 +34,10 @@ void destroyProgram(const VulkanContext& ctx, ComputeProgram& program);
 void dispatchGroups(VkCommandBuffer cmd, const ComputeProgram& program, uint32_t groupsX, uint32_t groupsY,
                     const void* push, uint32_t pushBytes);
 
+/// Runs the workgroup grid that the GPU wrote at `offset` of `args` (VkDispatchIndirectCommand).
+void dispatchIndirect(VkCommandBuffer cmd, const ComputeProgram& program, VkBuffer args, VkDeviceSize offset,
+                      const void* push, uint32_t pushBytes);
+
 /// Runs `threads` invocations (rounded up to whole workgroups; 0 records nothing).
 template <class Push>
 void dispatch(VkCommandBuffer cmd, const ComputeProgram& program, uint32_t threads, const Push& push) {

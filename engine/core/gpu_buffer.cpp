@@ -61,12 +61,7 @@ GpuBuffer createWithProperties(const VulkanContext& ctx, VkDeviceSize size, cons
 }
 
 // Host-visible coherent staging; used only when the target is not mappable.
-GpuBuffer createStaging(const VulkanContext& ctx, VkDeviceSize size) {
-    return createWithProperties(ctx, size, "staging",
-                                VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT |
-                                    VK_MEMORY_PROPERTY_HOST_CACHED_BIT,
-                                VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, true);
-}
+GpuBuffer createStaging(const VulkanContext& ctx, VkDeviceSize size) { return createReadbackBuffer(ctx, size, "staging"); }
 
 void copy(const VulkanContext& ctx, VkBuffer src, VkDeviceSize srcOffset, VkBuffer dst, VkDeviceSize dstOffset, VkDeviceSize bytes) {
     VkCommandBuffer cmd = beginCommands(ctx);
@@ -87,6 +82,13 @@ GpuBuffer createBuffer(const VulkanContext& ctx, VkDeviceSize size, const std::s
                                     VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, true);
     return createWithProperties(ctx, size, name, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
                                 false);
+}
+
+GpuBuffer createReadbackBuffer(const VulkanContext& ctx, VkDeviceSize size, const std::string& name) {
+    return createWithProperties(ctx, size, name,
+                                VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT |
+                                    VK_MEMORY_PROPERTY_HOST_CACHED_BIT,
+                                VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, true);
 }
 
 void destroyBuffer(const VulkanContext& ctx, GpuBuffer& b) {

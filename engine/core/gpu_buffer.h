@@ -25,6 +25,10 @@ struct GpuBuffer {
 GpuBuffer createBuffer(const VulkanContext& ctx, VkDeviceSize size, const std::string& name);
 void destroyBuffer(const VulkanContext& ctx, GpuBuffer& buffer);
 
+/// A small host-visible, mapped buffer that command buffers copy results into, read on the host
+/// after the fence without another submission (the treelet rounds' live-ray count).
+GpuBuffer createReadbackBuffer(const VulkanContext& ctx, VkDeviceSize size, const std::string& name);
+
 /// Host <-> device copies (through a staging buffer when the memory is not host visible).
 void uploadBuffer(const VulkanContext& ctx, GpuBuffer& dst, const void* data, VkDeviceSize bytes, VkDeviceSize offset = 0);
 void readbackBuffer(const VulkanContext& ctx, const GpuBuffer& src, void* data, VkDeviceSize bytes, VkDeviceSize offset = 0);

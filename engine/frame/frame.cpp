@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/scope_exit.h"
 #include "shaders/shared/lbvh_args.h"
+#include "treelet_tracer.h"
 
 namespace canopy {
 
@@ -81,7 +82,8 @@ void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
 Renderer createRenderer(const VulkanContext& ctx) {
     Renderer r;
     r.programs = createFramePrograms(ctx);
-    r.timer = createPassTimer(ctx, 128);
+    // Treelet rounds time every pass of every round (about 20 pairs a round).
+    r.timer = createPassTimer(ctx, 16384);
     return r;
 }
 
@@ -137,7 +139,13 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     raygen.rays = t.rays.address;
     recordRaygen(ctx, cmd, r.timer, r.programs, raygen);
 
-    recordTraverseStack(ctx, cmd, r.timer, r.programs, false, traverseArgs(s, bvh, t.rays, t.hits, t.counters, pixels));
+    FrameStats stats;
+    TreeletTraceStats treeletStats;
+    if (bvh.treelets)
+        cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, t.rays.address, t.hits.address, pixels, false,
+                            t.counters.address, treeletStats);
+    else
+        recordTraverseStack(ctx, cmd, r.timer, r.programs, false, traverseArgs(s, bvh, t.rays, t.hits, t.counters, pixels));
 
     gpu::ShadeArgs shade{};
     shade.rays = t.rays.address;
@@ -152,8 +160,12 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     shade.lightCount = s.lightCount;
     recordShade(ctx, cmd, r.timer, r.programs, shade);
 
-    recordTraverseStack(ctx, cmd, r.timer, r.programs, true,
-                        traverseArgs(s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount));
+    if (bvh.treelets)
+        cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, t.shadowRays.address, t.shadowHits.address,
+                            pixels * s.lightCount, true, t.counters.address, treeletStats);
+    else
+        recordTraverseStack(ctx, cmd, r.timer, r.programs, true,
+                            traverseArgs(s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount));
 
     gpu::ResolveArgs resolve{};
     resolve.rays = t.rays.address;
@@ -169,7 +181,8 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     recordResolve(ctx, cmd, r.timer, r.programs, resolve);
 
     submitAndWait(ctx, cmd);
-    FrameStats stats;
+    stats.queueRounds = treeletStats.rounds;
+    stats.counters = treeletStats.gpu;
     stats.passes = readPassTimes(ctx, r.timer);
     for (auto& p : stats.passes) stats.gpuMs += p.ms;
     gpu::FrameCounters counters{};
@@ -197,7 +210,7 @@ std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTarge
 }
 
 std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh,
-                                const std::vector<gpu::Ray>& rays, bool anyHit) {
+                                const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats) {
     uint32_t n = uint32_t(rays.size());
     GpuBuffer rayBuf = createBuffer(ctx, n * sizeof(gpu::Ray), "query rays");
     GpuBuffer hitBuf = createBuffer(ctx, n * sizeof(gpu::Hit), "query hits");
@@ -212,8 +225,20 @@ std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const Gpu
     resetPassTimer(cmd, r.timer);
     vkCmdFillBuffer(cmd, counters.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
-    recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(s, bvh, rayBuf, hitBuf, counters, n));
+    TreeletTraceStats treeletStats;
+    if (bvh.treelets)
+        cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, rayBuf.address, hitBuf.address, n, anyHit,
+                            counters.address, treeletStats);
+    else
+        recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(s, bvh, rayBuf, hitBuf, counters, n));
     submitAndWait(ctx, cmd);
+    if (stats) {
+        stats->passes = readPassTimes(ctx, r.timer);
+        stats->gpuMs = 0.0;
+        for (auto& p : stats->passes) stats->gpuMs += p.ms;
+        stats->queueRounds = treeletStats.rounds;
+        stats->counters = treeletStats.gpu;
+    }
     gpu::FrameCounters c{};
     checkErrorFlags(ctx, counters, c);
     return readbackVector<gpu::Hit>(ctx, hitBuf, n);

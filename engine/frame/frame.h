@@ -11,6 +11,7 @@
 #include "passes/passes.h"
 #include "reference/cpu_lbvh.h"
 #include "scene/scene.h"
+#include "shaders/shared/treelet_args.h"
 
 namespace canopy {
 
@@ -23,11 +24,15 @@ struct GpuScene {
 GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene);
 void destroyGpuScene(const VulkanContext& ctx, GpuScene& gpuScene);
 
+struct TreeletTracer;
+
 /// Where a traversal finds its tree: the GPU build's buffers or an uploaded CPU tree. The root
-/// and counts live in the header on the GPU (gpu::LbvhHeader).
+/// and counts live in the header on the GPU (gpu::LbvhHeader). With `treelets`, the frame traces
+/// through the treelet traversal (engine/frame/treelet_tracer.h), else through the stack one.
 struct BvhView {
     VkDeviceAddress nodes = 0, leaves = 0, prims = 0, header = 0;
     uint32_t maxTriangles = 0; ///< bounds the tree's size, for the traversal's step cap
+    TreeletTracer* treelets = nullptr;
 };
 
 /// A CPU-built tree uploaded as it is (the baseline that tests compare the GPU build with).
@@ -70,6 +75,8 @@ struct FrameStats {
     std::vector<PassTime> passes;
     double gpuMs = 0.0;
     uint64_t primaryRays = 0, shadowRays = 0;
+    uint32_t queueRounds = 0;          ///< treelet traversal: rounds over every ray kind
+    gpu::TraversalCounters counters{}; ///< treelet traversal with FrameSettings::stats
 };
 
 /// The per-frame engine state: programs and timer (nothing allocated per frame).
@@ -92,9 +99,11 @@ Image8 readFrameImage(const VulkanContext& ctx, const FrameTargets& targets);
 std::vector<gpu::Hit> readPrimaryHits(const VulkanContext& ctx, const FrameTargets& targets);
 std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTargets& targets);
 
-/// Traces arbitrary rays through the stack traversal (tests, bench): closest hit or any hit.
+/// Traces arbitrary rays (tests, bench): closest hit or any hit, through the treelet traversal
+/// when bvh.treelets is set, else the stack traversal. `stats`, when given, receives the rounds.
 std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene,
-                                const BvhView& bvh, const std::vector<gpu::Ray>& rays, bool anyHit);
+                                const BvhView& bvh, const std::vector<gpu::Ray>& rays, bool anyHit,
+                                FrameStats* stats = nullptr);
 
 /// Traversal step cap: generous for any valid tree, finite so that lavapipe (no watchdog) never hangs.
 uint32_t traversalStepCap(const BvhView& bvh);

@@ -152,9 +152,9 @@ uint32_t recordRadixSort(const VulkanContext& ctx, VkCommandBuffer cmd, PassTime
         args.bits = std::min(sort.digitBits, keyBits - args.shift);
         // Only the 2^bits digits of this pass are in the table: the last pass may be narrower.
         uint32_t tableCount = (1u << args.bits) * tiles;
-        recordPass(ctx, cmd, timer, "sort.histogram", sort.histogram, tiles * sort.histogram.localSize, args);
-        recordScan(ctx, cmd, timer, sort.scan, args.histogram, args.histogram, tableCount, false, "sort.scan");
-        recordPass(ctx, cmd, timer, "sort.scatter", sort.scatter, tiles * sort.scatter.localSize, args);
+        recordPass(ctx, cmd, timer, (sort.timerPrefix + ".histogram").c_str(), sort.histogram, tiles * sort.histogram.localSize, args);
+        recordScan(ctx, cmd, timer, sort.scan, args.histogram, args.histogram, tableCount, false, (sort.timerPrefix + ".scan").c_str());
+        recordPass(ctx, cmd, timer, (sort.timerPrefix + ".scatter").c_str(), sort.scatter, tiles * sort.scatter.localSize, args);
     }
     return passes % 2;
 }

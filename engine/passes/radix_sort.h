@@ -17,6 +17,7 @@
 #pragma once
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 #include "core/compute_program.h"
 #include "core/gpu_buffer.h"
@@ -45,6 +46,7 @@ struct RadixSort {
     uint32_t maxCount = 0;
     uint32_t digitBits = 0;
     uint32_t tileSize = 0;        ///< keys per workgroup
+    std::string timerPrefix = "sort"; ///< its passes are timed as PREFIX.histogram, PREFIX.scan, PREFIX.scatter
 };
 
 /// Throws canopy::Error for options out of range, a tile whose counters do not fit the device's

@@ -4,9 +4,18 @@
 namespace canopy::test {
 
 BuiltScene::~BuiltScene() {
+    if (tracer) destroyTreeletTracer(*ctx, *tracer);
     destroyBvhBuilder(*ctx, builder);
     destroyGpuScene(*ctx, scene);
     destroyRenderer(*ctx, renderer);
+}
+
+void BuiltScene::useTreelets(const TreeletSettings& settings, uint32_t batch, bool stats) {
+    if (tracer) destroyTreeletTracer(*ctx, *tracer);
+    tracer.reset();
+    reference::Bvh bvh = readbackBuiltBvh(*ctx, builder, scene.triangleCount);
+    layout = buildTreelets(bvh, TreeletOptions{settings.depth, settings.minNodes, treeletSharedBytes(*ctx)});
+    tracer = std::make_unique<TreeletTracer>(createTreeletTracer(*ctx, layout, batch, settings, stats));
 }
 
 std::unique_ptr<BuiltScene> buildOnGpu(const Scene& scene, const reference::LbvhOptions& options) {

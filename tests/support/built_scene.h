@@ -2,6 +2,7 @@
 #pragma once
 #include <memory>
 #include "engine/frame/bvh_builder.h"
+#include "engine/frame/treelet_tracer.h"
 
 namespace canopy::test {
 
@@ -10,10 +11,19 @@ struct BuiltScene {
     Renderer renderer;
     GpuScene scene;
     BvhBuilder builder;
+    TreeletLayout layout;               ///< with useTreelets
+    std::unique_ptr<TreeletTracer> tracer;
     ~BuiltScene();
-    BvhView view() const { return viewOf(builder); }
-    std::vector<gpu::Hit> trace(const std::vector<gpu::Ray>& rays, bool anyHit) {
-        return traceRays(*ctx, renderer, scene, view(), rays, anyHit);
+    /// From now on, trace through the treelet traversal: the built tree read back, cut into
+    /// treelets, the tracer made for batches of `batch` rays.
+    void useTreelets(const TreeletSettings& settings, uint32_t batch, bool stats = false);
+    BvhView view() const {
+        BvhView v = viewOf(builder);
+        v.treelets = tracer.get();
+        return v;
+    }
+    std::vector<gpu::Hit> trace(const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats = nullptr) {
+        return traceRays(*ctx, renderer, scene, view(), rays, anyHit, stats);
     }
 };
 

@@ -1,0 +1,142 @@
+#include "treelet_tracer.h"
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include "core/error.h"
+
+namespace canopy {
+
+uint32_t treeletSharedBytes(const VulkanContext& ctx) { return ctx.limits.maxSharedMemory; }
+
+TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout& layout, uint32_t maxRays,
+                                  const TreeletSettings& settings, bool countStats) {
+    TreeletTracer t;
+    t.settings = settings;
+    t.countStats = countStats;
+    t.treeletCount = uint32_t(layout.treelets.size());
+    t.roundCap = 2 * t.treeletCount + 2;
+    uint32_t maxNodes = std::max(layout.maxNodeCount, 1u), maxLeaves = std::max(layout.maxLeafCount, 1u);
+    uint64_t shared = uint64_t(maxNodes) * 64 + uint64_t(maxLeaves) * 8;
+    if (shared > ctx.limits.maxSharedMemory)
+        throw Error("treelets of " + std::to_string(maxNodes) + " nodes need " + std::to_string(shared) +
+                    " bytes of shared memory; " + ctx.deviceName + " has " + std::to_string(ctx.limits.maxSharedMemory));
+    t.treelets = createBuffer(ctx, layout.treelets.size() * sizeof(gpu::Treelet), "treelets");
+    t.nodes = createBuffer(ctx, layout.nodes.size() * sizeof(gpu::TreeletNode), "treelet nodes");
+    t.leaves = createBuffer(ctx, layout.leaves.size() * sizeof(gpu::TreeletLeaf), "treelet leaves");
+    uploadVector(ctx, t.treelets, layout.treelets);
+    uploadVector(ctx, t.nodes, layout.nodes);
+    uploadVector(ctx, t.leaves, layout.leaves);
+
+    maxRays = std::max(maxRays, 1u);
+    QueueBuffers& q = t.queues;
+    q.maxRays = maxRays;
+    q.queueSize = gpu::kWorkgroupSize;
+    q.sort = createRadixSort(ctx, maxRays);
+    q.sort.timerPrefix = "queues.sort";
+    q.scan = createPrefixScan(ctx, maxRays);
+    q.flags = createBuffer(ctx, uint64_t(maxRays) * 4, "queue flags");
+    q.queueIndex = createBuffer(ctx, uint64_t(maxRays) * 4, "queue index");
+    q.queues = createBuffer(ctx, uint64_t(maxRays) * sizeof(gpu::WorkQueue), "work queues");
+    q.control = createBuffer(ctx, sizeof(gpu::QueueControl), "queue control");
+    t.states = createBuffer(ctx, uint64_t(maxRays) * sizeof(gpu::TraversalState), "traversal states");
+    t.stats = createBuffer(ctx, sizeof(gpu::TraversalCounters), "traversal counters");
+    t.readback = createReadbackBuffer(ctx, sizeof(gpu::QueueControl), "queue control readback");
+    t.queuePrograms = createQueuePrograms(ctx);
+    uint32_t stats = countStats ? 1u : 0u;
+    t.traverseClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
+                                      {0u, stats, maxNodes, maxLeaves});
+    t.traverseAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
+                                  {1u, stats, maxNodes, maxLeaves});
+    return t;
+}
+
+void destroyTreeletTracer(const VulkanContext& ctx, TreeletTracer& t) {
+    for (GpuBuffer* b : {&t.treelets, &t.nodes, &t.leaves, &t.states, &t.stats, &t.readback, &t.queues.flags,
+                         &t.queues.queueIndex, &t.queues.queues, &t.queues.control})
+        destroyBuffer(ctx, *b);
+    destroyRadixSort(ctx, t.queues.sort);
+    destroyPrefixScan(ctx, t.queues.scan);
+    destroyQueuePrograms(ctx, t.queuePrograms);
+    destroyProgram(ctx, t.traverseClosest);
+    destroyProgram(ctx, t.traverseAny);
+    t = TreeletTracer{};
+}
+
+VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, TreeletTracer& t,
+                              const GpuScene& scene, const BvhView& bvh, VkDeviceAddress rays, VkDeviceAddress hits,
+                              uint32_t count, bool anyHit, VkDeviceAddress frameCounters, TreeletTraceStats& stats) {
+    const uint32_t hashBits = t.settings.rayHash ? gpu::kRayHashBits : 0u;
+    // The finished-ray key (treelet count) must fit: bits for the treelet count, then the hash.
+    const uint32_t keyBits = uint32_t(std::bit_width(std::max(t.treeletCount, 1u))) + hashBits;
+    const uint32_t batch = t.queues.maxRays;
+    if (t.countStats) {
+        vkCmdFillBuffer(cmd, t.stats.buffer, 0, VK_WHOLE_SIZE, 0);
+        computeBarrier(cmd);
+    }
+    for (uint32_t offset = 0; offset < count; offset += batch) {
+        uint32_t n = std::min(batch, count - offset);
+        VkDeviceAddress batchRays = rays + VkDeviceAddress(offset) * sizeof(gpu::Ray);
+        VkDeviceAddress batchHits = hits + VkDeviceAddress(offset) * sizeof(gpu::Hit);
+        // listed: entries of the ray list that can hold live rays (they sort first; the rays that
+        // finish during a round are still among them until the next round's sort drops them).
+        uint32_t listed = n, sorted = 0, round = 0;
+        for (;;) {
+            if (++round > t.roundCap)
+                throw Error("treelet traversal: rays still unfinished after " + std::to_string(t.roundCap) +
+                            " rounds (a malformed treelet layout?); frame abandoned");
+            gpu::QueuesTagArgs tag{};
+            tag.rayList = t.queues.sort.values[sorted].address;
+            tag.states = t.states.address;
+            tag.rays = batchRays;
+            tag.hits = batchHits;
+            tag.header = bvh.header;
+            tag.count = listed;
+            tag.firstRound = round == 1 ? 1u : 0u;
+            tag.doneTreelet = t.treeletCount;
+            tag.hashBits = hashBits;
+            sorted = recordQueues(ctx, cmd, timer, t.queuePrograms, t.queues, tag, keyBits);
+
+            gpu::TraverseTreeletArgs trav{};
+            trav.queues = t.queues.queues.address;
+            trav.control = t.queues.control.address;
+            trav.rayIds = t.queues.sort.values[sorted].address;
+            trav.states = t.states.address;
+            trav.rays = batchRays;
+            trav.hits = batchHits;
+            trav.treelets = t.treelets.address;
+            trav.nodes = t.nodes.address;
+            trav.leaves = t.leaves.address;
+            trav.prims = bvh.prims;
+            trav.triangles = scene.triangles.address;
+            trav.stats = t.stats.address;
+            trav.counters = frameCounters;
+            recordTraverseTreelet(ctx, cmd, timer, anyHit ? t.traverseAny : t.traverseClosest, t.queues, anyHit, trav);
+
+            VkBufferCopy region{0, 0, sizeof(gpu::QueueControl)};
+            vkCmdCopyBuffer(cmd, t.queues.control.buffer, t.readback.buffer, 1, &region);
+            submitAndWait(ctx, cmd);
+            cmd = beginCommands(ctx);
+            gpu::QueueControl control;
+            std::memcpy(&control, t.readback.mapped, sizeof(control));
+            if (control.queueCount > 0) ++stats.rounds;
+            listed = control.live;
+            if (control.finished >= control.live) break;
+        }
+    }
+    if (t.countStats) {
+        VkBufferCopy region{0, 0, sizeof(gpu::TraversalCounters)};
+        computeBarrier(cmd);
+        vkCmdCopyBuffer(cmd, t.stats.buffer, t.readback.buffer, 1, &region);
+        submitAndWait(ctx, cmd);
+        cmd = beginCommands(ctx);
+        gpu::TraversalCounters c;
+        std::memcpy(&c, t.readback.mapped, sizeof(c));
+        stats.gpu.leafVisits += c.leafVisits;
+        stats.gpu.leafSlots += c.leafSlots;
+        stats.gpu.nodeVisits += c.nodeVisits;
+        stats.gpu.treeletVisits += c.treeletVisits;
+    }
+    return cmd;
+}
+
+} // namespace canopy

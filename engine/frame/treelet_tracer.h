@@ -1,0 +1,47 @@
+// The treelet traversal on the GPU (the report's III.C-D and IV.C): the treelet layout uploaded,
+// the queue buffers sized once for a batch of rays, and the bulk-synchronous rounds: each round
+// builds work queues (engine/passes/queues.cpp) and traverses them (traverse_treelet), until no
+// ray is left. The host reads one small block per round (how many rays are still live) to size
+// the next round's sort; a round cap that no valid layout reaches turns a bug into an error.
+#pragma once
+#include <cstdint>
+#include "frame.h"
+#include "passes/treelet_passes.h"
+#include "treelets.h"
+
+namespace canopy {
+
+struct TreeletTracer {
+    GpuBuffer treelets, nodes, leaves;   ///< the layout
+    uint32_t treeletCount = 0;
+    uint32_t roundCap = 0;               ///< a ray visits a treelet at most once from above and once
+                                         ///< back from each child treelet: 2 x treelets rounds
+    QueueBuffers queues;
+    GpuBuffer states, stats, readback;
+    QueuePrograms queuePrograms;
+    ComputeProgram traverseClosest, traverseAny;
+    TreeletSettings settings;
+    bool countStats = false;
+};
+
+/// Throws canopy::Error when the layout's largest treelet does not fit the device's shared memory.
+TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout& layout, uint32_t maxRays,
+                                  const TreeletSettings& settings, bool countStats);
+void destroyTreeletTracer(const VulkanContext& ctx, TreeletTracer& tracer);
+
+/// The device's shared memory per workgroup, for TreeletOptions::sharedBytes.
+uint32_t treeletSharedBytes(const VulkanContext& ctx);
+
+struct TreeletTraceStats {
+    uint32_t rounds = 0;            ///< rounds run (summed over batches and calls)
+    gpu::TraversalCounters gpu{};   ///< with countStats
+};
+
+/// Traces `count` rays at `rays` into `hits` (device addresses), closest or any hit, in batches of
+/// the tracer's capacity. `cmd` holds what the caller recorded before; it is submitted (and the
+/// rounds with it), and a fresh, open command buffer is returned for what follows.
+VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, TreeletTracer& tracer,
+                              const GpuScene& scene, const BvhView& bvh, VkDeviceAddress rays, VkDeviceAddress hits,
+                              uint32_t count, bool anyHit, VkDeviceAddress frameCounters, TreeletTraceStats& stats);
+
+} // namespace canopy

@@ -1,0 +1,138 @@
+// Push constants and control blocks of the treelet traversal (shared by C++ and GLSL): the
+// `queues` pass (tag -> sort -> flag -> scan -> work queues) and the `traverse_treelet` pass.
+// The report's III.C/III.D and IV.C (seed/realtime-gpu-raytracing.md), after Aila & Karras,
+// "Architecture Considerations for Tracing Incoherent Rays" (HPG 2010) for treelets and Afra &
+// Szirmay-Kalos, "Stackless Multi-BVH Traversal for CPU, MIC and GPU Ray Tracing" (CGF 2013)
+// for the bit trail.
+#ifndef CANOPY_TREELET_ARGS_H
+#define CANOPY_TREELET_ARGS_H
+#include "gpu_layout.h"
+
+#ifdef __cplusplus
+namespace canopy::gpu {
+#else
+// Declared here, defined at the end (after the structs they hold).
+layout(buffer_reference) buffer TraversalStateBuffer;
+layout(buffer_reference) buffer WorkQueueBuffer;
+layout(buffer_reference) buffer QueueControlBuffer;
+layout(buffer_reference) buffer TreeletBuffer;
+layout(buffer_reference) buffer TreeletNodeBuffer;
+layout(buffer_reference) buffer TreeletLeafBuffer;
+layout(buffer_reference) buffer TraversalCounterBuffer;
+#endif
+
+// Ray hash below the treelet id in the sort key (--ray-hash on): 2 bits per axis of the
+// direction (unit vector, each component quantised over [-1, 1]) above 2 bits per axis of the
+// origin (quantised over the scene bounds): 12 bits, direction bits most significant.
+CANOPY_CONST uint kRayHashBits = 12u;
+
+// One work queue: rays [start, start + count) of the sorted ray list visit `treelet`;
+// count <= the traverse workgroup size. total: 16 bytes
+struct WorkQueue {
+    uint treelet; uint start; uint count; uint pad;
+};
+
+// Written on the GPU each round: the indirect dispatch of the traversal, and what the host
+// reads back to size the next round. total: 32 bytes
+struct QueueControl {
+    uint groupsX; uint groupsY; uint groupsZ;   // vkCmdDispatchIndirect arguments
+    uint queueCount;
+    uint live;         // rays not yet finished at the start of this round (sorted first)
+    uint finished;     // rays that finished during this round's traversal
+    uint pad0, pad1;
+};
+
+// Traversal counters (compiled in only with STATS): warp occupancy as DESIGN.md defines it,
+// over every subgroup: leaf visits executed / (busiest lane's leaf visits * lanes with a ray).
+// total: 32 bytes
+struct TraversalCounters {
+    uint leafVisits;       // sum over lanes (executed)
+    uint leafSlots;        // sum over subgroups of max lane visits * active lanes (possible)
+    uint nodeVisits;       // internal nodes whose child boxes were tested
+    uint treeletVisits;    // ray-treelet visits (one per ray per round)
+    uint rounds;           // rounds with at least one queue (host-counted; here for the record)
+    uint pad0, pad1, pad2;
+};
+
+// queues.tag: one thread per ray of the round's list. In the first round, every ray's state and
+// hit are initialised (rays with tmax < tmin finish at once). Writes key = treelet << hashBits |
+// hash, or doneTreelet << hashBits for a finished ray, and value = ray id.
+struct QueuesTagArgs {
+    CANOPY_REF(UintBuffer) rayList;            // last round's sorted ray ids (unused in round 0)
+    CANOPY_REF(TraversalStateBuffer) states;
+    CANOPY_REF(RayBuffer) rays;
+    CANOPY_REF(HitBuffer) hits;
+    CANOPY_REF(Uint64Buffer) keys;             // out
+    CANOPY_REF(UintBuffer) values;             // out
+    CANOPY_REF(LbvhHeaderBuffer) header;       // scene bounds for the origin hash
+    CANOPY_REF(QueueControlBuffer) control;    // live := count (then lowered by queues.flags)
+    uint count;
+    uint firstRound;
+    uint doneTreelet;                          // = treelet count: sorts after every treelet
+    uint hashBits;                             // 0 or kRayHashBits
+};
+
+// queues.flags: flag[i] = 1 where sorted position i starts a work queue (the start of a treelet's
+// run, or every queueSize-th ray within it); the first finished position lowers control.live.
+struct QueuesFlagsArgs {
+    CANOPY_REF(Uint64Buffer) keys;             // sorted
+    CANOPY_REF(UintBuffer) flags;              // out
+    CANOPY_REF(QueueControlBuffer) control;
+    uint count;
+    uint hashBits;
+    uint queueSize;
+    uint doneTreelet;
+};
+
+// queues.write: after the exclusive scan of the flags, one WorkQueue per flag; the last position
+// writes the queue count and the indirect dispatch arguments.
+struct QueuesWriteArgs {
+    CANOPY_REF(Uint64Buffer) keys;             // sorted
+    CANOPY_REF(UintBuffer) flags;
+    CANOPY_REF(UintBuffer) queueIndex;         // exclusive scan of flags
+    CANOPY_REF(WorkQueueBuffer) queues;        // out
+    CANOPY_REF(QueueControlBuffer) control;
+    uint count;
+    uint hashBits;
+    uint queueSize;
+    uint doneTreelet;
+};
+
+// traverse_treelet: one workgroup per work queue, the queue's treelet in shared memory, one ray
+// per invocation; leaves the ray's state for the next round.
+struct TraverseTreeletArgs {
+    CANOPY_REF(WorkQueueBuffer) queues;
+    CANOPY_REF(QueueControlBuffer) control;
+    CANOPY_REF(UintBuffer) rayIds;             // sorted ray list of this round
+    CANOPY_REF(TraversalStateBuffer) states;
+    CANOPY_REF(RayBuffer) rays;
+    CANOPY_REF(HitBuffer) hits;
+    CANOPY_REF(TreeletBuffer) treelets;
+    CANOPY_REF(TreeletNodeBuffer) nodes;
+    CANOPY_REF(TreeletLeafBuffer) leaves;
+    CANOPY_REF(UintBuffer) prims;
+    CANOPY_REF(TriangleBuffer) triangles;
+    CANOPY_REF(TraversalCounterBuffer) stats;  // only read with STATS
+    CANOPY_REF(CounterBuffer) counters;        // error flags
+    uint pad0, pad1;
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(WorkQueue) == 16, "WorkQueue layout");
+static_assert(sizeof(QueueControl) == 32, "QueueControl layout");
+static_assert(sizeof(TraversalCounters) == 32, "TraversalCounters layout");
+static_assert(sizeof(QueuesTagArgs) == 80, "QueuesTagArgs layout");
+static_assert(sizeof(QueuesFlagsArgs) == 40, "QueuesFlagsArgs layout");
+static_assert(sizeof(QueuesWriteArgs) == 56, "QueuesWriteArgs layout");
+static_assert(sizeof(TraverseTreeletArgs) == 112, "TraverseTreeletArgs layout");
+} // namespace canopy::gpu
+#else
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TraversalStateBuffer { TraversalState v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer WorkQueueBuffer { WorkQueue v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer QueueControlBuffer { QueueControl c; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TreeletBuffer { Treelet v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TreeletNodeBuffer { TreeletNode v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TreeletLeafBuffer { TreeletLeaf v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TraversalCounterBuffer { TraversalCounters c; };
+#endif
+#endif
