@@ -2,10 +2,14 @@
 // pass's GPU time, rays and Mrays/s, BVH statistics; JSON and CSV out. SCENE may be a file or a
 // generated scene ("soup:N"). --build-only times the LBVH build alone (the per-frame rebuild).
 // Every timed frame rebuilds the LBVH, as an animated scene does.
+// --sweep NAME=v1,v2,... (repeatable) benchmarks every combination of the listed values of frame
+// options as its own run: one JSON record and one CSV row per combination.
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <set>
 #include <unistd.h>
 #include "commands.h"
 #include "engine/core/error.h"
@@ -32,35 +36,148 @@ Spread spreadOf(std::vector<double> v) {
 }
 
 // A progress bar on the terminal only (not in logs and pipes).
-void progress(const char* what, uint32_t done, uint32_t total) {
+void progress(const std::string& what, uint32_t done, uint32_t total) {
     if (!isatty(2)) return;
     const int width = 30;
     int filled = total ? int(width * done / total) : width;
-    std::fprintf(stderr, "\r%s [%.*s%*s] %u/%u", what, filled, "##############################", width - filled, "",
-                 done, total);
+    std::fprintf(stderr, "\r%s [%.*s%*s] %u/%u", what.c_str(), filled, "##############################",
+                 width - filled, "", done, total);
     if (done == total) std::fputc('\n', stderr);
 }
 
-} // namespace
+// ---- Sweeps ------------------------------------------------------------------------------------
 
-int runBench(int argc, char** argv) {
-    auto valueOptions = frameValueOptions();
-    valueOptions.insert({"json", "csv", "frames", "warmup"});
-    auto flags = frameFlags();
-    flags.insert("build-only");
-    Args args(argc, argv, 2, valueOptions, flags);
-    if (args.positional().size() != 1) throw Error("bench: expected one SCENE (a file or soup:N)");
-    FrameOptions options = parseFrameOptions(args);
-    uint32_t frames = uint32_t(args.getInt("frames", 20, 1, 100000));
-    uint32_t warmup = uint32_t(args.getInt("warmup", 3, 0, 100000));
-    bool buildOnly = args.has("build-only");
+/// One --sweep NAME=v1,v2,...: a frame option's long name and its values, in the order given.
+struct Sweep {
+    std::string name;
+    std::vector<std::string> values;
+};
 
-    Scene scene = loadAnyScene(args.positional()[0]);
-    CameraPose pose = resolveCamera(options, scene);
-    gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);
-    FrameSession session(options, scene);
+using Overrides = std::vector<std::pair<std::string, std::string>>; ///< (option name, value) per swept option
+
+/// One benchmarked combination: the options it overrides and the frame they make.
+struct Run {
+    Overrides overrides;
+    FrameOptions options;
+    CameraPose pose;
+};
+
+Sweep parseSweep(const std::string& spec) {
+    auto eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0) throw Error("option --sweep: '" + spec + "' is not NAME=v1,v2,...");
+    Sweep s{spec.substr(0, eq), {}};
+    auto names = frameValueOptions();
+    if (!names.count(s.name)) {
+        std::string known;
+        for (auto& n : names) known += (known.empty() ? "" : ", ") + n;
+        throw Error("option --sweep: '" + s.name + "' is not a frame option (" + known + ")");
+    }
+    if (s.name == "eye" || s.name == "target" || s.name == "up")
+        throw Error("option --sweep: '" + s.name + "' takes X,Y,Z, which a comma-separated list cannot hold");
+    std::string list = spec.substr(eq + 1) + ",", value;
+    for (char c : list) {
+        if (c != ',') {
+            value += c;
+            continue;
+        }
+        if (value.empty()) throw Error("option --sweep: '" + spec + "' has an empty value");
+        s.values.push_back(value);
+        value.clear();
+    }
+    return s;
+}
+
+/// argv without its --sweep options (Args keeps one value per option, and --sweep repeats).
+std::vector<std::string> takeSweeps(int argc, char** argv, std::vector<Sweep>& sweeps) {
+    std::vector<std::string> rest;
+    for (int i = 0; i < argc; ++i) {
+        std::string a = argv[i];
+        std::string spec;
+        if (a == "--sweep") {
+            if (i + 1 >= argc) throw Error("option --sweep: missing value");
+            spec = argv[++i];
+        } else if (a.rfind("--sweep=", 0) == 0) {
+            spec = a.substr(8);
+        } else {
+            rest.push_back(a);
+            continue;
+        }
+        sweeps.push_back(parseSweep(spec));
+        for (size_t k = 0; k + 1 < sweeps.size(); ++k)
+            if (sweeps[k].name == sweeps.back().name)
+                throw Error("option --sweep: '" + sweeps.back().name + "' is swept twice");
+    }
+    return rest;
+}
+
+/// Every combination of the sweeps' values, the first sweep varying slowest (one empty
+/// combination without sweeps).
+std::vector<Overrides> combinations(const std::vector<Sweep>& sweeps) {
+    std::vector<Overrides> all{{}};
+    for (const Sweep& s : sweeps) {
+        std::vector<Overrides> next;
+        for (const Overrides& o : all)
+            for (const std::string& v : s.values) {
+                next.push_back(o);
+                next.back().push_back({s.name, v});
+            }
+        all = std::move(next);
+    }
+    return all;
+}
+
+std::string describe(const Overrides& overrides) {
+    std::string s;
+    for (auto& [name, value] : overrides) s += (s.empty() ? "" : " ") + name + "=" + value;
+    return s;
+}
+
+/// Reads the command line again with `overrides` after it (a later value of an option wins).
+Args argsWith(std::vector<std::string> argv, const Overrides& overrides, const std::set<std::string>& values,
+              const std::set<std::string>& flags) {
+    for (auto& [name, value] : overrides) argv.push_back("--" + name + "=" + value);
+    std::vector<char*> pointers;
+    for (std::string& a : argv) pointers.push_back(a.data());
+    return Args(int(pointers.size()), pointers.data(), 2, values, flags);
+}
+
+// ---- One run -----------------------------------------------------------------------------------
+
+struct BenchResult {
+    nlohmann::json record; ///< DESIGN.md's stats with medians, plus the spread of each pass
+    Spread frame;          ///< of the whole frame's GPU time
+    double buildMs = 0.0;
+};
+
+/// Makes `session` fit `next`: a new session (a new Vulkan context) only where the device
+/// changes, a new LBVH builder where the LBVH options change, new targets where the size does.
+void fitSession(std::unique_ptr<FrameSession>& session, const FrameOptions* current, const FrameOptions& next,
+                const Scene& scene) {
+    if (!session || !current || current->device != next.device || current->validate != next.validate) {
+        session.reset(); // one context at a time
+        session = std::make_unique<FrameSession>(next, scene);
+        return;
+    }
+    VulkanContext& ctx = session->ctx;
+    const reference::LbvhOptions &a = current->lbvh, &b = next.lbvh;
+    bool newBuilder = a.mortonBits != b.mortonBits || a.leafBits != b.leafBits || a.maxLeafSize != b.maxLeafSize;
+    bool newTargets = current->width != next.width || current->height != next.height;
+    if (newBuilder || newTargets) vkDeviceWaitIdle(ctx.device);
+    if (newBuilder) {
+        destroyBvhBuilder(ctx, session->builder); // leaves it empty, so the session's release stays right
+        session->builder = createBvhBuilder(ctx, session->scene.triangleCount, next.lbvh);
+    }
+    if (newTargets) {
+        destroyFrameTargets(ctx, session->targets);
+        session->targets = createFrameTargets(ctx, next.width, next.height, session->scene.lightCount);
+    }
+}
+
+BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, uint32_t frames, uint32_t warmup,
+                     bool buildOnly, const std::string& label) {
     VulkanContext& ctx = session.ctx;
-
+    const FrameOptions& options = run.options;
+    gpu::CameraGpu camera = cameraToGpu(run.pose, options.width, options.height);
     std::map<std::string, std::vector<double>> passMs;
     std::vector<std::string> order;
     std::vector<double> totalMs;
@@ -75,9 +192,9 @@ int runBench(int argc, char** argv) {
             stats.passes = readPassTimes(ctx, session.renderer.timer);
             for (auto& p : stats.passes) stats.gpuMs += p.ms;
         } else {
-            stats = session.renderWithRebuild(camera, FrameSettings{options.ambient});
+            stats = session.renderWithRebuild(camera, options.settings);
         }
-        progress("bench", i + 1, warmup + frames);
+        progress(label, i + 1, warmup + frames);
         if (i < warmup) continue;
         for (auto& p : stats.passes) {
             if (!passMs.count(p.name)) order.push_back(p.name);
@@ -87,7 +204,7 @@ int runBench(int argc, char** argv) {
         last = stats;
     }
 
-    // The record: DESIGN.md's stats with medians, plus the spread of each pass.
+    BenchResult result;
     FrameStats median = last;
     median.passes.clear();
     nlohmann::json spread = nlohmann::json::object();
@@ -99,40 +216,163 @@ int runBench(int argc, char** argv) {
     for (auto& p : last.passes)
         for (auto& m : median.passes)
             if (m.name == p.name) m.dispatches = p.dispatches;
-    median.gpuMs = spreadOf(totalMs).median;
+    result.frame = spreadOf(totalMs);
+    median.gpuMs = result.frame.median;
     if (buildOnly) median.primaryRays = median.shadowRays = 0;
     reference::Bvh bvh = readbackBuiltBvh(ctx, session.builder, session.scene.triangleCount);
-    nlohmann::json config = configJson(options, pose);
+    nlohmann::json config = configJson(options, run.pose);
     config["frames"] = frames;
     config["warmup"] = warmup;
     config["build_only"] = buildOnly;
-    nlohmann::json record = statsJson(ctx, scene, config, median, reference::bvhStats(bvh), options.width, options.height);
-    record["frame"]["spread"] = spread;
-    double buildMs = 0.0;
+    config["sweep"] = nlohmann::json::object();
+    for (auto& [name, value] : run.overrides) config["sweep"][name] = value;
+    result.record = statsJson(ctx, scene, config, median, reference::bvhStats(bvh), options.width, options.height);
+    result.record["frame"]["spread"] = spread;
     for (auto& p : median.passes)
         if (p.name.rfind("morton", 0) == 0 || p.name.rfind("sort", 0) == 0 || p.name.rfind("leaves", 0) == 0 ||
             p.name == "hierarchy" || p.name == "bounds")
-            buildMs += p.ms;
-    record["frame"]["build_ms"] = buildMs;
+            result.buildMs += p.ms;
+    result.record["frame"]["build_ms"] = result.buildMs;
+    return result;
+}
+
+// ---- Output ------------------------------------------------------------------------------------
+
+std::string csvField(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
+double mraysPerSecond(const nlohmann::json& record) {
+    const auto& m = record["rays"]["mrays_per_s"];
+    return m.is_number() ? m.get<double>() : 0.0;
+}
+
+/// One row per run: the swept options, the scene, the frame's spread, build time and Mrays/s,
+/// then the median of every pass (empty where a run has no such pass).
+void writeCsv(const std::string& path, const std::vector<Sweep>& sweeps, const std::vector<Run>& runs,
+              const std::vector<BenchResult>& results, const Scene& scene) {
+    std::vector<std::string> passes;
+    for (auto& r : results)
+        for (auto& p : r.record["frame"]["passes"])
+            if (std::find(passes.begin(), passes.end(), p["name"].get<std::string>()) == passes.end())
+                passes.push_back(p["name"]);
+    std::ofstream f(path);
+    // A swept --device is the option as given; the "device" column is the name of the device it picked.
+    for (auto& s : sweeps) f << csvField(s.name == "device" ? "device_option" : s.name) << ",";
+    f << "scene,triangles,device,median_ms,min_ms,max_ms,p25_ms,p75_ms,build_ms,mrays_per_s";
+    for (auto& p : passes) f << "," << csvField(p + "_ms");
+    f << "\n";
+    for (size_t i = 0; i < runs.size(); ++i) {
+        const BenchResult& r = results[i];
+        for (auto& [name, value] : runs[i].overrides) f << csvField(value) << ",";
+        f << csvField(scene.path) << "," << scene.triangles.size() << ","
+          << csvField(r.record["device"]["name"].get<std::string>()) << "," << r.frame.median << "," << r.frame.min
+          << "," << r.frame.max << "," << r.frame.p25 << "," << r.frame.p75 << "," << r.buildMs << ","
+          << mraysPerSecond(r.record);
+        for (auto& name : passes) {
+            f << ",";
+            for (auto& p : r.record["frame"]["passes"])
+                if (p["name"] == name) f << p["ms"].get<double>();
+        }
+        f << "\n";
+    }
+    if (!f) throw Error(path + ": cannot write");
+}
+
+void printRun(const BenchResult& r) {
+    for (auto& p : r.record["frame"]["passes"])
+        std::printf("  %-18s %9.4f ms\n", p["name"].get<std::string>().c_str(), p["ms"].get<double>());
+    std::printf("  %-18s %9.4f ms\n  %-18s %9.4f ms\n", "build", r.buildMs, "frame", r.frame.median);
+}
+
+/// One line per combination: the swept values, then GPU, build and Mrays/s.
+void printSweepTable(const std::vector<Sweep>& sweeps, const std::vector<Run>& runs,
+                     const std::vector<BenchResult>& results) {
+    std::vector<int> widths;
+    for (auto& s : sweeps) {
+        size_t w = s.name.size();
+        for (auto& v : s.values) w = std::max(w, v.size());
+        widths.push_back(int(w));
+    }
+    std::printf(" ");
+    for (size_t k = 0; k < sweeps.size(); ++k) std::printf(" %-*s", widths[k], sweeps[k].name.c_str());
+    std::printf(" %10s %10s %10s\n", "gpu ms", "build ms", "Mrays/s");
+    for (size_t i = 0; i < runs.size(); ++i) {
+        std::printf(" ");
+        for (size_t k = 0; k < sweeps.size(); ++k)
+            std::printf(" %-*s", widths[k], runs[i].overrides[k].second.c_str());
+        std::printf(" %10.4f %10.4f %10.2f\n", results[i].frame.median, results[i].buildMs,
+                    mraysPerSecond(results[i].record));
+    }
+}
+
+} // namespace
+
+int runBench(int argc, char** argv) {
+    auto valueOptions = frameValueOptions();
+    valueOptions.insert({"json", "csv", "frames", "warmup"});
+    auto flags = frameFlags();
+    flags.insert("build-only");
+    std::vector<Sweep> sweeps;
+    std::vector<std::string> argvRest = takeSweeps(argc, argv, sweeps);
+    Args args = argsWith(argvRest, {}, valueOptions, flags);
+    if (args.positional().size() != 1) throw Error("bench: expected one SCENE (a file or soup:N)");
+    parseFrameOptions(args); // the options' own errors first, before those of a combination
+    uint32_t frames = uint32_t(args.getInt("frames", 20, 1, 100000));
+    uint32_t warmup = uint32_t(args.getInt("warmup", 3, 0, 100000));
+    bool buildOnly = args.has("build-only");
+
+    Scene scene = loadAnyScene(args.positional()[0]);
+    // Every combination's options and camera are checked before any GPU work. A failing
+    // combination is blamed on the first swept value that fails on its own, else on all of it.
+    auto prepare = [&](const Overrides& overrides) {
+        Run run{overrides, parseFrameOptions(argsWith(argvRest, overrides, valueOptions, flags)), {}};
+        run.pose = resolveCamera(run.options, scene);
+        return run;
+    };
+    prepare({}); // an error of the options or the camera as they are, before blaming a sweep
+    std::vector<Run> runs;
+    for (const Overrides& overrides : combinations(sweeps)) {
+        try {
+            runs.push_back(prepare(overrides));
+        } catch (const Error& e) {
+            for (auto& one : overrides) {
+                try {
+                    prepare(Overrides{one});
+                } catch (const Error& alone) {
+                    throw Error("option --sweep " + one.first + "=" + one.second + ": " + alone.what());
+                }
+            }
+            throw Error("option --sweep " + describe(overrides) + ": " + e.what());
+        }
+    }
+
+    std::unique_ptr<FrameSession> session;
+    std::vector<BenchResult> results;
+    for (size_t i = 0; i < runs.size(); ++i) {
+        fitSession(session, i ? &runs[i - 1].options : nullptr, runs[i].options, scene);
+        std::string label = "bench";
+        if (!sweeps.empty()) label += " " + std::to_string(i + 1) + "/" + std::to_string(runs.size());
+        results.push_back(benchOne(*session, scene, runs[i], frames, warmup, buildOnly, label));
+    }
+    std::string device = session->ctx.deviceName;
 
     if (auto path = args.get("json")) {
+        nlohmann::json records = nlohmann::json::array();
+        for (auto& r : results) records.push_back(r.record);
         std::ofstream f(*path);
-        if (!(f << nlohmann::json::array({record}).dump(2) << "\n")) throw Error(*path + ": cannot write");
+        if (!(f << records.dump(2) << "\n")) throw Error(*path + ": cannot write");
     }
-    if (auto path = args.get("csv")) {
-        std::ofstream f(*path);
-        f << "scene,triangles,device,pass,median_ms,min_ms,max_ms,p25_ms,p75_ms\n";
-        for (auto& name : order) {
-            Spread s = spreadOf(passMs[name]);
-            f << scene.path << "," << scene.triangles.size() << ",\"" << ctx.deviceName << "\"," << name << ","
-              << s.median << "," << s.min << "," << s.max << "," << s.p25 << "," << s.p75 << "\n";
-        }
-        if (!f) throw Error(*path + ": cannot write");
-    }
+    if (auto path = args.get("csv")) writeCsv(*path, sweeps, runs, results, scene);
     std::printf("%s: %zu triangles on %s, median of %u frames\n", scene.path.c_str(), scene.triangles.size(),
-                ctx.deviceName.c_str(), frames);
-    for (auto& p : median.passes) std::printf("  %-18s %9.4f ms\n", p.name.c_str(), p.ms);
-    std::printf("  %-18s %9.4f ms\n  %-18s %9.4f ms\n", "build", buildMs, "frame", median.gpuMs);
+                device.c_str(), frames);
+    if (sweeps.empty())
+        printRun(results[0]);
+    else
+        printSweepTable(sweeps, runs, results);
     return 0;
 }
 

@@ -1,14 +1,40 @@
 #include "frame_options.h"
+#include <climits>
 #include "engine/core/error.h"
 
 namespace canopy::cli {
 
 std::set<std::string> frameValueOptions() {
-    return {"device", "width", "height", "camera", "eye", "target", "up", "fov", "traversal",
+    return {"device",    "width",         "height",      "camera", "eye",      "target", "up", "fov",
+            "traversal", "treelet-depth", "treelet-min", "batch",  "ray-hash", "zorder",
             "morton-bits", "leaf-bits", "max-leaf-size", "ambient"};
 }
 
 std::set<std::string> frameFlags() { return {"validate"}; }
+
+const char* traversalName(Traversal t) { return t == Traversal::Treelet ? "treelet" : "stack"; }
+
+static Traversal parseTraversal(const Args& a) {
+    std::string name = a.getOr("traversal", traversalName(kDefaultTraversal));
+    if (name == "stack") return Traversal::Stack;
+    if (name == "treelet") return Traversal::Treelet;
+    throw Error("option --traversal: '" + name + "' is not stack or treelet");
+}
+
+// The tunables of renderFrame; their defaults are FrameSettings' and TreeletSettings'.
+static FrameSettings parseFrameSettings(const Args& a) {
+    FrameSettings s;
+    s.traversal = parseTraversal(a);
+    s.treelet.depth = uint32_t(a.getInt("treelet-depth", int(s.treelet.depth), 1, kMaxTreeletDepth));
+    s.treelet.minNodes = uint32_t(a.getInt("treelet-min", int(s.treelet.minNodes), 0, INT_MAX));
+    if (a.has("batch")) s.treelet.batch = uint32_t(a.getInt("batch", 1, 1, INT_MAX)); // absent: 0, all rays
+    s.treelet.rayHash = a.getOnOff("ray-hash", s.treelet.rayHash);
+    s.zorder = a.getOnOff("zorder", s.zorder);
+    s.ambient = float(a.getDouble("ambient", s.ambient));
+    if (s.ambient < 0.0f || s.ambient > 1.0f) throw Error("option --ambient: " + *a.get("ambient") + " is not in [0, 1]");
+    s.stats = a.has("stats");
+    return s;
+}
 
 FrameOptions parseFrameOptions(const Args& a) {
     FrameOptions o;
@@ -26,17 +52,12 @@ FrameOptions parseFrameOptions(const Args& a) {
     }
     if (o.camera && (o.eye || o.target || o.up))
         throw Error("option --camera: cannot be combined with --eye/--target/--up");
-    o.traversal = a.getOr("traversal", "stack");
-    if (o.traversal == "treelet")
-        throw Error("option --traversal: 'treelet' is not built yet; this version has 'stack'");
-    if (o.traversal != "stack") throw Error("option --traversal: '" + o.traversal + "' is not stack or treelet");
     int bits = a.getInt("morton-bits", 30, 0, 64);
     if (bits != 30 && bits != 63) throw Error("option --morton-bits: " + std::to_string(bits) + " is not 30 or 63");
     o.lbvh.mortonBits = uint32_t(bits);
     o.lbvh.leafBits = uint32_t(a.getInt("leaf-bits", bits, 1, bits));
     o.lbvh.maxLeafSize = uint32_t(a.getInt("max-leaf-size", 4, 1, 64));
-    o.ambient = float(a.getDouble("ambient", 0.05));
-    if (o.ambient < 0.0f || o.ambient > 1.0f) throw Error("option --ambient: not in [0, 1]");
+    o.settings = parseFrameSettings(a);
     return o;
 }
 
@@ -72,13 +93,19 @@ nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
             {"width", o.width},
             {"height", o.height},
             {"camera", {{"eye", v3(pose.eye)}, {"target", v3(pose.target)}, {"up", v3(pose.up)}, {"fov", pose.fovDegrees}}},
-            {"traversal", o.traversal},
+            {"traversal", traversalName(o.settings.traversal)},
+            {"treelet_depth", o.settings.treelet.depth},
+            {"treelet_min", o.settings.treelet.minNodes},
+            {"batch", o.settings.treelet.batch},
+            {"ray_hash", o.settings.treelet.rayHash},
+            {"zorder", o.settings.zorder},
+            {"stats", o.settings.stats},
             {"morton_bits", o.lbvh.mortonBits},
             {"leaf_bits", o.lbvh.leafBits},
             {"max_leaf_size", o.lbvh.maxLeafSize},
             {"spp", 1},
             {"depth", 1},
-            {"ambient", o.ambient},
+            {"ambient", o.settings.ambient},
             {"bvh_build", "gpu"}};
 }
 

@@ -1,4 +1,4 @@
-// Options shared by every subcommand that renders (render now; view, record and bench later):
+// Options shared by every subcommand that renders (render and bench now; view and record later):
 // device, size, camera, tunables. Parsed once, validated with errors that name the option.
 #pragma once
 #include <optional>
@@ -7,10 +7,17 @@
 #include <nlohmann/json.hpp>
 #include "args.h"
 #include "engine/frame/camera.h"
+#include "engine/frame/frame.h"
 #include "engine/reference/cpu_lbvh.h"
 #include "engine/scene/scene.h"
 
 namespace canopy::cli {
+
+/// The traversal without --traversal. Stack until the treelet traversal passes its tests; this is
+/// the one place to flip it.
+inline constexpr Traversal kDefaultTraversal = Traversal::Stack;
+/// --treelet-depth's upper bound here; the engine checks the device's shared memory again.
+inline constexpr int kMaxTreeletDepth = 8;
 
 struct FrameOptions {
     std::string device = "auto";
@@ -19,14 +26,18 @@ struct FrameOptions {
     std::optional<int> camera;                        ///< --camera N
     std::optional<glm::vec3> eye, target, up;
     std::optional<double> fov;
-    std::string traversal = "stack";
-    reference::LbvhOptions lbvh;
-    float ambient = 0.05f;
+    reference::LbvhOptions lbvh;                      ///< --morton-bits, --leaf-bits, --max-leaf-size
+    FrameSettings settings;                           ///< what renderFrame takes: --traversal, --treelet-*,
+                                                      ///< --batch, --ray-hash, --zorder, --ambient, --stats
 };
 
+/// The value options every rendering subcommand takes (long names, without "--").
 std::set<std::string> frameValueOptions();
 std::set<std::string> frameFlags();
+/// Every frame option of `args`; settings.stats is on where the subcommand was given --stats.
 FrameOptions parseFrameOptions(const Args& args);
+
+const char* traversalName(Traversal t);
 
 /// The camera of a frame: --camera N, else --eye/--target (missing parts from the default),
 /// else the scene's first perspective camera, else the framing that shows the whole scene.

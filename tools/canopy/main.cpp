@@ -10,7 +10,8 @@ static const char* kUsage =
     "usage: canopy <command> [args]\n"
     "  render  SCENE -o OUT.png [options]   one frame, headless\n"
     "  info    SCENE                        what the scene holds, or what is wrong\n"
-    "  bench   SCENE|soup:N [--frames N] [--warmup N] [--json F] [--csv F] [--build-only] [options]\n"
+    "  bench   SCENE|soup:N [--frames N] [--warmup N] [--json F] [--csv F] [--build-only]\n"
+    "          [--sweep NAME=v1,v2,...]... [options]   every combination of the swept options, one run each\n"
     "  compare A.png B.png [--json] [--diff OUT.png] [--tolerance RMSE] [--threshold T]\n"
     "see README.md for every option\n";
 
