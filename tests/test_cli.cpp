@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
 #include <nlohmann/json.hpp>
 #include "support/test_support.h"
 
@@ -114,10 +118,12 @@ TEST(Cli, BenchWritesJsonAndCsvWithMediansAndSpread) {
     std::ifstream csv(dir + "/b.csv");
     std::string header;
     std::getline(csv, header);
-    EXPECT_EQ(header, "scene,triangles,device,pass,median_ms,min_ms,max_ms,p25_ms,p75_ms");
+    std::string columns = "scene,triangles,device,median_ms,min_ms,max_ms,p25_ms,p75_ms,build_ms,mrays_per_s";
+    EXPECT_EQ(header.rfind(columns, 0), 0u) << header;
+    for (auto& name : names) EXPECT_NE(header.find("," + name + "_ms"), std::string::npos) << name;
     size_t rows = 0;
     for (std::string line; std::getline(csv, line);) rows++;
-    EXPECT_EQ(rows, names.size());
+    EXPECT_EQ(rows, 1u) << "one row per run";
 }
 
 TEST(Cli, BenchBuildOnlyOnAGeneratedSoup) {
@@ -133,6 +139,154 @@ TEST(Cli, BenchBuildOnlyOnAGeneratedSoup) {
     CommandResult bad = runCanopy("bench soup:abc --device lavapipe");
     EXPECT_EQ(bad.exitCode, 1);
     EXPECT_NE(bad.err.find("soup:abc"), std::string::npos);
+}
+
+} // namespace
+
+namespace {
+
+std::vector<std::string> csvLines(const std::string& path) {
+    std::ifstream f(path);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(f, line);) lines.push_back(line);
+    return lines;
+}
+
+nlohmann::json readJson(const std::string& path) {
+    std::ifstream f(path);
+    return nlohmann::json::parse(f);
+}
+
+TEST(Cli, TunableErrorsNameTheOptionAndTheValue) {
+    std::string out = tempDir("cli-tunable-errors") + "/x.png";
+    std::string render = "render " + cornell() + " -o " + out;
+    for (auto [args, option, value] : std::vector<std::tuple<std::string, std::string, std::string>>{
+             {"--treelet-depth 0", "--treelet-depth", "0"},
+             {"--treelet-depth 9", "--treelet-depth", "9"},
+             {"--treelet-depth x", "--treelet-depth", "x"},
+             {"--treelet-min -1", "--treelet-min", "-1"},
+             {"--batch 0", "--batch", "0"},
+             {"--batch abc", "--batch", "abc"},
+             {"--ray-hash maybe", "--ray-hash", "maybe"},
+             {"--zorder maybe", "--zorder", "maybe"},
+             {"--traversal bogus", "--traversal", "bogus"},
+             {"--ambient 2", "--ambient", "2"}}) {
+        expectOneLineError(render + " " + args, option);
+        expectOneLineError(render + " " + args, value);
+        expectOneLineError("bench soup:64 --device lavapipe " + args, option);
+    }
+    EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, TunablesReachTheConfig) {
+    std::string dir = tempDir("cli-tunables");
+    const std::string tunables =
+        " --traversal treelet --treelet-depth 3 --treelet-min 0 --batch 1000 --ray-hash on --zorder off";
+    CommandResult r = runCanopy("render " + cornell() + " -o " + dir + "/t.png --width 16 --height 16 --validate" +
+                                tunables + " --stats " + dir + "/t.json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    CommandResult b = runCanopy("bench " + cornell() + " --device lavapipe --validate --width 16 --height 16" +
+                                " --frames 1 --warmup 0" + tunables + " --json " + dir + "/b.json");
+    ASSERT_EQ(b.exitCode, 0) << b.err;
+    nlohmann::json render = readJson(dir + "/t.json")["config"], bench = readJson(dir + "/b.json")[0]["config"];
+    for (const nlohmann::json& c : {render, bench}) {
+        EXPECT_EQ(c["traversal"], "treelet");
+        EXPECT_EQ(c["treelet_depth"], 3);
+        EXPECT_EQ(c["treelet_min"], 0);
+        EXPECT_EQ(c["batch"], 1000);
+        EXPECT_EQ(c["ray_hash"], true);
+        EXPECT_EQ(c["zorder"], false);
+    }
+    EXPECT_EQ(render["stats"], true) << "--stats compiles in the traversal counters";
+    EXPECT_EQ(bench["stats"], false);
+
+    // The defaults, written out.
+    CommandResult d = runCanopy("render " + cornell() + " -o " + dir + "/d.png --width 8 --height 8 --stats " + dir +
+                                "/d.json");
+    ASSERT_EQ(d.exitCode, 0) << d.err;
+    nlohmann::json c = readJson(dir + "/d.json")["config"];
+    EXPECT_EQ(c["traversal"], "stack");
+    EXPECT_EQ(c["treelet_depth"], 4);
+    EXPECT_EQ(c["treelet_min"], 8);
+    EXPECT_EQ(c["batch"], 0) << "0: all rays at once";
+    EXPECT_EQ(c["ray_hash"], false);
+    EXPECT_EQ(c["zorder"], true);
+}
+
+TEST(Cli, BenchSweepRunsEveryCombination) {
+    std::string dir = tempDir("cli-sweep");
+    CommandResult r = runCanopy("bench soup:64 --device lavapipe --validate --width 16 --height 16 --frames 1 --warmup 0" +
+                                std::string(" --sweep treelet-depth=1,2 --sweep zorder=on,off") + " --json " + dir +
+                                "/s.json --csv " + dir + "/s.csv");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json j = readJson(dir + "/s.json");
+    ASSERT_TRUE(j.is_array());
+    ASSERT_EQ(j.size(), 4u);
+    const std::vector<std::pair<int, bool>> expected = {{1, true}, {1, false}, {2, true}, {2, false}};
+    for (size_t i = 0; i < 4; ++i) {
+        EXPECT_EQ(j[i]["config"]["treelet_depth"], expected[i].first) << i;
+        EXPECT_EQ(j[i]["config"]["zorder"], expected[i].second) << i;
+        EXPECT_EQ(j[i]["config"]["sweep"]["treelet-depth"], std::to_string(expected[i].first)) << i;
+        EXPECT_EQ(j[i]["rays"]["primary"], 16 * 16);
+    }
+    std::vector<std::string> csv = csvLines(dir + "/s.csv");
+    ASSERT_EQ(csv.size(), 5u) << "a header and one row per combination";
+    EXPECT_EQ(csv[0].rfind("treelet-depth,zorder,scene,triangles,device,median_ms", 0), 0u) << csv[0];
+    EXPECT_EQ(csv[1].rfind("1,on,soup:64,64,", 0), 0u) << csv[1];
+    EXPECT_EQ(csv[2].rfind("1,off,", 0), 0u) << csv[2];
+    EXPECT_EQ(csv[3].rfind("2,on,", 0), 0u) << csv[3];
+    EXPECT_EQ(csv[4].rfind("2,off,", 0), 0u) << csv[4];
+    EXPECT_EQ(lineCount(r.out), 6) << "a title, a header and one line per combination:\n" << r.out;
+}
+
+TEST(Cli, BenchSweepRebuildsTheTreeAndTheTargets) {
+    std::string dir = tempDir("cli-sweep-rebuild");
+    CommandResult r = runCanopy("bench " + cornell() + " --device lavapipe --validate --frames 1 --warmup 0" +
+                                " --sweep morton-bits=30,63 --sweep width=8,16 --height 8 --json " + dir + "/s.json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json j = readJson(dir + "/s.json");
+    ASSERT_EQ(j.size(), 4u);
+    for (size_t i = 0; i < 4; ++i) {
+        int bits = i < 2 ? 30 : 63, width = i % 2 ? 16 : 8;
+        EXPECT_EQ(j[i]["config"]["morton_bits"], bits) << i;
+        EXPECT_EQ(j[i]["config"]["leaf_bits"], bits) << i;
+        EXPECT_EQ(j[i]["frame"]["width"], width) << i;
+        EXPECT_EQ(j[i]["rays"]["primary"], width * 8) << i;
+        EXPECT_EQ(j[i]["bvh"]["leaves"], 30) << i;
+    }
+    CommandResult b = runCanopy("bench soup:500 --device lavapipe --validate --build-only --frames 1 --warmup 0" +
+                                std::string(" --sweep max-leaf-size=1,8 --sweep leaf-bits=6 --json ") + dir + "/b.json");
+    ASSERT_EQ(b.exitCode, 0) << b.err;
+    nlohmann::json jb = readJson(dir + "/b.json");
+    ASSERT_EQ(jb.size(), 2u);
+    EXPECT_EQ(jb[0]["config"]["max_leaf_size"], 1);
+    EXPECT_EQ(jb[1]["config"]["max_leaf_size"], 8);
+    EXPECT_EQ(jb[0]["bvh"]["leaves"], 500) << "leaves of one triangle";
+    EXPECT_LT(jb[1]["bvh"]["leaves"].get<int>(), 500) << "6 leaf bits group triangles into leaves of up to 8";
+    for (auto& rec : jb) {
+        EXPECT_EQ(rec["config"]["build_only"], true);
+        EXPECT_EQ(rec["rays"]["primary"], 0);
+    }
+}
+
+TEST(Cli, BenchSweepErrorsNameTheSweep) {
+    std::string dir = tempDir("cli-sweep-errors");
+    std::string bench = "bench soup:64 --device lavapipe --width 8 --height 8 --frames 1 --warmup 0 --json " + dir +
+                        "/never.json ";
+    expectOneLineError(bench + "--sweep bogus=1", "--sweep");
+    expectOneLineError(bench + "--sweep bogus=1", "bogus");
+    expectOneLineError(bench + "--sweep treelet-depth=", "--sweep");
+    expectOneLineError(bench + "--sweep treelet-depth=", "treelet-depth=");
+    expectOneLineError(bench + "--sweep treelet-depth=1,,2", "treelet-depth=1,,2");
+    expectOneLineError(bench + "--sweep treelet-depth", "--sweep");
+    expectOneLineError(bench + "--sweep zorder=on --sweep treelet-depth=2,9", "treelet-depth=9");
+    expectOneLineError(bench + "--sweep zorder=on --sweep treelet-depth=2,9", "--treelet-depth");
+    expectOneLineError(bench + "--sweep batch=abc", "batch=abc");
+    expectOneLineError(bench + "--sweep width=8 --sweep width=16", "width");
+    expectOneLineError(bench + "--sweep eye=1,2,3", "eye");
+    expectOneLineError(bench + "--sweep frames=1,2", "frames");
+    expectOneLineError(bench + "--sweep", "--sweep");
+    EXPECT_FALSE(fs::exists(dir + "/never.json")) << "errors come before any run";
 }
 
 } // namespace
