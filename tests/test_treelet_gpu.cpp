@@ -1,7 +1,10 @@
 // The GPU treelet traversal (queues + traverse_treelet rounds) against the double-precision
-// oracle and the stack traversal, on lavapipe with the validation layer on.
+// oracle and against the stack traversal, on lavapipe with the validation layer on: every ray
+// kind, treelet depths 1 to 8, several minimum sizes, batches smaller than the ray count, and
+// shadow any-hit against brute force.
 #include <gtest/gtest.h>
 #include "engine/frame/frame.h"
+#include "engine/scene/hard_cases.h"
 #include "support/built_scene.h"
 #include "support/ray_sets.h"
 #include "support/test_support.h"
@@ -11,26 +14,143 @@ using namespace canopy::test;
 
 namespace {
 
-TEST(TreeletGpu, SmokeBox) {
+struct SceneCase {
+    const char* name;
+    std::string path() const {
+        std::string n = name;
+        return n == "cornell_box" ? sourcePath("assets/cornell_box.gltf") : scenePath(n);
+    }
+};
+
+/// Same triangle and the same t as the stack traversal (both run the same triangle test), except
+/// where two triangles are hit at exactly the same t and the traversal order picks one.
+uint32_t differencesFromStack(const std::vector<gpu::Hit>& stack, const std::vector<gpu::Hit>& treelet, std::string& first) {
+    uint32_t diff = 0;
+    for (size_t i = 0; i < stack.size(); ++i) {
+        bool same = stack[i].prim == treelet[i].prim ? stack[i].t == treelet[i].t
+                                                     : stack[i].t == treelet[i].t && stack[i].prim != gpu::kInvalid &&
+                                                           treelet[i].prim != gpu::kInvalid;
+        if (!same && diff++ == 0)
+            first = "ray " + std::to_string(i) + ": stack prim " + std::to_string(stack[i].prim) + " t " +
+                    std::to_string(stack[i].t) + ", treelet prim " + std::to_string(treelet[i].prim) + " t " +
+                    std::to_string(treelet[i].t);
+    }
+    return diff;
+}
+
+struct Config {
+    uint32_t depth, minNodes;
+};
+// Depths 1..8, minimum sizes 0 (no merging) to 64.
+const Config kConfigs[] = {{1, 16}, {2, 0}, {3, 8}, {4, 1}, {5, 32}, {6, 8}, {7, 64}, {8, 0}};
+
+class TreeletTraversal : public ::testing::TestWithParam<SceneCase> {};
+
+TEST_P(TreeletTraversal, MatchesTheOracleAndTheStackTraversal) {
+    Scene scene = loadScene(GetParam().path());
+    auto gpu = buildOnGpu(scene);
+    const uint32_t perConfig = 12500; // x 8 configurations = 10^5 rays of each kind
+    const uint32_t batch = 5000;      // smaller than the ray count: three batches per trace
+    uint32_t seed = 1, totalHits = 0, totalRays = 0, totalTies = 0;
+    for (const Config& c : kConfigs) {
+        gpu->tracer.reset();
+        std::vector<std::vector<gpu::Ray>> sets;
+        std::vector<std::vector<gpu::Hit>> stackHits;
+        for (RayKind kind : {RayKind::Eye, RayKind::Random, RayKind::Inside, RayKind::AxisParallel}) {
+            sets.push_back(makeRays(scene, kind, perConfig, seed++));
+            stackHits.push_back(gpu->trace(sets.back(), false));
+        }
+        gpu->useTreelets(TreeletSettings{c.depth, c.minNodes, batch, c.depth % 2 == 0}, batch);
+        for (size_t k = 0; k < sets.size(); ++k) {
+            std::vector<gpu::Hit> hits = gpu->trace(sets[k], false);
+            HitComparison o = compareWithOracle(scene, sets[k], hits, true);
+            EXPECT_EQ(o.mismatches, 0u) << "depth " << c.depth << " min " << c.minNodes << " kind " << k << ": " << o.firstMismatch;
+            std::string first;
+            EXPECT_EQ(differencesFromStack(stackHits[k], hits, first), 0u)
+                << "depth " << c.depth << " min " << c.minNodes << " kind " << k << ": " << first;
+            totalHits += o.hits;
+            totalRays += o.rays;
+            totalTies += o.ties;
+        }
+        // Shadow rays: finite segments; any-hit must agree with brute force on blocked or clear.
+        std::vector<gpu::Ray> segments = makeRays(scene, RayKind::Random, perConfig / 4, seed++);
+        float diag = glm::length(scene.boundsMax - scene.boundsMin);
+        for (size_t i = 0; i < segments.size(); ++i) segments[i].tmax = diag * (0.05f + 0.5f * float(i % 7) / 7.0f);
+        HitComparison s = compareWithOracle(scene, segments, gpu->trace(segments, true), false);
+        EXPECT_EQ(s.mismatches, 0u) << "depth " << c.depth << " shadow: " << s.firstMismatch;
+        EXPECT_GT(s.hits, 0u);
+    }
+    EXPECT_GT(totalHits, totalRays / 10) << "too few rays hit anything";
+    EXPECT_LT(totalTies, totalRays / 100) << "more than 1% of rays excused as ties";
+    gpu.reset();
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, TreeletTraversal,
+                         ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"Duck"}, SceneCase{"StanfordBunny"}),
+                         [](const auto& param) { return std::string(param.param.name); });
+
+TEST(TreeletTraversal, EmptyAndOneTriangleScenes) {
+    Scene empty;
+    auto e = buildOnGpu(empty);
+    e->useTreelets(TreeletSettings{}, 64);
+    std::vector<gpu::Ray> rays(100, gpu::Ray{glm::vec3(0.0f), 0.0f, glm::vec3(0.0f, 0.0f, 1.0f), 1e30f});
+    for (auto& h : e->trace(rays, false)) EXPECT_EQ(h.prim, gpu::kInvalid);
+    e.reset();
+
+    Scene one;
+    gpu::Triangle t{};
+    t.v0 = {-1, -1, 5};
+    t.v1 = {1, -1, 5};
+    t.v2 = {0, 1, 5};
+    one.triangles = {t};
+    one.boundsMin = {-1, -1, 5};
+    one.boundsMax = {1, 1, 5};
+    auto g = buildOnGpu(one);
+    g->useTreelets(TreeletSettings{}, 64);
+    std::vector<gpu::Ray> q = {{glm::vec3(0, 0, 0), 0.0f, glm::vec3(0, 0, 1), 1e30f},
+                               {glm::vec3(0, 0, 0), 0.0f, glm::vec3(0, 0, -1), 1e30f},
+                               {glm::vec3(0, 0, 0), 0.0f, glm::vec3(0, 0, 1), 4.0f},
+                               {glm::vec3(0, 0, 0), 2.0f, glm::vec3(0, 0, 1), 1.0f}}; // tmax < tmin: inactive
+    auto hits = g->trace(q, false);
+    EXPECT_EQ(hits[0].prim, 0u);
+    EXPECT_NEAR(hits[0].t, 5.0f, 1e-6f);
+    EXPECT_EQ(hits[1].prim, gpu::kInvalid);
+    EXPECT_EQ(hits[2].prim, gpu::kInvalid) << "tmax 4 ends before the triangle at 5";
+    EXPECT_EQ(hits[3].prim, gpu::kInvalid);
+    EXPECT_TRUE(g->trace(q, true)[0].prim == 0u);
+    g.reset();
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(TreeletTraversal, HardCasesMatchTheStackTraversal) {
+    // Many triangles sharing one centroid (one deep chain of equal codes) and a huge ground plane
+    // with a tiny object: the trees whose treelets are the least regular.
+    for (Scene scene : {hard::sharedCentroid(20000, glm::vec3(0.3f, 0.2f, 0.1f), 7), hard::groundPlaneWithTinyObject(1e4f, 1e-2f)}) {
+        auto gpu = buildOnGpu(scene);
+        std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Random, 5000, 3);
+        std::vector<gpu::Hit> stack = gpu->trace(rays, false);
+        gpu->useTreelets(TreeletSettings{4, 8, 2000, false}, 2000);
+        std::string first;
+        EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << first;
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(TreeletTraversal, StatsCountWarpOccupancyAndRounds) {
     Scene scene = loadScene(scenePath("Duck"));
     auto gpu = buildOnGpu(scene);
-    std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Eye, 4000, 1);
-    std::vector<gpu::Hit> stack = gpu->trace(rays, false);
-    gpu->useTreelets(TreeletSettings{3, 4, 1000, false}, 1000);
+    gpu->useTreelets(TreeletSettings{4, 8, 0, false}, 4096, true);
+    std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Eye, 4096, 5);
     FrameStats stats;
-    std::vector<gpu::Hit> tree = gpu->trace(rays, false, &stats);
-    uint32_t diff = 0, hits = 0;
-    for (size_t i = 0; i < rays.size(); ++i) {
-        if (stack[i].prim != gpu::kInvalid) ++hits;
-        if (stack[i].prim != tree[i].prim || stack[i].t != tree[i].t) {
-            if (diff < 5) ADD_FAILURE() << "ray " << i << ": stack " << stack[i].prim << " t " << stack[i].t << ", treelet " << tree[i].prim << " t " << tree[i].t;
-            ++diff;
-        }
-    }
-    EXPECT_EQ(diff, 0u);
-    EXPECT_GT(hits, 100u);
-    std::printf("treelets %zu rounds %u\n", gpu->layout.treelets.size(), stats.queueRounds);
-    gpu.reset();
+    std::vector<gpu::Hit> hits = gpu->trace(rays, false, &stats);
+    const gpu::TraversalCounters& c = stats.counters;
+    EXPECT_GT(stats.queueRounds, 1u);
+    EXPECT_LE(stats.queueRounds, gpu->tracer->roundCap);
+    EXPECT_GT(c.leafVisits, 0u);
+    EXPECT_GE(c.leafSlots, c.leafVisits) << "occupancy above 1";
+    EXPECT_GE(c.treeletVisits, uint32_t(rays.size() / 2));
+    EXPECT_GT(c.nodeVisits, c.treeletVisits / 2);
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 

@@ -141,8 +141,17 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
             bool edgeTie = grown.prim != shrunk.prim;
             bool depthTie = false;
             if (g.prim != gpu::kInvalid && ref.prim != gpu::kInvalid && g.prim < scene.triangles.size()) {
+                // The GPU's float test decides edges to within float rounding of the coordinates,
+                // which in barycentric terms of a small triangle far from the origin is more than
+                // `margin`: grow the GPU's triangle by that much too.
+                const gpu::Triangle& gt = scene.triangles[g.prim];
+                double extent = std::max({glm::length(gt.v1 - gt.v0), glm::length(gt.v2 - gt.v1), glm::length(gt.v0 - gt.v2)});
+                double coord = 0.0;
+                for (glm::vec3 p : {gt.v0, gt.v1, gt.v2, rays[i].origin})
+                    coord = std::max({coord, double(std::abs(p.x)), double(std::abs(p.y)), double(std::abs(p.z))});
+                double floatMargin = extent > 0.0 ? 32.0 * 1.1920929e-7 * coord / extent : margin;
                 RefHit alt;
-                if (intersectTriangle(scene.triangles[g.prim], rays[i], margin, alt))
+                if (intersectTriangle(gt, rays[i], std::max(margin, floatMargin), alt))
                     depthTie = std::abs(alt.t - ref.t) <= tTolerance(rays[i], scene.triangles[ref.prim], ref.t, relTol) &&
                                std::abs(double(g.t) - alt.t) <= tTolerance(rays[i], scene.triangles[g.prim], alt.t, relTol);
             }
