@@ -335,7 +335,8 @@ TEST(TreeletEmulation, SixtyFourLevelTrailAndExactRounds) {
         uint32_t treelets, rounds;
     };
     // Depth N, nothing merged: 64/N treelets in a chain; the first ray goes down through all of
-    // them and back up: 2 * 64/N - 1 rounds. Everything merged: one treelet, one round.
+    // them and back up: 2 * 64/N - 1 rounds, the most any layout of that many treelets can take.
+    // Everything merged: one treelet, one round.
     for (const Case& c : {Case{{1, 0, 32768}, 64, 127}, Case{{4, 0, 32768}, 16, 31}, Case{{8, 0, 32768}, 8, 15},
                           Case{{8, 64, 32768}, 1, 1}}) {
         const TreeletLayout layout = buildTreelets(bvh, c.options);
@@ -407,8 +408,11 @@ void expectTreeletsMatchOracle(const std::string& name, const Scene& scene, uint
             const TreeletOptions options{c.depth, c.minNodes, 32768};
             const TreeletLayout layout = buildTreelets(bvh, options);
             ASSERT_EQ(validateTreelets(layout, bvh, options), "");
-            const auto closest = ref::traceTreeletsCpu(layout, bvh.primIndices, scene.triangles, rays, false, kRoundCap);
-            const auto any = ref::traceTreeletsCpu(layout, bvh.primIndices, scene.triangles, rays, true, kRoundCap);
+            // A ray enters each treelet once from above and once more from each child treelet:
+            // at most 2 T - 1 visits (the cap throws beyond it).
+            const uint32_t cap = 2 * uint32_t(layout.treelets.size()) - 1;
+            const auto closest = ref::traceTreeletsCpu(layout, bvh.primIndices, scene.triangles, rays, false, cap);
+            const auto any = ref::traceTreeletsCpu(layout, bvh.primIndices, scene.triangles, rays, true, cap);
             const std::string what = name + " " + kindNames[k] + " depth " + std::to_string(c.depth) + " min " +
                                      std::to_string(c.minNodes);
             std::printf("[treelets] %-28s %-6s depth %u min %2u: %6zu treelets, %5u rounds, %6.2f treelet visits, "
