@@ -4,6 +4,7 @@
 #include "core/scope_exit.h"
 #include "shaders/shared/lbvh_args.h"
 #include "treelet_tracer.h"
+#include "zorder.h"
 
 namespace canopy {
 
@@ -70,11 +71,15 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
     t.shadowContribution = createBuffer(ctx, shadows * sizeof(glm::vec3), "shadow contributions");
     t.image = createBuffer(ctx, pixels * sizeof(uint32_t), "image");
     t.counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "frame counters");
+    t.pixelOfRayHost = zorderPixels(width, height);
+    t.pixelOfRay = createBuffer(ctx, pixels * sizeof(uint32_t), "pixel of eye ray (z-order)");
+    uploadVector(ctx, t.pixelOfRay, t.pixelOfRayHost);
     return t;
 }
 
 void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
-    for (GpuBuffer* b : {&t.rays, &t.hits, &t.shadowRays, &t.shadowHits, &t.shadowContribution, &t.image, &t.counters})
+    for (GpuBuffer* b : {&t.rays, &t.hits, &t.shadowRays, &t.shadowHits, &t.shadowContribution, &t.image, &t.counters,
+                         &t.pixelOfRay})
         destroyBuffer(ctx, *b);
     t = FrameTargets{};
 }
@@ -137,6 +142,8 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     gpu::RaygenArgs raygen{};
     raygen.camera = camera;
     raygen.rays = t.rays.address;
+    raygen.pixelOfRay = settings.zorder ? t.pixelOfRay.address : 0;
+    t.zorder = settings.zorder;
     recordRaygen(ctx, cmd, r.timer, r.programs, raygen);
 
     FrameStats stats;
@@ -175,6 +182,7 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     resolve.shadowHits = t.shadowHits.address;
     resolve.shadowContribution = t.shadowContribution.address;
     resolve.image = t.image.address;
+    resolve.pixelOfRay = raygen.pixelOfRay;
     resolve.pixelCount = pixels;
     resolve.lightCount = s.lightCount;
     resolve.ambient = settings.ambient;
@@ -201,12 +209,22 @@ Image8 readFrameImage(const VulkanContext& ctx, const FrameTargets& t) {
     return img;
 }
 
+/// Ray order to row-major pixel order: ray i's entry goes to pixel pixelOfRay[i].
+template <class T>
+static std::vector<T> readPerPixel(const VulkanContext& ctx, const FrameTargets& t, const GpuBuffer& perRay) {
+    std::vector<T> rays = readbackVector<T>(ctx, perRay, size_t(t.width) * t.height);
+    if (!t.zorder) return rays;
+    std::vector<T> pixels(rays.size());
+    for (size_t i = 0; i < rays.size(); ++i) pixels[t.pixelOfRayHost[i]] = rays[i];
+    return pixels;
+}
+
 std::vector<gpu::Hit> readPrimaryHits(const VulkanContext& ctx, const FrameTargets& t) {
-    return readbackVector<gpu::Hit>(ctx, t.hits, size_t(t.width) * t.height);
+    return readPerPixel<gpu::Hit>(ctx, t, t.hits);
 }
 
 std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTargets& t) {
-    return readbackVector<gpu::Ray>(ctx, t.rays, size_t(t.width) * t.height);
+    return readPerPixel<gpu::Ray>(ctx, t, t.rays);
 }
 
 std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh,

@@ -44,10 +44,15 @@ UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh);
 void destroyUploadedBvh(const VulkanContext& ctx, UploadedBvh& bvh);
 BvhView viewOf(const UploadedBvh& bvh);
 
-/// Per-resolution buffers, sized once per (width, height, light count).
+/// Per-resolution buffers, sized once per (width, height, light count). Eye rays, their hits and
+/// their shadow rays are stored per ray; the image per pixel (row-major). With FrameSettings::zorder
+/// ray i goes through pixel pixelOfRay[i] (engine/frame/zorder.h), else through pixel i.
 struct FrameTargets {
     uint32_t width = 0, height = 0, lightCount = 0;
     GpuBuffer rays, hits, shadowRays, shadowHits, shadowContribution, image, counters;
+    GpuBuffer pixelOfRay;                  ///< uint32 per ray: zorderPixels(width, height)
+    std::vector<uint32_t> pixelOfRayHost;  ///< the same table on the host (readPrimaryHits/Rays)
+    bool zorder = false;                   ///< set by renderFrame: the last frame's rays are in Z-order
 };
 
 FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32_t height, uint32_t lightCount);
@@ -96,6 +101,8 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& renderer, const GpuSc
                        const std::function<void(VkCommandBuffer)>& build = {});
 
 Image8 readFrameImage(const VulkanContext& ctx, const FrameTargets& targets);
+/// The last frame's eye hits and rays in row-major pixel order (un-permuted from ray order when the
+/// frame ran in Z-order); read targets.hits / targets.rays directly for the ray order.
 std::vector<gpu::Hit> readPrimaryHits(const VulkanContext& ctx, const FrameTargets& targets);
 std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTargets& targets);
 

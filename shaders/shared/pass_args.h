@@ -28,6 +28,7 @@ struct FrameCounters {
 struct RaygenArgs {               // raygen: one eye ray per pixel, pixel centre
     CameraGpu camera;
     CANOPY_REF(RayBuffer) rays;
+    CANOPY_REF(UintBuffer) pixelOfRay;   // Z-order: row-major pixel of ray i; 0 (null): ray i is pixel i
 };
 
 struct TraverseArgs {             // traverse_stack: closest hit or any hit per ray
@@ -64,7 +65,8 @@ struct ResolveArgs {              // resolve: sum lit contributions, sky on a mi
     CANOPY_REF(MaterialBuffer) materials;
     CANOPY_REF(HitBuffer) shadowHits;
     CANOPY_REF(Vec3Buffer) shadowContribution;
-    CANOPY_REF(UintBuffer) image;
+    CANOPY_REF(UintBuffer) image;        // row-major pixels
+    CANOPY_REF(UintBuffer) pixelOfRay;   // raygen's table (0: ray i is pixel i); rays, hits, shadows per ray
     uint pixelCount;
     uint lightCount;
     float ambient;                // fraction of the albedo that stands for indirect light
@@ -73,10 +75,10 @@ struct ResolveArgs {              // resolve: sum lit contributions, sky on a mi
 
 #ifdef __cplusplus
 static_assert(sizeof(FrameCounters) == 32, "FrameCounters layout");
-static_assert(sizeof(RaygenArgs) == 72, "RaygenArgs layout");
+static_assert(sizeof(RaygenArgs) == 80, "RaygenArgs layout");
 static_assert(sizeof(TraverseArgs) == 72, "TraverseArgs layout");
 static_assert(sizeof(ShadeArgs) == 80, "ShadeArgs layout");
-static_assert(sizeof(ResolveArgs) == 72, "ResolveArgs layout");
+static_assert(sizeof(ResolveArgs) == 80, "ResolveArgs layout");
 } // namespace canopy::gpu
 #endif
 #endif
