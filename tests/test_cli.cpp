@@ -109,12 +109,16 @@ TEST(Cli, BenchWritesJsonAndCsvWithMediansAndSpread) {
     EXPECT_EQ(rec["bvh"]["leaves"], 30) << "one leaf per triangle of the Cornell box at 30-bit codes";
     std::vector<std::string> names;
     for (auto& p : rec["frame"]["passes"]) names.push_back(p["name"]);
-    for (const char* pass : {"morton.codes", "sort.scatter", "leaves", "hierarchy", "bounds", "traverse", "resolve"}) {
+    for (const char* pass : {"raygen", "traverse", "shade", "traverse_shadow", "resolve"}) {
         EXPECT_NE(std::find(names.begin(), names.end(), pass), names.end()) << pass;
         EXPECT_TRUE(rec["frame"]["spread"].contains(pass)) << pass;
         EXPECT_LE(rec["frame"]["spread"][pass]["min"].get<double>(), rec["frame"]["spread"][pass]["median"].get<double>());
     }
-    EXPECT_GT(rec["frame"]["build_ms"].get<double>(), 0.0);
+    // A static scene is built once, in the warm-up frame (DESIGN.md: no animation, no rebuild).
+    for (const char* pass : {"morton.codes", "sort.scatter", "hierarchy", "bounds"})
+        EXPECT_EQ(std::find(names.begin(), names.end(), pass), names.end()) << pass << " timed in a static scene";
+    EXPECT_EQ(rec["frame"]["build_ms"].get<double>(), 0.0);
+    EXPECT_GT(rec["frame"]["wall_ms"].get<double>(), 0.0);
     std::ifstream csv(dir + "/b.csv");
     std::string header;
     std::getline(csv, header);

@@ -31,7 +31,9 @@ Rendered render(const Scene& scene, uint32_t w, uint32_t h, const CameraPose& po
     BvhBuilder builder = createBvhBuilder(ctx, gs.triangleCount, reference::LbvhOptions{});
     FrameTargets t = createFrameTargets(ctx, w, h, gs.lightCount);
     Rendered r;
-    r.stats = renderFrame(ctx, renderer, gs, viewOf(builder), t, cameraToGpu(pose, w, h), FrameSettings{},
+    FrameSettings settings;
+    settings.zorder = false; // the raw shadow hits below pair with pixel-ordered eye hits
+    r.stats = renderFrame(ctx, renderer, gs, viewOf(builder), t, cameraToGpu(pose, w, h), settings,
                           [&](VkCommandBuffer cmd) {
                               recordBvhBuild(ctx, cmd, renderer.timer, builder, gs.triangles.address, gs.triangleCount);
                           });

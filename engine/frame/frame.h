@@ -82,6 +82,8 @@ struct FrameStats {
     uint64_t primaryRays = 0, shadowRays = 0;
     uint32_t queueRounds = 0;          ///< treelet traversal: rounds over every ray kind
     gpu::TraversalCounters counters{}; ///< treelet traversal with FrameSettings::stats
+    uint32_t treelets = 0;             ///< treelet traversal: treelets of the layout traced
+    double treeletCpuMs = 0.0;         ///< host time to cut the treelets, when this frame did
 };
 
 /// The per-frame engine state: programs and timer (nothing allocated per frame).

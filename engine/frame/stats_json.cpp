@@ -29,9 +29,18 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
                  {"total", total},
                  {"mrays_per_s", frame.gpuMs > 0.0 ? double(total) / (frame.gpuMs * 1e3) : 0.0}};
     j["bvh"] = {{"nodes", bvh.nodes}, {"leaves", bvh.leaves}, {"max_leaf_size", bvh.maxLeafSize},
-                {"depth", bvh.depth}, {"sah_cost", bvh.sahCost}, {"treelets", nullptr}};
-    j["traversal"] = {{"warp_occupancy", nullptr}, {"nodes_per_ray", nullptr}, {"leaves_per_ray", nullptr},
-                      {"queue_rounds", nullptr}};
+                {"depth", bvh.depth}, {"sah_cost", bvh.sahCost},
+                {"treelets", frame.treelets ? json(frame.treelets) : json(nullptr)}};
+    // Counters exist only for the treelet traversal, and only when compiled in (stats on).
+    const gpu::TraversalCounters& c = frame.counters;
+    bool counted = c.treeletVisits > 0;
+    auto perRay = [&](uint32_t n) { return counted && total ? json(double(n) / double(total)) : json(nullptr); };
+    j["traversal"] = {{"warp_occupancy", counted && c.leafSlots ? json(double(c.leafVisits) / c.leafSlots) : json(nullptr)},
+                      {"nodes_per_ray", perRay(c.nodeVisits)},
+                      {"leaves_per_ray", perRay(c.leafVisits)},
+                      {"treelets_per_ray", perRay(c.treeletVisits)},
+                      {"queue_rounds", frame.treelets ? json(frame.queueRounds) : json(nullptr)}};
+    if (frame.treeletCpuMs > 0.0) j["frame"]["treelets_cpu_ms"] = frame.treeletCpuMs;
     return j;
 }
 

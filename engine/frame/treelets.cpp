@@ -177,8 +177,6 @@ TreeletLayout buildTreelets(const reference::Bvh& bvh, const TreeletOptions& opt
     return layout;
 }
 
-namespace {
-
 // Returns the message of the first failed check from validateTreelets.
 #define CANOPY_CHECK(cond, message)                                                                  \
     do {                                                                                             \
@@ -189,12 +187,9 @@ namespace {
         }                                                                                            \
     } while (0)
 
-bool sameBox(glm::vec3 a, glm::vec3 b) { return a == b; }
-
-} // namespace
-
 std::string validateTreelets(const TreeletLayout& layout, const reference::Bvh& bvh, const TreeletOptions& options) {
     const uint32_t capacity = treeletCapacity(options.sharedBytes);
+    CANOPY_CHECK(options.depth >= 1, "treelet depth 0");
     CANOPY_CHECK(layout.capacity == capacity, "capacity " << layout.capacity << ", expected " << capacity);
     const uint32_t nodeCount = uint32_t(bvh.nodes.size()), leafCount = uint32_t(bvh.leaves.size());
     const uint32_t treeletCount = uint32_t(layout.treelets.size());
@@ -225,12 +220,6 @@ std::string validateTreelets(const TreeletLayout& layout, const reference::Bvh& 
                                                                                 << " entries for " << nodeCount << " nodes");
     CANOPY_CHECK(treeletCount > 0, "no treelet for a non-empty BVH");
 
-    // Leaves are told apart by their first primitive (ranges are disjoint and non-empty).
-    std::vector<uint32_t> leafAt(bvh.primIndices.size(), kInvalid);
-    for (uint32_t l = 0; l < leafCount; ++l) {
-        CANOPY_CHECK(bvh.leaves[l].count > 0 && bvh.leaves[l].first < leafAt.size(), "BVH leaf " << l << " is malformed");
-        leafAt[bvh.leaves[l].first] = l;
-    }
     std::vector<uint8_t> nodeSeen(nodeCount, 0), leafSeen(leafCount, 0);
     uint32_t nodeCursor = 0, leafCursor = 0, nextChildId = 1, maxNodes = 0, maxLeaves = 0;
     std::vector<uint32_t> preorder;
@@ -296,8 +285,7 @@ std::string validateTreelets(const TreeletLayout& layout, const reference::Bvh& 
                          "treeletOfNode[" << n.globalNode << "] is " << layout.treeletOfNode[n.globalNode] << ", the node is in "
                                           << id);
             const gpu::BvhNode& g = bvh.nodes[n.globalNode];
-            CANOPY_CHECK(sameBox(n.lmin, g.lmin) && sameBox(n.lmax, g.lmax) && sameBox(n.rmin, g.rmin) &&
-                             sameBox(n.rmax, g.rmax),
+            CANOPY_CHECK(n.lmin == g.lmin && n.lmax == g.lmax && n.rmin == g.rmin && n.rmax == g.rmax,
                          "treelet " << id << " node " << local << ": boxes differ from LBVH node " << n.globalNode);
             if (local != 0) {
                 CANOPY_CHECK(n.parent < local, "treelet " << id << " node " << local << ": parent " << n.parent
@@ -317,6 +305,7 @@ std::string validateTreelets(const TreeletLayout& layout, const reference::Bvh& 
                 const uint32_t kind = w & gpu::kChildKindMask;
                 if (isLeafRef(ref)) {
                     const uint32_t leaf = ref & ~kLeafBit;
+                    CANOPY_CHECK(leaf < leafCount, "LBVH node " << n.globalNode << " names leaf " << leaf << ", past the leaves");
                     CANOPY_CHECK(kind == gpu::kChildLeaf, "treelet " << id << " node " << local << ": " << name
                                                                      << " child is LBVH leaf " << leaf << ", word " << w);
                     CANOPY_CHECK(index < t.leafCount, "treelet " << id << " node " << local << ": leaf index " << index

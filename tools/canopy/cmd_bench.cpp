@@ -1,10 +1,13 @@
 // canopy bench SCENE [options]: warm-up frames, then timed frames; the median and spread of every
 // pass's GPU time, rays and Mrays/s, BVH statistics; JSON and CSV out. SCENE may be a file or a
 // generated scene ("soup:N"). --build-only times the LBVH build alone (the per-frame rebuild).
-// Every timed frame rebuilds the LBVH, as an animated scene does.
+// The LBVH is built in the first (warm-up) frame and again every frame only for animated scenes;
+// --build-only times the build alone. --rays eye|incoherent traces width x height rays of that
+// set without shading (the sets of the driver baseline in ../shared/gpu/README.md).
 // --sweep NAME=v1,v2,... (repeatable) benchmarks every combination of the listed values of frame
 // options as its own run: one JSON record and one CSV row per combination.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -13,6 +16,7 @@
 #include <unistd.h>
 #include "commands.h"
 #include "engine/core/error.h"
+#include "engine/frame/bench_rays.h"
 #include "engine/frame/bvh_builder.h"
 #include "engine/frame/stats_json.h"
 #include "engine/scene/generated_scene.h"
@@ -166,6 +170,7 @@ void fitSession(std::unique_ptr<FrameSession>& session, const FrameOptions* curr
     if (newBuilder) {
         destroyBvhBuilder(ctx, session->builder); // leaves it empty, so the session's release stays right
         session->builder = createBvhBuilder(ctx, session->scene.triangleCount, next.lbvh);
+        session->invalidateTree();
     }
     if (newTargets) {
         destroyFrameTargets(ctx, session->targets);
@@ -174,16 +179,28 @@ void fitSession(std::unique_ptr<FrameSession>& session, const FrameOptions* curr
 }
 
 BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, uint32_t frames, uint32_t warmup,
-                     bool buildOnly, const std::string& label) {
+                     bool buildOnly, const std::string& raySet, const std::string& label) {
     VulkanContext& ctx = session.ctx;
     const FrameOptions& options = run.options;
     gpu::CameraGpu camera = cameraToGpu(run.pose, options.width, options.height);
+    // --rays eye|incoherent: width x height rays traced without shading (the driver baseline's sets).
+    std::vector<gpu::Ray> rays;
+    if (raySet == "eye") rays = eyeRays(camera);
+    if (raySet == "incoherent")
+        rays = incoherentRays(scene.boundsMin, scene.boundsMax, options.width * options.height, 12345u);
+    auto oneFrame = [&](const FrameSettings& settings) {
+        if (rays.empty()) return session.render(camera, settings);
+        FrameStats stats;
+        session.trace(rays, false, settings, stats);
+        return stats;
+    };
     std::map<std::string, std::vector<double>> passMs;
     std::vector<std::string> order;
-    std::vector<double> totalMs;
+    std::vector<double> totalMs, wallMs;
     FrameStats last;
     for (uint32_t i = 0; i < warmup + frames; ++i) {
         FrameStats stats;
+        auto wallStart = std::chrono::steady_clock::now();
         if (buildOnly) {
             VkCommandBuffer cmd = beginCommands(ctx);
             resetPassTimer(cmd, session.renderer.timer);
@@ -192,7 +209,7 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
             stats.passes = readPassTimes(ctx, session.renderer.timer);
             for (auto& p : stats.passes) stats.gpuMs += p.ms;
         } else {
-            stats = session.renderWithRebuild(camera, options.settings);
+            stats = oneFrame(options.settings);
         }
         progress(label, i + 1, warmup + frames);
         if (i < warmup) continue;
@@ -201,6 +218,7 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
             passMs[p.name].push_back(p.ms);
         }
         totalMs.push_back(stats.gpuMs);
+        wallMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wallStart).count());
         last = stats;
     }
 
@@ -219,11 +237,21 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     result.frame = spreadOf(totalMs);
     median.gpuMs = result.frame.median;
     if (buildOnly) median.primaryRays = median.shadowRays = 0;
+    if (!buildOnly && options.settings.traversal == Traversal::Treelet) {
+        // The traversal counters slow the traversal, so they come from one more, untimed frame.
+        FrameSettings counted = options.settings;
+        counted.stats = true;
+        FrameStats c = oneFrame(counted);
+        median.counters = c.counters;
+        median.queueRounds = c.queueRounds;
+        median.treelets = c.treelets;
+    }
     reference::Bvh bvh = readbackBuiltBvh(ctx, session.builder, session.scene.triangleCount);
     nlohmann::json config = configJson(options, run.pose);
     config["frames"] = frames;
     config["warmup"] = warmup;
     config["build_only"] = buildOnly;
+    config["rays"] = raySet;
     config["sweep"] = nlohmann::json::object();
     for (auto& [name, value] : run.overrides) config["sweep"][name] = value;
     result.record = statsJson(ctx, scene, config, median, reference::bvhStats(bvh), options.width, options.height);
@@ -233,6 +261,9 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
             p.name == "hierarchy" || p.name == "bounds")
             result.buildMs += p.ms;
     result.record["frame"]["build_ms"] = result.buildMs;
+    // Host time per frame, submissions and waits included (the treelet rounds wait on the GPU
+    // once per round; GPU timestamps do not see those gaps).
+    result.record["frame"]["wall_ms"] = spreadOf(wallMs).median;
     return result;
 }
 
@@ -313,7 +344,7 @@ void printSweepTable(const std::vector<Sweep>& sweeps, const std::vector<Run>& r
 
 int runBench(int argc, char** argv) {
     auto valueOptions = frameValueOptions();
-    valueOptions.insert({"json", "csv", "frames", "warmup"});
+    valueOptions.insert({"json", "csv", "frames", "warmup", "rays"});
     auto flags = frameFlags();
     flags.insert("build-only");
     std::vector<Sweep> sweeps;
@@ -324,6 +355,9 @@ int runBench(int argc, char** argv) {
     uint32_t frames = uint32_t(args.getInt("frames", 20, 1, 100000));
     uint32_t warmup = uint32_t(args.getInt("warmup", 3, 0, 100000));
     bool buildOnly = args.has("build-only");
+    std::string raySet = args.get("rays").value_or("frame");
+    if (raySet != "frame" && raySet != "eye" && raySet != "incoherent")
+        throw Error("option --rays: '" + raySet + "' is not frame, eye or incoherent");
 
     Scene scene = loadAnyScene(args.positional()[0]);
     // Every combination's options and camera are checked before any GPU work. A failing
@@ -356,7 +390,7 @@ int runBench(int argc, char** argv) {
         fitSession(session, i ? &runs[i - 1].options : nullptr, runs[i].options, scene);
         std::string label = "bench";
         if (!sweeps.empty()) label += " " + std::to_string(i + 1) + "/" + std::to_string(runs.size());
-        results.push_back(benchOne(*session, scene, runs[i], frames, warmup, buildOnly, label));
+        results.push_back(benchOne(*session, scene, runs[i], frames, warmup, buildOnly, raySet, label));
     }
     std::string device = session->ctx.deviceName;
 

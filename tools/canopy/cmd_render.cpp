@@ -36,7 +36,7 @@ int runRender(int argc, char** argv) {
 
     FrameSession session(options, scene);
     VulkanContext& ctx = session.ctx;
-    FrameStats stats = session.renderWithRebuild(camera, options.settings);
+    FrameStats stats = session.render(camera, options.settings);
     writePng(*out, readFrameImage(ctx, session.targets));
     if (!aovs.empty())
         writeAovs(*args.get("aov-prefix"), aovs, scene, readPrimaryHits(ctx, session.targets), options.width, options.height);

@@ -1,4 +1,6 @@
 #include "frame_session.h"
+#include <algorithm>
+#include <chrono>
 
 namespace canopy::cli {
 
@@ -12,6 +14,7 @@ FrameSession::FrameSession(const FrameOptions& options, const Scene& s) {
         scene = createGpuScene(ctx, s);
         builder = createBvhBuilder(ctx, scene.triangleCount, options.lbvh);
         targets = createFrameTargets(ctx, options.width, options.height, scene.lightCount);
+        animated = s.animated;
     } catch (...) {
         release(); // the destroy functions take the parts never made as empty
         throw;
@@ -23,6 +26,8 @@ FrameSession::~FrameSession() { release(); }
 void FrameSession::release() {
     if (!ctx.device) return;
     vkDeviceWaitIdle(ctx.device);
+    if (tracer) destroyTreeletTracer(ctx, *tracer);
+    tracer.reset();
     destroyFrameTargets(ctx, targets);
     destroyBvhBuilder(ctx, builder);
     destroyGpuScene(ctx, scene);
@@ -34,9 +39,81 @@ void FrameSession::recordBuild(VkCommandBuffer cmd) {
     recordBvhBuild(ctx, cmd, renderer.timer, builder, scene.triangles.address, scene.triangleCount);
 }
 
-FrameStats FrameSession::renderWithRebuild(const gpu::CameraGpu& camera, const FrameSettings& settings) {
-    return renderFrame(ctx, renderer, scene, viewOf(builder), targets, camera, settings,
-                       [&](VkCommandBuffer cmd) { recordBuild(cmd); });
+FrameStats FrameSession::buildAlone() {
+    VkCommandBuffer cmd = beginCommands(ctx);
+    resetPassTimer(cmd, renderer.timer);
+    recordBuild(cmd);
+    submitAndWait(ctx, cmd);
+    FrameStats stats;
+    stats.passes = readPassTimes(ctx, renderer.timer);
+    for (auto& p : stats.passes) stats.gpuMs += p.ms;
+    return stats;
+}
+
+BvhView FrameSession::prepareTree(const FrameSettings& settings, uint32_t maxRays, FrameStats& buildStats) {
+    bool rebuild = !built || animated;
+    if (rebuild) {
+        buildStats = buildAlone();
+        built = true;
+    }
+    BvhView view = viewOf(builder);
+    if (settings.traversal == Traversal::Stack) return view;
+    // Treelets are cut on the host from the built tree (hence the build's own submission).
+    maxRays = std::max(settings.treelet.batch ? settings.treelet.batch : maxRays, 1u);
+    const TreeletSettings& want = settings.treelet;
+    bool recut = rebuild || !tracer || tracer->queues.maxRays != maxRays || tracerStats != settings.stats ||
+                 tracerSettings.depth != want.depth || tracerSettings.minNodes != want.minNodes ||
+                 tracerSettings.rayHash != want.rayHash;
+    if (recut) {
+        vkDeviceWaitIdle(ctx.device);
+        if (tracer) destroyTreeletTracer(ctx, *tracer);
+        tracer.reset();
+        auto start = std::chrono::steady_clock::now();
+        reference::Bvh bvh = readbackBuiltBvh(ctx, builder, scene.triangleCount);
+        treeletLayout = buildTreelets(bvh, TreeletOptions{want.depth, want.minNodes, treeletSharedBytes(ctx)});
+        tracer = std::make_unique<TreeletTracer>(createTreeletTracer(ctx, treeletLayout, maxRays, want, settings.stats));
+        tracerSettings = want;
+        tracerStats = settings.stats;
+        buildStats.treeletCpuMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    }
+    view.treelets = tracer.get();
+    return view;
+}
+
+static void mergeBuild(FrameStats& stats, const FrameStats& build, uint32_t treelets) {
+    stats.passes.insert(stats.passes.begin(), build.passes.begin(), build.passes.end());
+    stats.gpuMs += build.gpuMs;
+    stats.treeletCpuMs = build.treeletCpuMs;
+    stats.treelets = treelets;
+}
+
+FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSettings& settings) {
+    if (settings.traversal == Traversal::Stack) {
+        // The build, when needed, goes into the frame's own command buffer.
+        bool rebuild = !built || animated;
+        built = true;
+        if (!rebuild) return renderFrame(ctx, renderer, scene, viewOf(builder), targets, camera, settings);
+        return renderFrame(ctx, renderer, scene, viewOf(builder), targets, camera, settings,
+                           [&](VkCommandBuffer cmd) { recordBuild(cmd); });
+    }
+    uint32_t pixels = targets.width * targets.height;
+    FrameStats build;
+    BvhView view = prepareTree(settings, std::max(pixels, pixels * scene.lightCount), build);
+    FrameStats stats = renderFrame(ctx, renderer, scene, view, targets, camera, settings);
+    mergeBuild(stats, build, uint32_t(treeletLayout.treelets.size()));
+    return stats;
+}
+
+std::vector<gpu::Hit> FrameSession::trace(const std::vector<gpu::Ray>& rays, bool anyHit, const FrameSettings& settings,
+                                          FrameStats& stats) {
+    FrameStats build;
+    BvhView view = prepareTree(settings, uint32_t(rays.size()), build);
+    std::vector<gpu::Hit> hits = traceRays(ctx, renderer, scene, view, rays, anyHit, &stats);
+    stats.primaryRays = rays.size();
+    if (settings.traversal == Traversal::Treelet) stats.treelets = uint32_t(treeletLayout.treelets.size());
+    stats.treeletCpuMs = build.treeletCpuMs;
+    return hits;
 }
 
 } // namespace canopy::cli

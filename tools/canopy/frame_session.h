@@ -3,7 +3,9 @@
 // reverse (also when a step throws).
 #pragma once
 #include <functional>
+#include <memory>
 #include "engine/frame/bvh_builder.h"
+#include "engine/frame/treelet_tracer.h"
 #include "frame_options.h"
 
 namespace canopy::cli {
@@ -17,17 +19,33 @@ public:
 
     /// Records the LBVH build of the scene (the per-frame rebuild).
     void recordBuild(VkCommandBuffer cmd);
-    /// One frame that rebuilds the LBVH first, then traces it.
-    FrameStats renderWithRebuild(const gpu::CameraGpu& camera, const FrameSettings& settings);
+    /// One frame. The LBVH is built in the first frame (after `builder` changes) and in every
+    /// frame of an animated scene (DESIGN.md: no animation, no rebuild); with the treelet
+    /// traversal, the treelets are cut from the new tree before it is traced.
+    FrameStats render(const gpu::CameraGpu& camera, const FrameSettings& settings);
+    /// Traces rays (bench ray sets) through the tree the settings ask for, built as render builds
+    /// it; `stats` gets the trace's pass times alone (no build).
+    std::vector<gpu::Hit> trace(const std::vector<gpu::Ray>& rays, bool anyHit, const FrameSettings& settings,
+                                FrameStats& stats);
+    /// Forget the built tree (the caller replaced `builder`).
+    void invalidateTree() { built = false; }
 
     VulkanContext ctx;
     Renderer renderer;
     GpuScene scene;
     BvhBuilder builder;
     FrameTargets targets;
+    bool animated = false;
+    TreeletLayout treeletLayout;              ///< the last cut, with the treelet traversal
+    std::unique_ptr<TreeletTracer> tracer;
 
 private:
     void release();
+    FrameStats buildAlone();
+    BvhView prepareTree(const FrameSettings& settings, uint32_t maxRays, FrameStats& buildStats);
+    bool built = false;
+    TreeletSettings tracerSettings;
+    bool tracerStats = false;
 };
 
 } // namespace canopy::cli
