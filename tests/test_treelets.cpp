@@ -494,8 +494,14 @@ TEST(TreeletEmulation, MatchesOracleOnHandTrees) {
 
 TEST(TreeletStats, TreeletCountsByDepth) {
     // Figures for the notes: treelets per depth (minNodes 0 and 8) on a few scenes.
-    for (const char* name : {"soup:10000", "soup:100000"}) {
-        const ref::Bvh bvh = lbvhOf(*generatedScene(name));
+    std::vector<NamedScene> scenes;
+    scenes.push_back({"soup:10000", *generatedScene("soup:10000")});
+    scenes.push_back({"soup:100000", *generatedScene("soup:100000")});
+    scenes.push_back({"sphere 20480", hard::closedSphere(glm::dvec3(10.0, -5.0, 3.0), 2.0, 5)});
+    scenes.push_back({"centroid 1e5", hard::sharedCentroid(100000, glm::vec3(0.25f, -3.0f, 7.0f), 5)});
+    for (const NamedScene& ns : scenes) {
+        const ref::Bvh bvh = lbvhOf(ns.scene);
+        const char* name = ns.name.c_str();
         std::printf("[treelets] %-12s %7zu nodes, %2u levels:", name, bvh.nodes.size(), buildTreelets(bvh, {}).bvhDepth);
         for (uint32_t minNodes : {0u, 8u}) {
             std::printf("  min %u:", minNodes);
