@@ -35,6 +35,7 @@ void main() {
         uint total = q + flag;
         uint groupsY = (total + 65534u) / 65535u;
         args.control.c.queueCount = total;
+        if (total > 0u) args.control.c.rounds += 1u;
         args.control.c.groupsX = groupsY == 0u ? 0u : (total + groupsY - 1u) / groupsY;
         args.control.c.groupsY = groupsY;
         args.control.c.groupsZ = 1u;

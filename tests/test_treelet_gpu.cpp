@@ -133,6 +133,9 @@ TEST(TreeletTraversal, HardCasesMatchTheStackTraversal) {
         gpu->useTreelets(TreeletSettings{4, 8, 2000, false}, 2000);
         std::string first;
         EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << first;
+        // Several rounds per submission (the host reads the live count less often) change nothing.
+        gpu->tracer->roundsPerSubmit = 3;
+        EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << "3 rounds per submit: " << first;
     }
     EXPECT_EQ(validationMessageCount(), 0u);
 }

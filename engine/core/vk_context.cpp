@@ -1,4 +1,5 @@
 #include "vk_context.h"
+#include <chrono>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -343,7 +344,14 @@ void submitAndWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
     submit.commandBufferCount = 1;
     submit.pCommandBuffers = &cmd;
     VkResult r = vkQueueSubmit(ctx.queue, 1, &submit, fence);
-    if (r == VK_SUCCESS) r = vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX);
+    // Poll briefly before blocking: a driver's blocking wait may sleep for a scheduler tick, which
+    // costs more than a short submission itself (the treelet rounds submit many short ones).
+    if (r == VK_SUCCESS) {
+        auto start = std::chrono::steady_clock::now();
+        do r = vkGetFenceStatus(ctx.device, fence);
+        while (r == VK_NOT_READY && std::chrono::steady_clock::now() - start < std::chrono::milliseconds(2));
+        if (r == VK_NOT_READY) r = vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX);
+    }
     vkDestroyFence(ctx.device, fence, nullptr);
     vkFreeCommandBuffers(ctx.device, ctx.commandPool, 1, &cmd);
     vkCheck(r, "vkQueueSubmit");

@@ -1,6 +1,7 @@
 #include "treelet_tracer.h"
 #include <algorithm>
 #include <bit>
+#include <cstdlib>
 #include <cstring>
 #include "core/error.h"
 
@@ -15,6 +16,8 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
     t.countStats = countStats;
     t.treeletCount = uint32_t(layout.treelets.size());
     t.roundCap = 2 * t.treeletCount + 2;
+    // Rounds recorded per submission (1: the host reads the live count after every round).
+    if (const char* env = std::getenv("CANOPY_TREELET_ROUNDS_PER_SUBMIT")) t.roundsPerSubmit = std::max(1, std::atoi(env));
     uint32_t maxNodes = std::max(layout.maxNodeCount, 1u), maxLeaves = std::max(layout.maxLeafCount, 1u);
     uint64_t shared = uint64_t(maxNodes) * 64 + uint64_t(maxLeaves) * 8;
     if (shared > ctx.limits.maxSharedMemory)
@@ -79,48 +82,55 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
         VkDeviceAddress batchHits = hits + VkDeviceAddress(offset) * sizeof(gpu::Hit);
         // listed: entries of the ray list that can hold live rays (they sort first; the rays that
         // finish during a round are still among them until the next round's sort drops them).
-        uint32_t listed = n, sorted = 0, round = 0;
+        uint32_t listed = n, sorted = 0, recorded = 0;
+        vkCmdFillBuffer(cmd, t.queues.control.buffer, 0, VK_WHOLE_SIZE, 0);
+        computeBarrier(cmd);
         for (;;) {
-            if (++round > t.roundCap)
-                throw Error("treelet traversal: rays still unfinished after " + std::to_string(t.roundCap) +
-                            " rounds (a malformed treelet layout?); frame abandoned");
-            gpu::QueuesTagArgs tag{};
-            tag.rayList = t.queues.sort.values[sorted].address;
-            tag.states = t.states.address;
-            tag.rays = batchRays;
-            tag.hits = batchHits;
-            tag.header = bvh.header;
-            tag.count = listed;
-            tag.firstRound = round == 1 ? 1u : 0u;
-            tag.doneTreelet = t.treeletCount;
-            tag.hashBits = hashBits;
-            sorted = recordQueues(ctx, cmd, timer, t.queuePrograms, t.queues, tag, keyBits);
+            // roundsPerSubmit rounds per submission: each sorts the list as long as it was at the last
+            // readback (finished rays sort last and cost only their share of the sort).
+            for (uint32_t k = 0; k < t.roundsPerSubmit; ++k, ++recorded) {
+                gpu::QueuesTagArgs tag{};
+                tag.rayList = t.queues.sort.values[sorted].address;
+                tag.states = t.states.address;
+                tag.rays = batchRays;
+                tag.hits = batchHits;
+                tag.header = bvh.header;
+                tag.count = listed;
+                tag.firstRound = recorded == 0 ? 1u : 0u;
+                tag.doneTreelet = t.treeletCount;
+                tag.hashBits = hashBits;
+                sorted = recordQueues(ctx, cmd, timer, t.queuePrograms, t.queues, tag, keyBits);
 
-            gpu::TraverseTreeletArgs trav{};
-            trav.queues = t.queues.queues.address;
-            trav.control = t.queues.control.address;
-            trav.rayIds = t.queues.sort.values[sorted].address;
-            trav.states = t.states.address;
-            trav.rays = batchRays;
-            trav.hits = batchHits;
-            trav.treelets = t.treelets.address;
-            trav.nodes = t.nodes.address;
-            trav.leaves = t.leaves.address;
-            trav.prims = bvh.prims;
-            trav.triangles = scene.triangles.address;
-            trav.stats = t.stats.address;
-            trav.counters = frameCounters;
-            recordTraverseTreelet(ctx, cmd, timer, anyHit ? t.traverseAny : t.traverseClosest, t.queues, anyHit, trav);
-
+                gpu::TraverseTreeletArgs trav{};
+                trav.queues = t.queues.queues.address;
+                trav.control = t.queues.control.address;
+                trav.rayIds = t.queues.sort.values[sorted].address;
+                trav.states = t.states.address;
+                trav.rays = batchRays;
+                trav.hits = batchHits;
+                trav.treelets = t.treelets.address;
+                trav.nodes = t.nodes.address;
+                trav.leaves = t.leaves.address;
+                trav.prims = bvh.prims;
+                trav.triangles = scene.triangles.address;
+                trav.stats = t.stats.address;
+                trav.counters = frameCounters;
+                recordTraverseTreelet(ctx, cmd, timer, anyHit ? t.traverseAny : t.traverseClosest, t.queues, anyHit, trav);
+            }
             VkBufferCopy region{0, 0, sizeof(gpu::QueueControl)};
             vkCmdCopyBuffer(cmd, t.queues.control.buffer, t.readback.buffer, 1, &region);
             submitAndWait(ctx, cmd);
             cmd = beginCommands(ctx);
             gpu::QueueControl control;
             std::memcpy(&control, t.readback.mapped, sizeof(control));
-            if (control.queueCount > 0) ++stats.rounds;
             listed = control.live;
-            if (control.finished >= control.live) break;
+            if (control.finished >= control.live) {
+                stats.rounds += control.rounds;
+                break;
+            }
+            if (recorded >= t.roundCap)
+                throw Error("treelet traversal: rays still unfinished after " + std::to_string(t.roundCap) +
+                            " rounds (a malformed treelet layout?); frame abandoned");
         }
     }
     if (t.countStats) {

@@ -16,6 +16,7 @@ struct TreeletTracer {
     uint32_t treeletCount = 0;
     uint32_t roundCap = 0;               ///< a ray visits a treelet at most once from above and once
                                          ///< back from each child treelet: 2 x treelets rounds
+    uint32_t roundsPerSubmit = 1;        ///< CANOPY_TREELET_ROUNDS_PER_SUBMIT overrides (measurements)
     QueueBuffers queues;
     GpuBuffer states, stats, readback;
     QueuePrograms queuePrograms;

@@ -39,7 +39,8 @@ struct QueueControl {
     uint queueCount;
     uint live;         // rays not yet finished at the start of this round (sorted first)
     uint finished;     // rays that finished during this round's traversal
-    uint pad0, pad1;
+    uint rounds;       // rounds of this batch that had work (kept across rounds)
+    uint pad0;
 };
 
 // Traversal counters (compiled in only with STATS): warp occupancy as DESIGN.md defines it,
