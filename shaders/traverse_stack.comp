@@ -3,11 +3,15 @@
 // BVH (the reference the treelet traversal is checked and timed against). Closest hit, or with
 // ANY_HIT the first hit found (shadow rays). Rays with tmax < tmin are inactive and miss.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_KHR_shader_subgroup_ballot : require
 #include "shared/compute.glsl"
 #include "shared/intersect.glsl"
 #include "shared/lbvh_args.h"
 
 layout(constant_id = 1) const uint ANY_HIT = 0;
+layout(constant_id = 2) const uint STATS = 0;   // count node and leaf visits (warp occupancy)
 
 layout(push_constant, scalar) uniform Push { TraverseArgs args; };
 
@@ -24,9 +28,20 @@ void intersectLeaf(RaySetup rs, uint leafIndex, float tmin, inout Hit best) {
     }
 }
 
-void main() {
-    uint index = threadIndex();
-    if (index >= args.rayCount) return;
+uint leafVisits = 0u, nodeVisits = 0u;
+
+// Warp occupancy as DESIGN.md defines it, over this subgroup's lanes that traced a ray.
+void countVisits() {
+    uint lanes = subgroupBallotBitCount(subgroupBallot(true));
+    uint sumLeaves = subgroupAdd(leafVisits), maxLeaves = subgroupMax(leafVisits), sumNodes = subgroupAdd(nodeVisits);
+    if (subgroupElect()) {
+        atomicAdd(args.stats.v[0], sumLeaves);
+        atomicAdd(args.stats.v[1], maxLeaves * lanes);
+        atomicAdd(args.stats.v[2], sumNodes);
+    }
+}
+
+void trace(uint index) {
     Ray ray = args.rays.v[index];
     Hit best = Hit(ray.tmax, kInvalid, 0.0, 0.0);
     uint root = args.header.h.root;
@@ -46,6 +61,7 @@ void main() {
             break;
         }
         if ((node & kLeafBit) != 0) {
+            ++leafVisits;
             intersectLeaf(rs, node & ~kLeafBit, ray.tmin, best);
             if (ANY_HIT != 0 && best.prim != kInvalid) break;
             if (sp == 0) break;
@@ -53,6 +69,7 @@ void main() {
             continue;
         }
         BvhNode n = args.nodes.v[node];
+        ++nodeVisits;
         float tl, tr;
         bool hitL = intersectBox(rs, n.lmin, n.lmax, ray.tmin, best.t, tl);
         bool hitR = intersectBox(rs, n.rmin, n.rmax, ray.tmin, best.t, tr);
@@ -77,4 +94,11 @@ void main() {
     }
     if (best.prim == kInvalid) best.t = kBig;
     args.hits.v[index] = best;
+}
+
+void main() {
+    uint index = threadIndex();
+    if (index >= args.rayCount) return;
+    trace(index);
+    if (STATS != 0u) countVisits();
 }

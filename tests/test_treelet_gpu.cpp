@@ -154,6 +154,17 @@ TEST(TreeletTraversal, StatsCountWarpOccupancyAndRounds) {
     EXPECT_GE(c.leafSlots, c.leafVisits) << "occupancy above 1";
     EXPECT_GE(c.treeletVisits, uint32_t(rays.size() / 2));
     EXPECT_GT(c.nodeVisits, c.treeletVisits / 2);
+
+    // The stack traversal's counters on the same rays: the same tree, so about the same visits
+    // (the treelet traversal re-tests a pending sibling against the nearer hit found since, and
+    // so visits a little less).
+    auto stack = buildOnGpu(scene);
+    FrameStats s;
+    stack->trace(rays, false, &s, true);
+    EXPECT_GT(s.counters.leafVisits, 0u);
+    EXPECT_GE(s.counters.leafSlots, s.counters.leafVisits);
+    EXPECT_GE(s.counters.nodeVisits, c.nodeVisits);
+    EXPECT_LT(s.counters.nodeVisits, c.nodeVisits * 5 / 4);
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 

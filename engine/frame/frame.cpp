@@ -89,10 +89,12 @@ Renderer createRenderer(const VulkanContext& ctx) {
     r.programs = createFramePrograms(ctx);
     // Treelet rounds time every pass of every round (about 20 pairs a round).
     r.timer = createPassTimer(ctx, 16384);
+    r.visitCounters = createBuffer(ctx, sizeof(gpu::TraversalCounters), "visit counters");
     return r;
 }
 
 void destroyRenderer(const VulkanContext& ctx, Renderer& r) {
+    destroyBuffer(ctx, r.visitCounters);
     destroyFramePrograms(ctx, r.programs);
     destroyPassTimer(ctx, r.timer);
 }
@@ -103,7 +105,7 @@ uint32_t traversalStepCap(const BvhView& bvh) {
     return 4u * bvh.maxTriangles + 16u;
 }
 
-static gpu::TraverseArgs traverseArgs(const GpuScene& s, const BvhView& bvh, const GpuBuffer& rays,
+static gpu::TraverseArgs traverseArgs(const Renderer& r, const GpuScene& s, const BvhView& bvh, const GpuBuffer& rays,
                                       const GpuBuffer& hits, const GpuBuffer& counters, uint32_t count) {
     gpu::TraverseArgs a{};
     a.rays = rays.address;
@@ -114,6 +116,7 @@ static gpu::TraverseArgs traverseArgs(const GpuScene& s, const BvhView& bvh, con
     a.triangles = s.triangles.address;
     a.counters = counters.address;
     a.header = bvh.header;
+    a.stats = r.visitCounters.address;
     a.rayCount = count;
     a.stepCap = traversalStepCap(bvh);
     return a;
@@ -136,6 +139,8 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     VkCommandBuffer cmd = beginCommands(ctx);
     resetPassTimer(cmd, r.timer);
     vkCmdFillBuffer(cmd, t.counters.buffer, 0, VK_WHOLE_SIZE, 0);
+    const bool countVisits = settings.stats && !bvh.treelets;
+    if (countVisits) vkCmdFillBuffer(cmd, r.visitCounters.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
     if (build) build(cmd);
 
@@ -152,7 +157,8 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
         cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, t.rays.address, t.hits.address, pixels, false,
                             t.counters.address, treeletStats);
     else
-        recordTraverseStack(ctx, cmd, r.timer, r.programs, false, traverseArgs(s, bvh, t.rays, t.hits, t.counters, pixels));
+        recordTraverseStack(ctx, cmd, r.timer, r.programs, false, traverseArgs(r, s, bvh, t.rays, t.hits, t.counters, pixels),
+                            countVisits);
 
     gpu::ShadeArgs shade{};
     shade.rays = t.rays.address;
@@ -172,7 +178,8 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
                             pixels * s.lightCount, true, t.counters.address, treeletStats);
     else
         recordTraverseStack(ctx, cmd, r.timer, r.programs, true,
-                            traverseArgs(s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount));
+                            traverseArgs(r, s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount),
+                            countVisits);
 
     gpu::ResolveArgs resolve{};
     resolve.rays = t.rays.address;
@@ -191,6 +198,7 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     submitAndWait(ctx, cmd);
     stats.queueRounds = treeletStats.rounds;
     stats.counters = treeletStats.gpu;
+    if (countVisits) readbackBuffer(ctx, r.visitCounters, &stats.counters, sizeof(stats.counters));
     stats.passes = readPassTimes(ctx, r.timer);
     for (auto& p : stats.passes) stats.gpuMs += p.ms;
     gpu::FrameCounters counters{};
@@ -228,7 +236,7 @@ std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTarge
 }
 
 std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh,
-                                const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats) {
+                                const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats, bool countVisits) {
     uint32_t n = uint32_t(rays.size());
     GpuBuffer rayBuf = createBuffer(ctx, n * sizeof(gpu::Ray), "query rays");
     GpuBuffer hitBuf = createBuffer(ctx, n * sizeof(gpu::Hit), "query hits");
@@ -242,13 +250,16 @@ std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const Gpu
     VkCommandBuffer cmd = beginCommands(ctx);
     resetPassTimer(cmd, r.timer);
     vkCmdFillBuffer(cmd, counters.buffer, 0, VK_WHOLE_SIZE, 0);
+    countVisits = countVisits && !bvh.treelets;
+    if (countVisits) vkCmdFillBuffer(cmd, r.visitCounters.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
     TreeletTraceStats treeletStats;
     if (bvh.treelets)
         cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, rayBuf.address, hitBuf.address, n, anyHit,
                             counters.address, treeletStats);
     else
-        recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(s, bvh, rayBuf, hitBuf, counters, n));
+        recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(r, s, bvh, rayBuf, hitBuf, counters, n),
+                            countVisits);
     submitAndWait(ctx, cmd);
     if (stats) {
         stats->passes = readPassTimes(ctx, r.timer);
@@ -256,6 +267,7 @@ std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const Gpu
         for (auto& p : stats->passes) stats->gpuMs += p.ms;
         stats->queueRounds = treeletStats.rounds;
         stats->counters = treeletStats.gpu;
+        if (countVisits) readbackBuffer(ctx, r.visitCounters, &stats->counters, sizeof(stats->counters));
     }
     gpu::FrameCounters c{};
     checkErrorFlags(ctx, counters, c);

@@ -90,6 +90,7 @@ struct FrameStats {
 struct Renderer {
     FramePrograms programs;
     PassTimer timer;
+    GpuBuffer visitCounters;  ///< the stack traversal's counters with FrameSettings::stats
 };
 
 Renderer createRenderer(const VulkanContext& ctx);
@@ -109,10 +110,12 @@ std::vector<gpu::Hit> readPrimaryHits(const VulkanContext& ctx, const FrameTarge
 std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTargets& targets);
 
 /// Traces arbitrary rays (tests, bench): closest hit or any hit, through the treelet traversal
-/// when bvh.treelets is set, else the stack traversal. `stats`, when given, receives the rounds.
+/// when bvh.treelets is set, else the stack traversal. `stats`, when given, receives the pass times
+/// and rounds; with countVisits the stack traversal's visit counters too (the treelet tracer counts
+/// when it was made with countStats).
 std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene,
                                 const BvhView& bvh, const std::vector<gpu::Ray>& rays, bool anyHit,
-                                FrameStats* stats = nullptr);
+                                FrameStats* stats = nullptr, bool countVisits = false);
 
 /// Traversal step cap: generous for any valid tree, finite so that lavapipe (no watchdog) never hangs.
 uint32_t traversalStepCap(const BvhView& bvh);

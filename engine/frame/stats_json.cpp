@@ -31,14 +31,14 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
     j["bvh"] = {{"nodes", bvh.nodes}, {"leaves", bvh.leaves}, {"max_leaf_size", bvh.maxLeafSize},
                 {"depth", bvh.depth}, {"sah_cost", bvh.sahCost},
                 {"treelets", frame.treelets ? json(frame.treelets) : json(nullptr)}};
-    // Counters exist only for the treelet traversal, and only when compiled in (stats on).
+    // Counters exist only when compiled in (stats on); treelets per ray only for treelets.
     const gpu::TraversalCounters& c = frame.counters;
-    bool counted = c.treeletVisits > 0;
+    bool counted = c.nodeVisits > 0 || c.leafVisits > 0;
     auto perRay = [&](uint32_t n) { return counted && total ? json(double(n) / double(total)) : json(nullptr); };
     j["traversal"] = {{"warp_occupancy", counted && c.leafSlots ? json(double(c.leafVisits) / c.leafSlots) : json(nullptr)},
                       {"nodes_per_ray", perRay(c.nodeVisits)},
                       {"leaves_per_ray", perRay(c.leafVisits)},
-                      {"treelets_per_ray", perRay(c.treeletVisits)},
+                      {"treelets_per_ray", frame.treelets ? perRay(c.treeletVisits) : json(nullptr)},
                       {"queue_rounds", frame.treelets ? json(frame.queueRounds) : json(nullptr)}};
     if (frame.treeletCpuMs > 0.0) j["frame"]["treelets_cpu_ms"] = frame.treeletCpuMs;
     return j;

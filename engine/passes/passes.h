@@ -13,6 +13,7 @@ struct FramePrograms {
     ComputeProgram raygen;
     ComputeProgram traverseClosest;   ///< traverse_stack, ANY_HIT = 0
     ComputeProgram traverseAny;       ///< traverse_stack, ANY_HIT = 1
+    ComputeProgram traverseClosestStats, traverseAnyStats; ///< the same with STATS = 1 (visit counters)
     ComputeProgram shade;
     ComputeProgram resolve;
 };
@@ -33,7 +34,7 @@ void recordPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer,
 void recordRaygen(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
                   const gpu::RaygenArgs& args);
 void recordTraverseStack(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
-                         bool anyHit, const gpu::TraverseArgs& args);
+                         bool anyHit, const gpu::TraverseArgs& args, bool countVisits = false);
 void recordShade(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
                  const gpu::ShadeArgs& args);
 void recordResolve(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,

@@ -5,9 +5,10 @@
 namespace canopy {
 
 void recordTraverseStack(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
-                         bool anyHit, const gpu::TraverseArgs& args) {
-    recordPass(ctx, cmd, timer, anyHit ? "traverse_shadow" : "traverse", anyHit ? p.traverseAny : p.traverseClosest,
-               args.rayCount, args);
+                         bool anyHit, const gpu::TraverseArgs& args, bool countVisits) {
+    const ComputeProgram& program = countVisits ? (anyHit ? p.traverseAnyStats : p.traverseClosestStats)
+                                                : (anyHit ? p.traverseAny : p.traverseClosest);
+    recordPass(ctx, cmd, timer, anyHit ? "traverse_shadow" : "traverse", program, args.rayCount, args);
 }
 
 } // namespace canopy

@@ -40,6 +40,7 @@ struct TraverseArgs {             // traverse_stack: closest hit or any hit per 
     CANOPY_REF(TriangleBuffer) triangles;
     CANOPY_REF(CounterBuffer) counters;
     CANOPY_REF(LbvhHeaderBuffer) header; // the root comes from the GPU build, never from the CPU
+    CANOPY_REF(UintBuffer) stats;        // with STATS: leaf visits, leaf slots, node visits (TraversalCounters order)
     uint rayCount;
     uint stepCap;
 };
@@ -76,7 +77,7 @@ struct ResolveArgs {              // resolve: sum lit contributions, sky on a mi
 #ifdef __cplusplus
 static_assert(sizeof(FrameCounters) == 32, "FrameCounters layout");
 static_assert(sizeof(RaygenArgs) == 80, "RaygenArgs layout");
-static_assert(sizeof(TraverseArgs) == 72, "TraverseArgs layout");
+static_assert(sizeof(TraverseArgs) == 80, "TraverseArgs layout");
 static_assert(sizeof(ShadeArgs) == 80, "ShadeArgs layout");
 static_assert(sizeof(ResolveArgs) == 80, "ResolveArgs layout");
 } // namespace canopy::gpu

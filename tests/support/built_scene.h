@@ -22,8 +22,9 @@ struct BuiltScene {
         v.treelets = tracer.get();
         return v;
     }
-    std::vector<gpu::Hit> trace(const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats = nullptr) {
-        return traceRays(*ctx, renderer, scene, view(), rays, anyHit, stats);
+    std::vector<gpu::Hit> trace(const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats = nullptr,
+                                bool countVisits = false) {
+        return traceRays(*ctx, renderer, scene, view(), rays, anyHit, stats, countVisits);
     }
 };
 

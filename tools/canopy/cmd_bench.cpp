@@ -237,7 +237,7 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     result.frame = spreadOf(totalMs);
     median.gpuMs = result.frame.median;
     if (buildOnly) median.primaryRays = median.shadowRays = 0;
-    if (!buildOnly && options.settings.traversal == Traversal::Treelet) {
+    if (!buildOnly) {
         // The traversal counters slow the traversal, so they come from one more, untimed frame.
         FrameSettings counted = options.settings;
         counted.stats = true;

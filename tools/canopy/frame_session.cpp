@@ -109,7 +109,7 @@ std::vector<gpu::Hit> FrameSession::trace(const std::vector<gpu::Ray>& rays, boo
                                           FrameStats& stats) {
     FrameStats build;
     BvhView view = prepareTree(settings, uint32_t(rays.size()), build);
-    std::vector<gpu::Hit> hits = traceRays(ctx, renderer, scene, view, rays, anyHit, &stats);
+    std::vector<gpu::Hit> hits = traceRays(ctx, renderer, scene, view, rays, anyHit, &stats, settings.stats);
     stats.primaryRays = rays.size();
     if (settings.traversal == Traversal::Treelet) stats.treelets = uint32_t(treeletLayout.treelets.size());
     stats.treeletCpuMs = build.treeletCpuMs;
