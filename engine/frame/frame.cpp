@@ -235,43 +235,57 @@ std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTarge
     return readPerPixel<gpu::Ray>(ctx, t, t.rays);
 }
 
-std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh,
-                                const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats, bool countVisits) {
-    uint32_t n = uint32_t(rays.size());
-    GpuBuffer rayBuf = createBuffer(ctx, n * sizeof(gpu::Ray), "query rays");
-    GpuBuffer hitBuf = createBuffer(ctx, n * sizeof(gpu::Hit), "query hits");
-    GpuBuffer counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "query counters");
-    ScopeExit release([&] {
-        destroyBuffer(ctx, rayBuf);
-        destroyBuffer(ctx, hitBuf);
-        destroyBuffer(ctx, counters);
-    });
-    uploadVector(ctx, rayBuf, rays);
+RayQuery createRayQuery(const VulkanContext& ctx, uint32_t count) {
+    RayQuery q;
+    q.count = count;
+    q.rays = createBuffer(ctx, uint64_t(count) * sizeof(gpu::Ray), "query rays");
+    q.hits = createBuffer(ctx, uint64_t(count) * sizeof(gpu::Hit), "query hits");
+    q.counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "query counters");
+    return q;
+}
+
+void destroyRayQuery(const VulkanContext& ctx, RayQuery& q) {
+    for (GpuBuffer* b : {&q.rays, &q.hits, &q.counters}) destroyBuffer(ctx, *b);
+    q = RayQuery{};
+}
+
+void traceQuery(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh, RayQuery& q, bool anyHit,
+                FrameStats* stats, bool countVisits) {
+    uint32_t n = q.count;
     VkCommandBuffer cmd = beginCommands(ctx);
     resetPassTimer(cmd, r.timer);
-    vkCmdFillBuffer(cmd, counters.buffer, 0, VK_WHOLE_SIZE, 0);
+    vkCmdFillBuffer(cmd, q.counters.buffer, 0, VK_WHOLE_SIZE, 0);
     countVisits = countVisits && !bvh.treelets;
     if (countVisits) vkCmdFillBuffer(cmd, r.visitCounters.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
     TreeletTraceStats treeletStats;
     if (bvh.treelets)
-        cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, rayBuf.address, hitBuf.address, n, anyHit,
-                            counters.address, treeletStats);
+        cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, q.rays.address, q.hits.address, n, anyHit,
+                            q.counters.address, treeletStats);
     else
-        recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(r, s, bvh, rayBuf, hitBuf, counters, n),
+        recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(r, s, bvh, q.rays, q.hits, q.counters, n),
                             countVisits);
     submitAndWait(ctx, cmd);
     if (stats) {
         stats->passes = readPassTimes(ctx, r.timer);
         stats->gpuMs = 0.0;
         for (auto& p : stats->passes) stats->gpuMs += p.ms;
+        stats->primaryRays = n;
         stats->queueRounds = treeletStats.rounds;
         stats->counters = treeletStats.gpu;
         if (countVisits) readbackBuffer(ctx, r.visitCounters, &stats->counters, sizeof(stats->counters));
     }
     gpu::FrameCounters c{};
-    checkErrorFlags(ctx, counters, c);
-    return readbackVector<gpu::Hit>(ctx, hitBuf, n);
+    checkErrorFlags(ctx, q.counters, c);
+}
+
+std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh,
+                                const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats, bool countVisits) {
+    RayQuery q = createRayQuery(ctx, uint32_t(rays.size()));
+    ScopeExit release([&] { destroyRayQuery(ctx, q); });
+    uploadVector(ctx, q.rays, rays);
+    traceQuery(ctx, r, s, bvh, q, anyHit, stats, countVisits);
+    return readbackVector<gpu::Hit>(ctx, q.hits, rays.size());
 }
 
 } // namespace canopy

@@ -117,6 +117,18 @@ std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& renderer, co
                                 const BvhView& bvh, const std::vector<gpu::Ray>& rays, bool anyHit,
                                 FrameStats* stats = nullptr, bool countVisits = false);
 
+/// Rays traced without shading (bench ray sets), sized once: upload the rays, trace as often as
+/// wanted, read the hits.
+struct RayQuery {
+    GpuBuffer rays, hits, counters;
+    uint32_t count = 0;
+};
+RayQuery createRayQuery(const VulkanContext& ctx, uint32_t count);
+void destroyRayQuery(const VulkanContext& ctx, RayQuery& query);
+/// traceRays on the query's buffers (no allocation, no copies).
+void traceQuery(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, const BvhView& bvh, RayQuery& query,
+                bool anyHit, FrameStats* stats = nullptr, bool countVisits = false);
+
 /// Traversal step cap: generous for any valid tree, finite so that lavapipe (no watchdog) never hangs.
 uint32_t traversalStepCap(const BvhView& bvh);
 

@@ -19,6 +19,7 @@
 #include "engine/frame/bench_rays.h"
 #include "engine/frame/bvh_builder.h"
 #include "engine/frame/stats_json.h"
+#include "engine/frame/zorder.h"
 #include "engine/scene/generated_scene.h"
 #include "frame_options.h"
 #include "frame_session.h"
@@ -185,14 +186,20 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     gpu::CameraGpu camera = cameraToGpu(run.pose, options.width, options.height);
     // --rays eye|incoherent: width x height rays traced without shading (the driver baseline's sets).
     std::vector<gpu::Ray> rays;
-    if (raySet == "eye") rays = eyeRays(camera);
+    if (raySet == "eye") {
+        rays = eyeRays(camera);
+        if (options.settings.zorder) { // in the order raygen makes them
+            std::vector<gpu::Ray> ordered(rays.size());
+            std::vector<uint32_t> pixelOfRay = zorderPixels(options.width, options.height);
+            for (size_t i = 0; i < rays.size(); ++i) ordered[i] = rays[pixelOfRay[i]];
+            rays.swap(ordered);
+        }
+    }
     if (raySet == "incoherent")
         rays = incoherentRays(scene.boundsMin, scene.boundsMax, options.width * options.height, 12345u);
     auto oneFrame = [&](const FrameSettings& settings) {
         if (rays.empty()) return session.render(camera, settings);
-        FrameStats stats;
-        session.trace(rays, false, settings, stats);
-        return stats;
+        return session.trace(rays, settings);
     };
     std::map<std::string, std::vector<double>> passMs;
     std::vector<std::string> order;

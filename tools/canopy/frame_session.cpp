@@ -28,6 +28,7 @@ void FrameSession::release() {
     vkDeviceWaitIdle(ctx.device);
     if (tracer) destroyTreeletTracer(ctx, *tracer);
     tracer.reset();
+    destroyRayQuery(ctx, query);
     destroyFrameTargets(ctx, targets);
     destroyBvhBuilder(ctx, builder);
     destroyGpuScene(ctx, scene);
@@ -105,15 +106,21 @@ FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSetting
     return stats;
 }
 
-std::vector<gpu::Hit> FrameSession::trace(const std::vector<gpu::Ray>& rays, bool anyHit, const FrameSettings& settings,
-                                          FrameStats& stats) {
+FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings) {
     FrameStats build;
     BvhView view = prepareTree(settings, uint32_t(rays.size()), build);
-    std::vector<gpu::Hit> hits = traceRays(ctx, renderer, scene, view, rays, anyHit, &stats, settings.stats);
-    stats.primaryRays = rays.size();
+    if (query.count != rays.size() || queryRays != &rays) { // upload once per ray set
+        vkDeviceWaitIdle(ctx.device);
+        destroyRayQuery(ctx, query);
+        query = createRayQuery(ctx, uint32_t(rays.size()));
+        uploadVector(ctx, query.rays, rays);
+        queryRays = &rays;
+    }
+    FrameStats stats;
+    traceQuery(ctx, renderer, scene, view, query, false, &stats, settings.stats);
     if (settings.traversal == Traversal::Treelet) stats.treelets = uint32_t(treeletLayout.treelets.size());
     stats.treeletCpuMs = build.treeletCpuMs;
-    return hits;
+    return stats;
 }
 
 } // namespace canopy::cli

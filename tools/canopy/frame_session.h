@@ -23,10 +23,9 @@ public:
     /// frame of an animated scene (DESIGN.md: no animation, no rebuild); with the treelet
     /// traversal, the treelets are cut from the new tree before it is traced.
     FrameStats render(const gpu::CameraGpu& camera, const FrameSettings& settings);
-    /// Traces rays (bench ray sets) through the tree the settings ask for, built as render builds
-    /// it; `stats` gets the trace's pass times alone (no build).
-    std::vector<gpu::Hit> trace(const std::vector<gpu::Ray>& rays, bool anyHit, const FrameSettings& settings,
-                                FrameStats& stats);
+    /// Traces rays (bench ray sets, closest hit) through the tree the settings ask for, built as
+    /// render builds it; the rays are uploaded once per set. Returns the trace's pass times alone.
+    FrameStats trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings);
     /// Forget the built tree (the caller replaced `builder`).
     void invalidateTree() { built = false; }
 
@@ -46,6 +45,8 @@ private:
     bool built = false;
     TreeletSettings tracerSettings;
     bool tracerStats = false;
+    RayQuery query;
+    const std::vector<gpu::Ray>* queryRays = nullptr;
 };
 
 } // namespace canopy::cli
