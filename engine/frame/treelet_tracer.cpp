@@ -33,7 +33,11 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
     maxRays = std::max(maxRays, 1u);
     QueueBuffers& q = t.queues;
     q.maxRays = maxRays;
+    // Rays per work queue = the traversal's workgroup size (CANOPY_TREELET_QUEUE_SIZE overrides,
+    // for measurements).
     q.queueSize = gpu::kWorkgroupSize;
+    if (const char* env = std::getenv("CANOPY_TREELET_QUEUE_SIZE"))
+        q.queueSize = std::clamp(uint32_t(std::atoi(env)), ctx.limits.subgroupSize, ctx.limits.maxWorkgroupSize);
     q.sort = createRadixSort(ctx, maxRays);
     q.sort.timerPrefix = "queues.sort";
     q.scan = createPrefixScan(ctx, maxRays);
