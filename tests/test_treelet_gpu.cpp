@@ -126,6 +126,7 @@ TEST(TreeletTraversal, EmptyAndOneTriangleScenes) {
 TEST(TreeletTraversal, HardCasesMatchTheStackTraversal) {
     // Many triangles sharing one centroid (one deep chain of equal codes) and a huge ground plane
     // with a tiny object: the trees whose treelets are the least regular.
+    bool manyRounds = false;
     for (Scene scene : {hard::sharedCentroid(20000, glm::vec3(0.3f, 0.2f, 0.1f), 7), hard::groundPlaneWithTinyObject(1e4f, 1e-2f)}) {
         auto gpu = buildOnGpu(scene);
         std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Random, 5000, 3);
@@ -136,7 +137,19 @@ TEST(TreeletTraversal, HardCasesMatchTheStackTraversal) {
         // Several rounds per submission (the host reads the live count less often) change nothing.
         gpu->tracer->roundsPerSubmit = 3;
         EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << "3 rounds per submit: " << first;
+        // A pass timer far smaller than the frame's passes: the rounds fold their timings as they go.
+        destroyPassTimer(*gpu->ctx, gpu->renderer.timer);
+        gpu->renderer.timer = createPassTimer(*gpu->ctx, 200);
+        gpu->tracer->roundsPerSubmit = 1;
+        FrameStats stats;
+        EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false, &stats), first), 0u) << "small timer: " << first;
+        uint32_t traverseDispatches = 0;
+        for (const PassTime& p : stats.passes)
+            if (p.name == "traverse") traverseDispatches = p.dispatches;
+        EXPECT_EQ(traverseDispatches, stats.queueRounds) << "one traverse per round (the last round of a batch is seen to finish every ray)";
+        manyRounds = manyRounds || stats.queueRounds * 8 > 200;
     }
+    EXPECT_TRUE(manyRounds) << "no scene had more passes than the small timer holds";
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 

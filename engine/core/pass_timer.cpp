@@ -24,7 +24,40 @@ void resetPassTimer(VkCommandBuffer cmd, PassTimer& t) {
     t.used = 0;
     t.names.clear();
     t.dispatches.clear();
+    t.folded.clear();
     if (t.pool) vkCmdResetQueryPool(cmd, t.pool, 0, t.capacity * 2);
+}
+
+static void addTo(std::vector<PassTime>& out, const std::string& name, double ms, uint32_t dispatches) {
+    for (auto& e : out)
+        if (e.name == name) {
+            e.ms += ms;
+            e.dispatches += dispatches;
+            return;
+        }
+    out.push_back({name, ms, dispatches});
+}
+
+static std::vector<PassTime> readPairs(const VulkanContext& ctx, const PassTimer& t) {
+    std::vector<PassTime> out;
+    std::vector<uint64_t> stamps(t.used * 2, 0);
+    if (t.pool && t.used)
+        vkCheck(vkGetQueryPoolResults(ctx.device, t.pool, 0, t.used * 2, stamps.size() * 8, stamps.data(), 8,
+                                      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+                "vkGetQueryPoolResults");
+    uint64_t mask = ctx.limits.timestampValidBits >= 64 ? ~0ull : ((1ull << ctx.limits.timestampValidBits) - 1);
+    for (uint32_t i = 0; i < t.used; ++i)
+        addTo(out, t.names[i],
+              double((stamps[2 * i + 1] - stamps[2 * i]) & mask) * ctx.limits.timestampPeriodNs * 1e-6, t.dispatches[i]);
+    return out;
+}
+
+void foldPassTimes(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t) {
+    for (const PassTime& p : readPairs(ctx, t)) addTo(t.folded, p.name, p.ms, p.dispatches);
+    if (t.pool && t.used) vkCmdResetQueryPool(cmd, t.pool, 0, t.used * 2);
+    t.used = 0;
+    t.names.clear();
+    t.dispatches.clear();
 }
 
 uint32_t beginPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t, const std::string& name) {
@@ -48,25 +81,8 @@ void endPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t, uint32
 }
 
 std::vector<PassTime> readPassTimes(const VulkanContext& ctx, const PassTimer& t) {
-    std::vector<PassTime> out;
-    std::vector<uint64_t> stamps(t.used * 2, 0);
-    if (t.pool && t.used)
-        vkCheck(vkGetQueryPoolResults(ctx.device, t.pool, 0, t.used * 2, stamps.size() * 8, stamps.data(), 8,
-                                      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
-                "vkGetQueryPoolResults");
-    uint64_t mask = ctx.limits.timestampValidBits >= 64 ? ~0ull : ((1ull << ctx.limits.timestampValidBits) - 1);
-    for (uint32_t i = 0; i < t.used; ++i) {
-        double ms = double((stamps[2 * i + 1] - stamps[2 * i]) & mask) * ctx.limits.timestampPeriodNs * 1e-6;
-        PassTime* entry = nullptr;
-        for (auto& e : out)
-            if (e.name == t.names[i]) entry = &e;
-        if (!entry) {
-            out.push_back({t.names[i], 0.0, 0});
-            entry = &out.back();
-        }
-        entry->ms += ms;
-        entry->dispatches += t.dispatches[i];
-    }
+    std::vector<PassTime> out = t.folded;
+    for (const PassTime& p : readPairs(ctx, t)) addTo(out, p.name, p.ms, p.dispatches);
     return out;
 }
 

@@ -22,6 +22,7 @@ struct PassTimer {
     std::vector<std::string> names; ///< per pair
     std::vector<uint32_t> dispatches;
     bool timestamps = false;        ///< false when the queue has no timestamp bits
+    std::vector<PassTime> folded;   ///< passes read back by foldPassTimes earlier in the frame
 };
 
 PassTimer createPassTimer(const VulkanContext& ctx, uint32_t maxPasses);
@@ -32,7 +33,11 @@ void resetPassTimer(VkCommandBuffer cmd, PassTimer& timer);
 /// Opens a pass: debug label + top timestamp. Returns the pair index for endPass.
 uint32_t beginPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const std::string& name);
 void endPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, uint32_t pair, uint32_t dispatchCount = 1);
-/// After the fence: per-name times in first-seen order.
+/// Between two submissions of one frame (after the first's fence, before recording into `cmd`, the
+/// next): reads the pairs so far, adds them to the frame's totals and frees the pairs for reuse, so
+/// that a frame of many submissions (the treelet rounds) never runs out of pairs.
+void foldPassTimes(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer);
+/// After the fence: per-name times in first-seen order (folded ones included).
 std::vector<PassTime> readPassTimes(const VulkanContext& ctx, const PassTimer& timer);
 
 } // namespace canopy

@@ -87,8 +87,8 @@ void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
 Renderer createRenderer(const VulkanContext& ctx) {
     Renderer r;
     r.programs = createFramePrograms(ctx);
-    // Treelet rounds time every pass of every round (about 20 pairs a round).
-    r.timer = createPassTimer(ctx, 16384);
+    // Treelet rounds fold their pairs between submissions (foldPassTimes), so this is per submission.
+    r.timer = createPassTimer(ctx, 2048);
     r.visitCounters = createBuffer(ctx, sizeof(gpu::TraversalCounters), "visit counters");
     return r;
 }

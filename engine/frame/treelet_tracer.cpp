@@ -125,6 +125,7 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
             vkCmdCopyBuffer(cmd, t.queues.control.buffer, t.readback.buffer, 1, &region);
             submitAndWait(ctx, cmd);
             cmd = beginCommands(ctx);
+            if (timer.used + 64 * t.roundsPerSubmit > timer.capacity) foldPassTimes(ctx, cmd, timer);
             gpu::QueueControl control;
             std::memcpy(&control, t.readback.mapped, sizeof(control));
             listed = control.live;
