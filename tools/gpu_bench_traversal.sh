@@ -13,7 +13,7 @@ mkdir -p "$OUT/tmp"
 run() { # scene, extra args; a run that hangs is cut off so that the others still come back
   timeout 150 "$G/canopy" bench "$1" --device gpu --width 1920 --height 1080 --frames 5 --warmup 2 \
       --json "$OUT/tmp/r.json" "${@:2}" > "$OUT/tmp/log" 2>&1 \
-    && python3 -c "import json; [print(json.dumps(r)) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$OUT/traversal.jsonl" \
+    && python3 -c "import json, os; q = os.environ.get('CANOPY_TREELET_QUEUE_SIZE'); [print(json.dumps(dict(r, queue_size=q) if q else r)) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$OUT/traversal.jsonl" \
     || { echo "failed: $* :: $(tail -1 "$OUT/tmp/log")" >&2; }
   echo "done: $*" >&2
 }
@@ -32,4 +32,13 @@ for s in "$G"/shared/scenes/2CylinderEngine/*.gl* "$G"/shared/scenes/MetalRoughS
   run "$s" --rays incoherent --traversal treelet --sweep ray-hash=off,on
   run "$s" --rays frame --traversal stack --sweep zorder=off,on
 done
+# Rays per work queue (the traversal's workgroup size): 64 (the default) against 128 and 256.
+for qs in 128 256; do
+  export CANOPY_TREELET_QUEUE_SIZE=$qs
+  for s in "$G"/shared/scenes/2CylinderEngine/*.gl* "$G"/shared/scenes/MetalRoughSpheresNoTextures/*.gl*; do
+    run "$s" --rays eye --traversal treelet
+    run "$s" --rays incoherent --traversal treelet
+  done
+done
+unset CANOPY_TREELET_QUEUE_SIZE
 rm -rf "$OUT/tmp"
