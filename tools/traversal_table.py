@@ -13,6 +13,8 @@ def fmt(x, digits=2):
     if x is None:
         return "-"
     if isinstance(x, float):
+        if digits == 0 and abs(x) < 10:
+            digits = 2  # lavapipe's rates are below 1 M rays/s
         return f"{x:.{digits}f}"
     return str(x)
 
