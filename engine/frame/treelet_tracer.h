@@ -16,7 +16,8 @@ struct TreeletTracer {
     uint32_t treeletCount = 0;
     uint32_t roundCap = 0;               ///< a ray visits a treelet at most once from above and once
                                          ///< back from each child treelet: 2 x treelets rounds
-    uint32_t roundsPerSubmit = 1;        ///< CANOPY_TREELET_ROUNDS_PER_SUBMIT overrides (measurements)
+    uint32_t roundsPerSubmit = 4;        ///< rounds per submission (H200: wall time 1.7-2.4x lower than 1,
+                                         ///< GPU time the same); CANOPY_TREELET_ROUNDS_PER_SUBMIT overrides
     QueueBuffers queues;
     GpuBuffer states, stats, readback;
     QueuePrograms queuePrograms;
