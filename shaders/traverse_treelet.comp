@@ -11,6 +11,10 @@
 //
 // The trail holds one bit per level from the LBVH root to the parent p of the current child
 // word w; bit 0 is p's level: 1 = p's other child is still to visit.
+//
+// TAIL = 1 is the same walk for the last few rays of a batch: one invocation per ray of the list,
+// nodes read from global memory, and the ray goes on into the next treelet instead of waiting for
+// another round (a round costs about 17 dispatches whatever its ray count).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -24,6 +28,7 @@ layout(constant_id = 1) const uint ANY_HIT = 0;
 layout(constant_id = 2) const uint STATS = 0;
 layout(constant_id = 3) const uint MAX_NODES = 1;   // largest treelet of the layout
 layout(constant_id = 4) const uint MAX_LEAVES = 1;
+layout(constant_id = 5) const uint TAIL = 0;
 
 layout(push_constant, scalar) uniform Push { TraverseTreeletArgs args; };
 
@@ -33,35 +38,69 @@ shared uvec2 sLeaf[MAX_LEAVES];
 
 const uint kDescend = 0u, kBacktrack = 1u, kLeaf = 2u, kDone = 3u, kLeave = 4u;
 
-uint wordAt(uint slot) { return floatBitsToUint(sNode[slot].w); }
+Treelet tl;
+uint treeletId;
+
+// Node n of the current treelet as 4 vec4: from shared memory, or in TAIL from global memory.
+void loadNode(uint n, out vec4 a, out vec4 b, out vec4 c, out vec4 d) {
+    if (TAIL != 0u) {
+        TreeletNode g = args.nodes.v[tl.nodeBase + n];
+        a = vec4(g.lmin, uintBitsToFloat(g.left));
+        b = vec4(g.lmax, uintBitsToFloat(g.right));
+        c = vec4(g.rmin, uintBitsToFloat(g.parent));
+        d = vec4(g.rmax, uintBitsToFloat(g.globalNode));
+    } else {
+        a = sNode[4u * n]; b = sNode[4u * n + 1u]; c = sNode[4u * n + 2u]; d = sNode[4u * n + 3u];
+    }
+}
+
+uvec2 leafAt(uint k) {
+    if (TAIL != 0u) {
+        TreeletLeaf g = args.leaves.v[tl.leafBase + k];
+        return uvec2(g.first, g.count);
+    }
+    return sLeaf[k];
+}
 
 void main() {
-    uint queue = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    if (queue >= args.control.c.queueCount) return; // the fold into Y overshoots (whole workgroups)
-    WorkQueue wq = args.queues.v[queue];
-    Treelet tl = args.treelets.v[wq.treelet];
-    uint lid = gl_LocalInvocationID.x;
-    for (uint k = lid; k < tl.nodeCount; k += gl_WorkGroupSize.x) {
-        TreeletNode n = args.nodes.v[tl.nodeBase + k];
-        sNode[4u * k + 0u] = vec4(n.lmin, uintBitsToFloat(n.left));
-        sNode[4u * k + 1u] = vec4(n.lmax, uintBitsToFloat(n.right));
-        sNode[4u * k + 2u] = vec4(n.rmin, uintBitsToFloat(n.parent));
-        sNode[4u * k + 3u] = vec4(n.rmax, uintBitsToFloat(n.globalNode));
+    uint rayId;
+    if (TAIL != 0u) {
+        uint index = threadIndex();
+        if (index >= args.tailCount) return;
+        rayId = args.rayIds.v[index];
+        if (args.states.v[rayId].treelet == kTreeletDone) return;
+    } else {
+        uint queue = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+        if (queue >= args.control.c.queueCount) return; // the fold into Y overshoots (whole workgroups)
+        WorkQueue wq = args.queues.v[queue];
+        treeletId = wq.treelet;
+        tl = args.treelets.v[treeletId];
+        uint lid = gl_LocalInvocationID.x;
+        for (uint k = lid; k < tl.nodeCount; k += gl_WorkGroupSize.x) {
+            TreeletNode n = args.nodes.v[tl.nodeBase + k];
+            sNode[4u * k + 0u] = vec4(n.lmin, uintBitsToFloat(n.left));
+            sNode[4u * k + 1u] = vec4(n.lmax, uintBitsToFloat(n.right));
+            sNode[4u * k + 2u] = vec4(n.rmin, uintBitsToFloat(n.parent));
+            sNode[4u * k + 3u] = vec4(n.rmax, uintBitsToFloat(n.globalNode));
+        }
+        for (uint k = lid; k < tl.leafCount; k += gl_WorkGroupSize.x) {
+            TreeletLeaf leaf = args.leaves.v[tl.leafBase + k];
+            sLeaf[k] = uvec2(leaf.first, leaf.count);
+        }
+        barrier();
+        if (lid >= wq.count) return;
+        rayId = args.rayIds.v[wq.start + lid];
     }
-    for (uint k = lid; k < tl.leafCount; k += gl_WorkGroupSize.x) {
-        TreeletLeaf leaf = args.leaves.v[tl.leafBase + k];
-        sLeaf[k] = uvec2(leaf.first, leaf.count);
-    }
-    barrier();
-    if (lid >= wq.count) return;
-
-    uint rayId = args.rayIds.v[wq.start + lid];
     Ray ray = args.rays.v[rayId];
     Hit best = args.hits.v[rayId];
     TraversalState st = args.states.v[rayId];
+    if (TAIL != 0u) {
+        treeletId = st.treelet;
+        tl = args.treelets.v[treeletId];
+    }
     RaySetup rs = setupRay(ray.origin, ray.dir);
     uint64_t trail = pack64(st.trail);
-    uint leafVisits = 0u, nodeVisits = 0u;
+    uint leafVisits = 0u, nodeVisits = 0u, treeletVisits = 1u;
 
     uint w, p, mode;
     if (tl.nodeCount == 0u) {          // the one-leaf tree: its leaf is the whole tree
@@ -75,7 +114,16 @@ void main() {
     // guards against a malformed layout (lavapipe has no watchdog).
     uint stepCap = 4u * (tl.nodeCount + tl.leafCount) + 16u, steps = 0u;
 
-    while (mode < kDone) {
+    while (mode < kDone || (TAIL != 0u && mode == kLeave)) {
+        if (mode == kLeave) { // TAIL only: on into the next treelet at once
+            treeletId = st.treelet;
+            tl = args.treelets.v[treeletId];
+            ++treeletVisits;
+            if (st.node == kInvalid) { w = kChildInner; p = kInvalid; mode = kDescend; }
+            else { w = st.from; p = st.node; mode = kBacktrack; }
+            stepCap = 4u * (tl.nodeCount + tl.leafCount) + 16u;
+            steps = 0u;
+        }
         while (mode == kDescend || mode == kBacktrack) {
             if (++steps > stepCap) {
                 atomicOr(args.counters.c.errorFlags, kErrorStepCap);
@@ -88,24 +136,28 @@ void main() {
                     if (trail == 0ul || tl.parentTreelet == kInvalid) {
                         mode = kDone;
                     } else {
-                        st = TraversalState(tl.parentTreelet, tl.parentNode, kChildTreelet | wq.treelet, 0u, uvec2(0u));
+                        st = TraversalState(tl.parentTreelet, tl.parentNode, kChildTreelet | treeletId, 0u, uvec2(0u));
                         mode = kLeave;
                     }
                 } else if ((trail & 1ul) != 0ul) {
                     // p's other child is pending: visit it, if its box still meets the segment.
                     trail &= ~1ul;
-                    uint left = wordAt(4u * p), right = wordAt(4u * p + 1u);
+                    vec4 a, b, c, d;
+                    loadNode(p, a, b, c, d);
+                    uint left = floatBitsToUint(a.w), right = floatBitsToUint(b.w);
                     bool fromLeft = left == w;
-                    uint boxSlot = fromLeft ? 4u * p + 2u : 4u * p;
                     w = fromLeft ? right : left;
                     float tEnter;
-                    if (intersectBox(rs, sNode[boxSlot].xyz, sNode[boxSlot + 1u].xyz, ray.tmin, best.t, tEnter)) mode = kDescend;
+                    if (intersectBox(rs, fromLeft ? c.xyz : a.xyz, fromLeft ? d.xyz : b.xyz, ray.tmin, best.t, tEnter))
+                        mode = kDescend;
                 } else if (trail == 0ul) {
                     mode = kDone;
                 } else {
                     trail >>= 1;
+                    vec4 a, b, c, d;
+                    loadNode(p, a, b, c, d);
                     w = kChildInner | p;
-                    p = wordAt(4u * p + 2u);
+                    p = floatBitsToUint(c.w);
                 }
                 continue;
             }
@@ -118,7 +170,8 @@ void main() {
             }
             uint n = w & kChildIndexMask;
             ++nodeVisits;
-            vec4 a = sNode[4u * n], b = sNode[4u * n + 1u], c = sNode[4u * n + 2u], d = sNode[4u * n + 3u];
+            vec4 a, b, c, d;
+            loadNode(n, a, b, c, d);
             float tl0, tr0;
             bool hitL = intersectBox(rs, a.xyz, b.xyz, ray.tmin, best.t, tl0);
             bool hitR = intersectBox(rs, c.xyz, d.xyz, ray.tmin, best.t, tr0);
@@ -138,7 +191,7 @@ void main() {
             }
         }
         if (mode == kLeaf) {
-            uvec2 leaf = sLeaf[w & kChildIndexMask];
+            uvec2 leaf = leafAt(w & kChildIndexMask);
             ++leafVisits;
             bool found = false;
             for (uint k = 0u; k < leaf.y; ++k) {
@@ -171,12 +224,12 @@ void main() {
     if (STATS != 0u) {
         uint lanes = subgroupBallotBitCount(subgroupBallot(true));
         uint sumLeaves = subgroupAdd(leafVisits), maxLeaves = subgroupMax(leafVisits);
-        uint sumNodes = subgroupAdd(nodeVisits);
+        uint sumNodes = subgroupAdd(nodeVisits), sumTreelets = subgroupAdd(treeletVisits);
         if (subgroupElect()) {
             atomicAdd(args.stats.c.leafVisits, sumLeaves);
             atomicAdd(args.stats.c.leafSlots, maxLeaves * lanes);
             atomicAdd(args.stats.c.nodeVisits, sumNodes);
-            atomicAdd(args.stats.c.treeletVisits, lanes);
+            atomicAdd(args.stats.c.treeletVisits, sumTreelets);
         }
     }
 }

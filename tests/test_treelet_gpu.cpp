@@ -131,12 +131,24 @@ TEST(TreeletTraversal, HardCasesMatchTheStackTraversal) {
         auto gpu = buildOnGpu(scene);
         std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Random, 5000, 3);
         std::vector<gpu::Hit> stack = gpu->trace(rays, false);
+        std::vector<gpu::Hit> stackAny = gpu->trace(rays, true);
         gpu->useTreelets(TreeletSettings{4, 8, 2000, false}, 2000);
         std::string first;
         EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << first;
         // Several rounds per submission (the host reads the live count less often) change nothing.
         gpu->tracer->roundsPerSubmit = 3;
         EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << "3 rounds per submit: " << first;
+        // No tail (rounds to the end), and everything left after the first readback in the tail.
+        for (float tail : {0.0f, 1.0f}) {
+            gpu->tracer->tailFraction = tail;
+            EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << "tail " << tail << ": " << first;
+            std::vector<gpu::Hit> any = gpu->trace(rays, true);
+            uint32_t blockedDiffer = 0;
+            for (size_t i = 0; i < any.size(); ++i)
+                blockedDiffer += (any[i].prim == gpu::kInvalid) != (stackAny[i].prim == gpu::kInvalid);
+            EXPECT_EQ(blockedDiffer, 0u) << "any hit, tail " << tail;
+        }
+        gpu->tracer->tailFraction = 0.0f;
         // A pass timer far smaller than the frame's passes: the rounds fold their timings as they go.
         destroyPassTimer(*gpu->ctx, gpu->renderer.timer);
         gpu->renderer.timer = createPassTimer(*gpu->ctx, 200);

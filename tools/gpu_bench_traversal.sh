@@ -13,7 +13,7 @@ mkdir -p "$OUT/tmp"
 run() { # scene, extra args; a run that hangs is cut off so that the others still come back
   timeout 150 "$G/canopy" bench "$1" --device gpu --width 1920 --height 1080 --frames 5 --warmup 2 \
       --json "$OUT/tmp/r.json" "${@:2}" > "$OUT/tmp/log" 2>&1 \
-    && python3 -c "import json, os; q = os.environ.get('CANOPY_TREELET_QUEUE_SIZE'); [print(json.dumps(dict(r, queue_size=q) if q else r)) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$OUT/traversal.jsonl" \
+    && python3 -c "import json, os; q = os.environ.get('CANOPY_TREELET_QUEUE_SIZE'); f = os.environ.get('CANOPY_TREELET_TAIL_FRACTION'); [print(json.dumps(dict(r, **({'queue_size': q} if q else {}), **({'tail_fraction': f} if f else {})))) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$OUT/traversal.jsonl" \
     || { echo "failed: $* :: $(tail -1 "$OUT/tmp/log")" >&2; }
   echo "done: $*" >&2
 }
@@ -32,6 +32,12 @@ for s in "$G"/shared/scenes/2CylinderEngine/*.gl* "$G"/shared/scenes/MetalRoughS
   run "$s" --rays incoherent --traversal treelet --sweep ray-hash=off,on
   run "$s" --rays frame --traversal stack --sweep zorder=off,on
 done
+# Without the tail dispatch (every ray finished by rounds), against the default (1/16 of a batch).
+export CANOPY_TREELET_TAIL_FRACTION=0
+for s in "$G"/shared/scenes/2CylinderEngine/*.gl* "$G"/shared/scenes/MetalRoughSpheresNoTextures/*.gl*; do
+  for rays in eye incoherent frame; do run "$s" --rays $rays --traversal treelet; done
+done
+unset CANOPY_TREELET_TAIL_FRACTION
 # Rays per work queue (the traversal's workgroup size): 64 (the default) against 128 and 256.
 for qs in 128 256; do
   export CANOPY_TREELET_QUEUE_SIZE=$qs

@@ -29,7 +29,8 @@ def row(r):
     if c["traversal"] == "treelet":
         tunables = f"depth {c['treelet_depth']}, min {c['treelet_min']}, batch {c['batch'] or 'all'}" + \
                    (", hash" if c["ray_hash"] else "") + ("" if c["zorder"] else ", no z-order") + \
-                   (f", queue {r['queue_size']}" if r.get("queue_size") else "")
+                   (f", queue {r['queue_size']}" if r.get("queue_size") else "") + \
+                   (f", tail {r['tail_fraction']}" if r.get("tail_fraction") else "")
     elif not c["zorder"]:
         tunables = "no z-order"
     return [scene, c.get("rays", "frame"), c["traversal"], tunables, fmt(gpu, 3), fmt(wall, 1),

@@ -54,6 +54,11 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
                                       {0u, stats, maxNodes, maxLeaves});
     t.traverseAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
                                   {1u, stats, maxNodes, maxLeaves});
+    t.tailClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
+                                  {0u, stats, 1u, 1u, 1u});
+    t.tailAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
+                              {1u, stats, 1u, 1u, 1u});
+    if (const char* env = std::getenv("CANOPY_TREELET_TAIL_FRACTION")) t.tailFraction = float(std::atof(env));
     return t;
 }
 
@@ -66,6 +71,8 @@ void destroyTreeletTracer(const VulkanContext& ctx, TreeletTracer& t) {
     destroyQueuePrograms(ctx, t.queuePrograms);
     destroyProgram(ctx, t.traverseClosest);
     destroyProgram(ctx, t.traverseAny);
+    destroyProgram(ctx, t.tailClosest);
+    destroyProgram(ctx, t.tailAny);
     t = TreeletTracer{};
 }
 
@@ -87,6 +94,8 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
         // listed: entries of the ray list that can hold live rays (they sort first; the rays that
         // finish during a round are still among them until the next round's sort drops them).
         uint32_t listed = n, sorted = 0, recorded = 0;
+        const uint32_t tailLimit = uint32_t(double(t.tailFraction) * double(n));
+        gpu::TraverseTreeletArgs trav{};
         vkCmdFillBuffer(cmd, t.queues.control.buffer, 0, VK_WHOLE_SIZE, 0);
         computeBarrier(cmd);
         for (;;) {
@@ -105,7 +114,6 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
                 tag.hashBits = hashBits;
                 sorted = recordQueues(ctx, cmd, timer, t.queuePrograms, t.queues, tag, keyBits);
 
-                gpu::TraverseTreeletArgs trav{};
                 trav.queues = t.queues.queues.address;
                 trav.control = t.queues.control.address;
                 trav.rayIds = t.queues.sort.values[sorted].address;
@@ -131,6 +139,17 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
             listed = control.live;
             if (control.finished >= control.live) {
                 stats.rounds += control.rounds;
+                break;
+            }
+            if (listed <= tailLimit) {
+                // The few rays left finish in one dispatch, crossing treelets in global memory.
+                trav.rayIds = t.queues.sort.values[sorted].address;
+                trav.tailCount = listed;
+                uint32_t pair = beginPass(ctx, cmd, timer, anyHit ? "traverse_shadow.tail" : "traverse.tail");
+                dispatch(cmd, anyHit ? t.tailAny : t.tailClosest, listed, trav);
+                endPass(ctx, cmd, timer, pair);
+                computeBarrier(cmd);
+                stats.rounds += control.rounds + 1;
                 break;
             }
             if (recorded >= t.roundCap)

@@ -22,6 +22,10 @@ struct TreeletTracer {
     GpuBuffer states, stats, readback;
     QueuePrograms queuePrograms;
     ComputeProgram traverseClosest, traverseAny;
+    ComputeProgram tailClosest, tailAny;  ///< traverse_treelet with TAIL = 1
+    /// Once no more than this fraction of a batch is live, one TAIL dispatch finishes those rays
+    /// (0: rounds to the end); CANOPY_TREELET_TAIL_FRACTION overrides (measurements).
+    float tailFraction = 1.0f / 16.0f;
     TreeletSettings settings;
     bool countStats = false;
 };

@@ -115,7 +115,8 @@ struct TraverseTreeletArgs {
     CANOPY_REF(TriangleBuffer) triangles;
     CANOPY_REF(TraversalCounterBuffer) stats;  // only read with STATS
     CANOPY_REF(CounterBuffer) counters;        // error flags
-    uint pad0, pad1;
+    uint tailCount;                            // TAIL: rays of the list (the live ones among them go on)
+    uint pad;
 };
 
 #ifdef __cplusplus
