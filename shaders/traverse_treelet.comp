@@ -36,7 +36,11 @@ layout(push_constant, scalar) uniform Push { TraverseTreeletArgs args; };
 shared vec4 sNode[MAX_NODES * 4u];
 shared uvec2 sLeaf[MAX_LEAVES];
 
-const uint kDescend = 0u, kBacktrack = 1u, kLeaf = 2u, kDone = 3u, kLeave = 4u;
+const uint kDescend = 0u, kBacktrack = 1u, kLeaf = 2u, kDone = 3u, kLeave = 4u, kSuspend = 5u;
+// TAIL: node steps plus triangle tests after which a ray stops at its next back-track and waits
+// for another dispatch. Lavapipe ends a shader's loops after 65535 iterations in all
+// (LP_MAX_TGSI_LOOP_ITERATIONS); a queue round stays far below it by construction.
+const uint kTailWork = 16384u;
 
 Treelet tl;
 uint treeletId;
@@ -100,7 +104,7 @@ void main() {
     }
     RaySetup rs = setupRay(ray.origin, ray.dir);
     uint64_t trail = pack64(st.trail);
-    uint leafVisits = 0u, nodeVisits = 0u, treeletVisits = 1u;
+    uint leafVisits = 0u, nodeVisits = 0u, treeletVisits = 1u, work = 0u;
 
     uint w, p, mode;
     if (tl.nodeCount == 0u) {          // the one-leaf tree: its leaf is the whole tree
@@ -130,7 +134,13 @@ void main() {
                 mode = kDone;
                 break;
             }
+            ++work;
             if (mode == kBacktrack) {
+                if (TAIL != 0u && work > kTailWork && p != kInvalid) {
+                    st = TraversalState(treeletId, p, w, 0u, uvec2(0u)); // resumes by back-tracking
+                    mode = kSuspend;
+                    break;
+                }
                 if (p == kInvalid) {
                     // Above this treelet's root: on to the parent treelet, unless nothing is pending.
                     if (trail == 0ul || tl.parentTreelet == kInvalid) {
@@ -197,6 +207,7 @@ void main() {
             for (uint k = 0u; k < leaf.y; ++k) {
                 uint prim = args.prims.v[leaf.x + k];
                 Triangle tri = args.triangles.v[prim];
+                ++work;
                 float t, u, v;
                 if (intersectTriangle(rs, tri.v0, tri.v1, tri.v2, ray.tmin, best.t, t, u, v)) {
                     best = Hit(t, prim, u, v);
@@ -210,7 +221,7 @@ void main() {
         }
     }
 
-    if (mode == kLeave) {
+    if (mode == kLeave || mode == kSuspend) {
         st.trail = unpack32(trail);
     } else {
         st = TraversalState(kTreeletDone, kInvalid, kInvalid, 0u, uvec2(0u));
@@ -218,7 +229,7 @@ void main() {
     }
     args.states.v[rayId] = st;
     args.hits.v[rayId] = best;
-    uint finishing = subgroupBallotBitCount(subgroupBallot(mode != kLeave));
+    uint finishing = subgroupBallotBitCount(subgroupBallot(mode == kDone));
     if (subgroupElect() && finishing != 0u) atomicAdd(args.control.c.finished, finishing);
 
     if (STATS != 0u) {

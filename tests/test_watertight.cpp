@@ -382,11 +382,24 @@ TEST(HardScenes, NeedlesAndZeroAreaTriangles) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-// DISABLED: fails on lavapipe (see the report of this test's author). The GPU-built tree is valid
-// and identical to the CPU LBVH, each oracle triangle alone is hit by the GPU, and a CPU emulation
-// of the same stack traversal over the read-back tree (float slab test) finds the oracle's nearer
-// triangle in ~50k steps; yet the GPU traversal returns a farther triangle on ~2/3 of the rays that
-// start inside the cluster. Enable with --gtest_also_run_disabled_tests once the traversal is fixed.
+// 10^5 large triangles sharing one centroid: rays that start inside the cluster need ~50k node
+// steps and ~90k triangle tests. Lavapipe ends a shader's loops after 65535 iterations in all
+// (llvmpipe's LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop of an invocation) without any
+// error, so the stack traversal, which walks a ray's whole tree in one invocation, returns a
+// farther hit there (found in this project: the tree, the triangle test and a CPU port of the same
+// loop are all right). The treelet traversal splits each ray's walk into rounds, one treelet per
+// invocation, and its tail dispatch stops a ray after 16384 steps, so it stays below the limit
+// and must agree with the oracle. The stack traversal on this scene is a lavapipe limitation, not
+// a bug (DISABLED; on an NVIDIA GPU there is no such limit).
+TEST(HardScenes, HundredThousandTrianglesSharingACentroidThroughTreelets) {
+    Scene scene = hard::sharedCentroid(100000, glm::vec3(0.25f, -0.5f, 2.0f), 9);
+    auto gpu = buildOnGpu(scene);
+    gpu->useTreelets(TreeletSettings{}, 2000);
+    traceGeneralSets("shared_centroid_1e5_treelets", scene, *gpu, 500);
+    gpu.reset();
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
 TEST(HardScenes, DISABLED_HundredThousandTrianglesSharingACentroid) {
     Scene scene = hard::sharedCentroid(100000, glm::vec3(0.25f, -0.5f, 2.0f), 9);
     auto gpu = buildOnGpu(scene);

@@ -98,10 +98,23 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
         gpu::TraverseTreeletArgs trav{};
         vkCmdFillBuffer(cmd, t.queues.control.buffer, 0, VK_WHOLE_SIZE, 0);
         computeBarrier(cmd);
+        bool tailNext = false;
+        uint32_t tails = 0;
         for (;;) {
-            // roundsPerSubmit rounds per submission: each sorts the list as long as it was at the last
-            // readback (finished rays sort last and cost only their share of the sort).
-            for (uint32_t k = 0; k < t.roundsPerSubmit; ++k, ++recorded) {
+            if (tailNext) {
+                // The few rays left go on in one dispatch, crossing treelets in global memory (each
+                // stops after a bounded amount of work; those that stop go on next time).
+                trav.rayIds = t.queues.sort.values[sorted].address;
+                trav.tailCount = listed;
+                uint32_t pair = beginPass(ctx, cmd, timer, anyHit ? "traverse_shadow.tail" : "traverse.tail");
+                dispatch(cmd, anyHit ? t.tailAny : t.tailClosest, listed, trav);
+                endPass(ctx, cmd, timer, pair);
+                computeBarrier(cmd);
+                ++tails;
+            }
+            // Otherwise roundsPerSubmit rounds per submission: each sorts the list as long as it
+            // was at the last readback (finished rays sort last and cost only their share).
+            for (uint32_t k = 0; !tailNext && k < t.roundsPerSubmit; ++k, ++recorded) {
                 gpu::QueuesTagArgs tag{};
                 tag.rayList = t.queues.sort.values[sorted].address;
                 tag.states = t.states.address;
@@ -127,6 +140,7 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
                 trav.triangles = scene.triangles.address;
                 trav.stats = t.stats.address;
                 trav.counters = frameCounters;
+                trav.tailCount = 0;
                 recordTraverseTreelet(ctx, cmd, timer, anyHit ? t.traverseAny : t.traverseClosest, t.queues, anyHit, trav);
             }
             VkBufferCopy region{0, 0, sizeof(gpu::QueueControl)};
@@ -136,25 +150,17 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
             if (timer.used + 64 * t.roundsPerSubmit > timer.capacity) foldPassTimes(ctx, cmd, timer);
             gpu::QueueControl control;
             std::memcpy(&control, t.readback.mapped, sizeof(control));
+            // live: rays live at the start of the last round; finished: those that finished since
+            // (in that round and in the tail dispatches after it).
             listed = control.live;
             if (control.finished >= control.live) {
-                stats.rounds += control.rounds;
+                stats.rounds += control.rounds + tails;
                 break;
             }
-            if (listed <= tailLimit) {
-                // The few rays left finish in one dispatch, crossing treelets in global memory.
-                trav.rayIds = t.queues.sort.values[sorted].address;
-                trav.tailCount = listed;
-                uint32_t pair = beginPass(ctx, cmd, timer, anyHit ? "traverse_shadow.tail" : "traverse.tail");
-                dispatch(cmd, anyHit ? t.tailAny : t.tailClosest, listed, trav);
-                endPass(ctx, cmd, timer, pair);
-                computeBarrier(cmd);
-                stats.rounds += control.rounds + 1;
-                break;
-            }
-            if (recorded >= t.roundCap)
+            if (recorded >= t.roundCap || tails > t.roundCap)
                 throw Error("treelet traversal: rays still unfinished after " + std::to_string(t.roundCap) +
                             " rounds (a malformed treelet layout?); frame abandoned");
+            tailNext = listed <= tailLimit;
         }
     }
     if (t.countStats) {

@@ -151,7 +151,15 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
                     coord = std::max({coord, double(std::abs(p.x)), double(std::abs(p.y)), double(std::abs(p.z))});
                 double floatMargin = extent > 0.0 ? 32.0 * 1.1920929e-7 * coord / extent : margin;
                 RefHit alt;
-                if (intersectTriangle(gt, rays[i], std::max(margin, floatMargin), alt))
+                // A GPU hit closer to the origin than float rounding can tell from it: a triangle
+                // through the origin within rounding (hit in double at |t| within tolerance).
+                double t0Tol = tTolerance(rays[i], gt, 0.0, relTol);
+                gpu::Ray fromBehind = rays[i];
+                fromBehind.tmin = float(-t0Tol);
+                if (double(g.t) <= t0Tol && intersectTriangle(gt, fromBehind, std::max(margin, floatMargin), alt) &&
+                    std::abs(alt.t) <= t0Tol)
+                    depthTie = true;
+                else if (intersectTriangle(gt, rays[i], std::max(margin, floatMargin), alt))
                     depthTie = std::abs(alt.t - ref.t) <= tTolerance(rays[i], scene.triangles[ref.prim], ref.t, relTol) &&
                                std::abs(double(g.t) - alt.t) <= tTolerance(rays[i], scene.triangles[g.prim], alt.t, relTol);
             }
