@@ -19,6 +19,9 @@ struct SceneCase {
         return n == "cornell_box" ? sourcePath("assets/cornell_box.gltf") : scenePath(n);
     }
 };
+// gtest prints a parameter with PrintTo (ctest's test names otherwise show its bytes).
+void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.name; }
+
 
 class StackTraversal : public ::testing::TestWithParam<SceneCase> {};
 

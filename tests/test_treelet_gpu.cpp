@@ -21,6 +21,9 @@ struct SceneCase {
         return n == "cornell_box" ? sourcePath("assets/cornell_box.gltf") : scenePath(n);
     }
 };
+// gtest prints a parameter with PrintTo (ctest's test names otherwise show its bytes).
+void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.name; }
+
 
 /// Same triangle and the same t as the stack traversal (both run the same triangle test), except
 /// where two triangles are hit at exactly the same t and the traversal order picks one.

@@ -60,7 +60,8 @@ BvhView FrameSession::prepareTree(const FrameSettings& settings, uint32_t maxRay
     BvhView view = viewOf(builder);
     if (settings.traversal == Traversal::Stack) return view;
     // Treelets are cut on the host from the built tree (hence the build's own submission).
-    maxRays = std::max(settings.treelet.batch ? settings.treelet.batch : maxRays, 1u);
+    // A batch larger than the rays of the pass is all of them.
+    maxRays = std::max(settings.treelet.batch ? std::min(settings.treelet.batch, maxRays) : maxRays, 1u);
     const TreeletSettings& want = settings.treelet;
     bool recut = rebuild || !tracer || tracer->queues.maxRays != maxRays || tracerStats != settings.stats ||
                  tracerSettings.depth != want.depth || tracerSettings.minNodes != want.minNodes ||
