@@ -37,10 +37,10 @@ shared vec4 sNode[MAX_NODES * 4u];
 shared uvec2 sLeaf[MAX_LEAVES];
 
 const uint kDescend = 0u, kBacktrack = 1u, kLeaf = 2u, kDone = 3u, kLeave = 4u, kSuspend = 5u;
-// TAIL: node steps plus triangle tests after which a ray stops at its next back-track and waits
-// for another dispatch. Lavapipe ends a shader's loops after 65535 iterations in all
-// (LP_MAX_TGSI_LOOP_ITERATIONS); a queue round stays far below it by construction.
-const uint kTailWork = 16384u;
+// TAIL: after args.tailSteps node steps a ray stops at its next back-track and waits for another
+// dispatch (the host keeps that below a driver's shader loop limit: lavapipe ends a shader's loops
+// after 65535 iterations in all, LP_MAX_TGSI_LOOP_ITERATIONS; a queue round stays below it by
+// the treelet's size, checked when the tracer is made).
 
 Treelet tl;
 uint treeletId;
@@ -136,7 +136,7 @@ void main() {
             }
             ++work;
             if (mode == kBacktrack) {
-                if (TAIL != 0u && work > kTailWork && p != kInvalid) {
+                if (TAIL != 0u && work > args.tailSteps && p != kInvalid) {
                     st = TraversalState(treeletId, p, w, 0u, uvec2(0u)); // resumes by back-tracking
                     mode = kSuspend;
                     break;
@@ -207,7 +207,6 @@ void main() {
             for (uint k = 0u; k < leaf.y; ++k) {
                 uint prim = args.prims.v[leaf.x + k];
                 Triangle tri = args.triangles.v[prim];
-                ++work;
                 float t, u, v;
                 if (intersectTriangle(rs, tri.v0, tri.v1, tri.v2, ray.tmin, best.t, t, u, v)) {
                     best = Hit(t, prim, u, v);

@@ -385,12 +385,12 @@ TEST(HardScenes, NeedlesAndZeroAreaTriangles) {
 // 10^5 large triangles sharing one centroid: rays that start inside the cluster need ~50k node
 // steps and ~90k triangle tests. Lavapipe ends a shader's loops after 65535 iterations in all
 // (llvmpipe's LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop of an invocation) without any
-// error, so the stack traversal, which walks a ray's whole tree in one invocation, returns a
+// error; the stack traversal, which walks a ray's whole tree in one invocation, used to return a
 // farther hit there (found in this project: the tree, the triangle test and a CPU port of the same
-// loop are all right). The treelet traversal splits each ray's walk into rounds, one treelet per
-// invocation, and its tail dispatch stops a ray after 16384 steps, so it stays below the limit
-// and must agree with the oracle. The stack traversal on this scene is a lavapipe limitation, not
-// a bug (DISABLED; on an NVIDIA GPU there is no such limit).
+// loop are all right). Its step cap now stays below the driver's limit, so on lavapipe it reports
+// an error instead; elsewhere it must agree with the oracle. The treelet traversal splits a ray's
+// walk into rounds, one treelet per invocation, and its tail dispatch stops a ray before the
+// limit, so it agrees with the oracle everywhere.
 TEST(HardScenes, HundredThousandTrianglesSharingACentroidThroughTreelets) {
     Scene scene = hard::sharedCentroid(100000, glm::vec3(0.25f, -0.5f, 2.0f), 9);
     auto gpu = buildOnGpu(scene);
@@ -400,10 +400,21 @@ TEST(HardScenes, HundredThousandTrianglesSharingACentroidThroughTreelets) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-TEST(HardScenes, DISABLED_HundredThousandTrianglesSharingACentroid) {
+TEST(HardScenes, HundredThousandTrianglesSharingACentroidThroughTheStack) {
     Scene scene = hard::sharedCentroid(100000, glm::vec3(0.25f, -0.5f, 2.0f), 9);
     auto gpu = buildOnGpu(scene);
-    traceGeneralSets("shared_centroid_1e5", scene, *gpu, 500);
+    if (gpu->ctx->limits.shaderLoopLimit == 0) {
+        traceGeneralSets("shared_centroid_1e5", scene, *gpu, 500);
+    } else {
+        std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Inside, 500, 23);
+        try {
+            gpu->trace(rays, false);
+            ADD_FAILURE() << "rays inside the cluster need more loop iterations than " << gpu->ctx->deviceName
+                          << " runs; the traversal must say so";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("loop limit"), std::string::npos) << e.what();
+        }
+    }
     gpu.reset();
     EXPECT_EQ(validationMessageCount(), 0u);
 }

@@ -220,6 +220,7 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
     // On a GPU, host-visible VRAM is small (without resizable BAR) and reads from it are uncached
     // and slow: buffers stay device-local and copies go through staging buffers.
     ctx.mapDeviceBuffers = ctx.isCpu && !options.stagingOnly;
+    ctx.limits.shaderLoopLimit = driver.driverID == VK_DRIVER_ID_MESA_LLVMPIPE ? 65535u : 0u;
     ctx.limits.subgroupSize = subgroup.subgroupSize;
     ctx.limits.maxSharedMemory = lim.maxComputeSharedMemorySize;
     ctx.limits.maxWorkgroupSize = lim.maxComputeWorkGroupInvocations;

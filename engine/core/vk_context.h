@@ -19,6 +19,9 @@ struct DeviceLimits {
     uint64_t deviceLocalHeap = 0;       ///< bytes of the largest device-local heap
     double timestampPeriodNs = 0.0;
     uint32_t timestampValidBits = 0;
+    /// Loop iterations a shader invocation may run in all before the driver ends its loops,
+    /// silently (0: no such limit). llvmpipe: 65535 (LP_MAX_TGSI_LOOP_ITERATIONS in Mesa's gallivm).
+    uint32_t shaderLoopLimit = 0;
 };
 
 struct ContextOptions {

@@ -31,7 +31,7 @@ void recordBvhBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& ti
 BvhView viewOf(const BvhBuilder& b) {
     uint32_t r = radixSortResult(b.sort, b.options.mortonBits);
     return BvhView{b.lbvh.nodes.address, b.lbvh.leaves.address, b.sort.values[r].address, b.lbvh.header.address,
-                   b.maxTriangles};
+                   b.maxTriangles, b.options.maxLeafSize};
 }
 
 reference::Bvh readbackBuiltBvh(const VulkanContext& ctx, const BvhBuilder& b, uint32_t count) {

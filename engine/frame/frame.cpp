@@ -29,6 +29,7 @@ void destroyGpuScene(const VulkanContext& ctx, GpuScene& g) {
 UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh) {
     UploadedBvh u;
     u.triangles = uint32_t(bvh.primIndices.size());
+    for (const gpu::BvhLeaf& leaf : bvh.leaves) u.maxLeafSize = std::max(u.maxLeafSize, leaf.count);
     u.nodes = createBuffer(ctx, bvh.nodes.size() * sizeof(gpu::BvhNode), "bvh nodes");
     u.leaves = createBuffer(ctx, bvh.leaves.size() * sizeof(gpu::BvhLeaf), "bvh leaves");
     u.prims = createBuffer(ctx, bvh.primIndices.size() * sizeof(uint32_t), "bvh prim indices");
@@ -53,7 +54,7 @@ void destroyUploadedBvh(const VulkanContext& ctx, UploadedBvh& u) {
 }
 
 BvhView viewOf(const UploadedBvh& u) {
-    return BvhView{u.nodes.address, u.leaves.address, u.prims.address, u.header.address, u.triangles};
+    return BvhView{u.nodes.address, u.leaves.address, u.prims.address, u.header.address, u.triangles, u.maxLeafSize};
 }
 
 FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32_t height, uint32_t lightCount) {
@@ -99,13 +100,21 @@ void destroyRenderer(const VulkanContext& ctx, Renderer& r) {
     destroyPassTimer(ctx, r.timer);
 }
 
-uint32_t traversalStepCap(const BvhView& bvh) {
-    // The stack traversal enters every node and leaf at most once per ray; a tree over N
-    // triangles has at most N leaves and N-1 nodes.
-    return 4u * bvh.maxTriangles + 16u;
+uint32_t loopSafeSteps(const VulkanContext& ctx, uint32_t maxLeafSize) {
+    if (ctx.limits.shaderLoopLimit == 0) return UINT32_MAX;
+    // Lanes of a subgroup run their loops together: the loop count is the busiest lane's, each of
+    // its steps at most one node iteration, one of an enclosing loop (the treelet kernel's
+    // while-while) and maxLeafSize triangle iterations; 64 to spare.
+    return (ctx.limits.shaderLoopLimit - 64) / (2 + std::max(maxLeafSize, 1u));
 }
 
-static gpu::TraverseArgs traverseArgs(const Renderer& r, const GpuScene& s, const BvhView& bvh, const GpuBuffer& rays,
+uint32_t traversalStepCap(const VulkanContext& ctx, const BvhView& bvh) {
+    // The stack traversal enters every node and leaf at most once per ray; a tree over N
+    // triangles has at most N leaves and N-1 nodes.
+    return std::min(4u * bvh.maxTriangles + 16u, loopSafeSteps(ctx, bvh.maxLeafSize));
+}
+
+static gpu::TraverseArgs traverseArgs(const VulkanContext& ctx, const Renderer& r, const GpuScene& s, const BvhView& bvh, const GpuBuffer& rays,
                                       const GpuBuffer& hits, const GpuBuffer& counters, uint32_t count) {
     gpu::TraverseArgs a{};
     a.rays = rays.address;
@@ -118,14 +127,18 @@ static gpu::TraverseArgs traverseArgs(const Renderer& r, const GpuScene& s, cons
     a.header = bvh.header;
     a.stats = r.visitCounters.address;
     a.rayCount = count;
-    a.stepCap = traversalStepCap(bvh);
+    a.stepCap = traversalStepCap(ctx, bvh);
     return a;
 }
 
 static void checkErrorFlags(const VulkanContext& ctx, const GpuBuffer& counters, gpu::FrameCounters& out) {
     readbackBuffer(ctx, counters, &out, sizeof(out));
     if (out.errorFlags & gpu::kErrorStepCap)
-        throw Error("traversal ran past its step cap (a malformed BVH?); frame abandoned");
+        throw Error(ctx.limits.shaderLoopLimit
+                        ? "traversal ran past its step cap, which this driver's shader loop limit sets (" +
+                              std::to_string(ctx.limits.shaderLoopLimit) +
+                              " iterations per invocation; lavapipe); --traversal treelet splits the work; frame abandoned"
+                        : std::string("traversal ran past its step cap (a malformed BVH?); frame abandoned"));
     if (out.errorFlags & gpu::kErrorStackOverflow)
         throw Error("traversal stack overflowed (BVH deeper than " + std::to_string(gpu::kStackSize) + ")");
 }
@@ -157,7 +170,7 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
         cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, t.rays.address, t.hits.address, pixels, false,
                             t.counters.address, treeletStats);
     else
-        recordTraverseStack(ctx, cmd, r.timer, r.programs, false, traverseArgs(r, s, bvh, t.rays, t.hits, t.counters, pixels),
+        recordTraverseStack(ctx, cmd, r.timer, r.programs, false, traverseArgs(ctx, r, s, bvh, t.rays, t.hits, t.counters, pixels),
                             countVisits);
 
     gpu::ShadeArgs shade{};
@@ -178,7 +191,7 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
                             pixels * s.lightCount, true, t.counters.address, treeletStats);
     else
         recordTraverseStack(ctx, cmd, r.timer, r.programs, true,
-                            traverseArgs(r, s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount),
+                            traverseArgs(ctx, r, s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount),
                             countVisits);
 
     gpu::ResolveArgs resolve{};
@@ -263,7 +276,7 @@ void traceQuery(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const 
         cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, q.rays.address, q.hits.address, n, anyHit,
                             q.counters.address, treeletStats);
     else
-        recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(r, s, bvh, q.rays, q.hits, q.counters, n),
+        recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(ctx, r, s, bvh, q.rays, q.hits, q.counters, n),
                             countVisits);
     submitAndWait(ctx, cmd);
     if (stats) {

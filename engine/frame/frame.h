@@ -32,13 +32,14 @@ struct TreeletTracer;
 struct BvhView {
     VkDeviceAddress nodes = 0, leaves = 0, prims = 0, header = 0;
     uint32_t maxTriangles = 0; ///< bounds the tree's size, for the traversal's step cap
+    uint32_t maxLeafSize = 1;  ///< triangles per leaf at most (bounds a step's loop iterations)
     TreeletTracer* treelets = nullptr;
 };
 
 /// A CPU-built tree uploaded as it is (the baseline that tests compare the GPU build with).
 struct UploadedBvh {
     GpuBuffer nodes, leaves, prims, header;
-    uint32_t triangles = 0;
+    uint32_t triangles = 0, maxLeafSize = 1;
 };
 UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh);
 void destroyUploadedBvh(const VulkanContext& ctx, UploadedBvh& bvh);
@@ -129,7 +130,13 @@ void destroyRayQuery(const VulkanContext& ctx, RayQuery& query);
 void traceQuery(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, const BvhView& bvh, RayQuery& query,
                 bool anyHit, FrameStats* stats = nullptr, bool countVisits = false);
 
-/// Traversal step cap: generous for any valid tree, finite so that lavapipe (no watchdog) never hangs.
-uint32_t traversalStepCap(const BvhView& bvh);
+/// Traversal step cap: generous for any valid tree, finite so that lavapipe (no watchdog) never
+/// hangs, and on a driver with a shader loop limit low enough that the driver never ends the loop
+/// first (an error instead of a silently shortened traversal).
+uint32_t traversalStepCap(const VulkanContext& ctx, const BvhView& bvh);
+
+/// Node steps one invocation may take, with up to maxLeafSize triangle tests each, before a
+/// driver's shader loop limit could end its loops (UINT32_MAX: no limit).
+uint32_t loopSafeSteps(const VulkanContext& ctx, uint32_t maxLeafSize);
 
 } // namespace canopy

@@ -10,7 +10,7 @@ namespace canopy {
 uint32_t treeletSharedBytes(const VulkanContext& ctx) { return ctx.limits.maxSharedMemory; }
 
 TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout& layout, uint32_t maxRays,
-                                  const TreeletSettings& settings, bool countStats) {
+                                  const TreeletSettings& settings, bool countStats, uint32_t maxLeafSize) {
     TreeletTracer t;
     t.settings = settings;
     t.countStats = countStats;
@@ -23,6 +23,14 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
     if (shared > ctx.limits.maxSharedMemory)
         throw Error("treelets of " + std::to_string(maxNodes) + " nodes need " + std::to_string(shared) +
                     " bytes of shared memory; " + ctx.deviceName + " has " + std::to_string(ctx.limits.maxSharedMemory));
+    // A round's walk through one treelet takes at most the shader's step cap of that treelet.
+    uint32_t roundSteps = 4 * (maxNodes + maxLeaves) + 16;
+    if (roundSteps > loopSafeSteps(ctx, maxLeafSize))
+        throw Error("treelets of " + std::to_string(maxNodes) + " nodes with leaves of up to " +
+                    std::to_string(maxLeafSize) + " triangles could run past " + ctx.deviceName +
+                    "'s shader loop limit (" + std::to_string(ctx.limits.shaderLoopLimit) +
+                    " iterations); lower --treelet-depth, --treelet-min or --max-leaf-size");
+    t.tailSteps = std::min(t.tailSteps, loopSafeSteps(ctx, maxLeafSize));
     t.treelets = createBuffer(ctx, layout.treelets.size() * sizeof(gpu::Treelet), "treelets");
     t.nodes = createBuffer(ctx, layout.nodes.size() * sizeof(gpu::TreeletNode), "treelet nodes");
     t.leaves = createBuffer(ctx, layout.leaves.size() * sizeof(gpu::TreeletLeaf), "treelet leaves");
@@ -106,6 +114,7 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
                 // stops after a bounded amount of work; those that stop go on next time).
                 trav.rayIds = t.queues.sort.values[sorted].address;
                 trav.tailCount = listed;
+                trav.tailSteps = t.tailSteps;
                 uint32_t pair = beginPass(ctx, cmd, timer, anyHit ? "traverse_shadow.tail" : "traverse.tail");
                 dispatch(cmd, anyHit ? t.tailAny : t.tailClosest, listed, trav);
                 endPass(ctx, cmd, timer, pair);

@@ -26,13 +26,15 @@ struct TreeletTracer {
     /// Once no more than this fraction of a batch is live, one TAIL dispatch finishes those rays
     /// (0: rounds to the end); CANOPY_TREELET_TAIL_FRACTION overrides (measurements).
     float tailFraction = 1.0f / 16.0f;
+    uint32_t tailSteps = 16384;         ///< node steps per ray per tail dispatch (less under a loop limit)
     TreeletSettings settings;
     bool countStats = false;
 };
 
-/// Throws canopy::Error when the layout's largest treelet does not fit the device's shared memory.
+/// Throws canopy::Error when the layout's largest treelet does not fit the device's shared memory,
+/// or could not be walked within the driver's shader loop limit with leaves of maxLeafSize.
 TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout& layout, uint32_t maxRays,
-                                  const TreeletSettings& settings, bool countStats);
+                                  const TreeletSettings& settings, bool countStats, uint32_t maxLeafSize);
 void destroyTreeletTracer(const VulkanContext& ctx, TreeletTracer& tracer);
 
 /// The device's shared memory per workgroup, for TreeletOptions::sharedBytes.

@@ -116,7 +116,7 @@ struct TraverseTreeletArgs {
     CANOPY_REF(TraversalCounterBuffer) stats;  // only read with STATS
     CANOPY_REF(CounterBuffer) counters;        // error flags
     uint tailCount;                            // TAIL: rays of the list (the live ones among them go on)
-    uint pad;
+    uint tailSteps;                            // TAIL: node steps after which a ray stops and waits
 };
 
 #ifdef __cplusplus

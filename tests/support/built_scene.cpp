@@ -15,7 +15,8 @@ void BuiltScene::useTreelets(const TreeletSettings& settings, uint32_t batch, bo
     tracer.reset();
     reference::Bvh bvh = readbackBuiltBvh(*ctx, builder, scene.triangleCount);
     layout = buildTreelets(bvh, TreeletOptions{settings.depth, settings.minNodes, treeletSharedBytes(*ctx)});
-    tracer = std::make_unique<TreeletTracer>(createTreeletTracer(*ctx, layout, batch, settings, stats));
+    tracer = std::make_unique<TreeletTracer>(
+        createTreeletTracer(*ctx, layout, batch, settings, stats, viewOf(builder).maxLeafSize));
 }
 
 std::unique_ptr<BuiltScene> buildOnGpu(const Scene& scene, const reference::LbvhOptions& options) {

@@ -73,7 +73,8 @@ BvhView FrameSession::prepareTree(const FrameSettings& settings, uint32_t maxRay
         auto start = std::chrono::steady_clock::now();
         reference::Bvh bvh = readbackBuiltBvh(ctx, builder, scene.triangleCount);
         treeletLayout = buildTreelets(bvh, TreeletOptions{want.depth, want.minNodes, treeletSharedBytes(ctx)});
-        tracer = std::make_unique<TreeletTracer>(createTreeletTracer(ctx, treeletLayout, maxRays, want, settings.stats));
+        tracer = std::make_unique<TreeletTracer>(createTreeletTracer(ctx, treeletLayout, maxRays, want, settings.stats,
+                                                                     view.maxLeafSize));
         tracerSettings = want;
         tracerStats = settings.stats;
         buildStats.treeletCpuMs =
