@@ -12,17 +12,6 @@ using namespace canopy::test;
 
 namespace {
 
-struct SceneCase {
-    const char* name;
-    std::string path() const {
-        std::string n = name;
-        return n == "cornell_box" ? sourcePath("assets/cornell_box.gltf") : scenePath(n);
-    }
-};
-// gtest prints a parameter with PrintTo (ctest's test names otherwise show its bytes).
-void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.name; }
-
-
 class StackTraversal : public ::testing::TestWithParam<SceneCase> {};
 
 TEST_P(StackTraversal, ClosestAndAnyHitMatchTheOracle) {

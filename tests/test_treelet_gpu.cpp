@@ -14,17 +14,6 @@ using namespace canopy::test;
 
 namespace {
 
-struct SceneCase {
-    const char* name;
-    std::string path() const {
-        std::string n = name;
-        return n == "cornell_box" ? sourcePath("assets/cornell_box.gltf") : scenePath(n);
-    }
-};
-// gtest prints a parameter with PrintTo (ctest's test names otherwise show its bytes).
-void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.name; }
-
-
 /// Same triangle and the same t as the stack traversal (both run the same triangle test), except
 /// where two triangles are hit at exactly the same t and the traversal order picks one.
 uint32_t differencesFromStack(const std::vector<gpu::Hit>& stack, const std::vector<gpu::Hit>& treelet, std::string& first) {

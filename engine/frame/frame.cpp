@@ -131,6 +131,20 @@ static gpu::TraverseArgs traverseArgs(const VulkanContext& ctx, const Renderer& 
     return a;
 }
 
+/// Records the traversal of `count` rays: the treelet rounds when the view has a tracer (they
+/// submit `cmd` and return a new one), else the stack traversal.
+static VkCommandBuffer recordTrace(const VulkanContext& ctx, VkCommandBuffer cmd, Renderer& r, const GpuScene& s,
+                                   const BvhView& bvh, const GpuBuffer& rays, const GpuBuffer& hits,
+                                   const GpuBuffer& counters, uint32_t count, bool anyHit, bool countVisits,
+                                   TreeletTraceStats& treeletStats) {
+    if (bvh.treelets)
+        return traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, rays.address, hits.address, count, anyHit,
+                             counters.address, treeletStats);
+    recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(ctx, r, s, bvh, rays, hits, counters, count),
+                        countVisits);
+    return cmd;
+}
+
 static void checkErrorFlags(const VulkanContext& ctx, const GpuBuffer& counters, gpu::FrameCounters& out) {
     readbackBuffer(ctx, counters, &out, sizeof(out));
     if (out.errorFlags & gpu::kErrorStepCap)
@@ -166,12 +180,7 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
 
     FrameStats stats;
     TreeletTraceStats treeletStats;
-    if (bvh.treelets)
-        cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, t.rays.address, t.hits.address, pixels, false,
-                            t.counters.address, treeletStats);
-    else
-        recordTraverseStack(ctx, cmd, r.timer, r.programs, false, traverseArgs(ctx, r, s, bvh, t.rays, t.hits, t.counters, pixels),
-                            countVisits);
+    cmd = recordTrace(ctx, cmd, r, s, bvh, t.rays, t.hits, t.counters, pixels, false, countVisits, treeletStats);
 
     gpu::ShadeArgs shade{};
     shade.rays = t.rays.address;
@@ -186,13 +195,8 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     shade.lightCount = s.lightCount;
     recordShade(ctx, cmd, r.timer, r.programs, shade);
 
-    if (bvh.treelets)
-        cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, t.shadowRays.address, t.shadowHits.address,
-                            pixels * s.lightCount, true, t.counters.address, treeletStats);
-    else
-        recordTraverseStack(ctx, cmd, r.timer, r.programs, true,
-                            traverseArgs(ctx, r, s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount),
-                            countVisits);
+    cmd = recordTrace(ctx, cmd, r, s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount, true,
+                      countVisits, treeletStats);
 
     gpu::ResolveArgs resolve{};
     resolve.rays = t.rays.address;
@@ -272,12 +276,7 @@ void traceQuery(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const 
     if (countVisits) vkCmdFillBuffer(cmd, r.visitCounters.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
     TreeletTraceStats treeletStats;
-    if (bvh.treelets)
-        cmd = traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, q.rays.address, q.hits.address, n, anyHit,
-                            q.counters.address, treeletStats);
-    else
-        recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(ctx, r, s, bvh, q.rays, q.hits, q.counters, n),
-                            countVisits);
+    cmd = recordTrace(ctx, cmd, r, s, bvh, q.rays, q.hits, q.counters, n, anyHit, countVisits, treeletStats);
     submitAndWait(ctx, cmd);
     if (stats) {
         stats->passes = readPassTimes(ctx, r.timer);

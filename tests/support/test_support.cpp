@@ -78,4 +78,11 @@ VulkanContext& lavapipe() {
     return ctx;
 }
 
+std::string SceneCase::path() const {
+    std::string n = name;
+    return n == "cornell_box" ? sourcePath("assets/cornell_box.gltf") : scenePath(n);
+}
+
+void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.name; }
+
 } // namespace canopy::test
