@@ -31,42 +31,47 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
                     "'s shader loop limit (" + std::to_string(ctx.limits.shaderLoopLimit) +
                     " iterations); lower --treelet-depth, --treelet-min or --max-leaf-size");
     t.tailSteps = std::min(t.tailSteps, loopSafeSteps(ctx, maxLeafSize));
-    t.treelets = createBuffer(ctx, layout.treelets.size() * sizeof(gpu::Treelet), "treelets");
-    t.nodes = createBuffer(ctx, layout.nodes.size() * sizeof(gpu::TreeletNode), "treelet nodes");
-    t.leaves = createBuffer(ctx, layout.leaves.size() * sizeof(gpu::TreeletLeaf), "treelet leaves");
-    uploadVector(ctx, t.treelets, layout.treelets);
-    uploadVector(ctx, t.nodes, layout.nodes);
-    uploadVector(ctx, t.leaves, layout.leaves);
+    try { // a failed allocation (a batch too large for the device) releases what was made
+        t.treelets = createBuffer(ctx, layout.treelets.size() * sizeof(gpu::Treelet), "treelets");
+        t.nodes = createBuffer(ctx, layout.nodes.size() * sizeof(gpu::TreeletNode), "treelet nodes");
+        t.leaves = createBuffer(ctx, layout.leaves.size() * sizeof(gpu::TreeletLeaf), "treelet leaves");
+        uploadVector(ctx, t.treelets, layout.treelets);
+        uploadVector(ctx, t.nodes, layout.nodes);
+        uploadVector(ctx, t.leaves, layout.leaves);
 
-    maxRays = std::max(maxRays, 1u);
-    QueueBuffers& q = t.queues;
-    q.maxRays = maxRays;
-    // Rays per work queue = the traversal's workgroup size (CANOPY_TREELET_QUEUE_SIZE overrides,
-    // for measurements).
-    q.queueSize = gpu::kWorkgroupSize;
-    if (const char* env = std::getenv("CANOPY_TREELET_QUEUE_SIZE"))
-        q.queueSize = std::clamp(uint32_t(std::atoi(env)), ctx.limits.subgroupSize, ctx.limits.maxWorkgroupSize);
-    q.sort = createRadixSort(ctx, maxRays);
-    q.sort.timerPrefix = "queues.sort";
-    q.scan = createPrefixScan(ctx, maxRays);
-    q.flags = createBuffer(ctx, uint64_t(maxRays) * 4, "queue flags");
-    q.queueIndex = createBuffer(ctx, uint64_t(maxRays) * 4, "queue index");
-    q.queues = createBuffer(ctx, uint64_t(maxRays) * sizeof(gpu::WorkQueue), "work queues");
-    q.control = createBuffer(ctx, sizeof(gpu::QueueControl), "queue control");
-    t.states = createBuffer(ctx, uint64_t(maxRays) * sizeof(gpu::TraversalState), "traversal states");
-    t.stats = createBuffer(ctx, sizeof(gpu::TraversalCounters), "traversal counters");
-    t.readback = createReadbackBuffer(ctx, sizeof(gpu::QueueControl), "queue control readback");
-    t.queuePrograms = createQueuePrograms(ctx);
-    uint32_t stats = countStats ? 1u : 0u;
-    t.traverseClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
-                                      {0u, stats, maxNodes, maxLeaves});
-    t.traverseAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
-                                  {1u, stats, maxNodes, maxLeaves});
-    t.tailClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
-                                  {0u, stats, 1u, 1u, 1u});
-    t.tailAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
-                              {1u, stats, 1u, 1u, 1u});
-    if (const char* env = std::getenv("CANOPY_TREELET_TAIL_FRACTION")) t.tailFraction = float(std::atof(env));
+        maxRays = std::max(maxRays, 1u);
+        QueueBuffers& q = t.queues;
+        q.maxRays = maxRays;
+        // Rays per work queue = the traversal's workgroup size (CANOPY_TREELET_QUEUE_SIZE overrides,
+        // for measurements).
+        q.queueSize = gpu::kWorkgroupSize;
+        if (const char* env = std::getenv("CANOPY_TREELET_QUEUE_SIZE"))
+            q.queueSize = std::clamp(uint32_t(std::atoi(env)), ctx.limits.subgroupSize, ctx.limits.maxWorkgroupSize);
+        q.sort = createRadixSort(ctx, maxRays);
+        q.sort.timerPrefix = "queues.sort";
+        q.scan = createPrefixScan(ctx, maxRays);
+        q.flags = createBuffer(ctx, uint64_t(maxRays) * 4, "queue flags");
+        q.queueIndex = createBuffer(ctx, uint64_t(maxRays) * 4, "queue index");
+        q.queues = createBuffer(ctx, uint64_t(maxRays) * sizeof(gpu::WorkQueue), "work queues");
+        q.control = createBuffer(ctx, sizeof(gpu::QueueControl), "queue control");
+        t.states = createBuffer(ctx, uint64_t(maxRays) * sizeof(gpu::TraversalState), "traversal states");
+        t.stats = createBuffer(ctx, sizeof(gpu::TraversalCounters), "traversal counters");
+        t.readback = createReadbackBuffer(ctx, sizeof(gpu::QueueControl), "queue control readback");
+        t.queuePrograms = createQueuePrograms(ctx);
+        uint32_t stats = countStats ? 1u : 0u;
+        t.traverseClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
+                                          {0u, stats, maxNodes, maxLeaves});
+        t.traverseAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
+                                      {1u, stats, maxNodes, maxLeaves});
+        t.tailClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
+                                      {0u, stats, 1u, 1u, 1u});
+        t.tailAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
+                                  {1u, stats, 1u, 1u, 1u});
+        if (const char* env = std::getenv("CANOPY_TREELET_TAIL_FRACTION")) t.tailFraction = float(std::atof(env));
+    } catch (...) {
+        destroyTreeletTracer(ctx, t);
+        throw;
+    }
     return t;
 }
 
