@@ -45,7 +45,7 @@ TEST_P(TreeletTraversal, MatchesTheOracleAndTheStackTraversal) {
     const uint32_t batch = 5000;      // smaller than the ray count: three batches per trace
     uint32_t seed = 1, totalHits = 0, totalRays = 0, totalTies = 0;
     for (const Config& c : kConfigs) {
-        gpu->tracer.reset();
+        gpu->useStack();
         std::vector<std::vector<gpu::Ray>> sets;
         std::vector<std::vector<gpu::Hit>> stackHits;
         for (RayKind kind : {RayKind::Eye, RayKind::Random, RayKind::Inside, RayKind::AxisParallel}) {

@@ -162,32 +162,37 @@ TEST_P(ClosedSphere, NoRayFromInsideLeaks) {
     // 4. Random directions.
     for (int i = 0; i < 100000; ++i) rays.push_back(gpu::Ray{o, 0.0f, rng.unit(), kFar});
 
-    std::vector<gpu::Hit> hits = gpu->trace(rays, false);
-    ASSERT_EQ(hits.size(), rays.size());
-    LeakCount vertices, midpoints, along, random, all;
-    vertices.add(rays, hits, 0, endVertices);
-    midpoints.add(rays, hits, endVertices, endMidpoints);
-    along.add(rays, hits, endMidpoints, endEdges);
-    random.add(rays, hits, endEdges, rays.size());
-    all.add(rays, hits, 0, rays.size());
-    report(sc.name, "at vertices", vertices);
-    report(sc.name, "at edge midpoints", midpoints);
-    report(sc.name, "at points along edges", along);
-    report(sc.name, "random directions", random);
-    report(sc.name, "closest-hit total", all);
-    EXPECT_EQ(all.leaks, 0u) << sc.name << ": rays from inside the closed mesh missed" << all.first;
+    // The stack traversal, then the treelet traversal on the same rays.
+    for (bool treelets : {false, true}) {
+        if (treelets) gpu->useTreelets(TreeletSettings{}, 1u << 16);
+        const std::string name = std::string(sc.name) + (treelets ? "_treelet" : "");
+        std::vector<gpu::Hit> hits = gpu->trace(rays, false);
+        ASSERT_EQ(hits.size(), rays.size());
+        LeakCount vertices, midpoints, along, random, all;
+        vertices.add(rays, hits, 0, endVertices);
+        midpoints.add(rays, hits, endVertices, endMidpoints);
+        along.add(rays, hits, endMidpoints, endEdges);
+        random.add(rays, hits, endEdges, rays.size());
+        all.add(rays, hits, 0, rays.size());
+        report(name, "at vertices", vertices);
+        report(name, "at edge midpoints", midpoints);
+        report(name, "at points along edges", along);
+        report(name, "random directions", random);
+        report(name, "closest-hit total", all);
+        EXPECT_EQ(all.leaks, 0u) << name << ": rays from inside the closed mesh missed" << all.first;
 
-    // Any-hit on the vertex and edge rays (the early-out path).
-    std::vector<gpu::Ray> edgeRays(rays.begin(), rays.begin() + long(endEdges));
-    std::vector<gpu::Hit> any = gpu->trace(edgeRays, true);
-    LeakCount anyLeaks;
-    anyLeaks.add(edgeRays, any, 0, edgeRays.size());
-    report(sc.name, "any-hit vertices+edges", anyLeaks);
-    EXPECT_EQ(anyLeaks.leaks, 0u) << sc.name << ": any-hit rays missed" << anyLeaks.first;
+        // Any-hit on the vertex and edge rays (the early-out path).
+        std::vector<gpu::Ray> edgeRays(rays.begin(), rays.begin() + long(endEdges));
+        std::vector<gpu::Hit> any = gpu->trace(edgeRays, true);
+        LeakCount anyLeaks;
+        anyLeaks.add(edgeRays, any, 0, edgeRays.size());
+        report(name, "any-hit vertices+edges", anyLeaks);
+        EXPECT_EQ(anyLeaks.leaks, 0u) << name << ": any-hit rays missed" << anyLeaks.first;
 
-    expectSane(sc.name, scene, hits);
-    expectSane(sc.name, scene, any);
-    expectOracleAgrees(sc.name, scene, rays, hits, 97);
+        expectSane(name, scene, hits);
+        expectSane(name, scene, any);
+        expectOracleAgrees(name, scene, rays, hits, 97);
+    }
     gpu.reset();
     EXPECT_EQ(validationMessageCount(), 0u);
 }
@@ -357,8 +362,13 @@ INSTANTIATE_TEST_SUITE_P(Boxes, BoxFaces,
 /// error of the watertight test's t on triangles whose coordinates are ~1e4 (t is computed from
 /// vertex - origin differences with an absolute error of a few ulps of 1e4, ~1e-3), so whether
 /// t > tmin = 0 is not decidable in float; spawning such rays is the job of the ray offset.
+/// Both traversals in turn (the stack one, then the treelet one), unless the scene already traces
+/// through treelets.
 void traceGeneralSets(const std::string& name, const Scene& scene, BuiltScene& gpu, uint32_t perKind,
-                      float excludeNearPlaneY = 0.0f) {
+                      float excludeNearPlaneY = 0.0f);
+
+void traceGeneralSetsOnce(const std::string& name, const Scene& scene, BuiltScene& gpu, uint32_t perKind,
+                          float excludeNearPlaneY) {
     uint32_t seed = 21;
     for (RayKind kind : {RayKind::Eye, RayKind::Random, RayKind::Inside, RayKind::AxisParallel}) {
         std::vector<gpu::Ray> rays = makeRays(scene, kind, perKind, seed++);
@@ -372,6 +382,18 @@ void traceGeneralSets(const std::string& name, const Scene& scene, BuiltScene& g
         expectSane(name, scene, hits);
         expectOracleAgrees(name + "_kind" + std::to_string(int(kind)), scene, rays, hits, 1);
     }
+}
+
+void traceGeneralSets(const std::string& name, const Scene& scene, BuiltScene& gpu, uint32_t perKind,
+                      float excludeNearPlaneY) {
+    if (!gpu.tracer) {
+        traceGeneralSetsOnce(name, scene, gpu, perKind, excludeNearPlaneY);
+        gpu.useTreelets(TreeletSettings{}, 1u << 14);
+        traceGeneralSetsOnce(name + "_treelet", scene, gpu, perKind, excludeNearPlaneY);
+        gpu.useStack();
+        return;
+    }
+    traceGeneralSetsOnce(name, scene, gpu, perKind, excludeNearPlaneY);
 }
 
 TEST(HardScenes, NeedlesAndZeroAreaTriangles) {

@@ -10,9 +10,13 @@ BuiltScene::~BuiltScene() {
     destroyRenderer(*ctx, renderer);
 }
 
-void BuiltScene::useTreelets(const TreeletSettings& settings, uint32_t batch, bool stats) {
+void BuiltScene::useStack() {
     if (tracer) destroyTreeletTracer(*ctx, *tracer);
     tracer.reset();
+}
+
+void BuiltScene::useTreelets(const TreeletSettings& settings, uint32_t batch, bool stats) {
+    useStack();
     reference::Bvh bvh = readbackBuiltBvh(*ctx, builder, scene.triangleCount);
     layout = buildTreelets(bvh, TreeletOptions{settings.depth, settings.minNodes, treeletSharedBytes(*ctx)});
     tracer = std::make_unique<TreeletTracer>(

@@ -17,6 +17,8 @@ struct BuiltScene {
     /// From now on, trace through the treelet traversal: the built tree read back, cut into
     /// treelets, the tracer made for batches of `batch` rays.
     void useTreelets(const TreeletSettings& settings, uint32_t batch, bool stats = false);
+    /// Back to the stack traversal (the tracer released).
+    void useStack();
     BvhView view() const {
         BvhView v = viewOf(builder);
         v.treelets = tracer.get();
