@@ -63,16 +63,21 @@ BvhView FrameSession::prepareTree(const FrameSettings& settings, uint32_t maxRay
     // A batch larger than the rays of the pass is all of them.
     maxRays = std::max(settings.treelet.batch ? std::min(settings.treelet.batch, maxRays) : maxRays, 1u);
     const TreeletSettings& want = settings.treelet;
-    bool recut = rebuild || !tracer || tracer->queues.maxRays != maxRays || tracerStats != settings.stats ||
-                 tracerSettings.depth != want.depth || tracerSettings.minNodes != want.minNodes ||
-                 tracerSettings.rayHash != want.rayHash;
-    if (recut) {
+    // The cut depends on the tree and the treelet shape only; the tracer also on the batch, the
+    // hash and the counters (a stats frame in bench must not cut the tree again).
+    bool recut = rebuild || !layoutValid || tracerSettings.depth != want.depth || tracerSettings.minNodes != want.minNodes;
+    bool remake = recut || !tracer || tracer->queues.maxRays != maxRays || tracerStats != settings.stats ||
+                  tracerSettings.rayHash != want.rayHash;
+    if (remake) {
         vkDeviceWaitIdle(ctx.device);
         if (tracer) destroyTreeletTracer(ctx, *tracer);
         tracer.reset();
         auto start = std::chrono::steady_clock::now();
-        reference::Bvh bvh = readbackBuiltBvh(ctx, builder, scene.triangleCount);
-        treeletLayout = buildTreelets(bvh, TreeletOptions{want.depth, want.minNodes, treeletSharedBytes(ctx)});
+        if (recut) {
+            reference::Bvh bvh = readbackBuiltBvh(ctx, builder, scene.triangleCount);
+            treeletLayout = buildTreelets(bvh, TreeletOptions{want.depth, want.minNodes, treeletSharedBytes(ctx)});
+            layoutValid = true;
+        }
         tracer = std::make_unique<TreeletTracer>(createTreeletTracer(ctx, treeletLayout, maxRays, want, settings.stats,
                                                                      view.maxLeafSize));
         tracerSettings = want;
@@ -96,6 +101,7 @@ FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSetting
         // The build, when needed, goes into the frame's own command buffer.
         bool rebuild = !built || animated;
         built = true;
+        if (rebuild) layoutValid = false; // a new tree: treelets cut before are stale
         if (!rebuild) return renderFrame(ctx, renderer, scene, viewOf(builder), targets, camera, settings);
         return renderFrame(ctx, renderer, scene, viewOf(builder), targets, camera, settings,
                            [&](VkCommandBuffer cmd) { recordBuild(cmd); });

@@ -27,7 +27,10 @@ public:
     /// render builds it; the rays are uploaded once per set. Returns the trace's pass times alone.
     FrameStats trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings);
     /// Forget the built tree (the caller replaced `builder`).
-    void invalidateTree() { built = false; }
+    void invalidateTree() {
+        built = false;
+        layoutValid = false;
+    }
 
     VulkanContext ctx;
     Renderer renderer;
@@ -45,6 +48,7 @@ private:
     bool built = false;
     TreeletSettings tracerSettings;
     bool tracerStats = false;
+    bool layoutValid = false;  ///< treeletLayout was cut from the tree built now
     RayQuery query;
     const std::vector<gpu::Ray>* queryRays = nullptr;
 };
