@@ -18,19 +18,43 @@ struct SceneCamera {
     float yfov = 0.0f;                    // radians, perspective only
 };
 
+/// What a scene's triangles can need from the frame (engine/frame picks shader variants and ray
+/// kinds from it; `stats.scene.features` lists the true ones by these names).
+struct SceneFeatures {
+    bool textures = false;      ///< "textures": a used material samples a texture
+    bool vertexColors = false;  ///< "vertex_colors": a used primitive has COLOR_0
+    bool normals = false;       ///< "normals": a used primitive has NORMAL (smooth shading)
+    bool reflection = false;    ///< "reflection": a used material can spawn mirror rays (roughness < 1 somewhere)
+    bool transmission = false;  ///< "transmission": a used material has transmission > 0 (refraction rays)
+    bool alphaMask = false;     ///< "alpha_mask": a used material has alphaMode MASK
+    bool emissive = false;      ///< "emissive": a used material emits
+    bool cullBack = false;      ///< "single_sided": some triangle has kTriangleCullBack
+};
+
 struct Scene {
     std::string path;                       // the file it came from
     std::vector<gpu::Triangle> triangles;   // world space, flattened order
     std::vector<gpu::Material> materials;   // index = glTF material index; last = default material
+    // Per-triangle attributes, each empty or one entry per triangle (see gpu_layout.h).
+    std::vector<gpu::TriangleNormals> normals;  // empty unless features.normals
+    std::vector<gpu::TriangleUvs> uv0, uv1;      // empty unless a used texture reads that set
+    std::vector<gpu::TriangleColors> colors;     // empty unless features.vertexColors
+    std::vector<gpu::Texture> textures;          // decoded textures with their mip chains
+    std::vector<uint32_t> texels;                // every texture's RGBA8 texels (Texture.texelOffset)
+    SceneFeatures features;                      // computed from the used materials and primitives
     std::vector<gpu::Light> lights;         // world space; never empty after import
     bool defaultLight = false;              // true when the scene had no KHR_lights_punctual light
     std::vector<SceneCamera> cameras;       // in node order (nodes that reference a camera)
     uint32_t meshCount = 0;                 // glTF meshes referenced by the scene's nodes
-    uint32_t textureCount = 0;              // glTF textures
+    uint32_t textureCount = 0;              // glTF textures (the file's; `textures` may hold fewer or more: one per image and colour space used)
     bool animated = false;                  // the file has animations (not evaluated yet)
     std::vector<std::string> warnings;      // one line each, already naming the file
     glm::vec3 boundsMin{0.0f}, boundsMax{0.0f}; // of all triangle vertices (zero when empty)
 };
+
+/// Recomputes scene.features (and Triangle.flags) from materials and attribute arrays: for scenes
+/// made in code (tests, generators) after they set materials and triangles.
+void computeFeatures(Scene& scene);
 
 /// Loads a .gltf or .glb. Throws canopy::Error with one line "FILE: what is wrong" on bad input.
 Scene loadScene(const std::string& path);

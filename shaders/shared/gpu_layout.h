@@ -24,8 +24,10 @@ using vec4 = glm::vec4;
 using uvec2 = glm::uvec2;
 using uvec4 = glm::uvec4;
 #define CANOPY_CONST static constexpr
+#define CANOPY_INIT(x) = x
 #else
 #define CANOPY_CONST const
+#define CANOPY_INIT(x)
 #endif
 
 // Child references in BvhNode.left/right: the high bit marks a leaf index, otherwise an
@@ -48,11 +50,28 @@ struct BvhLeaf {
     vec3 bmax; uint count;
 };
 
+// Triangle.flags: what a traversal must check before it accepts a hit on this triangle (set at
+// import from the material; 0 for most triangles, so the check costs one compare).
+CANOPY_CONST uint kTriangleAlphaMask = 1u; // material alphaMode MASK: alpha below the cutoff is no hit
+CANOPY_CONST uint kTriangleCullBack = 2u;  // single-sided, not transmissive: its back face is no hit
+
 // World-space triangle, flattened scene order. total: 48 bytes
 struct Triangle {
     vec3 v0; uint material;
     vec3 v1; uint mesh;
-    vec3 v2; uint pad;
+    vec3 v2; uint flags;
+};
+
+// Per-triangle vertex attributes, one entry per triangle in the same order, each array present
+// only when the scene needs it (SceneRefs address 0 otherwise). Corner a is v0, b v1, c v2.
+struct TriangleNormals {   // world-space unit vertex normals (the face normal where a primitive has none). 36 bytes
+    vec3 a; vec3 b; vec3 c;
+};
+struct TriangleUvs {       // one TEXCOORD_n set (zero where a primitive lacks it). 24 bytes
+    vec2 a; vec2 b; vec2 c;
+};
+struct TriangleColors {    // COLOR_0 as linear RGBA (white where a primitive lacks it). 48 bytes
+    vec4 a; vec4 b; vec4 c;
 };
 
 // A ray in flight. dir need not be normalised for queries; eye rays are normalised so that
@@ -67,9 +86,47 @@ struct Hit {
     float t; uint prim; float u; float v;
 };
 
-// Material: what the shading of this build uses. total: 16 bytes
+// Sampler wrap modes (glTF sampler wrapS / wrapT).
+CANOPY_CONST uint kWrapRepeat = 0u;
+CANOPY_CONST uint kWrapClamp = 1u;
+CANOPY_CONST uint kWrapMirror = 2u;
+
+// A decoded texture: RGBA8 texels (r in the low byte) of a full mip chain, level 0 first, each
+// level max(1, w >> l) x max(1, h >> l), row 0 at the top (the image's first row), in
+// SceneRefs.texels from texelOffset on. srgb: texels hold sRGB-encoded colour (decoded to linear
+// per texel before filtering); the levels below 0 were averaged in linear space. total: 32 bytes
+struct Texture {
+    uint texelOffset; uint width; uint height; uint levels;
+    uint wrapS; uint wrapT; uint srgb; uint nearest; // nearest: magFilter NEAREST (else bilinear)
+};
+
+// A material's use of a texture, KHR_texture_transform folded in:
+// uv' = offset + rotate(rotation) * (scale * uv) as the extension defines. total: 32 bytes
+struct TextureRef {
+    int texture;     // index into the scene's textures; -1: none
+    uint texCoord;   // TEXCOORD_n set: 0 or 1
+    float rotation;  // radians
+    float pad;
+    vec2 offset;
+    vec2 scale;
+};
+
+CANOPY_CONST uint kAlphaOpaque = 0u;
+CANOPY_CONST uint kAlphaMask = 1u;
+CANOPY_CONST uint kAlphaBlend = 2u;   // shaded as opaque (no blending in this tracer)
+
+// Material: glTF metallic-roughness with KHR_materials_transmission, _ior, _emissive_strength.
+// C++ defaults are glTF's (a default-constructed Material is glTF's default material).
+// total: 160 bytes
 struct Material {
-    vec4 baseColor;
+    vec4 baseColor CANOPY_INIT(vec4(1.0f));
+    vec3 emissive CANOPY_INIT(vec3(0.0f)); float metallic CANOPY_INIT(1.0f); // emissive: factor x strength
+    float roughness CANOPY_INIT(1.0f); float transmission CANOPY_INIT(0.0f);
+    float ior CANOPY_INIT(1.5f); float alphaCutoff CANOPY_INIT(0.5f);
+    uint alphaMode CANOPY_INIT(0u); uint doubleSided CANOPY_INIT(0u); uint pad0 CANOPY_INIT(0u); uint pad1 CANOPY_INIT(0u);
+    TextureRef baseColorTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));
+    TextureRef metallicRoughnessTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));
+    TextureRef emissiveTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));
 };
 
 CANOPY_CONST uint kLightDirectional = 0u;
@@ -148,7 +205,12 @@ static_assert(sizeof(BvhLeaf) == 32, "BvhLeaf layout");
 static_assert(sizeof(Triangle) == 48, "Triangle layout");
 static_assert(sizeof(Ray) == 32, "Ray layout");
 static_assert(sizeof(Hit) == 16, "Hit layout");
-static_assert(sizeof(Material) == 16, "Material layout");
+static_assert(sizeof(Material) == 160, "Material layout");
+static_assert(sizeof(TextureRef) == 32, "TextureRef layout");
+static_assert(sizeof(Texture) == 32, "Texture layout");
+static_assert(sizeof(TriangleNormals) == 36, "TriangleNormals layout");
+static_assert(sizeof(TriangleUvs) == 24, "TriangleUvs layout");
+static_assert(sizeof(TriangleColors) == 48, "TriangleColors layout");
 static_assert(sizeof(Light) == 64, "Light layout");
 static_assert(sizeof(CameraGpu) == 64, "CameraGpu layout");
 } // namespace canopy::gpu
