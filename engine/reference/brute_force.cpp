@@ -114,26 +114,36 @@ bool intersectTriangle(const gpu::Triangle& tri, const gpu::Ray& ray, double mar
     return intersect64(tri, toRay64(ray), margin, hit);
 }
 
-RefHit closestHit(const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, double margin) {
+namespace {
+
+struct AcceptAll {
+    bool operator()(uint32_t, const RefHit&) const { return true; }
+};
+
+template <class Accept>
+RefHit closestScan(const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const Accept& accept, double margin) {
     const Ray64 r = toRay64(ray);
     RefHit best;
     best.t = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < tris.size(); ++i) {
         RefHit h;
-        if (intersect64(tris[i], r, margin, h) && h.t < best.t) { best = h; best.prim = uint32_t(i); }
+        if (intersect64(tris[i], r, margin, h) && h.t < best.t && accept(uint32_t(i), h)) { best = h; best.prim = uint32_t(i); }
     }
     return best.prim == gpu::kInvalid ? RefHit{} : best;
 }
 
-bool anyHit(const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, double margin) {
+template <class Accept>
+bool anyScan(const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const Accept& accept, double margin) {
     const Ray64 r = toRay64(ray);
     RefHit h;
-    for (const gpu::Triangle& t : tris)
-        if (intersect64(t, r, margin, h)) return true;
+    for (size_t i = 0; i < tris.size(); ++i)
+        if (intersect64(tris[i], r, margin, h) && accept(uint32_t(i), h)) return true;
     return false;
 }
 
-RefHit closestHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, double margin) {
+template <class Accept>
+RefHit closestTraverse(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const Accept& accept,
+                       double margin) {
     const Ray64 r = toRay64(ray);
     RefHit best;
     double tcap = r.tmax;
@@ -144,6 +154,7 @@ RefHit closestHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, con
             if (!intersect64(tris[prim], r, margin, h)) continue;
             // Ties go to the lowest triangle index, as in the brute-force scan.
             if (best.prim == gpu::kInvalid || h.t < best.t || (h.t == best.t && prim < best.prim)) {
+                if (!accept(prim, h)) continue;
                 best = h;
                 best.prim = prim;
                 tcap = h.t;
@@ -154,17 +165,57 @@ RefHit closestHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, con
     return best;
 }
 
-bool anyHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, double margin) {
+template <class Accept>
+bool anyTraverse(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const Accept& accept,
+                 double margin) {
     const Ray64 r = toRay64(ray);
     bool found = false;
     const double tcap = r.tmax;
     traverse(bvh, r, margin, tcap, [&](const gpu::BvhLeaf& leaf) {
         RefHit h;
-        for (uint32_t i = leaf.first; i < leaf.first + leaf.count; ++i)
-            if (intersect64(tris[bvh.primIndices[i]], r, margin, h)) { found = true; return false; }
+        for (uint32_t i = leaf.first; i < leaf.first + leaf.count; ++i) {
+            const uint32_t prim = bvh.primIndices[i];
+            if (intersect64(tris[prim], r, margin, h) && accept(prim, h)) { found = true; return false; }
+        }
         return true;
     });
     return found;
+}
+
+} // namespace
+
+RefHit closestHit(const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, double margin) {
+    return closestScan(tris, ray, AcceptAll{}, margin);
+}
+
+bool anyHit(const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, double margin) {
+    return anyScan(tris, ray, AcceptAll{}, margin);
+}
+
+RefHit closestHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, double margin) {
+    return closestTraverse(bvh, tris, ray, AcceptAll{}, margin);
+}
+
+bool anyHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, double margin) {
+    return anyTraverse(bvh, tris, ray, AcceptAll{}, margin);
+}
+
+RefHit closestHit(const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const HitFilter& accept, double margin) {
+    return closestScan(tris, ray, accept, margin);
+}
+
+bool anyHit(const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const HitFilter& accept, double margin) {
+    return anyScan(tris, ray, accept, margin);
+}
+
+RefHit closestHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const HitFilter& accept,
+                     double margin) {
+    return closestTraverse(bvh, tris, ray, accept, margin);
+}
+
+bool anyHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const HitFilter& accept,
+               double margin) {
+    return anyTraverse(bvh, tris, ray, accept, margin);
 }
 
 } // namespace canopy::reference

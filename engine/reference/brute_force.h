@@ -1,6 +1,7 @@
 // Double-precision ray queries: the oracle every GPU traversal is checked against.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <vector>
 #include "../../shaders/shared/gpu_layout.h"
 
@@ -27,5 +28,16 @@ struct Bvh;
 /// conservatively (so the answer equals brute force); for large scenes in tests.
 RefHit closestHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, double margin = 0.0);
 bool anyHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, double margin = 0.0);
+
+/// Decides whether a candidate hit counts (alpha mask, back-face culling): a rejected candidate
+/// is skipped as if its triangle were not there, so the query goes on to the next one.
+using HitFilter = std::function<bool(uint32_t prim, const RefHit& hit)>;
+/// The queries above with a filter: the closest accepted hit, whether any accepted hit exists.
+RefHit closestHit(const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const HitFilter& accept, double margin = 0.0);
+bool anyHit(const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const HitFilter& accept, double margin = 0.0);
+RefHit closestHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const HitFilter& accept,
+                     double margin = 0.0);
+bool anyHitBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, const gpu::Ray& ray, const HitFilter& accept,
+               double margin = 0.0);
 
 } // namespace canopy::reference
