@@ -1,0 +1,162 @@
+// The CPU reference renderer of docs/shading.md. The ray stack is the report's III.E
+// (realtime-gpu-raytracing.md): one ray slot per pixel holding the current ray, its weight, depth,
+// ray-cone width and a pending bit per depth; depth first, the reflection goes next and the
+// refraction waits at its level; a slot with no next ray pops the deepest waiting one. Ray cones:
+// Akenine-Moller et al. 2019 (texture_sampling.h).
+#include "cpu_render.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "reference/hit_shading.h"
+#include "reference/texture_sampling.h"
+
+namespace canopy::reference {
+namespace {
+
+constexpr uint32_t kMaxDepth = 32;  // pending is one 32-bit word: levels 0..31
+
+float maxOf(glm::vec3 c) { return std::max(c.r, std::max(c.g, c.b)); }
+
+// The slot's current ray and what it carries (the GPU's PathState + Ray).
+struct RaySlot {
+    gpu::Ray ray{};
+    glm::vec3 weight{1.0f};
+    uint32_t depth = 0;
+    float coneWidth = 0.0f;
+    uint32_t pending = 0;  // bit k: a ray of depth k+1 waits at level k
+};
+
+// A ray waiting on the stack (the GPU's PendingRay).
+struct PendingRay {
+    gpu::Ray ray{};
+    glm::vec3 weight{0.0f};
+    float coneWidth = 0.0f;
+};
+
+struct Variants {
+    bool reflection = false, transmission = false;
+};
+
+Variants variantsOf(const Scene& scene, const CpuRenderSettings& settings) {
+    return {settings.reflection.value_or(scene.features.reflection),
+            settings.transmission.value_or(scene.features.transmission)};
+}
+
+void checkSettings(const CpuRenderSettings& settings) {
+    if (settings.depth > kMaxDepth)
+        throw Error("CPU reference: depth " + std::to_string(settings.depth) + " exceeds " + std::to_string(kMaxDepth) +
+                    " (one pending bit per depth in 32 bits)");
+}
+
+// The deepest waiting ray becomes the slot's ray; false when nothing waits.
+bool popPending(RaySlot& slot, const std::array<PendingRay, kMaxDepth>& stack) {
+    if (slot.pending == 0) return false;
+    const uint32_t level = 31u - uint32_t(__builtin_clz(slot.pending));
+    slot.pending &= ~(1u << level);
+    slot.ray = stack[level].ray;
+    slot.weight = stack[level].weight;
+    slot.coneWidth = stack[level].coneWidth;
+    slot.depth = level + 1;
+    return true;
+}
+
+} // namespace
+
+gpu::Ray eyeRay(const gpu::CameraGpu& cam, uint32_t x, uint32_t y) {
+    const float sx = ((float(x) + 0.5f) / float(cam.width) * 2.0f - 1.0f) * cam.tanHalfFov * cam.aspect;
+    const float sy = (1.0f - (float(y) + 0.5f) / float(cam.height) * 2.0f) * cam.tanHalfFov;
+    const glm::vec3 dir = glm::normalize(cam.forward + sx * cam.right + sy * cam.up);
+    return gpu::Ray{cam.eye, 0.0f, dir, kBigDistance};
+}
+
+CpuPath tracePath(const CpuScene& cpuScene, const gpu::Ray& ray, float coneSpread, const CpuRenderSettings& settings) {
+    checkSettings(settings);
+    const Scene& scene = *cpuScene.scene;
+    const Variants variants = variantsOf(scene, settings);
+    CpuPath path;
+    path.rays.primary = 1;
+    RaySlot slot;
+    slot.ray = ray;
+    std::array<PendingRay, kMaxDepth> stack{};
+    for (;;) {
+        path.maxDepth = std::max(path.maxDepth, slot.depth);
+        const gpu::Hit hit = closestHitScene(cpuScene, slot.ray);
+        bool haveNext = false;
+        if (hit.prim == gpu::kInvalid) {
+            path.radiance += slot.weight * skyColor(slot.ray.dir);
+        } else {
+            const HitShading h = shadeHit(scene, slot.ray, hit, RayContext{slot.weight, slot.coneWidth, coneSpread, settings.ambient});
+            path.radiance += h.emitted;
+            path.radiance += h.ambient;
+            for (const gpu::Light& light : scene.lights) {
+                const ShadowCandidate s = shadowCandidate(h, light, slot.weight);
+                if (!s.facing || !(maxOf(s.contribution) >= settings.minWeight)) continue;
+                ++path.rays.shadow;
+                if (!anyHitScene(cpuScene, s.ray)) path.radiance += s.contribution;
+            }
+            const bool spawn = slot.depth < settings.depth;
+            const bool keepR = (variants.reflection || variants.transmission) && spawn && maxOf(h.wr) >= settings.minWeight;
+            const bool keepT = variants.transmission && spawn && h.transmission > 0.0f && !h.tir &&
+                               maxOf(h.wt) >= settings.minWeight;
+            const gpu::Ray r{h.originAbove, 0.0f, h.reflectDir, kBigDistance};
+            const gpu::Ray t{h.originBelow, 0.0f, h.refractDir, kBigDistance};
+            path.rays.reflection += keepR ? 1 : 0;
+            path.rays.refraction += keepT ? 1 : 0;
+            if (keepR && keepT) {
+                stack[slot.depth] = PendingRay{t, h.wt, h.coneWidth};
+                slot.pending |= 1u << slot.depth;
+            }
+            if (keepR || keepT) {
+                slot.ray = keepR ? r : t;
+                slot.weight = keepR ? h.wr : h.wt;
+                slot.depth += 1;
+                slot.coneWidth = h.coneWidth;
+                haveNext = true;
+            }
+        }
+        if (!haveNext && !popPending(slot, stack)) break;
+    }
+    return path;
+}
+
+CpuPath shadePixel(const CpuScene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings, uint32_t x,
+                   uint32_t y) {
+    return tracePath(scene, eyeRay(camera, x, y), coneSpread(camera.tanHalfFov, camera.height), settings);
+}
+
+CpuRender renderReference(const Scene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings) {
+    checkSettings(settings);
+    const CpuScene cpuScene = prepareCpuScene(scene);
+    CpuRender out;
+    out.width = camera.width;
+    out.height = camera.height;
+    const size_t pixels = size_t(camera.width) * camera.height;
+    out.linear.resize(pixels);
+    out.image.width = camera.width;
+    out.image.height = camera.height;
+    out.image.rgba.resize(pixels * 4);
+    for (uint32_t y = 0; y < camera.height; ++y)
+        for (uint32_t x = 0; x < camera.width; ++x) {
+            const CpuPath path = shadePixel(cpuScene, camera, settings, x, y);
+            const size_t i = size_t(y) * camera.width + x;
+            out.linear[i] = path.radiance;
+            out.rays.primary += path.rays.primary;
+            out.rays.shadow += path.rays.shadow;
+            out.rays.reflection += path.rays.reflection;
+            out.rays.refraction += path.rays.refraction;
+            glm::vec3 c = path.radiance;
+            if (std::isnan(c.r) || std::isnan(c.g) || std::isnan(c.b)) {
+                out.nanFound = true;
+                c = glm::vec3(1.0f, 0.0f, 1.0f);
+            }
+            for (int k = 0; k < 3; ++k) out.image.rgba[i * 4 + size_t(k)] = uint8_t(linearToSrgb(c[k]) * 255.0f + 0.5f);
+            out.image.rgba[i * 4 + 3] = 255;
+        }
+    return out;
+}
+
+} // namespace canopy::reference

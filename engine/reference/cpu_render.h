@@ -1,0 +1,60 @@
+// The CPU reference renderer: docs/shading.md to the letter, the oracle that GPU frames are
+// checked against. Eye rays by DESIGN.md's camera model (shaders/raygen.comp), then per pixel the
+// report's ray stack (III.E) with a pending bit per depth, modelled literally so that the ray
+// counts equal the GPU's. Shading in float (hit_shading.h), hits from the double-precision oracle
+// with the triangles' flags honoured (scene_query.h).
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <vector>
+#include <glm/glm.hpp>
+#include "image/image.h"
+#include "reference/scene_query.h"
+#include "scene/scene.h"
+
+namespace canopy::reference {
+
+struct CpuRenderSettings {
+    uint32_t depth = 4;       ///< --depth: a hit of a ray at depth k spawns rays only when k < depth (at most 32)
+    float minWeight = 1e-4f;  ///< FrameSettings::minWeight: lighter rays and shadow contributions are not traced
+    float ambient = 0.05f;    ///< FrameSettings::ambient: fraction of kd added everywhere
+    /// The compiled-in variants; unset: scene.features.reflection / .transmission, as the frame
+    /// picks them. R is kept with either variant (a transmissive material reflects too), T only
+    /// with transmission.
+    std::optional<bool> reflection, transmission;
+};
+
+struct CpuRayCounts {
+    uint64_t primary = 0, shadow = 0, reflection = 0, refraction = 0;
+    uint64_t total() const { return primary + shadow + reflection + refraction; }
+};
+
+struct CpuRender {
+    uint32_t width = 0, height = 0;
+    std::vector<glm::vec3> linear;  ///< row-major, row 0 at the top, before clamping
+    Image8 image;                   ///< clamped, 8-bit sRGB (round to nearest); NaN pixels magenta as the GPU's resolve
+    CpuRayCounts rays;
+    bool nanFound = false;          ///< some pixel's sum has a NaN component
+};
+
+/// The eye ray through pixel (x, y)'s centre, exactly as shaders/raygen.comp computes it.
+gpu::Ray eyeRay(const gpu::CameraGpu& camera, uint32_t x, uint32_t y);
+
+/// One pixel's (or any ray's) path through the ray stack.
+struct CpuPath {
+    glm::vec3 radiance{0.0f};  ///< the sum, before clamping
+    CpuRayCounts rays;         ///< primary = 1
+    uint32_t maxDepth = 0;     ///< deepest ray traced (0: only the first)
+};
+
+/// The ray stack from `ray` (depth 0, weight 1, cone width 0; coneSpread: the camera's).
+CpuPath tracePath(const CpuScene& scene, const gpu::Ray& ray, float coneSpread, const CpuRenderSettings& settings);
+
+/// tracePath of pixel (x, y)'s eye ray.
+CpuPath shadePixel(const CpuScene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings, uint32_t x,
+                   uint32_t y);
+
+/// The whole frame (camera.width x camera.height). Throws canopy::Error for depth > 32.
+CpuRender renderReference(const Scene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings = {});
+
+} // namespace canopy::reference
