@@ -1,9 +1,15 @@
-// make_cornell_box OUT.gltf: writes the Cornell box as one self-contained glTF 2.0 file.
+// make_cornell_box [--glass] OUT.gltf: writes the Cornell box as one self-contained glTF 2.0 file.
 //
 // Geometry, camera and colours follow the measured "Cornell Box Data" published by the Cornell
 // University Program of Computer Graphics. Scene units are the published millimetres (1 unit =
 // 1 mm, not glTF's metres) so every coordinate reads as in the data. The area light is replaced
 // by one KHR_lights_punctual point light just below the ceiling; the ceiling has no light hole.
+//
+// --glass writes the shading variant (assets/cornell_box_glass.gltf): the same room, short block,
+// light and camera; the tall block, same geometry, is a perfect mirror (metallic 1, roughness 0,
+// base colour 0.95), and a clear glass sphere (transmission 1, ior 1.5, roughness 0, metallic 0;
+// 24 x 16 UV sphere, 720 triangles, smooth vertex normals) of radius 80 rests on the short block.
+// Without --glass the output is the plain box, unchanged.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -20,7 +26,7 @@ using Quad = std::array<glm::vec3, 4>;
 
 namespace {
 
-enum Material { kWhite, kRed, kGreen };
+enum Material { kWhite, kRed, kGreen, kMirror, kGlass }; // the last two: --glass only
 
 struct Part {
     const char* name;
@@ -74,9 +80,40 @@ const glm::vec3 kEye(278.0f, 273.0f, -800.0f);
 const double kYFov = 2.0 * std::atan(0.025 * 0.5 / 0.035); // 0.6860 rad, 39.3 degrees
 
 struct Mesh {
-    std::vector<glm::vec3> positions, normals; // flat: three own vertices per triangle
+    std::vector<glm::vec3> positions, normals; // boxes: flat, three own vertices per triangle
     std::vector<uint16_t> indices;
 };
+
+// --glass: the sphere on the short block's top (y = 165), centred over the top quad's corner mean.
+const glm::vec3 kSphereCentre(185.5f, 165.0f + 80.0f, 169.0f);
+constexpr float kSphereRadius = 80.0f;
+constexpr int kSphereSlices = 24, kSphereStacks = 16; // 2 * 24 * 15 = 720 triangles
+
+// UV sphere with shared vertices (a seam column and one vertex per pole ring position), vertex
+// normals pointing outwards, counter-clockwise seen from outside; the pole rows are fans.
+Mesh buildSphere(glm::vec3 centre, float radius, int slices, int stacks) {
+    Mesh mesh;
+    const double pi = 3.14159265358979323846;
+    for (int i = 0; i <= stacks; ++i) {
+        double theta = pi * i / stacks; // from +y down
+        for (int j = 0; j <= slices; ++j) {
+            double phi = 2.0 * pi * j / slices;
+            glm::vec3 n(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)),
+                        float(-std::sin(theta) * std::sin(phi)));
+            if (i == 0 || i == stacks) n = glm::vec3(0.0f, i == 0 ? 1.0f : -1.0f, 0.0f);
+            mesh.positions.push_back(centre + radius * n);
+            mesh.normals.push_back(n);
+        }
+    }
+    auto at = [&](int i, int j) { return uint16_t(i * (slices + 1) + j); };
+    for (int i = 0; i < stacks; ++i)
+        for (int j = 0; j < slices; ++j) {
+            uint16_t a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+            if (i != 0) mesh.indices.insert(mesh.indices.end(), {a, b, d});
+            if (i != stacks - 1) mesh.indices.insert(mesh.indices.end(), {d, b, c});
+        }
+    return mesh;
+}
 
 // Each quad becomes two triangles whose winding (counter-clockwise seen from the front, as glTF
 // wants) and normal point away from `inside`: the room's centre or the block's centre.
@@ -131,14 +168,27 @@ template <typename T> void append(std::vector<uint8_t>& buffer, const std::vecto
 
 json vec(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
 
-json buildGltf() {
+json buildGltf(bool glass) {
     std::vector<Part> parts = cornellParts();
     std::vector<Mesh> meshes;
-    size_t vertexCount = 0, indexCount = 0;
+    std::vector<std::string> names;
+    std::vector<Material> materials;
     for (const Part& p : parts) {
         meshes.push_back(buildMesh(p));
-        vertexCount += meshes.back().positions.size();
-        indexCount += meshes.back().indices.size();
+        names.push_back(p.name);
+        materials.push_back(p.material);
+    }
+    if (glass) {
+        materials.back() = kMirror;
+        names.back() = "tall_block_mirror";
+        meshes.push_back(buildSphere(kSphereCentre, kSphereRadius, kSphereSlices, kSphereStacks));
+        names.push_back("glass_sphere");
+        materials.push_back(kGlass);
+    }
+    size_t vertexCount = 0, indexCount = 0;
+    for (const Mesh& m : meshes) {
+        vertexCount += m.positions.size();
+        indexCount += m.indices.size();
     }
     // One buffer, three views: all positions, then all normals, then all indices. Several
     // accessors share a vertex view, so glTF wants its byteStride spelled out.
@@ -150,10 +200,11 @@ json buildGltf() {
 
     json g;
     g["asset"] = {{"version", "2.0"},
-                  {"generator", "Canopy tools/make_cornell_box"},
+                  {"generator", glass ? "Canopy tools/make_cornell_box --glass" : "Canopy tools/make_cornell_box"},
                   {"copyright", "Geometry: Cornell Box Data, Cornell University Program of Computer Graphics"},
                   {"extras", {{"units", "millimetres (1 scene unit = 1 mm)"}}}};
     g["extensionsUsed"] = {"KHR_lights_punctual"};
+    if (glass) g["extensionsUsed"] = {"KHR_lights_punctual", "KHR_materials_transmission", "KHR_materials_ior"};
     g["buffers"] = {{{"byteLength", buffer.size()},
                      {"uri", "data:application/octet-stream;base64," + base64(buffer)}}};
     g["bufferViews"] = {
@@ -169,11 +220,28 @@ json buildGltf() {
                                    {{"baseColorFactor", {albedo[0], albedo[1], albedo[2], 1.0}},
                                     {"metallicFactor", 0.0},
                                     {"roughnessFactor", 1.0}}}});
+    if (glass) {
+        // docs/shading.md: roughness 0 + metallic 1 is a perfect mirror (F0 = base colour);
+        // transmission 1, metallic 0, roughness 0 is clear glass.
+        g["materials"].push_back({{"name", "mirror"},
+                                  {"pbrMetallicRoughness",
+                                   {{"baseColorFactor", {0.95, 0.95, 0.95, 1.0}},
+                                    {"metallicFactor", 1.0},
+                                    {"roughnessFactor", 0.0}}}});
+        g["materials"].push_back({{"name", "glass"},
+                                  {"pbrMetallicRoughness",
+                                   {{"baseColorFactor", {1.0, 1.0, 1.0, 1.0}},
+                                    {"metallicFactor", 0.0},
+                                    {"roughnessFactor", 0.0}}},
+                                  {"extensions",
+                                   {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                                    {"KHR_materials_ior", {{"ior", 1.5}}}}}});
+    }
     g["accessors"] = json::array();
     g["meshes"] = json::array();
     g["nodes"] = json::array();
     size_t vertexBase = 0, indexBase = 0;
-    for (size_t i = 0; i < parts.size(); ++i) {
+    for (size_t i = 0; i < meshes.size(); ++i) {
         const Mesh& m = meshes[i];
         glm::vec3 lo(INFINITY), hi(-INFINITY);
         for (glm::vec3 p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
@@ -184,12 +252,12 @@ json buildGltf() {
                                   {"count", m.normals.size()}, {"type", "VEC3"}});
         g["accessors"].push_back({{"bufferView", 2}, {"byteOffset", indexBase * 2}, {"componentType", 5123},
                                   {"count", m.indices.size()}, {"type", "SCALAR"}});
-        g["meshes"].push_back({{"name", parts[i].name},
+        g["meshes"].push_back({{"name", names[i]},
                                {"primitives", {{{"attributes", {{"POSITION", first}, {"NORMAL", first + 1}}},
                                                 {"indices", first + 2},
-                                                {"material", int(parts[i].material)},
+                                                {"material", int(materials[i])},
                                                 {"mode", 4}}}}});
-        g["nodes"].push_back({{"name", parts[i].name}, {"mesh", i}});
+        g["nodes"].push_back({{"name", names[i]}, {"mesh", i}});
         vertexBase += m.positions.size();
         indexBase += m.indices.size();
     }
@@ -206,7 +274,7 @@ json buildGltf() {
         {{"name", "cornell_camera"}, {"camera", 0}, {"translation", vec(kEye)}, {"rotation", {0.0, 1.0, 0.0, 0.0}}});
     json sceneNodes = json::array();
     for (size_t i = 0; i < g["nodes"].size(); ++i) sceneNodes.push_back(i);
-    g["scenes"] = {{{"name", "cornell_box"}, {"nodes", sceneNodes}}};
+    g["scenes"] = {{{"name", glass ? "cornell_box_glass" : "cornell_box"}, {"nodes", sceneNodes}}};
     g["scene"] = 0;
     return g;
 }
@@ -214,20 +282,22 @@ json buildGltf() {
 } // namespace
 
 int main(int argc, char** argv) {
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: make_cornell_box OUT.gltf\n");
+    bool glass = argc == 3 && std::strcmp(argv[1], "--glass") == 0;
+    if (argc != 2 + int(glass) || argv[argc - 1][0] == '-') {
+        std::fprintf(stderr, "usage: make_cornell_box [--glass] OUT.gltf\n");
         return 2;
     }
-    json g = buildGltf();
-    std::ofstream out(argv[1], std::ios::binary);
+    const char* path = argv[argc - 1];
+    json g = buildGltf(glass);
+    std::ofstream out(path, std::ios::binary);
     out << g.dump(1) << "\n";
     if (!out) {
-        std::fprintf(stderr, "make_cornell_box: %s: cannot write\n", argv[1]);
+        std::fprintf(stderr, "make_cornell_box: %s: cannot write\n", path);
         return 1;
     }
     size_t triangles = 0;
     for (const json& a : g["accessors"])
         if (a["type"] == "SCALAR") triangles += a["count"].get<size_t>() / 3;
-    std::printf("wrote %s: %zu triangles, %zu nodes\n", argv[1], triangles, g["nodes"].size());
+    std::printf("wrote %s: %zu triangles, %zu nodes\n", path, triangles, g["nodes"].size());
     return 0;
 }
