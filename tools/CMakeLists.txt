@@ -12,3 +12,5 @@ foreach(src ${CANOPY_GENERATORS})
   target_link_libraries(${name} PRIVATE canopy_engine canopy_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
 endforeach()
+# make_shading_scenes embeds its PNG textures, written with stb_image_write (libstb-dev).
+target_include_directories(make_shading_scenes SYSTEM PRIVATE ${STB_INCLUDE_DIR})
