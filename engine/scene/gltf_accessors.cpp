@@ -113,9 +113,13 @@ const unsigned char* viewRange(const tinygltf::Model& m, int view, uint64_t offs
     return m.buffers[size_t(bv.buffer)].data.data() + bv.byteOffset + offset;
 }
 
+// What an accessor of one role may be.
 struct Spec {
     std::vector<int> componentTypes;
-    int type;
+    std::vector<int> types;
+    // Integer components must be normalized (TEXCOORD_n, COLOR_0); otherwise (POSITION, NORMAL,
+    // indices) normalized must not be set at all.
+    bool normalizedIntegers = false;
 };
 
 std::string allowedList(const Spec& spec) {
@@ -123,6 +127,19 @@ std::string allowedList(const Spec& spec) {
     for (int ct : spec.componentTypes) s += (s.empty() ? "" : " or ") + componentName(ct);
     return s;
 }
+
+std::string allowedTypes(const Spec& spec) {
+    std::string s;
+    for (int t : spec.types) s += (s.empty() ? "" : " or ") + typeName(t);
+    return s;
+}
+
+// An accessor's components as doubles, `components` per element.
+struct Components {
+    std::vector<double> values;
+    size_t components = 0;
+    size_t count() const { return components ? values.size() / components : 0; }
+};
 
 void applySparse(const tinygltf::Model& m, const tinygltf::Accessor& a, const std::string& file,
                  const std::string& who, std::vector<double>& out) {
@@ -152,9 +169,10 @@ void applySparse(const tinygltf::Model& m, const tinygltf::Accessor& a, const st
     }
 }
 
-// All components of an accessor as doubles (exact for every glTF component type).
-std::vector<double> readComponents(const tinygltf::Model& m, int index, const std::string& file,
-                                   const std::string& use, const Spec& spec) {
+// All components of an accessor as doubles (exact for every glTF component type; normalized
+// integers decoded to [0, 1] or [-1, 1]).
+Components readComponents(const tinygltf::Model& m, int index, const std::string& file, const std::string& use,
+                          const Spec& spec) {
     if (index < 0 || size_t(index) >= m.accessors.size())
         fail(file, use + ": accessor " + std::to_string(index) + " does not exist");
     const tinygltf::Accessor& a = m.accessors[size_t(index)];
@@ -162,9 +180,13 @@ std::vector<double> readComponents(const tinygltf::Model& m, int index, const st
     const int ct = a.componentType;
     if (std::find(spec.componentTypes.begin(), spec.componentTypes.end(), ct) == spec.componentTypes.end())
         fail(file, who + ": componentType " + componentName(ct) + ", expected " + allowedList(spec));
-    if (a.type != spec.type) fail(file, who + ": type " + typeName(a.type) + ", expected " + typeName(spec.type));
-    // Positions are FLOAT and indices unsigned integers: glTF forbids normalized for both.
-    if (a.normalized) fail(file, who + ": normalized must not be set for " + componentName(ct));
+    if (std::find(spec.types.begin(), spec.types.end(), a.type) == spec.types.end())
+        fail(file, who + ": type " + typeName(a.type) + ", expected " + allowedTypes(spec));
+    // glTF forbids normalized for FLOAT and for indices; TEXCOORD_n and COLOR_0 integers need it.
+    if (a.normalized && (!spec.normalizedIntegers || ct == TINYGLTF_COMPONENT_TYPE_FLOAT))
+        fail(file, who + ": normalized must not be set for " + componentName(ct));
+    if (!a.normalized && spec.normalizedIntegers && ct != TINYGLTF_COMPONENT_TYPE_FLOAT)
+        fail(file, who + ": componentType " + componentName(ct) + " must be normalized");
     const bool backed = a.bufferView != -1;
     const uint64_t limit = backed ? kMaxElements : kMaxUnbackedElements;
     if (a.count > limit) fail(file, who + ": count " + str(a.count) + " exceeds the limit of " + str(limit));
@@ -182,13 +204,34 @@ std::vector<double> readComponents(const tinygltf::Model& m, int index, const st
         }
         base = viewRange(m, a.bufferView, a.byteOffset, a.count, stride, elem, file, who);
     }
-    std::vector<double> out(a.count * n, 0.0);
+    Components out;
+    out.components = n;
+    out.values.assign(a.count * n, 0.0);
     if (backed) {
         for (uint64_t i = 0; i < a.count; ++i)
-            for (size_t c = 0; c < n; ++c) out[i * n + c] = readComponent(base + i * stride + c * cs, ct, false);
+            for (size_t c = 0; c < n; ++c)
+                out.values[i * n + c] = readComponent(base + i * stride + c * cs, ct, a.normalized);
     }
-    if (a.sparse.isSparse) applySparse(m, a, file, who, out);
+    if (a.sparse.isSparse) applySparse(m, a, file, who, out.values);
     return out;
+}
+
+std::string accessorName(int accessor, const std::string& use) {
+    return "accessor " + std::to_string(accessor) + " (" + use + ")";
+}
+
+// A vertex attribute has one element per vertex: as many as POSITION has.
+void checkCount(const Components& c, size_t vertexCount, int accessor, const std::string& file, const std::string& use) {
+    if (c.count() != vertexCount)
+        fail(file, accessorName(accessor, use) + ": count " + str(c.count()) + " differs from the POSITION count " +
+                       str(vertexCount));
+}
+
+void checkFinite(const Components& c, int accessor, const std::string& file, const std::string& use) {
+    for (size_t i = 0; i < c.values.size(); ++i)
+        if (!std::isfinite(c.values[i]))
+            fail(file, accessorName(accessor, use) + ": element " + str(i / c.components) +
+                           " has a non-finite component (NaN or Inf)");
 }
 
 } // namespace
@@ -208,8 +251,8 @@ void checkBufferViews(const tinygltf::Model& model, const std::string& file) {
 
 std::vector<glm::vec3> readPositions(const tinygltf::Model& model, int accessor, const std::string& file,
                                      const std::string& use) {
-    std::vector<double> v =
-        readComponents(model, accessor, file, use, {{TINYGLTF_COMPONENT_TYPE_FLOAT}, TINYGLTF_TYPE_VEC3});
+    const std::vector<double> v =
+        readComponents(model, accessor, file, use, {{TINYGLTF_COMPONENT_TYPE_FLOAT}, {TINYGLTF_TYPE_VEC3}}).values;
     // NaN/Inf positions are refused rather than dropped: they would poison the BVH bounds and
     // Morton codes of the whole scene, and silently losing triangles hides a broken exporter.
     std::vector<glm::vec3> out(v.size() / 3);
@@ -224,16 +267,61 @@ std::vector<glm::vec3> readPositions(const tinygltf::Model& model, int accessor,
 
 std::vector<uint32_t> readIndices(const tinygltf::Model& model, int accessor, size_t vertexCount,
                                   const std::string& file, const std::string& use) {
-    std::vector<double> v = readComponents(model, accessor, file, use,
-                                           {{TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
-                                            TINYGLTF_TYPE_SCALAR});
+    const std::vector<double> v =
+        readComponents(model, accessor, file, use,
+                       {{TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                         TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+                        {TINYGLTF_TYPE_SCALAR}})
+            .values;
     std::vector<uint32_t> out(v.size());
     for (size_t i = 0; i < v.size(); ++i) {
         if (v[i] >= double(vertexCount))
             fail(file, "accessor " + std::to_string(accessor) + " (" + use + "): index " + str(uint64_t(v[i])) +
                            " at position " + str(i) + " is out of range (" + str(vertexCount) + " vertices)");
         out[i] = uint32_t(v[i]);
+    }
+    return out;
+}
+
+std::vector<glm::vec3> readNormals(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                   const std::string& file, const std::string& use) {
+    Components c = readComponents(model, accessor, file, use, {{TINYGLTF_COMPONENT_TYPE_FLOAT}, {TINYGLTF_TYPE_VEC3}});
+    checkCount(c, vertexCount, accessor, file, use);
+    checkFinite(c, accessor, file, use);
+    std::vector<glm::vec3> out(c.count());
+    for (size_t i = 0; i < out.size(); ++i)
+        out[i] = glm::vec3(float(c.values[3 * i]), float(c.values[3 * i + 1]), float(c.values[3 * i + 2]));
+    return out;
+}
+
+std::vector<glm::vec2> readTexCoords(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                     const std::string& file, const std::string& use) {
+    Components c = readComponents(model, accessor, file, use,
+                                  {{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                                   {TINYGLTF_TYPE_VEC2},
+                                   true});
+    checkCount(c, vertexCount, accessor, file, use);
+    checkFinite(c, accessor, file, use);
+    std::vector<glm::vec2> out(c.count());
+    for (size_t i = 0; i < out.size(); ++i) out[i] = glm::vec2(float(c.values[2 * i]), float(c.values[2 * i + 1]));
+    return out;
+}
+
+std::vector<glm::vec4> readColors(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                  const std::string& file, const std::string& use) {
+    Components c = readComponents(model, accessor, file, use,
+                                  {{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                                   {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
+                                   true});
+    checkCount(c, vertexCount, accessor, file, use);
+    checkFinite(c, accessor, file, use);
+    const size_t n = c.components;
+    std::vector<glm::vec4> out(c.count());
+    for (size_t i = 0; i < out.size(); ++i) {
+        const double* v = &c.values[n * i];
+        out[i] = glm::vec4(float(v[0]), float(v[1]), float(v[2]), n == 4 ? float(v[3]) : 1.0f);
     }
     return out;
 }

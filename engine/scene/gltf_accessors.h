@@ -25,4 +25,16 @@ std::vector<glm::vec3> readPositions(const tinygltf::Model& model, int accessor,
 std::vector<uint32_t> readIndices(const tinygltf::Model& model, int accessor, size_t vertexCount,
                                   const std::string& file, const std::string& use);
 
+/// Vertex attributes, each with exactly `vertexCount` elements (the primitive's POSITION count)
+/// and every component finite, sparse applied.
+/// NORMAL: FLOAT VEC3 (as stored; the caller transforms and normalises).
+std::vector<glm::vec3> readNormals(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                   const std::string& file, const std::string& use);
+/// TEXCOORD_n: VEC2 of FLOAT, or of normalized UNSIGNED_BYTE / UNSIGNED_SHORT.
+std::vector<glm::vec2> readTexCoords(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                     const std::string& file, const std::string& use);
+/// COLOR_0: VEC3 (alpha 1) or VEC4 of FLOAT, or of normalized UNSIGNED_BYTE / UNSIGNED_SHORT.
+std::vector<glm::vec4> readColors(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                  const std::string& file, const std::string& use);
+
 } // namespace canopy::gltf
