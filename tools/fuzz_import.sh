@@ -14,10 +14,11 @@ CXX="${CXX_FUZZ:-clang++}"
 mkdir -p "$OUT/obj" "$OUT/findings"
 
 FLAGS=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
-       -fno-sanitize-recover=undefined -I"$ROOT" -I"$ROOT/engine")
-# Only what loadScene needs: the glTF importer and its helpers.
+       -fno-sanitize-recover=undefined -I"$ROOT" -I"$ROOT/engine" -isystem /usr/include/stb)
+# Only what loadScene needs: the glTF importer and its helpers (materials, textures, attributes).
 SOURCES=(engine/scene/gltf_import.cpp engine/scene/gltf_source.cpp engine/scene/gltf_accessors.cpp
-         tests/fuzz/fuzz_import.cpp)
+         engine/scene/gltf_materials.cpp engine/scene/gltf_attributes.cpp engine/scene/textures.cpp
+         engine/scene/scene_features.cpp tests/fuzz/fuzz_import.cpp)
 OBJS=()
 for src in "${SOURCES[@]}"; do
   obj="$OUT/obj/$(basename "${src%.cpp}").o"

@@ -26,7 +26,9 @@ std::optional<Scene> generatedScene(const std::string& name) {
         t.v2 = c + size * glm::vec3(e(rng), e(rng), e(rng));
         t.material = 0;
     }
-    s.materials.push_back(gpu::Material{glm::vec4(0.8f, 0.8f, 0.8f, 1.0f)});
+    gpu::Material grey{glm::vec4(0.8f, 0.8f, 0.8f, 1.0f)};
+    grey.doubleSided = 1; // a soup has no outside: both faces are hit
+    s.materials.push_back(grey);
     gpu::Light sun{};
     sun.type = gpu::kLightDirectional;
     sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.5f));
@@ -43,6 +45,7 @@ std::optional<Scene> generatedScene(const std::string& name) {
                 s.boundsMax = glm::max(s.boundsMax, v);
             }
     }
+    computeFeatures(s);
     return s;
 }
 

@@ -1,9 +1,9 @@
 // loadScene: glTF -> flattened world-space Scene (see scene.h for the order).
 // File handling and the JSON pre-check are in gltf_source.cpp, accessor reading in
-// gltf_accessors.cpp; this file walks the node tree and builds triangles, lights and cameras.
+// gltf_accessors.cpp, materials and textures in gltf_materials.cpp, per-triangle attributes in
+// gltf_attributes.cpp; this file walks the node tree and builds triangles, lights and cameras.
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <new>
 #include <set>
@@ -12,6 +12,8 @@
 #include <tiny_gltf.h>
 #include "engine/core/error.h"
 #include "gltf_accessors.h"
+#include "gltf_attributes.h"
+#include "gltf_materials.h"
 #include "gltf_source.h"
 #include "scene.h"
 
@@ -20,36 +22,45 @@ namespace canopy {
 namespace {
 
 using gltf::fail;
+using gltf::named;
+using gltf::number;
 
 constexpr uint64_t kMaxTriangles = 1ull << 31;
 constexpr double kPi = 3.14159265358979323846;
 
-std::string number(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-}
-
-std::string named(const std::string& kind, size_t index, const std::string& name) {
-    return kind + " " + std::to_string(index) + (name.empty() ? "" : " '" + name + "'");
-}
-
 class Importer {
 public:
-    Importer(const tinygltf::Model& model, const std::string& file, Scene& scene)
-        : m_(model), file_(file), scene_(scene) {}
+    Importer(const tinygltf::Model& model, const std::string& file, const gltf::ImageProblems& problems, Scene& scene)
+        : m_(model), file_(file), problems_(problems), scene_(scene) {}
 
     void run() {
-        readMaterials();
+        // Materials first (every one checked), the triangles next, then what the used materials
+        // and primitives need: textures, then the attributes their sets and features ask for.
+        scene_.materials = gltf::readMaterials(m_, file_, materialTextures_);
+        defaultMaterial_ = uint32_t(scene_.materials.size() - 1);
         traverse();
+        std::vector<bool> used(scene_.materials.size(), false);
+        for (const auto& t : scene_.triangles) used[t.material] = true;
+        gltf::resolveTextures(m_, file_, problems_, materialTextures_, used, scene_);
+        std::vector<uint32_t> setsRead(scene_.materials.size(), 0);
+        for (size_t i = 0; i < scene_.materials.size(); ++i) {
+            const gpu::Material& g = scene_.materials[i];
+            for (const gpu::TextureRef& r : {g.baseColorTexture, g.metallicRoughnessTexture, g.emissiveTexture})
+                if (r.texture >= 0) setsRead[i] |= 1u << r.texCoord;
+        }
+        gltf::readAttributes(m_, file_, instances_, setsRead, scene_);
         finish();
+        computeFeatures(scene_);
     }
 
 private:
     const tinygltf::Model& m_;
     const std::string& file_;
+    const gltf::ImageProblems& problems_;
     Scene& scene_;
     uint32_t defaultMaterial_ = 0;
+    std::vector<gltf::MaterialTextures> materialTextures_;
+    std::vector<gltf::PrimitiveInstance> instances_; // every emitted primitive instance, in triangle order
     std::vector<bool> meshUsed_;
     std::array<uint64_t, 4> skippedModes_{}; // POINTS, LINES, LINE_LOOP, LINE_STRIP
     std::set<std::pair<int, size_t>> warnedPrimitives_;
@@ -59,19 +70,6 @@ private:
 
     std::string nodeName(int i) const { return named("node", size_t(i), m_.nodes[size_t(i)].name); }
     std::string meshName(int i) const { return named("mesh", size_t(i), m_.meshes[size_t(i)].name); }
-
-    void readMaterials() {
-        for (size_t i = 0; i < m_.materials.size(); ++i) {
-            const auto& f = m_.materials[i].pbrMetallicRoughness.baseColorFactor;
-            if (f.size() != 4)
-                fail(file_, named("material", i, m_.materials[i].name) + ": baseColorFactor has " +
-                                std::to_string(f.size()) + " values, expected 4");
-            scene_.materials.push_back({glm::vec4(float(f[0]), float(f[1]), float(f[2]), float(f[3]))});
-        }
-        // Always present, last: what primitives without a material use.
-        defaultMaterial_ = uint32_t(scene_.materials.size());
-        scene_.materials.push_back({glm::vec4(1.0f)});
-    }
 
     // The default scene (`scene`), else scene 0; a file with no scenes at all shows every root
     // node (a node that is nobody's child) in node order.
@@ -254,16 +252,9 @@ private:
                                     " is not finite (transform overflow)");
             }
             auto corner = [&](size_t k) { return idx ? (*idx)[k] : uint32_t(k); };
+            instances_.push_back({meshIndex, pi, world, flip, idx, local.size(), scene_.triangles.size(), tris});
             for (uint64_t t = 0; t < tris; ++t) {
-                size_t a, b, c; // glTF 2.0 spec 3.7.2.1 for strips and fans
-                if (prim.mode == TINYGLTF_MODE_TRIANGLES) {
-                    a = 3 * t, b = 3 * t + 1, c = 3 * t + 2;
-                } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-                    a = t, b = t + 1 + t % 2, c = t + 2 - t % 2;
-                } else {
-                    a = t + 1, b = t + 2, c = 0;
-                }
-                if (flip) std::swap(b, c);
+                const auto [a, b, c] = gltf::triangleCorners(prim.mode, t, flip);
                 gpu::Triangle tri{};
                 tri.v0 = wp[corner(a)];
                 tri.v1 = wp[corner(b)];
@@ -373,11 +364,11 @@ Scene loadScene(const std::string& path) {
         Scene scene;
         scene.path = path;
         gltf::SourceFile src = gltf::readSource(path);
-        gltf::precheckJson(src, scene.warnings);
+        gltf::ImageProblems problems = gltf::precheckJson(src);
         tinygltf::Model model;
         gltf::parseModel(src, model, scene.warnings);
         gltf::checkBufferViews(model, path);
-        Importer(model, path, scene).run();
+        Importer(model, path, problems, scene).run();
         return scene;
     } catch (const std::bad_alloc&) {
         throw Error(gltf::firstLine(path) + ": out of memory while importing (scene too large)");

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -86,9 +87,14 @@ bool fsWriteWholeFile(std::string* err, const std::string&, const std::vector<un
     return false;
 }
 
-// Textures come later: keep the image record, decode nothing.
-bool skipImageDecode(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                     const unsigned char*, int, void*) {
+// Keeps the encoded bytes (PNG, JPEG, ...) in image.image, as_is set: only the images that a
+// used material reads are decoded, later, by gltf_materials.cpp.
+bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void*) {
+    image->image.assign(bytes, bytes + std::max(size, 0));
+    image->as_is = true;
+    image->width = image->height = -1;
+    image->component = image->bits = -1;
     return true;
 }
 
@@ -189,22 +195,25 @@ void checkBufferUri(const SourceFile& src, size_t index, const nlohmann::json& b
     }
 }
 
-void checkImageUri(const SourceFile& src, size_t index, const nlohmann::json& image,
-                   std::vector<std::string>& warnings) {
+// An image URI must be safe to open (else the whole file is refused); one whose bytes will be
+// missing gets its reason in `problem`, an error only once a used material reads the image.
+void checkImageUri(const SourceFile& src, size_t index, const nlohmann::json& image, std::string& problem) {
     auto uri = image.find("uri");
     if (uri == image.end() || !uri->is_string()) return; // bufferView image (or tinygltf's error)
     std::string u = uri->get<std::string>();
     std::string what = "image " + std::to_string(index);
     auto file = resolveUri(src, what, u);
     if (!file) {
-        if (!tinygltf::IsDataURI(u))
-            warnings.push_back(src.path + ": " + what + ": unsupported data URI media type (ignored)");
+        if (!tinygltf::IsDataURI(u)) problem = "unsupported data URI media type (PNG and JPEG are supported)";
         return;
     }
     std::error_code ec;
-    if (!fs::is_regular_file(*file, ec))
-        warnings.push_back(src.path + ": " + what + " '" + shortUri(u) +
-                           "': file not found (ignored: textures are not loaded yet)");
+    if (!fs::is_regular_file(*file, ec)) {
+        problem = "file not found";
+        return;
+    }
+    // tinygltf refuses the whole file for an empty image file, in words that name nothing.
+    if (fs::file_size(*file, ec) == 0 && !ec) fail(src.path, what + " '" + shortUri(u) + "': file is empty");
 }
 
 // tinygltf 2.7 takes &buffer.data[view.byteOffset] for every bufferView image before any range
@@ -302,6 +311,16 @@ std::string firstLine(const std::string& text) {
     return "";
 }
 
+std::string named(const std::string& kind, size_t index, const std::string& name) {
+    return kind + " " + std::to_string(index) + (name.empty() ? "" : " '" + name + "'");
+}
+
+std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
 void fail(const std::string& file, const std::string& what) {
     std::string line = firstLine(what);
     throw Error(firstLine(file) + ": " + (line.empty() ? "unknown error" : line));
@@ -362,7 +381,7 @@ static void checkVersionAndCounts(const SourceFile& src, const nlohmann::json& d
 }
 
 
-void precheckJson(const SourceFile& src, std::vector<std::string>& warnings) {
+ImageProblems precheckJson(const SourceFile& src) {
     checkNesting(src);
     nlohmann::json doc;
     try {
@@ -387,19 +406,23 @@ void precheckJson(const SourceFile& src, std::vector<std::string>& warnings) {
     if (auto buffers = doc.find("buffers"); buffers != doc.end() && buffers->is_array())
         for (size_t i = 0; i < buffers->size(); ++i)
             if ((*buffers)[i].is_object()) checkBufferUri(src, i, (*buffers)[i]);
-    if (auto images = doc.find("images"); images != doc.end() && images->is_array())
+    ImageProblems problems;
+    if (auto images = doc.find("images"); images != doc.end() && images->is_array()) {
+        problems.resize(images->size());
         for (size_t i = 0; i < images->size(); ++i)
             if ((*images)[i].is_object()) {
-                checkImageUri(src, i, (*images)[i], warnings);
+                checkImageUri(src, i, (*images)[i], problems[i]);
                 checkImageView(src, doc, i, (*images)[i]);
             }
+    }
+    return problems;
 }
 
 void parseModel(const SourceFile& src, tinygltf::Model& model, std::vector<std::string>& warnings) {
     tinygltf::TinyGLTF loader;
     FsGuard guard{src.folder};
     loader.SetFsCallbacks({&fsFileExists, &fsExpandFilePath, &fsReadWholeFile, &fsWriteWholeFile, &guard});
-    loader.SetImageLoader(&skipImageDecode, nullptr);
+    loader.SetImageLoader(&keepEncodedImage, nullptr);
     std::string err, warn;
     std::string base = src.folder.string();
     bool ok = false;
@@ -414,8 +437,8 @@ void parseModel(const SourceFile& src, tinygltf::Model& model, std::vector<std::
         fail(src.path, std::string("glTF parse failed: ") + e.what());
     }
     if (!ok) fail(src.path, err.empty() ? "tinygltf could not load the file" : err);
-    // tinygltf's `warn` only ever speaks about images, which precheckJson already reported in
-    // its own words; non-fatal complaints it left in `err` become warnings.
+    // tinygltf's `warn` only ever speaks about images that precheckJson already judged in its
+    // own words (ImageProblems); non-fatal complaints it left in `err` become warnings.
     for (size_t start = 0; start < err.size();) {
         size_t end = err.find('\n', start);
         if (end == std::string::npos) end = err.size();

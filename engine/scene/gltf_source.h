@@ -17,6 +17,12 @@ namespace canopy::gltf {
 /// Throws canopy::Error "FILE: WHAT", WHAT collapsed to its first meaningful line.
 [[noreturn]] void fail(const std::string& file, const std::string& what);
 
+/// "material 3 'Glass'" (or "material 3" without a name): how messages name a glTF object.
+std::string named(const std::string& kind, size_t index, const std::string& name);
+
+/// A number as messages write it (%g).
+std::string number(double v);
+
 /// The first non-empty line of a (possibly multi-line) message, trimmed, control characters
 /// dropped, cut to a readable length (tinygltf likes to echo whole data URIs).
 std::string firstLine(const std::string& text);
@@ -33,12 +39,17 @@ struct SourceFile {
 /// Reads the file and, for GLB, checks the header and chunk layout.
 SourceFile readSource(const std::string& path);
 
+/// Per image of the JSON, why its bytes will be missing after parsing ("file not found",
+/// "unsupported data URI media type ..."), or "" where they should be there.
+using ImageProblems = std::vector<std::string>;
+
 /// Parses the JSON (good parse errors), then checks extensionsRequired against what Canopy
 /// supports and every buffer/image URI (data: or a relative path inside the folder; buffers must
-/// exist with the declared byteLength). Missing or undecodable images only add warnings.
-void precheckJson(const SourceFile& src, std::vector<std::string>& warnings);
+/// exist with the declared byteLength). A missing image is no error here (only a used one is).
+ImageProblems precheckJson(const SourceFile& src);
 
-/// tinygltf with the restricted file-system callbacks and an image loader that decodes nothing.
+/// tinygltf with the restricted file-system callbacks and an image loader that keeps each
+/// image's encoded bytes in Image::image (as_is = true) and decodes nothing.
 void parseModel(const SourceFile& src, tinygltf::Model& model, std::vector<std::string>& warnings);
 
 } // namespace canopy::gltf

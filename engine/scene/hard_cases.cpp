@@ -53,8 +53,14 @@ void appendMesh(Scene& scene, const IndexedMesh& mesh) {
 } // namespace
 
 void finishScene(Scene& scene) {
-    if (scene.materials.empty()) scene.materials.push_back(gpu::Material{glm::vec4(0.8f, 0.8f, 0.8f, 1.0f)});
+    if (scene.materials.empty()) {
+        // Double-sided: the hard cases test what a ray hits, from either side (no culling).
+        gpu::Material grey{glm::vec4(0.8f, 0.8f, 0.8f, 1.0f)};
+        grey.doubleSided = 1;
+        scene.materials.push_back(grey);
+    }
     scene.meshCount = 1;
+    computeFeatures(scene);
     if (scene.triangles.empty()) {
         scene.boundsMin = scene.boundsMax = glm::vec3(0.0f);
         return;

@@ -29,7 +29,7 @@ struct IndexedMesh {
 /// Flattens a mesh into a scene (material 0, mesh 0) and sets the bounds.
 Scene sceneFromMesh(const IndexedMesh& mesh);
 /// Recomputes scene.boundsMin/Max from the triangles (zero when empty); adds a default material
-/// when there is none.
+/// (grey, double-sided) when there is none; computeFeatures (flags and features).
 void finishScene(Scene& scene);
 
 /// The CTS construction: a unit square [0,1]^2 of 2 triangles at z = -1, repeatedly splitting a
