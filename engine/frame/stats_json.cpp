@@ -1,5 +1,6 @@
 #include "stats_json.h"
 #include <cctype>
+#include "scene/scene_summary.h"
 
 namespace canopy {
 
@@ -19,7 +20,7 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
                   {"textures", scene.textureCount},
                   {"lights", scene.defaultLight ? 0 : scene.lights.size()},
                   {"animated", scene.animated},
-                  {"features", nullptr}};
+                  {"features", featureNames(scene.features)}};
     j["config"] = config;
     j["frame"] = {{"width", width}, {"height", height}, {"gpu_ms", frame.gpuMs}, {"passes", passes}};
     j["rays"] = {{"primary", frame.primaryRays},

@@ -50,7 +50,24 @@ std::string cameraSummary(const Scene& s) {
     return out;
 }
 
+std::string joined(const std::vector<std::string>& names) {
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out.empty() ? "none" : out;
+}
+
 } // namespace
+
+std::vector<std::string> featureNames(const SceneFeatures& f) {
+    const std::pair<bool, const char*> all[] = {
+        {f.textures, "textures"},         {f.vertexColors, "vertex_colors"}, {f.normals, "normals"},
+        {f.reflection, "reflection"},     {f.transmission, "transmission"},  {f.alphaMask, "alpha_mask"},
+        {f.emissive, "emissive"},         {f.cullBack, "single_sided"}};
+    std::vector<std::string> names;
+    for (const auto& [on, name] : all)
+        if (on) names.push_back(name);
+    return names;
+}
 
 std::string describeScene(const Scene& s) {
     std::ostringstream o;
@@ -58,7 +75,10 @@ std::string describeScene(const Scene& s) {
     o << "triangles: " << grouped(s.triangles.size()) << "\n";
     o << "meshes: " << s.meshCount << "\n";
     o << "materials: " << s.materials.size() << " (including the default material)\n";
-    o << "textures: " << s.textureCount << "\n";
+    o << "textures: " << s.textureCount << " (" << s.textures.size() << " decoded)\n";
+    // Every texture's mip chain, RGBA8; KiB rounded up.
+    o << "texture memory: " << grouped((uint64_t(s.texels.size()) * 4 + 1023) / 1024) << " KiB\n";
+    o << "features: " << joined(featureNames(s.features)) << "\n";
     o << "lights: " << lightSummary(s) << "\n";
     o << "cameras: " << cameraSummary(s) << "\n";
     o << "animated: " << (s.animated ? "yes" : "no") << "\n";
