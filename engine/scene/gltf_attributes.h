@@ -36,9 +36,9 @@ struct PrimitiveInstance {
 /// Fills the attribute arrays of `scene` (one entry per triangle): normals when some instance
 /// has NORMAL (transformed by the inverse transpose of its world matrix and normalised; the
 /// face normal where a primitive has none or a normal does not survive the transform), uv0 /
-/// uv1 when uvSetsRead[n] says a used texture reads that set (zeros where a primitive lacks
-/// it), colors when some instance has COLOR_0 (white elsewhere). `setsRead[m]`: bit n set when
-/// material m samples TEXCOORD_n (a primitive lacking that set gets a warning).
+/// uv1 when a triangle's material samples that set (zeros where a primitive lacks it; a warning
+/// where its own material samples it), colors when some instance has COLOR_0 (white elsewhere).
+/// `setsRead[m]`: bit n set when material m samples TEXCOORD_n.
 void readAttributes(const tinygltf::Model& model, const std::string& file, const std::vector<PrimitiveInstance>& instances,
                     const std::vector<uint32_t>& setsRead, Scene& scene);
 
