@@ -28,3 +28,10 @@ foreach(name test_frame test_bvh_build_gpu)
   add_test(NAME ${name}_staging COMMAND ${name})
   set_tests_properties(${name}_staging PROPERTIES ENVIRONMENT "CANOPY_VALIDATION=1;CANOPY_TEST_STAGING=1" TIMEOUT 600)
 endforeach()
+
+# The importer's tests are one binary (test_import), split over tests/import/*.cpp, so that
+# `ctest -R Import` and the sanitizer run of tools/test.sh cover them all; the fixtures write
+# PNGs with stb_image_write.
+file(GLOB CANOPY_IMPORT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/import/*.cpp)
+target_sources(test_import PRIVATE ${CANOPY_IMPORT_TEST_SOURCES})
+target_include_directories(test_import SYSTEM PRIVATE ${STB_INCLUDE_DIR})

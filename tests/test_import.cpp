@@ -15,33 +15,17 @@
 #include "engine/core/error.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_summary.h"
+#include "import/gltf_fixture.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 using namespace canopy;
+using namespace canopy::test::import;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::string readText(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
-
-std::vector<unsigned char> readBytes(const fs::path& p) {
-    std::string s = readText(p);
-    return {s.begin(), s.end()};
-}
-
-void expectNear(const glm::vec3& got, const glm::vec3& want, float tol, const std::string& what) {
-    EXPECT_NEAR(got.x, want.x, tol) << what;
-    EXPECT_NEAR(got.y, want.y, tol) << what;
-    EXPECT_NEAR(got.z, want.z, tol) << what;
-}
 
 glm::vec3 vec3Of(const json& a, size_t first = 0) {
     return {a[first].get<float>(), a[first + 1].get<float>(), a[first + 2].get<float>()};
@@ -104,58 +88,6 @@ int featureCount(const std::string& features, const std::string& name) {
     return at == std::string::npos ? 0 : std::atoi(features.c_str() + at + name.size() + 1);
 }
 
-// ---- a small glTF writer for fixtures ---------------------------------------------------------
-
-class GltfBuilder {
-public:
-    json doc = {{"asset", {{"version", "2.0"}}}};
-    std::vector<unsigned char> bin;
-
-    int view(const void* data, size_t bytes, size_t stride = 0) {
-        while (bin.size() % 4) bin.push_back(0);
-        json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes}};
-        if (stride) v["byteStride"] = stride;
-        auto p = static_cast<const unsigned char*>(data);
-        bin.insert(bin.end(), p, p + bytes);
-        doc["bufferViews"].push_back(v);
-        return int(doc["bufferViews"].size()) - 1;
-    }
-    int accessor(json a) {
-        doc["accessors"].push_back(a);
-        return int(doc["accessors"].size()) - 1;
-    }
-    int positions(const std::vector<glm::vec3>& p) {
-        int v = view(p.data(), p.size() * sizeof(glm::vec3));
-        return accessor({{"bufferView", v}, {"componentType", 5126}, {"count", p.size()}, {"type", "VEC3"}});
-    }
-    int indices(const std::vector<uint16_t>& i) {
-        int v = view(i.data(), i.size() * 2);
-        return accessor({{"bufferView", v}, {"componentType", 5123}, {"count", i.size()}, {"type", "SCALAR"}});
-    }
-    int mesh(json primitive, const std::string& name = "") {
-        json m = {{"primitives", json::array({primitive})}};
-        if (!name.empty()) m["name"] = name;
-        doc["meshes"].push_back(m);
-        return int(doc["meshes"].size()) - 1;
-    }
-    int node(json n) {
-        doc["nodes"].push_back(n);
-        return int(doc["nodes"].size()) - 1;
-    }
-    void scene(std::vector<int> roots) {
-        doc["scenes"] = json::array({{{"nodes", roots}}});
-        doc["scene"] = 0;
-    }
-    // Writes NAME.gltf and NAME.bin (buffer 0) into dir; returns the .gltf path.
-    std::string write(const fs::path& dir, const std::string& name) const {
-        json d = doc;
-        if (!d.contains("buffers")) d["buffers"] = json::array({{{"uri", name + ".bin"}, {"byteLength", bin.size()}}});
-        std::ofstream(dir / (name + ".bin"), std::ios::binary).write(reinterpret_cast<const char*>(bin.data()), bin.size());
-        std::ofstream(dir / (name + ".gltf")) << d.dump(2);
-        return (dir / (name + ".gltf")).string();
-    }
-};
-
 // Two triangles, one node with TRS: translation (10,0,0), 90 degrees about +Z, uniform scale 2.
 // World = T * R * S maps local (x,y,0) to (10 - 2y, 2x, 0):
 //   p0 (0,0,0) -> (10,0,0)   p1 (1,0,0) -> (10,2,0)   p2 (0,1,0) -> (8,0,0)   p3 (1,1,0) -> (8,2,0)
@@ -181,28 +113,6 @@ GltfBuilder trsQuad(bool indexed = true) {
     g.scene({g.node({{"mesh", m}, {"translation", {10, 0, 0}}, {"rotation", {0, 0, kS45, kS45}}, {"scale", {2, 2, 2}}})});
     return g;
 }
-
-class Import : public ::testing::Test {
-protected:
-    void SetUp() override {
-        dir = test::tempDir(std::string("import_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    }
-    fs::path dir;
-
-    // The import must fail with one line that names the file and says `expected`.
-    void expectError(const std::string& path, const std::string& expected) {
-        std::string name = fs::path(path).filename().string();
-        try {
-            loadScene(path);
-            ADD_FAILURE() << name << ": imported, expected an error mentioning '" << expected << "'";
-        } catch (const Error& e) {
-            std::string msg = e.what();
-            EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
-            EXPECT_NE(msg.find(name), std::string::npos) << "message does not name the file: " << msg;
-            EXPECT_NE(msg.find(expected), std::string::npos) << "expected '" << expected << "' in: " << msg;
-        }
-    }
-};
 
 // ---- the shared scenes ------------------------------------------------------------------------
 
@@ -395,18 +305,23 @@ TEST_F(Import, TriangleWithoutMaterialUsesTheDefault) {
     EXPECT_EQ(s.meshCount, 1u);
 }
 
-TEST_F(Import, MissingTextureImageIsOnlyAWarning) {
-    // Avocado.gltf with its folder copied minus one PNG.
+TEST_F(Import, MissingTextureImageIsAnError) {
+    // Avocado.gltf with its folder copied minus its base colour PNG (image 0, read by material 0).
     fs::path src = fs::path(test::scenePath("Avocado")).parent_path();
     json doc = json::parse(readText(src / "Avocado.gltf"));
     fs::copy(src, dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
     std::string missing = doc["images"][0]["uri"];
     fs::remove(dir / missing);
+    expectError((dir / "Avocado.gltf").string(), "image 0 '" + missing + "': file not found");
+    // The normal map's image is never decoded (no TextureRef reads it): missing, no error.
+    fs::copy_file(src / missing, dir / missing);
+    std::string normal = doc["images"][2]["uri"];
+    ASSERT_EQ(doc["materials"][0]["normalTexture"]["index"], 2);
+    fs::remove(dir / normal);
     Scene s = loadScene((dir / "Avocado.gltf").string());
     EXPECT_EQ(s.triangles.size(), 682u);
-    ASSERT_EQ(s.warnings.size(), 1u);
-    EXPECT_NE(s.warnings[0].find(missing), std::string::npos) << s.warnings[0];
-    EXPECT_NE(s.warnings[0].find("Avocado.gltf"), std::string::npos) << s.warnings[0];
+    EXPECT_TRUE(s.warnings.empty());
+    EXPECT_EQ(s.textures.size(), 2u); // base colour (sRGB), metallicRoughness (linear)
 }
 
 // ---- hand-made fixtures -----------------------------------------------------------------------
@@ -573,7 +488,11 @@ TEST_F(Import, SummaryNamesTheCounts) {
     EXPECT_NE(text.find(s.path), std::string::npos);
     EXPECT_NE(text.find("triangles: 6,000"), std::string::npos) << text; // README
     EXPECT_NE(text.find("5 point"), std::string::npos) << text;
-    EXPECT_NE(text.find("warnings: 0"), std::string::npos) << text;
+    // Its two warnings: material 1 is alphaMode BLEND, material 2 has a transmissionTexture.
+    EXPECT_NE(text.find("warnings: 2"), std::string::npos) << text;
+    EXPECT_NE(text.find("features: textures, normals, reflection, transmission, emissive\n"), std::string::npos)
+        << text;
+    EXPECT_NE(text.find("texture memory: "), std::string::npos) << text;
     Scene box = loadScene(test::scenePath("Box"));
     EXPECT_NE(describeScene(box).find("default"), std::string::npos);
 }
