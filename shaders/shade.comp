@@ -1,66 +1,233 @@
 #version 460
-// shade: for every primary hit and every light, the unshadowed Lambert contribution
-// (albedo / pi * E * cos) and the shadow ray that decides whether it counts. KHR_lights_punctual
-// falloff: inverse square with the range window, spot cones smoothed between inner and outer.
+// shade: one thread per ray slot (the report's III.E ray stack, docs/shading.md). Folds in the
+// previous iteration's unblocked shadow rays, then at the slot's hit: emission, ambient, one
+// shadow ray per light (KHR_lights_punctual falloff), and the reflection and refraction
+// candidates with their weights. Depth first: the reflection goes next and the refraction waits on
+// the stack; with neither (or a miss, which adds the sky) the deepest waiting ray comes back.
+// The pixel's sum lives in its slot, so no atomics blend pixels. Specialization constants leave
+// out what the scene cannot use.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/compute.glsl"
 #include "shared/intersect.glsl"
-#include "shared/offset.glsl"
+#include "shared/texture_sample.glsl"
+#include "shared/surface.glsl"
+
+layout(constant_id = 1) const uint TEXTURES = 0;
+layout(constant_id = 2) const uint VERTEX_COLORS = 0;
+layout(constant_id = 3) const uint NORMALS = 0;
+layout(constant_id = 4) const uint REFLECTION = 0;
+layout(constant_id = 5) const uint TRANSMISSION = 0;
+layout(constant_id = 6) const uint EMISSIVE = 0;
+layout(constant_id = 7) const uint LIGHT_COUNT = 1;
 
 layout(push_constant, scalar) uniform Push { ShadeArgs args; };
 
 const float kPi = 3.14159265358979;
+const Ray kInactive = Ray(vec3(0.0), 0.0, vec3(0.0, 0.0, 1.0), -1.0);
 
-void main() {
-    uint index = threadIndex();
-    if (index >= args.pixelCount * args.lightCount) return;
-    uint pixel = index / args.lightCount, lightIndex = index % args.lightCount;
-    Hit hit = args.hits.v[pixel];
-    Ray inactive = Ray(vec3(0.0), 0.0, vec3(0.0, 0.0, 1.0), -1.0);
-    if (hit.prim == kInvalid) {
-        args.shadowRays.v[index] = inactive;
-        args.shadowContribution.v[index] = vec3(0.0);
-        return;
-    }
-    Ray ray = args.rays.v[pixel];
-    Triangle tri = args.triangles.v[hit.prim];
-    vec3 p = tri.v0 * (1.0 - hit.u - hit.v) + tri.v1 * hit.u + tri.v2 * hit.v;
-    vec3 n = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
-    if (dot(n, ray.dir) > 0.0) n = -n;
-    vec3 albedo = args.materials.v[tri.material].baseColor.rgb;
+vec3 sky(vec3 dir) {
+    float up = clamp(dir.y * 0.5 + 0.5, 0.0, 1.0);
+    return mix(vec3(0.28, 0.30, 0.34), vec3(0.52, 0.62, 0.78), up);
+}
 
-    Light light = args.lights.v[lightIndex];
-    vec3 toLight;
-    float dist;
+float maxOf(vec3 c) { return max(c.r, max(c.g, c.b)); }
+
+// Irradiance at p from the light (unoccluded), the direction to it and its distance.
+vec3 lightIrradiance(Light light, vec3 p, out vec3 toLight, out float dist) {
     vec3 irradiance = light.color * light.intensity;
     if (light.type == kLightDirectional) {
         toLight = -normalize(light.direction);
         dist = kBig;
-    } else {
-        vec3 d = light.position - p;
-        float d2 = max(dot(d, d), 1e-30);
-        dist = sqrt(d2);
-        toLight = d / dist;
-        float window = 1.0;
-        if (light.range > 0.0) {
-            float r = dist / light.range;
-            window = clamp(1.0 - r * r * r * r, 0.0, 1.0);
-        }
-        irradiance *= window / d2;
-        if (light.type == kLightSpot) {
-            float cd = dot(normalize(light.direction), -toLight);
-            float s = clamp((cd - light.outerCos) / max(light.innerCos - light.outerCos, 1e-4), 0.0, 1.0);
-            irradiance *= s * s;
-        }
+        return irradiance;
     }
-    float cosine = dot(n, toLight);
-    vec3 contribution = albedo / kPi * irradiance * cosine;
-    if (cosine <= 0.0 || max(contribution.r, max(contribution.g, contribution.b)) <= 0.0) {
-        args.shadowRays.v[index] = inactive;
-        args.shadowContribution.v[index] = vec3(0.0);
+    vec3 d = light.position - p;
+    float d2 = max(dot(d, d), 1e-30);
+    dist = sqrt(d2);
+    toLight = d / dist;
+    float window = 1.0;
+    if (light.range > 0.0) {
+        float r = dist / light.range;
+        window = clamp(1.0 - r * r * r * r, 0.0, 1.0);
+    }
+    irradiance *= window / d2;
+    if (light.type == kLightSpot) {
+        float cd = dot(normalize(light.direction), -toLight);
+        float s = clamp((cd - light.outerCos) / max(light.innerCos - light.outerCos, 1e-4), 0.0, 1.0);
+        irradiance *= s * s;
+    }
+    return irradiance;
+}
+
+void noShadows(uint slot) {
+    for (uint l = 0u; l < LIGHT_COUNT; ++l) {
+        args.shadowRays.v[slot * LIGHT_COUNT + l] = kInactive;
+        args.shadowContribution.v[slot * LIGHT_COUNT + l] = vec3(0.0);
+    }
+}
+
+// The next ray of the slot from the stack: the deepest waiting one, or none.
+bool popPending(uint slot, inout PathState st, out Ray next) {
+    if (TRANSMISSION == 0u || st.pending == 0u) return false;
+    uint level = findMSB(st.pending);
+    st.pending &= ~(1u << level);
+    PendingRay pr = args.pending.v[level * args.slotCount + slot];
+    next = pr.ray;
+    st.weight = pr.weight;
+    st.coneWidth = pr.coneWidth;
+    st.depth = level + 1u;
+    return true;
+}
+
+void main() {
+    uint slot = threadIndex();
+    if (slot >= args.slotCount) return;
+    PathState st = args.states.v[slot];
+    if (args.foldShadows != 0u)
+        for (uint l = 0u; l < LIGHT_COUNT; ++l) {
+            uint s = slot * LIGHT_COUNT + l;
+            if (args.shadowHits.v[s].prim == kInvalid) st.radiance += args.shadowContribution.v[s];
+        }
+    Ray ray = args.rays.v[slot];
+    if (!(ray.tmax >= ray.tmin)) { // done on an earlier iteration
+        noShadows(slot);
+        args.states.v[slot] = st;
+        if (uint64_t(args.nextRays) != 0ul) args.nextRays.v[slot] = kInactive;
         return;
     }
-    args.shadowRays.v[index] = Ray(offsetRayOrigin(p, n), 0.0, toLight, dist);
-    args.shadowContribution.v[index] = contribution;
-    atomicAdd(args.counters.c.shadowRays, 1u);
+    Hit hit = args.hits.v[slot];
+    SceneRefs refs = args.scene.s;
+    bool haveNext = false;
+    Ray next = kInactive;
+    PathState after = st;
+    if (hit.prim == kInvalid) {
+        st.radiance += st.weight * sky(ray.dir);
+        noShadows(slot);
+    } else {
+        Triangle tri = refs.triangles.v[hit.prim];
+        Material m = refs.materials.v[tri.material];
+        float u = hit.u, v = hit.v, w0 = 1.0 - hit.u - hit.v;
+        vec3 p = tri.v0 * w0 + tri.v1 * u + tri.v2 * v;
+        vec3 ng = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
+        vec3 d = ray.dir;
+        bool front = dot(ng, d) < 0.0;
+        vec3 ns = ng;
+        if (NORMALS != 0u) {
+            TriangleNormals tn = refs.normals.v[hit.prim];
+            vec3 n = tn.a * w0 + tn.b * u + tn.c * v;
+            if (dot(n, n) > 0.0) ns = normalize(n);
+        }
+        if (!front) { ng = -ng; ns = -ns; }
+        if (dot(ns, -d) <= 0.0) ns = ng;
+        float cosi = clamp(dot(-d, ns), 0.0, 1.0);
+
+        float coneWidth = st.coneWidth + args.coneSpread * hit.t;
+        float worldArea = TEXTURES != 0u ? triangleArea(tri.v0, tri.v1, tri.v2) : 0.0;
+        float cosGeo = dot(ng, d);
+        vec4 base = m.baseColor;
+        float metallic = m.metallic, roughness = m.roughness;
+        vec3 emissive = m.emissive;
+        if (TEXTURES != 0u) {
+            base *= materialTexture(refs, m.baseColorTexture, hit.prim, u, v, coneWidth, cosGeo, worldArea, false);
+            vec4 mr = materialTexture(refs, m.metallicRoughnessTexture, hit.prim, u, v, coneWidth, cosGeo, worldArea, false);
+            roughness *= mr.g;
+            metallic *= mr.b;
+            if (EMISSIVE != 0u)
+                emissive *= materialTexture(refs, m.emissiveTexture, hit.prim, u, v, coneWidth, cosGeo, worldArea, false).rgb;
+        }
+        if (VERTEX_COLORS != 0u) base *= interpolateColor(refs.colors.v[hit.prim], u, v);
+
+        float g = (1.0 - roughness) * (1.0 - roughness);
+        float t = TRANSMISSION != 0u ? m.transmission * (1.0 - metallic) : 0.0;
+        float f0d = (m.ior - 1.0) / (m.ior + 1.0);
+        f0d *= f0d;
+        vec3 F0 = mix(vec3(f0d), base.rgb, metallic);
+        float c5 = pow(1.0 - cosi, 5.0);
+        vec3 Fs = F0 + (1.0 - F0) * c5;
+        float Fd = 0.0, eta = 1.0, cost = 1.0;
+        bool tir = false;
+        if (TRANSMISSION != 0u && t > 0.0) {
+            eta = front ? 1.0 / m.ior : m.ior;
+            float s2 = eta * eta * (1.0 - cosi * cosi);
+            if (s2 >= 1.0) {
+                tir = true;
+                Fd = 1.0;
+            } else {
+                cost = sqrt(1.0 - s2);
+                float rs = (eta * cosi - cost) / (eta * cosi + cost);
+                float rp = (eta * cost - cosi) / (eta * cost + cosi);
+                Fd = 0.5 * (rs * rs + rp * rp);
+            }
+        }
+        vec3 kd = (1.0 - t) * (1.0 - g * Fs) * (1.0 - metallic * g) * base.rgb;
+        if (EMISSIVE != 0u) st.radiance += st.weight * emissive;
+        st.radiance += st.weight * kd * args.ambient;
+
+        vec3 up = offsetOrigin(tri, u, v, p, ng, 1.0);
+        for (uint l = 0u; l < LIGHT_COUNT; ++l) {
+            uint s = slot * LIGHT_COUNT + l;
+            vec3 toLight;
+            float dist;
+            vec3 irradiance = lightIrradiance(refs.lights.v[l], p, toLight, dist);
+            float cosl = dot(ns, toLight);
+            vec3 c = st.weight * kd / kPi * irradiance * cosl;
+            if (cosl > 0.0 && dot(ng, toLight) > 0.0 && maxOf(c) >= args.minWeight) {
+                args.shadowRays.v[s] = Ray(up, 0.0, toLight, dist);
+                args.shadowContribution.v[s] = c;
+                atomicAdd(args.counters.c.shadowRays, 1u);
+            } else {
+                args.shadowRays.v[s] = kInactive;
+                args.shadowContribution.v[s] = vec3(0.0);
+            }
+        }
+
+        bool spawn = st.depth < args.maxDepth;
+        bool keepR = false, keepT = false;
+        vec3 wr = vec3(0.0), wt = vec3(0.0);
+        if (REFLECTION != 0u || TRANSMISSION != 0u) {
+            wr = st.weight * ((1.0 - t) * g * Fs + t * Fd);
+            keepR = spawn && maxOf(wr) >= args.minWeight;
+        }
+        if (TRANSMISSION != 0u) {
+            wt = st.weight * t * (1.0 - Fd) * base.rgb;
+            keepT = spawn && !tir && maxOf(wt) >= args.minWeight;
+        }
+        Ray rRay = kInactive, tRay = kInactive;
+        if (keepR) {
+            vec3 r = d + 2.0 * cosi * ns;
+            if (dot(r, ng) <= 0.0) r = d - 2.0 * dot(d, ng) * ng;
+            rRay = Ray(up, 0.0, normalize(r), kBig);
+            atomicAdd(args.counters.c.reflectionRays, 1u);
+        }
+        if (keepT) {
+            vec3 tr = normalize(eta * d + (eta * cosi - cost) * ns);
+            if (dot(tr, ng) >= 0.0) {
+                float cg = clamp(dot(-d, ng), 0.0, 1.0);
+                float s2g = eta * eta * (1.0 - cg * cg);
+                tr = normalize(eta * d + (eta * cg - sqrt(max(1.0 - s2g, 0.0))) * ng);
+            }
+            tRay = Ray(offsetOrigin(tri, u, v, p, ng, -1.0), 0.0, tr, kBig);
+            atomicAdd(args.counters.c.refractionRays, 1u);
+        }
+        uint childDepth = st.depth + 1u;
+        if (keepR && keepT) {
+            args.pending.v[st.depth * args.slotCount + slot] = PendingRay(tRay, wt, coneWidth);
+            st.pending |= 1u << st.depth;
+        }
+        if (keepR) {
+            next = rRay;
+            st.weight = wr;
+        } else if (keepT) {
+            next = tRay;
+            st.weight = wt;
+        }
+        if (keepR || keepT) {
+            haveNext = true;
+            st.depth = childDepth;
+            st.coneWidth = coneWidth;
+        }
+    }
+    if (!haveNext) haveNext = popPending(slot, st, next);
+    if (uint64_t(args.nextRays) != 0ul) args.nextRays.v[slot] = haveNext ? next : kInactive;
+    args.states.v[slot] = st;
+    if (haveNext) atomicAdd(args.live.v[args.iteration], 1u);
 }

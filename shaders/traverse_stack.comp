@@ -2,6 +2,7 @@
 // traverse_stack: the baseline traversal, one ray per thread with a per-ray stack over the whole
 // BVH (the reference the treelet traversal is checked and timed against). Closest hit, or with
 // ANY_HIT the first hit found (shadow rays). Rays with tmax < tmin are inactive and miss.
+// TRIANGLE_FLAGS: triangles with flags pass the alpha test and back-face culling (surface.glsl).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -9,19 +10,23 @@
 #include "shared/compute.glsl"
 #include "shared/intersect.glsl"
 #include "shared/lbvh_args.h"
+#include "shared/texture_sample.glsl"
+#include "shared/surface.glsl"
 
 layout(constant_id = 1) const uint ANY_HIT = 0;
 layout(constant_id = 2) const uint STATS = 0;   // count node and leaf visits (warp occupancy)
+layout(constant_id = 3) const uint TRIANGLE_FLAGS = 0; // the scene has alpha-masked or single-sided triangles
 
 layout(push_constant, scalar) uniform Push { TraverseArgs args; };
 
-void intersectLeaf(RaySetup rs, uint leafIndex, float tmin, inout Hit best) {
+void intersectLeaf(RaySetup rs, vec3 dir, uint leafIndex, float tmin, inout Hit best) {
     BvhLeaf leaf = args.leaves.v[leafIndex];
     for (uint i = 0; i < leaf.count; ++i) {
         uint prim = args.prims.v[leaf.first + i];
         Triangle tri = args.triangles.v[prim];
         float t, u, v;
         if (intersectTriangle(rs, tri.v0, tri.v1, tri.v2, tmin, best.t, t, u, v)) {
+            if (TRIANGLE_FLAGS != 0u && tri.flags != 0u && !acceptFlaggedHit(args.scene, tri, prim, dir, u, v)) continue;
             best = Hit(t, prim, u, v);
             if (ANY_HIT != 0) return;
         }
@@ -62,7 +67,7 @@ void trace(uint index) {
         }
         if ((node & kLeafBit) != 0) {
             ++leafVisits;
-            intersectLeaf(rs, node & ~kLeafBit, ray.tmin, best);
+            intersectLeaf(rs, ray.dir, node & ~kLeafBit, ray.tmin, best);
             if (ANY_HIT != 0 && best.prim != kInvalid) break;
             if (sp == 0) break;
             node = stack[--sp];

@@ -23,12 +23,15 @@
 #include "shared/intersect.glsl"
 #include "shared/lbvh_args.h"
 #include "shared/treelet_args.h"
+#include "shared/texture_sample.glsl"
+#include "shared/surface.glsl"
 
 layout(constant_id = 1) const uint ANY_HIT = 0;
 layout(constant_id = 2) const uint STATS = 0;
 layout(constant_id = 3) const uint MAX_NODES = 1;   // largest treelet of the layout
 layout(constant_id = 4) const uint MAX_LEAVES = 1;
 layout(constant_id = 5) const uint TAIL = 0;
+layout(constant_id = 6) const uint TRIANGLE_FLAGS = 0; // the scene has alpha-masked or single-sided triangles
 
 layout(push_constant, scalar) uniform Push { TraverseTreeletArgs args; };
 
@@ -209,6 +212,8 @@ void main() {
                 Triangle tri = args.triangles.v[prim];
                 float t, u, v;
                 if (intersectTriangle(rs, tri.v0, tri.v1, tri.v2, ray.tmin, best.t, t, u, v)) {
+                    if (TRIANGLE_FLAGS != 0u && tri.flags != 0u && !acceptFlaggedHit(args.scene, tri, prim, ray.dir, u, v))
+                        continue;
                     best = Hit(t, prim, u, v);
                     found = true;
                     if (ANY_HIT != 0u) break;

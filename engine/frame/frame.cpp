@@ -1,5 +1,7 @@
 #include "frame.h"
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include "core/error.h"
 #include "core/scope_exit.h"
 #include "shaders/shared/lbvh_args.h"
@@ -8,23 +10,72 @@
 
 namespace canopy {
 
+template <class T>
+static void uploadIfAny(const VulkanContext& ctx, GpuBuffer& buffer, const std::vector<T>& data, const char* name) {
+    if (data.empty()) return;
+    buffer = createBuffer(ctx, data.size() * sizeof(T), name);
+    uploadVector(ctx, buffer, data);
+}
+
 GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
     GpuScene g;
-    g.triangleCount = uint32_t(scene.triangles.size());
-    g.lightCount = uint32_t(scene.lights.size());
-    g.triangles = createBuffer(ctx, scene.triangles.size() * sizeof(gpu::Triangle), "triangles");
-    g.materials = createBuffer(ctx, scene.materials.size() * sizeof(gpu::Material), "materials");
-    g.lights = createBuffer(ctx, scene.lights.size() * sizeof(gpu::Light), "lights");
-    uploadVector(ctx, g.triangles, scene.triangles);
-    uploadVector(ctx, g.materials, scene.materials);
-    uploadVector(ctx, g.lights, scene.lights);
+    try {
+        g.triangleCount = uint32_t(scene.triangles.size());
+        g.lightCount = uint32_t(scene.lights.size());
+        g.features = scene.features;
+        g.triangles = createBuffer(ctx, scene.triangles.size() * sizeof(gpu::Triangle), "triangles");
+        g.materials = createBuffer(ctx, scene.materials.size() * sizeof(gpu::Material), "materials");
+        g.lights = createBuffer(ctx, scene.lights.size() * sizeof(gpu::Light), "lights");
+        uploadVector(ctx, g.triangles, scene.triangles);
+        uploadVector(ctx, g.materials, scene.materials);
+        uploadVector(ctx, g.lights, scene.lights);
+        uploadIfAny(ctx, g.normals, scene.normals, "vertex normals");
+        uploadIfAny(ctx, g.uv0, scene.uv0, "texcoords 0");
+        uploadIfAny(ctx, g.uv1, scene.uv1, "texcoords 1");
+        uploadIfAny(ctx, g.colors, scene.colors, "vertex colours");
+        uploadIfAny(ctx, g.textures, scene.textures, "textures");
+        uploadIfAny(ctx, g.texels, scene.texels, "texels");
+        gpu::SceneRefs refs{};
+        refs.triangles = g.triangles.address;
+        refs.materials = g.materials.address;
+        refs.lights = g.lights.address;
+        refs.normals = g.normals.address;
+        refs.uv0 = g.uv0.address;
+        refs.uv1 = g.uv1.address;
+        refs.colors = g.colors.address;
+        refs.textures = g.textures.address;
+        refs.texels = g.texels.address;
+        refs.triangleCount = g.triangleCount;
+        refs.lightCount = g.lightCount;
+        g.refs = createBuffer(ctx, sizeof(refs), "scene refs");
+        uploadBuffer(ctx, g.refs, &refs, sizeof(refs));
+    } catch (...) {
+        destroyGpuScene(ctx, g);
+        throw;
+    }
     return g;
 }
 
 void destroyGpuScene(const VulkanContext& ctx, GpuScene& g) {
-    for (GpuBuffer* b : {&g.triangles, &g.materials, &g.lights}) destroyBuffer(ctx, *b);
+    for (GpuBuffer* b : {&g.triangles, &g.materials, &g.lights, &g.normals, &g.uv0, &g.uv1, &g.colors, &g.textures,
+                         &g.texels, &g.refs})
+        destroyBuffer(ctx, *b);
     g = GpuScene{};
 }
+
+ShadeVariant shadeVariant(const GpuScene& s) {
+    ShadeVariant v;
+    v.textures = s.features.textures;
+    v.vertexColors = s.features.vertexColors;
+    v.normals = s.features.normals;
+    v.reflection = s.features.reflection;
+    v.transmission = s.features.transmission;
+    v.emissive = s.features.emissive;
+    v.lightCount = s.lightCount;
+    return v;
+}
+
+static bool triangleFlags(const GpuScene& s) { return s.features.alphaMask || s.features.cullBack; }
 
 UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh) {
     UploadedBvh u;
@@ -72,6 +123,9 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
     t.shadowContribution = createBuffer(ctx, shadows * sizeof(glm::vec3), "shadow contributions");
     t.image = createBuffer(ctx, pixels * sizeof(uint32_t), "image");
     t.counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "frame counters");
+    t.states = createBuffer(ctx, pixels * sizeof(gpu::PathState), "ray slots");
+    t.live = createBuffer(ctx, kMaxShadeIterations * sizeof(uint32_t), "live slots per iteration");
+    t.liveReadback = createReadbackBuffer(ctx, kMaxShadeIterations * sizeof(uint32_t), "live slots readback");
     t.pixelOfRayHost = zorderPixels(width, height);
     t.pixelOfRay = createBuffer(ctx, pixels * sizeof(uint32_t), "pixel of eye ray (z-order)");
     uploadVector(ctx, t.pixelOfRay, t.pixelOfRayHost);
@@ -80,7 +134,7 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
 
 void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
     for (GpuBuffer* b : {&t.rays, &t.hits, &t.shadowRays, &t.shadowHits, &t.shadowContribution, &t.image, &t.counters,
-                         &t.pixelOfRay})
+                         &t.pixelOfRay, &t.states, &t.pending, &t.live, &t.liveReadback, &t.bounceRays, &t.bounceHits})
         destroyBuffer(ctx, *b);
     t = FrameTargets{};
 }
@@ -126,6 +180,7 @@ static gpu::TraverseArgs traverseArgs(const VulkanContext& ctx, const Renderer& 
     a.counters = counters.address;
     a.header = bvh.header;
     a.stats = r.visitCounters.address;
+    a.scene = s.refs.address;
     a.rayCount = count;
     a.stepCap = traversalStepCap(ctx, bvh);
     return a;
@@ -141,7 +196,7 @@ static VkCommandBuffer recordTrace(const VulkanContext& ctx, VkCommandBuffer cmd
         return traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, rays.address, hits.address, count, anyHit,
                              counters.address, treeletStats);
     recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(ctx, r, s, bvh, rays, hits, counters, count),
-                        countVisits);
+                        countVisits, triangleFlags(s));
     return cmd;
 }
 
@@ -157,15 +212,41 @@ static void checkErrorFlags(const VulkanContext& ctx, const GpuBuffer& counters,
         throw Error("traversal stack overflowed (BVH deeper than " + std::to_string(gpu::kStackSize) + ")");
 }
 
+/// The ray stack's levels a frame needs: only transmission stores a ray (the refraction waits
+/// while the reflection goes first), at most one per depth below the maximum.
+static uint32_t pendingLevelsFor(const ShadeVariant& v, uint32_t depth) { return v.transmission ? depth : 0u; }
+
+/// Iterations that no slot can outlast: one per ray of the slot's tree (a chain without
+/// transmission, a binary tree with it).
+static uint32_t iterationBound(const ShadeVariant& v, uint32_t depth) {
+    if (!v.reflection && !v.transmission) return 1;
+    if (!v.transmission) return depth + 1;
+    return std::min<uint32_t>((2u << depth) - 1u, kMaxShadeIterations);
+}
+
 FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh,
                        FrameTargets& t, const gpu::CameraGpu& camera, const FrameSettings& settings,
                        const std::function<void(VkCommandBuffer)>& build) {
     if (camera.width != t.width || camera.height != t.height) throw Error("renderFrame: camera and targets differ in size");
     if (s.lightCount != t.lightCount) throw Error("renderFrame: targets sized for another light count");
-    uint32_t pixels = t.width * t.height;
+    if (settings.depth > kMaxDepth) throw Error("--depth " + std::to_string(settings.depth) + ": at most " + std::to_string(kMaxDepth));
+    const uint32_t pixels = t.width * t.height;
+    const ShadeVariant variant = shadeVariant(s);
+    const uint32_t levels = pendingLevelsFor(variant, settings.depth);
+    const bool bounces = variant.reflection || variant.transmission;
+    if (bounces && !t.bounceRays.buffer) {
+        t.bounceRays = createBuffer(ctx, uint64_t(pixels) * sizeof(gpu::Ray), "bounce rays");
+        t.bounceHits = createBuffer(ctx, uint64_t(pixels) * sizeof(gpu::Hit), "bounce hits");
+    }
+    if (levels > t.pendingLevels) {
+        destroyBuffer(ctx, t.pending);
+        t.pending = createBuffer(ctx, uint64_t(levels) * pixels * sizeof(gpu::PendingRay), "ray stack");
+        t.pendingLevels = levels;
+    }
     VkCommandBuffer cmd = beginCommands(ctx);
     resetPassTimer(cmd, r.timer);
     vkCmdFillBuffer(cmd, t.counters.buffer, 0, VK_WHOLE_SIZE, 0);
+    vkCmdFillBuffer(cmd, t.live.buffer, 0, VK_WHOLE_SIZE, 0);
     const bool countVisits = settings.stats && !bvh.treelets;
     if (countVisits) vkCmdFillBuffer(cmd, r.visitCounters.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
@@ -175,41 +256,70 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     raygen.camera = camera;
     raygen.rays = t.rays.address;
     raygen.pixelOfRay = settings.zorder ? t.pixelOfRay.address : 0;
+    raygen.states = t.states.address;
     t.zorder = settings.zorder;
     recordRaygen(ctx, cmd, r.timer, r.programs, raygen);
 
     FrameStats stats;
     TreeletTraceStats treeletStats;
-    cmd = recordTrace(ctx, cmd, r, s, bvh, t.rays, t.hits, t.counters, pixels, false, countVisits, treeletStats);
-
     gpu::ShadeArgs shade{};
-    shade.rays = t.rays.address;
-    shade.hits = t.hits.address;
-    shade.triangles = s.triangles.address;
-    shade.materials = s.materials.address;
-    shade.lights = s.lights.address;
+    shade.scene = s.refs.address;
+    shade.states = t.states.address;
+    shade.nextRays = bounces ? t.bounceRays.address : 0;
+    shade.pending = levels ? t.pending.address : 0;
     shade.shadowRays = t.shadowRays.address;
+    shade.shadowHits = t.shadowHits.address;
     shade.shadowContribution = t.shadowContribution.address;
     shade.counters = t.counters.address;
-    shade.pixelCount = pixels;
-    shade.lightCount = s.lightCount;
-    recordShade(ctx, cmd, r.timer, r.programs, shade);
+    shade.live = t.live.address;
+    shade.slotCount = pixels;
+    shade.maxDepth = settings.depth;
+    shade.minWeight = settings.minWeight;
+    shade.ambient = settings.ambient;
+    // Ray cones: the angle one pixel subtends at the eye (Akenine-Moller et al. 2019, eq. 30).
+    shade.coneSpread = std::atan(2.0f * camera.tanHalfFov / float(t.height));
 
-    cmd = recordTrace(ctx, cmd, r, s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount, true,
-                      countVisits, treeletStats);
+    // Bulk synchronous: every slot's ray is traced, shaded (which writes its shadow rays and its
+    // next ray), its shadow rays traced; until no slot has a ray. The host looks at the live count
+    // every few iterations (a scene without secondary rays takes exactly one).
+    const uint32_t bound = iterationBound(variant, settings.depth);
+    const uint32_t perSubmit = variant.transmission ? 4u : bound;
+    uint32_t iteration = 0;
+    for (;;) {
+        const GpuBuffer& rays = iteration == 0 ? t.rays : t.bounceRays;
+        const GpuBuffer& hits = iteration == 0 ? t.hits : t.bounceHits;
+        cmd = recordTrace(ctx, cmd, r, s, bvh, rays, hits, t.counters, pixels, false, countVisits, treeletStats);
+        shade.rays = rays.address;
+        shade.hits = hits.address;
+        shade.iteration = iteration;
+        shade.foldShadows = iteration > 0 ? 1u : 0u;
+        recordShade(ctx, cmd, r.timer, r.programs, variant, shade);
+        cmd = recordTrace(ctx, cmd, r, s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount, true,
+                          countVisits, treeletStats);
+        ++iteration;
+        if (iteration >= bound) break;
+        if (iteration % perSubmit == 0) {
+            VkBufferCopy region{(iteration - 1) * sizeof(uint32_t), 0, sizeof(uint32_t)};
+            vkCmdCopyBuffer(cmd, t.live.buffer, t.liveReadback.buffer, 1, &region);
+            submitAndWait(ctx, cmd);
+            cmd = beginCommands(ctx);
+            if (r.timer.used + 256 > r.timer.capacity) foldPassTimes(ctx, cmd, r.timer);
+            uint32_t live = 0;
+            std::memcpy(&live, t.liveReadback.mapped, sizeof(live));
+            if (live == 0) break;
+        }
+    }
+    stats.shadeIterations = iteration;
 
     gpu::ResolveArgs resolve{};
-    resolve.rays = t.rays.address;
-    resolve.hits = t.hits.address;
-    resolve.triangles = s.triangles.address;
-    resolve.materials = s.materials.address;
+    resolve.states = t.states.address;
     resolve.shadowHits = t.shadowHits.address;
     resolve.shadowContribution = t.shadowContribution.address;
     resolve.image = t.image.address;
     resolve.pixelOfRay = raygen.pixelOfRay;
-    resolve.pixelCount = pixels;
+    resolve.counters = t.counters.address;
+    resolve.slotCount = pixels;
     resolve.lightCount = s.lightCount;
-    resolve.ambient = settings.ambient;
     recordResolve(ctx, cmd, r.timer, r.programs, resolve);
 
     submitAndWait(ctx, cmd);
@@ -222,6 +332,9 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     checkErrorFlags(ctx, t.counters, counters);
     stats.primaryRays = pixels;
     stats.shadowRays = counters.shadowRays;
+    stats.reflectionRays = counters.reflectionRays;
+    stats.refractionRays = counters.refractionRays;
+    stats.nanPixels = counters.nanPixels;
     return stats;
 }
 

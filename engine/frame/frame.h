@@ -15,10 +15,14 @@
 
 namespace canopy {
 
-/// Scene buffers, sized once per scene.
+/// Scene buffers, sized once per scene; the attribute arrays only where the scene has them.
+/// `refs` holds every address (gpu::SceneRefs) for the passes that read several.
 struct GpuScene {
     GpuBuffer triangles, materials, lights;
+    GpuBuffer normals, uv0, uv1, colors, textures, texels;
+    GpuBuffer refs;
     uint32_t triangleCount = 0, lightCount = 0;
+    SceneFeatures features;
 };
 
 GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene);
@@ -45,12 +49,19 @@ UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh);
 void destroyUploadedBvh(const VulkanContext& ctx, UploadedBvh& bvh);
 BvhView viewOf(const UploadedBvh& bvh);
 
-/// Per-resolution buffers, sized once per (width, height, light count). Eye rays, their hits and
-/// their shadow rays are stored per ray; the image per pixel (row-major). With FrameSettings::zorder
-/// ray i goes through pixel pixelOfRay[i] (engine/frame/zorder.h), else through pixel i.
+/// Per-resolution buffers, sized once per (width, height, light count). Each pixel owns a ray slot
+/// (docs/shading.md): its current ray, hit, path state, shadow rays and, with transmission, its
+/// ray stack (pendingLevels levels, made on the first frame that needs them); the image is per
+/// pixel (row-major). With FrameSettings::zorder slot i is pixel pixelOfRay[i]
+/// (engine/frame/zorder.h), else pixel i.
 struct FrameTargets {
     uint32_t width = 0, height = 0, lightCount = 0;
     GpuBuffer rays, hits, shadowRays, shadowHits, shadowContribution, image, counters;
+    GpuBuffer states;                      ///< gpu::PathState per slot
+    GpuBuffer bounceRays, bounceHits;      ///< the slots' rays after the eye rays (rays/hits keep those)
+    GpuBuffer pending;                     ///< gpu::PendingRay per slot and level
+    uint32_t pendingLevels = 0;
+    GpuBuffer live, liveReadback;          ///< slots with a next ray, per iteration
     GpuBuffer pixelOfRay;                  ///< uint32 per ray: zorderPixels(width, height)
     std::vector<uint32_t> pixelOfRayHost;  ///< the same table on the host (readPrimaryHits/Rays)
     bool zorder = false;                   ///< set by renderFrame: the last frame's rays are in Z-order
@@ -69,8 +80,14 @@ struct TreeletSettings {
     bool rayHash = false;     ///< sort rays by a hash of origin and direction within each treelet
 };
 
+/// Iterations of the ray stack a frame may take at most: beyond it the frame reports an error.
+constexpr uint32_t kMaxShadeIterations = 1024;
+constexpr uint32_t kMaxDepth = 8;
+
 struct FrameSettings {
     float ambient = 0.05f; ///< fraction of the albedo added everywhere (stands in for indirect light)
+    uint32_t depth = 4;    ///< --depth: bounces at most (a ray of depth k spawns rays only when k < depth)
+    float minWeight = 1e-4f; ///< rays and shadow contributions below this are never traced
     Traversal traversal = Traversal::Stack;
     TreeletSettings treelet;
     bool zorder = true;    ///< eye rays in Z-order (Morton) pixel order
@@ -80,12 +97,17 @@ struct FrameSettings {
 struct FrameStats {
     std::vector<PassTime> passes;
     double gpuMs = 0.0;
-    uint64_t primaryRays = 0, shadowRays = 0;
+    uint64_t primaryRays = 0, shadowRays = 0, reflectionRays = 0, refractionRays = 0;
+    uint32_t shadeIterations = 0;      ///< trace -> shade -> shadow iterations of the ray stack
+    uint32_t nanPixels = 0;            ///< pixels whose sum was NaN (never expected)
     uint32_t queueRounds = 0;          ///< treelet traversal: rounds over every ray kind
     gpu::TraversalCounters counters{}; ///< treelet traversal with FrameSettings::stats
     uint32_t treelets = 0;             ///< treelet traversal: treelets of the layout traced
     double treeletCpuMs = 0.0;         ///< host time to cut the treelets, when this frame did
 };
+
+/// The shade variant a scene selects (its features, its light count).
+ShadeVariant shadeVariant(const GpuScene& scene);
 
 /// The per-frame engine state: programs and timer (nothing allocated per frame).
 struct Renderer {

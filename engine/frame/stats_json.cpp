@@ -9,7 +9,7 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
     using nlohmann::json;
     json passes = json::array();
     for (auto& p : frame.passes) passes.push_back({{"name", p.name}, {"ms", p.ms}, {"dispatches", p.dispatches}});
-    uint64_t total = frame.primaryRays + frame.shadowRays;
+    uint64_t total = frame.primaryRays + frame.shadowRays + frame.reflectionRays + frame.refractionRays;
     json j;
     j["device"] = {{"name", ctx.deviceName}, {"driver", ctx.driverName + " " + ctx.driverInfo},
                    {"subgroup_size", ctx.limits.subgroupSize}};
@@ -25,8 +25,8 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
     j["frame"] = {{"width", width}, {"height", height}, {"gpu_ms", frame.gpuMs}, {"passes", passes}};
     j["rays"] = {{"primary", frame.primaryRays},
                  {"shadow", frame.shadowRays},
-                 {"reflection", 0}, // this frame traces no secondary rays yet
-                 {"refraction", 0},
+                 {"reflection", frame.reflectionRays},
+                 {"refraction", frame.refractionRays},
                  {"total", total},
                  {"mrays_per_s", frame.gpuMs > 0.0 ? double(total) / (frame.gpuMs * 1e3) : 0.0}};
     j["bvh"] = {{"nodes", bvh.nodes}, {"leaves", bvh.leaves}, {"max_leaf_size", bvh.maxLeafSize},
@@ -42,6 +42,8 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
                       {"treelets_per_ray", frame.treelets ? perRay(c.treeletVisits) : json(nullptr)},
                       {"queue_rounds", frame.treelets ? json(frame.queueRounds) : json(nullptr)}};
     if (frame.treeletCpuMs > 0.0) j["frame"]["treelets_cpu_ms"] = frame.treeletCpuMs;
+    j["frame"]["shade_iterations"] = frame.shadeIterations;
+    j["frame"]["nan_pixels"] = frame.nanPixels;
     return j;
 }
 

@@ -10,7 +10,8 @@ namespace canopy {
 uint32_t treeletSharedBytes(const VulkanContext& ctx) { return ctx.limits.maxSharedMemory; }
 
 TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout& layout, uint32_t maxRays,
-                                  const TreeletSettings& settings, bool countStats, uint32_t maxLeafSize) {
+                                  const TreeletSettings& settings, bool countStats, uint32_t maxLeafSize,
+                                  bool triangleFlags) {
     TreeletTracer t;
     t.settings = settings;
     t.countStats = countStats;
@@ -58,15 +59,16 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
         t.stats = createBuffer(ctx, sizeof(gpu::TraversalCounters), "traversal counters");
         t.readback = createReadbackBuffer(ctx, sizeof(gpu::QueueControl), "queue control readback");
         t.queuePrograms = createQueuePrograms(ctx);
-        uint32_t stats = countStats ? 1u : 0u;
+        uint32_t stats = countStats ? 1u : 0u, flags = triangleFlags ? 1u : 0u;
+        t.triangleFlags = triangleFlags;
         t.traverseClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
-                                          {0u, stats, maxNodes, maxLeaves});
+                                              {0u, stats, maxNodes, maxLeaves, 0u, flags});
         t.traverseAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
-                                      {1u, stats, maxNodes, maxLeaves});
+                                      {1u, stats, maxNodes, maxLeaves, 0u, flags});
         t.tailClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
-                                      {0u, stats, 1u, 1u, 1u});
+                                      {0u, stats, 1u, 1u, 1u, flags});
         t.tailAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
-                                  {1u, stats, 1u, 1u, 1u});
+                                  {1u, stats, 1u, 1u, 1u, flags});
         if (const char* env = std::getenv("CANOPY_TREELET_TAIL_FRACTION")) t.tailFraction = float(std::atof(env));
     } catch (...) {
         destroyTreeletTracer(ctx, t);
@@ -152,6 +154,7 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
                 trav.leaves = t.leaves.address;
                 trav.prims = bvh.prims;
                 trav.triangles = scene.triangles.address;
+                trav.scene = scene.refs.address;
                 trav.stats = t.stats.address;
                 trav.counters = frameCounters;
                 trav.tailCount = 0;

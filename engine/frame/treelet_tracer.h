@@ -29,12 +29,14 @@ struct TreeletTracer {
     uint32_t tailSteps = 16384;         ///< node steps per ray per tail dispatch (less under a loop limit)
     TreeletSettings settings;
     bool countStats = false;
+    bool triangleFlags = false;  ///< traversal variant with the alpha test and back-face culling
 };
 
 /// Throws canopy::Error when the layout's largest treelet does not fit the device's shared memory,
 /// or could not be walked within the driver's shader loop limit with leaves of maxLeafSize.
 TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout& layout, uint32_t maxRays,
-                                  const TreeletSettings& settings, bool countStats, uint32_t maxLeafSize);
+                                  const TreeletSettings& settings, bool countStats, uint32_t maxLeafSize,
+                                  bool triangleFlags = false);
 void destroyTreeletTracer(const VulkanContext& ctx, TreeletTracer& tracer);
 
 /// The device's shared memory per workgroup, for TreeletOptions::sharedBytes.

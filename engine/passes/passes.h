@@ -2,6 +2,8 @@
 // name. A pass owns its programs (variants by specialization constant) and records itself with
 // its debug label and timestamp pair.
 #pragma once
+#include <map>
+#include <vector>
 #include "core/compute_program.h"
 #include "core/gpu_buffer.h"
 #include "core/pass_timer.h"
@@ -9,12 +11,28 @@
 
 namespace canopy {
 
+/// One shader's variants by specialization constants, each made on first use (a scene only ever
+/// pays for the variants its features select).
+struct ProgramVariants {
+    std::string shader;
+    uint32_t pushSize = 0, localSize = 0;
+    std::map<std::vector<uint32_t>, ComputeProgram> made;
+};
+const ComputeProgram& programVariant(const VulkanContext& ctx, ProgramVariants& variants,
+                                     const std::vector<uint32_t>& specConstants);
+
+/// What a scene's shade pass compiles in (shade.comp's specialization constants 1..7).
+struct ShadeVariant {
+    bool textures = false, vertexColors = false, normals = false, reflection = false, transmission = false,
+         emissive = false;
+    uint32_t lightCount = 1;
+    std::vector<uint32_t> constants() const;
+};
+
 struct FramePrograms {
     ComputeProgram raygen;
-    ComputeProgram traverseClosest;   ///< traverse_stack, ANY_HIT = 0
-    ComputeProgram traverseAny;       ///< traverse_stack, ANY_HIT = 1
-    ComputeProgram traverseClosestStats, traverseAnyStats; ///< the same with STATS = 1 (visit counters)
-    ComputeProgram shade;
+    ProgramVariants traverseStack;   ///< traverse_stack: ANY_HIT, STATS, TRIANGLE_FLAGS
+    ProgramVariants shade;           ///< shade: ShadeVariant
     ComputeProgram resolve;
 };
 
@@ -33,10 +51,10 @@ void recordPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer,
 
 void recordRaygen(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
                   const gpu::RaygenArgs& args);
-void recordTraverseStack(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
-                         bool anyHit, const gpu::TraverseArgs& args, bool countVisits = false);
-void recordShade(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
-                 const gpu::ShadeArgs& args);
+void recordTraverseStack(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& p,
+                         bool anyHit, const gpu::TraverseArgs& args, bool countVisits, bool triangleFlags);
+void recordShade(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& p,
+                 const ShadeVariant& variant, const gpu::ShadeArgs& args);
 void recordResolve(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
                    const gpu::ResolveArgs& args);
 

@@ -2,23 +2,34 @@
 
 namespace canopy {
 
+const ComputeProgram& programVariant(const VulkanContext& ctx, ProgramVariants& v, const std::vector<uint32_t>& specs) {
+    auto it = v.made.find(specs);
+    if (it == v.made.end()) it = v.made.emplace(specs, createProgram(ctx, v.shader, v.pushSize, v.localSize, specs)).first;
+    return it->second;
+}
+
+std::vector<uint32_t> ShadeVariant::constants() const {
+    auto b = [](bool x) { return x ? 1u : 0u; };
+    return {b(textures), b(vertexColors), b(normals), b(reflection), b(transmission), b(emissive), lightCount};
+}
+
 FramePrograms createFramePrograms(const VulkanContext& ctx) {
     using namespace gpu;
     FramePrograms p;
     p.raygen = createProgram(ctx, "raygen", sizeof(RaygenArgs), kWorkgroupSize);
-    p.traverseClosest = createProgram(ctx, "traverse_stack", sizeof(TraverseArgs), kWorkgroupSize, {0u});
-    p.traverseAny = createProgram(ctx, "traverse_stack", sizeof(TraverseArgs), kWorkgroupSize, {1u});
-    p.traverseClosestStats = createProgram(ctx, "traverse_stack", sizeof(TraverseArgs), kWorkgroupSize, {0u, 1u});
-    p.traverseAnyStats = createProgram(ctx, "traverse_stack", sizeof(TraverseArgs), kWorkgroupSize, {1u, 1u});
-    p.shade = createProgram(ctx, "shade", sizeof(ShadeArgs), kWorkgroupSize);
+    p.traverseStack = ProgramVariants{"traverse_stack", sizeof(TraverseArgs), kWorkgroupSize, {}};
+    p.shade = ProgramVariants{"shade", sizeof(ShadeArgs), kWorkgroupSize, {}};
     p.resolve = createProgram(ctx, "resolve", sizeof(ResolveArgs), kWorkgroupSize);
     return p;
 }
 
 void destroyFramePrograms(const VulkanContext& ctx, FramePrograms& p) {
-    for (ComputeProgram* program : {&p.raygen, &p.traverseClosest, &p.traverseAny, &p.traverseClosestStats,
-                                    &p.traverseAnyStats, &p.shade, &p.resolve})
-        destroyProgram(ctx, *program);
+    destroyProgram(ctx, p.raygen);
+    destroyProgram(ctx, p.resolve);
+    for (ProgramVariants* v : {&p.traverseStack, &p.shade}) {
+        for (auto& [specs, program] : v->made) destroyProgram(ctx, program);
+        v->made.clear();
+    }
 }
 
 } // namespace canopy

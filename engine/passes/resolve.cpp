@@ -5,7 +5,7 @@ namespace canopy {
 
 void recordResolve(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
                    const gpu::ResolveArgs& args) {
-    recordPass(ctx, cmd, timer, "resolve", p.resolve, args.pixelCount, args);
+    recordPass(ctx, cmd, timer, "resolve", p.resolve, args.slotCount, args);
 }
 
 } // namespace canopy

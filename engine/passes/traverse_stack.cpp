@@ -4,10 +4,10 @@
 
 namespace canopy {
 
-void recordTraverseStack(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
-                         bool anyHit, const gpu::TraverseArgs& args, bool countVisits) {
-    const ComputeProgram& program = countVisits ? (anyHit ? p.traverseAnyStats : p.traverseClosestStats)
-                                                : (anyHit ? p.traverseAny : p.traverseClosest);
+void recordTraverseStack(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& p,
+                         bool anyHit, const gpu::TraverseArgs& args, bool countVisits, bool triangleFlags) {
+    const ComputeProgram& program =
+        programVariant(ctx, p.traverseStack, {anyHit ? 1u : 0u, countVisits ? 1u : 0u, triangleFlags ? 1u : 0u});
     recordPass(ctx, cmd, timer, anyHit ? "traverse_shadow" : "traverse", program, args.rayCount, args);
 }
 

@@ -19,12 +19,12 @@ namespace {
 constexpr float kGamma7 = (7.0f * 5.9604645e-8f) / (1.0f - 7.0f * 5.9604645e-8f);
 
 // Each component one float step towards dir's sign in it (none where that is 0); an exact 0
-// becomes +-1e-38 (docs/shading.md), as the GPU's nextFloatTowards does.
+// becomes +-1.2e-38, a normal float (docs/shading.md), as the GPU's nextFloatTowards does.
 glm::vec3 nextFloatTowards(glm::vec3 p, glm::vec3 dir) {
     for (int i = 0; i < 3; ++i) {
         if (dir[i] == 0.0f) continue;
         const bool up = dir[i] > 0.0f;
-        if (p[i] == 0.0f) p[i] = up ? 1.0e-38f : -1.0e-38f;
+        if (p[i] == 0.0f) p[i] = up ? 1.2e-38f : -1.2e-38f;
         else p[i] = std::nextafter(p[i], up ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity());
     }
     return p;

@@ -18,12 +18,22 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleBuff
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer MaterialBuffer { Material v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer LightBuffer { Light v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Vec3Buffer { vec3 v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleNormalsBuffer { TriangleNormals v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleUvsBuffer { TriangleUvs v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleColorsBuffer { TriangleColors v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TextureBuffer { Texture v[]; };
 layout(buffer_reference) buffer CounterBuffer; // defined below, after FrameCounters
+layout(buffer_reference) buffer SceneRefsBuffer;
+layout(buffer_reference) buffer PathStateBuffer;
+layout(buffer_reference) buffer PendingRayBuffer;
 layout(buffer_reference) buffer LbvhHeaderBuffer; // defined in lbvh_args.h
 
 #include "pass_args.h"
 
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer CounterBuffer { FrameCounters c; };
+layout(buffer_reference, scalar, buffer_reference_align = 8) buffer SceneRefsBuffer { SceneRefs s; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer PathStateBuffer { PathState v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer PendingRayBuffer { PendingRay v[]; };
 
 // The dispatch folds grids beyond 65535 groups into Y (engine/core/compute_program.h).
 uint threadIndex() {

@@ -22,13 +22,45 @@ struct FrameCounters {
     uint reflectionRays;
     uint refractionRays;
     uint errorFlags;
+    uint nanPixels;               // resolve: pixels whose sum was NaN (shown magenta; tests want 0)
+    uint pad1, pad2;
+};
+
+// Every scene buffer's address (0 where the scene has no such array), in one small buffer per
+// scene so that a pass needs one push-constant address for all of them.
+struct SceneRefs {
+    CANOPY_REF(TriangleBuffer) triangles;
+    CANOPY_REF(MaterialBuffer) materials;
+    CANOPY_REF(LightBuffer) lights;
+    CANOPY_REF(TriangleNormalsBuffer) normals;
+    CANOPY_REF(TriangleUvsBuffer) uv0;
+    CANOPY_REF(TriangleUvsBuffer) uv1;
+    CANOPY_REF(TriangleColorsBuffer) colors;
+    CANOPY_REF(TextureBuffer) textures;
+    CANOPY_REF(UintBuffer) texels;
+    uint triangleCount;
+    uint lightCount;
+};
+
+// A pixel's ray slot between passes (docs/shading.md, the report's III.E ray stack). 48 bytes
+struct PathState {
+    vec3 weight;   uint depth;     // of the slot's current ray: bounces behind it (eye ray 0)
+    vec3 radiance; uint pending;   // the pixel's sum so far; bit k: a ray of depth k+1 is stored at level k
+    float coneWidth;               // ray-cone width at the current ray's origin
     uint pad0, pad1, pad2;
 };
 
-struct RaygenArgs {               // raygen: one eye ray per pixel, pixel centre
+// A secondary ray stored on the ray stack until its sibling's subtree is done. 48 bytes
+struct PendingRay {
+    Ray ray;
+    vec3 weight; float coneWidth;
+};
+
+struct RaygenArgs {               // raygen: one eye ray per pixel, pixel centre; resets the ray slots
     CameraGpu camera;
     CANOPY_REF(RayBuffer) rays;
     CANOPY_REF(UintBuffer) pixelOfRay;   // Z-order: row-major pixel of ray i; 0 (null): ray i is pixel i
+    CANOPY_REF(PathStateBuffer) states;
 };
 
 struct TraverseArgs {             // traverse_stack: closest hit or any hit per ray
@@ -41,45 +73,53 @@ struct TraverseArgs {             // traverse_stack: closest hit or any hit per 
     CANOPY_REF(CounterBuffer) counters;
     CANOPY_REF(LbvhHeaderBuffer) header; // the root comes from the GPU build, never from the CPU
     CANOPY_REF(UintBuffer) stats;        // with STATS: leaf visits, leaf slots, node visits (TraversalCounters order)
+    CANOPY_REF(SceneRefsBuffer) scene;   // with TRIANGLE_FLAGS: what the alpha test reads
     uint rayCount;
     uint stepCap;
 };
 
-struct ShadeArgs {                // shade: Lambert + one shadow ray per light
-    CANOPY_REF(RayBuffer) rays;
+struct ShadeArgs {                // shade: one hit per ray slot -> light, shadow rays, the next ray of the stack
+    CANOPY_REF(SceneRefsBuffer) scene;
+    CANOPY_REF(RayBuffer) rays;          // the slots' current rays (the eye rays on iteration 0, kept for AOVs)
     CANOPY_REF(HitBuffer) hits;
-    CANOPY_REF(TriangleBuffer) triangles;
-    CANOPY_REF(MaterialBuffer) materials;
-    CANOPY_REF(LightBuffer) lights;
-    CANOPY_REF(RayBuffer) shadowRays;
+    CANOPY_REF(RayBuffer) nextRays;      // where the next ray of each slot goes (0: no variant spawns rays)
+    CANOPY_REF(PathStateBuffer) states;
+    CANOPY_REF(PendingRayBuffer) pending;  // level k of slot i at k * slotCount + i (0 without transmission)
+    CANOPY_REF(RayBuffer) shadowRays;    // slot i, light l at i * lightCount + l
+    CANOPY_REF(HitBuffer) shadowHits;    // the previous iteration's, folded in first when foldShadows
     CANOPY_REF(Vec3Buffer) shadowContribution;
     CANOPY_REF(CounterBuffer) counters;
-    uint pixelCount;
-    uint lightCount;
-    uint pad0, pad1;
+    CANOPY_REF(UintBuffer) live;         // live[iteration]: slots that have a next ray
+    uint slotCount;
+    uint iteration;
+    uint maxDepth;                // --depth: a ray of depth k spawns rays only when k < maxDepth
+    uint foldShadows;             // 0 on the first iteration (no shadow rays traced yet)
+    float minWeight;              // rays (and shadow contributions) below this are never traced
+    float ambient;                // fraction of the albedo that stands for indirect light
+    float coneSpread;             // ray-cone spread angle per unit distance (texture level of detail)
+    uint pad;
 };
 
-struct ResolveArgs {              // resolve: sum lit contributions, sky on a miss, sRGB to RGBA8
-    CANOPY_REF(RayBuffer) rays;
-    CANOPY_REF(HitBuffer) hits;
-    CANOPY_REF(TriangleBuffer) triangles;
-    CANOPY_REF(MaterialBuffer) materials;
+struct ResolveArgs {              // resolve: the last shadows folded in, clamp, sRGB to RGBA8
+    CANOPY_REF(PathStateBuffer) states;
     CANOPY_REF(HitBuffer) shadowHits;
     CANOPY_REF(Vec3Buffer) shadowContribution;
     CANOPY_REF(UintBuffer) image;        // row-major pixels
-    CANOPY_REF(UintBuffer) pixelOfRay;   // raygen's table (0: ray i is pixel i); rays, hits, shadows per ray
-    uint pixelCount;
+    CANOPY_REF(UintBuffer) pixelOfRay;   // raygen's table (0: ray i is pixel i); slots and shadows per ray
+    CANOPY_REF(CounterBuffer) counters;
+    uint slotCount;
     uint lightCount;
-    float ambient;                // fraction of the albedo that stands for indirect light
-    uint pad;
 };
 
 #ifdef __cplusplus
 static_assert(sizeof(FrameCounters) == 32, "FrameCounters layout");
-static_assert(sizeof(RaygenArgs) == 80, "RaygenArgs layout");
-static_assert(sizeof(TraverseArgs) == 80, "TraverseArgs layout");
-static_assert(sizeof(ShadeArgs) == 80, "ShadeArgs layout");
-static_assert(sizeof(ResolveArgs) == 80, "ResolveArgs layout");
+static_assert(sizeof(SceneRefs) == 80, "SceneRefs layout");
+static_assert(sizeof(PathState) == 48, "PathState layout");
+static_assert(sizeof(PendingRay) == 48, "PendingRay layout");
+static_assert(sizeof(RaygenArgs) == 88, "RaygenArgs layout");
+static_assert(sizeof(TraverseArgs) == 88, "TraverseArgs layout");
+static_assert(sizeof(ShadeArgs) == 120, "ShadeArgs layout");
+static_assert(sizeof(ResolveArgs) == 56, "ResolveArgs layout");
 } // namespace canopy::gpu
 #endif
 #endif

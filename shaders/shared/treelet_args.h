@@ -115,6 +115,7 @@ struct TraverseTreeletArgs {
     CANOPY_REF(TriangleBuffer) triangles;
     CANOPY_REF(TraversalCounterBuffer) stats;  // only read with STATS
     CANOPY_REF(CounterBuffer) counters;        // error flags
+    CANOPY_REF(SceneRefsBuffer) scene;         // with TRIANGLE_FLAGS: what the alpha test reads
     uint tailCount;                            // TAIL: rays of the list (the live ones among them go on)
     uint tailSteps;                            // TAIL: node steps after which a ray stops and waits
 };
@@ -126,7 +127,7 @@ static_assert(sizeof(TraversalCounters) == 32, "TraversalCounters layout");
 static_assert(sizeof(QueuesTagArgs) == 80, "QueuesTagArgs layout");
 static_assert(sizeof(QueuesFlagsArgs) == 40, "QueuesFlagsArgs layout");
 static_assert(sizeof(QueuesWriteArgs) == 56, "QueuesWriteArgs layout");
-static_assert(sizeof(TraverseTreeletArgs) == 112, "TraverseTreeletArgs layout");
+static_assert(sizeof(TraverseTreeletArgs) == 120, "TraverseTreeletArgs layout");
 } // namespace canopy::gpu
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TraversalStateBuffer { TraversalState v[]; };

@@ -20,7 +20,8 @@ void BuiltScene::useTreelets(const TreeletSettings& settings, uint32_t batch, bo
     reference::Bvh bvh = readbackBuiltBvh(*ctx, builder, scene.triangleCount);
     layout = buildTreelets(bvh, TreeletOptions{settings.depth, settings.minNodes, treeletSharedBytes(*ctx)});
     tracer = std::make_unique<TreeletTracer>(
-        createTreeletTracer(*ctx, layout, batch, settings, stats, viewOf(builder).maxLeafSize));
+        createTreeletTracer(*ctx, layout, batch, settings, stats, viewOf(builder).maxLeafSize,
+                            scene.features.alphaMask || scene.features.cullBack));
 }
 
 std::unique_ptr<BuiltScene> buildOnGpu(const Scene& scene, const reference::LbvhOptions& options) {

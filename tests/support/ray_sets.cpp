@@ -6,6 +6,7 @@
 #include "engine/frame/camera.h"
 #include "engine/reference/brute_force.h"
 #include "engine/reference/cpu_lbvh.h"
+#include "engine/reference/scene_query.h"
 
 namespace canopy::test {
 
@@ -126,18 +127,25 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
            << "," << r.dir.y << "," << r.dir.z << "): " << what;
         c.firstMismatch = ss.str();
     };
+    // Triangles with flags (alpha mask, single-sided) are hits only where every traversal accepts
+    // them (docs/shading.md): the oracle filters its candidates the same way.
+    bool flagged = false;
+    for (const gpu::Triangle& t : scene.triangles) flagged = flagged || t.flags != 0;
     for (size_t i = 0; i < rays.size(); ++i) {
         const gpu::Hit& g = gpuHits[i];
+        HitFilter accept = [&, dir = rays[i].dir](uint32_t prim, const RefHit& h) {
+            return !flagged || acceptsHit(scene, prim, dir, float(h.u), float(h.v));
+        };
         if (closest) {
-            RefHit ref = closestHitBvh(bvh, scene.triangles, rays[i]);
+            RefHit ref = closestHitBvh(bvh, scene.triangles, rays[i], accept);
             if (ref.prim != gpu::kInvalid) c.hits++;
             bool same = g.prim == ref.prim &&
                         (ref.prim == gpu::kInvalid ||
                          std::abs(double(g.t) - ref.t) <= tTolerance(rays[i], scene.triangles[ref.prim], ref.t, relTol));
             if (same) continue;
             // A tie: the answer depends on a margin at an edge, or the GPU's triangle is hit at the same t.
-            RefHit grown = closestHitBvh(bvh, scene.triangles, rays[i], margin);
-            RefHit shrunk = closestHitBvh(bvh, scene.triangles, rays[i], -margin);
+            RefHit grown = closestHitBvh(bvh, scene.triangles, rays[i], accept, margin);
+            RefHit shrunk = closestHitBvh(bvh, scene.triangles, rays[i], accept, -margin);
             bool edgeTie = grown.prim != shrunk.prim;
             bool depthTie = false;
             if (g.prim != gpu::kInvalid && ref.prim != gpu::kInvalid && g.prim < scene.triangles.size()) {
@@ -172,12 +180,12 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
             ss << "gpu prim " << g.prim << " t " << g.t << ", oracle prim " << ref.prim << " t " << ref.t;
             note(i, ss.str());
         } else {
-            bool ref = anyHitBvh(bvh, scene.triangles, rays[i]);
+            bool ref = anyHitBvh(bvh, scene.triangles, rays[i], accept);
             if (ref) c.hits++;
             bool gpuBlocked = g.prim != gpu::kInvalid;
             if (gpuBlocked == ref) continue;
-            bool grown = anyHitBvh(bvh, scene.triangles, rays[i], margin);
-            bool shrunk = anyHitBvh(bvh, scene.triangles, rays[i], -margin);
+            bool grown = anyHitBvh(bvh, scene.triangles, rays[i], accept, margin);
+            bool shrunk = anyHitBvh(bvh, scene.triangles, rays[i], accept, -margin);
             if (grown != shrunk) {
                 c.ties++;
                 continue;

@@ -7,7 +7,7 @@ namespace canopy::cli {
 std::set<std::string> frameValueOptions() {
     return {"device",    "width",         "height",      "camera", "eye",      "target", "up", "fov",
             "traversal", "treelet-depth", "treelet-min", "batch",  "ray-hash", "zorder",
-            "morton-bits", "leaf-bits", "max-leaf-size", "ambient"};
+            "morton-bits", "leaf-bits", "max-leaf-size", "ambient", "depth", "min-weight"};
 }
 
 std::set<std::string> frameFlags() { return {"validate"}; }
@@ -32,6 +32,10 @@ static FrameSettings parseFrameSettings(const Args& a) {
     s.zorder = a.getOnOff("zorder", s.zorder);
     s.ambient = float(a.getDouble("ambient", s.ambient));
     if (s.ambient < 0.0f || s.ambient > 1.0f) throw Error("option --ambient: " + *a.get("ambient") + " is not in [0, 1]");
+    s.depth = uint32_t(a.getInt("depth", int(s.depth), 0, int(kMaxDepth)));
+    s.minWeight = float(a.getDouble("min-weight", s.minWeight));
+    if (!(s.minWeight > 0.0f && s.minWeight <= 1.0f))
+        throw Error("option --min-weight: " + *a.get("min-weight") + " is not in (0, 1]");
     s.stats = a.has("stats");
     return s;
 }
@@ -104,7 +108,8 @@ nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
             {"leaf_bits", o.lbvh.leafBits},
             {"max_leaf_size", o.lbvh.maxLeafSize},
             {"spp", 1},
-            {"depth", 1},
+            {"depth", o.settings.depth},
+            {"min_weight", o.settings.minWeight},
             {"ambient", o.settings.ambient},
             {"bvh_build", "gpu"}};
 }

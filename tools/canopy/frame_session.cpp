@@ -79,7 +79,8 @@ BvhView FrameSession::prepareTree(const FrameSettings& settings, uint32_t maxRay
             layoutValid = true;
         }
         tracer = std::make_unique<TreeletTracer>(createTreeletTracer(ctx, treeletLayout, maxRays, want, settings.stats,
-                                                                     view.maxLeafSize));
+                                                                     view.maxLeafSize,
+                                                                     scene.features.alphaMask || scene.features.cullBack));
         tracerSettings = want;
         tracerStats = settings.stats;
         buildStats.treeletCpuMs =

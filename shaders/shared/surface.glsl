@@ -1,0 +1,82 @@
+// What a hit needs from the scene (docs/shading.md): the hit point, normals, texture
+// coordinates, vertex colour and the material's values at the hit; the alpha test and back-face
+// culling that every traversal applies to triangles with flags; the origin offset.
+// Needs compute.glsl and texture_sample.glsl first.
+
+// Secondary-ray origins: the error bound of the barycentric hit point (Pharr, Jakob & Humphreys,
+// "Physically Based Rendering", 3rd ed., 3.9.4-3.9.5): p lies within e of the true surface point;
+// moving it by dot(|n|, e) along the normal, then one float step outward, leaves the surface's
+// error slab. Never a fixed epsilon.
+const float kGamma7 = (7.0 * 5.9604645e-8) / (1.0 - 7.0 * 5.9604645e-8);
+
+vec3 nextFloatTowards(vec3 p, vec3 dir) {
+    ivec3 bits = floatBitsToInt(p);
+    for (int i = 0; i < 3; ++i) {
+        if (dir[i] == 0.0) continue;
+        bool up = dir[i] > 0.0;
+        if (p[i] == 0.0) { p[i] = up ? 1.2e-38 : -1.2e-38; continue; }
+        bits[i] += ((p[i] > 0.0) == up) ? 1 : -1;
+        p[i] = intBitsToFloat(bits[i]);
+    }
+    return p;
+}
+
+// side: +1 leaves on n's side, -1 on the other.
+vec3 offsetOrigin(Triangle tri, float u, float v, vec3 p, vec3 n, float side) {
+    float w0 = 1.0 - u - v;
+    vec3 e = kGamma7 * (abs(tri.v0) * w0 + abs(tri.v1) * u + abs(tri.v2) * v);
+    float delta = dot(abs(n), e);
+    vec3 offset = delta * side * n;
+    return nextFloatTowards(p + offset, side * n);
+}
+
+// Interpolated attributes (corner a = v0 with weight 1-u-v, b = v1 with u, c = v2 with v).
+vec2 interpolateUv(TriangleUvs t, float u, float v) { return t.a * (1.0 - u - v) + t.b * u + t.c * v; }
+vec4 interpolateColor(TriangleColors t, float u, float v) { return t.a * (1.0 - u - v) + t.b * u + t.c * v; }
+
+float triangleArea(vec3 a, vec3 b, vec3 c) { return 0.5 * length(cross(b - a, c - a)); }
+float uvArea(TriangleUvs t) {
+    vec2 e1 = t.b - t.a, e2 = t.c - t.a;
+    return 0.5 * abs(e1.x * e2.y - e1.y * e2.x);
+}
+
+TriangleUvs uvSet(SceneRefs refs, uint set, uint prim) {
+    TriangleUvsBuffer b = set == 0u ? refs.uv0 : refs.uv1;
+    if (uint64_t(b) == 0ul) return TriangleUvs(vec2(0.0), vec2(0.0), vec2(0.0));
+    return b.v[prim];
+}
+
+// A material's texture at the hit: lodBase from coneLodBase without the texture's size term
+// (ignored when exact0: level 0, as the alpha test samples).
+vec4 materialTexture(SceneRefs refs, TextureRef ref, uint prim, float u, float v, float coneWidth, float cosine,
+                     float worldArea, bool exact0) {
+    if (ref.texture < 0) return vec4(1.0);
+    TriangleUvs uvs = uvSet(refs, ref.texCoord, prim);
+    vec2 uv = transformUv(ref, interpolateUv(uvs, u, v));
+    float lod = 0.0;
+    if (!exact0) {
+        Texture tex = refs.textures.v[ref.texture];
+        float size = float(tex.width) * float(tex.height) * abs(ref.scale.x * ref.scale.y);
+        lod = coneLodBase(coneWidth, cosine, uvArea(uvs), worldArea) + 0.5 * log2(max(size, 1e-30));
+    }
+    return sampleTextureLod(refs.textures, refs.texels, ref.texture, uv, lod);
+}
+
+// Alpha of a MASK material at the hit (texture level 0 and vertex alpha).
+float maskAlpha(SceneRefs refs, Material m, uint prim, float u, float v) {
+    float a = m.baseColor.a;
+    if (m.baseColorTexture.texture >= 0) a *= materialTexture(refs, m.baseColorTexture, prim, u, v, 0.0, 1.0, 0.0, true).a;
+    if (uint64_t(refs.colors) != 0ul) a *= interpolateColor(refs.colors.v[prim], u, v).a;
+    return a;
+}
+
+// Whether a traversal accepts a hit on a triangle with flags (kTriangleAlphaMask, kTriangleCullBack).
+bool acceptFlaggedHit(SceneRefsBuffer scene, Triangle tri, uint prim, vec3 dir, float u, float v) {
+    if ((tri.flags & kTriangleCullBack) != 0u && dot(cross(tri.v1 - tri.v0, tri.v2 - tri.v0), dir) >= 0.0) return false;
+    if ((tri.flags & kTriangleAlphaMask) != 0u) {
+        SceneRefs refs = scene.s;
+        Material m = refs.materials.v[tri.material];
+        if (maskAlpha(refs, m, prim, u, v) < m.alphaCutoff) return false;
+    }
+    return true;
+}
