@@ -4,7 +4,11 @@
 // build/test-output/regression/. Regenerate every reference with:
 //     CANOPY_UPDATE_REFERENCES=1 ctest --test-dir build -R Regression
 #include <gtest/gtest.h>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <filesystem>
 #include "engine/frame/stats_json.h"
 #include "engine/image/image.h"
@@ -70,7 +74,84 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"bunny", "StanfordBunny", "--width 160 --height 160"},
                       Case{"lamp_lights", "LightsPunctualLamp", "--width 128 --height 192"},
                       Case{"negative_scale", "NegativeScaleTest", "--width 192 --height 160"},
-                      Case{"primitive_modes", "MeshPrimitiveModes", "--width 128 --height 160"}),
+                      Case{"primitive_modes", "MeshPrimitiveModes", "--width 128 --height 160"},
+                      // Shading (docs/shading.md): mirror and glass through the ray stack at every depth,
+                      // several lights, textures, vertex colours, transmission, alpha mask.
+                      Case{"cornell_glass_depth1", "asset:cornell_box_glass", "--width 128 --height 128 --depth 1"},
+                      Case{"cornell_glass_depth2", "asset:cornell_box_glass", "--width 128 --height 128 --depth 2"},
+                      Case{"cornell_glass_depth3", "asset:cornell_box_glass", "--width 128 --height 128 --depth 3"},
+                      Case{"cornell_glass_depth4", "asset:cornell_box_glass", "--width 128 --height 128 --depth 4"},
+                      Case{"cornell_glass_depth5", "asset:cornell_box_glass", "--width 128 --height 128 --depth 5"},
+                      Case{"cornell_glass_depth6", "asset:cornell_box_glass", "--width 128 --height 128 --depth 6"},
+                      Case{"cornell_glass_depth7", "asset:cornell_box_glass", "--width 128 --height 128 --depth 7"},
+                      Case{"cornell_glass_depth8", "asset:cornell_box_glass", "--width 128 --height 128 --depth 8"},
+                      Case{"cornell_glass_treelets", "asset:cornell_box_glass", "--width 128 --height 128 --traversal treelet"},
+                      Case{"lights_three", "asset:lights_three", "--width 160 --height 160"},
+                      Case{"vertex_colors", "asset:vertex_colors", "--width 160 --height 160"},
+                      Case{"alpha_mask", "asset:alpha_mask", "--width 160 --height 160"},
+                      Case{"glass_slab", "asset:glass_slab", "--width 160 --height 160"},
+                      Case{"glass_prism", "asset:glass_prism", "--width 160 --height 160"},
+                      Case{"box_textured", "BoxTextured", "--width 128 --height 128"},
+                      Case{"texture_coordinates", "TextureCoordinateTest", "--width 160 --height 160"},
+                      Case{"water_bottle", "WaterBottle", "--width 96 --height 160"},
+                      Case{"transmission", "TransmissionTest", "--width 192 --height 144"},
+                      Case{"transmission_rough", "TransmissionRoughnessTest", "--width 192 --height 144"},
+                      Case{"metal_rough_spheres", "MetalRoughSpheresNoTextures", "--width 160 --height 160"}),
     [](const auto& param) { return std::string(param.param.name); });
+
+// The Cornell box moved far from the origin (every root node under one translated parent, the
+// camera moved by the same exact amount) renders like the one at the origin, within the
+// regression tolerance: ray origins offset by the hit point's error bound, never a fixed epsilon,
+// so no shadow acne and no light leaks at 10^5 or 10^6 (docs/shading.md).
+class FarFromTheOrigin : public ::testing::TestWithParam<std::tuple<const char*, double>> {};
+
+TEST_P(FarFromTheOrigin, RendersLikeTheBoxAtTheOrigin) {
+    const auto [asset, offset] = GetParam();
+    std::string dir = tempDir(std::string("far_") + asset + "_" + std::to_string(int(std::log10(offset))));
+    std::ifstream in(sourcePath(std::string("assets/") + asset + ".gltf"));
+    nlohmann::json g = nlohmann::json::parse(in);
+    // Double-sided everywhere: a single-sided wall culls its own back face, which would hide a
+    // ray that starts behind the surface it leaves (the acne this test is for).
+    for (auto& material : g["materials"]) material["doubleSided"] = true;
+    std::string originGltf = dir + "/origin.gltf";
+    std::ofstream(originGltf) << g.dump();
+    nlohmann::json& roots = g["scenes"][0]["nodes"];
+    nlohmann::json parent = {{"name", "far"}, {"translation", {offset, offset, offset}}, {"children", roots}};
+    g["nodes"].push_back(parent);
+    roots = nlohmann::json::array({g["nodes"].size() - 1});
+    std::string moved = dir + "/moved.gltf";
+    std::ofstream(moved) << g.dump();
+    // The asset's camera: (278, 273, -800) looking down +z; integers stay exact in float up to 2^24.
+    auto camera = [&](double o) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf, " --eye %.1f,%.1f,%.1f --target %.1f,%.1f,%.1f --fov 39.3", 278 + o, 273 + o, -800 + o,
+                      278 + o, 273 + o, o);
+        return std::string(buf);
+    };
+    const std::string common = " --device lavapipe --validate --width 128 --height 128";
+    CommandResult a = runCanopy("render " + originGltf + " -o " + dir + "/origin.png" + common + camera(0.0));
+    ASSERT_EQ(a.exitCode, 0) << a.err;
+    CommandResult b = runCanopy("render " + moved + " -o " + dir + "/moved.png" + common + camera(offset));
+    ASSERT_EQ(b.exitCode, 0) << b.err;
+    Image8 origin = readPng(dir + "/origin.png"), far = readPng(dir + "/moved.png");
+    ImageMetrics m = compareImages(far, origin, kPixelThreshold);
+    // The glass sphere itself changes shape far out: its vertices round to the float grid there
+    // (1/128 at 10^5, 1/16 at 10^6, on a radius of 80), and refraction through a sphere magnifies
+    // that into scattered pixels of its image (0.2-0.3% of the frame measured). The plain box has
+    // flat walls that rounding keeps flat, and meets the regression tolerance itself.
+    const bool glass = std::string(asset).find("glass") != std::string::npos;
+    const double maxRmse = glass ? 3.0 * kMaxRmse : kMaxRmse, maxOver = glass ? 5.0 * kMaxFractionOver : kMaxFractionOver;
+    if (!(m.rmse <= maxRmse && m.fractionOver <= maxOver)) writePng(dir + "/diff.png", differenceImage(far, origin, 4.0));
+    EXPECT_LE(m.rmse, maxRmse) << asset << " at " << offset << "; see " << dir;
+    EXPECT_LE(m.fractionOver, maxOver) << asset << " at " << offset << "; see " << dir;
+}
+
+INSTANTIATE_TEST_SUITE_P(CornellBox, FarFromTheOrigin,
+                         ::testing::Combine(::testing::Values("cornell_box", "cornell_box_glass"),
+                                            ::testing::Values(1e5, 1e6)),
+                         [](const auto& p) {
+                             return std::string(std::get<0>(p.param)) + "_1e" +
+                                    std::to_string(int(std::log10(std::get<1>(p.param))));
+                         });
 
 } // namespace
