@@ -74,6 +74,22 @@ bool intersectTriangle(RaySetup r, vec3 v0, vec3 v1, vec3 v2, float tmin, float 
     float rcpDet = 1.0 / det;
     float t = T * rcpDet;
     if (!(t > tmin && t < tBest)) return false;
+    // A t that float rounding cannot tell from 0 is no hit (Pharr, Jakob & Humphreys, PBRT 3rd
+    // ed., 3.9.6): the bound on t's error from the sheared coordinates and edge functions. With
+    // the error-bound origin offset of surface.glsl, a secondary ray never hits the surface it leaves.
+    float maxZ = max(abs(Az), max(abs(Bz), abs(Cz)));
+    float maxX = max(abs(Ax), max(abs(Bx), abs(Cx)));
+    float maxY = max(abs(Ay), max(abs(By), abs(Cy)));
+    const float g2 = 2.0 * 5.9604645e-8 / (1.0 - 2.0 * 5.9604645e-8);
+    const float g3 = 3.0 * 5.9604645e-8 / (1.0 - 3.0 * 5.9604645e-8);
+    const float g5 = 5.0 * 5.9604645e-8 / (1.0 - 5.0 * 5.9604645e-8);
+    float deltaZ = g3 * maxZ;
+    float deltaX = g5 * (maxX + maxZ);
+    float deltaY = g5 * (maxY + maxZ);
+    float deltaE = 2.0 * (g2 * maxX * maxY + deltaY * maxX + deltaX * maxY);
+    float maxE = max(abs(U), max(abs(V), abs(W)));
+    float deltaT = 3.0 * (g3 * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * abs(rcpDet);
+    if (t <= deltaT) return false;
     tHit = t;
     uHit = V * rcpDet;
     vHit = W * rcpDet;
