@@ -171,7 +171,7 @@ void main() {
             float cosl = dot(ns, toLight);
             vec3 c = st.weight * kd / kPi * irradiance * cosl;
             if (cosl > 0.0 && dot(ng, toLight) > 0.0 && maxOf(c) >= args.minWeight) {
-                args.shadowRays.v[s] = Ray(up, 0.0, toLight, dist);
+                args.shadowRays.v[s] = Ray(up, -0.0, toLight, dist);
                 args.shadowContribution.v[s] = c;
                 atomicAdd(args.counters.c.shadowRays, 1u);
             } else {
@@ -195,7 +195,7 @@ void main() {
         if (keepR) {
             vec3 r = d + 2.0 * cosi * ns;
             if (dot(r, ng) <= 0.0) r = d - 2.0 * dot(d, ng) * ng;
-            rRay = Ray(up, 0.0, normalize(r), kBig);
+            rRay = Ray(up, -0.0, normalize(r), kBig);
             atomicAdd(args.counters.c.reflectionRays, 1u);
         }
         if (keepT) {
@@ -205,7 +205,7 @@ void main() {
                 float s2g = eta * eta * (1.0 - cg * cg);
                 tr = normalize(eta * d + (eta * cg - sqrt(max(1.0 - s2g, 0.0))) * ng);
             }
-            tRay = Ray(offsetOrigin(tri, u, v, p, ng, -1.0), 0.0, tr, kBig);
+            tRay = Ray(offsetOrigin(tri, u, v, p, ng, -1.0), -0.0, tr, kBig);
             atomicAdd(args.counters.c.refractionRays, 1u);
         }
         uint childDepth = st.depth + 1u;

@@ -54,7 +54,7 @@ void trace(uint index) {
         args.hits.v[index] = Hit(kBig, kInvalid, 0.0, 0.0);
         return;
     }
-    RaySetup rs = setupRay(ray.origin, ray.dir);
+    RaySetup rs = setupRay(ray.origin, ray.dir, ray.tmin);
 
     uint stack[kStackSize];
     uint sp = 0;

@@ -105,7 +105,7 @@ void main() {
         treeletId = st.treelet;
         tl = args.treelets.v[treeletId];
     }
-    RaySetup rs = setupRay(ray.origin, ray.dir);
+    RaySetup rs = setupRay(ray.origin, ray.dir, ray.tmin);
     uint64_t trail = pack64(st.trail);
     uint leafVisits = 0u, nodeVisits = 0u, treeletVisits = 1u, work = 0u;
 

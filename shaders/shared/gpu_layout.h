@@ -75,7 +75,9 @@ struct TriangleColors {    // COLOR_0 as linear RGBA (white where a primitive la
 };
 
 // A ray in flight. dir need not be normalised for queries; eye rays are normalised so that
-// t is the distance from the eye. total: 32 bytes
+// t is the distance from the eye. tmin = -0.0 (the sign bit alone) marks a ray that leaves a
+// surface (shadow, reflection, refraction): its hits within float error of t = 0 are rejected
+// (intersect.glsl); it compares as 0 everywhere else. tmax < tmin: inactive. total: 32 bytes
 struct Ray {
     vec3 origin; float tmin;
     vec3 dir;    float tmax;

@@ -14,6 +14,7 @@ struct RaySetup {
     vec3 invDir;     // safe reciprocal for the slab test
     ivec3 k;         // kx, ky, kz: kz the dominant axis
     vec3 shear;      // Sx, Sy, Sz
+    bool leaves;     // the ray leaves a surface (tmin is -0.0, gpu_layout.h's Ray)
 };
 
 vec3 safeReciprocal(vec3 d) {
@@ -23,8 +24,12 @@ vec3 safeReciprocal(vec3 d) {
     return 1.0 / safe;
 }
 
-RaySetup setupRay(vec3 origin, vec3 dir) {
+// A ray whose tmin is -0.0 leaves a surface (secondary and shadow rays, shade.comp).
+bool leavesSurface(float tmin) { return floatBitsToUint(tmin) == 0x80000000u; }
+
+RaySetup setupRay(vec3 origin, vec3 dir, float tmin) {
     RaySetup s;
+    s.leaves = leavesSurface(tmin);
     s.origin = origin;
     s.invDir = safeReciprocal(dir);
     vec3 a = abs(dir);
@@ -36,6 +41,13 @@ RaySetup setupRay(vec3 origin, vec3 dir) {
     float dz = dir[kz]; // |dz| >= |d|/sqrt(3) > 0 for any non-zero direction
     s.shear = vec3(dir[kx] / dz, dir[ky] / dz, 1.0 / dz);
     return s;
+}
+
+bool true_hit(float t, float u, float v, out float tHit, out float uHit, out float vHit) {
+    tHit = t;
+    uHit = u;
+    vHit = v;
+    return true;
 }
 
 // Returns true and (t, u, v) when the ray hits the triangle with tmin < t < tBest.
@@ -74,9 +86,12 @@ bool intersectTriangle(RaySetup r, vec3 v0, vec3 v1, vec3 v2, float tmin, float 
     float rcpDet = 1.0 / det;
     float t = T * rcpDet;
     if (!(t > tmin && t < tBest)) return false;
-    // A t that float rounding cannot tell from 0 is no hit (Pharr, Jakob & Humphreys, PBRT 3rd
-    // ed., 3.9.6): the bound on t's error from the sheared coordinates and edge functions. With
-    // the error-bound origin offset of surface.glsl, a secondary ray never hits the surface it leaves.
+    if (!r.leaves) return true_hit(t, V * rcpDet, W * rcpDet, tHit, uHit, vHit);
+    // For a ray that leaves a surface, a t that float rounding cannot tell from 0 is no hit
+    // (Pharr, Jakob & Humphreys, PBRT 3rd ed., 3.9.6): the bound on t's error from the sheared
+    // coordinates and edge functions. With the error-bound origin offset of surface.glsl, such a
+    // ray never hits the surface it leaves. (Other rays keep every hit: the bound is conservative,
+    // 0.06 for a ray 0.016 above a plane 10^4 wide, and a query from there must still see it.)
     float maxZ = max(abs(Az), max(abs(Bz), abs(Cz)));
     float maxX = max(abs(Ax), max(abs(Bx), abs(Cx)));
     float maxY = max(abs(Ay), max(abs(By), abs(Cy)));
@@ -90,10 +105,7 @@ bool intersectTriangle(RaySetup r, vec3 v0, vec3 v1, vec3 v2, float tmin, float 
     float maxE = max(abs(U), max(abs(V), abs(W)));
     float deltaT = 3.0 * (g3 * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * abs(rcpDet);
     if (t <= deltaT) return false;
-    tHit = t;
-    uHit = V * rcpDet;
-    vHit = W * rcpDet;
-    return true;
+    return true_hit(t, V * rcpDet, W * rcpDet, tHit, uHit, vHit);
 }
 
 // Conservative slab test against [bmin, bmax] for t in [tmin, tmax]; returns the entry distance.
