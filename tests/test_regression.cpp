@@ -26,6 +26,8 @@ struct Case {
     const char* args;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 const double kMaxRmse = 1.0 / 255.0;
 const double kMaxFractionOver = 0.001;
 const double kPixelThreshold = 8.0 / 255.0;
