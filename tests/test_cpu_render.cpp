@@ -12,8 +12,6 @@
 #include <cstdio>
 #include <random>
 
-#include <glm/gtc/matrix_transform.hpp>
-
 #include "engine/core/error.h"
 #include "engine/frame/camera.h"
 #include "engine/reference/cpu_render.h"
@@ -22,10 +20,12 @@
 #include "engine/reference/texture_sampling.h"
 #include "engine/scene/generated_scene.h"
 #include "engine/scene/scene.h"
+#include "support/shading_scenes.h"
 #include "support/test_support.h"
 
 using namespace canopy;
 namespace ref = canopy::reference;
+using namespace canopy::test;
 using glm::vec2;
 using glm::vec3;
 using glm::vec4;
@@ -35,100 +35,7 @@ namespace {
 constexpr float kPiF = 3.14159265358979f;
 constexpr double kPi = 3.14159265358979323846;
 
-// ---- scenes built in code ----------------------------------------------------------------
-
-gpu::Material diffuse(vec3 colour) {
-    gpu::Material m;
-    m.baseColor = vec4(colour, 1.0f);
-    m.metallic = 0.0f;
-    m.roughness = 1.0f;
-    return m;
-}
-gpu::Material mirror(float roughness = 0.0f) {
-    gpu::Material m;
-    m.baseColor = vec4(1.0f);
-    m.metallic = 1.0f;
-    m.roughness = roughness;
-    return m;
-}
-gpu::Material glass(float ior, float roughness = 1.0f) {
-    gpu::Material m;
-    m.metallic = 0.0f;
-    m.roughness = roughness;
-    m.transmission = 1.0f;
-    m.ior = ior;
-    return m;
-}
-
-uint32_t addMaterial(Scene& s, const gpu::Material& m) {
-    s.materials.push_back(m);
-    return uint32_t(s.materials.size() - 1);
-}
-void addTriangle(Scene& s, vec3 a, vec3 b, vec3 c, uint32_t material) {
-    gpu::Triangle t{};
-    t.v0 = a;
-    t.v1 = b;
-    t.v2 = c;
-    t.material = material;
-    s.triangles.push_back(t);
-}
-// a, b, c, d counter-clockwise seen from the side the quad faces.
-void addQuad(Scene& s, vec3 a, vec3 b, vec3 c, vec3 d, uint32_t material) {
-    addTriangle(s, a, b, c, material);
-    addTriangle(s, a, c, d, material);
-}
-// The box centre +- half along the columns of `axes` (orthonormal, right-handed), faces outward.
-void addBox(Scene& s, vec3 centre, vec3 half, const glm::mat3& axes, uint32_t material) {
-    auto corner = [&](float x, float y, float z) { return centre + axes * (half * vec3(x, y, z)); };
-    for (int axis = 0; axis < 3; ++axis)
-        for (float sign : {-1.0f, 1.0f}) {
-            vec3 n(0.0f), t1(0.0f), t2(0.0f);
-            n[axis] = sign;
-            t1[(axis + 1) % 3] = 1.0f;
-            t2[(axis + 2) % 3] = sign; // t1 x t2 = sign * e_axis = n
-            auto p = [&](float a, float b) {
-                const vec3 q = n + a * t1 + b * t2;
-                return corner(q.x, q.y, q.z);
-            };
-            addQuad(s, p(-1, -1), p(1, -1), p(1, 1), p(-1, 1), material);
-        }
-}
-gpu::Light directional(vec3 direction, float intensity) {
-    gpu::Light l{};
-    l.type = gpu::kLightDirectional;
-    l.direction = glm::normalize(direction);
-    l.color = vec3(1.0f);
-    l.intensity = intensity;
-    return l;
-}
-// Bounds, flags and features, as the importer leaves a scene.
-void finish(Scene& s) {
-    s.boundsMin = s.triangles.empty() ? vec3(0.0f) : s.triangles[0].v0;
-    s.boundsMax = s.boundsMin;
-    for (const gpu::Triangle& t : s.triangles)
-        for (vec3 v : {t.v0, t.v1, t.v2}) {
-            s.boundsMin = glm::min(s.boundsMin, v);
-            s.boundsMax = glm::max(s.boundsMax, v);
-        }
-    computeFeatures(s);
-}
-
-// A camera given by its vectors (they need not come from a look-at: the mirrored camera below
-// is left-handed), square pixels.
-gpu::CameraGpu camera(vec3 eye, vec3 forward, vec3 up, vec3 right, float fovDegrees, uint32_t w, uint32_t h) {
-    gpu::CameraGpu c{};
-    c.eye = eye;
-    c.forward = glm::normalize(forward);
-    c.up = glm::normalize(up);
-    c.right = glm::normalize(right);
-    c.tanHalfFov = std::tan(fovDegrees * kPiF / 360.0f);
-    c.aspect = float(w) / float(h);
-    c.width = w;
-    c.height = h;
-    return c;
-}
-
-vec3 reflectAbout(vec3 v, vec3 n) { return v - 2.0f * glm::dot(v, n) * n; }
+// ---- scenes built in code: tests/support/shading_scenes.h ------------------------------
 
 uint32_t packRgba(int r, int g, int b, int a) { return uint32_t(r) | uint32_t(g) << 8 | uint32_t(b) << 16 | uint32_t(a) << 24; }
 
@@ -481,29 +388,14 @@ TEST(CpuRender, MirrorShowsWhatItMirrors) {
     // Mirroring the camera in the mirror's plane gives a camera that sees the same wall points
     // directly (pixel for pixel), in a scene without the mirror. Lambert shading does not depend
     // on the view, so each mirror pixel must equal that direct render's pixel.
-    const vec3 wallColour(0.8f, 0.3f, 0.2f);
-    auto addWall = [&](Scene& s) {
-        const uint32_t m = addMaterial(s, diffuse(wallColour));
-        addQuad(s, vec3(5, -10, -20), vec3(5, -10, 10), vec3(5, 12, 10), vec3(5, 12, -20), m); // faces -x
-        s.lights.push_back(directional(vec3(0.3f, -1.0f, 0.0f), kPiF));
-    };
-    const vec3 centre(0.037f, 0.021f, -5.0f), n = glm::normalize(vec3(1, 0, 1)), t1 = glm::normalize(vec3(1, 0, -1)),
-               t2(0, 1, 0);
-    Scene withMirror, direct;
-    addWall(withMirror);
-    addWall(direct);
-    const uint32_t mm = addMaterial(withMirror, mirror());
-    const float h = 1.2f;
-    addQuad(withMirror, centre - h * t1 - h * t2, centre + h * t1 - h * t2, centre + h * t1 + h * t2,
-            centre - h * t1 + h * t2, mm); // t1 x t2 = n: faces the camera
-    finish(withMirror);
-    finish(direct);
+    const MirrorScenes scenes = mirrorScenes();
+    const Scene &withMirror = scenes.withMirror, &direct = scenes.direct;
+    const uint32_t mm = scenes.mirrorMaterial;
+    const vec3 wallColour = scenes.wallColour;
     ASSERT_TRUE(withMirror.features.reflection);
 
-    const gpu::CameraGpu camA = camera(vec3(0), vec3(0, 0, -1), vec3(0, 1, 0), vec3(1, 0, 0), 30.0f, 16, 16);
-    const vec3 eyeB = camA.eye - 2.0f * glm::dot(camA.eye - centre, n) * n;
-    const gpu::CameraGpu camB = camera(eyeB, reflectAbout(camA.forward, n), reflectAbout(camA.up, n),
-                                       reflectAbout(camA.right, n), 30.0f, 16, 16);
+    const gpu::CameraGpu camA = scenes.camera(16, 16);
+    const gpu::CameraGpu camB = scenes.mirroredCamera(16, 16);
     const ref::CpuRender a = ref::renderReference(withMirror, camA, defaults());
     const ref::CpuRender b = ref::renderReference(direct, camB, defaults());
     EXPECT_FALSE(a.nanFound);
@@ -534,17 +426,11 @@ TEST(CpuRender, MirrorShowsWhatItMirrors) {
 TEST(CpuRender, GlassOfIorOneIsInvisible) {
     // Transmission 1, IOR 1: Fresnel 0, no bending; a tilted slab in front of the sky leaves every
     // pixel as the sky alone.
-    Scene slab, sky;
-    const uint32_t m = addMaterial(slab, glass(1.0f, 0.0f));
-    const glm::mat3 axes = glm::mat3(glm::rotate(glm::mat4(1.0f), 0.5f, glm::normalize(vec3(0.3f, 1.0f, 0.2f))));
-    addBox(slab, vec3(0.1f, -0.2f, -4.0f), vec3(1.0f, 0.6f, 0.25f), axes, m);
-    for (Scene* s : {&slab, &sky}) s->lights.push_back(directional(vec3(0.2f, -1.0f, -0.4f), 3.0f));
-    finish(slab);
-    finish(sky);
+    const GlassSlabScenes scenes = glassSlabScenes();
+    const Scene &slab = scenes.slab, &sky = scenes.sky;
     ASSERT_TRUE(slab.features.transmission);
     ASSERT_EQ(slab.triangles[0].flags, 0u); // transmissive: never culled
-    const vec3 forward = glm::normalize(vec3(0.0f, -0.5f, -4.0f)), right = glm::normalize(glm::cross(forward, vec3(0, 1, 0)));
-    const gpu::CameraGpu cam = camera(vec3(0, 0.5f, 0), forward, glm::cross(right, forward), right, 40.0f, 24, 24);
+    const gpu::CameraGpu cam = scenes.camera(24, 24);
     const ref::CpuRender withSlab = ref::renderReference(slab, cam, defaults());
     const ref::CpuRender without = ref::renderReference(sky, cam, defaults());
     EXPECT_FALSE(withSlab.nanFound);
@@ -573,10 +459,7 @@ double fresnelByHand(double n1, double n2, double theta) {
 TEST(CpuRender, TotalInternalReflectionPastTheCriticalAngle) {
     // A ray inside glass of IOR 1.5 (below the surface y = 0, whose normal points up, out of the
     // glass) meets it at theta from the normal. Critical angle asin(1/1.5) = 41.81 degrees.
-    Scene s;
-    const uint32_t m = addMaterial(s, glass(1.5f));
-    addQuad(s, vec3(-50, 0, 43), vec3(61, 0, 43), vec3(61, 0, -52), vec3(-50, 0, -52), m);
-    finish(s);
+    const Scene s = tirScene();
     ASSERT_TRUE(s.features.transmission);
     ASSERT_FALSE(s.features.reflection); // roughness 1: R comes from the transmission variant alone
     const ref::CpuScene cs = ref::prepareCpuScene(s);
@@ -628,15 +511,8 @@ TEST(CpuRender, RayCountsOfGlassBeforeAMirror) {
     //            T2 -> metal: one shadow ray, R3' (tau^2 / 2) back to the glass
     //   depth 3  glass hits only: nothing (kd 0)
     // D = 1: R1, T1.  D = 2: + R2, T2, shadow.  D = 3: + R3, R3', T3.
-    Scene s;
-    const uint32_t g = addMaterial(s, glass(1.5f));
-    const uint32_t metal = addMaterial(s, mirror(1.0f - std::sqrt(0.5f)));
-    addQuad(s, vec3(-50, -37, -2), vec3(61, -37, -2), vec3(61, 52, -2), vec3(-50, 52, -2), g);
-    addQuad(s, vec3(-50, -37, -2.5f), vec3(-50, 52, -2.5f), vec3(61, 52, -2.5f), vec3(61, -37, -2.5f), g);
-    addQuad(s, vec3(-50, -37, -5), vec3(61, -37, -5), vec3(61, 52, -5), vec3(-50, 52, -5), metal);
-    s.lights.push_back(directional(vec3(0, 0, -1), 1.0f));
-    finish(s);
-    const gpu::CameraGpu cam = camera(vec3(0), vec3(0, 0, -1), vec3(0, 1, 0), vec3(1, 0, 0), 10.0f, 4, 4);
+    const Scene s = glassBeforeMetalScene();
+    const gpu::CameraGpu cam = glassBeforeMetalCamera(4, 4);
     struct Expected {
         uint32_t depth;
         uint64_t shadow, reflection, refraction;
