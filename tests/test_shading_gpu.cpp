@@ -1,0 +1,454 @@
+// The GPU side of docs/shading.md on lavapipe: the frame's ray stack (shaders/shade.comp through
+// engine/frame/frame.cpp renderFrame) against the CPU reference (engine/reference/cpu_render.h)
+// on the analytic scenes of tests/support/shading_scenes.h and on real scenes: ray counts by
+// kind equal the reference's exactly with both traversals, images match, a mirror shows what it
+// mirrors, glass of IOR 1 is invisible, total internal reflection past the critical angle, the
+// shade variants a scene selects, no NaN at any depth, and --depth / --min-weight on the CLI.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/scope_exit.h"
+#include "engine/frame/camera.h"
+#include "engine/frame/frame.h"
+#include "engine/image/image.h"
+#include "engine/reference/cpu_render.h"
+#include "engine/scene/scene.h"
+#include "support/built_scene.h"
+#include "support/shading_scenes.h"
+#include "support/test_support.h"
+
+using namespace canopy;
+using namespace canopy::test;
+namespace ref = canopy::reference;
+using glm::vec3;
+
+namespace {
+
+constexpr double kOneLevel = 1.0 / 255.0;
+constexpr double kPixelThreshold = 8.0 / 255.0;  // real scenes: pixels off by more than this ...
+constexpr double kMaxFractionOver = 0.01;        // ... under 1% of the image
+constexpr double kMaxRmse = 2.0 / 255.0;
+
+struct GpuFrame {
+    Image8 image;
+    FrameStats stats;
+    std::vector<gpu::Hit> hits; ///< eye hits, row-major
+};
+
+GpuFrame renderGpu(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings& settings = {}) {
+    FrameTargets t = createFrameTargets(*b.ctx, cam.width, cam.height, b.scene.lightCount);
+    ScopeExit release([&] { destroyFrameTargets(*b.ctx, t); });
+    GpuFrame f;
+    f.stats = renderFrame(*b.ctx, b.renderer, b.scene, b.view(), t, cam, settings);
+    f.image = readFrameImage(*b.ctx, t);
+    f.hits = readPrimaryHits(*b.ctx, t);
+    return f;
+}
+
+/// The treelet traversal with batches that hold every ray of a pass (the shadow pass: pixels x lights).
+void useTreelets(BuiltScene& b, const gpu::CameraGpu& cam) {
+    b.useTreelets(TreeletSettings{}, cam.width * cam.height * std::max(b.scene.lightCount, 1u));
+}
+
+ref::CpuRenderSettings cpuSettings(const FrameSettings& s) {
+    ref::CpuRenderSettings c;
+    c.depth = s.depth;
+    c.minWeight = s.minWeight;
+    c.ambient = s.ambient;
+    return c;
+}
+
+FrameSettings depthSettings(uint32_t depth) {
+    FrameSettings s;
+    s.depth = depth;
+    return s;
+}
+
+/// The frame needs a light (its shadow buffers are per light); the importer gives a scene
+/// without one a directional light, and so does this for the scenes built here without one.
+Scene withLight(Scene s) {
+    if (s.lights.empty()) s.lights.push_back(directional(vec3(-0.3f, -1.0f, -0.5f), kShadingPi));
+    return s;
+}
+
+/// The scene's first perspective camera (as `canopy render` picks it), else the default framing.
+gpu::CameraGpu sceneCamera(const Scene& s, uint32_t w, uint32_t h) {
+    for (const SceneCamera& c : s.cameras)
+        if (!c.orthographic) return cameraToGpu(poseFromSceneCamera(c), w, h);
+    return cameraToGpu(defaultFraming(s), w, h);
+}
+
+std::string countsText(uint64_t primary, uint64_t shadow, uint64_t reflection, uint64_t refraction) {
+    std::ostringstream o;
+    o << "primary " << primary << ", shadow " << shadow << ", reflection " << reflection << ", refraction " << refraction;
+    return o.str();
+}
+
+void expectCountsEqual(const FrameStats& gpu, const ref::CpuRender& cpu, const std::string& what) {
+    EXPECT_TRUE(gpu.primaryRays == cpu.rays.primary && gpu.shadowRays == cpu.rays.shadow &&
+                gpu.reflectionRays == cpu.rays.reflection && gpu.refractionRays == cpu.rays.refraction)
+        << what << ": GPU " << countsText(gpu.primaryRays, gpu.shadowRays, gpu.reflectionRays, gpu.refractionRays)
+        << "; CPU reference "
+        << countsText(cpu.rays.primary, cpu.rays.shadow, cpu.rays.reflection, cpu.rays.refraction);
+}
+
+std::string metricsText(const ImageMetrics& m) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "rmse %.3f/255, fraction over 8/255 %.4f, max diff %.0f/255", m.rmse * 255.0,
+                  m.fractionOver, m.maxDiff * 255.0);
+    return buf;
+}
+
+// ---- the analytic scenes -----------------------------------------------------------------
+
+struct AnalyticCase {
+    std::string name;
+    Scene scene;
+    gpu::CameraGpu camera;
+    uint32_t depth;
+};
+
+std::vector<AnalyticCase> analyticCases(uint32_t w, uint32_t h) {
+    std::vector<AnalyticCase> cases;
+    const Scene glassMetal = glassBeforeMetalScene();
+    for (uint32_t depth : {1u, 2u, 3u})
+        cases.push_back({"glass before metal, depth " + std::to_string(depth), glassMetal, glassBeforeMetalCamera(w, h), depth});
+    // Centred on the critical angle: about half the pixels are past it.
+    cases.push_back({"total internal reflection", withLight(tirScene()), tirCamera(41.81, 30.0f, w, h), 4});
+    const MirrorScenes mirror = mirrorScenes();
+    cases.push_back({"mirror", mirror.withMirror, mirror.camera(w, h), 4});
+    cases.push_back({"mirrored camera, no mirror", mirror.direct, mirror.mirroredCamera(w, h), 4});
+    const GlassSlabScenes slab = glassSlabScenes();
+    cases.push_back({"glass slab of IOR 1", slab.slab, slab.camera(w, h), 4});
+    cases.push_back({"two lights", twoLightsScene(), twoLightsCamera(w, h), 4});
+    cases.push_back({"two glass panes", glassPanesScene(), glassPanesCamera(w, h), 4});
+    return cases;
+}
+
+TEST(ShadingGpu, RayCountsByKindEqualTheReference) {
+    const uint32_t w = 24, h = 24;
+    for (const AnalyticCase& c : analyticCases(w, h)) {
+        SCOPED_TRACE(c.name);
+        const FrameSettings settings = depthSettings(c.depth);
+        const ref::CpuRender cpu = ref::renderReference(c.scene, c.camera, cpuSettings(settings));
+        ASSERT_FALSE(cpu.nanFound);
+        auto b = buildOnGpu(c.scene);
+        const GpuFrame stack = renderGpu(*b, c.camera, settings);
+        expectCountsEqual(stack.stats, cpu, c.name + ", stack traversal");
+        EXPECT_EQ(stack.stats.nanPixels, 0u);
+        useTreelets(*b, c.camera);
+        const GpuFrame treelet = renderGpu(*b, c.camera, settings);
+        expectCountsEqual(treelet.stats, cpu, c.name + ", treelet traversal");
+        EXPECT_EQ(treelet.stats.nanPixels, 0u);
+        EXPECT_EQ(treelet.image.rgba, stack.image.rgba) << "the two traversals find the same hits";
+    }
+    // The glass-before-metal counts per pixel worked out by hand (test_cpu_render) hold on the GPU.
+    auto b = buildOnGpu(glassBeforeMetalScene());
+    const uint64_t n = uint64_t(w) * h;
+    const FrameStats d3 = renderGpu(*b, glassBeforeMetalCamera(w, h), depthSettings(3)).stats;
+    EXPECT_EQ(d3.shadowRays, n);
+    EXPECT_EQ(d3.reflectionRays, 4 * n);
+    EXPECT_EQ(d3.refractionRays, 3 * n);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(ShadingGpu, AnalyticScenesMatchTheReferenceWithinOneLevel) {
+    const uint32_t w = 64, h = 64;
+    for (const AnalyticCase& c : analyticCases(w, h)) {
+        SCOPED_TRACE(c.name);
+        const FrameSettings settings = depthSettings(c.depth);
+        const ref::CpuRender cpu = ref::renderReference(c.scene, c.camera, cpuSettings(settings));
+        auto b = buildOnGpu(c.scene);
+        const GpuFrame g = renderGpu(*b, c.camera, settings);
+        const ImageMetrics m = compareImages(g.image, cpu.image, kOneLevel);
+        std::printf("%-32s %s\n", c.name.c_str(), metricsText(m).c_str());
+        EXPECT_LE(m.maxDiff, kOneLevel + 1e-9) << c.name << ": " << metricsText(m);
+        EXPECT_EQ(g.stats.nanPixels, 0u);
+        expectCountsEqual(g.stats, cpu, c.name);
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+// ---- real scenes -------------------------------------------------------------------------
+
+struct RealCase {
+    const char* name;
+    bool asset; ///< assets/NAME.gltf, else ../shared/scenes/NAME
+    std::string path() const { return asset ? sourcePath(std::string("assets/") + name + ".gltf") : scenePath(name); }
+};
+
+void PrintTo(const RealCase& c, std::ostream* os) { *os << c.name; }
+
+class ShadingGpuScenes : public ::testing::TestWithParam<RealCase> {};
+
+TEST_P(ShadingGpuScenes, MatchesTheReference) {
+    const RealCase& c = GetParam();
+    const Scene scene = loadScene(c.path());
+    const uint32_t w = 64, h = 64;
+    const gpu::CameraGpu cam = sceneCamera(scene, w, h);
+    const FrameSettings settings;
+    const ref::CpuRender cpu = ref::renderReference(scene, cam, cpuSettings(settings));
+    auto b = buildOnGpu(scene);
+    const GpuFrame g = renderGpu(*b, cam, settings);
+    const ImageMetrics m = compareImages(g.image, cpu.image, kPixelThreshold);
+    std::printf("%-20s %s; GPU %s; CPU %s\n", c.name, metricsText(m).c_str(),
+                countsText(g.stats.primaryRays, g.stats.shadowRays, g.stats.reflectionRays, g.stats.refractionRays).c_str(),
+                countsText(cpu.rays.primary, cpu.rays.shadow, cpu.rays.reflection, cpu.rays.refraction).c_str());
+    const bool ok = m.fractionOver < kMaxFractionOver && m.rmse < kMaxRmse;
+    if (!ok) {
+        const std::string dir = binaryPath("test-output/shading_gpu");
+        std::filesystem::create_directories(dir);
+        writePng(dir + "/" + c.name + ".gpu.png", g.image);
+        writePng(dir + "/" + c.name + ".cpu.png", cpu.image);
+        writePng(dir + "/" + c.name + ".diff.png", differenceImage(g.image, cpu.image, 4.0));
+    }
+    EXPECT_TRUE(ok) << c.name << ": " << metricsText(m) << " (want fraction over 8/255 < " << kMaxFractionOver
+                    << ", rmse < 2/255); images in build/test-output/shading_gpu";
+    EXPECT_EQ(g.stats.nanPixels, 0u);
+    EXPECT_FALSE(cpu.nanFound);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, ShadingGpuScenes,
+                         ::testing::Values(RealCase{"cornell_box_glass", true}, RealCase{"glass_prism", true},
+                                           RealCase{"alpha_mask", true}, RealCase{"vertex_colors", true},
+                                           RealCase{"lights_three", true}, RealCase{"TransmissionTest", false},
+                                           RealCase{"BoxTextured", false}),
+                         [](const ::testing::TestParamInfo<RealCase>& i) { return std::string(i.param.name); });
+
+// ---- what the shading model promises ------------------------------------------------------
+
+TEST(ShadingGpu, MirrorShowsTheMirroredColour) {
+    // Lambert shading does not depend on the view: each mirror pixel equals the pixel that the
+    // camera mirrored in the mirror's plane sees directly, in the scene without the mirror. A point
+    // light near the wall (beside the directional one) makes the wall's colour vary from point to
+    // point, so that only the right wall point gives a mirror pixel its colour.
+    const uint32_t w = 32, h = 32;
+    MirrorScenes scenes = mirrorScenes();
+    for (Scene* s : {&scenes.withMirror, &scenes.direct}) s->lights.push_back(pointLight(vec3(3.5f, 1.0f, -4.0f), vec3(1.0f), 3.0f));
+    auto withMirror = buildOnGpu(scenes.withMirror);
+    auto direct = buildOnGpu(scenes.direct);
+    const GpuFrame a = renderGpu(*withMirror, scenes.camera(w, h));
+    const GpuFrame b = renderGpu(*direct, scenes.mirroredCamera(w, h));
+    uint64_t mirrorPixels = 0;
+    int worst = 0, darkest = 255, brightest = 0;
+    for (size_t i = 0; i < a.hits.size(); ++i) {
+        const gpu::Hit& hit = a.hits[i];
+        if (hit.prim == gpu::kInvalid || scenes.withMirror.triangles[hit.prim].material != scenes.mirrorMaterial) continue;
+        ++mirrorPixels;
+        ASSERT_NE(b.hits[i].prim, gpu::kInvalid) << "pixel " << i << ": the mirrored camera sees the wall";
+        for (size_t k = 0; k < 3; ++k)
+            worst = std::max(worst, std::abs(int(a.image.rgba[i * 4 + k]) - int(b.image.rgba[i * 4 + k])));
+        darkest = std::min(darkest, int(a.image.rgba[i * 4]));
+        brightest = std::max(brightest, int(a.image.rgba[i * 4]));
+    }
+    EXPECT_GE(mirrorPixels, uint64_t(w * h / 4)) << "the mirror covers a good part of the image";
+    EXPECT_LE(worst, 2) << "largest difference between a mirror pixel and the mirrored camera's, in 1/255";
+    EXPECT_GE(brightest - darkest, 30) << "the wall seen in the mirror varies (red " << darkest << ".." << brightest << ")";
+    EXPECT_EQ(a.stats.reflectionRays, mirrorPixels) << "one reflection ray per mirror pixel";
+    EXPECT_EQ(a.stats.refractionRays, 0u);
+    EXPECT_EQ(a.stats.nanPixels, 0u);
+    EXPECT_EQ(b.stats.nanPixels, 0u);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(ShadingGpu, GlassOfIorOneIsInvisible) {
+    const uint32_t w = 32, h = 32;
+    const GlassSlabScenes scenes = glassSlabScenes();
+    auto slab = buildOnGpu(scenes.slab);
+    auto sky = buildOnGpu(scenes.sky);
+    const GpuFrame a = renderGpu(*slab, scenes.camera(w, h));
+    const GpuFrame b = renderGpu(*sky, scenes.camera(w, h));
+    const ImageMetrics m = compareImages(a.image, b.image, kOneLevel);
+    EXPECT_LE(m.maxDiff, kOneLevel + 1e-9) << "with the slab against without: " << metricsText(m);
+    uint64_t covered = 0;
+    for (const gpu::Hit& hit : a.hits) covered += hit.prim != gpu::kInvalid;
+    EXPECT_GT(covered, uint64_t(w * h / 8)) << "the slab covers part of the image";
+    EXPECT_LT(covered, uint64_t(w * h));
+    EXPECT_GT(a.stats.refractionRays, 0u);
+    EXPECT_EQ(a.stats.refractionRays, 2 * covered) << "in and out of the slab";
+    EXPECT_EQ(a.stats.reflectionRays, 0u) << "Fresnel 0: no reflection worth tracing";
+    EXPECT_EQ(a.stats.nanPixels, 0u);
+    EXPECT_EQ(b.stats.nanPixels, 0u);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(ShadingGpu, TotalInternalReflectionPastTheCriticalAngle) {
+    // From inside glass of IOR 1.5 the surface y = 0 is met at theta from its normal; past
+    // asin(1/1.5) = 41.81 degrees the hit reflects and refracts nothing. One pixel per frame: the
+    // frame's counts are that slot's.
+    const Scene scene = withLight(tirScene());
+    auto b = buildOnGpu(scene);
+    const FrameSettings one = depthSettings(1);
+    for (double degrees : {45.0, 41.9, 41.7, 40.0, 20.0}) {
+        SCOPED_TRACE(degrees);
+        const bool tir = 1.5 * std::sin(degrees * 3.14159265358979323846 / 180.0) >= 1.0;
+        const GpuFrame f = renderGpu(*b, tirCamera(degrees, 10.0f, 1, 1), one);
+        ASSERT_NE(f.hits[0].prim, gpu::kInvalid);
+        EXPECT_EQ(f.stats.reflectionRays, 1u);
+        EXPECT_EQ(f.stats.refractionRays, tir ? 0u : 1u);
+        EXPECT_EQ(f.stats.shadowRays, 0u) << "glass: kd = 0";
+        EXPECT_EQ(f.stats.nanPixels, 0u);
+    }
+    // Whole images: all past the critical angle (50..70 degrees), all below it (10..30), and across it.
+    const uint32_t w = 16, h = 16;
+    struct View {
+        double centre;
+        const char* what;
+    };
+    for (const View& v : {View{60.0, "past"}, View{20.0, "below"}, View{41.81, "across"}}) {
+        SCOPED_TRACE(v.what);
+        const gpu::CameraGpu cam = tirCamera(v.centre, 20.0f, w, h);
+        const GpuFrame f = renderGpu(*b, cam, one);
+        const ref::CpuRender cpu = ref::renderReference(scene, cam, cpuSettings(one));
+        expectCountsEqual(f.stats, cpu, v.what);
+        EXPECT_EQ(f.stats.reflectionRays, uint64_t(w * h)) << "every pixel reflects";
+        if (v.centre > 45.0) {
+            EXPECT_EQ(f.stats.refractionRays, 0u);
+        } else if (v.centre < 35.0) {
+            EXPECT_EQ(f.stats.refractionRays, uint64_t(w * h));
+        } else {
+            EXPECT_GT(f.stats.refractionRays, uint64_t(w * h / 4));
+            EXPECT_LT(f.stats.refractionRays, uint64_t(w * h * 3 / 4));
+        }
+        EXPECT_EQ(f.stats.nanPixels, 0u);
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+// ---- shade variants -----------------------------------------------------------------------
+
+constexpr size_t kTransmissionConstant = 4; // ShadeVariant::constants()[4]
+
+TEST(ShadingGpu, VariantsFollowTheSceneFeatures) {
+    {
+        ShadeVariant v;
+        v.transmission = true;
+        ASSERT_EQ(v.constants().at(kTransmissionConstant), 1u) << "index 4 of the constants is transmission";
+    }
+    const uint32_t w = 32, h = 32;
+    // A mirror, no transmission: no transmission variant made, no refraction ray.
+    {
+        const MirrorScenes scenes = mirrorScenes();
+        auto b = buildOnGpu(scenes.withMirror);
+        EXPECT_FALSE(shadeVariant(b->scene).transmission);
+        EXPECT_TRUE(shadeVariant(b->scene).reflection);
+        const GpuFrame f = renderGpu(*b, scenes.camera(w, h));
+        EXPECT_EQ(f.stats.refractionRays, 0u);
+        EXPECT_GT(f.stats.reflectionRays, 0u);
+        EXPECT_EQ(f.stats.nanPixels, 0u);
+        ASSERT_FALSE(b->renderer.programs.shade.made.empty());
+        for (const auto& [constants, program] : b->renderer.programs.shade.made)
+            EXPECT_EQ(constants.at(kTransmissionConstant), 0u) << "a transmission variant was made for the mirror scene";
+    }
+    // Nothing reflective or transmissive: one shade iteration, neither variant.
+    for (const char* asset : {"cornell_box", "lights_three"}) {
+        SCOPED_TRACE(asset);
+        const Scene scene = loadScene(sourcePath(std::string("assets/") + asset + ".gltf"));
+        auto b = buildOnGpu(scene);
+        ASSERT_FALSE(shadeVariant(b->scene).reflection || shadeVariant(b->scene).transmission);
+        const GpuFrame f = renderGpu(*b, sceneCamera(scene, w, h));
+        EXPECT_EQ(f.stats.shadeIterations, 1u);
+        EXPECT_EQ(f.stats.reflectionRays, 0u);
+        EXPECT_EQ(f.stats.refractionRays, 0u);
+        EXPECT_EQ(f.stats.nanPixels, 0u);
+        for (const auto& [constants, program] : b->renderer.programs.shade.made) {
+            EXPECT_EQ(constants.at(3), 0u) << "reflection variant";
+            EXPECT_EQ(constants.at(kTransmissionConstant), 0u) << "transmission variant";
+        }
+    }
+    // A transmissive scene makes exactly the transmission variant.
+    {
+        const Scene scene = loadScene(sourcePath("assets/cornell_box_glass.gltf"));
+        auto b = buildOnGpu(scene);
+        const ShadeVariant v = shadeVariant(b->scene);
+        ASSERT_TRUE(v.transmission);
+        const GpuFrame f = renderGpu(*b, sceneCamera(scene, w, h));
+        EXPECT_GT(f.stats.refractionRays, 0u);
+        EXPECT_GT(f.stats.shadeIterations, 1u);
+        EXPECT_EQ(f.stats.nanPixels, 0u);
+        ASSERT_EQ(b->renderer.programs.shade.made.size(), 1u);
+        EXPECT_EQ(b->renderer.programs.shade.made.begin()->first, v.constants());
+        EXPECT_EQ(b->renderer.programs.shade.made.begin()->first.at(kTransmissionConstant), 1u);
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+// ---- no NaN, counts by depth ---------------------------------------------------------------
+
+TEST(ShadingGpu, NoNanAtAnyDepthAndCountsGrowWithDepth) {
+    const Scene scene = loadScene(sourcePath("assets/cornell_box_glass.gltf"));
+    const uint32_t w = 32, h = 32;
+    const gpu::CameraGpu cam = sceneCamera(scene, w, h);
+    auto b = buildOnGpu(scene);
+    FrameStats previous;
+    for (uint32_t depth = 1; depth <= kMaxDepth; ++depth) {
+        SCOPED_TRACE(depth);
+        const FrameSettings settings = depthSettings(depth);
+        const FrameStats s = renderGpu(*b, cam, settings).stats;
+        EXPECT_EQ(s.nanPixels, 0u);
+        const ref::CpuRender cpu = ref::renderReference(scene, cam, cpuSettings(settings));
+        EXPECT_FALSE(cpu.nanFound);
+        expectCountsEqual(s, cpu, "depth " + std::to_string(depth));
+        if (depth > 1) {
+            EXPECT_GE(s.shadowRays, previous.shadowRays);
+            EXPECT_GE(s.reflectionRays, previous.reflectionRays);
+            EXPECT_GE(s.refractionRays, previous.refractionRays);
+            EXPECT_GE(s.shadeIterations, previous.shadeIterations);
+        }
+        if (depth == 2) {
+            EXPECT_GT(s.reflectionRays + s.refractionRays, previous.reflectionRays + previous.refractionRays);
+        }
+        previous = s;
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+// ---- the CLI -----------------------------------------------------------------------------
+
+int lineCount(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n + (!s.empty() && s.back() != '\n');
+}
+
+TEST(ShadingGpuCli, DepthAndMinWeight) {
+    const std::string dir = tempDir("shading-gpu-cli");
+    const std::string base = "render " + sourcePath("assets/cornell_box_glass.gltf") + " -o " + dir +
+                             "/x.png --device lavapipe --validate --width 24 --height 24";
+    for (const auto& [args, option] : {std::pair<std::string, std::string>{" --depth 9", "--depth"},
+                                       {" --min-weight 0", "--min-weight"}}) {
+        SCOPED_TRACE(args);
+        const CommandResult r = runCanopy(base + args);
+        EXPECT_EQ(r.exitCode, 1) << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << r.err;
+        EXPECT_NE(r.err.find(option), std::string::npos) << "'" << r.err << "' should name " << option;
+    }
+    auto raysOf = [&](const std::string& args) {
+        const CommandResult r = runCanopy(base + args + " --stats " + dir + "/s.json");
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        std::ifstream f(dir + "/s.json");
+        return nlohmann::json::parse(f).at("rays");
+    };
+    const nlohmann::json zero = raysOf(" --depth 0");
+    EXPECT_EQ(zero.at("reflection").get<uint64_t>(), 0u) << zero.dump();
+    EXPECT_EQ(zero.at("refraction").get<uint64_t>(), 0u) << zero.dump();
+    EXPECT_EQ(zero.at("primary").get<uint64_t>(), 24u * 24u) << zero.dump();
+    const nlohmann::json two = raysOf(" --depth 2");
+    EXPECT_GT(two.at("reflection").get<uint64_t>(), 0u) << two.dump();
+    EXPECT_GT(two.at("refraction").get<uint64_t>(), 0u) << two.dump();
+}
+
+} // namespace
