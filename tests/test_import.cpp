@@ -305,15 +305,23 @@ TEST_F(Import, TriangleWithoutMaterialUsesTheDefault) {
     EXPECT_EQ(s.meshCount, 1u);
 }
 
-TEST_F(Import, MissingTextureImageIsAnError) {
-    // Avocado.gltf with its folder copied minus its base colour PNG (image 0, read by material 0).
+TEST_F(Import, MissingTextureImageIsAWarningAndTheFactorAlone) {
+    // Avocado.gltf with its folder copied minus its base colour PNG (image 0, read by material 0):
+    // issue "robustness": a missing texture gets a fallback colour (the factor) and a warning.
     fs::path src = fs::path(test::scenePath("Avocado")).parent_path();
     json doc = json::parse(readText(src / "Avocado.gltf"));
     fs::copy(src, dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
     std::string missing = doc["images"][0]["uri"];
     fs::remove(dir / missing);
-    expectError((dir / "Avocado.gltf").string(), "image 0 '" + missing + "': file not found");
-    // The normal map's image is never decoded (no TextureRef reads it): missing, no error.
+    Scene lost = loadScene((dir / "Avocado.gltf").string());
+    EXPECT_EQ(lost.triangles.size(), 682u);
+    ASSERT_EQ(lost.warnings.size(), 1u);
+    EXPECT_EQ(lost.warnings[0], (dir / "Avocado.gltf").string() + ": image 0 '" + missing +
+                                    "': file not found; the materials that read it use their factors alone");
+    EXPECT_EQ(lost.materials[0].baseColorTexture.texture, -1);
+    EXPECT_GE(lost.materials[0].metallicRoughnessTexture.texture, 0);
+    EXPECT_EQ(lost.textures.size(), 1u);
+    // The normal map's image is never decoded (no TextureRef reads it): missing, no warning.
     fs::copy_file(src / missing, dir / missing);
     std::string normal = doc["images"][2]["uri"];
     ASSERT_EQ(doc["materials"][0]["normalTexture"]["index"], 2);

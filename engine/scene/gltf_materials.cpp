@@ -5,6 +5,7 @@
 #include "gltf_materials.h"
 #include <cmath>
 #include <map>
+#include <set>
 #include <tuple>
 #include <tiny_gltf.h>
 #include "textures.h"
@@ -172,6 +173,7 @@ public:
         if (tex.sampler < -1 || tex.sampler >= int(m_.samplers.size()))
             fail(file_, who + ": sampler " + std::to_string(tex.sampler) + " does not exist");
         SamplerState s = samplerState(tex.sampler);
+        if (missingFile(tex.source)) return -1;
         auto key = std::make_tuple(tex.source, srgb, s.key());
         if (auto it = textures_.find(key); it != textures_.end()) return it->second;
         const Storage& st = storage(tex.source, srgb);
@@ -188,6 +190,7 @@ private:
     std::map<std::tuple<int, bool, std::tuple<uint32_t, uint32_t, uint32_t>>, int> textures_;
     std::map<std::pair<int, bool>, Storage> storage_;
     std::map<int, DecodedImage> decoded_; // each image decoded once, even when used both ways
+    std::set<int> warnedMissing_;
 
     uint32_t wrap(int sampler, const char* key, int mode) const {
         switch (mode) {
@@ -212,6 +215,20 @@ private:
                             " is not 9728 (NEAREST) or 9729 (LINEAR)");
         s.nearest = smp.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ? 1u : 0u;
         return s; // minFilter: every texture is trilinear over its full chain (docs/shading.md)
+    }
+
+    // An external image file that is not there: the material's factor alone, and one warning
+    // per image (a scene that lost a texture still renders; an image that is there but broken
+    // is an error, in decoded()).
+    bool missingFile(int i) {
+        const tinygltf::Image& img = m_.images[size_t(i)];
+        const bool file = !img.uri.empty() && img.uri.rfind("data:", 0) != 0;
+        const std::string& problem = size_t(i) < problems_.size() ? problems_[size_t(i)] : std::string();
+        if (!file || !img.image.empty() || problem != "file not found") return false;
+        if (warnedMissing_.insert(i).second)
+            scene_.warnings.push_back(file_ + ": " + named("image", size_t(i), img.uri) +
+                                      ": file not found; the materials that read it use their factors alone");
+        return true;
     }
 
     const DecodedImage& decoded(int i) {

@@ -206,6 +206,8 @@ TEST_F(Import, RealScenesWithTextures) {
 
 // ---- broken images and textures: one line naming the file and the object ------------------
 
+// A missing image file is a warning (test_import.cpp: MissingTextureImageIsAWarningAndTheFactorAlone);
+// an image that is there but broken, or a texture that names what does not exist, is an error.
 TEST_F(Import, BrokenImagesAndTextures) {
     std::vector<unsigned char> notPng = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 1, 2, 3, 4, 5, 6, 7, 8};
     struct Case {
@@ -214,7 +216,6 @@ TEST_F(Import, BrokenImagesAndTextures) {
         int source = 0;
     };
     const std::vector<Case> cases = {
-        {"missing", "image 0 'gone.png': file not found", {{"uri", "gone.png"}}, nullptr},
         {"corrupt", "image 0: cannot decode the image", {{"uri", dataUri("image/png", notPng)}}, nullptr},
         {"mediatype", "image 0: unsupported data URI media type", {{"uri", "data:image/webp;base64,AAAA"}}, nullptr},
         {"huge", "image 0: is 16385 x 1 texels, larger than 16384 on a side",
