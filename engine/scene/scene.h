@@ -6,6 +6,7 @@
 #include <vector>
 #include <glm/glm.hpp>
 #include "../../shaders/shared/gpu_layout.h"
+#include "animation.h"
 
 namespace canopy {
 
@@ -47,7 +48,8 @@ struct Scene {
     std::vector<SceneCamera> cameras;       // in node order (nodes that reference a camera)
     uint32_t meshCount = 0;                 // glTF meshes referenced by the scene's nodes
     uint32_t textureCount = 0;              // glTF textures (the file's; `textures` may hold fewer or more: one per image and colour space used)
-    bool animated = false;                  // the file has animations (not evaluated yet)
+    bool animated = false;                  // the file has animations
+    SceneAnimation animation;               // nodes, skins, animations, dynamic instances (animation.h)
     std::vector<std::string> warnings;      // one line each, already naming the file
     glm::vec3 boundsMin{0.0f}, boundsMax{0.0f}; // of all triangle vertices (zero when empty)
 };
