@@ -7,6 +7,7 @@
 #include "core/compute_program.h"
 #include "core/gpu_buffer.h"
 #include "core/pass_timer.h"
+#include "shaders/shared/animate_args.h"
 #include "shaders/shared/pass_args.h"
 
 namespace canopy {
@@ -34,6 +35,7 @@ struct FramePrograms {
     ProgramVariants traverseStack;   ///< traverse_stack: ANY_HIT, STATS, TRIANGLE_FLAGS
     ProgramVariants shade;           ///< shade: ShadeVariant
     ComputeProgram resolve;
+    ComputeProgram animate, animateTriangles; ///< animate.comp, animate_triangles.comp
 };
 
 FramePrograms createFramePrograms(const VulkanContext& ctx);
@@ -55,6 +57,10 @@ void recordTraverseStack(const VulkanContext& ctx, VkCommandBuffer cmd, PassTime
                          bool anyHit, const gpu::TraverseArgs& args, bool countVisits, bool triangleFlags);
 void recordShade(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& p,
                  const ShadeVariant& variant, const gpu::ShadeArgs& args);
+/// animate: the dynamic vertices (morph, skin or node matrix), then their triangles written over
+/// the scene's (one timestamp pair around both kernels).
+void recordAnimatePass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
+                       const gpu::AnimateArgs& vertices, const gpu::AnimateTrianglesArgs& triangles);
 void recordResolve(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
                    const gpu::ResolveArgs& args);
 

@@ -20,12 +20,16 @@ FramePrograms createFramePrograms(const VulkanContext& ctx) {
     p.traverseStack = ProgramVariants{"traverse_stack", sizeof(TraverseArgs), kWorkgroupSize, {}};
     p.shade = ProgramVariants{"shade", sizeof(ShadeArgs), kWorkgroupSize, {}};
     p.resolve = createProgram(ctx, "resolve", sizeof(ResolveArgs), kWorkgroupSize);
+    p.animate = createProgram(ctx, "animate", sizeof(AnimateArgs), kWorkgroupSize);
+    p.animateTriangles = createProgram(ctx, "animate_triangles", sizeof(AnimateTrianglesArgs), kWorkgroupSize);
     return p;
 }
 
 void destroyFramePrograms(const VulkanContext& ctx, FramePrograms& p) {
     destroyProgram(ctx, p.raygen);
     destroyProgram(ctx, p.resolve);
+    destroyProgram(ctx, p.animate);
+    destroyProgram(ctx, p.animateTriangles);
     for (ProgramVariants* v : {&p.traverseStack, &p.shade}) {
         for (auto& [specs, program] : v->made) destroyProgram(ctx, program);
         v->made.clear();

@@ -6,6 +6,14 @@
 namespace canopy {
 
 std::optional<Scene> generatedScene(const std::string& name) {
+    if (name.rfind("skinned:", 0) == 0) {
+        std::string count = name.substr(8);
+        char* end = nullptr;
+        unsigned long long n = std::strtoull(count.c_str(), &end, 10);
+        if (count.empty() || *end != '\0' || n > (1ull << 25))
+            throw Error(name + ": expected skinned:N with N in [0, 2^25]");
+        return skinnedScene(name, n);
+    }
     if (name.rfind("soup:", 0) != 0) return std::nullopt;
     std::string count = name.substr(5);
     char* end = nullptr;

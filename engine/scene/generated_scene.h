@@ -1,5 +1,6 @@
 // Generated scenes for benchmarks and stress tests, named on the command line as
-// "soup:N" (N random small triangles in a unit cube, seeded) — no file involved.
+// "soup:N" (N random small triangles in a unit cube, seeded) and "skinned:N" (about N triangles
+// of skinned tubes swaying over 2 s, engine/scene/skinned_scene.cpp) — no file involved.
 #pragma once
 #include <optional>
 #include <string>
@@ -10,6 +11,9 @@ namespace canopy {
 /// The scene for "soup:N", or nullopt when `name` is not a generated-scene name. Throws
 /// canopy::Error for a malformed count.
 std::optional<Scene> generatedScene(const std::string& name);
+
+/// The "skinned:N" scene (called by generatedScene).
+Scene skinnedScene(const std::string& name, uint64_t triangles);
 
 /// A file or a generated scene.
 Scene loadAnyScene(const std::string& name);

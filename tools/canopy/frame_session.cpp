@@ -4,8 +4,7 @@
 
 namespace canopy::cli {
 
-FrameSession::FrameSession(const FrameOptions& options, const Scene& s) {
-    ContextOptions contextOptions;
+FrameSession::FrameSession(const FrameOptions& options, const Scene& s, ContextOptions contextOptions) {
     contextOptions.device = options.device;
     contextOptions.validation = options.validate;
     ctx = createContext(contextOptions);
@@ -15,6 +14,11 @@ FrameSession::FrameSession(const FrameOptions& options, const Scene& s) {
         builder = createBvhBuilder(ctx, scene.triangleCount, options.lbvh);
         targets = createFrameTargets(ctx, options.width, options.height, scene.lightCount);
         animated = s.animated;
+        if (animated) {
+            animation = createGpuAnimation(ctx, s);
+            sceneAnimation = &s.animation;
+            animationIndex = s.animation.animations.empty() ? -1 : 0;
+        }
     } catch (...) {
         release(); // the destroy functions take the parts never made as empty
         throw;
@@ -31,12 +35,24 @@ void FrameSession::release() {
     destroyRayQuery(ctx, query);
     destroyFrameTargets(ctx, targets);
     destroyBvhBuilder(ctx, builder);
+    destroyGpuAnimation(ctx, animation);
     destroyGpuScene(ctx, scene);
     destroyRenderer(ctx, renderer);
     destroyContext(ctx);
 }
 
+void FrameSession::resize(uint32_t width, uint32_t height) {
+    if (width == targets.width && height == targets.height) return;
+    vkDeviceWaitIdle(ctx.device);
+    uint32_t lights = targets.lightCount;
+    destroyFrameTargets(ctx, targets);
+    targets = createFrameTargets(ctx, width, height, lights);
+}
+
 void FrameSession::recordBuild(VkCommandBuffer cmd) {
+    if (animation.active())
+        recordAnimate(ctx, cmd, renderer.timer, renderer.programs, animation, scene, *sceneAnimation,
+                      evaluatePose(*sceneAnimation, animationIndex, time));
     recordBvhBuild(ctx, cmd, renderer.timer, builder, scene.triangles.address, scene.triangleCount);
 }
 
@@ -56,6 +72,7 @@ BvhView FrameSession::prepareTree(const FrameSettings& settings, uint32_t maxRay
     if (rebuild) {
         buildStats = buildAlone();
         built = true;
+        layoutValid = false; // a new tree: the treelets are cut again
     }
     BvhView view = viewOf(builder);
     if (settings.traversal == Traversal::Stack) return view;

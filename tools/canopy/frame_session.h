@@ -4,6 +4,7 @@
 #pragma once
 #include <functional>
 #include <memory>
+#include "engine/frame/animator.h"
 #include "engine/frame/bvh_builder.h"
 #include "engine/frame/treelet_tracer.h"
 #include "frame_options.h"
@@ -12,12 +13,15 @@ namespace canopy::cli {
 
 class FrameSession {
 public:
-    FrameSession(const FrameOptions& options, const Scene& scene);
+    /// `context` carries what a window needs (extensions, a present-capable queue); its device
+    /// and validation come from `options`.
+    FrameSession(const FrameOptions& options, const Scene& scene, ContextOptions context = {});
     ~FrameSession();
     FrameSession(const FrameSession&) = delete;
     FrameSession& operator=(const FrameSession&) = delete;
 
-    /// Records the LBVH build of the scene (the per-frame rebuild).
+    /// Records the LBVH build of the scene (the per-frame rebuild), after the animate pass of an
+    /// animated scene at `time`.
     void recordBuild(VkCommandBuffer cmd);
     /// One frame. The LBVH is built in the first frame (after `builder` changes) and in every
     /// frame of an animated scene (DESIGN.md: no animation, no rebuild); with the treelet
@@ -26,6 +30,8 @@ public:
     /// Traces rays (bench ray sets, closest hit) through the tree the settings ask for, built as
     /// render builds it; the rays are uploaded once per set. Returns the trace's pass times alone.
     FrameStats trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings);
+    /// New frame buffers of another size (the viewer's window was resized); the tree stays.
+    void resize(uint32_t width, uint32_t height);
     /// Forget the built tree (the caller replaced `builder`).
     void invalidateTree() {
         built = false;
@@ -38,6 +44,10 @@ public:
     BvhBuilder builder;
     FrameTargets targets;
     bool animated = false;
+    GpuAnimation animation;                   ///< the dynamic instances on the GPU (animated scenes)
+    const SceneAnimation* sceneAnimation = nullptr;
+    int animationIndex = -1;                  ///< which of the scene's animations plays (-1: rest pose)
+    double time = 0.0;                        ///< animation time of the next frame, seconds
     TreeletLayout treeletLayout;              ///< the last cut, with the treelet traversal
     std::unique_ptr<TreeletTracer> tracer;
 
