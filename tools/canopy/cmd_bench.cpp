@@ -205,8 +205,11 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     std::vector<std::string> order;
     std::vector<double> totalMs, wallMs;
     FrameStats last;
+    const double startTime = session.time;
     for (uint32_t i = 0; i < warmup + frames; ++i) {
         FrameStats stats;
+        // An animated scene moves on by 1/60 s a frame, as it would in the viewer.
+        if (session.animated) session.time = startTime + double(i) / 60.0;
         auto wallStart = std::chrono::steady_clock::now();
         if (buildOnly) {
             VkCommandBuffer cmd = beginCommands(ctx);
