@@ -46,7 +46,8 @@ int componentCount(int type) {
     case TINYGLTF_TYPE_VEC2: return 2;
     case TINYGLTF_TYPE_VEC3: return 3;
     case TINYGLTF_TYPE_VEC4: return 4;
-    default: return 0; // matrices: not read by the importer (yet)
+    case TINYGLTF_TYPE_MAT4: return 16; // FLOAT only (inverseBindMatrices): no column padding
+    default: return 0; // MAT2, MAT3: not read by the importer
     }
 }
 
@@ -323,6 +324,65 @@ std::vector<glm::vec4> readColors(const tinygltf::Model& model, int accessor, si
         const double* v = &c.values[n * i];
         out[i] = glm::vec4(float(v[0]), float(v[1]), float(v[2]), n == 4 ? float(v[3]) : 1.0f);
     }
+    return out;
+}
+
+std::vector<double> readScalars(const tinygltf::Model& model, int accessor, const std::string& file, const std::string& use) {
+    Components c = readComponents(model, accessor, file, use, {{TINYGLTF_COMPONENT_TYPE_FLOAT}, {TINYGLTF_TYPE_SCALAR}});
+    checkFinite(c, accessor, file, use);
+    return c.values;
+}
+
+std::vector<double> readAnimationValues(const tinygltf::Model& model, int accessor, const std::string& file,
+                                        const std::string& use, int components, bool normalizedIntegers) {
+    const int type = components == 1 ? TINYGLTF_TYPE_SCALAR : components == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4;
+    Spec spec{{TINYGLTF_COMPONENT_TYPE_FLOAT}, {type}, normalizedIntegers};
+    if (normalizedIntegers)
+        spec.componentTypes.insert(spec.componentTypes.end(),
+                                   {TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                    TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+    Components c = readComponents(model, accessor, file, use, spec);
+    checkFinite(c, accessor, file, use);
+    return c.values;
+}
+
+std::vector<glm::dmat4> readMatrices(const tinygltf::Model& model, int accessor, const std::string& file,
+                                     const std::string& use) {
+    Components c = readComponents(model, accessor, file, use, {{TINYGLTF_COMPONENT_TYPE_FLOAT}, {TINYGLTF_TYPE_MAT4}});
+    checkFinite(c, accessor, file, use);
+    std::vector<glm::dmat4> out(c.count());
+    for (size_t i = 0; i < out.size(); ++i)
+        for (int col = 0; col < 4; ++col)
+            for (int row = 0; row < 4; ++row) out[i][col][row] = c.values[16 * i + size_t(4 * col + row)];
+    return out;
+}
+
+std::vector<glm::uvec4> readJoints(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                   const std::string& file, const std::string& use) {
+    Components c = readComponents(model, accessor, file, use,
+                                  {{TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                                   {TINYGLTF_TYPE_VEC4}});
+    checkCount(c, vertexCount, accessor, file, use);
+    std::vector<glm::uvec4> out(c.count());
+    for (size_t i = 0; i < out.size(); ++i)
+        out[i] = glm::uvec4(uint32_t(c.values[4 * i]), uint32_t(c.values[4 * i + 1]), uint32_t(c.values[4 * i + 2]),
+                            uint32_t(c.values[4 * i + 3]));
+    return out;
+}
+
+std::vector<glm::vec4> readWeights(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                   const std::string& file, const std::string& use) {
+    Components c = readComponents(model, accessor, file, use,
+                                  {{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                                   {TINYGLTF_TYPE_VEC4},
+                                   true});
+    checkCount(c, vertexCount, accessor, file, use);
+    checkFinite(c, accessor, file, use);
+    std::vector<glm::vec4> out(c.count());
+    for (size_t i = 0; i < out.size(); ++i)
+        out[i] = glm::vec4(float(c.values[4 * i]), float(c.values[4 * i + 1]), float(c.values[4 * i + 2]),
+                           float(c.values[4 * i + 3]));
     return out;
 }
 

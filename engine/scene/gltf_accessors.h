@@ -37,4 +37,23 @@ std::vector<glm::vec2> readTexCoords(const tinygltf::Model& model, int accessor,
 std::vector<glm::vec4> readColors(const tinygltf::Model& model, int accessor, size_t vertexCount,
                                   const std::string& file, const std::string& use);
 
+/// Animation and skin data, sparse applied, every component finite.
+/// Sampler input (times): FLOAT SCALAR.
+std::vector<double> readScalars(const tinygltf::Model& model, int accessor, const std::string& file,
+                                const std::string& use);
+/// Sampler output: `components` per element (1: SCALAR, 3: VEC3, 4: VEC4) of FLOAT, or where
+/// `normalizedIntegers` (rotation, weights: glTF 2.0 3.11) also of normalized BYTE, UNSIGNED_BYTE,
+/// SHORT or UNSIGNED_SHORT, decoded to [-1, 1] / [0, 1].
+std::vector<double> readAnimationValues(const tinygltf::Model& model, int accessor, const std::string& file,
+                                        const std::string& use, int components, bool normalizedIntegers);
+/// inverseBindMatrices: MAT4 of FLOAT, column-major as stored.
+std::vector<glm::dmat4> readMatrices(const tinygltf::Model& model, int accessor, const std::string& file,
+                                     const std::string& use);
+/// JOINTS_n: VEC4 of UNSIGNED_BYTE / UNSIGNED_SHORT (not normalized), `vertexCount` elements.
+std::vector<glm::uvec4> readJoints(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                   const std::string& file, const std::string& use);
+/// WEIGHTS_n: VEC4 of FLOAT, or of normalized UNSIGNED_BYTE / UNSIGNED_SHORT, `vertexCount` elements.
+std::vector<glm::vec4> readWeights(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                   const std::string& file, const std::string& use);
+
 } // namespace canopy::gltf
