@@ -58,7 +58,10 @@ struct DynamicInstance {
     uint32_t firstVertex = 0, vertexCount = 0;
     uint32_t firstTriangle = 0, triangleCount = 0;
     uint32_t firstCorner = 0;       ///< into AnimatedGeometry::corners: 3 per triangle, local vertex indices,
-                                    ///< winding already as emitted (strips, fans, mirroring flips applied)
+                                    ///< winding already as emitted (strips, fans, mirroring flips applied;
+                                    ///< the flip is decided once, at rest: the determinant of the node's rest
+                                    ///< world matrix, or for a skinned instance of its skin's first joint
+                                    ///< matrix at rest. An animation that mirrors later does not re-flip.)
     uint32_t targetCount = 0;       ///< morph targets of this primitive
     uint32_t firstDelta = 0;        ///< into the delta arrays: target t, vertex v at firstDelta + t * vertexCount + v
     uint32_t jointSets = 0;         ///< 0, 1 or 2 (JOINTS_0/WEIGHTS_0, JOINTS_1/WEIGHTS_1)
@@ -66,8 +69,10 @@ struct DynamicInstance {
 
 /// Rest-space vertex data of every dynamic instance, concatenated (float, as the GPU reads it).
 struct AnimatedGeometry {
-    std::vector<glm::vec3> positions, normals;          ///< normals empty when no dynamic primitive has NORMAL
-    std::vector<glm::vec3> positionDeltas, normalDeltas; ///< morph targets (normalDeltas empty when none has normals)
+    std::vector<glm::vec3> positions, normals;          ///< normals empty when no dynamic primitive has NORMAL,
+                                                        ///< else zeros for the vertices of those without (face normals there)
+    std::vector<glm::vec3> positionDeltas, normalDeltas; ///< morph targets (zeros for a target without that attribute;
+                                                        ///< normalDeltas empty when no target has NORMAL, else as long as positionDeltas)
     std::vector<glm::uvec4> joints0, joints1;            ///< per vertex, empty unless some instance has the set
     std::vector<glm::vec4> weights0, weights1;           ///< (zeros for instances without the set)
     std::vector<uint32_t> corners;
@@ -101,6 +106,21 @@ AnimationPose evaluatePose(const SceneAnimation& anim, int animation, double tim
 /// The double-precision CPU reference of the animate pass: every dynamic instance's vertices in
 /// world space at `pose` (morph, then skin or node transform), concatenated as in the geometry.
 std::vector<glm::dvec3> animatedPositionsReference(const SceneAnimation& anim, const AnimationPose& pose);
+
+/// The double-precision CPU reference of the animate pass's shading normals, one per vertex as
+/// above: (rest normal + sum_t w_t * normal delta_t), then by the inverse transpose of the blended
+/// joint matrix (sum of w * joint matrix) or of the node's world matrix, normalised. Zero where the
+/// instance's primitive has no NORMAL (its rest normal is zero) or the normal degenerates: the
+/// triangle's face normal stands in there, as the importer does for static triangles.
+std::vector<glm::dvec3> animatedNormalsReference(const SceneAnimation& anim, const AnimationPose& pose);
+
+/// A node's local matrix: `matrix`, else T * R * S (the importer's rest transforms use the same code).
+glm::dmat4 nodeLocalMatrix(const AnimNode& node);
+glm::dmat4 nodeLocalMatrix(const glm::dvec3& translation, const glm::dquat& rotation, const glm::dvec3& scale);
+
+/// World matrices of `nodes` from their local matrices through AnimNode::parent, without
+/// recursion (any depth); throws canopy::Error on a parent cycle.
+std::vector<glm::dmat4> worldMatrices(const std::vector<AnimNode>& nodes, const std::vector<glm::dmat4>& local);
 
 /// Index of the animation named or numbered by `spec` ("" = the first, or -1 when there are none);
 /// throws canopy::Error "--animation SPEC: ..." listing the names when there is no such animation.
