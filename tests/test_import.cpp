@@ -140,7 +140,13 @@ TEST_F(Import, EverySharedSceneMatchesTheReadmeTable) {
         EXPECT_EQ(s.materials.back().baseColor, glm::vec4(1.0f)) << "default material must be last";
         // The README's box covers every primitive, our bounds only triangles: compare where all
         // primitives are triangles (the README lists other modes under "modes").
-        if (r.features.find("modes ") == std::string::npos) {
+        // The README's box is also the unmorphed one ("no skinning/morphing applied"), while our
+        // triangles rest at the mesh's morph weights (glTF 3.7.2.2): skip where those are not
+        // all zero (SimpleMorph; test_animation checks its triangle by hand).
+        bool morphedAtRest = false;
+        for (const auto& inst : s.animation.geometry.instances)
+            for (double w : s.animation.nodes[inst.node].weights) morphedAtRest |= inst.targetCount > 0 && w != 0.0;
+        if (r.features.find("modes ") == std::string::npos && !morphedAtRest) {
             glm::dvec3 extent = glm::dvec3(s.boundsMax - s.boundsMin);
             double tol = 0.01 * std::max({r.extent.x, r.extent.y, r.extent.z});
             EXPECT_NEAR(extent.x, r.extent.x, tol);

@@ -1,8 +1,19 @@
 // loadScene: glTF -> flattened world-space Scene (see scene.h for the order).
 // File handling and the JSON pre-check are in gltf_source.cpp, accessor reading in
 // gltf_accessors.cpp, materials and textures in gltf_materials.cpp, per-triangle attributes in
-// gltf_attributes.cpp; this file walks the node tree and builds triangles, lights and cameras.
+// gltf_attributes.cpp, nodes, skins and animations in gltf_animation.cpp; this file walks the node
+// tree and builds triangles, lights, cameras and the dynamic instances' rest-space geometry.
+//
+// Dynamic instances (animation.h): a (node, primitive) whose triangles can move, i.e. the node or
+// an ancestor is the target of a translation/rotation/scale channel, or the node has a skin, or
+// the primitive has morph targets and the node's weights are animated or not all zero. Their
+// triangles in Scene::triangles are the rest pose (evaluatePose(anim, -1, 0) through
+// animatedPositionsReference), so that a frame without the animate pass, and the static BVH
+// code, see the scene as it stands at rest. The mirroring flip of a skinned instance comes from
+// the determinant of its skin's first joint matrix at rest (the node's own transform does not
+// place a skinned mesh), of any other from the node's rest world matrix.
 #include <array>
+#include <cfloat>
 #include <cmath>
 #include <map>
 #include <new>
@@ -12,6 +23,7 @@
 #include <tiny_gltf.h>
 #include "engine/core/error.h"
 #include "gltf_accessors.h"
+#include "gltf_animation.h"
 #include "gltf_attributes.h"
 #include "gltf_materials.h"
 #include "gltf_source.h"
@@ -39,6 +51,9 @@ public:
         scene_.materials = gltf::readMaterials(m_, file_, materialTextures_);
         defaultMaterial_ = uint32_t(scene_.materials.size() - 1);
         traverse();
+        readAnimationData();
+        for (int node : order_) visitNode(node, rest_.world[size_t(node)]);
+        placeDynamicTriangles();
         std::vector<bool> used(scene_.materials.size(), false);
         for (const auto& t : scene_.triangles) used[t.material] = true;
         gltf::resolveTextures(m_, file_, problems_, materialTextures_, used, scene_);
@@ -49,6 +64,8 @@ public:
                 if (r.texture >= 0) setsRead[i] |= 1u << r.texCoord;
         }
         gltf::readAttributes(m_, file_, instances_, setsRead, scene_);
+        placeDynamicNormals();
+        finishGeometry();
         finish();
         computeFeatures(scene_);
     }
@@ -67,6 +84,15 @@ private:
     // Decoded accessors, shared by every primitive and node instance that reuses them.
     std::map<int, std::vector<glm::vec3>> positions_;
     std::map<std::pair<int, int>, std::vector<uint32_t>> indices_; // (indices, POSITION) accessors
+    // The rendered tree: nodes depth first (parents before children), and which nodes it holds.
+    std::vector<int> order_;
+    std::vector<bool> rendered_;
+    // Animation: the rest pose, nodes moved by a TRS channel (themselves or an ancestor), nodes
+    // whose morph weights a channel animates; per dynamic instance, its PrimitiveInstance.
+    AnimationPose rest_;
+    std::vector<char> moving_, weightsAnimated_;
+    std::vector<size_t> dynamicSource_;
+    bool anyNormals_ = false, anyNormalDeltas_ = false, anyJoints0_ = false, anyJoints1_ = false;
 
     std::string nodeName(int i) const { return named("node", size_t(i), m_.nodes[size_t(i)].name); }
     std::string meshName(int i) const { return named("mesh", size_t(i), m_.meshes[size_t(i)].name); }
@@ -99,14 +125,14 @@ private:
         struct Item {
             int node;
             int parent; // -1 for a scene root
-            glm::dmat4 parentWorld;
         };
         std::string owner;
         std::vector<int> roots = rootNodes(owner);
         meshUsed_.assign(m_.meshes.size(), false);
         std::vector<bool> visited(m_.nodes.size(), false);
         std::vector<Item> stack; // explicit stack: a deep node chain must not overflow the C++ one
-        for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, -1, glm::dmat4(1.0)});
+        for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, -1});
+        scene_.animation.nodes.assign(m_.nodes.size(), AnimNode{});
         while (!stack.empty()) {
             Item item = stack.back();
             stack.pop_back();
@@ -116,46 +142,34 @@ private:
             if (visited[size_t(item.node)])
                 fail(file_, nodeName(item.node) + " is reached twice (node cycle, or a node with two parents)");
             visited[size_t(item.node)] = true;
-            glm::dmat4 world = item.parentWorld * localMatrix(item.node);
-            visitNode(item.node, world);
+            AnimNode& node = scene_.animation.nodes[size_t(item.node)];
+            node = gltf::readNode(m_, item.node, file_);
+            node.parent = item.parent;
+            order_.push_back(item.node);
             const auto& children = m_.nodes[size_t(item.node)].children;
-            for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back({*it, item.node, world});
+            for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back({*it, item.node});
         }
+        rendered_ = std::move(visited);
     }
 
-    void checkFinite(int node, const char* what, const std::vector<double>& v, size_t expected) const {
-        if (v.size() != expected)
-            fail(file_, nodeName(node) + ": " + what + " has " + std::to_string(v.size()) + " values, expected " +
-                            std::to_string(expected));
-        for (double x : v)
-            if (!std::isfinite(x)) fail(file_, nodeName(node) + ": " + what + " is not finite");
-    }
-
-    glm::dmat4 localMatrix(int i) const {
-        const auto& n = m_.nodes[size_t(i)];
-        if (!n.matrix.empty()) {
-            checkFinite(i, "matrix", n.matrix, 16);
-            return glm::make_mat4(n.matrix.data()); // both column-major
+    // Everything but the rendered nodes' transforms (traverse): the other nodes, skins and
+    // animations; then the rest pose and which rendered nodes move.
+    void readAnimationData() {
+        SceneAnimation& anim = scene_.animation;
+        gltf::readOtherNodes(m_, file_, rendered_, anim.nodes);
+        anim.skins = gltf::readSkins(m_, file_);
+        anim.animations = gltf::readAnimations(m_, file_, anim.nodes, scene_.warnings);
+        rest_ = evaluatePose(anim, -1, 0.0);
+        std::vector<char> targeted(m_.nodes.size(), 0);
+        weightsAnimated_.assign(m_.nodes.size(), 0);
+        for (const Animation& a : anim.animations)
+            for (const AnimationChannel& c : a.channels)
+                (c.path == ChannelPath::Weights ? weightsAnimated_ : targeted)[c.node] = 1;
+        moving_.assign(m_.nodes.size(), 0);
+        for (int n : order_) { // parents first
+            int parent = anim.nodes[size_t(n)].parent;
+            moving_[size_t(n)] = targeted[size_t(n)] || (parent >= 0 && moving_[size_t(parent)]);
         }
-        glm::dmat4 t(1.0), s(1.0);
-        glm::dquat q(1.0, 0.0, 0.0, 0.0);
-        if (!n.translation.empty()) {
-            checkFinite(i, "translation", n.translation, 3);
-            t[3] = glm::dvec4(n.translation[0], n.translation[1], n.translation[2], 1.0);
-        }
-        if (!n.rotation.empty()) {
-            checkFinite(i, "rotation", n.rotation, 4);
-            q = glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]); // glTF: x y z w
-            double len = glm::length(q);
-            if (len < 1e-12) fail(file_, nodeName(i) + ": rotation is a zero quaternion");
-            q = q / len; // exporters round; the spec wants unit quaternions
-        }
-        if (!n.scale.empty()) {
-            checkFinite(i, "scale", n.scale, 3);
-            s = glm::dmat4(glm::dvec4(n.scale[0], 0, 0, 0), glm::dvec4(0, n.scale[1], 0, 0),
-                           glm::dvec4(0, 0, n.scale[2], 0), glm::dvec4(0, 0, 0, 1));
-        }
-        return t * glm::mat4_cast(q) * s;
     }
 
     void visitNode(int i, const glm::dmat4& world) {
@@ -164,6 +178,8 @@ private:
             if (n.mesh < 0 || size_t(n.mesh) >= m_.meshes.size())
                 fail(file_, nodeName(i) + ": mesh " + std::to_string(n.mesh) + " does not exist");
             meshUsed_[size_t(n.mesh)] = true;
+            if (n.skin != -1 && (n.skin < 0 || size_t(n.skin) >= m_.skins.size()))
+                fail(file_, nodeName(i) + ": skin " + std::to_string(n.skin) + " does not exist");
             emitMesh(n.mesh, i, world);
         }
         if (n.camera != -1) {
@@ -201,10 +217,32 @@ private:
         if (warnedPrimitives_.insert({mesh, prim}).second) scene_.warnings.push_back(file_ + ": " + text);
     }
 
+    // Whether the node's instance of `prim` can move (the file header's definition).
+    bool isDynamic(int nodeIndex, const tinygltf::Primitive& prim) const {
+        if (moving_[size_t(nodeIndex)] || m_.nodes[size_t(nodeIndex)].skin >= 0) return true;
+        return !prim.targets.empty() && morphed(nodeIndex);
+    }
+    bool morphed(int nodeIndex) const {
+        if (weightsAnimated_[size_t(nodeIndex)]) return true;
+        for (double w : scene_.animation.nodes[size_t(nodeIndex)].weights)
+            if (w != 0.0) return true;
+        return false;
+    }
+
+    // A mirroring transform turns counter-clockwise into clockwise: swap to stay front-facing.
+    // Skinned: the skin's first joint matrix at rest places the mesh, not the node (spec 3.7.3).
+    bool mirrors(int nodeIndex, const glm::dmat4& world) const {
+        int skin = m_.nodes[size_t(nodeIndex)].skin;
+        if (skin >= 0) {
+            double det = glm::determinant(glm::dmat3(rest_.jointMatrices[rest_.skinJointOffset[size_t(skin)]]));
+            if (det != 0.0 && std::isfinite(det)) return det < 0.0;
+        }
+        return glm::determinant(glm::dmat3(world)) < 0.0;
+    }
+
     void emitMesh(int meshIndex, int nodeIndex, const glm::dmat4& world) {
         const auto& mesh = m_.meshes[size_t(meshIndex)];
-        // A mirroring transform turns counter-clockwise into clockwise: swap to stay front-facing.
-        const bool flip = glm::determinant(glm::dmat3(world)) < 0.0;
+        const bool flip = mirrors(nodeIndex, world);
         for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
             const auto& prim = mesh.primitives[pi];
             const std::string where = meshName(meshIndex) + " primitive " + std::to_string(pi);
@@ -242,6 +280,17 @@ private:
             if (scene_.triangles.size() + tris > kMaxTriangles)
                 fail(file_, "more than 2^31 triangles (at " + nodeName(nodeIndex) + ", " + where + ")");
             if (tris == 0) continue;
+            auto corner = [&](size_t k) { return idx ? (*idx)[k] : uint32_t(k); };
+            if (isDynamic(nodeIndex, prim)) {
+                // Rest-space data now, world-space triangles in placeDynamicTriangles.
+                addDynamicInstance(nodeIndex, meshIndex, pi, local, tris, flip, corner);
+                instances_.push_back({meshIndex, pi, world, flip, idx, local.size(), scene_.triangles.size(), tris});
+                gpu::Triangle tri{};
+                tri.material = material;
+                tri.mesh = uint32_t(meshIndex);
+                scene_.triangles.insert(scene_.triangles.end(), tris, tri);
+                continue;
+            }
 
             std::vector<glm::vec3> wp(local.size());
             for (size_t v = 0; v < local.size(); ++v) {
@@ -251,7 +300,6 @@ private:
                     fail(file_, nodeName(nodeIndex) + ", " + where + ": world-space vertex " + std::to_string(v) +
                                     " is not finite (transform overflow)");
             }
-            auto corner = [&](size_t k) { return idx ? (*idx)[k] : uint32_t(k); };
             instances_.push_back({meshIndex, pi, world, flip, idx, local.size(), scene_.triangles.size(), tris});
             for (uint64_t t = 0; t < tris; ++t) {
                 const auto [a, b, c] = gltf::triangleCorners(prim.mode, t, flip);
@@ -264,6 +312,158 @@ private:
                 scene_.triangles.push_back(tri);
             }
         }
+    }
+
+    // Appends one dynamic instance's rest-space vertices, morph deltas, joints and weights and
+    // its corners (local vertex indices, in the emitted order).
+    template <class Corner>
+    void addDynamicInstance(int nodeIndex, int meshIndex, size_t pi, const std::vector<glm::vec3>& local, uint64_t tris,
+                            bool flip, Corner corner) {
+        AnimatedGeometry& g = scene_.animation.geometry;
+        const auto& prim = m_.meshes[size_t(meshIndex)].primitives[pi];
+        const std::string where = meshName(meshIndex) + " primitive " + std::to_string(pi);
+        const size_t vertices = local.size();
+        if (g.positions.size() + vertices > UINT32_MAX || g.corners.size() + 3 * tris > UINT32_MAX)
+            fail(file_, "more than 2^32 animated vertices or corners (at " + nodeName(nodeIndex) + ", " + where + ")");
+        DynamicInstance inst;
+        inst.node = uint32_t(nodeIndex);
+        inst.skin = m_.nodes[size_t(nodeIndex)].skin;
+        inst.firstVertex = uint32_t(g.positions.size());
+        inst.vertexCount = uint32_t(vertices);
+        inst.firstTriangle = uint32_t(scene_.triangles.size());
+        inst.triangleCount = uint32_t(tris);
+        inst.firstCorner = uint32_t(g.corners.size());
+        inst.firstDelta = uint32_t(g.positionDeltas.size());
+        auto accessorOf = [&](const std::map<std::string, int>& attributes, const char* name) {
+            auto it = attributes.find(name);
+            return it == attributes.end() ? -1 : it->second;
+        };
+        g.positions.insert(g.positions.end(), local.begin(), local.end());
+        if (int a = accessorOf(prim.attributes, "NORMAL"); a != -1) {
+            auto n = gltf::readNormals(m_, a, vertices, file_, "NORMAL of " + where);
+            g.normals.insert(g.normals.end(), n.begin(), n.end());
+            anyNormals_ = true;
+        } else {
+            g.normals.resize(g.positions.size(), glm::vec3(0.0f));
+        }
+        if (!prim.targets.empty() && morphed(nodeIndex)) {
+            inst.targetCount = uint32_t(prim.targets.size());
+            if (g.positionDeltas.size() + size_t(inst.targetCount) * vertices > UINT32_MAX)
+                fail(file_, "more than 2^32 morph target deltas (at " + nodeName(nodeIndex) + ", " + where + ")");
+            for (size_t t = 0; t < prim.targets.size(); ++t) {
+                const std::string target = " of " + where + " morph target " + std::to_string(t);
+                for (const char* name : {"POSITION", "NORMAL"}) {
+                    std::vector<glm::vec3>& out = name[0] == 'P' ? g.positionDeltas : g.normalDeltas;
+                    if (int a = accessorOf(prim.targets[t], name); a != -1) {
+                        auto d = gltf::readNormals(m_, a, vertices, file_, name + target);
+                        out.insert(out.end(), d.begin(), d.end());
+                        if (name[0] == 'N') anyNormalDeltas_ = true;
+                    } else {
+                        out.resize(out.size() + vertices, glm::vec3(0.0f));
+                    }
+                }
+            }
+        }
+        g.joints0.resize(g.positions.size(), glm::uvec4(0));
+        g.weights0.resize(g.positions.size(), glm::vec4(0.0f));
+        g.joints1.resize(g.positions.size(), glm::uvec4(0));
+        g.weights1.resize(g.positions.size(), glm::vec4(0.0f));
+        if (inst.skin >= 0) {
+            const Skin& skin = scene_.animation.skins[size_t(inst.skin)];
+            const std::string skinName = named("skin", size_t(inst.skin), m_.skins[size_t(inst.skin)].name);
+            for (uint32_t set = 0; set < 2; ++set) {
+                const std::string js = "JOINTS_" + std::to_string(set), ws = "WEIGHTS_" + std::to_string(set);
+                int ja = accessorOf(prim.attributes, js.c_str()), wa = accessorOf(prim.attributes, ws.c_str());
+                if (ja == -1 || wa == -1) {
+                    if (set == 0)
+                        fail(file_, nodeName(nodeIndex) + " has " + skinName + " but " + where + " has no " +
+                                        (ja == -1 ? js : ws));
+                    break;
+                }
+                auto joints = gltf::readJoints(m_, ja, vertices, file_, js + " of " + where);
+                auto weights = gltf::readWeights(m_, wa, vertices, file_, ws + " of " + where);
+                for (size_t v = 0; v < vertices; ++v)
+                    for (int c = 0; c < 4; ++c)
+                        if (joints[v][c] >= skin.joints.size())
+                            fail(file_, js + " of " + where + ": vertex " + std::to_string(v) + " names joint " +
+                                            std::to_string(joints[v][c]) + ", but " + skinName + " has " +
+                                            std::to_string(skin.joints.size()) + " joints");
+                std::copy(joints.begin(), joints.end(), (set ? g.joints1 : g.joints0).begin() + inst.firstVertex);
+                std::copy(weights.begin(), weights.end(), (set ? g.weights1 : g.weights0).begin() + inst.firstVertex);
+                inst.jointSets = set + 1;
+                (set ? anyJoints1_ : anyJoints0_) = true;
+            }
+            if (prim.attributes.count("JOINTS_2"))
+                warnOnce(meshIndex, pi, where + ": JOINTS_2 and above ignored (Canopy skins with up to 8 influences)");
+        }
+        for (uint64_t t = 0; t < tris; ++t) {
+            const auto [a, b, c] = gltf::triangleCorners(prim.mode, t, flip);
+            g.corners.insert(g.corners.end(), {corner(a), corner(b), corner(c)});
+        }
+        g.instances.push_back(inst);
+        dynamicSource_.push_back(instances_.size()); // the PrimitiveInstance pushed next
+    }
+
+    // The dynamic instances' triangles at rest: the animate pass's formula on the CPU.
+    void placeDynamicTriangles() {
+        const AnimatedGeometry& g = scene_.animation.geometry;
+        if (g.instances.empty()) return;
+        const std::vector<glm::dvec3> world = animatedPositionsReference(scene_.animation, rest_);
+        for (size_t i = 0; i < g.instances.size(); ++i) {
+            const DynamicInstance& inst = g.instances[i];
+            for (uint32_t v = 0; v < inst.vertexCount; ++v) {
+                glm::dvec3 p = world[inst.firstVertex + v];
+                if (!(glm::all(glm::lessThanEqual(glm::abs(p), glm::dvec3(FLT_MAX))))) { // NaN fails too
+                    const auto& src = instances_[dynamicSource_[i]];
+                    fail(file_, nodeName(int(inst.node)) + ", " + meshName(src.mesh) + " primitive " +
+                                    std::to_string(src.primitive) + ": world-space vertex " + std::to_string(v) +
+                                    " is not finite at rest (transform overflow)");
+                }
+            }
+            for (uint32_t t = 0; t < inst.triangleCount; ++t) {
+                gpu::Triangle& tri = scene_.triangles[inst.firstTriangle + t];
+                const uint32_t* c = &g.corners[inst.firstCorner + 3 * size_t(t)];
+                tri.v0 = glm::vec3(world[inst.firstVertex + c[0]]);
+                tri.v1 = glm::vec3(world[inst.firstVertex + c[1]]);
+                tri.v2 = glm::vec3(world[inst.firstVertex + c[2]]);
+            }
+        }
+    }
+
+    // Shading normals of the dynamic instances with NORMAL at rest, as the animate pass makes
+    // them (readAttributes gave the others their face normals from the placed triangles).
+    void placeDynamicNormals() {
+        const AnimatedGeometry& g = scene_.animation.geometry;
+        if (scene_.normals.empty() || !anyNormals_) return;
+        const std::vector<glm::dvec3> normals = animatedNormalsReference(scene_.animation, rest_);
+        for (size_t i = 0; i < g.instances.size(); ++i) {
+            const DynamicInstance& inst = g.instances[i];
+            const auto& src = instances_[dynamicSource_[i]];
+            if (!m_.meshes[size_t(src.mesh)].primitives[src.primitive].attributes.count("NORMAL")) continue;
+            for (uint32_t t = 0; t < inst.triangleCount; ++t) {
+                const gpu::Triangle& tri = scene_.triangles[inst.firstTriangle + t];
+                glm::dvec3 cross = glm::cross(glm::dvec3(tri.v1 - tri.v0), glm::dvec3(tri.v2 - tri.v0));
+                double len = glm::length(cross);
+                glm::vec3 face = len > 0.0 && std::isfinite(len) ? glm::vec3(cross / len) : glm::vec3(0.0f);
+                const uint32_t* c = &g.corners[inst.firstCorner + 3 * size_t(t)];
+                glm::vec3 n[3];
+                for (int k = 0; k < 3; ++k) {
+                    glm::dvec3 v = normals[inst.firstVertex + c[k]];
+                    n[k] = v == glm::dvec3(0.0) ? face : glm::vec3(v);
+                }
+                scene_.normals[inst.firstTriangle + t] = {n[0], n[1], n[2]};
+            }
+        }
+    }
+
+    // Drops the per-vertex arrays that no dynamic instance uses (animation.h: empty, not zeros).
+    void finishGeometry() {
+        AnimatedGeometry& g = scene_.animation.geometry;
+        auto drop = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
+        if (!anyNormals_) drop(g.normals);
+        if (!anyNormalDeltas_) drop(g.normalDeltas);
+        if (!anyJoints0_) drop(g.joints0), drop(g.weights0);
+        if (!anyJoints1_) drop(g.joints1), drop(g.weights1);
     }
 
     // World direction of the node's local axis, normalised; false when the transform kills it.
@@ -346,7 +546,7 @@ private:
         }
         for (bool used : meshUsed_) scene_.meshCount += used ? 1u : 0u;
         scene_.textureCount = uint32_t(m_.textures.size());
-        scene_.animated = !m_.animations.empty();
+        scene_.animated = scene_.animation.dynamic();
         if (!scene_.triangles.empty()) {
             glm::vec3 lo(INFINITY), hi(-INFINITY);
             for (const auto& t : scene_.triangles)

@@ -48,7 +48,7 @@ struct Scene {
     std::vector<SceneCamera> cameras;       // in node order (nodes that reference a camera)
     uint32_t meshCount = 0;                 // glTF meshes referenced by the scene's nodes
     uint32_t textureCount = 0;              // glTF textures (the file's; `textures` may hold fewer or more: one per image and colour space used)
-    bool animated = false;                  // the file has animations
+    bool animated = false;                  // animation.dynamic(): an animation and a dynamic instance (animate + rebuild per frame)
     SceneAnimation animation;               // nodes, skins, animations, dynamic instances (animation.h)
     std::vector<std::string> warnings;      // one line each, already naming the file
     glm::vec3 boundsMin{0.0f}, boundsMax{0.0f}; // of all triangle vertices (zero when empty)
