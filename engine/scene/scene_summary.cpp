@@ -1,4 +1,6 @@
 #include "scene_summary.h"
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -56,7 +58,56 @@ std::string joined(const std::vector<std::string>& names) {
     return out.empty() ? "none" : out;
 }
 
+std::string seconds(double t) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g s", t);
+    return buf;
+}
+
 } // namespace
+
+std::string animationSummary(const SceneAnimation& anim) {
+    std::string out = std::to_string(anim.animations.size());
+    for (size_t i = 0; i < anim.animations.size(); ++i) {
+        const Animation& a = anim.animations[i];
+        out += i ? ", " : " (";
+        out += std::to_string(i) + (a.name.empty() ? "" : " '" + a.name + "'") + " " + seconds(a.duration);
+        if (i + 1 == anim.animations.size()) out += ")";
+    }
+    return out;
+}
+
+std::string describePose(const Scene& s, int animation, double time) {
+    const AnimatedGeometry& g = s.animation.geometry;
+    const AnimationPose pose = evaluatePose(s.animation, animation, time);
+    const std::vector<glm::dvec3> posed = animatedPositionsReference(s.animation, pose);
+    std::vector<char> dynamic(s.triangles.size(), 0);
+    glm::dvec3 lo(INFINITY), hi(-INFINITY);
+    for (const auto& inst : g.instances) {
+        std::fill(dynamic.begin() + inst.firstTriangle, dynamic.begin() + inst.firstTriangle + inst.triangleCount, 1);
+        for (size_t c = 0; c < 3 * size_t(inst.triangleCount); ++c) {
+            glm::dvec3 p = posed[inst.firstVertex + g.corners[inst.firstCorner + c]];
+            lo = glm::min(lo, p), hi = glm::max(hi, p);
+        }
+    }
+    for (size_t t = 0; t < s.triangles.size(); ++t)
+        if (!dynamic[t])
+            for (const glm::vec3& v : {s.triangles[t].v0, s.triangles[t].v1, s.triangles[t].v2})
+                lo = glm::min(lo, glm::dvec3(v)), hi = glm::max(hi, glm::dvec3(v));
+    std::ostringstream o;
+    o << "pose: ";
+    if (animation < 0) {
+        o << "rest";
+    } else {
+        const Animation& a = s.animation.animations[size_t(animation)];
+        o << "animation " << animation << (a.name.empty() ? "" : " '" + a.name + "'") << " at " << seconds(time);
+    }
+    if (s.triangles.empty())
+        o << ": bounds empty\n";
+    else
+        o << ": bounds min " << vec(glm::vec3(lo)) << " max " << vec(glm::vec3(hi)) << "\n";
+    return o.str();
+}
 
 std::vector<std::string> featureNames(const SceneFeatures& f) {
     const std::pair<bool, const char*> all[] = {
@@ -82,6 +133,12 @@ std::string describeScene(const Scene& s) {
     o << "lights: " << lightSummary(s) << "\n";
     o << "cameras: " << cameraSummary(s) << "\n";
     o << "animated: " << (s.animated ? "yes" : "no") << "\n";
+    o << "animations: " << animationSummary(s.animation) << "\n";
+    const AnimatedGeometry& g = s.animation.geometry;
+    uint64_t dynamicTriangles = 0;
+    for (const auto& inst : g.instances) dynamicTriangles += inst.triangleCount;
+    o << "dynamic instances: " << g.instances.size() << " (" << grouped(g.positions.size()) << " vertices, "
+      << grouped(dynamicTriangles) << " triangles, " << s.animation.skins.size() << " skins)\n";
     if (s.triangles.empty())
         o << "bounds: empty\n";
     else

@@ -1,8 +1,10 @@
-// canopy info SCENE: what the scene holds (stdout), its warnings (stderr, one per line), or
+// canopy info SCENE [--animation N|NAME] [--time SECONDS]: what the scene holds (and with the
+// options, the bounds of that pose) (stdout), its warnings (stderr, one per line), or
 // what is wrong with it (a canopy::Error, printed by main).
 #include <cstdio>
 #include "args.h"
 #include "commands.h"
+#include "frame_options.h"
 #include "engine/core/error.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_summary.h"
@@ -10,13 +12,20 @@
 namespace canopy::cli {
 
 int runInfo(int argc, char** argv) {
-    Args args(argc, argv, 2, {}, {});
+    Args args(argc, argv, 2, {"time", "animation"}, {});
     const auto& pos = args.positional();
-    if (pos.empty()) throw Error("missing scene argument (usage: canopy info SCENE)");
-    if (pos.size() > 1) throw Error("unexpected argument '" + pos[1] + "' (usage: canopy info SCENE)");
+    const char* usage = " (usage: canopy info SCENE [--animation N|NAME] [--time SECONDS])";
+    if (pos.empty()) throw Error(std::string("missing scene argument") + usage);
+    if (pos.size() > 1) throw Error("unexpected argument '" + pos[1] + "'" + usage);
+    const double time = parseTime(args);
+    const std::string animation = args.getOr("animation", "");
+    if (args.has("animation") && animation.empty()) throw Error("option --animation: empty value (a number or a name)");
     Scene scene = loadScene(pos[0]);
     for (const auto& w : scene.warnings) std::fprintf(stderr, "%s\n", w.c_str());
-    std::fputs(describeScene(scene).c_str(), stdout);
+    // With --time or --animation, also the bounds of that pose (the CPU reference of the animate pass).
+    std::string pose;
+    if (args.has("time") || args.has("animation")) pose = describePose(scene, resolveAnimation(animation, scene), time);
+    std::fputs((describeScene(scene) + pose).c_str(), stdout);
     return 0;
 }
 

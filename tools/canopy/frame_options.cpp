@@ -1,18 +1,32 @@
 #include "frame_options.h"
 #include <climits>
 #include "engine/core/error.h"
+#include "engine/scene/scene_summary.h"
 
 namespace canopy::cli {
 
 std::set<std::string> frameValueOptions() {
     return {"device",    "width",         "height",      "camera", "eye",      "target", "up", "fov",
             "traversal", "treelet-depth", "treelet-min", "batch",  "ray-hash", "zorder",
-            "morton-bits", "leaf-bits", "max-leaf-size", "ambient", "depth", "min-weight"};
+            "morton-bits", "leaf-bits", "max-leaf-size", "ambient", "depth", "min-weight", "time", "animation"};
 }
 
 std::set<std::string> frameFlags() { return {"validate"}; }
 
 const char* traversalName(Traversal t) { return t == Traversal::Treelet ? "treelet" : "stack"; }
+
+double parseTime(const Args& a) {
+    double t = a.getDouble("time", 0.0);
+    if (t < 0.0) throw Error("option --time: " + *a.get("time") + " is negative (seconds from the animation's start)");
+    return t;
+}
+
+int resolveAnimation(const std::string& spec, const Scene& scene) {
+    if (!spec.empty() && !scene.animated)
+        throw Error("option --animation " + spec + ": " + scene.path + " is static: no animation moves its triangles (animations: " +
+                    animationSummary(scene.animation) + ")");
+    return findAnimation(scene.animation, spec);
+}
 
 static Traversal parseTraversal(const Args& a) {
     std::string name = a.getOr("traversal", traversalName(kDefaultTraversal));
@@ -44,6 +58,9 @@ FrameOptions parseFrameOptions(const Args& a) {
     FrameOptions o;
     o.device = a.getOr("device", "auto");
     o.validate = a.has("validate");
+    o.time = parseTime(a);
+    o.animation = a.getOr("animation", "");
+    if (a.has("animation") && o.animation.empty()) throw Error("option --animation: empty value (a number or a name)");
     o.width = uint32_t(a.getInt("width", 512, 1, 16384));
     o.height = uint32_t(a.getInt("height", 512, 1, 16384));
     if (a.has("camera")) o.camera = a.getInt("camera", 0, 0, 1 << 20);
@@ -111,6 +128,8 @@ nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
             {"depth", o.settings.depth},
             {"min_weight", o.settings.minWeight},
             {"ambient", o.settings.ambient},
+            {"time", o.time},
+            {"animation", o.animation},
             {"bvh_build", "gpu"}};
 }
 

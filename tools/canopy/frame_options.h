@@ -26,6 +26,8 @@ struct FrameOptions {
     std::optional<int> camera;                        ///< --camera N
     std::optional<glm::vec3> eye, target, up;
     std::optional<double> fov;
+    double time = 0.0;                                ///< --time SECONDS: the animation's time (finite, >= 0)
+    std::string animation;                            ///< --animation N|NAME as given ("": the first); resolveAnimation
     reference::LbvhOptions lbvh;                      ///< --morton-bits, --leaf-bits, --max-leaf-size
     FrameSettings settings;                           ///< what renderFrame takes: --traversal, --treelet-*,
                                                       ///< --batch, --ray-hash, --zorder, --ambient, --stats
@@ -38,6 +40,15 @@ std::set<std::string> frameFlags();
 FrameOptions parseFrameOptions(const Args& args);
 
 const char* traversalName(Traversal t);
+
+/// --time SECONDS: a finite number >= 0, 0 without the option.
+double parseTime(const Args& args);
+
+/// The animation a frame of `scene` plays (an index into scene.animation.animations): the first
+/// without --animation (-1 where the scene has none), else findAnimation's pick; an unknown one is
+/// an error naming the option and listing the scene's animations, and --animation on a scene whose
+/// triangles never move (Scene::animated false) is an error too.
+int resolveAnimation(const std::string& spec, const Scene& scene);
 
 /// The camera of a frame: --camera N, else --eye/--target (missing parts from the default),
 /// else the scene's first perspective camera, else the framing that shows the whole scene.
