@@ -242,18 +242,23 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
     vkGetPhysicalDeviceQueueFamilyProperties(ctx.physical, &qn, nullptr);
     std::vector<VkQueueFamilyProperties> families(qn);
     vkGetPhysicalDeviceQueueFamilyProperties(ctx.physical, &qn, families.data());
+    auto usable = [&](uint32_t i) {
+        return !options.queueFamilyFilter || options.queueFamilyFilter(ctx.instance, ctx.physical, i);
+    };
     bool found = false;
     for (uint32_t i = 0; i < qn && !found; ++i)
-        if ((families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) && (families[i].queueFlags & VK_QUEUE_GRAPHICS_BIT)) {
+        if ((families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) && (families[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) && usable(i)) {
             ctx.queueFamily = i;
             found = true;
         }
     for (uint32_t i = 0; i < qn && !found; ++i)
-        if (families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) {
+        if ((families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) && usable(i)) {
             ctx.queueFamily = i;
             found = true;
         }
-    if (!found) throw Error("device '" + ctx.deviceName + "' has no compute queue");
+    if (!found)
+        throw Error("device '" + ctx.deviceName + "' has no compute queue" +
+                    (options.queueFamilyFilter ? " that can present to the window" : ""));
     ctx.limits.timestampValidBits = families[ctx.queueFamily].timestampValidBits;
 
     // Features: device addresses and the scalar layout carry every buffer; fp64 is the fallback

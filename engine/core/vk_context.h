@@ -2,6 +2,7 @@
 // device, one compute queue, and the device limits every pass sizes itself by.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 #include <vulkan/vulkan.h>
@@ -30,7 +31,10 @@ struct ContextOptions {
     bool synchronizationValidation = false; ///< also on with CANOPY_VALIDATION=sync
     bool stagingOnly = false;       ///< never map device buffers (a GPU's path, testable on lavapipe)
     std::vector<std::string> instanceExtensions; ///< e.g. the window system's (viewer)
-    std::vector<std::string> deviceExtensions;
+    std::vector<std::string> deviceExtensions;   ///< e.g. VK_KHR_swapchain (viewer)
+    /// When set, only queue families it accepts are used (the viewer: families that can present to
+    /// its window surface, which it makes from the instance on the first call). Headless: unset.
+    std::function<bool(VkInstance, VkPhysicalDevice, uint32_t family)> queueFamilyFilter;
 };
 
 struct VulkanContext {
