@@ -1,8 +1,16 @@
-# The `canopy` command line: main.cpp only wires the subcommands together.
+# The `canopy` command line: a library of subcommands (canopy_cli) and a main that wires them
+# together. With the viewer, viewer/ makes the `canopy` executable instead (its main adds `view`),
+# so that nothing here includes GLFW or ImGui (DESIGN.md's layers).
 file(GLOB CANOPY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/canopy/*.cpp)
-add_executable(canopy ${CANOPY_CLI_SOURCES})
-target_link_libraries(canopy PRIVATE canopy_engine canopy_warnings)
-set_target_properties(canopy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+list(REMOVE_ITEM CANOPY_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/canopy/main.cpp)
+add_library(canopy_cli STATIC ${CANOPY_CLI_SOURCES})
+target_include_directories(canopy_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/canopy)
+target_link_libraries(canopy_cli PUBLIC canopy_engine PRIVATE canopy_warnings)
+if(NOT CANOPY_BUILD_VIEWER)
+  add_executable(canopy canopy/main.cpp)
+  target_link_libraries(canopy PRIVATE canopy_cli canopy_warnings)
+  set_target_properties(canopy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
 
 # Scene generators: each tools/make_*.cpp is one program.
 file(GLOB CANOPY_GENERATORS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/make_*.cpp)

@@ -1,0 +1,83 @@
+#include "overlay.h"
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
+#include "engine/core/error.h"
+
+namespace canopy::viewer {
+
+static void checkImGuiVk(VkResult r) {
+    if (r != VK_SUCCESS) vkCheck(r, "Dear ImGui (Vulkan backend)");
+}
+
+Overlay createOverlay(const VulkanContext& ctx, const Window& window, VkRenderPass renderPass, const Swapchain& swapchain) {
+    Overlay o;
+    try {
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 8};
+        VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+        info.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+        info.maxSets = 8;
+        info.poolSizeCount = 1;
+        info.pPoolSizes = &size;
+        vkCheck(vkCreateDescriptorPool(ctx.device, &info, nullptr, &o.pool), "vkCreateDescriptorPool (overlay)");
+
+        IMGUI_CHECKVERSION();
+        ImGui::CreateContext();
+        o.imgui = true;
+        ImGuiIO& io = ImGui::GetIO();
+        io.IniFilename = nullptr; // no imgui.ini in the working folder: every run starts the same
+        ImGui::StyleColorsDark();
+        ImGui::GetStyle().WindowRounding = 0.0f;
+        if (!ImGui_ImplGlfw_InitForVulkan(window.handle, true)) throw Error("Dear ImGui: the GLFW backend failed");
+        o.glfw = true;
+
+        ImGui_ImplVulkan_InitInfo vk{};
+        vk.Instance = ctx.instance;
+        vk.PhysicalDevice = ctx.physical;
+        vk.Device = ctx.device;
+        vk.QueueFamily = ctx.queueFamily;
+        vk.Queue = ctx.queue;
+        vk.DescriptorPool = o.pool;
+        vk.Subpass = 0;
+        vk.MinImageCount = std::max(swapchain.minImageCount, 2u);
+        vk.ImageCount = std::max<uint32_t>(uint32_t(swapchain.images.size()), vk.MinImageCount);
+        vk.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+        vk.CheckVkResultFn = checkImGuiVk;
+        if (!ImGui_ImplVulkan_Init(&vk, renderPass)) throw Error("Dear ImGui: the Vulkan backend failed");
+        o.vulkan = true;
+
+        VkCommandBuffer cmd = beginCommands(ctx);
+        ImGui_ImplVulkan_CreateFontsTexture(cmd);
+        submitAndWait(ctx, cmd);
+        ImGui_ImplVulkan_DestroyFontUploadObjects();
+    } catch (...) {
+        destroyOverlay(ctx, o);
+        throw;
+    }
+    return o;
+}
+
+void destroyOverlay(const VulkanContext& ctx, Overlay& o) {
+    if (ctx.device) vkDeviceWaitIdle(ctx.device);
+    if (o.vulkan) ImGui_ImplVulkan_Shutdown();
+    if (o.glfw) ImGui_ImplGlfw_Shutdown();
+    if (o.imgui) ImGui::DestroyContext();
+    if (o.pool) vkDestroyDescriptorPool(ctx.device, o.pool, nullptr);
+    o = Overlay{};
+}
+
+void overlaySwapchainChanged(const Swapchain& swapchain) {
+    if (swapchain.handle) ImGui_ImplVulkan_SetMinImageCount(std::max(swapchain.minImageCount, 2u));
+}
+
+void beginOverlayFrame() {
+    ImGui_ImplVulkan_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+}
+
+void endOverlayFrame() { ImGui::Render(); }
+
+void recordOverlay(VkCommandBuffer cmd) { ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd); }
+
+} // namespace canopy::viewer

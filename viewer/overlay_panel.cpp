@@ -1,0 +1,173 @@
+#include "overlay_panel.h"
+#include <algorithm>
+#include <cinttypes>
+#include <imgui.h>
+
+namespace canopy::viewer {
+
+static float maxOf(const std::vector<float>& v) {
+    float m = 0.0f;
+    for (float x : v) m = std::max(m, x);
+    return m;
+}
+
+static void plot(const char* id, const std::vector<float>& v, float height) {
+    if (v.empty()) return;
+    ImGui::PlotLines(id, v.data(), int(v.size()), 0, nullptr, 0.0f, maxOf(v) * 1.1f + 1e-3f, ImVec2(-1.0f, height));
+}
+
+static void frameSection(const ViewReadout& r, const StatsHistory& h) {
+    const FrameStats& s = r.stats;
+    double wall = h.meanWallMs();
+    ImGui::Text("frame %.1f ms  %.1f fps  (GPU %.2f ms)", wall, wall > 0.0 ? 1000.0 / wall : 0.0, s.gpuMs);
+    plot("##gpu", h.gpuMs(), 36.0f);
+    uint64_t total = s.primaryRays + s.shadowRays + s.reflectionRays + s.refractionRays;
+    ImGui::Text("%.2f Mrays/s  (%" PRIu64 " rays, %u shade iterations)", s.gpuMs > 0.0 ? double(total) / (s.gpuMs * 1e3) : 0.0,
+                total, s.shadeIterations);
+    ImGui::Text("primary %" PRIu64 "  shadow %" PRIu64, s.primaryRays, s.shadowRays);
+    ImGui::Text("reflection %" PRIu64 "  refraction %" PRIu64, s.reflectionRays, s.refractionRays);
+}
+
+static void passesSection(const StatsHistory& h) {
+    if (!ImGui::BeginTable("passes", 3, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) return;
+    ImGui::TableSetupColumn("pass", ImGuiTableColumnFlags_WidthFixed, 110.0f);
+    ImGui::TableSetupColumn("ms", ImGuiTableColumnFlags_WidthFixed, 56.0f);
+    ImGui::TableSetupColumn("history");
+    for (const auto& p : h.passes()) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(p.name.c_str());
+        ImGui::TableNextColumn();
+        ImGui::Text("%.3f", p.ms.empty() ? 0.0f : p.ms.back());
+        ImGui::TableNextColumn();
+        ImGui::PushID(p.name.c_str());
+        plot("##h", p.ms, 16.0f);
+        ImGui::PopID();
+    }
+    ImGui::EndTable();
+}
+
+static void traversalSection(ViewControls& c, const ViewReadout& r) {
+    ImGui::Checkbox("count (costs time)", &c.settings.stats);
+    const gpu::TraversalCounters& k = r.stats.counters;
+    uint64_t total = r.stats.primaryRays + r.stats.shadowRays + r.stats.reflectionRays + r.stats.refractionRays;
+    bool counted = (k.nodeVisits > 0 || k.leafVisits > 0) && total > 0;
+    if (!counted) {
+        ImGui::TextDisabled("warp occupancy: counters off");
+        return;
+    }
+    ImGui::Text("warp occupancy %.3f", k.leafSlots ? double(k.leafVisits) / double(k.leafSlots) : 0.0);
+    ImGui::Text("nodes/ray %.2f  leaves/ray %.2f", double(k.nodeVisits) / double(total), double(k.leafVisits) / double(total));
+    if (r.stats.treelets)
+        ImGui::Text("treelets/ray %.2f  queue rounds %u", double(k.treeletVisits) / double(total), r.stats.queueRounds);
+}
+
+static void bvhSection(const ViewReadout& r) {
+    if (!r.bvhKnown) {
+        ImGui::TextDisabled("BVH: not read yet");
+        return;
+    }
+    ImGui::Text("nodes %u  leaves %u  max leaf %u", r.bvh.nodes, r.bvh.leaves, r.bvh.maxLeafSize);
+    ImGui::Text("depth %u  SAH %.2f", r.bvh.depth, r.bvh.sahCost);
+    if (r.stats.treelets) ImGui::Text("treelets %u", r.stats.treelets);
+    else ImGui::TextDisabled("treelets: stack traversal");
+}
+
+static void tunablesSection(ViewControls& c) {
+    FrameSettings& s = c.settings;
+    int traversal = s.traversal == Traversal::Treelet ? 1 : 0;
+    if (ImGui::Combo("traversal", &traversal, "stack\0treelet\0")) s.traversal = traversal ? Traversal::Treelet : Traversal::Stack;
+    int depth = int(s.treelet.depth), minNodes = int(s.treelet.minNodes), batch = int(s.treelet.batch);
+    if (ImGui::SliderInt("treelet depth", &depth, 1, 8)) s.treelet.depth = uint32_t(depth);
+    if (ImGui::InputInt("treelet min", &minNodes)) s.treelet.minNodes = uint32_t(std::max(minNodes, 0));
+    if (ImGui::InputInt("batch (0: all)", &batch, 1024, 65536)) s.treelet.batch = uint32_t(std::max(batch, 0));
+    ImGui::Checkbox("ray hash", &s.treelet.rayHash);
+    ImGui::SameLine();
+    ImGui::Checkbox("z-order", &s.zorder);
+    int bounces = int(s.depth);
+    if (ImGui::SliderInt("depth", &bounces, 0, int(kMaxDepth))) s.depth = uint32_t(bounces);
+    ImGui::SliderFloat("ambient", &s.ambient, 0.0f, 1.0f, "%.3f");
+    if (ImGui::InputFloat("min weight", &s.minWeight, 0.0f, 0.0f, "%.1e")) s.minWeight = std::clamp(s.minWeight, 1e-8f, 1.0f);
+    if (ImGui::Button("defaults")) {
+        bool stats = s.stats;
+        s = FrameSettings{};
+        s.stats = stats;
+    }
+}
+
+static void animationSection(ViewControls& c, const ViewReadout& r) {
+    if (ImGui::Button(c.playing ? "pause" : "play")) c.playing = !c.playing;
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(120.0f);
+    ImGui::SliderFloat("speed##anim", &c.speed, 0.0f, 4.0f, "%.2fx");
+    float t = float(c.time);
+    float end = float(std::max(r.duration, 0.0));
+    if (ImGui::SliderFloat("time", &t, 0.0f, end > 0.0f ? end : 1.0f, "%.3f s")) c.time = std::max(0.0f, t);
+    if (!r.animated) ImGui::TextDisabled("static scene: every time looks the same");
+}
+
+static void cameraSection(ViewControls& c, const ViewReadout& r) {
+    ImGui::SliderFloat("speed", &c.cameraSpeed, 1e-4f, 1e4f, "%.3g u/s", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::Button("frame scene (F)")) c.frameScene = true;
+    ImGui::SameLine();
+    if (ImGui::Button("next camera (C)")) c.nextCamera = true;
+    ImGui::SameLine();
+    if (ImGui::Button("copy (P)")) c.copyCamera = true;
+    if (r.camera >= 0) ImGui::Text("glTF camera %d of %u", r.camera, r.sceneCameras);
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextDisabled("%s", r.cameraArgs.c_str());
+    ImGui::PopTextWrapPos();
+}
+
+static void outputSection(ViewControls& c, const ViewReadout& r) {
+    int scale = c.renderScale >= 1.0f ? 0 : c.renderScale >= 0.5f ? 1 : 2;
+    if (ImGui::Combo("render scale", &scale, "1\0001/2\0001/4\0")) c.renderScale = scale == 0 ? 1.0f : scale == 1 ? 0.5f : 0.25f;
+    if (ImGui::Button("screenshot (F12)")) c.screenshot = true;
+    ImGui::SameLine();
+    ImGui::Checkbox("with overlay", &c.screenshotOverlay);
+    ImGui::Checkbox("record", &c.recording);
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(80.0f);
+    if (ImGui::InputFloat("fps", &c.recordFps, 0.0f, 0.0f, "%.0f")) c.recordFps = std::clamp(c.recordFps, 1.0f, 1000.0f);
+    if (!r.recordPath.empty()) ImGui::Text("%s: %u frames", r.recordPath.c_str(), r.recordedFrames);
+}
+
+PanelRect drawOverlayPanel(ViewControls& c, const ViewReadout& r, const StatsHistory& h) {
+    const ImGuiIO& io = ImGui::GetIO();
+    float height = std::max(120.0f, io.DisplaySize.y - 20.0f);
+    ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(340.0f, std::min(height, 620.0f)), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.85f);
+    PanelRect rect;
+    if (ImGui::Begin("canopy", nullptr, ImGuiWindowFlags_NoFocusOnAppearing)) {
+        ImGui::TextUnformatted(r.scene.c_str());
+        ImGui::TextDisabled("%s", r.device.c_str());
+        ImGui::Text("%ux%u  %" PRIu64 " triangles", r.width, r.height, r.triangles);
+        if (!r.message.empty()) {
+            ImGui::PushTextWrapPos(0.0f);
+            ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "%s", r.message.c_str());
+            ImGui::PopTextWrapPos();
+        }
+        ImGui::Separator();
+        frameSection(r, h);
+        if (ImGui::CollapsingHeader("passes", ImGuiTreeNodeFlags_DefaultOpen)) passesSection(h);
+        if (ImGui::CollapsingHeader("traversal", ImGuiTreeNodeFlags_DefaultOpen)) traversalSection(c, r);
+        if (ImGui::CollapsingHeader("BVH", ImGuiTreeNodeFlags_DefaultOpen)) bvhSection(r);
+        if (ImGui::CollapsingHeader("tunables")) tunablesSection(c);
+        if (ImGui::CollapsingHeader("animation")) animationSection(c, r);
+        if (ImGui::CollapsingHeader("camera")) cameraSection(c, r);
+        if (ImGui::CollapsingHeader("output")) outputSection(c, r);
+        ImGui::Separator();
+        ImGui::TextDisabled("WASD QE fly, right mouse look, wheel speed, Shift run");
+        ImGui::TextDisabled("F frame  C camera  P copy  F12 shot  Space play  F1/Tab hide");
+    }
+    ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    ImGui::End();
+    rect.x = int(pos.x * io.DisplayFramebufferScale.x);
+    rect.y = int(pos.y * io.DisplayFramebufferScale.y);
+    rect.width = int(size.x * io.DisplayFramebufferScale.x);
+    rect.height = int(size.y * io.DisplayFramebufferScale.y);
+    return rect;
+}
+
+} // namespace canopy::viewer

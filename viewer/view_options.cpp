@@ -1,0 +1,55 @@
+#include "view_options.h"
+#include <cstdio>
+#include "engine/core/error.h"
+
+namespace canopy::viewer {
+
+static ViewOptions::Resize parseResize(const std::string& v) {
+    ViewOptions::Resize r;
+    char tail = 0;
+    if (std::sscanf(v.c_str(), "%u:%ux%u%c", &r.frame, &r.width, &r.height, &tail) != 3 || r.width == 0 ||
+        r.height == 0 || r.width > 16384 || r.height > 16384)
+        throw Error("option --resize-at: '" + v + "' is not FRAME:WIDTHxHEIGHT (e.g. 3:320x200)");
+    return r;
+}
+
+static ViewOptions::Fly parseFly(const std::string& v) {
+    ViewOptions::Fly f;
+    char tail = 0;
+    if (std::sscanf(v.c_str(), "%u:%f,%f,%f,%f,%f%c", &f.frame, &f.move.x, &f.move.y, &f.move.z, &f.yawDegrees,
+                    &f.pitchDegrees, &tail) != 6)
+        throw Error("option --fly-at: '" + v + "' is not FRAME:RIGHT,UP,FORWARD,YAW,PITCH");
+    return f;
+}
+
+ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultScene) {
+    auto valueOptions = cli::frameValueOptions();
+    valueOptions.insert({"frames", "screenshot", "overlay", "vsync", "render-scale", "record", "fps", "resize-at", "fly-at"});
+    cli::Args args(argc, argv, 2, valueOptions, cli::frameFlags());
+    ViewOptions o;
+    if (args.positional().size() > 1)
+        throw Error("view: unexpected argument '" + args.positional()[1] + "' (canopy view [SCENE] [options])");
+    o.scene = args.positional().empty() ? defaultScene : args.positional()[0];
+    if (o.scene.empty()) throw Error("view: no SCENE given and no assets/cornell_box.gltf found");
+    if (args.has("o")) throw Error("view: -o is not a view option (screenshots: --screenshot OUT.png, frames: --record DIR/)");
+    o.frame = cli::parseFrameOptions(args);
+    if (args.has("frames")) o.frames = uint32_t(args.getInt("frames", 1, 1, 1 << 30));
+    o.screenshot = args.get("screenshot");
+    if (o.screenshot && o.screenshot->empty()) throw Error("option --screenshot: empty path");
+    o.overlay = args.getOnOff("overlay", true);
+    o.vsync = args.getOnOff("vsync", true);
+    double scale = args.getDouble("render-scale", 1.0);
+    if (scale != 1.0 && scale != 0.5 && scale != 0.25)
+        throw Error("option --render-scale: " + *args.get("render-scale") + " is not 1, 0.5 or 0.25");
+    o.renderScale = float(scale);
+    o.record = args.get("record");
+    if (o.record && o.record->empty()) throw Error("option --record: empty path");
+    double fps = args.getDouble("fps", 30.0);
+    if (!(fps >= 1.0 && fps <= 1000.0)) throw Error("option --fps: " + *args.get("fps") + " is not in [1, 1000]");
+    o.recordFps = float(fps);
+    if (auto v = args.get("resize-at")) o.resizeAt = parseResize(*v);
+    if (auto v = args.get("fly-at")) o.flyAt = parseFly(*v);
+    return o;
+}
+
+} // namespace canopy::viewer

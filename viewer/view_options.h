@@ -1,0 +1,39 @@
+// `canopy view [SCENE] [options]`: the frame options of every rendering command plus the
+// viewer's own (window, overlay, scripted frames for tests).
+#pragma once
+#include <optional>
+#include <string>
+#include <glm/glm.hpp>
+#include "frame_options.h"
+
+namespace canopy::viewer {
+
+struct ViewOptions {
+    std::string scene;                     ///< a file or soup:N
+    cli::FrameOptions frame;               ///< --width/--height: the window's size
+    uint32_t frames = 0;                   ///< --frames N: quit after N frames (0: when closed)
+    std::optional<std::string> screenshot; ///< --screenshot OUT.png: the window at the last frame
+    bool overlay = true;                   ///< --overlay on|off
+    bool vsync = true;                     ///< --vsync on|off
+    float renderScale = 1.0f;              ///< --render-scale 1|0.5|0.25
+    std::optional<std::string> record;     ///< --record DIR/: record from the first frame
+    float recordFps = 30.0f;               ///< --fps F
+    /// --resize-at K:WxH (tests): the window is resized before frame K.
+    struct Resize {
+        uint32_t frame = 0, width = 0, height = 0;
+    };
+    std::optional<Resize> resizeAt;
+    /// --fly-at K:RIGHT,UP,FORWARD,YAW,PITCH (tests): before frame K the camera moves by that many
+    /// scene units and turns by that many degrees, as the keys and the mouse would.
+    struct Fly {
+        uint32_t frame = 0;
+        glm::vec3 move{0.0f};
+        float yawDegrees = 0.0f, pitchDegrees = 0.0f;
+    };
+    std::optional<Fly> flyAt;
+};
+
+/// Throws canopy::Error naming the option. `defaultScene` stands in when SCENE is absent.
+ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultScene);
+
+} // namespace canopy::viewer

@@ -1,0 +1,42 @@
+#include "view_state.h"
+#include <numeric>
+
+namespace canopy::viewer {
+
+static void append(std::vector<float>& v, float x) {
+    if (v.size() == StatsHistory::kLength) v.erase(v.begin());
+    v.push_back(x);
+}
+
+void StatsHistory::push(const FrameStats& stats, double wallMs) {
+    size_t before = gpu_.size();
+    append(gpu_, float(stats.gpuMs));
+    append(wall_, float(wallMs));
+    for (auto& s : passes_) {
+        double ms = 0.0;
+        for (auto& p : stats.passes)
+            if (p.name == s.name) ms = p.ms;
+        append(s.ms, float(ms)); // 0 where a pass did not run this frame
+    }
+    for (auto& p : stats.passes) {
+        bool known = false;
+        for (auto& s : passes_) known |= s.name == p.name;
+        if (known) continue;
+        Series s{p.name, std::vector<float>(before < kLength ? before : kLength - 1, 0.0f)};
+        s.ms.push_back(float(p.ms));
+        passes_.push_back(std::move(s));
+    }
+}
+
+double StatsHistory::meanWallMs() const {
+    return wall_.empty() ? 0.0 : std::accumulate(wall_.begin(), wall_.end(), 0.0) / double(wall_.size());
+}
+
+bool sameSettings(const FrameSettings& a, const FrameSettings& b) {
+    return a.ambient == b.ambient && a.depth == b.depth && a.minWeight == b.minWeight && a.traversal == b.traversal &&
+           a.treelet.depth == b.treelet.depth && a.treelet.minNodes == b.treelet.minNodes &&
+           a.treelet.batch == b.treelet.batch && a.treelet.rayHash == b.treelet.rayHash && a.zorder == b.zorder &&
+           a.stats == b.stats;
+}
+
+} // namespace canopy::viewer
