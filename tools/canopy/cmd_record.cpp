@@ -1,0 +1,63 @@
+// canopy record SCENE --frames N [--fps F] -o DIR/|OUT.mp4 [options]: frames at fixed steps of
+// animation time (frame k at k / fps), deterministic, as `canopy render` would draw each.
+#include <chrono>
+#include <cstdio>
+#include "render_args.h"
+#include "commands.h"
+#include "engine/core/error.h"
+#include "engine/frame/frame.h"
+#include "engine/scene/generated_scene.h"
+#include "frame_options.h"
+#include "frame_session.h"
+#include "frame_sink.h"
+#include "progress_bar.h"
+
+namespace canopy::cli {
+
+int runRecord(int argc, char** argv) {
+    auto valueOptions = frameValueOptions();
+    valueOptions.insert({"frames", "fps"});
+    Args args(argc, argv, 2, valueOptions, frameFlags());
+    if (args.positional().size() != 1)
+        throw Error("record: expected one SCENE (canopy record SCENE --frames N [--fps F] -o DIR/|OUT.mp4)");
+    auto out = args.get("o");
+    if (!out) throw Error("record: missing -o DIR/ or -o OUT.mp4");
+    if (!args.has("frames")) throw Error("record: missing --frames N");
+    uint32_t frames = uint32_t(args.getInt("frames", 1, 1, 1000000));
+    double fps = args.getDouble("fps", 30.0);
+    if (!(fps > 0.0 && fps <= 1000.0)) throw Error("option --fps: " + *args.get("fps") + " is not in (0, 1000]");
+    FrameOptions options = parseFrameOptions(args);
+
+    Scene scene = loadAnyScene(args.positional()[0]);
+    for (auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    CameraPose pose = resolveCamera(options, scene);
+    gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);
+    FrameSink sink = openFrameSink(*out, options.width, options.height, fps); // before the GPU work: fail early
+
+    auto start = std::chrono::steady_clock::now();
+    try {
+        FrameSession session(options, scene);
+        ProgressBar progress(frames, "record");
+        for (uint32_t k = 0; k < frames; ++k) {
+            // Animation time of frame k. The frame takes it once the animate pass lands; a static
+            // scene is the same at every time.
+            double time = double(k) / fps;
+            (void)time;
+            session.render(camera, options.settings);
+            writeFrame(sink, readFrameImage(session.ctx, session.targets));
+            progress.update(k + 1);
+        }
+        progress.finish();
+        closeFrameSink(sink);
+    } catch (...) {
+        abandonFrameSink(sink);
+        throw;
+    }
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("%s: %u frames of %ux%u at %g fps (t = 0 to %g s), %s %s, in %.1f s\n", sink.path.c_str(), frames,
+                options.width, options.height, fps, double(frames - 1) / fps, args.positional()[0].c_str(),
+                cameraArguments(pose).c_str(), seconds);
+    return 0;
+}
+
+} // namespace canopy::cli
