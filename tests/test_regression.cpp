@@ -98,7 +98,15 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"water_bottle", "WaterBottle", "--width 96 --height 160"},
                       Case{"transmission", "TransmissionTest", "--width 192 --height 144"},
                       Case{"transmission_rough", "TransmissionRoughnessTest", "--width 192 --height 144"},
-                      Case{"metal_rough_spheres", "MetalRoughSpheresNoTextures", "--width 160 --height 160"}),
+                      Case{"metal_rough_spheres", "MetalRoughSpheresNoTextures", "--width 160 --height 160"},
+                      // Animation (the animate pass, then the rebuild): a skinned walk at three times,
+                      // a morphed cube, a TRS-animated box.
+                      Case{"cesium_man_t0", "CesiumMan", "--width 128 --height 128 --time 0"},
+                      Case{"cesium_man_t0_5", "CesiumMan", "--width 128 --height 128 --time 0.5"},
+                      Case{"cesium_man_t1_2", "CesiumMan", "--width 128 --height 128 --time 1.2"},
+                      Case{"cesium_man_t1_2_treelets", "CesiumMan", "--width 128 --height 128 --time 1.2 --traversal treelet"},
+                      Case{"morph_cube_t1", "AnimatedMorphCube", "--width 128 --height 128 --time 1"},
+                      Case{"box_animated_t2", "BoxAnimated", "--width 128 --height 128 --time 2"}),
     [](const auto& param) { return std::string(param.param.name); });
 
 // The Cornell box moved far from the origin (every root node under one translated parent, the

@@ -17,7 +17,8 @@ FrameSession::FrameSession(const FrameOptions& options, const Scene& s, ContextO
         if (animated) {
             animation = createGpuAnimation(ctx, s);
             sceneAnimation = &s.animation;
-            animationIndex = s.animation.animations.empty() ? -1 : 0;
+            animationIndex = resolveAnimation(options.animation, s);
+            time = options.time;
         }
     } catch (...) {
         release(); // the destroy functions take the parts never made as empty
