@@ -4,6 +4,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 set(CANOPY_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared)
 file(GLOB CANOPY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(NOT CANOPY_BUILD_VIEWER)
+  list(FILTER CANOPY_TEST_SOURCES EXCLUDE REGEX "/test_viewer\\.cpp$") # the viewer's own test needs it built
+endif()
 file(GLOB CANOPY_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(canopy_test_support STATIC ${CANOPY_TEST_SUPPORT})
 target_link_libraries(canopy_test_support PUBLIC canopy_engine GTest::gtest canopy_warnings)
@@ -22,6 +25,11 @@ foreach(src ${CANOPY_TEST_SOURCES})
     DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "CANOPY_VALIDATION=1" TIMEOUT 600)
 endforeach()
+
+# test_viewer drives the viewer's window-free parts (fly camera, stats history) directly too.
+if(TARGET test_viewer)
+  target_link_libraries(test_viewer PRIVATE canopy_viewer)
+endif()
 
 # The GPU's memory path (device-local buffers, staging copies) exercised on lavapipe too.
 foreach(name test_frame test_bvh_build_gpu)

@@ -96,6 +96,14 @@ static void tunablesSection(ViewControls& c) {
 }
 
 static void animationSection(ViewControls& c, const ViewReadout& r) {
+    if (r.animations.size() > 1) {
+        const char* current = r.animations[size_t(std::clamp(c.animation, 0, int(r.animations.size()) - 1))].c_str();
+        if (ImGui::BeginCombo("animation", current)) {
+            for (size_t i = 0; i < r.animations.size(); ++i)
+                if (ImGui::Selectable(r.animations[i].c_str(), int(i) == c.animation)) c.animation = int(i);
+            ImGui::EndCombo();
+        }
+    }
     if (ImGui::Button(c.playing ? "pause" : "play")) c.playing = !c.playing;
     ImGui::SameLine();
     ImGui::SetNextItemWidth(120.0f);

@@ -24,7 +24,7 @@ static ViewOptions::Fly parseFly(const std::string& v) {
 
 ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultScene) {
     auto valueOptions = cli::frameValueOptions();
-    valueOptions.insert({"frames", "screenshot", "overlay", "vsync", "render-scale", "record", "fps", "resize-at", "fly-at"});
+    valueOptions.insert({"frames", "screenshot", "overlay", "play", "vsync", "render-scale", "record", "fps", "resize-at", "fly-at"});
     cli::Args args(argc, argv, 2, valueOptions, cli::frameFlags());
     ViewOptions o;
     if (args.positional().size() > 1)
@@ -37,6 +37,7 @@ ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultSc
     o.screenshot = args.get("screenshot");
     if (o.screenshot && o.screenshot->empty()) throw Error("option --screenshot: empty path");
     o.overlay = args.getOnOff("overlay", true);
+    o.play = args.getOnOff("play", true);
     o.vsync = args.getOnOff("vsync", true);
     double scale = args.getDouble("render-scale", 1.0);
     if (scale != 1.0 && scale != 0.5 && scale != 0.25)

@@ -14,6 +14,7 @@ struct ViewOptions {
     uint32_t frames = 0;                   ///< --frames N: quit after N frames (0: when closed)
     std::optional<std::string> screenshot; ///< --screenshot OUT.png: the window at the last frame
     bool overlay = true;                   ///< --overlay on|off
+    bool play = true;                      ///< --play on|off: the animation runs from --time
     bool vsync = true;                     ///< --vsync on|off
     float renderScale = 1.0f;              ///< --render-scale 1|0.5|0.25
     std::optional<std::string> record;     ///< --record DIR/: record from the first frame

@@ -16,6 +16,7 @@ struct ViewControls {
     bool playing = true;            ///< animation (Space)
     float speed = 1.0f;             ///< animation time per second
     double time = 0.0;              ///< animation time, seconds
+    int animation = 0;              ///< which of the scene's animations plays
     float cameraSpeed = 1.0f;       ///< scene units per second (the wheel)
     float renderScale = 1.0f;       ///< render size / window size
     bool screenshotOverlay = false; ///< screenshots of the window (overlay included) instead of the frame
@@ -31,7 +32,8 @@ struct ViewReadout {
     uint32_t windowWidth = 0, windowHeight = 0;
     uint64_t triangles = 0;
     bool animated = false;
-    double duration = 0.0;            ///< longest animation, seconds (0: static)
+    double duration = 0.0;            ///< the playing animation's, seconds (0: static)
+    std::vector<std::string> animations; ///< the scene's, by index
     FrameStats stats;
     bool bvhKnown = false;
     reference::BvhStats bvh;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -51,10 +52,13 @@ std::string screenshotName(const std::string& scene, double time) {
     return name;
 }
 
-double longestAnimation(const Scene& scene) {
-    double d = 0.0;
-    for (const Animation& a : scene.animation.animations) d = std::max(d, a.duration);
-    return d;
+std::vector<std::string> animationNames(const Scene& scene) {
+    std::vector<std::string> names;
+    for (size_t i = 0; i < scene.animation.animations.size(); ++i) {
+        const std::string& n = scene.animation.animations[i].name;
+        names.push_back(std::to_string(i) + (n.empty() ? "" : ": " + n));
+    }
+    return names;
 }
 
 std::vector<int> perspectiveCameras(const Scene& scene) {
@@ -130,6 +134,7 @@ Viewer::Viewer(const ViewOptions& options) : options_(options) {
     fly_ = flyFromPose(pose_, defaultFlySpeed(scene_));
     controls_.settings = options.frame.settings;
     controls_.overlay = options.overlay;
+    controls_.playing = options.play;
     controls_.renderScale = options.renderScale;
     controls_.cameraSpeed = fly_.speed;
     controls_.recordFps = options.recordFps;
@@ -138,7 +143,8 @@ Viewer::Viewer(const ViewOptions& options) : options_(options) {
     readout_.scene = options.scene;
     readout_.triangles = scene_.triangles.size();
     readout_.animated = scene_.animated;
-    readout_.duration = longestAnimation(scene_);
+    readout_.animations = animationNames(scene_);
+    controls_.time = options.frame.time;
     readout_.sceneCameras = uint32_t(scene_.cameras.size());
     createWindow(window_, options.frame.width, options.frame.height, "canopy: " + fs::path(options.scene).filename().string());
     try {
@@ -177,6 +183,7 @@ void Viewer::startGpu() {
     session_ = std::make_unique<cli::FrameSession>(frame, scene_, context);
     const VulkanContext& ctx = session_->ctx;
     readout_.device = ctx.deviceName;
+    controls_.animation = std::max(session_->animationIndex, 0);
     presenter_ = createPresenter(ctx, surface_, {width, height}, options_.vsync);
     overlay_ = createOverlay(ctx, window_, presenter_.renderPass, presenter_.swapchain);
 }
@@ -208,7 +215,9 @@ void Viewer::setPose(const CameraPose& pose, int cameraSlot) {
 std::string Viewer::renderCommand(const std::string& out) const {
     std::string tunables = cli::tunableArguments(controls_.settings, options_.frame);
     char time[64] = "";
-    if (scene_.animated) std::snprintf(time, sizeof time, " --time %.9g", controls_.time);
+    if (session_->animated) std::snprintf(time, sizeof time, " --time %.17g", controls_.time);
+    if (session_->animated && session_->animationIndex > 0)
+        std::snprintf(time + std::strlen(time), sizeof time - std::strlen(time), " --animation %d", session_->animationIndex);
     return "canopy render " + options_.scene + " -o " + out + " --width " + std::to_string(session_->targets.width) +
            " --height " + std::to_string(session_->targets.height) + " " + cli::cameraArguments(pose_) +
            (tunables.empty() ? "" : " " + tunables) + time;
@@ -295,8 +304,7 @@ void Viewer::applyTestHooks() {
 // an error with those is the viewer's end.
 FrameStats Viewer::renderFrameNow() {
     gpu::CameraGpu camera = cameraToGpu(pose_, session_->targets.width, session_->targets.height);
-    // Animation time (controls_.time) reaches the frame once the animate pass takes it; a static
-    // scene is the same at every time.
+    session_->time = controls_.time; // a static scene is the same at every time
     try {
         FrameStats stats = session_->render(camera, controls_.settings);
         lastGood_ = controls_.settings;
@@ -391,6 +399,14 @@ int Viewer::run() {
         }
         controls_.frameScene = controls_.nextCamera = false;
 
+        if (session_->animated && controls_.animation != session_->animationIndex &&
+            size_t(controls_.animation) < scene_.animation.animations.size()) {
+            session_->animationIndex = controls_.animation;
+            controls_.time = 0.0;
+        }
+        readout_.duration = session_->animated && session_->animationIndex >= 0
+                                ? scene_.animation.animations[size_t(session_->animationIndex)].duration
+                                : 0.0;
         // Animation time: real time while playing, exact steps of 1/fps while recording.
         if (controls_.playing && frame_ > 0) {
             double step = controls_.recording ? 1.0 / controls_.recordFps : double(dt);

@@ -1,5 +1,6 @@
 // canopy record SCENE --frames N [--fps F] -o DIR/|OUT.mp4 [options]: frames at fixed steps of
-// animation time (frame k at k / fps), deterministic, as `canopy render` would draw each.
+// animation time (frame k at k / fps, after --time T where given), deterministic: frame k is what
+// `canopy render --time k/fps` draws.
 #include <chrono>
 #include <cstdio>
 #include "render_args.h"
@@ -39,10 +40,9 @@ int runRecord(int argc, char** argv) {
         FrameSession session(options, scene);
         ProgressBar progress(frames, "record");
         for (uint32_t k = 0; k < frames; ++k) {
-            // Animation time of frame k. The frame takes it once the animate pass lands; a static
-            // scene is the same at every time.
-            double time = double(k) / fps;
-            (void)time;
+            // Frame k at animation time k / fps (after --time T where given: T + k / fps); a
+            // static scene is the same at every time.
+            session.time = options.time + double(k) / fps;
             session.render(camera, options.settings);
             writeFrame(sink, readFrameImage(session.ctx, session.targets));
             progress.update(k + 1);
@@ -54,9 +54,9 @@ int runRecord(int argc, char** argv) {
         throw;
     }
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("%s: %u frames of %ux%u at %g fps (t = 0 to %g s), %s %s, in %.1f s\n", sink.path.c_str(), frames,
-                options.width, options.height, fps, double(frames - 1) / fps, args.positional()[0].c_str(),
-                cameraArguments(pose).c_str(), seconds);
+    std::printf("%s: %u frames of %ux%u at %g fps (t = %g to %g s), %s %s, in %.1f s\n", sink.path.c_str(), frames,
+                options.width, options.height, fps, options.time, options.time + double(frames - 1) / fps,
+                args.positional()[0].c_str(), cameraArguments(pose).c_str(), seconds);
     return 0;
 }
 

@@ -27,7 +27,7 @@ void ProgressBar::update(uint32_t done) {
     double eta = done > 0 ? elapsed * double(total_ - done) / done : NAN;
     double fraction = total_ ? double(done) / total_ : 1.0;
     if (!terminal_) {
-        std::fprintf(stderr, "%s: %u/%u (%.0f%%), %.2f per s, ETA %s\n", label_.c_str(), done, total_, fraction * 100.0,
+        std::fprintf(stderr, "%s: %u/%u (%.0f%%), %.2f/s, ETA %s\n", label_.c_str(), done, total_, fraction * 100.0,
                      rate, formatSeconds(eta).c_str());
         return;
     }

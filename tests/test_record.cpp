@@ -1,0 +1,167 @@
+// canopy record: N frames written, frame k the render at time k/fps with the same camera (a static
+// scene and an animated one), the raw frames piped to ffmpeg (a stand-in script here), a clear
+// error without ffmpeg, progress lines on a non-terminal, one-line errors for bad options.
+#include <gtest/gtest.h>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/stat.h>
+#include "engine/image/image.h"
+#include "support/test_support.h"
+
+using namespace canopy;
+using namespace canopy::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The regression tolerance of tests/test_regression.cpp.
+const double kMaxRmse = 1.0 / 255.0;
+const double kMaxFractionOver = 0.001;
+const double kPixelThreshold = 8.0 / 255.0;
+
+int lineCount(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n + (!s.empty() && s.back() != '\n');
+}
+
+std::string cornell() { return sourcePath("assets/cornell_box.gltf"); }
+
+std::string frameName(int k) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "frame_%05d.png", k);
+    return buf;
+}
+
+std::string timeOf(int k, double fps) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", double(k) / fps);
+    return buf;
+}
+
+void expectSameImage(const Image8& a, const Image8& b, const std::string& what) {
+    ASSERT_EQ(a.width, b.width) << what;
+    ASSERT_EQ(a.height, b.height) << what;
+    ImageMetrics m = compareImages(a, b, kPixelThreshold);
+    EXPECT_LE(m.rmse, kMaxRmse) << what;
+    EXPECT_LE(m.fractionOver, kMaxFractionOver) << what;
+}
+
+/// Records `frames` frames of `scene` at `fps` with `camera`; checks that exactly those files
+/// exist and that frame k is `canopy render --time k/fps` for each k in `check`.
+std::vector<Image8> recordAndCheck(const std::string& dir, const std::string& scene, const std::string& camera, int frames,
+                                   double fps, std::vector<int> check) {
+    std::string options = " --width 64 --height 48 " + camera;
+    char fpsText[32];
+    std::snprintf(fpsText, sizeof fpsText, "%g", fps);
+    CommandResult r = runCanopy("record " + scene + " --frames " + std::to_string(frames) + " --fps " + fpsText + " -o " + dir +
+                                "/frames/" + options, 120);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    std::vector<Image8> images;
+    for (int k = 0; k < frames; ++k) {
+        EXPECT_TRUE(fs::exists(dir + "/frames/" + frameName(k))) << frameName(k);
+        images.push_back(readPng(dir + "/frames/" + frameName(k)));
+    }
+    EXPECT_FALSE(fs::exists(dir + "/frames/" + frameName(frames)));
+    for (int k : check) {
+        std::string out = dir + "/render" + std::to_string(k) + ".png";
+        CommandResult rr = runCanopy("render " + scene + options + " --time " + timeOf(k, fps) + " -o " + out, 120);
+        EXPECT_EQ(rr.exitCode, 0) << rr.err;
+        expectSameImage(images[size_t(k)], readPng(out), "frame " + std::to_string(k) + " vs render --time " + timeOf(k, fps));
+    }
+    return images;
+}
+
+} // namespace
+
+TEST(Record, StaticSceneFramesAreTheRender) {
+    std::string dir = tempDir("record-static");
+    auto images = recordAndCheck(dir, cornell(), "--eye 278,273,-700 --target 278,273,0 --fov 40", 3, 10.0, {0, 2});
+    ASSERT_EQ(images.size(), 3u);
+    EXPECT_EQ(images[0].rgba, images[1].rgba) << "a static scene is the same at every time";
+}
+
+TEST(Record, AnimatedSceneFrameKIsTheRenderAtKOverFps) {
+    std::string dir = tempDir("record-animated");
+    // BoxAnimated: node rotation and translation over 3.7 s; 4 fps: t = 0, 0.25, 0.5.
+    auto images = recordAndCheck(dir, scenePath("BoxAnimated"), "", 3, 4.0, {0, 1, 2});
+    ASSERT_EQ(images.size(), 3u);
+    ImageMetrics moved = compareImages(images[0], images[2], kPixelThreshold);
+    EXPECT_GT(moved.fractionOver, 0.01) << "the animation did not move between t = 0 and t = 0.5";
+}
+
+TEST(Record, VideoFramesArePipedRawToFfmpeg) {
+    std::string dir = tempDir("record-pipe");
+    // A stand-in for ffmpeg: its arguments to one file, the frames on stdin to its last argument.
+    std::string fake = dir + "/ffmpeg";
+    {
+        std::ofstream f(fake);
+        f << "#!/bin/sh\necho \"$@\" > \"" << dir << "/args.txt\"\nfor last; do :; done\ncat > \"$last\"\n";
+    }
+    chmod(fake.c_str(), 0755);
+    setenv("CANOPY_FFMPEG", fake.c_str(), 1);
+    CommandResult r = runCanopy("record " + cornell() + " --frames 2 --fps 24 -o " + dir + "/out.mp4 --width 32 --height 24", 120);
+    unsetenv("CANOPY_FFMPEG");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream args(dir + "/args.txt");
+    std::string argLine((std::istreambuf_iterator<char>(args)), std::istreambuf_iterator<char>());
+    EXPECT_NE(argLine.find("-f rawvideo -pix_fmt rgba -s 32x24 -r 24 -i -"), std::string::npos) << argLine;
+    EXPECT_NE(argLine.find(dir + "/out.mp4"), std::string::npos) << argLine;
+    std::ifstream raw(dir + "/out.mp4", std::ios::binary);
+    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(raw)), std::istreambuf_iterator<char>());
+    ASSERT_EQ(bytes.size(), size_t(2 * 32 * 24 * 4));
+    CommandResult rr = runCanopy("render " + cornell() + " --width 32 --height 24 -o " + dir + "/render.png", 120);
+    ASSERT_EQ(rr.exitCode, 0) << rr.err;
+    Image8 frame{32, 24, std::vector<uint8_t>(bytes.begin() + 32 * 24 * 4, bytes.end())};
+    expectSameImage(frame, readPng(dir + "/render.png"), "piped frame 1");
+}
+
+TEST(Record, WithoutFfmpegAVideoIsAClearError) {
+    std::string dir = tempDir("record-no-ffmpeg");
+    setenv("CANOPY_FFMPEG", "/nonexistent/ffmpeg", 1);
+    CommandResult r = runCanopy("record " + cornell() + " --frames 2 -o " + dir + "/out.mp4 --width 16 --height 16");
+    unsetenv("CANOPY_FFMPEG");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("ffmpeg is not installed"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/out.mp4"));
+}
+
+TEST(Record, ProgressIsPlainLinesOffATerminal) {
+    std::string dir = tempDir("record-progress");
+    CommandResult r = runCanopy("record " + cornell() + " --frames 2 -o " + dir + "/f/ --width 16 --height 16", 120);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("record: 1/2 (50%)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("record: 2/2 (100%)"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no bar redrawn in place off a terminal";
+    EXPECT_NE(r.out.find("2 frames of 16x16 at 30 fps"), std::string::npos) << r.out;
+}
+
+TEST(Record, BadOptionsAreOneLineErrors) {
+    std::string dir = tempDir("record-errors");
+    struct Case {
+        std::string args, mention;
+    };
+    std::vector<Case> cases = {
+        {cornell() + " -o " + dir + "/a/", "--frames"},
+        {cornell() + " --frames 3", "-o"},
+        {cornell() + " --frames 0 -o " + dir + "/a/", "--frames"},
+        {cornell() + " --frames 2 --fps 0 -o " + dir + "/a/", "--fps"},
+        {cornell() + " --frames 2 --fps x -o " + dir + "/a/", "--fps"},
+        {cornell() + " --frames 2 -o " + dir + "/a.png", "a.png"},
+        {cornell() + " --frames 2 -o /proc/no/such/dir/", "/proc/no/such/dir/"},
+        {cornell() + " --frames 2 -o " + dir + "/a/ --time -1", "--time"},
+        {cornell() + " --frames 2 -o " + dir + "/a/ --frobnicate 1", "--frobnicate"},
+        {"--frames 2 -o " + dir + "/a/", "SCENE"},
+        {"/nonexistent/scene.gltf --frames 2 -o " + dir + "/a/", "/nonexistent/scene.gltf"},
+    };
+    for (const Case& c : cases) {
+        CommandResult r = runCanopy("record " + c.args);
+        EXPECT_EQ(r.exitCode, 1) << c.args << "\n" << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.mention), std::string::npos) << c.args << ": " << r.err;
+    }
+}

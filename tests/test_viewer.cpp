@@ -1,0 +1,367 @@
+// The viewer: the real window under Xvfb on lavapipe (validation on), a few frames each
+// (`--frames N` quits): its screenshot is the headless render of the same camera, the overlay is
+// drawn where it says, a resize and a camera flight during the run, the record toggle, the
+// animation time, the one-line errors. Then the fly camera and the stats history without a window.
+#include <gtest/gtest.h>
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <poll.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <glm/gtc/constants.hpp>
+#include "engine/image/image.h"
+#include "fly_camera.h"
+#include "support/test_support.h"
+#include "view_state.h"
+
+using namespace canopy;
+using namespace canopy::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The regression tolerance of tests/test_regression.cpp.
+const double kMaxRmse = 1.0 / 255.0;
+const double kMaxFractionOver = 0.001;
+const double kPixelThreshold = 8.0 / 255.0;
+
+/// An X server of our own for this test process (Xvfb picks a free display number and writes it
+/// to a pipe when it is ready), stopped at exit. Without Xvfb, an existing $DISPLAY.
+class XServer {
+public:
+    static XServer& get() {
+        static XServer server;
+        return server;
+    }
+    const std::string& display() const { return display_; }
+    const std::string& problem() const { return problem_; }
+    ~XServer() {
+        if (pid_ > 0) {
+            kill(pid_, SIGTERM);
+            waitpid(pid_, nullptr, 0);
+        }
+    }
+
+private:
+    XServer() {
+        int fds[2];
+        if (pipe(fds) != 0) {
+            problem_ = "pipe failed";
+            return;
+        }
+        std::string log = binaryPath("test-output/xvfb.log");
+        fs::create_directories(fs::path(log).parent_path());
+        pid_ = fork();
+        if (pid_ == 0) {
+            close(fds[0]);
+            FILE* f = std::freopen(log.c_str(), "w", stderr);
+            (void)f;
+            std::string fd = std::to_string(fds[1]);
+            execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1024x768x24", "-nolisten", "tcp", "-noreset",
+                   (char*)nullptr);
+            _exit(127);
+        }
+        close(fds[1]);
+        std::string number;
+        pollfd p{fds[0], POLLIN, 0};
+        while (poll(&p, 1, 15000) > 0) {
+            char c;
+            ssize_t n = read(fds[0], &c, 1);
+            if (n <= 0 || c == '\n') break;
+            number += c;
+        }
+        close(fds[0]);
+        if (!number.empty()) {
+            display_ = ":" + number;
+            return;
+        }
+        if (pid_ > 0) {
+            kill(pid_, SIGTERM);
+            waitpid(pid_, nullptr, 0);
+            pid_ = -1;
+        }
+        const char* existing = std::getenv("DISPLAY");
+        if (existing && *existing) display_ = existing;
+        else problem_ = "neither Xvfb (apt-get install xvfb, as tools/install_deps.sh does) nor a $DISPLAY";
+    }
+    pid_t pid_ = -1;
+    std::string display_, problem_;
+};
+
+/// Sets DISPLAY for the canopy processes the test starts; fails the test without a display.
+bool useDisplay() {
+    XServer& x = XServer::get();
+    if (x.display().empty()) {
+        ADD_FAILURE() << "no display for the viewer test: " << x.problem();
+        return false;
+    }
+    setenv("DISPLAY", x.display().c_str(), 1);
+    return true;
+}
+
+int lineCount(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n + (!s.empty() && s.back() != '\n');
+}
+
+/// The text after "KEY: " on its own line of `out`.
+std::string field(const std::string& out, const std::string& key) {
+    std::istringstream in(out);
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind(key + ": ", 0) == 0) return line.substr(key.size() + 2);
+    return "";
+}
+
+CommandResult view(const std::string& args) {
+    CommandResult r = runCanopy("view " + args, 120);
+    EXPECT_EQ(r.exitCode, 0) << "canopy view " << args << "\n" << r.err;
+    EXPECT_EQ(r.err.find("validation"), std::string::npos) << r.err;
+    return r;
+}
+
+Image8 render(const std::string& args, const std::string& out) {
+    CommandResult r = runCanopy("render " + args + " -o " + out, 120);
+    EXPECT_EQ(r.exitCode, 0) << "canopy render " << args << "\n" << r.err;
+    return readPng(out);
+}
+
+void expectSameImage(const Image8& a, const Image8& b, const std::string& what) {
+    ASSERT_EQ(a.width, b.width) << what;
+    ASSERT_EQ(a.height, b.height) << what;
+    ImageMetrics m = compareImages(a, b, kPixelThreshold);
+    EXPECT_LE(m.rmse, kMaxRmse) << what;
+    EXPECT_LE(m.fractionOver, kMaxFractionOver) << what;
+}
+
+std::string cornell() { return sourcePath("assets/cornell_box.gltf"); }
+
+bool pixelDiffers(const Image8& a, const Image8& b, uint32_t x, uint32_t y) {
+    size_t i = (size_t(y) * a.width + x) * 4;
+    for (int c = 0; c < 3; ++c)
+        if (std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])) > 8) return true;
+    return false;
+}
+
+} // namespace
+
+TEST(ViewerWindow, ScreenshotIsTheHeadlessRender) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-plain");
+    CommandResult r = view(cornell() + " --width 160 --height 120 --frames 3 --overlay off --screenshot " + dir + "/view.png");
+    EXPECT_EQ(field(r.out, "frames"), "3, last 160x120");
+    EXPECT_EQ(field(r.out, "overlay"), "hidden");
+    Image8 shot = readPng(dir + "/view.png");
+    Image8 headless = render(cornell() + " --width 160 --height 120", dir + "/render.png");
+    expectSameImage(shot, headless, "viewer screenshot vs canopy render");
+}
+
+TEST(ViewerWindow, OverlayIsDrawnWhereItSays) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-overlay");
+    CommandResult r = view(cornell() + " --width 480 --height 300 --frames 3 --screenshot " + dir + "/view.png");
+    int x = 0, y = 0, w = 0, h = 0;
+    ASSERT_EQ(std::sscanf(field(r.out, "overlay").c_str(), "%d %d %d %d", &x, &y, &w, &h), 4) << r.out;
+    Image8 shot = readPng(dir + "/view.png");
+    Image8 headless = render(cornell() + " --width 480 --height 300", dir + "/render.png");
+    ASSERT_EQ(shot.width, headless.width);
+    ASSERT_EQ(shot.height, headless.height);
+    ASSERT_GT(w, 100);
+    ASSERT_GT(h, 100);
+    ASSERT_LT(x + w + 40, int(shot.width)) << "the panel leaves no room to compare beside it";
+    // Inside the panel most pixels differ from the scene; beyond it (2 pixels of anti-aliasing
+    // aside) the window is the scene.
+    uint64_t inside = 0, insideDiffer = 0, outside = 0, outsideDiffer = 0;
+    for (uint32_t py = 0; py < shot.height; ++py)
+        for (uint32_t px = 0; px < shot.width; ++px) {
+            bool in = int(px) >= x && int(px) < x + w && int(py) >= y && int(py) < y + h;
+            bool near = int(px) >= x - 2 && int(px) < x + w + 2 && int(py) >= y - 2 && int(py) < y + h + 2;
+            bool differs = pixelDiffers(shot, headless, px, py);
+            if (in) inside++, insideDiffer += differs;
+            else if (!near) outside++, outsideDiffer += differs;
+        }
+    ASSERT_GT(inside, 0u);
+    ASSERT_GT(outside, 0u);
+    EXPECT_GT(double(insideDiffer) / double(inside), 0.5) << "the overlay is not drawn in its rectangle";
+    EXPECT_LE(double(outsideDiffer) / double(outside), kMaxFractionOver) << "the window differs from the scene beyond the overlay";
+}
+
+TEST(ViewerWindow, ResizeAndFlightThenTheRenderOfThePrintedCamera) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-resize");
+    CommandResult r = view(cornell() + " --width 200 --height 150 --frames 4 --overlay off --resize-at 2:160x100"
+                                       " --fly-at 1:20,10,100,10,-5 --screenshot " + dir + "/view.png");
+    EXPECT_EQ(field(r.out, "frames"), "4, last 160x100");
+    std::string camera = field(r.out, "camera");
+    ASSERT_FALSE(camera.empty()) << r.out;
+    EXPECT_EQ(camera.find("--eye 278,273,-800 "), std::string::npos) << "the flight did not move the camera: " << camera;
+    Image8 shot = readPng(dir + "/view.png");
+    EXPECT_EQ(shot.width, 160u);
+    EXPECT_EQ(shot.height, 100u);
+    Image8 headless = render(cornell() + " --width 160 --height 100 " + camera, dir + "/render.png");
+    expectSameImage(shot, headless, "after resize and flight, vs canopy render " + camera);
+}
+
+TEST(ViewerWindow, RecordToggleWritesFramesThatRenderAgain) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-record");
+    std::string scene = scenePath("BoxAnimated");
+    // Playing while recording: the animation steps by exactly 1/fps per frame.
+    view(scene + " --width 96 --height 72 --frames 3 --overlay off --record " + dir + "/rec/ --fps 8 --fly-at 1:0.1,0,0.2,15,0");
+    for (int k = 0; k < 3; ++k) EXPECT_TRUE(fs::exists(dir + "/rec/frame_0000" + std::to_string(k) + ".png")) << k;
+    EXPECT_FALSE(fs::exists(dir + "/rec/frame_00003.png"));
+    std::ifstream path(dir + "/rec/camera_path.txt");
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(path, line);) lines.push_back(line);
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_NE(lines[2].find("--time 0.25"), std::string::npos) << lines[2];
+    auto eyeOf = [](const std::string& line) {
+        size_t at = line.find("--eye ");
+        return at == std::string::npos ? std::string() : line.substr(at, line.find(" --target") - at);
+    };
+    EXPECT_FALSE(eyeOf(lines[0]).empty()) << lines[0];
+    EXPECT_NE(eyeOf(lines[0]), eyeOf(lines[2])) << "the camera path did not follow the flight";
+    for (int k : {0, 2}) {
+        const std::string& line = lines[size_t(k)];
+        ASSERT_EQ(line.rfind("canopy render ", 0), 0u) << line;
+        std::string args = line.substr(std::string("canopy render ").size());
+        std::string frame = dir + "/rec/frame_0000" + std::to_string(k) + ".png";
+        std::string again = dir + "/again" + std::to_string(k) + ".png";
+        args.replace(args.find(" -o " + frame), 4 + frame.size(), " -o " + again);
+        CommandResult r = runCanopy("render " + args, 120);
+        ASSERT_EQ(r.exitCode, 0) << args << "\n" << r.err;
+        expectSameImage(readPng(frame), readPng(again), line);
+    }
+}
+
+TEST(ViewerWindow, PausedAnimationAtTimeIsTheRenderAtThatTime) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-time");
+    std::string scene = scenePath("BoxAnimated");
+    view(scene + " --width 96 --height 72 --frames 2 --overlay off --play off --time 0.5 --screenshot " + dir + "/view.png");
+    Image8 shot = readPng(dir + "/view.png");
+    expectSameImage(shot, render(scene + " --width 96 --height 72 --time 0.5", dir + "/render.png"), "paused at t = 0.5");
+    ImageMetrics rest = compareImages(shot, render(scene + " --width 96 --height 72", dir + "/rest.png"), kPixelThreshold);
+    EXPECT_GT(rest.fractionOver, 0.01) << "t = 0.5 looks like the rest pose: the time did not reach the frame";
+}
+
+TEST(ViewerCli, NoDisplayIsOneLine) {
+    std::string saved = std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "";
+    unsetenv("DISPLAY");
+    unsetenv("WAYLAND_DISPLAY");
+    CommandResult r = runCanopy("view " + cornell() + " --frames 1");
+    if (!saved.empty()) setenv("DISPLAY", saved.c_str(), 1);
+    EXPECT_EQ(r.exitCode, 3) << r.err;
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("canopy view: no display: ", 0), 0u) << r.err;
+}
+
+TEST(ViewerCli, BadOptionsAreOneLineErrors) {
+    unsetenv("DISPLAY"); // options and the scene are checked before any window
+    struct Case {
+        std::string args, mention;
+    };
+    std::vector<Case> cases = {
+        {cornell() + " --frames 0", "--frames"},
+        {cornell() + " --frames x", "--frames"},
+        {cornell() + " --render-scale 3", "--render-scale"},
+        {cornell() + " --resize-at 2", "--resize-at"},
+        {cornell() + " --resize-at 2:0x10", "--resize-at"},
+        {cornell() + " --fly-at 1:2,3", "--fly-at"},
+        {cornell() + " --overlay maybe", "--overlay"},
+        {cornell() + " --fps 0", "--fps"},
+        {cornell() + " --frobnicate 1", "--frobnicate"},
+        {cornell() + " --width 0", "--width"},
+        {cornell() + " -o x.png", "-o"},
+        {cornell() + " " + cornell(), "unexpected argument"},
+        {"/nonexistent/scene.gltf", "/nonexistent/scene.gltf"},
+    };
+    for (const Case& c : cases) {
+        CommandResult r = runCanopy("view " + c.args);
+        EXPECT_EQ(r.exitCode, 1) << c.args << "\n" << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.mention), std::string::npos) << c.args << ": " << r.err;
+    }
+    CommandResult help = runCanopy("view --help");
+    EXPECT_EQ(help.exitCode, 0);
+    EXPECT_NE(help.out.find("--screenshot"), std::string::npos);
+}
+
+// The fly camera and the overlay's history, without a window.
+
+TEST(FlyCamera, StartsAtThePoseAndMovesAsTheKeysSay) {
+    CameraPose pose;
+    pose.eye = {1, 2, 3};
+    pose.target = {1, 2, -1};
+    pose.up = {0, 1, 0};
+    pose.fovDegrees = 50;
+    viewer::FlyCamera c = viewer::flyFromPose(pose, 2.0f);
+    CameraPose back = viewer::poseOf(c);
+    EXPECT_NEAR(glm::length(back.eye - pose.eye), 0.0f, 1e-6f);
+    EXPECT_NEAR(glm::length(back.target - pose.target), 0.0f, 1e-5f);
+    EXPECT_EQ(back.fovDegrees, 50.0f);
+
+    viewer::FlyInput forward;
+    forward.forward = true;
+    EXPECT_TRUE(viewer::updateFly(c, forward, 0.5f)); // 2 units/s for 0.5 s along -z
+    EXPECT_NEAR(glm::length(c.eye - glm::vec3(1, 2, 2)), 0.0f, 1e-5f);
+    viewer::FlyInput run = forward;
+    run.run = true;
+    viewer::updateFly(c, run, 0.1f);
+    EXPECT_NEAR(c.eye.z, 2.0f - 2.0f * 0.1f * viewer::kRunFactor, 1e-5f);
+    viewer::FlyInput rise;
+    rise.up = true;
+    viewer::updateFly(c, rise, 1.0f);
+    EXPECT_NEAR(c.eye.y, 4.0f, 1e-5f);
+    viewer::FlyInput right;
+    right.right = true;
+    glm::vec3 before = c.eye;
+    viewer::updateFly(c, right, 1.0f); // DESIGN.md: right = cross(forward, up) = +x looking along -z
+    EXPECT_NEAR(c.eye.x - before.x, 2.0f, 1e-5f);
+    EXPECT_FALSE(viewer::updateFly(c, viewer::FlyInput{}, 1.0f));
+}
+
+TEST(FlyCamera, MouseLooksWheelSpeedsPitchStopsShortOfUp) {
+    CameraPose pose;
+    pose.eye = {0, 0, 0};
+    pose.target = {0, 0, -1};
+    viewer::FlyCamera c = viewer::flyFromPose(pose, 1.0f);
+    viewer::FlyInput look;
+    look.look = {glm::half_pi<float>() / viewer::kLookRadiansPerPixel, 0.0f}; // a quarter turn right
+    viewer::updateFly(c, look, 0.016f);
+    glm::vec3 f = viewer::forwardOf(c);
+    EXPECT_NEAR(f.x, 1.0f, 1e-4f);
+    EXPECT_NEAR(f.z, 0.0f, 1e-4f);
+    viewer::FlyInput up;
+    up.look = {0.0f, -10000.0f}; // far up: clamped
+    viewer::updateFly(c, up, 0.016f);
+    EXPECT_NEAR(glm::degrees(c.pitch), viewer::kMaxPitchDegrees, 1e-3f);
+    EXPECT_NO_THROW(cameraToGpu(viewer::poseOf(c), 64, 64));
+    viewer::FlyInput wheel;
+    wheel.wheel = 2.0f;
+    viewer::updateFly(c, wheel, 0.016f);
+    EXPECT_NEAR(c.speed, viewer::kWheelFactor * viewer::kWheelFactor, 1e-5f);
+}
+
+TEST(StatsHistory, KeepsTheLastFramesPerPass) {
+    viewer::StatsHistory h;
+    for (int i = 0; i < 200; ++i) {
+        FrameStats s;
+        s.gpuMs = i;
+        s.passes.push_back({"raygen", double(i), 1});
+        if (i >= 150) s.passes.push_back({"treelet", 1.0, 1}); // a pass that starts late
+        h.push(s, 10.0);
+    }
+    ASSERT_EQ(h.gpuMs().size(), viewer::StatsHistory::kLength);
+    EXPECT_EQ(h.gpuMs().back(), 199.0f);
+    ASSERT_EQ(h.passes().size(), 2u);
+    for (auto& p : h.passes()) EXPECT_EQ(p.ms.size(), viewer::StatsHistory::kLength) << p.name;
+    EXPECT_EQ(h.passes()[1].ms.front(), 0.0f);
+    EXPECT_EQ(h.passes()[1].ms.back(), 1.0f);
+    EXPECT_DOUBLE_EQ(h.meanWallMs(), 10.0);
+}
