@@ -70,6 +70,7 @@ AnimNode readNode(const tinygltf::Model& m, int i, const std::string& file) {
         }
     }
     const size_t targets = morphTargetCount(m, n.mesh, file);
+    if (n.mesh == -1) return a; // weights without a mesh morph nothing (glTF allows them only with one)
     if (!n.weights.empty()) {
         checkValues(m, file, i, "weights", n.weights, targets);
         a.weights = n.weights;
