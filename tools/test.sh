@@ -16,7 +16,7 @@ ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900
 
 echo "== GPU tests again with synchronization validation"
 CANOPY_VALIDATION=sync ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 \
-  -R '^(Frame|StackTraversal|Scenes/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer)\.'
+  -R '^(Frame|StackTraversal|Scenes/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Shared/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer)\.'
 
 echo "== the importer under libFuzzer for 30 s"
 bash tools/fuzz_import.sh 30 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }
