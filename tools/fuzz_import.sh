@@ -18,11 +18,13 @@ FLAGS=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,addre
 # Only what loadScene needs: the glTF importer and its helpers (materials, textures, attributes).
 SOURCES=(engine/scene/gltf_import.cpp engine/scene/gltf_source.cpp engine/scene/gltf_accessors.cpp
          engine/scene/gltf_materials.cpp engine/scene/gltf_attributes.cpp engine/scene/textures.cpp
-         engine/scene/scene_features.cpp tests/fuzz/fuzz_import.cpp)
+         engine/scene/scene_features.cpp engine/scene/gltf_animation.cpp engine/scene/animation.cpp
+         tests/fuzz/fuzz_import.cpp)
 OBJS=()
 for src in "${SOURCES[@]}"; do
   obj="$OUT/obj/$(basename "${src%.cpp}").o"
-  if [[ ! -f "$obj" || "$ROOT/$src" -nt "$obj" ]]; then
+  # Recompiled when its source or any header it may include changed (a struct's size must agree).
+  if [[ ! -f "$obj" || "$ROOT/$src" -nt "$obj" || -n "$(find "$ROOT/engine" "$ROOT/shaders/shared" -name '*.h' -newer "$obj" -print -quit)" ]]; then
     echo "compile $src"
     "$CXX" "${FLAGS[@]}" -c "$ROOT/$src" -o "$obj"
   fi
