@@ -150,25 +150,36 @@ bool pixelDiffers(const Image8& a, const Image8& b, uint32_t x, uint32_t y) {
 
 } // namespace
 
+// The window on the engine's own device (the GPU path) and on a device of its own fed through the
+// host (lavapipe's default): the same pixels either way.
 TEST(ViewerWindow, ScreenshotIsTheHeadlessRender) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-plain");
-    CommandResult r = view(cornell() + " --width 160 --height 120 --frames 3 --overlay off --screenshot " + dir + "/view.png");
-    EXPECT_EQ(field(r.out, "frames"), "3, last 160x120");
-    EXPECT_EQ(field(r.out, "overlay"), "hidden");
-    Image8 shot = readPng(dir + "/view.png");
     Image8 headless = render(cornell() + " --width 160 --height 120", dir + "/render.png");
-    expectSameImage(shot, headless, "viewer screenshot vs canopy render");
+    for (std::string device : {"same", "separate"}) {
+        std::string shotPath = dir + "/view-" + device + ".png";
+        CommandResult r = view(cornell() + " --width 160 --height 120 --frames 2 --overlay off --present-device " + device +
+                               " --screenshot " + shotPath);
+        EXPECT_EQ(field(r.out, "frames"), "2, last 160x120") << device;
+        EXPECT_EQ(field(r.out, "overlay"), "hidden") << device;
+        expectSameImage(readPng(shotPath), headless, "viewer screenshot (" + device + " device) vs canopy render");
+        if (device == "separate") {
+            // The pass times are the engine's: on lavapipe a device that presented would read ~0 ms.
+            double gpuMs = 0.0;
+            EXPECT_EQ(std::sscanf(field(r.out, "gpu").c_str(), "%lf", &gpuMs), 1) << r.out;
+            EXPECT_GT(gpuMs, 1.0) << "the last frame's pass times look like llvmpipe's deferred timestamps";
+        }
+    }
 }
 
 TEST(ViewerWindow, OverlayIsDrawnWhereItSays) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-overlay");
-    CommandResult r = view(cornell() + " --width 480 --height 300 --frames 3 --screenshot " + dir + "/view.png");
+    CommandResult r = view(cornell() + " --width 420 --height 240 --frames 2 --screenshot " + dir + "/view.png");
     int x = 0, y = 0, w = 0, h = 0;
     ASSERT_EQ(std::sscanf(field(r.out, "overlay").c_str(), "%d %d %d %d", &x, &y, &w, &h), 4) << r.out;
     Image8 shot = readPng(dir + "/view.png");
-    Image8 headless = render(cornell() + " --width 480 --height 300", dir + "/render.png");
+    Image8 headless = render(cornell() + " --width 420 --height 240", dir + "/render.png");
     ASSERT_EQ(shot.width, headless.width);
     ASSERT_EQ(shot.height, headless.height);
     ASSERT_GT(w, 100);
@@ -194,9 +205,9 @@ TEST(ViewerWindow, OverlayIsDrawnWhereItSays) {
 TEST(ViewerWindow, ResizeAndFlightThenTheRenderOfThePrintedCamera) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-resize");
-    CommandResult r = view(cornell() + " --width 200 --height 150 --frames 4 --overlay off --resize-at 2:160x100"
+    CommandResult r = view(cornell() + " --width 200 --height 150 --frames 3 --overlay off --resize-at 2:160x100"
                                        " --fly-at 1:20,10,100,10,-5 --screenshot " + dir + "/view.png");
-    EXPECT_EQ(field(r.out, "frames"), "4, last 160x100");
+    EXPECT_EQ(field(r.out, "frames"), "3, last 160x100");
     std::string camera = field(r.out, "camera");
     ASSERT_FALSE(camera.empty()) << r.out;
     EXPECT_EQ(camera.find("--eye 278,273,-800 "), std::string::npos) << "the flight did not move the camera: " << camera;
@@ -274,6 +285,7 @@ TEST(ViewerCli, BadOptionsAreOneLineErrors) {
         {cornell() + " --resize-at 2:0x10", "--resize-at"},
         {cornell() + " --fly-at 1:2,3", "--fly-at"},
         {cornell() + " --overlay maybe", "--overlay"},
+        {cornell() + " --present-device other", "--present-device"},
         {cornell() + " --fps 0", "--fps"},
         {cornell() + " --frobnicate 1", "--frobnicate"},
         {cornell() + " --width 0", "--width"},

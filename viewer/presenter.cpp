@@ -82,6 +82,7 @@ void destroyPresenter(const VulkanContext& ctx, Presenter& p) {
     destroySwapchain(ctx, p.swapchain);
     destroyFrameImage(ctx, p);
     destroyBuffer(ctx, p.readback);
+    destroyBuffer(ctx, p.upload);
     if (p.acquired) vkDestroySemaphore(ctx.device, p.acquired, nullptr);
     if (p.done) vkDestroyFence(ctx.device, p.done, nullptr);
     if (p.cmd) vkFreeCommandBuffers(ctx.device, ctx.commandPool, 1, &p.cmd);
@@ -130,7 +131,8 @@ static void recordFrame(Presenter& p, uint32_t index, const GpuBuffer& pixels, V
     VkCommandBuffer cmd = p.cmd;
     VkImage target = p.swapchain.images[index];
     VkExtent2D extent = p.swapchain.extent;
-    // The frame's compute passes wrote the pixels in an earlier submission.
+    // The frame's compute passes wrote the pixels in an earlier submission (host writes to the
+    // upload buffer are made visible by the submission itself).
     memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                   VK_ACCESS_TRANSFER_READ_BIT);
     imageBarrier(cmd, p.frame, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
@@ -184,12 +186,26 @@ static void recordFrame(Presenter& p, uint32_t index, const GpuBuffer& pixels, V
     }
 }
 
-PresentResult presentFrame(const VulkanContext& ctx, Presenter& p, const GpuBuffer& pixels, VkExtent2D size,
+PresentResult presentFrame(const VulkanContext& ctx, Presenter& p, const FrameSource& source,
                            const std::function<void(VkCommandBuffer)>& overlay, Image8* capture) {
     if (!p.swapchain.handle || p.outOfDate) return PresentResult::Skipped;
     if (capture && !p.swapchain.readable) throw Error("the window's swapchain images cannot be read back (no TRANSFER_SRC usage)");
     vkCheck(vkWaitForFences(ctx.device, 1, &p.done, VK_TRUE, UINT64_MAX), "vkWaitForFences (viewer)");
+    const VkExtent2D size = source.size;
     if (p.frameExtent.width != size.width || p.frameExtent.height != size.height) makeFrameImage(ctx, p, size);
+    const GpuBuffer* pixels = source.buffer;
+    if (source.image) {
+        VkDeviceSize bytes = VkDeviceSize(size.width) * size.height * 4;
+        if (source.image->width != size.width || source.image->height != size.height)
+            throw Error("presentFrame: the frame image and its size differ");
+        if (p.upload.size < bytes) {
+            destroyBuffer(ctx, p.upload);
+            p.upload = createReadbackBuffer(ctx, bytes, "viewer frame upload"); // host-visible, mapped
+        }
+        std::memcpy(p.upload.mapped, source.image->rgba.data(), bytes); // the last frame that read it is done
+        pixels = &p.upload;
+    }
+    if (!pixels) throw Error("presentFrame: no frame to show");
     VkExtent2D extent = p.swapchain.extent;
     if (capture) {
         VkDeviceSize bytes = VkDeviceSize(extent.width) * extent.height * 4;
@@ -213,7 +229,7 @@ PresentResult presentFrame(const VulkanContext& ctx, Presenter& p, const GpuBuff
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     vkCheck(vkBeginCommandBuffer(p.cmd, &begin), "vkBeginCommandBuffer");
-    recordFrame(p, index, pixels, size, overlay, capture != nullptr);
+    recordFrame(p, index, *pixels, size, overlay, capture != nullptr);
     vkCheck(vkEndCommandBuffer(p.cmd), "vkEndCommandBuffer");
 
     VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;

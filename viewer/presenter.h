@@ -1,7 +1,9 @@
-// Puts the engine's frame on the window: the frame's RGBA8 buffer is copied into an image of the
+// Puts the engine's frame on the window: the frame's RGBA8 pixels are copied into an image of the
 // render size, blitted onto the acquired swapchain image (scaled where the render size differs),
 // the overlay drawn over it in a render pass, and presented. Optionally reads the window's image
-// back (a screenshot of what is shown, overlay included).
+// back (a screenshot of what is shown, overlay included). The pixels come from the frame's buffer
+// when the engine renders on the presenter's own device, or from the host when it renders on a
+// device of its own (lavapipe: see viewer_app.cpp).
 #pragma once
 #include <functional>
 #include "engine/core/gpu_buffer.h"
@@ -27,6 +29,14 @@ struct Presenter {
     VkFormat frameFormat = VK_FORMAT_R8G8B8A8_UNORM;
     VkExtent2D frameExtent{};
     GpuBuffer readback;                     ///< window screenshots
+    GpuBuffer upload;                       ///< host pixels on their way to `frame`
+};
+
+/// The frame to show: RGBA8, row-major, size.width x size.height.
+struct FrameSource {
+    const GpuBuffer* buffer = nullptr; ///< on the presenter's device, written by its compute passes
+    const Image8* image = nullptr;     ///< on the host (rendered on another device)
+    VkExtent2D size{};
 };
 
 Presenter createPresenter(const VulkanContext& ctx, VkSurfaceKHR surface, VkExtent2D framebuffer, bool vsync);
@@ -38,11 +48,11 @@ void recreateSwapchain(const VulkanContext& ctx, Presenter& presenter, VkExtent2
 
 enum class PresentResult { Presented, Skipped };
 
-/// One frame: `pixels` (RGBA8, row-major, width x height, written by the frame's compute passes)
-/// onto the next swapchain image, `overlay` recorded inside the render pass, then presented.
-/// With `capture`, fills it with the window's image as presented. Skipped (nothing drawn) when
-/// the swapchain is out of date or empty: the caller recreates it and tries again next frame.
-PresentResult presentFrame(const VulkanContext& ctx, Presenter& presenter, const GpuBuffer& pixels, VkExtent2D size,
+/// One frame: `source` onto the next swapchain image, `overlay` recorded inside the render pass,
+/// then presented. With `capture`, fills it with the window's image as presented. Skipped
+/// (nothing drawn) when the swapchain is out of date or empty: the caller recreates it and tries
+/// again next frame.
+PresentResult presentFrame(const VulkanContext& ctx, Presenter& presenter, const FrameSource& source,
                            const std::function<void(VkCommandBuffer)>& overlay, Image8* capture);
 
 } // namespace canopy::viewer

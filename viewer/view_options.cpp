@@ -24,7 +24,7 @@ static ViewOptions::Fly parseFly(const std::string& v) {
 
 ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultScene) {
     auto valueOptions = cli::frameValueOptions();
-    valueOptions.insert({"frames", "screenshot", "overlay", "play", "vsync", "render-scale", "record", "fps", "resize-at", "fly-at"});
+    valueOptions.insert({"frames", "screenshot", "overlay", "play", "counters", "vsync", "present-device", "render-scale", "record", "fps", "resize-at", "fly-at"});
     cli::Args args(argc, argv, 2, valueOptions, cli::frameFlags());
     ViewOptions o;
     if (args.positional().size() > 1)
@@ -38,7 +38,11 @@ ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultSc
     if (o.screenshot && o.screenshot->empty()) throw Error("option --screenshot: empty path");
     o.overlay = args.getOnOff("overlay", true);
     o.play = args.getOnOff("play", true);
+    o.frame.settings.stats = args.getOnOff("counters", false); // the traversal counters (warp occupancy)
     o.vsync = args.getOnOff("vsync", true);
+    o.presentDevice = args.getOr("present-device", "auto");
+    if (o.presentDevice != "same" && o.presentDevice != "separate" && o.presentDevice != "auto")
+        throw Error("option --present-device: '" + o.presentDevice + "' is not same, separate or auto");
     double scale = args.getDouble("render-scale", 1.0);
     if (scale != 1.0 && scale != 0.5 && scale != 0.25)
         throw Error("option --render-scale: " + *args.get("render-scale") + " is not 1, 0.5 or 0.25");

@@ -16,6 +16,9 @@ struct ViewOptions {
     bool overlay = true;                   ///< --overlay on|off
     bool play = true;                      ///< --play on|off: the animation runs from --time
     bool vsync = true;                     ///< --vsync on|off
+    /// --present-device same|separate|auto: the window on the engine's own VkDevice, or on a device
+    /// of its own fed the frame through the host (auto: separate on CPU devices; see viewer_app.cpp).
+    std::string presentDevice = "auto";
     float renderScale = 1.0f;              ///< --render-scale 1|0.5|0.25
     std::optional<std::string> record;     ///< --record DIR/: record from the first frame
     float recordFps = 30.0f;               ///< --fps F

@@ -80,14 +80,16 @@ public:
 
 private:
     void startGpu();
+    ContextOptions windowContext();
     void release();
+    const VulkanContext& presentContext() const { return separate_ ? display_ : session_->ctx; }
     void handleKeys(const WindowEvents& events);
     void flyCamera(const WindowEvents& events, float dt);
     void setPose(const CameraPose& pose, int camera);
     void applyTestHooks();
     FrameStats renderFrameNow();
     void afterRender();
-    void updateRecording();
+    void updateRecording(const Image8& frame);
     void stopRecording();
     void copyCamera();
     std::string renderCommand(const std::string& out) const;
@@ -97,6 +99,8 @@ private:
     Scene scene_;
     Window window_;
     std::unique_ptr<cli::FrameSession> session_;
+    bool separate_ = false;       ///< the window has a device of its own (display_)
+    VulkanContext display_;
     VkSurfaceKHR surface_ = VK_NULL_HANDLE;
     VkInstance surfaceInstance_ = VK_NULL_HANDLE;
     Presenter presenter_;
@@ -155,8 +159,10 @@ Viewer::Viewer(const ViewOptions& options) : options_(options) {
     }
 }
 
-void Viewer::startGpu() {
+ContextOptions Viewer::windowContext() {
     ContextOptions context;
+    context.device = options_.frame.device;
+    context.validation = options_.frame.validate;
     context.instanceExtensions = windowInstanceExtensions();
     context.deviceExtensions = {VK_KHR_SWAPCHAIN_EXTENSION_NAME};
     // The surface is made from the instance before a queue family is chosen: the family must
@@ -175,17 +181,41 @@ void Viewer::startGpu() {
         vkGetPhysicalDeviceSurfaceSupportKHR(physical, family, surface_, &present);
         return present == VK_TRUE;
     };
+    return context;
+}
+
+// One device or two. On a GPU the engine renders on the window's device and its frame is copied
+// into the swapchain on the device. On lavapipe the window gets a VkDevice of its own, fed the
+// frame through the host (a memcpy there): llvmpipe writes a timestamp query when its rasterizer
+// next runs once a device has bound a framebuffer, so after the overlay's first render pass every
+// pass of the engine would read about 0 ms (Mesa's lp_setup_end_query). The engine's device stays
+// headless, exactly as `canopy render` makes it.
+void Viewer::startGpu() {
+    separate_ = options_.presentDevice == "separate";
+    if (options_.presentDevice == "auto") {
+        display_ = createContext(windowContext());
+        separate_ = display_.isCpu;
+        if (!separate_) {
+            vkDestroySurfaceKHR(surfaceInstance_, surface_, nullptr);
+            surface_ = VK_NULL_HANDLE;
+            destroyContext(display_);
+        }
+    }
     uint32_t width = 0, height = 0;
     framebufferSize(window_, width, height);
     cli::FrameOptions frame = options_.frame;
     frame.width = std::max(1u, uint32_t(float(width) * controls_.renderScale));
     frame.height = std::max(1u, uint32_t(float(height) * controls_.renderScale));
-    session_ = std::make_unique<cli::FrameSession>(frame, scene_, context);
-    const VulkanContext& ctx = session_->ctx;
-    readout_.device = ctx.deviceName;
+    if (separate_) {
+        if (!display_.device) display_ = createContext(windowContext());
+        session_ = std::make_unique<cli::FrameSession>(frame, scene_);
+    } else {
+        session_ = std::make_unique<cli::FrameSession>(frame, scene_, windowContext());
+    }
+    readout_.device = session_->ctx.deviceName;
     controls_.animation = std::max(session_->animationIndex, 0);
-    presenter_ = createPresenter(ctx, surface_, {width, height}, options_.vsync);
-    overlay_ = createOverlay(ctx, window_, presenter_.renderPass, presenter_.swapchain);
+    presenter_ = createPresenter(presentContext(), surface_, {width, height}, options_.vsync);
+    overlay_ = createOverlay(presentContext(), window_, presenter_.renderPass, presenter_.swapchain);
 }
 
 void Viewer::release() {
@@ -194,13 +224,14 @@ void Viewer::release() {
     } catch (const std::exception& e) {
         std::fprintf(stderr, "canopy view: %s\n", e.what());
     }
-    if (session_) {
-        const VulkanContext& ctx = session_->ctx;
+    if (display_.device || session_) {
+        const VulkanContext& ctx = presentContext();
         destroyOverlay(ctx, overlay_);
         destroyPresenter(ctx, presenter_);
     }
     if (surface_) vkDestroySurfaceKHR(surfaceInstance_, surface_, nullptr);
     surface_ = VK_NULL_HANDLE;
+    destroyContext(display_);
     session_.reset();
     destroyWindow(window_);
 }
@@ -327,12 +358,11 @@ void Viewer::stopRecording() {
     cli::closeFrameSink(sink_);
 }
 
-void Viewer::updateRecording() {
+void Viewer::updateRecording(const Image8& frame) {
     if (!controls_.recording) {
         stopRecording();
         return;
     }
-    const VulkanContext& ctx = session_->ctx;
     if (!sinkOpen_) {
         std::string dir = options_.record && frame_ == 0 ? *options_.record : sceneStem(options_.scene) + "_rec_" + wallClockStamp() + "/";
         sink_ = cli::openFrameSink(dir, session_->targets.width, session_->targets.height, controls_.recordFps);
@@ -342,7 +372,7 @@ void Viewer::updateRecording() {
         readout_.recordPath = sink_.path;
     }
     std::string name = cli::frameFileName(sink_.written);
-    cli::writeFrame(sink_, readFrameImage(ctx, session_->targets));
+    cli::writeFrame(sink_, frame);
     // One line per frame: the arguments that render it again.
     cameraPath_ << renderCommand(sink_.path + name) << "\n";
     readout_.recordedFrames = sink_.written;
@@ -354,7 +384,7 @@ bool Viewer::ensureSwapchain() {
     if (w == 0 || h == 0) return false; // minimised: no swapchain of size 0
     const Swapchain& sc = presenter_.swapchain;
     if (!sc.handle || presenter_.outOfDate || sc.extent.width != w || sc.extent.height != h) {
-        recreateSwapchain(session_->ctx, presenter_, {w, h});
+        recreateSwapchain(presentContext(), presenter_, {w, h});
         overlaySwapchainChanged(presenter_.swapchain);
     }
     return presenter_.swapchain.handle != VK_NULL_HANDLE;
@@ -427,21 +457,28 @@ int Viewer::run() {
             readout_.bvh = reference::bvhStats(readbackBuiltBvh(ctx, session_->builder, session_->scene.triangleCount));
             readout_.bvhKnown = true;
         }
-        updateRecording();
+        // The frame on the host: the window's own device needs it, screenshots and recording too.
+        Image8 frameImage;
+        bool wantImage = separate_ || controls_.recording || (controls_.screenshot && !controls_.screenshotOverlay);
+        if (wantImage) frameImage = readFrameImage(ctx, session_->targets);
+        updateRecording(frameImage);
 
         bool lastFrame = options_.frames && frame_ + 1 >= options_.frames;
         bool windowShot = controls_.screenshot && controls_.screenshotOverlay;
         bool scriptedShot = options_.screenshot && !screenshotTaken && (lastFrame || !options_.frames);
         if (controls_.screenshot && !controls_.screenshotOverlay) {
             std::string name = screenshotName(options_.scene, controls_.time);
-            writePng(name, readFrameImage(ctx, session_->targets));
+            writePng(name, frameImage);
             std::printf("screenshot: %s (the same image: %s)\n", name.c_str(), renderCommand(name).c_str());
             readout_.message = "wrote " + name;
         }
         Image8 shot;
         bool capture = windowShot || scriptedShot;
-        PresentResult result = presentFrame(ctx, presenter_, session_->targets.image, {session_->targets.width, session_->targets.height},
-                                            recordOverlay, capture ? &shot : nullptr);
+        FrameSource source;
+        source.size = {session_->targets.width, session_->targets.height};
+        if (separate_) source.image = &frameImage;
+        else source.buffer = &session_->targets.image;
+        PresentResult result = presentFrame(presentContext(), presenter_, source, recordOverlay, capture ? &shot : nullptr);
         controls_.screenshot = false;
         if (result == PresentResult::Skipped) continue; // out of date: made again next iteration
         if (windowShot) {
@@ -460,12 +497,13 @@ int Viewer::run() {
         ++frame_;
         if (options_.frames && frame_ >= options_.frames) break;
     }
-    vkDeviceWaitIdle(ctx.device);
+    vkDeviceWaitIdle(presentContext().device);
     stopRecording();
     std::printf("camera: %s\n", cli::cameraArguments(pose_).c_str());
     if (panelDrawn_) std::printf("overlay: %d %d %d %d\n", panel_.x, panel_.y, panel_.width, panel_.height);
     else std::printf("overlay: hidden\n");
     std::printf("frames: %u, last %ux%u\n", frame_, session_->targets.width, session_->targets.height);
+    std::printf("gpu: %.3f ms, the last frame's passes\n", readout_.stats.gpuMs);
     if (uint32_t n = validationMessageCount()) throw Error(std::to_string(n) + " Vulkan validation messages (above)");
     return 0;
 }
