@@ -374,6 +374,11 @@ TEST(StatsHistory, KeepsTheLastFramesPerPass) {
     ASSERT_EQ(h.passes().size(), 2u);
     for (auto& p : h.passes()) EXPECT_EQ(p.ms.size(), viewer::StatsHistory::kLength) << p.name;
     EXPECT_EQ(h.passes()[1].ms.front(), 0.0f);
+    EXPECT_TRUE(h.passes()[1].live);
+    FrameStats onlyRaygen;
+    onlyRaygen.passes.push_back({"raygen", 1.0, 1});
+    h.push(onlyRaygen, 10.0);
+    EXPECT_FALSE(h.passes()[1].live) << "a pass that did not run in the last frame";
     EXPECT_EQ(h.passes()[1].ms.back(), 1.0f);
     EXPECT_DOUBLE_EQ(h.meanWallMs(), 10.0);
 }

@@ -13,7 +13,9 @@ static float maxOf(const std::vector<float>& v) {
 
 static void plot(const char* id, const std::vector<float>& v, float height) {
     if (v.empty()) return;
-    ImGui::PlotLines(id, v.data(), int(v.size()), 0, nullptr, 0.0f, maxOf(v) * 1.1f + 1e-3f, ImVec2(-1.0f, height));
+    // PlotLines (1.86) takes its size as it is: no -1 for "the rest of the row".
+    float width = std::max(ImGui::GetContentRegionAvail().x, 8.0f);
+    ImGui::PlotLines(id, v.data(), int(v.size()), 0, nullptr, 0.0f, maxOf(v) * 1.1f + 1e-3f, ImVec2(width, height));
 }
 
 static void frameSection(const ViewReadout& r, const StatsHistory& h) {
@@ -22,8 +24,8 @@ static void frameSection(const ViewReadout& r, const StatsHistory& h) {
     ImGui::Text("frame %.1f ms  %.1f fps  (GPU %.2f ms)", wall, wall > 0.0 ? 1000.0 / wall : 0.0, s.gpuMs);
     plot("##gpu", h.gpuMs(), 36.0f);
     uint64_t total = s.primaryRays + s.shadowRays + s.reflectionRays + s.refractionRays;
-    ImGui::Text("%.2f Mrays/s  (%" PRIu64 " rays, %u shade iterations)", s.gpuMs > 0.0 ? double(total) / (s.gpuMs * 1e3) : 0.0,
-                total, s.shadeIterations);
+    ImGui::Text("%.2f Mrays/s  %" PRIu64 " rays  %u iterations", s.gpuMs > 0.0 ? double(total) / (s.gpuMs * 1e3) : 0.0, total,
+                s.shadeIterations);
     ImGui::Text("primary %" PRIu64 "  shadow %" PRIu64, s.primaryRays, s.shadowRays);
     ImGui::Text("reflection %" PRIu64 "  refraction %" PRIu64, s.reflectionRays, s.refractionRays);
 }
@@ -34,6 +36,7 @@ static void passesSection(const StatsHistory& h) {
     ImGui::TableSetupColumn("ms", ImGuiTableColumnFlags_WidthFixed, 56.0f);
     ImGui::TableSetupColumn("history");
     for (const auto& p : h.passes()) {
+        if (!p.live) continue; // a pass of earlier frames only (the build of a static scene)
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(p.name.c_str());

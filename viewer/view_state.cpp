@@ -14,8 +14,9 @@ void StatsHistory::push(const FrameStats& stats, double wallMs) {
     append(wall_, float(wallMs));
     for (auto& s : passes_) {
         double ms = 0.0;
+        s.live = false;
         for (auto& p : stats.passes)
-            if (p.name == s.name) ms = p.ms;
+            if (p.name == s.name) ms = p.ms, s.live = true;
         append(s.ms, float(ms)); // 0 where a pass did not run this frame
     }
     for (auto& p : stats.passes) {
@@ -24,6 +25,7 @@ void StatsHistory::push(const FrameStats& stats, double wallMs) {
         if (known) continue;
         Series s{p.name, std::vector<float>(before < kLength ? before : kLength - 1, 0.0f)};
         s.ms.push_back(float(p.ms));
+        s.live = true;
         passes_.push_back(std::move(s));
     }
 }

@@ -51,6 +51,7 @@ public:
     struct Series {
         std::string name;
         std::vector<float> ms;
+        bool live = false; ///< ran in the last frame
     };
     /// One frame: its GPU passes and its wall time (the whole loop, ms).
     void push(const FrameStats& stats, double wallMs);
