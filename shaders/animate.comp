@@ -2,8 +2,8 @@
 // animate: one thread per vertex of the dynamic instances (engine/scene/animation.h): morph
 // targets (rest + sum of weight * delta, positions and normals), then linear blend skinning with
 // up to two joint sets (sum of weight * joint matrix, the glTF spec's skinning) or the node's world
-// matrix. Normals go through the cofactor of the same matrix (the inverse transpose up to scale),
-// so non-uniform scales keep them perpendicular.
+// matrix. Normals go through the cofactor of the same matrix (the inverse transpose up to a
+// positive scale once signed by the determinant), so non-uniform scales keep them perpendicular.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/compute.glsl"
 #include "shared/animate_args.h"
@@ -57,9 +57,12 @@ void main() {
     }
     args.worldPositions.v[v] = (m * vec4(p, 1.0)).xyz;
     if (normals) {
-        mat3 c = cofactor(mat3(m));
-        vec3 wn = c * n;
+        // cofactor = det * inverse transpose: its sign follows a mirroring matrix's determinant.
+        mat3 m3 = mat3(m);
+        float det = dot(m3[0], cross(m3[1], m3[2]));
+        vec3 wn = (det < 0.0 ? -1.0 : 1.0) * (cofactor(m3) * n);
         float len = length(wn);
-        args.worldNormals.v[v] = len > 0.0 ? wn / len : vec3(0.0, 0.0, 1.0);
+        args.worldNormals.v[v] = len > 0.0 ? wn / len : vec3(0.0); // 0: none, the face normal takes over
+
     }
 }

@@ -36,7 +36,11 @@ void main() {
         vec3 cr = cross(tri.v1 - tri.v0, tri.v2 - tri.v0);
         float len = length(cr);
         vec3 face = len > 0.0 ? cr / len : vec3(0.0, 0.0, 1.0);
-        args.triangleNormals.v[prim] = have ? TriangleNormals(args.worldNormals.v[a], args.worldNormals.v[b], args.worldNormals.v[d])
-                                            : TriangleNormals(face, face, face);
+        TriangleNormals tn = TriangleNormals(face, face, face);
+        if (have) {
+            vec3 na = args.worldNormals.v[a], nb = args.worldNormals.v[b], nd = args.worldNormals.v[d];
+            tn = TriangleNormals(dot(na, na) > 0.0 ? na : face, dot(nb, nb) > 0.0 ? nb : face, dot(nd, nd) > 0.0 ? nd : face);
+        }
+        args.triangleNormals.v[prim] = tn;
     }
 }

@@ -33,6 +33,26 @@ std::vector<gpu::Triangle> animateOnGpu(BuiltScene& b, const GpuAnimation& g, co
     return readbackVector<gpu::Triangle>(ctx, b.scene.triangles, scene.triangles.size());
 }
 
+
+// Largest distance between the GPU's vertex normals of the dynamic triangles and the reference's.
+double worstNormalError(BuiltScene& b, const Scene& scene, const AnimationPose& pose) {
+    const SceneAnimation& anim = scene.animation;
+    const std::vector<glm::dvec3> refN = animatedNormalsReference(anim, pose);
+    const auto normals = readbackVector<gpu::TriangleNormals>(*b.ctx, b.scene.normals, scene.normals.size());
+    double worst = 0.0;
+    for (const DynamicInstance& in : anim.geometry.instances)
+        for (uint32_t t = 0; t < in.triangleCount; ++t) {
+            const gpu::TriangleNormals& n = normals[in.firstTriangle + t];
+            const glm::vec3 corners[3] = {n.a, n.b, n.c};
+            for (int k = 0; k < 3; ++k) {
+                const glm::dvec3 want = refN[in.firstVertex + anim.geometry.corners[in.firstCorner + 3 * t + k]];
+                if (glm::length(want) == 0.0) continue; // the face normal stands in
+                worst = std::max(worst, glm::length(glm::dvec3(corners[k]) - want));
+            }
+        }
+    return worst;
+}
+
 TEST_P(AnimateGpu, VerticesMatchTheDoublePrecisionEvaluation) {
     Scene scene = loadScene(scenePath(GetParam().scene));
     ASSERT_TRUE(scene.animated);
@@ -62,6 +82,9 @@ TEST_P(AnimateGpu, VerticesMatchTheDoublePrecisionEvaluation) {
                 }
             }
         EXPECT_LE(worst, 1e-5) << GetParam().scene << " at t=" << time;
+        if (!scene.normals.empty()) { // the shading normals too, where the primitive has them
+            EXPECT_LE(worstNormalError(*b, scene, pose), 1e-4) << GetParam().scene << " normals at t=" << time;
+        }
         if (first.empty()) first = got;
         else
             for (size_t i = 0; i < got.size(); ++i)
@@ -98,6 +121,7 @@ Scene sceneFrom(SceneAnimation a) {
             tri.v1 = glm::vec3(rest[in.firstVertex + c[1]]);
             tri.v2 = glm::vec3(rest[in.firstVertex + c[2]]);
         }
+    if (!g.normals.empty()) s.normals.resize(triangles); // the animate pass fills them
     gpu::Material m{glm::vec4(0.8f)};
     m.doubleSided = 1;
     s.materials.push_back(m);
@@ -270,6 +294,21 @@ SceneAnimation zeroWeights() {
     return a;
 }
 
+// A node whose scale turns negative in x (a mirror) over time, with vertex normals (one zero).
+SceneAnimation mirroredNormals() {
+    SceneAnimation a;
+    a.nodes.resize(1);
+    uint32_t tris = 0;
+    addStrip(a, 0, 4, tris);
+    AnimatedGeometry& g = a.geometry;
+    for (size_t v = 0; v < g.positions.size(); ++v)
+        g.normals.push_back(v == 3 ? glm::vec3(0.0f) : glm::normalize(glm::vec3(0.3f, 0.2f * float(v % 3), 1.0f)));
+    Animation anim;
+    addChannel(anim, sampler(Interpolation::Linear, {0.0, 1.0}, {1, 1, 1, -1, 2, 0.5}, 3), 0, ChannelPath::Scale);
+    a.animations.push_back(anim);
+    return a;
+}
+
 class AnimateGpuMade : public ::testing::TestWithParam<MadeCase> {};
 
 TEST_P(AnimateGpuMade, VerticesMatchTheDoublePrecisionEvaluation) {
@@ -291,6 +330,10 @@ TEST_P(AnimateGpuMade, VerticesMatchTheDoublePrecisionEvaluation) {
                 }
             }
         EXPECT_LE(worst, 1e-5) << GetParam().name << " at t=" << time;
+        if (!scene.normals.empty()) {
+            EXPECT_LE(worstNormalError(*b, scene, evaluatePose(scene.animation, 0, time)), 1e-4)
+                << GetParam().name << " normals at t=" << time;
+        }
     }
     destroyGpuAnimation(*b->ctx, g);
     EXPECT_EQ(validationMessageCount(), 0u);
@@ -301,7 +344,8 @@ INSTANTIATE_TEST_SUITE_P(Made, AnimateGpuMade,
                                            MadeCase{"single_keys", singleKeys, {0.0, 0.5, 3.0}},
                                            MadeCase{"cubic_tangents", cubicTangents, {0.0, 0.3, 1.0, 2.2, 3.0, 4.0}},
                                            MadeCase{"deep_joint_chain", deepJointChain, {0.0, 0.4, 1.0}},
-                                           MadeCase{"zero_weights", zeroWeights, {0.0, 0.5, 1.0, 1.7}}),
+                                           MadeCase{"zero_weights", zeroWeights, {0.0, 0.5, 1.0, 1.7}},
+                                           MadeCase{"mirrored_normals", mirroredNormals, {0.0, 0.3, 1.0}}),
                          [](const auto& p) { return std::string(p.param.name); });
 
 } // namespace
