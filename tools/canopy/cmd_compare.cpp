@@ -1,12 +1,14 @@
 // canopy compare A.png B.png [--json] [--diff OUT.png] [--tolerance RMSE] [--threshold T]
 // Image error metrics over RGB in [0,1] (alpha ignored). With --tolerance it is a regression
-// check: exit 1 when rmse > tolerance. --diff writes |A-B| scaled by kDiffGain.
+// check: exit 1 when rmse > tolerance. --diff writes |A-B| scaled by kDiffGain. FLIP is LDR-FLIP
+// (engine/image/flip.h) of B against A as the reference, at the paper's 67 pixels per degree.
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include "args.h"
 #include "commands.h"
 #include "engine/core/error.h"
+#include "engine/image/flip.h"
 #include "engine/image/image.h"
 
 namespace canopy::cli {
@@ -40,6 +42,7 @@ int runCompare(int argc, char** argv) {
         throw Error(pathA + " (" + std::to_string(a.width) + "x" + std::to_string(a.height) + ") and " + pathB + " (" +
                     std::to_string(b.width) + "x" + std::to_string(b.height) + ") differ in size");
     ImageMetrics m = compareImages(a, b, threshold);
+    double flipMean = flip(a, b);
     bool pass = !hasTolerance || m.rmse <= tolerance;
 
     if (auto diffPath = args.get("diff")) writePng(*diffPath, differenceImage(a, b, kDiffGain));
@@ -49,6 +52,7 @@ int runCompare(int argc, char** argv) {
             {"a", pathA},           {"b", pathB},
             {"width", a.width},     {"height", a.height},
             {"rmse", m.rmse},       {"psnr", nullptr},
+            {"flip", flipMean},     {"flip_pixels_per_degree", kFlipPixelsPerDegree},
             {"max_diff", m.maxDiff}, {"fraction_over", m.fractionOver},
             {"threshold", threshold}, {"identical", m.rmse == 0.0},
         };
@@ -62,8 +66,9 @@ int runCompare(int argc, char** argv) {
     } else {
         char psnr[32] = "inf (identical)";
         if (std::isfinite(m.psnr)) std::snprintf(psnr, sizeof psnr, "%.2f dB", m.psnr);
-        std::printf("rmse %.6f  psnr %s  max diff %.4f (%ld/255)  pixels over %.1f/255: %.4f%%\n", m.rmse, psnr,
-                    m.maxDiff, std::lround(m.maxDiff * 255.0), threshold * 255.0, m.fractionOver * 100.0);
+        std::printf("rmse %.6f  psnr %s  flip %.4f  max diff %.4f (%ld/255)  pixels over %.1f/255: %.4f%%\n", m.rmse,
+                    psnr, flipMean, m.maxDiff, std::lround(m.maxDiff * 255.0), threshold * 255.0,
+                    m.fractionOver * 100.0);
     }
     if (!pass) {
         std::fflush(stdout);
