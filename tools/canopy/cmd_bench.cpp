@@ -6,6 +6,8 @@
 // set without shading (the sets of the driver baseline in ../shared/gpu/README.md).
 // --sweep NAME=v1,v2,... (repeatable) benchmarks every combination of the listed values of frame
 // options as its own run: one JSON record and one CSV row per combination.
+// Each whole-frame run also measures its error: the last timed frame's image against the engine's
+// most exact image of the same view (bench_error.h), as PSNR, RMSE and FLIP; --error off skips it.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -13,7 +15,9 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <unistd.h>
+#include "bench_error.h"
 #include "commands.h"
 #include "engine/core/error.h"
 #include "engine/frame/bench_rays.h"
@@ -152,6 +156,8 @@ struct BenchResult {
     nlohmann::json record; ///< DESIGN.md's stats with medians, plus the spread of each pass
     Spread frame;          ///< of the whole frame's GPU time
     double buildMs = 0.0;
+    bool hasError = false; ///< whole frames with --error on
+    BenchError error;
 };
 
 /// Makes `session` fit `next`: a new session (a new Vulkan context) only where the device
@@ -179,10 +185,15 @@ void fitSession(std::unique_ptr<FrameSession>& session, const FrameOptions* curr
     }
 }
 
+/// `references`: where the error's references come from (null: --error off).
 BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, uint32_t frames, uint32_t warmup,
-                     bool buildOnly, const std::string& raySet, const std::string& label) {
+                     bool buildOnly, const std::string& raySet, const std::string& label, ReferenceCache* references) {
     VulkanContext& ctx = session.ctx;
     const FrameOptions& options = run.options;
+    if (session.animated) { // each run starts at its own --time and --animation (both may be swept)
+        session.time = options.time;
+        session.animationIndex = resolveAnimation(options.animation, scene);
+    }
     gpu::CameraGpu camera = cameraToGpu(run.pose, options.width, options.height);
     // --rays eye|incoherent: width x height rays traced without shading (the driver baseline's sets).
     std::vector<gpu::Ray> rays;
@@ -232,6 +243,12 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
         last = stats;
     }
 
+    // The error is that of the last timed frame's image (whole frames only: ray sets make none).
+    const bool measureError = references && !buildOnly && rays.empty();
+    Image8 image;
+    const double imageTime = session.time;
+    if (measureError) image = readFrameImage(ctx, session.targets);
+
     BenchResult result;
     FrameStats median = last;
     median.passes.clear();
@@ -262,6 +279,7 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     config["warmup"] = warmup;
     config["build_only"] = buildOnly;
     config["rays"] = raySet;
+    config["error"] = references != nullptr; // --error on|off (measured for whole frames only)
     config["sweep"] = nlohmann::json::object();
     for (auto& [name, value] : run.overrides) config["sweep"][name] = value;
     result.record = statsJson(ctx, scene, config, median, reference::bvhStats(bvh), options.width, options.height);
@@ -274,6 +292,16 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     // Host time per frame, submissions and waits included (the treelet rounds wait on the GPU
     // once per round; GPU timestamps do not see those gaps).
     result.record["frame"]["wall_ms"] = spreadOf(wallMs).median;
+    result.record["error"] = nullptr;
+    if (measureError) {
+        const ReferenceCache::Entry& reference = references->get(session, options, run.pose, imageTime);
+        result.error = imageError(reference.image, image);
+        result.hasError = true;
+        result.record["error"] = {{"reference", reference.config},
+                                  {"psnr", result.error.psnr},
+                                  {"rmse", result.error.rmse},
+                                  {"flip", result.error.flip}};
+    }
     return result;
 }
 
@@ -291,8 +319,19 @@ double mraysPerSecond(const nlohmann::json& record) {
     return m.is_number() ? m.get<double>() : 0.0;
 }
 
+/// A number of the record, or "" where it is null (not measured).
+std::string csvNumber(const nlohmann::json& v) {
+    if (!v.is_number()) return "";
+    if (v.is_number_integer()) return v.dump();
+    std::ostringstream s;
+    s.precision(8);
+    s << v.get<double>();
+    return s.str();
+}
+
 /// One row per run: the swept options, the scene, the frame's spread, build time and Mrays/s,
-/// then the median of every pass (empty where a run has no such pass).
+/// then the median of every pass (empty where a run has no such pass), then the host's time per
+/// frame, all rays, the warp occupancy and the error (empty where not measured).
 void writeCsv(const std::string& path, const std::vector<Sweep>& sweeps, const std::vector<Run>& runs,
               const std::vector<BenchResult>& results, const Scene& scene) {
     std::vector<std::string> passes;
@@ -305,7 +344,7 @@ void writeCsv(const std::string& path, const std::vector<Sweep>& sweeps, const s
     for (auto& s : sweeps) f << csvField(s.name == "device" ? "device_option" : s.name) << ",";
     f << "scene,triangles,device,median_ms,min_ms,max_ms,p25_ms,p75_ms,build_ms,mrays_per_s";
     for (auto& p : passes) f << "," << csvField(p + "_ms");
-    f << "\n";
+    f << ",wall_ms,rays_total,warp_occupancy,psnr,rmse,flip\n";
     for (size_t i = 0; i < runs.size(); ++i) {
         const BenchResult& r = results[i];
         for (auto& [name, value] : runs[i].overrides) f << csvField(value) << ",";
@@ -318,6 +357,10 @@ void writeCsv(const std::string& path, const std::vector<Sweep>& sweeps, const s
             for (auto& p : r.record["frame"]["passes"])
                 if (p["name"] == name) f << p["ms"].get<double>();
         }
+        const nlohmann::json& e = r.record["error"];
+        f << "," << csvNumber(r.record["frame"]["wall_ms"]) << "," << csvNumber(r.record["rays"]["total"]) << ","
+          << csvNumber(r.record["traversal"]["warp_occupancy"]);
+        for (const char* k : {"psnr", "rmse", "flip"}) f << "," << (e.is_object() ? csvNumber(e[k]) : "");
         f << "\n";
     }
     if (!f) throw Error(path + ": cannot write");
@@ -327,6 +370,8 @@ void printRun(const BenchResult& r) {
     for (auto& p : r.record["frame"]["passes"])
         std::printf("  %-18s %9.4f ms\n", p["name"].get<std::string>().c_str(), p["ms"].get<double>());
     std::printf("  %-18s %9.4f ms\n  %-18s %9.4f ms\n", "build", r.buildMs, "frame", r.frame.median);
+    if (r.hasError)
+        std::printf("  %-18s psnr %.2f dB  rmse %.6f  flip %.4f\n", "error", r.error.psnr, r.error.rmse, r.error.flip);
 }
 
 /// One line per combination: the swept values, then GPU, build and Mrays/s.
@@ -340,13 +385,20 @@ void printSweepTable(const std::vector<Sweep>& sweeps, const std::vector<Run>& r
     }
     std::printf(" ");
     for (size_t k = 0; k < sweeps.size(); ++k) std::printf(" %-*s", widths[k], sweeps[k].name.c_str());
-    std::printf(" %10s %10s %10s\n", "gpu ms", "build ms", "Mrays/s");
+    bool errors = false;
+    for (auto& r : results) errors = errors || r.hasError;
+    std::printf(" %10s %10s %10s", "gpu ms", "build ms", "Mrays/s");
+    if (errors) std::printf(" %9s %9s %7s", "psnr dB", "rmse", "flip");
+    std::printf("\n");
     for (size_t i = 0; i < runs.size(); ++i) {
         std::printf(" ");
         for (size_t k = 0; k < sweeps.size(); ++k)
             std::printf(" %-*s", widths[k], runs[i].overrides[k].second.c_str());
-        std::printf(" %10.4f %10.4f %10.2f\n", results[i].frame.median, results[i].buildMs,
+        std::printf(" %10.4f %10.4f %10.2f", results[i].frame.median, results[i].buildMs,
                     mraysPerSecond(results[i].record));
+        const BenchResult& r = results[i];
+        if (r.hasError) std::printf(" %9.2f %9.6f %7.4f", r.error.psnr, r.error.rmse, r.error.flip);
+        std::printf("\n");
     }
 }
 
@@ -354,7 +406,7 @@ void printSweepTable(const std::vector<Sweep>& sweeps, const std::vector<Run>& r
 
 int runBench(int argc, char** argv) {
     auto valueOptions = frameValueOptions();
-    valueOptions.insert({"json", "csv", "frames", "warmup", "rays"});
+    valueOptions.insert({"json", "csv", "frames", "warmup", "rays", "error"});
     auto flags = frameFlags();
     flags.insert("build-only");
     std::vector<Sweep> sweeps;
@@ -365,6 +417,7 @@ int runBench(int argc, char** argv) {
     uint32_t frames = uint32_t(args.getInt("frames", 20, 1, 100000));
     uint32_t warmup = uint32_t(args.getInt("warmup", 3, 0, 100000));
     bool buildOnly = args.has("build-only");
+    bool measureError = args.getOnOff("error", true);
     std::string raySet = args.get("rays").value_or("frame");
     if (raySet != "frame" && raySet != "eye" && raySet != "incoherent")
         throw Error("option --rays: '" + raySet + "' is not frame, eye or incoherent");
@@ -396,11 +449,13 @@ int runBench(int argc, char** argv) {
 
     std::unique_ptr<FrameSession> session;
     std::vector<BenchResult> results;
+    ReferenceCache references; // one per view for the whole bench (a new device: a new reference)
     for (size_t i = 0; i < runs.size(); ++i) {
         fitSession(session, i ? &runs[i - 1].options : nullptr, runs[i].options, scene);
         std::string label = "bench";
         if (!sweeps.empty()) label += " " + std::to_string(i + 1) + "/" + std::to_string(runs.size());
-        results.push_back(benchOne(*session, scene, runs[i], frames, warmup, buildOnly, raySet, label));
+        results.push_back(benchOne(*session, scene, runs[i], frames, warmup, buildOnly, raySet, label,
+                                   measureError ? &references : nullptr));
     }
     std::string device = session->ctx.deviceName;
 

@@ -1,0 +1,231 @@
+// canopy bench's records and rows: every field of DESIGN.md's stats schema filled, and the error
+// against the most exact render of the same view (tools/canopy/bench_error.h): zero for the
+// reference configuration itself, falling with --depth on a scene with a mirror and glass, at
+// the image's own animation time, skipped with --error off.
+#include <gtest/gtest.h>
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+#include <nlohmann/json.hpp>
+#include "support/test_support.h"
+
+using namespace canopy::test;
+
+namespace {
+
+const std::string kLavapipe = " --device lavapipe --validate --width 32 --height 32 --frames 2 --warmup 1";
+const double kPsnrCapDb = 150.0; // tools/canopy/bench_error.h: PSNR of identical images
+const char* kSmallestMinWeight = "1.17549435e-38"; // FLT_MIN: the reference's --min-weight
+
+nlohmann::json readJson(const std::string& path) {
+    std::ifstream f(path);
+    return nlohmann::json::parse(f);
+}
+
+std::vector<std::string> splitCsv(const std::string& line) { // the fields of one row (quotes as writeCsv makes them)
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (size_t i = 0; i < line.size(); ++i) {
+        char c = line[i];
+        if (c == '"') {
+            if (quoted && i + 1 < line.size() && line[i + 1] == '"') fields.back() += '"', ++i;
+            else quoted = !quoted;
+        } else if (c == ',' && !quoted) {
+            fields.emplace_back();
+        } else {
+            fields.back() += c;
+        }
+    }
+    return fields;
+}
+
+/// The CSV as one map per row, column name -> field.
+std::vector<std::map<std::string, std::string>> readCsv(const std::string& path) {
+    std::ifstream f(path);
+    std::string line;
+    std::getline(f, line);
+    std::vector<std::string> header = splitCsv(line);
+    std::vector<std::map<std::string, std::string>> rows;
+    while (std::getline(f, line)) {
+        std::vector<std::string> fields = splitCsv(line);
+        EXPECT_EQ(fields.size(), header.size()) << line;
+        rows.emplace_back();
+        for (size_t i = 0; i < header.size() && i < fields.size(); ++i) rows.back()[header[i]] = fields[i];
+    }
+    return rows;
+}
+
+std::string glassBox() { return sourcePath("assets/cornell_box_glass.gltf"); }
+
+TEST(Bench, EveryFieldOfTheStatsSchemaIsFilled) {
+    std::string dir = tempDir("bench-schema");
+    CommandResult r = runCanopy("bench " + sourcePath("assets/cornell_box.gltf") + kLavapipe +
+                                " --sweep traversal=stack,treelet --json " + dir + "/b.json --csv " + dir + "/b.csv");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json records = readJson(dir + "/b.json");
+    ASSERT_EQ(records.size(), 2u);
+    const std::map<std::string, std::vector<std::string>> schema = {
+        {"device", {"name", "driver", "subgroup_size"}},
+        {"scene", {"path", "triangles", "meshes", "materials", "textures", "lights", "animated", "features"}},
+        {"frame", {"width", "height", "gpu_ms", "passes", "spread", "build_ms", "wall_ms", "shade_iterations", "nan_pixels"}},
+        {"rays", {"primary", "shadow", "reflection", "refraction", "total", "mrays_per_s"}},
+        {"bvh", {"nodes", "leaves", "max_leaf_size", "depth", "sah_cost", "treelets"}},
+        {"traversal", {"warp_occupancy", "nodes_per_ray", "leaves_per_ray", "treelets_per_ray", "queue_rounds"}},
+        {"error", {"reference", "psnr", "rmse", "flip"}}};
+    // The stack traversal cuts no treelets and builds no queues: those fields alone stay null.
+    const std::map<std::string, std::vector<std::string>> treeletOnly = {
+        {"bvh", {"treelets"}}, {"traversal", {"treelets_per_ray", "queue_rounds"}}};
+    for (const nlohmann::json& rec : records) {
+        bool stack = rec["config"]["traversal"] == "stack";
+        for (auto& [group, keys] : schema)
+            for (const std::string& k : keys) {
+                ASSERT_TRUE(rec.contains(group) && rec[group].contains(k)) << group << "." << k;
+                bool notApplicable = stack && treeletOnly.count(group) &&
+                                     std::count(treeletOnly.at(group).begin(), treeletOnly.at(group).end(), k);
+                if (notApplicable)
+                    EXPECT_TRUE(rec[group][k].is_null()) << group << "." << k;
+                else
+                    EXPECT_FALSE(rec[group][k].is_null()) << rec["config"]["traversal"] << ": " << group << "." << k;
+            }
+        EXPECT_TRUE(rec.contains("config"));
+        EXPECT_GT(rec["frame"]["gpu_ms"].get<double>(), 0.0);
+        EXPECT_GT(rec["traversal"]["warp_occupancy"].get<double>(), 0.0);
+        EXPECT_LE(rec["traversal"]["warp_occupancy"].get<double>(), 1.0);
+        EXPECT_GT(rec["traversal"]["nodes_per_ray"].get<double>(), 0.0);
+        for (auto& p : rec["frame"]["passes"]) {
+            EXPECT_GE(p["ms"].get<double>(), 0.0) << p["name"];
+            EXPECT_GE(p["dispatches"].get<int>(), 1) << p["name"];
+        }
+        EXPECT_EQ(rec["rays"]["total"].get<int>(), rec["rays"]["primary"].get<int>() + rec["rays"]["shadow"].get<int>())
+            << "no mirror or glass in the Cornell box";
+        // The Cornell box has no mirror and no glass: depth and min-weight change nothing.
+        EXPECT_EQ(rec["error"]["rmse"].get<double>(), 0.0);
+        EXPECT_EQ(rec["error"]["flip"].get<double>(), 0.0);
+        EXPECT_EQ(rec["error"]["psnr"].get<double>(), kPsnrCapDb);
+        const nlohmann::json& ref = rec["error"]["reference"];
+        EXPECT_EQ(ref["traversal"], "stack");
+        EXPECT_EQ(ref["depth"], 8);
+        EXPECT_EQ(ref["min_weight"].get<double>(), double(FLT_MIN));
+        EXPECT_EQ(ref["width"], 32);
+        EXPECT_EQ(ref["camera"], rec["config"]["camera"]);
+    }
+    EXPECT_EQ(records[0]["error"]["reference"], records[1]["error"]["reference"]) << "one reference for both runs";
+
+    auto rows = readCsv(dir + "/b.csv");
+    ASSERT_EQ(rows.size(), 2u);
+    for (size_t i = 0; i < rows.size(); ++i) {
+        const nlohmann::json& rec = records[i];
+        for (const char* column : {"traversal", "scene", "triangles", "device", "median_ms", "min_ms", "max_ms", "p25_ms",
+                                   "p75_ms", "build_ms", "mrays_per_s", "wall_ms", "rays_total", "warp_occupancy", "psnr",
+                                   "rmse", "flip"}) {
+            ASSERT_TRUE(rows[i].count(column)) << column;
+            EXPECT_FALSE(rows[i][column].empty()) << "row " << i << ": " << column;
+        }
+        for (auto& p : rec["frame"]["passes"]) EXPECT_FALSE(rows[i][p["name"].get<std::string>() + "_ms"].empty());
+        EXPECT_EQ(std::stod(rows[i]["flip"]), 0.0);
+        EXPECT_EQ(std::stod(rows[i]["psnr"]), kPsnrCapDb);
+        EXPECT_NEAR(std::stod(rows[i]["warp_occupancy"]), rec["traversal"]["warp_occupancy"].get<double>(), 1e-6);
+        EXPECT_EQ(std::stoll(rows[i]["rays_total"]), rec["rays"]["total"].get<long long>());
+    }
+}
+
+TEST(Bench, TheReferenceConfigurationHasNoErrorAgainstItself) {
+    std::string dir = tempDir("bench-reference");
+    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + " --traversal stack --depth 8 --min-weight " +
+                                kSmallestMinWeight + " --json " + dir + "/b.json --csv " + dir + "/b.csv");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json rec = readJson(dir + "/b.json")[0];
+    EXPECT_GT(rec["rays"]["reflection"].get<int>(), 0) << "the scene's mirror and glass are traced";
+    EXPECT_EQ(rec["error"]["rmse"].get<double>(), 0.0);
+    EXPECT_EQ(rec["error"]["flip"].get<double>(), 0.0);
+    EXPECT_EQ(rec["error"]["psnr"].get<double>(), kPsnrCapDb) << "identical images: the documented cap";
+    // The reference is this run's own configuration.
+    const nlohmann::json& ref = rec["error"]["reference"];
+    for (const char* k : {"traversal", "depth", "min_weight", "width", "height", "camera", "ambient", "device"})
+        EXPECT_EQ(ref[k], rec["config"][k]) << k;
+    auto rows = readCsv(dir + "/b.csv");
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_EQ(std::stod(rows[0]["rmse"]), 0.0);
+    EXPECT_EQ(std::stod(rows[0]["flip"]), 0.0);
+    EXPECT_EQ(std::stod(rows[0]["psnr"]), kPsnrCapDb);
+}
+
+TEST(Bench, ErrorFallsAsDepthRisesOnAMirrorScene) {
+    std::string dir = tempDir("bench-depth");
+    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + " --sweep depth=0,1,2,4 --json " + dir +
+                                "/b.json --csv " + dir + "/b.csv");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json records = readJson(dir + "/b.json");
+    ASSERT_EQ(records.size(), 4u);
+    std::vector<double> rmse, flip, psnr;
+    for (const nlohmann::json& rec : records) {
+        rmse.push_back(rec["error"]["rmse"]);
+        flip.push_back(rec["error"]["flip"]);
+        psnr.push_back(rec["error"]["psnr"]);
+        EXPECT_EQ(rec["error"]["reference"], records[0]["error"]["reference"]) << "one reference, rendered once";
+    }
+    for (size_t i = 1; i < records.size(); ++i) {
+        EXPECT_LE(rmse[i], rmse[i - 1]) << "depth " << records[i]["config"]["depth"];
+        EXPECT_LE(flip[i], flip[i - 1]) << "depth " << records[i]["config"]["depth"];
+        EXPECT_GE(psnr[i], psnr[i - 1]) << "depth " << records[i]["config"]["depth"];
+    }
+    EXPECT_LT(rmse[3], rmse[0]);
+    EXPECT_LT(flip[3], flip[0]);
+    EXPECT_GT(rmse[0], 0.01) << "depth 0 drops the mirror's and the glass's rays";
+    EXPECT_GT(flip[0], 0.01);
+    auto rows = readCsv(dir + "/b.csv");
+    ASSERT_EQ(rows.size(), 4u);
+    for (size_t i = 0; i < 4; ++i) {
+        EXPECT_NEAR(std::stod(rows[i]["rmse"]), rmse[i], 1e-6 * std::max(rmse[i], 1.0));
+        EXPECT_NEAR(std::stod(rows[i]["flip"]), flip[i], 1e-6);
+    }
+}
+
+TEST(Bench, AnAnimatedSceneIsComparedAtItsImagesTime) {
+    // Frames of an animated scene advance 1/60 s each; the image of the last timed frame (frame 2
+    // of 3 here) is compared with a reference at that same time, so a scene without mirrors has
+    // no error. A reference at the run's --time instead would differ (the box moves).
+    std::string dir = tempDir("bench-animated");
+    CommandResult r = runCanopy("bench " + scenePath("BoxAnimated") + kLavapipe + " --sweep time=0,0.5 --json " + dir +
+                                "/b.json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json records = readJson(dir + "/b.json");
+    ASSERT_EQ(records.size(), 2u);
+    for (const nlohmann::json& rec : records) {
+        EXPECT_EQ(rec["error"]["rmse"].get<double>(), 0.0) << rec["config"]["time"];
+        EXPECT_NEAR(rec["error"]["reference"]["time"].get<double>(), rec["config"]["time"].get<double>() + 2.0 / 60.0, 1e-9);
+    }
+    std::string a = dir + "/t0.png", b = dir + "/t1.png";
+    ASSERT_EQ(runCanopy("render " + scenePath("BoxAnimated") + " -o " + a + " --width 32 --height 32 --time 0.5").exitCode, 0);
+    ASSERT_EQ(runCanopy("render " + scenePath("BoxAnimated") + " -o " + b + " --width 32 --height 32 --time " +
+                        std::to_string(0.5 + 2.0 / 60.0))
+                  .exitCode,
+              0);
+    CommandResult c = runCanopy("compare " + a + " " + b + " --json");
+    ASSERT_EQ(c.exitCode, 0) << c.err;
+    EXPECT_GT(nlohmann::json::parse(c.out)["rmse"].get<double>(), 0.0) << "the box moves in 2/60 s";
+}
+
+TEST(Bench, ErrorOffSkipsIt) {
+    std::string dir = tempDir("bench-error-off");
+    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + " --error off --json " + dir + "/b.json --csv " + dir +
+                                "/b.csv");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json rec = readJson(dir + "/b.json")[0];
+    EXPECT_TRUE(rec["error"].is_null());
+    EXPECT_EQ(rec["config"]["error"], false);
+    auto rows = readCsv(dir + "/b.csv");
+    ASSERT_EQ(rows.size(), 1u);
+    for (const char* k : {"psnr", "rmse", "flip"}) EXPECT_TRUE(rows[0][k].empty()) << k;
+    EXPECT_EQ(r.out.find("psnr"), std::string::npos) << r.out;
+    CommandResult bad = runCanopy("bench " + glassBox() + " --device lavapipe --error maybe");
+    EXPECT_EQ(bad.exitCode, 1);
+    EXPECT_NE(bad.err.find("--error"), std::string::npos) << bad.err;
+}
+
+} // namespace

@@ -1,0 +1,51 @@
+// The error of a benchmarked frame: its image against a reference rendered by the same engine at
+// its most exact settings (the stack traversal, --depth 8, --min-weight at its smallest value),
+// of the same view (size, camera, animation time, ambient) on the same device. The engine takes
+// one sample per pixel (there is no --spp yet), so "most exact" means the deepest ray trees and
+// no ray cut for its weight; a reference is rendered once per view and kept for the whole bench.
+#pragma once
+#include <map>
+#include <string>
+#include <nlohmann/json.hpp>
+#include "engine/image/image.h"
+#include "frame_options.h"
+#include "frame_session.h"
+
+namespace canopy::cli {
+
+/// PSNR of identical images (rmse 0) as written in records and CSV, where JSON has no infinity:
+/// above what any 8-bit difference gives, one code value in one channel of a 16384 x 16384 image
+/// being 20 log10(255 sqrt(3 * 16384^2)) = 137 dB.
+inline constexpr double kPsnrCapDb = 150.0;
+
+/// --min-weight of the reference: the smallest normal float, the least value in (0, 1] that every
+/// device keeps (a denormal may be flushed to 0 on a GPU).
+float smallestMinWeight();
+
+struct BenchError {
+    double psnr = 0.0, rmse = 0.0, flip = 0.0;
+};
+
+/// PSNR (capped at kPsnrCapDb), RMSE over RGB in [0, 1] and LDR-FLIP of `image` against `reference`.
+BenchError imageError(const Image8& reference, const Image8& image);
+
+/// The reference's options for a run: the run's view, the most exact settings.
+FrameOptions referenceOptions(const FrameOptions& run);
+
+/// References rendered so far in one bench, by view.
+class ReferenceCache {
+public:
+    struct Entry {
+        Image8 image;
+        nlohmann::json config; ///< configJson of the options that rendered it
+    };
+    /// The reference of `run`'s view at animation time `time` (that of the image it is compared
+    /// with), rendered in `session` (whose targets have the run's size) the first time.
+    const Entry& get(FrameSession& session, const FrameOptions& run, const CameraPose& pose, double time);
+    size_t rendered() const { return entries_.size(); }
+
+private:
+    std::map<std::string, Entry> entries_;
+};
+
+} // namespace canopy::cli
