@@ -208,6 +208,9 @@ TEST(ViewerWindow, ResizeAndFlightThenTheRenderOfThePrintedCamera) {
     CommandResult r = view(cornell() + " --width 200 --height 150 --frames 3 --overlay off --resize-at 2:160x100"
                                        " --fly-at 1:20,10,100,10,-5 --screenshot " + dir + "/view.png");
     EXPECT_EQ(field(r.out, "frames"), "3, last 160x100");
+    unsigned made = 0;
+    EXPECT_EQ(std::sscanf(field(r.out, "swapchain").c_str(), "%u made", &made), 1) << r.out;
+    EXPECT_GE(made, 2u) << "the resize did not make the swapchain again";
     std::string camera = field(r.out, "camera");
     ASSERT_FALSE(camera.empty()) << r.out;
     EXPECT_EQ(camera.find("--eye 278,273,-800 "), std::string::npos) << "the flight did not move the camera: " << camera;
@@ -374,11 +377,11 @@ TEST(StatsHistory, KeepsTheLastFramesPerPass) {
     ASSERT_EQ(h.passes().size(), 2u);
     for (auto& p : h.passes()) EXPECT_EQ(p.ms.size(), viewer::StatsHistory::kLength) << p.name;
     EXPECT_EQ(h.passes()[1].ms.front(), 0.0f);
+    EXPECT_EQ(h.passes()[1].ms.back(), 1.0f);
+    EXPECT_DOUBLE_EQ(h.meanWallMs(), 10.0);
     EXPECT_TRUE(h.passes()[1].live);
     FrameStats onlyRaygen;
     onlyRaygen.passes.push_back({"raygen", 1.0, 1});
     h.push(onlyRaygen, 10.0);
     EXPECT_FALSE(h.passes()[1].live) << "a pass that did not run in the last frame";
-    EXPECT_EQ(h.passes()[1].ms.back(), 1.0f);
-    EXPECT_DOUBLE_EQ(h.meanWallMs(), 10.0);
 }

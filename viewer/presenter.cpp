@@ -69,6 +69,8 @@ Presenter createPresenter(const VulkanContext& ctx, VkSurfaceKHR surface, VkExte
         VkSemaphoreCreateInfo sem{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
         vkCheck(vkCreateSemaphore(ctx.device, &sem, nullptr, &p.acquired), "vkCreateSemaphore");
         p.swapchain = createSwapchain(ctx, surface, p.surfaceFormat, p.renderPass, framebuffer, vsync, VK_NULL_HANDLE);
+        p.framebuffer = framebuffer;
+        p.swapchainsMade += p.swapchain.handle ? 1 : 0;
     } catch (...) {
         destroyPresenter(ctx, p);
         throw;
@@ -101,6 +103,8 @@ void recreateSwapchain(const VulkanContext& ctx, Presenter& p, VkExtent2D frameb
         throw;
     }
     destroySwapchain(ctx, old);
+    p.framebuffer = framebuffer;
+    p.swapchainsMade += p.swapchain.handle ? 1 : 0;
     p.outOfDate = false;
 }
 
@@ -219,9 +223,10 @@ PresentResult presentFrame(const VulkanContext& ctx, Presenter& p, const FrameSo
     VkResult r = vkAcquireNextImageKHR(ctx.device, p.swapchain.handle, UINT64_MAX, p.acquired, VK_NULL_HANDLE, &index);
     if (r == VK_ERROR_OUT_OF_DATE_KHR) {
         p.outOfDate = true;
+        p.outOfDateCount++;
         return PresentResult::Skipped;
     }
-    if (r == VK_SUBOPTIMAL_KHR) p.outOfDate = true; // the semaphore is signalled: draw this one, recreate after
+    if (r == VK_SUBOPTIMAL_KHR) p.outOfDate = true, p.outOfDateCount++; // signalled: draw this one, recreate after
     else vkCheck(r, "vkAcquireNextImageKHR");
 
     vkCheck(vkResetFences(ctx.device, 1, &p.done), "vkResetFences");
@@ -250,7 +255,7 @@ PresentResult presentFrame(const VulkanContext& ctx, Presenter& p, const FrameSo
     present.pSwapchains = &p.swapchain.handle;
     present.pImageIndices = &index;
     r = vkQueuePresentKHR(ctx.queue, &present);
-    if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) p.outOfDate = true;
+    if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) p.outOfDate = true, p.outOfDateCount++;
     else vkCheck(r, "vkQueuePresentKHR");
 
     if (capture) {

@@ -17,8 +17,10 @@ struct Presenter {
     VkSurfaceFormatKHR surfaceFormat{};
     VkRenderPass renderPass = VK_NULL_HANDLE;
     Swapchain swapchain;
+    VkExtent2D framebuffer{};               ///< the window's size the swapchain was made for
     bool vsync = true;
     bool outOfDate = false;                 ///< recreate before the next frame
+    uint32_t swapchainsMade = 0, outOfDateCount = 0; ///< over the presenter's life (printed on exit)
 
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence done = VK_NULL_HANDLE;          ///< the last frame's submission

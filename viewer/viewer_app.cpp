@@ -382,8 +382,9 @@ bool Viewer::ensureSwapchain() {
     uint32_t w = 0, h = 0;
     framebufferSize(window_, w, h);
     if (w == 0 || h == 0) return false; // minimised: no swapchain of size 0
-    const Swapchain& sc = presenter_.swapchain;
-    if (!sc.handle || presenter_.outOfDate || sc.extent.width != w || sc.extent.height != h) {
+    // The surface's extent may differ from the framebuffer's (it decides): compare what was asked.
+    if (!presenter_.swapchain.handle || presenter_.outOfDate || presenter_.framebuffer.width != w ||
+        presenter_.framebuffer.height != h) {
         recreateSwapchain(presentContext(), presenter_, {w, h});
         overlaySwapchainChanged(presenter_.swapchain);
     }
@@ -457,29 +458,34 @@ int Viewer::run() {
             readout_.bvh = reference::bvhStats(readbackBuiltBvh(ctx, session_->builder, session_->scene.triangleCount));
             readout_.bvhKnown = true;
         }
+        // Screenshots of the window need readable swapchain images; without them, of the frame.
+        bool readable = presenter_.swapchain.readable;
+        if (!readable) controls_.screenshotOverlay = false;
+        bool lastFrame = options_.frames && frame_ + 1 >= options_.frames;
+        bool scriptedShot = options_.screenshot && !screenshotTaken && (lastFrame || !options_.frames);
+        bool frameShot = controls_.screenshot && !controls_.screenshotOverlay;
+        bool windowShot = controls_.screenshot && controls_.screenshotOverlay;
+        controls_.screenshot = false;
+
         // The frame on the host: the window's own device needs it, screenshots and recording too.
         Image8 frameImage;
-        bool wantImage = separate_ || controls_.recording || (controls_.screenshot && !controls_.screenshotOverlay);
-        if (wantImage) frameImage = readFrameImage(ctx, session_->targets);
+        if (separate_ || controls_.recording || frameShot || (scriptedShot && !readable))
+            frameImage = readFrameImage(ctx, session_->targets);
         updateRecording(frameImage);
-
-        bool lastFrame = options_.frames && frame_ + 1 >= options_.frames;
-        bool windowShot = controls_.screenshot && controls_.screenshotOverlay;
-        bool scriptedShot = options_.screenshot && !screenshotTaken && (lastFrame || !options_.frames);
-        if (controls_.screenshot && !controls_.screenshotOverlay) {
+        if (frameShot) {
             std::string name = screenshotName(options_.scene, controls_.time);
             writePng(name, frameImage);
             std::printf("screenshot: %s (the same image: %s)\n", name.c_str(), renderCommand(name).c_str());
             readout_.message = "wrote " + name;
         }
+
         Image8 shot;
-        bool capture = windowShot || scriptedShot;
+        bool capture = windowShot || (scriptedShot && readable);
         FrameSource source;
         source.size = {session_->targets.width, session_->targets.height};
         if (separate_) source.image = &frameImage;
         else source.buffer = &session_->targets.image;
         PresentResult result = presentFrame(presentContext(), presenter_, source, recordOverlay, capture ? &shot : nullptr);
-        controls_.screenshot = false;
         if (result == PresentResult::Skipped) continue; // out of date: made again next iteration
         if (windowShot) {
             std::string name = screenshotName(options_.scene, controls_.time);
@@ -488,7 +494,7 @@ int Viewer::run() {
             readout_.message = "wrote " + name;
         }
         if (scriptedShot) {
-            writePng(*options_.screenshot, shot);
+            writePng(*options_.screenshot, readable ? shot : frameImage);
             screenshotTaken = true;
         }
         if (controls_.copyCamera) copyCamera();
@@ -504,6 +510,7 @@ int Viewer::run() {
     else std::printf("overlay: hidden\n");
     std::printf("frames: %u, last %ux%u\n", frame_, session_->targets.width, session_->targets.height);
     std::printf("gpu: %.3f ms, the last frame's passes\n", readout_.stats.gpuMs);
+    std::printf("swapchain: %u made, %u out of date or suboptimal\n", presenter_.swapchainsMade, presenter_.outOfDateCount);
     if (uint32_t n = validationMessageCount()) throw Error(std::to_string(n) + " Vulkan validation messages (above)");
     return 0;
 }
