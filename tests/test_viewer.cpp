@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -57,6 +58,7 @@ private:
         fs::create_directories(fs::path(log).parent_path());
         pid_ = fork();
         if (pid_ == 0) {
+            prctl(PR_SET_PDEATHSIG, SIGTERM); // never outlives a test that crashed
             close(fds[0]);
             FILE* f = std::freopen(log.c_str(), "w", stderr);
             (void)f;
