@@ -266,6 +266,15 @@ TEST(ViewerWindow, PausedAnimationAtTimeIsTheRenderAtThatTime) {
     EXPECT_GT(rest.fractionOver, 0.01) << "t = 0.5 looks like the rest pose: the time did not reach the frame";
 }
 
+TEST(ViewerWindow, LostDeviceIsOneLineAndAnExit) {
+    if (!useDisplay()) return;
+    CommandResult r = runCanopy("view " + cornell() + " --width 64 --height 48 --frames 5 --lose-device-at 2", 120);
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("the Vulkan device was lost"), std::string::npos) << r.err;
+    EXPECT_EQ(field(r.out, "frames"), "") << "it went on after the loss";
+}
+
 TEST(ViewerCli, NoDisplayIsOneLine) {
     std::string saved = std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "";
     unsetenv("DISPLAY");

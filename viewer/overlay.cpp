@@ -6,8 +6,10 @@
 
 namespace canopy::viewer {
 
+static bool gShuttingDown = false; // no exceptions out of the teardown (a lost device says so once, earlier)
+
 static void checkImGuiVk(VkResult r) {
-    if (r != VK_SUCCESS) vkCheck(r, "Dear ImGui (Vulkan backend)");
+    if (r != VK_SUCCESS && !gShuttingDown) vkCheck(r, "Dear ImGui (Vulkan backend)");
 }
 
 Overlay createOverlay(const VulkanContext& ctx, const Window& window, VkRenderPass renderPass, const Swapchain& swapchain) {
@@ -58,12 +60,14 @@ Overlay createOverlay(const VulkanContext& ctx, const Window& window, VkRenderPa
 }
 
 void destroyOverlay(const VulkanContext& ctx, Overlay& o) {
+    gShuttingDown = true;
     if (ctx.device) vkDeviceWaitIdle(ctx.device);
     if (o.vulkan) ImGui_ImplVulkan_Shutdown();
     if (o.glfw) ImGui_ImplGlfw_Shutdown();
     if (o.imgui) ImGui::DestroyContext();
     if (o.pool) vkDestroyDescriptorPool(ctx.device, o.pool, nullptr);
     o = Overlay{};
+    gShuttingDown = false;
 }
 
 void overlaySwapchainChanged(const Swapchain& swapchain) {

@@ -24,7 +24,7 @@ static ViewOptions::Fly parseFly(const std::string& v) {
 
 ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultScene) {
     auto valueOptions = cli::frameValueOptions();
-    valueOptions.insert({"frames", "screenshot", "overlay", "play", "counters", "vsync", "present-device", "render-scale", "record", "fps", "resize-at", "fly-at"});
+    valueOptions.insert({"frames", "screenshot", "overlay", "play", "counters", "vsync", "present-device", "render-scale", "record", "fps", "resize-at", "fly-at", "lose-device-at"});
     cli::Args args(argc, argv, 2, valueOptions, cli::frameFlags());
     ViewOptions o;
     if (args.positional().size() > 1)
@@ -54,6 +54,7 @@ ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultSc
     o.recordFps = float(fps);
     if (auto v = args.get("resize-at")) o.resizeAt = parseResize(*v);
     if (auto v = args.get("fly-at")) o.flyAt = parseFly(*v);
+    if (args.has("lose-device-at")) o.loseDeviceAt = uint32_t(args.getInt("lose-device-at", 0, 0, 1 << 30));
     return o;
 }
 

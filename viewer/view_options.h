@@ -35,6 +35,9 @@ struct ViewOptions {
         float yawDegrees = 0.0f, pitchDegrees = 0.0f;
     };
     std::optional<Fly> flyAt;
+    /// --lose-device-at K (tests): before frame K a Vulkan call "returns" VK_ERROR_DEVICE_LOST, to
+    /// check the one-line message and the clean teardown that follow a real loss.
+    std::optional<uint32_t> loseDeviceAt;
 };
 
 /// Throws canopy::Error naming the option. `defaultScene` stands in when SCENE is absent.

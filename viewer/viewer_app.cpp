@@ -322,6 +322,7 @@ void Viewer::applyTestHooks() {
             framebufferSize(window_, w, h);
         } while ((w != r.width || h != r.height) && Clock::now() - start < std::chrono::seconds(5));
     }
+    if (options_.loseDeviceAt && *options_.loseDeviceAt == frame_) vkCheck(VK_ERROR_DEVICE_LOST, "vkQueueSubmit (--lose-device-at)");
     if (options_.flyAt && options_.flyAt->frame == frame_) {
         const auto& f = *options_.flyAt;
         moveFly(fly_, f.move, glm::radians(f.yawDegrees), glm::radians(f.pitchDegrees));
