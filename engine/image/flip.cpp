@@ -11,17 +11,37 @@
 // edge width of 0.082 degrees, positive weights normalised to sum 1 and negative ones to -1;
 // dE_f = (max(| |edges_t| - |edges_r| |, | |points_t| - |points_r| |) / sqrt 2)^qf.
 // Every filter here is separable, so each 2D convolution is a row pass and a column pass; the
-// image border is clamped (the edge pixel repeats).
+// image border is clamped (the edge pixel repeats). Rows are shared among the host's cores
+// (every row is computed alone, so the result does not depend on how many there are).
 #include "flip.h"
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <thread>
 #include "engine/core/error.h"
 
 namespace canopy {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+/// f(first, last) over row ranges [first, last) of 0..rows, on up to one thread per core (at
+/// least 32 rows each, so that small images stay on the calling thread).
+template <class F>
+void forRows(uint32_t rows, const F& f) {
+    unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    unsigned n = std::min(cores, std::max(1u, rows / 32u));
+    if (n <= 1) {
+        f(0u, rows);
+        return;
+    }
+    std::vector<std::thread> threads;
+    for (unsigned t = 0; t < n; ++t)
+        threads.emplace_back([&f, first = uint32_t(uint64_t(rows) * t / n), last = uint32_t(uint64_t(rows) * (t + 1) / n)] {
+            f(first, last);
+        });
+    for (std::thread& t : threads) t.join();
+}
 
 using Vec3 = std::array<double, 3>;
 using Mat3 = std::array<Vec3, 3>;
@@ -111,32 +131,36 @@ struct Plane {
 Plane convolveRows(const Plane& in, const Kernel& k) {
     Plane out(in.w, in.h);
     const int w = int(in.w), r = k.radius;
-    std::vector<float> padded(size_t(w + 2 * r));
-    for (uint32_t y = 0; y < in.h; ++y) {
-        const float* src = in.row(y);
-        for (int x = 0; x < w + 2 * r; ++x) padded[size_t(x)] = src[std::clamp(x - r, 0, w - 1)];
-        float* dst = out.row(y);
-        for (int x = 0; x < w; ++x) {
-            float sum = 0.0f;
-            const float* p = padded.data() + x;
-            for (int t = 0; t <= 2 * r; ++t) sum += k.taps[size_t(t)] * p[t];
-            dst[x] = sum;
+    forRows(in.h, [&](uint32_t first, uint32_t last) {
+        std::vector<float> padded(size_t(w + 2 * r));
+        for (uint32_t y = first; y < last; ++y) {
+            const float* src = in.row(y);
+            for (int x = 0; x < w + 2 * r; ++x) padded[size_t(x)] = src[std::clamp(x - r, 0, w - 1)];
+            float* dst = out.row(y);
+            for (int x = 0; x < w; ++x) {
+                float sum = 0.0f;
+                const float* p = padded.data() + x;
+                for (int t = 0; t <= 2 * r; ++t) sum += k.taps[size_t(t)] * p[t];
+                dst[x] = sum;
+            }
         }
-    }
+    });
     return out;
 }
 
 Plane convolveColumns(const Plane& in, const Kernel& k) {
     Plane out(in.w, in.h);
     const int h = int(in.h), r = k.radius;
-    for (int y = 0; y < h; ++y) {
-        float* dst = out.row(uint32_t(y));
-        for (int t = -r; t <= r; ++t) {
-            const float weight = k.taps[size_t(t + r)];
-            const float* src = in.row(uint32_t(std::clamp(y + t, 0, h - 1)));
-            for (uint32_t x = 0; x < in.w; ++x) dst[x] += weight * src[x];
+    forRows(in.h, [&](uint32_t first, uint32_t last) {
+        for (int y = int(first); y < int(last); ++y) {
+            float* dst = out.row(uint32_t(y));
+            for (int t = -r; t <= r; ++t) {
+                const float weight = k.taps[size_t(t + r)];
+                const float* src = in.row(uint32_t(std::clamp(y + t, 0, h - 1)));
+                for (uint32_t x = 0; x < in.w; ++x) dst[x] += weight * src[x];
+            }
         }
-    }
+    });
     return out;
 }
 
@@ -260,12 +284,14 @@ Opponent toOpponent(const Image8& image) {
                Plane(image.width, image.height)};
     std::array<double, 256> linear;
     for (int i = 0; i < 256; ++i) linear[size_t(i)] = srgbToLinear(double(i) / 255.0);
-    for (size_t p = 0; p < size_t(image.width) * image.height; ++p) {
-        Vec3 rgb = {linear[image.rgba[p * 4]], linear[image.rgba[p * 4 + 1]], linear[image.rgba[p * 4 + 2]]};
-        Vec3 v = xyzToYyCxCz(mul(kRgbToXyz, rgb));
-        for (int c = 0; c < 3; ++c) o.yycxcz[size_t(c)].v[p] = float(v[size_t(c)]);
-        o.luminance.v[p] = float((v[0] + 16.0) / 116.0);
-    }
+    forRows(image.height, [&](uint32_t first, uint32_t last) {
+        for (size_t p = size_t(first) * image.width; p < size_t(last) * image.width; ++p) {
+            Vec3 rgb = {linear[image.rgba[p * 4]], linear[image.rgba[p * 4 + 1]], linear[image.rgba[p * 4 + 2]]};
+            Vec3 v = xyzToYyCxCz(mul(kRgbToXyz, rgb));
+            for (int c = 0; c < 3; ++c) o.yycxcz[size_t(c)].v[p] = float(v[size_t(c)]);
+            o.luminance.v[p] = float((v[0] + 16.0) / 116.0);
+        }
+    });
     return o;
 }
 
@@ -276,11 +302,14 @@ std::vector<Vec3> filteredLab(const Opponent& o, double ppd) {
     Plane cx = filterCsf(o.yycxcz[1], kCsfRedGreen, ppd);
     Plane cz = filterCsf(o.yycxcz[2], kCsfBlueYellow, ppd);
     std::vector<Vec3> lab(yy.v.size());
-    for (size_t p = 0; p < lab.size(); ++p) {
-        Vec3 rgb = mul(xyzToRgb(), yyCxCzToXyz({yy.v[p], cx.v[p], cz.v[p]}));
-        for (double& c : rgb) c = std::clamp(c, 0.0, 1.0);
-        lab[p] = huntLab(rgb);
-    }
+    const Mat3& toRgb = xyzToRgb();
+    forRows(yy.h, [&](uint32_t first, uint32_t last) {
+        for (size_t p = size_t(first) * yy.w; p < size_t(last) * yy.w; ++p) {
+            Vec3 rgb = mul(toRgb, yyCxCzToXyz({yy.v[p], cx.v[p], cz.v[p]}));
+            for (double& c : rgb) c = std::clamp(c, 0.0, 1.0);
+            lab[p] = huntLab(rgb);
+        }
+    });
     return lab;
 }
 
@@ -309,24 +338,23 @@ FlipMaps flipMaps(const Image8& reference, const Image8& test, double ppd) {
 
     std::vector<Vec3> labRef = filteredLab(ref, ppd), labTest = filteredLab(tst, ppd);
     const double cmax = flipMaxColourError(), pccmax = FlipConstants::pc * cmax, pt = FlipConstants::pt;
-    for (size_t p = 0; p < pixels; ++p) {
-        double d = std::pow(hyab(labRef[p], labTest[p]), FlipConstants::qc);
-        m.colour[p] = float(d < pccmax ? pt / pccmax * d : pt + (d - pccmax) / (cmax - pccmax) * (1.0 - pt));
-    }
-
     FeatureKernels k = featureKernels(ppd);
     auto [edgesRef, pointsRef] = features(ref.luminance, k);
     auto [edgesTest, pointsTest] = features(tst.luminance, k);
+    const uint32_t w = m.width;
+    forRows(m.height, [&](uint32_t first, uint32_t last) {
+        for (size_t p = size_t(first) * w; p < size_t(last) * w; ++p) {
+            double d = std::pow(hyab(labRef[p], labTest[p]), FlipConstants::qc);
+            m.colour[p] = float(d < pccmax ? pt / pccmax * d : pt + (d - pccmax) / (cmax - pccmax) * (1.0 - pt));
+            double de = std::abs(double(edgesTest.v[p]) - double(edgesRef.v[p]));
+            double dp = std::abs(double(pointsTest.v[p]) - double(pointsRef.v[p]));
+            double f = std::pow(std::max(de, dp) / std::sqrt(2.0), FlipConstants::qf);
+            m.feature[p] = float(f);
+            m.error[p] = float(std::pow(double(m.colour[p]), 1.0 - f));
+        }
+    });
     double sum = 0.0;
-    for (size_t p = 0; p < pixels; ++p) {
-        double de = std::abs(double(edgesTest.v[p]) - double(edgesRef.v[p]));
-        double dp = std::abs(double(pointsTest.v[p]) - double(pointsRef.v[p]));
-        double f = std::pow(std::max(de, dp) / std::sqrt(2.0), FlipConstants::qf);
-        m.feature[p] = float(f);
-        double e = std::pow(double(m.colour[p]), 1.0 - f);
-        m.error[p] = float(e);
-        sum += e;
-    }
+    for (float e : m.error) sum += double(e);
     m.mean = sum / double(pixels);
     return m;
 }
