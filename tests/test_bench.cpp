@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -72,7 +73,8 @@ TEST(Bench, EveryFieldOfTheStatsSchemaIsFilled) {
     const std::map<std::string, std::vector<std::string>> schema = {
         {"device", {"name", "driver", "subgroup_size"}},
         {"scene", {"path", "triangles", "meshes", "materials", "textures", "lights", "animated", "features"}},
-        {"frame", {"width", "height", "gpu_ms", "passes", "spread", "build_ms", "wall_ms", "shade_iterations", "nan_pixels"}},
+        {"frame", {"width", "height", "gpu_ms", "passes", "spread", "gpu_ms_spread", "build_ms", "wall_ms", "shade_iterations",
+                   "nan_pixels"}},
         {"rays", {"primary", "shadow", "reflection", "refraction", "total", "mrays_per_s"}},
         {"bvh", {"nodes", "leaves", "max_leaf_size", "depth", "sah_cost", "treelets"}},
         {"traversal", {"warp_occupancy", "nodes_per_ray", "leaves_per_ray", "treelets_per_ray", "queue_rounds"}},
@@ -226,6 +228,31 @@ TEST(Bench, ErrorOffSkipsIt) {
     CommandResult bad = runCanopy("bench " + glassBox() + " --device lavapipe --error maybe");
     EXPECT_EQ(bad.exitCode, 1);
     EXPECT_NE(bad.err.find("--error"), std::string::npos) << bad.err;
+}
+
+TEST(Bench, PlotsAndTablesFromTheRecords) {
+    // tools/bench_plots.py with Debian's python3-matplotlib (tools/install_deps.sh installs it).
+    if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0)
+        GTEST_SKIP() << "no python3-matplotlib for /usr/bin/python3";
+    std::string dir = tempDir("bench-plots");
+    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + " --sweep depth=0,2,4 --sweep min-weight=0.01,0.0001" +
+                                " --json " + dir + "/p.json --csv " + dir + "/p.csv");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::string plots = sourcePath("tools/bench_plots.py");
+    for (const char* input : {"p.json", "p.csv"}) {
+        std::string name = std::string(input) == "p.json" ? "json" : "csv";
+        std::string cmd = plots + " " + dir + "/" + input + " --out " + dir + " --name " + name + " --tables " + dir + "/" +
+                          name + ".md 2>" + dir + "/" + name + ".err";
+        ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        for (const char* plot : {"pareto", "depth"})
+            EXPECT_TRUE(std::ifstream(dir + "/" + plot + "-" + name + ".png").good()) << plot << " from " << input;
+        std::ifstream md(dir + "/" + name + ".md");
+        std::stringstream text;
+        text << md.rdbuf();
+        EXPECT_NE(text.str().find("Pareto"), std::string::npos) << text.str();
+        EXPECT_NE(text.str().find("lavapipe ms"), std::string::npos) << "lavapipe times are labelled as such";
+        EXPECT_NE(text.str().find("| cornell_box_glass.gltf | 4 |"), std::string::npos) << text.str();
+    }
 }
 
 } // namespace

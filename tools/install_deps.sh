@@ -4,7 +4,8 @@
 set -euo pipefail
 packages=(cmake g++ make pkg-config libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
           glslang-tools glslang-dev spirv-tools libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-          libglfw3-dev libimgui-dev libgtest-dev xvfb xauth clang libclang-rt-14-dev)
+          libglfw3-dev libimgui-dev libgtest-dev xvfb xauth clang libclang-rt-14-dev
+          python3-matplotlib)  # python3-matplotlib: tools/bench_plots.py
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

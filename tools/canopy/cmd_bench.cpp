@@ -284,6 +284,9 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     for (auto& [name, value] : run.overrides) config["sweep"][name] = value;
     result.record = statsJson(ctx, scene, config, median, reference::bvhStats(bvh), options.width, options.height);
     result.record["frame"]["spread"] = spread;
+    result.record["frame"]["gpu_ms_spread"] = {{"median", result.frame.median}, {"min", result.frame.min},
+                                               {"max", result.frame.max}, {"p25", result.frame.p25},
+                                               {"p75", result.frame.p75}};
     for (auto& p : median.passes)
         if (p.name.rfind("morton", 0) == 0 || p.name.rfind("sort", 0) == 0 || p.name.rfind("leaves", 0) == 0 ||
             p.name == "hierarchy" || p.name == "bounds")

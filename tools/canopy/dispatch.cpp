@@ -16,9 +16,10 @@ std::vector<Command> toolCommands() {
          runRecord},
         {"info", "  info    SCENE                        what the scene holds, or what is wrong\n", runInfo},
         {"bench", "  bench   SCENE|soup:N [--frames N] [--warmup N] [--json F] [--csv F] [--build-only]\n"
-                  "          [--sweep NAME=v1,v2,...]... [options]   every combination of the swept options, one run each\n",
+                  "          [--sweep NAME=v1,v2,...]... [--error on|off] [options]   every combination of the swept\n"
+                  "          options, one run each, with its error against the most exact render (PSNR, RMSE, FLIP)\n",
          runBench},
-        {"compare", "  compare A.png B.png [--json] [--diff OUT.png] [--tolerance RMSE] [--threshold T]\n", runCompare},
+        {"compare", "  compare A.png B.png [--json] [--diff OUT.png] [--tolerance RMSE] [--threshold T]   RMSE, PSNR, FLIP\n", runCompare},
     };
 }
 
