@@ -15,7 +15,7 @@ cmake --build "$build" -j"$jobs"
 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900
 
 echo "== GPU tests again with synchronization validation"
-CANOPY_VALIDATION=sync ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 \
+CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 \
   -R '^(Frame|StackTraversal|Scenes/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Shared/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer)\.'
 
 echo "== the importer under libFuzzer for 30 s"

@@ -174,7 +174,11 @@ VulkanContext createContext(const ContextOptions& options) {
 static void initContext(VulkanContext& ctx, const ContextOptions& options) {
     const char* env = std::getenv("CANOPY_VALIDATION");
     bool envOn = env && *env && std::strcmp(env, "0") != 0;
-    bool sync = options.synchronizationValidation || (env && !std::strcmp(env, "sync"));
+    // CANOPY_SYNC_VALIDATION=1 adds synchronization validation wherever validation is on (ctest's
+    // per-test CANOPY_VALIDATION=1 would otherwise hide an outer CANOPY_VALIDATION=sync).
+    const char* syncEnv = std::getenv("CANOPY_SYNC_VALIDATION");
+    bool sync = options.synchronizationValidation || (env && !std::strcmp(env, "sync")) ||
+                (syncEnv && !std::strcmp(syncEnv, "1"));
     ctx.validation = options.validation || envOn;
     ctx.instance = makeInstance(options, ctx.validation, sync, ctx.debugUtils);
 
