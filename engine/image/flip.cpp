@@ -136,12 +136,11 @@ Plane convolveRows(const Plane& in, const Kernel& k) {
         for (uint32_t y = first; y < last; ++y) {
             const float* src = in.row(y);
             for (int x = 0; x < w + 2 * r; ++x) padded[size_t(x)] = src[std::clamp(x - r, 0, w - 1)];
-            float* dst = out.row(y);
-            for (int x = 0; x < w; ++x) {
-                float sum = 0.0f;
-                const float* p = padded.data() + x;
-                for (int t = 0; t <= 2 * r; ++t) sum += k.taps[size_t(t)] * p[t];
-                dst[x] = sum;
+            float* dst = out.row(y); // zero; tap by tap over the row, so that the compiler vectorises it
+            for (int t = 0; t <= 2 * r; ++t) {
+                const float weight = k.taps[size_t(t)];
+                const float* p = padded.data() + t;
+                for (int x = 0; x < w; ++x) dst[x] += weight * p[x];
             }
         }
     });
