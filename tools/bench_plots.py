@@ -228,13 +228,14 @@ def title_of(rows, what):
     sizes = sorted({(r["width"], r["height"]) for r in rows if r["width"]})
     size = ", ".join(f"{w}x{h}" for w, h in sizes)
     cpu = any("llvmpipe" in d for d in devices)
-    return (f"{what}: {' / '.join(devices)}" + (f", {size}" if size else "") +
+    return (f"{what}\n{' / '.join(devices)}" + (f", {size}" if size else "") +
             (" (lavapipe: CPU timings, not GPU speed)" if cpu else ""))
 
 
 def plot_pareto(plt, rows, path):
     scenes = {s: distinct([r for r in rs if r["flip"] is not None and r["ms"]])
-              for s, rs in by_scene([r for r in rows if r["experiment"] in ("pareto", "scenes")]).items()}
+              for s, rs in by_scene([r for r in rows if r["experiment"] in ("pareto", "scenes")]).items()
+              if any(r["experiment"] == "pareto" for r in rs)}
     scenes = {s: rs for s, rs in scenes.items() if rs and max(r["flip"] for r in rs) > 0}
     if not scenes:
         return False
@@ -249,7 +250,7 @@ def plot_pareto(plt, rows, path):
         front = pareto_front(rs)
         xs = [p["flip"] for p in front]
         ys = [p["ms"] for p in front]
-        ax.step(xs, ys, where="post", color="crimson", lw=1.2, zorder=3, label="Pareto front")
+        ax.step(xs, ys, where="pre", color="crimson", lw=1.2, zorder=3, label="Pareto front")
         ax.scatter(xs, ys, s=60, facecolors="none", edgecolors="crimson", zorder=4)
         for d in [r for r in rs if is_default(r)][:1]:
             ax.scatter(d["flip"], d["ms"], s=140, marker="*", color="black", zorder=5, label="default")
@@ -265,7 +266,7 @@ def plot_pareto(plt, rows, path):
                 plt.Line2D([], [], marker="*", ls="", color="black", ms=10, label="default")]
     fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 6), fontsize=8)
     fig.suptitle(title_of([r for rs in scenes.values() for r in rs], "Speed against error"), fontsize=10)
-    fig.tight_layout(rect=(0, 0.07, 1, 0.96))
+    fig.tight_layout(rect=(0, 0.07, 1, 0.93))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return True
@@ -302,7 +303,7 @@ def plot_passes(plt, rows, path):
     handles = [plt.Rectangle((0, 0), 1, 1, color=colours[g]) for g, _ in PASS_GROUPS[:-1]]
     fig.legend(handles, [g for g, _ in PASS_GROUPS[:-1]], loc="lower center", ncol=7, fontsize=8)
     fig.suptitle(title_of(rows, "Time per pass (report Fig. 8)"), fontsize=10)
-    fig.tight_layout(rect=(0, 0.05, 1, 0.96))
+    fig.tight_layout(rect=(0, 0.05, 1, 0.95))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return True
@@ -337,7 +338,7 @@ def plot_depth(plt, rows, path):
         ax.grid(alpha=0.3)
     a.legend(fontsize=7)
     fig.suptitle(title_of(rows, "Cost and error of depth (report Fig. 9), min-weight 1e-4, stack"), fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return True
@@ -361,7 +362,7 @@ def plot_batch(plt, rows, path):
     ax.set_ylabel(ms_label(rows), fontsize=8)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    ax.set_title(title_of(rows, "Treelet traversal against batch size (report Fig. 10)"), fontsize=9)
+    ax.set_title(title_of(rows, "Treelet traversal against batch size (report Fig. 10)"), fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -398,7 +399,7 @@ def plot_occupancy(plt, rows, path):
         ax.set_ylabel("warp occupancy")
         ax.set_title(scene, fontsize=9)
     fig.suptitle(title_of(rows, "Warp occupancy, Z-order and ray hashing (report Fig. 11)"), fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return True
@@ -420,7 +421,7 @@ def tables(rows):
     label = "lavapipe ms" if any("llvmpipe" in r["device"] for r in rows) else "gpu ms"
     scenes = by_scene([r for r in rows if r["experiment"] == "scenes"])
     if scenes:
-        md.append("Per scene, default settings (" + title_of(rows, "device") + "):\n")
+        md.append("Per scene, default settings (" + title_of(rows, "device").replace("\n", ": ") + "):\n")
         lines = []
         for scene, rs in sorted(scenes.items()):
             for r in sorted(rs, key=lambda r: r["traversal"] or ""):

@@ -5,7 +5,8 @@
 # Lavapipe times are CPU times (Mesa llvmpipe): they show relative costs, never GPU speed.
 # Usage, from the project root after a build (a few minutes on 2 cores):
 #   bash tools/bench_report_lavapipe.sh [OUT_DIR] [BUILD_DIR]    (default build/bench-report-lavapipe, build)
-# then: tools/bench_plots.py OUT_DIR/report.jsonl --out docs/plots --name lavapipe --stat min --tables
+# It then writes docs/data/speed-error-lavapipe.jsonl, docs/plots/*-lavapipe.png and OUT_DIR/tables.md
+# (tools/bench_plots.py ... --stat min: the fastest of the timed frames, the steadier figure here).
 set -uo pipefail
 BUILD=${2:-build}
 OUT=${1:-$BUILD/bench-report-lavapipe}
@@ -25,3 +26,7 @@ BATCH_SCENES=("$SHARED/StanfordBunny/StanfordBunny.glb")
 BATCHES=512,2048,8192,16384
 COHERENCE_SCENES=("$SHARED/StanfordBunny/StanfordBunny.glb" "$SHARED/2CylinderEngine/2CylinderEngine.glb")
 source "$(dirname "$0")/bench_report.sh"
+# The report's lavapipe half in docs/: raw records, plots, and the tables (pasted into docs/benchmarks.md).
+cp "$OUT/report.jsonl" docs/data/speed-error-lavapipe.jsonl
+/usr/bin/python3 tools/bench_plots.py "$OUT/report.jsonl" --out docs/plots --name lavapipe --stat min \
+  --tables "$OUT/tables.md" && echo "tables: $OUT/tables.md" >&2
