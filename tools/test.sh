@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds Canopy (warnings are errors) and runs every test under ctest, on lavapipe with the
 # Vulkan validation layer on; then the GPU tests again under synchronization validation, and
-# the CPU-side tests (import, CPU reference, images, malformed files) under ASan and UBSan, and a
+# the CPU-side tests (import, CPU reference, images, FLIP, malformed files) under ASan and UBSan, and a
 # short libFuzzer run on the importer (any crash, sanitizer report or multi-line error fails it).
 # Usage: tools/test.sh [BUILD_DIR]
 set -euo pipefail
@@ -24,11 +24,11 @@ tail -3 "$build/fuzz.log"
 
 # Last, so that ctest's summary closes the output.
 echo "== CPU-side tests under AddressSanitizer and UndefinedBehaviorSanitizer"
-cpu_tests=(test_import test_reference test_image)
+cpu_tests=(test_import test_reference test_image test_flip)
 [ -f tests/test_malformed.cpp ] && cpu_tests+=(test_malformed)
 cmake -S . -B "$build-sanitize" -DCMAKE_BUILD_TYPE=Debug -DCANOPY_SANITIZE=ON -DCANOPY_WERROR=ON \
   -DCANOPY_BUILD_VIEWER=OFF >/dev/null
 cmake --build "$build-sanitize" -j"$jobs" --target canopy make_cornell_box "${cpu_tests[@]}"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --test-dir "$build-sanitize" --output-on-failure -j"$jobs" --timeout 900 \
-  -R '^(Import|Lbvh|Morton|Rays|Validate|ImageFiles|ImageMetrics|CompareCli|CornellBoxAsset|Malformed)\.'
+  -R '^(Import|Lbvh|Morton|Rays|Validate|ImageFiles|ImageMetrics|CompareCli|CornellBoxAsset|Malformed|Flip)\.'
