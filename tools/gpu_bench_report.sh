@@ -18,7 +18,7 @@ G=${G:-$PWD/.gpu}
 OUT=${OUT:-/tmp/canopy-bench}
 CANOPY=$G/canopy
 S=$G/shared/scenes
-DEVICE=gpu WIDTH=1920 HEIGHT=1080 FRAMES=5 WARMUP=2 TIMEOUT=150
+DEVICE=gpu WIDTH=${WIDTH:-1920} HEIGHT=${HEIGHT:-1080} FRAMES=5 WARMUP=2 TIMEOUT=150
 # A dry run elsewhere: CANOPY_REPORT_DRY="lavapipe 16 16" (device, width, height; 1 frame, no warm-up).
 if [ -n "${CANOPY_REPORT_DRY:-}" ]; then read -r DEVICE WIDTH HEIGHT <<< "$CANOPY_REPORT_DRY"; FRAMES=1 WARMUP=0; fi
 SCENES=("$G"/assets/*.gltf "$S/Duck/Duck.glb" "$S/StanfordBunny/StanfordBunny.glb"
