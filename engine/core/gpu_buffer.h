@@ -37,6 +37,13 @@ template <class T>
 void uploadVector(const VulkanContext& ctx, GpuBuffer& dst, const std::vector<T>& v) {
     if (!v.empty()) uploadBuffer(ctx, dst, v.data(), v.size() * sizeof(T));
 }
+/// A buffer made for `v` and filled with it; none (address 0) when `v` is empty (optional arrays).
+template <class T>
+void uploadIfAny(const VulkanContext& ctx, GpuBuffer& dst, const std::vector<T>& v, const std::string& name) {
+    if (v.empty()) return;
+    dst = createBuffer(ctx, v.size() * sizeof(T), name);
+    uploadVector(ctx, dst, v);
+}
 template <class T>
 std::vector<T> readbackVector(const VulkanContext& ctx, const GpuBuffer& src, size_t count) {
     std::vector<T> v(count);

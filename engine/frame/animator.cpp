@@ -4,13 +4,6 @@
 
 namespace canopy {
 
-template <class T>
-static void uploadIfAny(const VulkanContext& ctx, GpuBuffer& b, const std::vector<T>& v, const char* name) {
-    if (v.empty()) return;
-    b = createBuffer(ctx, v.size() * sizeof(T), name);
-    uploadVector(ctx, b, v);
-}
-
 GpuAnimation createGpuAnimation(const VulkanContext& ctx, const Scene& scene) {
     GpuAnimation g;
     const SceneAnimation& anim = scene.animation;

@@ -10,13 +10,6 @@
 
 namespace canopy {
 
-template <class T>
-static void uploadIfAny(const VulkanContext& ctx, GpuBuffer& buffer, const std::vector<T>& data, const char* name) {
-    if (data.empty()) return;
-    buffer = createBuffer(ctx, data.size() * sizeof(T), name);
-    uploadVector(ctx, buffer, data);
-}
-
 GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
     GpuScene g;
     try {
