@@ -37,12 +37,7 @@ std::optional<Scene> generatedScene(const std::string& name) {
     gpu::Material grey{glm::vec4(0.8f, 0.8f, 0.8f, 1.0f)};
     grey.doubleSided = 1; // a soup has no outside: both faces are hit
     s.materials.push_back(grey);
-    gpu::Light sun{};
-    sun.type = gpu::kLightDirectional;
-    sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.5f));
-    sun.color = glm::vec3(1.0f);
-    sun.intensity = 3.14159265f;
-    s.lights.push_back(sun);
+    s.lights.push_back(defaultSunLight());
     s.defaultLight = true;
     s.meshCount = 1;
     if (n) {

@@ -534,14 +534,7 @@ private:
                 scene_.warnings.push_back(file_ + ": skipped " + std::to_string(skippedModes_[mode]) + " " +
                                           kModeNames[mode] + " primitive(s) (only triangles are rendered)");
         if (scene_.lights.empty()) {
-            // Lux pi: a white Lambertian surface facing the light shades to its albedo.
-            gpu::Light sun{};
-            sun.type = gpu::kLightDirectional;
-            // The direction light travels: it comes from above, front-right.
-            sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.5f));
-            sun.color = glm::vec3(1.0f);
-            sun.intensity = float(kPi);
-            scene_.lights.push_back(sun);
+            scene_.lights.push_back(defaultSunLight());
             scene_.defaultLight = true;
         }
         for (bool used : meshUsed_) scene_.meshCount += used ? 1u : 0u;
@@ -558,6 +551,17 @@ private:
 };
 
 } // namespace
+
+gpu::Light defaultSunLight() {
+    // Lux pi: a white Lambertian surface facing the light shades to its albedo.
+    gpu::Light sun{};
+    sun.type = gpu::kLightDirectional;
+    // The direction light travels: it comes from above, front-right.
+    sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.5f));
+    sun.color = glm::vec3(1.0f);
+    sun.intensity = float(kPi);
+    return sun;
+}
 
 Scene loadScene(const std::string& path) {
     try {

@@ -58,6 +58,10 @@ struct Scene {
 /// made in code (tests, generators) after they set materials and triangles.
 void computeFeatures(Scene& scene);
 
+/// The light of a scene that has none (and of the generated scenes): directional, pi lux, from
+/// above front-right.
+gpu::Light defaultSunLight();
+
 /// Loads a .gltf or .glb. Throws canopy::Error with one line "FILE: what is wrong" on bad input.
 Scene loadScene(const std::string& path);
 

@@ -111,12 +111,7 @@ Scene skinnedScene(const std::string& name, uint64_t triangles) {
     gpu::Material m{glm::vec4(0.7f, 0.75f, 0.8f, 1.0f)};
     m.doubleSided = 1;
     s.materials.push_back(m);
-    gpu::Light sun{};
-    sun.type = gpu::kLightDirectional;
-    sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.5f));
-    sun.color = glm::vec3(1.0f);
-    sun.intensity = 3.14159265f;
-    s.lights.push_back(sun);
+    s.lights.push_back(defaultSunLight());
     s.defaultLight = true;
     s.meshCount = 1;
     s.animated = true;
