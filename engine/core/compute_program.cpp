@@ -29,6 +29,16 @@ static std::vector<uint32_t> readSpirv(const std::string& path) {
     return words;
 }
 
+VkShaderModule createShaderModule(const VulkanContext& ctx, const std::string& name) {
+    std::vector<uint32_t> code = readSpirv(shaderDirectory() + "/" + name + ".spv");
+    VkShaderModuleCreateInfo moduleInfo{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    moduleInfo.codeSize = code.size() * 4;
+    moduleInfo.pCode = code.data();
+    VkShaderModule module = VK_NULL_HANDLE;
+    vkCheck(vkCreateShaderModule(ctx.device, &moduleInfo, nullptr, &module), ("shader module " + name).c_str());
+    return module;
+}
+
 ComputeProgram createProgram(const VulkanContext& ctx, const std::string& name, uint32_t pushSize,
                              uint32_t localSize, const std::vector<uint32_t>& specConstants) {
     if (pushSize > ctx.limits.maxPushConstants)
@@ -41,11 +51,7 @@ ComputeProgram createProgram(const VulkanContext& ctx, const std::string& name, 
     p.name = name;
     p.pushSize = pushSize;
     p.localSize = localSize;
-    std::vector<uint32_t> code = readSpirv(shaderDirectory() + "/" + name + ".spv");
-    VkShaderModuleCreateInfo moduleInfo{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    moduleInfo.codeSize = code.size() * 4;
-    moduleInfo.pCode = code.data();
-    vkCheck(vkCreateShaderModule(ctx.device, &moduleInfo, nullptr, &p.module), ("shader module " + name).c_str());
+    p.module = createShaderModule(ctx, name);
 
     VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, pushSize};
     VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};

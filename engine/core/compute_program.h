@@ -25,6 +25,9 @@ struct ComputeProgram {
 /// the build tree's shader folder.
 std::string shaderDirectory();
 
+/// shaders/NAME.spv as a shader module (also the driver ray tracing stages).
+VkShaderModule createShaderModule(const VulkanContext& ctx, const std::string& name);
+
 /// Loads shaders/NAME.spv. pushSize must equal the shader's push-constant block (the C++ struct
 /// from shaders/shared/ that both sides include); specConstants are ids 1, 2, ... in order.
 ComputeProgram createProgram(const VulkanContext& ctx, const std::string& name, uint32_t pushSize,

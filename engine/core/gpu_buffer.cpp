@@ -25,6 +25,11 @@ GpuBuffer createWithProperties(const VulkanContext& ctx, VkDeviceSize size, cons
     info.size = b.size;
     info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
                  VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
+    // With the driver's ray tracing on, any buffer may be a build input (the triangles), hold an
+    // acceleration structure or a shader binding table.
+    if (ctx.rayTracing)
+        info.usage |= VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR |
+                      VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR | VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     vkCheck(vkCreateBuffer(ctx.device, &info, nullptr, &b.buffer), ("vkCreateBuffer '" + name + "'").c_str());
     VkMemoryRequirements req;

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <type_traits>
 #include "error.h"
 
 namespace canopy {
@@ -289,7 +290,41 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
     on.features.shaderInt64 = VK_TRUE;
     on.features.shaderFloat64 = VK_TRUE;
 
+    // The driver's ray tracing, only where asked and present (the extensions and both features).
+    VkPhysicalDeviceAccelerationStructureFeaturesKHR onAs{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_FEATURES_KHR};
+    VkPhysicalDeviceRayTracingPipelineFeaturesKHR onRt{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_FEATURES_KHR};
     std::vector<const char*> devExts;
+    if (options.rayTracing && hasDeviceExtension(ctx.physical, VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME) &&
+        hasDeviceExtension(ctx.physical, VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME) &&
+        hasDeviceExtension(ctx.physical, VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME)) {
+        VkPhysicalDeviceAccelerationStructureFeaturesKHR hasAs{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_FEATURES_KHR};
+        VkPhysicalDeviceRayTracingPipelineFeaturesKHR hasRt{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_FEATURES_KHR};
+        hasRt.pNext = &hasAs;
+        VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+        f.pNext = &hasRt;
+        vkGetPhysicalDeviceFeatures2(ctx.physical, &f);
+        if (hasAs.accelerationStructure && hasRt.rayTracingPipeline) {
+            ctx.rayTracing = true;
+            onAs.accelerationStructure = VK_TRUE;
+            onRt.rayTracingPipeline = VK_TRUE;
+            onRt.pNext = &onAs;
+            on12.pNext = &onRt;
+            for (const char* e : {VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME, VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME,
+                                  VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME})
+                devExts.push_back(e);
+            VkPhysicalDeviceAccelerationStructurePropertiesKHR asProps{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_PROPERTIES_KHR};
+            VkPhysicalDeviceRayTracingPipelinePropertiesKHR rtProps{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_PROPERTIES_KHR};
+            rtProps.pNext = &asProps;
+            VkPhysicalDeviceProperties2 p{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+            p.pNext = &rtProps;
+            vkGetPhysicalDeviceProperties2(ctx.physical, &p);
+            ctx.rt.handleSize = rtProps.shaderGroupHandleSize;
+            ctx.rt.handleAlignment = rtProps.shaderGroupHandleAlignment;
+            ctx.rt.baseAlignment = rtProps.shaderGroupBaseAlignment;
+            ctx.rt.maxDispatchInvocations = rtProps.maxRayDispatchInvocationCount;
+            ctx.rt.scratchAlignment = asProps.minAccelerationStructureScratchOffsetAlignment;
+        }
+    }
     for (auto& e : options.deviceExtensions) {
         if (!hasDeviceExtension(ctx.physical, e.c_str()))
             throw Error("device '" + ctx.deviceName + "' lacks the extension " + e);
@@ -309,12 +344,32 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
     info.ppEnabledExtensionNames = devExts.data();
     vkCheck(vkCreateDevice(ctx.physical, &info, nullptr, &ctx.device), "vkCreateDevice");
     vkGetDeviceQueue(ctx.device, ctx.queueFamily, 0, &ctx.queue);
+    if (ctx.rayTracing) {
+        auto load = [&](auto& fn, const char* name) {
+            fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(vkGetDeviceProcAddr(ctx.device, name));
+            if (!fn) throw Error("device '" + ctx.deviceName + "' lists ray tracing but lacks " + name);
+        };
+        load(ctx.rt.createAccelerationStructure, "vkCreateAccelerationStructureKHR");
+        load(ctx.rt.destroyAccelerationStructure, "vkDestroyAccelerationStructureKHR");
+        load(ctx.rt.getBuildSizes, "vkGetAccelerationStructureBuildSizesKHR");
+        load(ctx.rt.getAddress, "vkGetAccelerationStructureDeviceAddressKHR");
+        load(ctx.rt.cmdBuild, "vkCmdBuildAccelerationStructuresKHR");
+        load(ctx.rt.createPipelines, "vkCreateRayTracingPipelinesKHR");
+        load(ctx.rt.getGroupHandles, "vkGetRayTracingShaderGroupHandlesKHR");
+        load(ctx.rt.cmdTraceRays, "vkCmdTraceRaysKHR");
+    }
 
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     poolInfo.queueFamilyIndex = ctx.queueFamily;
     vkCheck(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &ctx.commandPool), "vkCreateCommandPool");
     checkValidation(ctx);
+}
+
+std::string rayTracingUnsupported(const VulkanContext& ctx) {
+    if (ctx.rayTracing) return "";
+    return "--traversal driver: not supported on this device ('" + ctx.deviceName + "', " + ctx.driverName + " " +
+           ctx.driverInfo + ": no VK_KHR_acceleration_structure and VK_KHR_ray_tracing_pipeline)";
 }
 
 void destroyContext(VulkanContext& ctx) {

@@ -32,9 +32,28 @@ struct ContextOptions {
     bool stagingOnly = false;       ///< never map device buffers (a GPU's path, testable on lavapipe)
     std::vector<std::string> instanceExtensions; ///< e.g. the window system's (viewer)
     std::vector<std::string> deviceExtensions;   ///< e.g. VK_KHR_swapchain (viewer)
+    /// Enable the driver's ray tracing (VK_KHR_acceleration_structure + VK_KHR_ray_tracing_pipeline,
+    /// --traversal driver) where the device has it; VulkanContext::rayTracing says whether it did.
+    bool rayTracing = false;
     /// When set, only queue families it accepts are used (the viewer: families that can present to
     /// its window surface, which it makes from the instance on the first call). Headless: unset.
     std::function<bool(VkInstance, VkPhysicalDevice, uint32_t family)> queueFamilyFilter;
+};
+
+/// The driver's ray tracing (--traversal driver): its properties and entry points, loaded from
+/// the device (the loader exports no extension commands).
+struct RayTracingSupport {
+    uint32_t handleSize = 0, handleAlignment = 0, baseAlignment = 0; ///< shader binding table
+    uint32_t maxDispatchInvocations = 0;
+    uint32_t scratchAlignment = 0;                                  ///< acceleration structure scratch offsets
+    PFN_vkCreateAccelerationStructureKHR createAccelerationStructure = nullptr;
+    PFN_vkDestroyAccelerationStructureKHR destroyAccelerationStructure = nullptr;
+    PFN_vkGetAccelerationStructureBuildSizesKHR getBuildSizes = nullptr;
+    PFN_vkGetAccelerationStructureDeviceAddressKHR getAddress = nullptr;
+    PFN_vkCmdBuildAccelerationStructuresKHR cmdBuild = nullptr;
+    PFN_vkCreateRayTracingPipelinesKHR createPipelines = nullptr;
+    PFN_vkGetRayTracingShaderGroupHandlesKHR getGroupHandles = nullptr;
+    PFN_vkCmdTraceRaysKHR cmdTraceRays = nullptr;
 };
 
 struct VulkanContext {
@@ -52,6 +71,8 @@ struct VulkanContext {
     bool validation = false;
     bool debugUtils = false;        ///< labels available
     DeviceLimits limits;
+    bool rayTracing = false;        ///< the driver's ray tracing is enabled (ContextOptions::rayTracing and the device has it)
+    RayTracingSupport rt;
     VkPhysicalDeviceMemoryProperties memory{};
     PFN_vkCmdBeginDebugUtilsLabelEXT cmdBeginLabel = nullptr;
     PFN_vkCmdEndDebugUtilsLabelEXT cmdEndLabel = nullptr;
@@ -61,6 +82,9 @@ struct VulkanContext {
 /// Throws canopy::Error (no device, bad --device, missing features).
 VulkanContext createContext(const ContextOptions& options);
 void destroyContext(VulkanContext& context);
+
+/// Why `context` cannot run --traversal driver ("" when it can): one line naming the device.
+std::string rayTracingUnsupported(const VulkanContext& context);
 
 /// Throws canopy::Error carrying the first validation message seen since the last call, if any.
 void checkValidation(const VulkanContext& context);

@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "core/scope_exit.h"
 #include "shaders/shared/lbvh_args.h"
+#include "driver_tracer.h"
 #include "treelet_tracer.h"
 #include "zorder.h"
 
@@ -185,6 +186,10 @@ static VkCommandBuffer recordTrace(const VulkanContext& ctx, VkCommandBuffer cmd
                                    const BvhView& bvh, const GpuBuffer& rays, const GpuBuffer& hits,
                                    const GpuBuffer& counters, uint32_t count, bool anyHit, bool countVisits,
                                    TreeletTraceStats& treeletStats) {
+    if (bvh.driver) {
+        recordDriverTrace(ctx, cmd, r.timer, *bvh.driver, s, rays.address, hits.address, count, anyHit);
+        return cmd;
+    }
     if (bvh.treelets)
         return traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, rays.address, hits.address, count, anyHit,
                              counters.address, treeletStats);
@@ -240,7 +245,7 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     resetPassTimer(cmd, r.timer);
     vkCmdFillBuffer(cmd, t.counters.buffer, 0, VK_WHOLE_SIZE, 0);
     vkCmdFillBuffer(cmd, t.live.buffer, 0, VK_WHOLE_SIZE, 0);
-    const bool countVisits = settings.stats && !bvh.treelets;
+    const bool countVisits = settings.stats && !bvh.treelets && !bvh.driver;
     if (countVisits) vkCmdFillBuffer(cmd, r.visitCounters.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
     if (build) build(cmd);
@@ -378,7 +383,7 @@ void traceQuery(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const 
     VkCommandBuffer cmd = beginCommands(ctx);
     resetPassTimer(cmd, r.timer);
     vkCmdFillBuffer(cmd, q.counters.buffer, 0, VK_WHOLE_SIZE, 0);
-    countVisits = countVisits && !bvh.treelets;
+    countVisits = countVisits && !bvh.treelets && !bvh.driver;
     if (countVisits) vkCmdFillBuffer(cmd, r.visitCounters.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
     TreeletTraceStats treeletStats;

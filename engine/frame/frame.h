@@ -29,15 +29,18 @@ GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene);
 void destroyGpuScene(const VulkanContext& ctx, GpuScene& gpuScene);
 
 struct TreeletTracer;
+struct DriverTracer;
 
 /// Where a traversal finds its tree: the GPU build's buffers or an uploaded CPU tree. The root
 /// and counts live in the header on the GPU (gpu::LbvhHeader). With `treelets`, the frame traces
-/// through the treelet traversal (engine/frame/treelet_tracer.h), else through the stack one.
+/// through the treelet traversal (engine/frame/treelet_tracer.h), with `driver` through the
+/// driver's ray tracing (engine/frame/driver_tracer.h), else through the stack one.
 struct BvhView {
     VkDeviceAddress nodes = 0, leaves = 0, prims = 0, header = 0;
     uint32_t maxTriangles = 0; ///< bounds the tree's size, for the traversal's step cap
     uint32_t maxLeafSize = 1;  ///< triangles per leaf at most (bounds a step's loop iterations)
     TreeletTracer* treelets = nullptr;
+    DriverTracer* driver = nullptr;
 };
 
 /// A CPU-built tree uploaded as it is (the baseline that tests compare the GPU build with).
@@ -70,7 +73,9 @@ struct FrameTargets {
 FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32_t height, uint32_t lightCount);
 void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& targets);
 
-enum class Traversal { Stack, Treelet };
+/// Canopy's stack or treelet traversal of its LBVH, or the driver's ray tracing pipeline over its
+/// own acceleration structure (the baseline).
+enum class Traversal { Stack, Treelet, Driver };
 
 /// Tunables of the treelet traversal (DESIGN.md: --treelet-depth, --treelet-min, --batch, --ray-hash).
 struct TreeletSettings {
@@ -90,6 +95,7 @@ struct FrameSettings {
     float minWeight = 1e-4f; ///< rays and shadow contributions below this are never traced
     Traversal traversal = Traversal::Stack;
     TreeletSettings treelet;
+    bool driverFastBuild = false; ///< --driver-build fast-build (else fast-trace): the driver's build flag
     bool zorder = true;    ///< eye rays in Z-order (Morton) pixel order
     bool stats = false;    ///< compile in the traversal counters (warp occupancy, nodes, leaves per ray)
 };

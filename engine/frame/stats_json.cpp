@@ -4,8 +4,14 @@
 
 namespace canopy {
 
+nlohmann::json bvhJson(const reference::BvhStats& bvh, uint32_t treelets) {
+    using nlohmann::json;
+    return {{"nodes", bvh.nodes}, {"leaves", bvh.leaves}, {"max_leaf_size", bvh.maxLeafSize}, {"depth", bvh.depth},
+            {"sah_cost", bvh.sahCost}, {"treelets", treelets ? json(treelets) : json(nullptr)}};
+}
+
 nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlohmann::json& config,
-                         const FrameStats& frame, const reference::BvhStats& bvh, uint32_t width, uint32_t height) {
+                         const FrameStats& frame, const nlohmann::json& bvh, uint32_t width, uint32_t height) {
     using nlohmann::json;
     json passes = json::array();
     for (auto& p : frame.passes) passes.push_back({{"name", p.name}, {"ms", p.ms}, {"dispatches", p.dispatches}});
@@ -29,9 +35,7 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
                  {"refraction", frame.refractionRays},
                  {"total", total},
                  {"mrays_per_s", frame.gpuMs > 0.0 ? double(total) / (frame.gpuMs * 1e3) : 0.0}};
-    j["bvh"] = {{"nodes", bvh.nodes}, {"leaves", bvh.leaves}, {"max_leaf_size", bvh.maxLeafSize},
-                {"depth", bvh.depth}, {"sah_cost", bvh.sahCost},
-                {"treelets", frame.treelets ? json(frame.treelets) : json(nullptr)}};
+    j["bvh"] = bvh;
     // Counters exist only when compiled in (stats on); treelets per ray only for treelets.
     const gpu::TraversalCounters& c = frame.counters;
     bool counted = c.nodeVisits > 0 || c.leafVisits > 0;

@@ -34,6 +34,7 @@ using uvec4 = glm::uvec4;
 // internal node index (Karras 2012 layout: internal nodes 0..L-2, leaves 0..L-1, node 0 the root).
 CANOPY_CONST uint kLeafBit = 0x80000000u;
 CANOPY_CONST uint kInvalid = 0xFFFFFFFFu;
+CANOPY_CONST float kBig = 3.0e38f;      // t of a miss, and tmax of a ray without an end
 
 // Internal node, traversal layout: both child boxes inline so one fetch tests both children.
 // total: 64 bytes

@@ -6,7 +6,6 @@
 // there is no inf or NaN.
 
 const float kFarScale = 1.0 + 2.0 * (3.0 * 5.9604645e-8) / (1.0 - 3.0 * 5.9604645e-8);
-const float kBig = 3.0e38;
 
 // Per-ray constants of the watertight test.
 struct RaySetup {

@@ -225,7 +225,7 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
         if (buildOnly) {
             VkCommandBuffer cmd = beginCommands(ctx);
             resetPassTimer(cmd, session.renderer.timer);
-            session.recordBuild(cmd);
+            session.recordBuild(cmd, options.settings);
             submitAndWait(ctx, cmd);
             stats.passes = readPassTimes(ctx, session.renderer.timer);
             for (auto& p : stats.passes) stats.gpuMs += p.ms;
@@ -273,7 +273,6 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
         median.queueRounds = c.queueRounds;
         median.treelets = c.treelets;
     }
-    reference::Bvh bvh = readbackBuiltBvh(ctx, session.builder, session.scene.triangleCount);
     nlohmann::json config = configJson(options, run.pose);
     config["frames"] = frames;
     config["warmup"] = warmup;
@@ -282,14 +281,15 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     config["error"] = references != nullptr; // --error on|off (measured for whole frames only)
     config["sweep"] = nlohmann::json::object();
     for (auto& [name, value] : run.overrides) config["sweep"][name] = value;
-    result.record = statsJson(ctx, scene, config, median, reference::bvhStats(bvh), options.width, options.height);
+    result.record = statsJson(ctx, scene, config, median, session.treeJson(options.settings, median.treelets), options.width,
+                              options.height);
     result.record["frame"]["spread"] = spread;
     result.record["frame"]["gpu_ms_spread"] = {{"median", result.frame.median}, {"min", result.frame.min},
                                                {"max", result.frame.max}, {"p25", result.frame.p25},
                                                {"p75", result.frame.p75}};
     for (auto& p : median.passes)
         if (p.name.rfind("morton", 0) == 0 || p.name.rfind("sort", 0) == 0 || p.name.rfind("leaves", 0) == 0 ||
-            p.name == "hierarchy" || p.name == "bounds")
+            p.name == "hierarchy" || p.name == "bounds" || p.name.rfind("as_", 0) == 0)
             result.buildMs += p.ms;
     result.record["frame"]["build_ms"] = result.buildMs;
     // Host time per frame, submissions and waits included (the treelet rounds wait on the GPU
@@ -450,6 +450,10 @@ int runBench(int argc, char** argv) {
         }
     }
 
+    // One context for the whole sweep: with the driver's ray tracing on where any run traces with it.
+    bool anyDriver = false;
+    for (const Run& r : runs) anyDriver = anyDriver || r.options.settings.traversal == Traversal::Driver;
+    for (Run& r : runs) r.options.rayTracing = anyDriver;
     std::unique_ptr<FrameSession> session;
     std::vector<BenchResult> results;
     ReferenceCache references; // one per view for the whole bench (a new device: a new reference)

@@ -41,9 +41,8 @@ int runRender(int argc, char** argv) {
     if (!aovs.empty())
         writeAovs(*args.get("aov-prefix"), aovs, scene, readPrimaryHits(ctx, session.targets), options.width, options.height);
     if (auto statsPath = args.get("stats")) {
-        reference::Bvh bvh = readbackBuiltBvh(ctx, session.builder, session.scene.triangleCount);
-        auto j = statsJson(ctx, scene, configJson(options, pose), stats, reference::bvhStats(bvh), options.width,
-                           options.height);
+        auto j = statsJson(ctx, scene, configJson(options, pose), stats, session.treeJson(options.settings, stats.treelets),
+                           options.width, options.height);
         std::ofstream f(*statsPath);
         if (!(f << j.dump(2) << "\n")) throw Error(*statsPath + ": cannot write");
     }

@@ -8,12 +8,15 @@ namespace canopy::cli {
 std::set<std::string> frameValueOptions() {
     return {"device",    "width",         "height",      "camera", "eye",      "target", "up", "fov",
             "traversal", "treelet-depth", "treelet-min", "batch",  "ray-hash", "zorder",
-            "morton-bits", "leaf-bits", "max-leaf-size", "ambient", "depth", "min-weight", "time", "animation"};
+            "morton-bits", "leaf-bits", "max-leaf-size", "ambient", "depth", "min-weight", "time", "animation",
+            "driver-build"};
 }
 
 std::set<std::string> frameFlags() { return {"validate"}; }
 
-const char* traversalName(Traversal t) { return t == Traversal::Treelet ? "treelet" : "stack"; }
+const char* traversalName(Traversal t) {
+    return t == Traversal::Treelet ? "treelet" : t == Traversal::Driver ? "driver" : "stack";
+}
 
 double parseTime(const Args& a) {
     double t = a.getDouble("time", 0.0);
@@ -32,7 +35,8 @@ static Traversal parseTraversal(const Args& a) {
     std::string name = a.getOr("traversal", traversalName(kDefaultTraversal));
     if (name == "stack") return Traversal::Stack;
     if (name == "treelet") return Traversal::Treelet;
-    throw Error("option --traversal: '" + name + "' is not stack or treelet");
+    if (name == "driver") return Traversal::Driver;
+    throw Error("option --traversal: '" + name + "' is not stack, treelet or driver");
 }
 
 // The tunables of renderFrame; their defaults are FrameSettings' and TreeletSettings'.
@@ -43,6 +47,10 @@ static FrameSettings parseFrameSettings(const Args& a) {
     s.treelet.minNodes = uint32_t(a.getInt("treelet-min", int(s.treelet.minNodes), 0, INT_MAX));
     if (a.has("batch")) s.treelet.batch = uint32_t(a.getInt("batch", 1, 1, INT_MAX)); // absent: 0, all rays
     s.treelet.rayHash = a.getOnOff("ray-hash", s.treelet.rayHash);
+    std::string build = a.getOr("driver-build", "fast-trace");
+    if (build != "fast-trace" && build != "fast-build")
+        throw Error("option --driver-build: '" + build + "' is not fast-trace or fast-build");
+    s.driverFastBuild = build == "fast-build";
     s.zorder = a.getOnOff("zorder", s.zorder);
     s.ambient = float(a.getDouble("ambient", s.ambient));
     if (s.ambient < 0.0f || s.ambient > 1.0f) throw Error("option --ambient: " + *a.get("ambient") + " is not in [0, 1]");
@@ -130,7 +138,8 @@ nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
             {"ambient", o.settings.ambient},
             {"time", o.time},
             {"animation", o.animation},
-            {"bvh_build", "gpu"}};
+            {"driver_build", o.settings.driverFastBuild ? "fast-build" : "fast-trace"},
+            {"bvh_build", o.settings.traversal == Traversal::Driver ? "driver" : "gpu"}};
 }
 
 } // namespace canopy::cli

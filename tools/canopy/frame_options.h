@@ -22,6 +22,7 @@ inline constexpr int kMaxTreeletDepth = 8;
 struct FrameOptions {
     std::string device = "auto";
     bool validate = false;
+    bool rayTracing = false;  ///< enable the driver's ray tracing even where this run's traversal is not driver (bench sweeps)
     uint32_t width = 512, height = 512;
     std::optional<int> camera;                        ///< --camera N
     std::optional<glm::vec3> eye, target, up;

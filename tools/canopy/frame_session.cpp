@@ -1,14 +1,17 @@
 #include "frame_session.h"
 #include <algorithm>
 #include <chrono>
+#include "engine/frame/stats_json.h"
 
 namespace canopy::cli {
 
 FrameSession::FrameSession(const FrameOptions& options, const Scene& s, ContextOptions contextOptions) {
     contextOptions.device = options.device;
     contextOptions.validation = options.validate;
+    contextOptions.rayTracing = contextOptions.rayTracing || options.rayTracing || options.settings.traversal == Traversal::Driver;
     ctx = createContext(contextOptions);
     try {
+        if (options.settings.traversal == Traversal::Driver) requireDriver();
         renderer = createRenderer(ctx);
         scene = createGpuScene(ctx, s);
         builder = createBvhBuilder(ctx, scene.triangleCount, options.lbvh);
@@ -33,6 +36,8 @@ void FrameSession::release() {
     vkDeviceWaitIdle(ctx.device);
     if (tracer) destroyTreeletTracer(ctx, *tracer);
     tracer.reset();
+    if (driver) destroyDriverTracer(ctx, *driver);
+    driver.reset();
     destroyRayQuery(ctx, query);
     destroyFrameTargets(ctx, targets);
     destroyBvhBuilder(ctx, builder);
@@ -50,17 +55,52 @@ void FrameSession::resize(uint32_t width, uint32_t height) {
     targets = createFrameTargets(ctx, width, height, lights);
 }
 
-void FrameSession::recordBuild(VkCommandBuffer cmd) {
+void FrameSession::requireDriver() const {
+    if (std::string why = rayTracingUnsupported(ctx); !why.empty()) throw Error(why);
+}
+
+nlohmann::json FrameSession::treeJson(const FrameSettings& settings, uint32_t treelets) const {
+    if (settings.traversal == Traversal::Driver)
+        return {{"structure", "driver"},
+                {"blas_bytes", driver ? driver->blasBytes : 0},
+                {"tlas_bytes", driver ? driver->tlasBytes : 0},
+                {"build", settings.driverFastBuild ? "fast-build" : "fast-trace"}};
+    return bvhJson(reference::bvhStats(readbackBuiltBvh(ctx, builder, scene.triangleCount)), treelets);
+}
+
+void FrameSession::prepareDriver(const FrameSettings& settings) {
+    requireDriver();
+    if (driver && driver->fastBuild == settings.driverFastBuild) return;
+    vkDeviceWaitIdle(ctx.device);
+    if (driver) destroyDriverTracer(ctx, *driver);
+    driver.reset();
+    driver = std::make_unique<DriverTracer>(createDriverTracer(ctx, scene, settings.driverFastBuild));
+    driverBuilt = false;
+}
+
+void FrameSession::recordBuild(VkCommandBuffer cmd, const FrameSettings& settings) {
+    const bool useDriver = settings.traversal == Traversal::Driver;
+    if (useDriver) prepareDriver(settings);
     if (animation.active())
         recordAnimate(ctx, cmd, renderer.timer, renderer.programs, animation, scene, *sceneAnimation,
                       evaluatePose(*sceneAnimation, animationIndex, time));
-    recordBvhBuild(ctx, cmd, renderer.timer, builder, scene.triangles.address, scene.triangleCount);
+    // The scene moved (or was never built): whichever tree is not rebuilt now is stale.
+    if (useDriver) {
+        recordDriverBuild(ctx, cmd, renderer.timer, *driver, scene);
+        driverBuilt = true;
+        if (animated) built = layoutValid = false;
+    } else {
+        recordBvhBuild(ctx, cmd, renderer.timer, builder, scene.triangles.address, scene.triangleCount);
+        built = true;
+        layoutValid = false;
+        if (animated) driverBuilt = false;
+    }
 }
 
-FrameStats FrameSession::buildAlone() {
+FrameStats FrameSession::buildAlone(const FrameSettings& settings) {
     VkCommandBuffer cmd = beginCommands(ctx);
     resetPassTimer(cmd, renderer.timer);
-    recordBuild(cmd);
+    recordBuild(cmd, settings);
     submitAndWait(ctx, cmd);
     FrameStats stats;
     stats.passes = readPassTimes(ctx, renderer.timer);
@@ -70,11 +110,7 @@ FrameStats FrameSession::buildAlone() {
 
 BvhView FrameSession::prepareTree(const FrameSettings& settings, uint32_t maxRays, FrameStats& buildStats) {
     bool rebuild = !built || animated;
-    if (rebuild) {
-        buildStats = buildAlone();
-        built = true;
-        layoutValid = false; // a new tree: the treelets are cut again
-    }
+    if (rebuild) buildStats = buildAlone(settings); // a new tree: the treelets are cut again
     BvhView view = viewOf(builder);
     if (settings.traversal == Traversal::Stack) return view;
     // Treelets are cut on the host from the built tree (hence the build's own submission).
@@ -115,15 +151,22 @@ static void mergeBuild(FrameStats& stats, const FrameStats& build, uint32_t tree
     stats.treelets = treelets;
 }
 
+BvhView FrameSession::driverView() {
+    BvhView view;
+    view.driver = driver.get();
+    return view;
+}
+
 FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSettings& settings) {
-    if (settings.traversal == Traversal::Stack) {
+    if (settings.traversal == Traversal::Stack || settings.traversal == Traversal::Driver) {
         // The build, when needed, goes into the frame's own command buffer.
-        bool rebuild = !built || animated;
-        built = true;
-        if (rebuild) layoutValid = false; // a new tree: treelets cut before are stale
-        if (!rebuild) return renderFrame(ctx, renderer, scene, viewOf(builder), targets, camera, settings);
-        return renderFrame(ctx, renderer, scene, viewOf(builder), targets, camera, settings,
-                           [&](VkCommandBuffer cmd) { recordBuild(cmd); });
+        const bool useDriver = settings.traversal == Traversal::Driver;
+        if (useDriver) prepareDriver(settings);
+        bool rebuild = (useDriver ? !driverBuilt : !built) || animated;
+        BvhView view = useDriver ? driverView() : viewOf(builder);
+        if (!rebuild) return renderFrame(ctx, renderer, scene, view, targets, camera, settings);
+        return renderFrame(ctx, renderer, scene, view, targets, camera, settings,
+                           [&](VkCommandBuffer cmd) { recordBuild(cmd, settings); });
     }
     uint32_t pixels = targets.width * targets.height;
     FrameStats build;
@@ -135,7 +178,14 @@ FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSetting
 
 FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings) {
     FrameStats build;
-    BvhView view = prepareTree(settings, uint32_t(rays.size()), build);
+    BvhView view;
+    if (settings.traversal == Traversal::Driver) {
+        prepareDriver(settings);
+        if (!driverBuilt || animated) build = buildAlone(settings);
+        view = driverView();
+    } else {
+        view = prepareTree(settings, uint32_t(rays.size()), build);
+    }
     if (query.count != rays.size() || queryRays != &rays) { // upload once per ray set
         vkDeviceWaitIdle(ctx.device);
         destroyRayQuery(ctx, query);

@@ -6,6 +6,7 @@
 #include <memory>
 #include "engine/frame/animator.h"
 #include "engine/frame/bvh_builder.h"
+#include "engine/frame/driver_tracer.h"
 #include "engine/frame/treelet_tracer.h"
 #include "frame_options.h"
 
@@ -20,9 +21,10 @@ public:
     FrameSession(const FrameSession&) = delete;
     FrameSession& operator=(const FrameSession&) = delete;
 
-    /// Records the LBVH build of the scene (the per-frame rebuild), after the animate pass of an
-    /// animated scene at `time`.
-    void recordBuild(VkCommandBuffer cmd);
+    /// Records the build of the scene's tree (the per-frame rebuild), after the animate pass of an
+    /// animated scene at `time`: the LBVH, or with --traversal driver the driver's acceleration
+    /// structure alone (made here on first use, again when --driver-build changes).
+    void recordBuild(VkCommandBuffer cmd, const FrameSettings& settings);
     /// One frame. The LBVH is built in the first frame (after `builder` changes) and in every
     /// frame of an animated scene (DESIGN.md: no animation, no rebuild); with the treelet
     /// traversal, the treelets are cut from the new tree before it is traced.
@@ -37,6 +39,11 @@ public:
         built = false;
         layoutValid = false;
     }
+    /// The stats' "bvh" object of the tree the settings trace: the LBVH's (read back), or the
+    /// driver's structure sizes.
+    nlohmann::json treeJson(const FrameSettings& settings, uint32_t treelets) const;
+    /// The session's context can run --traversal driver, else an error naming the device.
+    void requireDriver() const;
 
     VulkanContext ctx;
     Renderer renderer;
@@ -50,12 +57,16 @@ public:
     double time = 0.0;                        ///< animation time of the next frame, seconds
     TreeletLayout treeletLayout;              ///< the last cut, with the treelet traversal
     std::unique_ptr<TreeletTracer> tracer;
+    std::unique_ptr<DriverTracer> driver;     ///< with --traversal driver
 
 private:
     void release();
-    FrameStats buildAlone();
+    FrameStats buildAlone(const FrameSettings& settings);
+    BvhView driverView();
     BvhView prepareTree(const FrameSettings& settings, uint32_t maxRays, FrameStats& buildStats);
-    bool built = false;
+    bool built = false;        ///< the LBVH is built for the scene as it is now
+    bool driverBuilt = false;  ///< the driver's structure is
+    void prepareDriver(const FrameSettings& settings);
     TreeletSettings tracerSettings;
     bool tracerStats = false;
     bool layoutValid = false;  ///< treeletLayout was cut from the tree built now

@@ -1,0 +1,45 @@
+// The driver's own ray tracing as a traversal beside Canopy's (--traversal driver): the same
+// world-space triangles in one bottom-level acceleration structure (one geometry, triangle i =
+// primitive i) under a one-instance top level, rebuilt whenever Canopy would rebuild its LBVH,
+// and a minimal ray tracing pipeline (shaders/driver_*) that reads Canopy's rays and writes
+// Canopy's hit records, so that shading, stats and tests are shared. VK_KHR_acceleration_structure
+// and VK_KHR_ray_tracing_pipeline; the baseline Canopy's own traversals are measured against.
+#pragma once
+#include <vulkan/vulkan.h>
+#include "core/gpu_buffer.h"
+#include "core/pass_timer.h"
+#include "frame.h"
+
+namespace canopy {
+
+struct DriverTracer {
+    bool fastBuild = false;   ///< PREFER_FAST_BUILD, else PREFER_FAST_TRACE
+    bool flagged = false;     ///< alpha-masked or single-sided triangles: an any-hit stage, geometry not opaque
+    uint32_t triangleCount = 0;
+    VkAccelerationStructureKHR blas = VK_NULL_HANDLE, tlas = VK_NULL_HANDLE;
+    GpuBuffer blasStorage, tlasStorage, scratch, instance, sbt;
+    VkDeviceAddress blasScratch = 0, tlasScratch = 0;
+    uint64_t blasBytes = 0, tlasBytes = 0; ///< the structures' sizes (the driver's report)
+    VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    VkStridedDeviceAddressRegionKHR raygen{}, miss{}, hit{}, callable{};
+};
+
+/// Throws canopy::Error with rayTracingUnsupported's line where the context has no ray tracing.
+DriverTracer createDriverTracer(const VulkanContext& ctx, const GpuScene& scene, bool fastBuild);
+void destroyDriverTracer(const VulkanContext& ctx, DriverTracer& tracer);
+
+/// Records the build of both levels from scene.triangles as they are now (after the animate pass):
+/// passes "as_blas" and "as_tlas".
+void recordDriverBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, DriverTracer& tracer,
+                       const GpuScene& scene);
+
+/// Records the trace of `count` rays (closest hit, or with anyHit the first hit found): pass
+/// "traverse" or "traverse_shadow", as the stack traversal names them.
+void recordDriverTrace(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const DriverTracer& tracer,
+                       const GpuScene& scene, VkDeviceAddress rays, VkDeviceAddress hits, uint32_t count, bool anyHit);
+
+} // namespace canopy

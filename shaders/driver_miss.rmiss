@@ -1,0 +1,9 @@
+#version 460
+// driver_miss: a ray of --traversal driver that hits nothing (Canopy's miss record).
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_ray_tracing : require
+#include "shared/buffers.glsl"
+
+layout(location = 0) rayPayloadInEXT Hit payload;
+
+void main() { payload = Hit(kBig, kInvalid, 0.0, 0.0); }

@@ -1,0 +1,25 @@
+// Push constants of the driver's ray tracing pipeline (--traversal driver, shaders/driver_*.r*),
+// shared by C++ and GLSL: the same rays in and hit records out as traverse_stack's.
+#ifndef CANOPY_DRIVER_ARGS_H
+#define CANOPY_DRIVER_ARGS_H
+#include "pass_args.h"
+
+#ifdef __cplusplus
+namespace canopy::gpu {
+#endif
+
+struct DriverTraceArgs {
+    CANOPY_REF(RayBuffer) rays;
+    CANOPY_REF(HitBuffer) hits;
+    CANOPY_REF(TriangleBuffer) triangles; // the any-hit stage's alpha test and culling read them
+    CANOPY_REF(SceneRefsBuffer) scene;
+    uint rayCount;
+    uint width;                           // of the launch grid: ray = y * width + x
+    uint anyHit;                          // shadow rays: the first hit found ends the ray
+    uint pad;
+};
+
+#ifdef __cplusplus
+} // namespace canopy::gpu
+#endif
+#endif
