@@ -3,6 +3,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 set(CANOPY_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared)
+set(CANOPY_MESA25_DIR ${CMAKE_SOURCE_DIR}/.mesa25 CACHE PATH "Mesa 25's lavapipe, unpacked by tools/get_mesa25.sh (test_driver_gpu)")
 file(GLOB CANOPY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 if(NOT CANOPY_BUILD_VIEWER)
   list(FILTER CANOPY_TEST_SOURCES EXCLUDE REGEX "/test_viewer\\.cpp$") # the viewer's own test needs it built
@@ -21,6 +22,9 @@ foreach(src ${CANOPY_TEST_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE canopy_test_support GTest::gtest_main canopy_warnings)
   add_dependencies(${name} canopy make_cornell_box)
+  if(name STREQUAL "test_driver_gpu")
+    continue() # registered below, with Mesa 25's lavapipe
+  endif()
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "CANOPY_VALIDATION=1" TIMEOUT 600)
@@ -30,6 +34,21 @@ endforeach()
 if(TARGET test_viewer)
   target_link_libraries(test_viewer PRIVATE canopy_viewer)
 endif()
+
+# The driver ray tracing path on Mesa 25's lavapipe (tools/get_mesa25.sh unpacks it; never
+# installed over Debian 12's Mesa 22.3, which has no ray tracing); without it the tests fail, never
+# skip. Four ctest entries (gtest_discover_tests cannot pass several environment variables).
+set(mesa25 ${CANOPY_MESA25_DIR})
+set(first_half "Scenes/DriverScenes.*/2*:Scenes/DriverScenes.*/A*:Scenes/DriverScenes.*/B*:Scenes/DriverScenes.*/C*:Scenes/DriverScenes.*/a*:Scenes/DriverScenes.*/c*")
+foreach(part "scenes_a|${first_half}" "scenes_b|Scenes/DriverScenes.*-${first_half}"
+             "frames|DriverTraversal.*" "cli|DriverCli.*")
+  string(REPLACE "|" ";" part "${part}")
+  list(GET part 0 suffix)
+  list(GET part 1 filter)
+  add_test(NAME test_driver_gpu_${suffix} COMMAND test_driver_gpu --gtest_filter=${filter})
+  set_tests_properties(test_driver_gpu_${suffix} PROPERTIES TIMEOUT 900 ENVIRONMENT
+    "CANOPY_VALIDATION=1;CANOPY_REQUIRE_RAY_TRACING=1;VK_DRIVER_FILES=${mesa25}/lvp_icd.json;VK_ICD_FILENAMES=${mesa25}/lvp_icd.json;LD_LIBRARY_PATH=${mesa25}/usr/lib/x86_64-linux-gnu")
+endforeach()
 
 # The GPU's memory path (device-local buffers, staging copies) exercised on lavapipe too.
 foreach(name test_frame test_bvh_build_gpu)

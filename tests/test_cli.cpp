@@ -174,10 +174,26 @@ TEST(Cli, TunableErrorsNameTheOptionAndTheValue) {
              {"--ray-hash maybe", "--ray-hash", "maybe"},
              {"--zorder maybe", "--zorder", "maybe"},
              {"--traversal bogus", "--traversal", "bogus"},
+             {"--driver-build slow", "--driver-build", "slow"},
              {"--ambient 2", "--ambient", "2"}}) {
         expectOneLineError(render + " " + args, option);
         expectOneLineError(render + " " + args, value);
         expectOneLineError("bench soup:64 --device lavapipe " + args, option);
+    }
+    EXPECT_FALSE(fs::exists(out));
+}
+
+// Debian 12's lavapipe (Mesa 22.3) has no ray tracing: --traversal driver is one line naming the
+// device, before any frame (test_driver_gpu runs the driver path on Mesa 25's lavapipe).
+TEST(Cli, DriverTraversalWithoutRayTracingIsOneLine) {
+    std::string out = tempDir("cli-driver-unsupported") + "/x.png";
+    for (const std::string& args : std::vector<std::string>{"render " + cornell() + " --device lavapipe --traversal driver -o " + out,
+                                    "bench soup:64 --device lavapipe --traversal driver --frames 1",
+                                    "bench soup:64 --device lavapipe --frames 1 --sweep traversal=stack,driver",
+                                    "record " + cornell() + " --device lavapipe --traversal driver --frames 1 -o " +
+                                        tempDir("cli-driver-unsupported-record") + "/"}) {
+        expectOneLineError(args, "--traversal driver: not supported on this device");
+        expectOneLineError(args, "llvmpipe");
     }
     EXPECT_FALSE(fs::exists(out));
 }

@@ -7,6 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install_deps.sh
+# Mesa 25's lavapipe beside the system's (test_driver_gpu checks --traversal driver on it).
+bash tools/get_mesa25.sh >/dev/null
 build=${1:-build}
 jobs=$(nproc)
 
@@ -16,7 +18,7 @@ ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900
 
 echo "== GPU tests again with synchronization validation"
 CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 \
-  -R '^(Frame|StackTraversal|Scenes/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Shared/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer)\.'
+  -R '^(Frame|StackTraversal|Scenes/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Shared/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer)\.|^test_driver_gpu_'
 
 echo "== the importer under libFuzzer for 30 s"
 bash tools/fuzz_import.sh 30 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }

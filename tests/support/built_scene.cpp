@@ -5,6 +5,7 @@ namespace canopy::test {
 
 BuiltScene::~BuiltScene() {
     if (tracer) destroyTreeletTracer(*ctx, *tracer);
+    if (driver) destroyDriverTracer(*ctx, *driver);
     destroyBvhBuilder(*ctx, builder);
     destroyGpuScene(*ctx, scene);
     destroyRenderer(*ctx, renderer);
@@ -13,6 +14,17 @@ BuiltScene::~BuiltScene() {
 void BuiltScene::useStack() {
     if (tracer) destroyTreeletTracer(*ctx, *tracer);
     tracer.reset();
+    if (driver) destroyDriverTracer(*ctx, *driver);
+    driver.reset();
+}
+
+void BuiltScene::useDriver(bool fastBuild) {
+    useStack();
+    driver = std::make_unique<DriverTracer>(createDriverTracer(*ctx, scene, fastBuild));
+    VkCommandBuffer cmd = beginCommands(*ctx);
+    resetPassTimer(cmd, renderer.timer);
+    recordDriverBuild(*ctx, cmd, renderer.timer, *driver, scene);
+    submitAndWait(*ctx, cmd);
 }
 
 void BuiltScene::useTreelets(const TreeletSettings& settings, uint32_t batch, bool stats) {

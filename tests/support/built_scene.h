@@ -2,6 +2,7 @@
 #pragma once
 #include <memory>
 #include "engine/frame/bvh_builder.h"
+#include "engine/frame/driver_tracer.h"
 #include "engine/frame/treelet_tracer.h"
 
 namespace canopy::test {
@@ -13,15 +14,20 @@ struct BuiltScene {
     BvhBuilder builder;
     TreeletLayout layout;               ///< with useTreelets
     std::unique_ptr<TreeletTracer> tracer;
+    std::unique_ptr<DriverTracer> driver; ///< with useDriver
     ~BuiltScene();
     /// From now on, trace through the treelet traversal: the built tree read back, cut into
     /// treelets, the tracer made for batches of `batch` rays.
     void useTreelets(const TreeletSettings& settings, uint32_t batch, bool stats = false);
-    /// Back to the stack traversal (the tracer released).
+    /// From now on, trace through the driver's ray tracing: its structure built from the scene's
+    /// triangles (one submit). Throws where the context has no ray tracing.
+    void useDriver(bool fastBuild = false);
+    /// Back to the stack traversal (the treelet or driver tracer released).
     void useStack();
     BvhView view() const {
         BvhView v = viewOf(builder);
         v.treelets = tracer.get();
+        v.driver = driver.get();
         return v;
     }
     std::vector<gpu::Hit> trace(const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats = nullptr,

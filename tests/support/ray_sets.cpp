@@ -127,6 +127,30 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
            << "," << r.dir.y << "," << r.dir.z << "): " << what;
         c.firstMismatch = ss.str();
     };
+    // The GPU's float test decides edges to within float rounding of the coordinates, which in
+    // barycentric terms of a small triangle far from the origin is more than `margin`: the GPU's
+    // triangle is grown by that much too where a tie is considered.
+    auto floatMargin = [&](size_t i, uint32_t prim) {
+        const gpu::Triangle& gt = scene.triangles[prim];
+        double extent = std::max({glm::length(gt.v1 - gt.v0), glm::length(gt.v2 - gt.v1), glm::length(gt.v0 - gt.v2)});
+        double coord = 0.0;
+        for (glm::vec3 p : {gt.v0, gt.v1, gt.v2, rays[i].origin})
+            coord = std::max({coord, double(std::abs(p.x)), double(std::abs(p.y)), double(std::abs(p.z))});
+        return extent > 0.0 ? 32.0 * 1.1920929e-7 * coord / extent : margin;
+    };
+    // A GPU hit closer to the origin than float rounding can tell from it (a ray that starts on a
+    // surface): its triangle passes through the origin within rounding, whether or not the oracle
+    // counts t = 0 as a hit.
+    auto hitAtOrigin = [&](size_t i, const gpu::Hit& g) {
+        if (g.prim == gpu::kInvalid || g.prim >= scene.triangles.size()) return false;
+        const gpu::Triangle& gt = scene.triangles[g.prim];
+        double t0Tol = tTolerance(rays[i], gt, 0.0, relTol);
+        gpu::Ray fromBehind = rays[i];
+        fromBehind.tmin = float(-t0Tol);
+        RefHit alt;
+        return double(g.t) <= t0Tol && intersectTriangle(gt, fromBehind, std::max(margin, floatMargin(i, g.prim)), alt) &&
+               std::abs(alt.t) <= t0Tol;
+    };
     // Triangles with flags (alpha mask, single-sided) are hits only where every traversal accepts
     // them (docs/shading.md): the oracle filters its candidates the same way.
     bool flagged = false;
@@ -147,32 +171,17 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
             RefHit grown = closestHitBvh(bvh, scene.triangles, rays[i], accept, margin);
             RefHit shrunk = closestHitBvh(bvh, scene.triangles, rays[i], accept, -margin);
             bool edgeTie = grown.prim != shrunk.prim;
-            bool depthTie = false;
-            if (g.prim != gpu::kInvalid && ref.prim != gpu::kInvalid && g.prim < scene.triangles.size()) {
-                // The GPU's float test decides edges to within float rounding of the coordinates,
-                // which in barycentric terms of a small triangle far from the origin is more than
-                // `margin`: grow the GPU's triangle by that much too.
-                const gpu::Triangle& gt = scene.triangles[g.prim];
-                double extent = std::max({glm::length(gt.v1 - gt.v0), glm::length(gt.v2 - gt.v1), glm::length(gt.v0 - gt.v2)});
-                double coord = 0.0;
-                for (glm::vec3 p : {gt.v0, gt.v1, gt.v2, rays[i].origin})
-                    coord = std::max({coord, double(std::abs(p.x)), double(std::abs(p.y)), double(std::abs(p.z))});
-                double floatMargin = extent > 0.0 ? 32.0 * 1.1920929e-7 * coord / extent : margin;
+            bool depthTie = hitAtOrigin(i, g);
+            if (!depthTie && g.prim != gpu::kInvalid && ref.prim != gpu::kInvalid && g.prim < scene.triangles.size()) {
+                // The GPU's triangle is hit at the oracle's t too (two triangles at one depth).
                 RefHit alt;
-                // A GPU hit closer to the origin than float rounding can tell from it: a triangle
-                // through the origin within rounding (hit in double at |t| within tolerance).
-                double t0Tol = tTolerance(rays[i], gt, 0.0, relTol);
-                gpu::Ray fromBehind = rays[i];
-                fromBehind.tmin = float(-t0Tol);
-                if (double(g.t) <= t0Tol && intersectTriangle(gt, fromBehind, std::max(margin, floatMargin), alt) &&
-                    std::abs(alt.t) <= t0Tol)
-                    depthTie = true;
-                else if (intersectTriangle(gt, rays[i], std::max(margin, floatMargin), alt))
+                if (intersectTriangle(scene.triangles[g.prim], rays[i], std::max(margin, floatMargin(i, g.prim)), alt))
                     depthTie = std::abs(alt.t - ref.t) <= tTolerance(rays[i], scene.triangles[ref.prim], ref.t, relTol) &&
                                std::abs(double(g.t) - alt.t) <= tTolerance(rays[i], scene.triangles[g.prim], alt.t, relTol);
             }
             if (edgeTie || depthTie) {
                 c.ties++;
+                c.originTies += hitAtOrigin(i, g) ? 1u : 0u;
                 continue;
             }
             c.mismatches++;
@@ -186,8 +195,10 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
             if (gpuBlocked == ref) continue;
             bool grown = anyHitBvh(bvh, scene.triangles, rays[i], accept, margin);
             bool shrunk = anyHitBvh(bvh, scene.triangles, rays[i], accept, -margin);
-            if (grown != shrunk) {
+            const bool atOrigin = gpuBlocked && hitAtOrigin(i, g);
+            if (grown != shrunk || atOrigin) {
                 c.ties++;
+                c.originTies += atOrigin ? 1u : 0u;
                 continue;
             }
             c.mismatches++;

@@ -15,6 +15,7 @@ std::vector<gpu::Ray> makeRays(const Scene& scene, RayKind kind, uint32_t count,
 /// Result of checking GPU hits against the double-precision oracle.
 struct HitComparison {
     uint32_t rays = 0, hits = 0, mismatches = 0, ties = 0;
+    uint32_t originTies = 0; ///< of the ties: GPU hits at t within float rounding of 0 (a ray that starts on a surface)
     std::string firstMismatch;
 };
 

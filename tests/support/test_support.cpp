@@ -73,6 +73,7 @@ VulkanContext& lavapipe() {
         // CANOPY_TEST_STAGING=1: buffers unmapped, copies through staging, as on a GPU.
         const char* staging = std::getenv("CANOPY_TEST_STAGING");
         o.stagingOnly = staging && std::string(staging) == "1";
+        o.rayTracing = true; // where the device has it (Mesa 25's lavapipe, the GPU): test_driver_gpu
         return createContext(o);
     }();
     return ctx;
@@ -80,6 +81,7 @@ VulkanContext& lavapipe() {
 
 std::string SceneCase::path() const {
     std::string n = name;
+    if (n.rfind("asset:", 0) == 0) return sourcePath("assets/" + n.substr(6) + ".gltf");
     return n == "cornell_box" ? sourcePath("assets/cornell_box.gltf") : scenePath(n);
 }
 

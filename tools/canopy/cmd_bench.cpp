@@ -459,6 +459,7 @@ int runBench(int argc, char** argv) {
     ReferenceCache references; // one per view for the whole bench (a new device: a new reference)
     for (size_t i = 0; i < runs.size(); ++i) {
         fitSession(session, i ? &runs[i - 1].options : nullptr, runs[i].options, scene);
+        if (anyDriver) session->requireDriver(); // before any run, not after the first few
         std::string label = "bench";
         if (!sweeps.empty()) label += " " + std::to_string(i + 1) + "/" + std::to_string(runs.size());
         results.push_back(benchOne(*session, scene, runs[i], frames, warmup, buildOnly, raySet, label,
