@@ -320,6 +320,25 @@ TEST(TreeletPartition, Errors) {
     const TreeletLayout layout = buildTreelets(deepest, TreeletOptions{4, 8, 32768});
     EXPECT_EQ(layout.bvhDepth, 64u);
     EXPECT_EQ(validateTreelets(layout, deepest, TreeletOptions{4, 8, 32768}), "");
+
+    // A read-back BVH that is no tree (a GPU build gone wrong) is refused with a message: a cycle
+    // made the walk from the root grow its node list until std::bad_alloc; a node with two
+    // parents (and the subtree it displaced, reached by none) indexed past the arrays.
+    uint32_t n = 0;
+    while (gpu::kLeafBit & bvh.nodes[n].left) ++n;
+    const uint32_t child = bvh.nodes[n].left;
+    ref::Bvh cycle = bvh;
+    cycle.nodes[child].right = n;
+    ref::Bvh shared = bvh;
+    shared.nodes[n].right = child;
+    for (const ref::Bvh* broken : {&cycle, &shared}) {
+        try {
+            buildTreelets(*broken, TreeletOptions{4, 8, 32768});
+            ADD_FAILURE() << "a BVH that is no tree accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("not a tree"), std::string::npos) << e.what();
+        }
+    }
 }
 
 TEST(TreeletEmulation, SixtyFourLevelTrailAndExactRounds) {

@@ -34,6 +34,35 @@ std::vector<uint32_t> nodeDepths(const reference::Bvh& bvh, uint32_t& levels) {
     return depth;
 }
 
+/// Empty when the BVH's internal nodes form one tree below node 0: every child reference in
+/// range, every node and leaf named by one parent at most, every node reached from the root.
+/// Else what is wrong: a read-back tree that is a DAG or has a cycle would make the walks below
+/// follow it without end (treeletRoots' order list growing until std::bad_alloc), and a node
+/// not reached would index past the arrays.
+std::string treeProblem(const reference::Bvh& bvh, const std::vector<uint32_t>& depth) {
+    const size_t count = bvh.nodes.size();
+    std::vector<uint8_t> named(count, 0), leafNamed(bvh.leaves.size(), 0);
+    for (uint32_t n = 0; n < count; ++n) {
+        for (uint32_t c : {bvh.nodes[n].left, bvh.nodes[n].right}) {
+            if (isLeafRef(c)) {
+                const uint32_t leaf = c & ~kLeafBit;
+                if (leaf >= leafNamed.size())
+                    return "node " + std::to_string(n) + " names leaf " + std::to_string(leaf) + " of " +
+                           std::to_string(leafNamed.size());
+                if (leafNamed[leaf]++)
+                    return "leaf " + std::to_string(leaf) + " has two parents (node " + std::to_string(n) + " the second)";
+                continue;
+            }
+            if (c >= count) return "node " + std::to_string(n) + " names node " + std::to_string(c) + " of " + std::to_string(count);
+            if (c == 0) return "node " + std::to_string(n) + " names the root as its child (a cycle)";
+            if (named[c]++) return "node " + std::to_string(c) + " has two parents (node " + std::to_string(n) + " the second)";
+        }
+    }
+    for (uint32_t n = 0; n < count; ++n)
+        if (depth[n] == kInvalid) return "node " + std::to_string(n) + " is not reached from the root";
+    return "";
+}
+
 /// Candidate roots of rule 1 merged by rule 2: the final treelet root of every internal node.
 std::vector<uint32_t> treeletRoots(const reference::Bvh& bvh, const std::vector<uint32_t>& depth,
                                    const TreeletOptions& options, uint32_t capacity) {
@@ -42,6 +71,7 @@ std::vector<uint32_t> treeletRoots(const reference::Bvh& bvh, const std::vector<
     std::vector<uint32_t> candidate(count, kInvalid), order{0};
     order.reserve(count);
     for (size_t i = 0; i < order.size(); ++i) {
+        if (order.size() > count) throw Error("treelets: the BVH's internal nodes are not a tree (a cycle?)");
         const uint32_t n = order[i];
         candidate[n] = depth[n] % options.depth == 0 ? n : candidate[bvh.nodes[n].parent];
         for (uint32_t c : {bvh.nodes[n].left, bvh.nodes[n].right})
@@ -155,6 +185,8 @@ TreeletLayout buildTreelets(const reference::Bvh& bvh, const TreeletOptions& opt
         throw Error("treelets: the BVH has " + std::to_string(layout.bvhDepth) +
                     " levels of internal nodes, more than the " + std::to_string(kMaxTrailLevels) +
                     " that the treelet traversal's bit trail holds; use --traversal stack");
+    if (const std::string problem = treeProblem(bvh, depth); !problem.empty())
+        throw Error("treelets: the BVH is not a tree: " + problem);
     const std::vector<uint32_t> rootOf = treeletRoots(bvh, depth, options, layout.capacity);
     if (bvh.nodes.size() > gpu::kChildIndexMask) throw Error("treelets: more internal nodes than a child word can name");
 
