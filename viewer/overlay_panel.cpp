@@ -65,7 +65,12 @@ static void traversalSection(ViewControls& c, const ViewReadout& r) {
         ImGui::Text("treelets/ray %.2f  queue rounds %u", double(k.treeletVisits) / double(total), r.stats.queueRounds);
 }
 
-static void bvhSection(const ViewReadout& r) {
+static void bvhSection(const ViewControls& c, const ViewReadout& r) {
+    if (c.settings.traversal == Traversal::Driver) {
+        ImGui::Text("driver's structure %.2f MiB (%s)", double(r.driverBytes) / (1024.0 * 1024.0),
+                    c.settings.driverFastBuild ? "fast-build" : "fast-trace");
+        return;
+    }
     if (!r.bvhKnown) {
         ImGui::TextDisabled("BVH: not read yet");
         return;
@@ -76,10 +81,17 @@ static void bvhSection(const ViewReadout& r) {
     else ImGui::TextDisabled("treelets: stack traversal");
 }
 
-static void tunablesSection(ViewControls& c) {
+static void tunablesSection(ViewControls& c, const ViewReadout& r) {
     FrameSettings& s = c.settings;
-    int traversal = s.traversal == Traversal::Treelet ? 1 : 0;
-    if (ImGui::Combo("traversal", &traversal, "stack\0treelet\0")) s.traversal = traversal ? Traversal::Treelet : Traversal::Stack;
+    // The driver's ray tracing only where the device has it.
+    const Traversal kinds[] = {Traversal::Stack, Traversal::Treelet, Traversal::Driver};
+    int traversal = s.traversal == Traversal::Treelet ? 1 : s.traversal == Traversal::Driver ? 2 : 0;
+    if (ImGui::Combo("traversal", &traversal, r.rayTracing ? "stack\0treelet\0driver\0" : "stack\0treelet\0"))
+        s.traversal = kinds[traversal];
+    if (s.traversal == Traversal::Driver) {
+        int build = s.driverFastBuild ? 1 : 0;
+        if (ImGui::Combo("driver build", &build, "fast-trace\0fast-build\0")) s.driverFastBuild = build == 1;
+    }
     int depth = int(s.treelet.depth), minNodes = int(s.treelet.minNodes), batch = int(s.treelet.batch);
     if (ImGui::SliderInt("treelet depth", &depth, 1, 8)) s.treelet.depth = uint32_t(depth);
     if (ImGui::InputInt("treelet min", &minNodes)) s.treelet.minNodes = uint32_t(std::max(minNodes, 0));
@@ -163,8 +175,8 @@ PanelRect drawOverlayPanel(ViewControls& c, const ViewReadout& r, const StatsHis
         frameSection(r, h);
         if (ImGui::CollapsingHeader("passes", ImGuiTreeNodeFlags_DefaultOpen)) passesSection(h);
         if (ImGui::CollapsingHeader("traversal", ImGuiTreeNodeFlags_DefaultOpen)) traversalSection(c, r);
-        if (ImGui::CollapsingHeader("BVH", ImGuiTreeNodeFlags_DefaultOpen)) bvhSection(r);
-        if (ImGui::CollapsingHeader("tunables")) tunablesSection(c);
+        if (ImGui::CollapsingHeader("BVH", ImGuiTreeNodeFlags_DefaultOpen)) bvhSection(c, r);
+        if (ImGui::CollapsingHeader("tunables")) tunablesSection(c, r);
         if (ImGui::CollapsingHeader("animation")) animationSection(c, r);
         if (ImGui::CollapsingHeader("camera")) cameraSection(c, r);
         if (ImGui::CollapsingHeader("output")) outputSection(c, r);

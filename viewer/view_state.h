@@ -37,6 +37,8 @@ struct ViewReadout {
     FrameStats stats;
     bool bvhKnown = false;
     reference::BvhStats bvh;
+    bool rayTracing = false;          ///< the device offers --traversal driver
+    uint64_t driverBytes = 0;         ///< the driver's acceleration structure (both levels), with --traversal driver
     std::string cameraArgs;
     int camera = -1;                  ///< the glTF camera shown, -1: a free pose
     uint32_t sceneCameras = 0;

@@ -206,6 +206,7 @@ void Viewer::startGpu() {
     cli::FrameOptions frame = options_.frame;
     frame.width = std::max(1u, uint32_t(float(width) * controls_.renderScale));
     frame.height = std::max(1u, uint32_t(float(height) * controls_.renderScale));
+    frame.rayTracing = true; // where the device has it: the overlay may switch to --traversal driver
     if (separate_) {
         if (!display_.device) display_ = createContext(windowContext());
         session_ = std::make_unique<cli::FrameSession>(frame, scene_);
@@ -213,6 +214,7 @@ void Viewer::startGpu() {
         session_ = std::make_unique<cli::FrameSession>(frame, scene_, windowContext());
     }
     readout_.device = session_->ctx.deviceName;
+    readout_.rayTracing = session_->ctx.rayTracing;
     controls_.animation = std::max(session_->animationIndex, 0);
     presenter_ = createPresenter(presentContext(), surface_, {width, height}, options_.vsync);
     overlay_ = createOverlay(presentContext(), window_, presenter_.renderPass, presenter_.swapchain);
@@ -455,7 +457,9 @@ int Viewer::run() {
         readout_.width = session_->targets.width;
         readout_.height = session_->targets.height;
         history_.push(stats, wallMs);
-        if (!readout_.bvhKnown || (session_->animated && frame_ % 30 == 0)) {
+        if (controls_.settings.traversal == Traversal::Driver) {
+            readout_.driverBytes = session_->driver ? session_->driver->blasBytes + session_->driver->tlasBytes : 0;
+        } else if (!readout_.bvhKnown || (session_->animated && frame_ % 30 == 0)) {
             readout_.bvh = reference::bvhStats(readbackBuiltBvh(ctx, session_->builder, session_->scene.triangleCount));
             readout_.bvhKnown = true;
         }

@@ -23,6 +23,7 @@ std::string tunableArguments(const FrameSettings& s, const FrameOptions& o) {
     auto add = [&](const std::string& name, const std::string& value) { a += (a.empty() ? "--" : " --") + name + " " + value; };
     auto onOff = [](bool on) { return std::string(on ? "on" : "off"); };
     if (s.traversal != kDefaultTraversal) add("traversal", traversalName(s.traversal));
+    if (s.driverFastBuild != d.driverFastBuild) add("driver-build", s.driverFastBuild ? "fast-build" : "fast-trace");
     if (s.treelet.depth != d.treelet.depth) add("treelet-depth", std::to_string(s.treelet.depth));
     if (s.treelet.minNodes != d.treelet.minNodes) add("treelet-min", std::to_string(s.treelet.minNodes));
     if (s.treelet.batch != d.treelet.batch) add("batch", std::to_string(s.treelet.batch));
