@@ -6,7 +6,7 @@
 # Mrays/s of eye and incoherent rays (stack and driver; treelet too on the report's scenes), and
 # whole frames (eye + shadow + secondary rays). Then test_driver_gpu's hit comparison on the GPU.
 # Writes $OUT/driver.jsonl (one bench record per line) and $OUT/driver_test.log.
-# Usage on the device: bash tools/gpu_bench_driver.sh [bench|test|all]   (after the loader lines of the GPU README)
+# Usage on the device: bash tools/gpu_bench_driver.sh [core|test|rest|all]   (after the loader lines of the GPU README)
 set -uo pipefail
 G=${G:-$PWD/.gpu}
 OUT=${OUT:-/tmp/canopy-bench}
@@ -20,9 +20,14 @@ run() { # scene, extra args; a run that hangs is cut off so that the others stil
   echo "done: $*" >&2
 }
 report="2CylinderEngine StanfordBunny TransmissionTest MetalRoughSpheresNoTextures"
-scenes=("$G"/shared/scenes/*/*.gl* "$G/assets/cornell_box.gltf" soup:1000000 skinned:1000000)
+core=(soup:1000000 skinned:1000000 "$G/assets/cornell_box.gltf")
+for n in $report; do core+=("$G"/shared/scenes/$n/$n.gl*); done
+rest=()
+for s in "$G"/shared/scenes/*/*.gl*; do
+  case " $report " in *" $(basename "${s%.*}") "*) ;; *) rest+=("$s") ;; esac
+done
 bench() {
-  for s in "${scenes[@]}"; do
+  for s in "$@"; do
     name=$(basename "${s%.*}")
     treelet=""
     case " $report " in *" $name "*) treelet=",treelet" ;; esac
@@ -33,12 +38,14 @@ bench() {
     case " $report cornell_box skinned:1000000 " in *" $name "*) run "$s" --rays frame --sweep traversal=stack,driver$treelet ;; esac
   done
 }
-[ "${1:-all}" != test ] && bench
-rm -rf "$OUT/tmp"
-[ "${1:-all}" = bench ] && exit 0
+mode=${1:-all}
+case $mode in core|all) bench "${core[@]}" ;; esac
 # The hits: every scene and asset, on the GPU (the CLI cases need the validation layer: not here).
-CANOPY_TEST_DEVICE=gpu CANOPY_VALIDATION=0 CANOPY_SHADER_DIR=$G/shaders CANOPY_SHARED_DIR=$G/shared CANOPY_SOURCE_DIR=$PWD \
-  CANOPY_BINARY_DIR=/tmp/testbin CANOPY_EXE=$G/canopy \
-  timeout 300 "$G/test_driver_gpu" --gtest_filter='Scenes/DriverScenes.*:DriverTraversal.*' > "$OUT/driver_test.log" 2>&1
-echo "test_driver_gpu exit $?" >&2
-tail -3 "$OUT/driver_test.log" >&2
+case $mode in test|all)
+  CANOPY_TEST_DEVICE=gpu CANOPY_VALIDATION=0 CANOPY_SHADER_DIR=$G/shaders CANOPY_SHARED_DIR=$G/shared CANOPY_SOURCE_DIR=$PWD \
+  CANOPY_BINARY_DIR=/tmp/testbin CANOPY_EXE=$G/canopy timeout 150 "$G/test_driver_gpu" --gtest_filter='Scenes/DriverScenes.*:DriverTraversal.*' > "$OUT/driver_test.log" 2>&1
+  echo "test_driver_gpu exit $?" >&2
+  tail -3 "$OUT/driver_test.log" >&2 ;;
+esac
+# The other scenes last (the device's time may end first).
+case $mode in rest|all) bench "${rest[@]}" ;; esac
