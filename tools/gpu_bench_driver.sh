@@ -13,7 +13,7 @@ OUT=${OUT:-/tmp/canopy-bench}
 mkdir -p "$OUT/tmp"
 : > "$OUT/driver.jsonl"
 run() { # scene, extra args; a run that hangs is cut off so that the others still come back
-  timeout 120 "$G/canopy" bench "$1" --device gpu --width 1920 --height 1080 --frames 5 --warmup 2 --error off \
+  timeout 120 "$G/canopy" bench "$1" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} --frames 5 --warmup 2 --error off \
       --json "$OUT/tmp/r.json" "${@:2}" > "$OUT/tmp/log" 2>&1 \
     && python3 -c "import json; [print(json.dumps(r)) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$OUT/driver.jsonl" \
     || { echo "failed: $* :: $(tail -1 "$OUT/tmp/log")" >&2; }
