@@ -18,7 +18,7 @@ ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900
 
 echo "== GPU tests again with synchronization validation"
 CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 \
-  -R '^(Frame|StackTraversal|Scenes/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Shared/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer)\.|^test_driver_gpu_'
+  -R '^(Frame|StackTraversal|Scenes/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Shared/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer)\.|^test_driver_gpu_(frames|cli)$'
 
 echo "== the importer under libFuzzer for 30 s"
 bash tools/fuzz_import.sh 30 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }
