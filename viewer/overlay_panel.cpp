@@ -51,6 +51,10 @@ static void passesSection(const StatsHistory& h) {
 }
 
 static void traversalSection(ViewControls& c, const ViewReadout& r) {
+    if (c.settings.traversal == Traversal::Driver) {
+        ImGui::TextDisabled("the driver's traversal: no counters (its time is the traverse passes)");
+        return;
+    }
     ImGui::Checkbox("count (costs time)", &c.settings.stats);
     const gpu::TraversalCounters& k = r.stats.counters;
     uint64_t total = r.stats.primaryRays + r.stats.shadowRays + r.stats.reflectionRays + r.stats.refractionRays;

@@ -401,6 +401,14 @@ VkCommandBuffer beginCommands(const VulkanContext& ctx) {
 }
 
 void submitAndWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
+    // Everything the submission wrote becomes visible to the host reads after the fence (read-back
+    // copies, mapped buffers on lavapipe, the live counts): a fence alone orders, it does not make
+    // device writes visible to the host.
+    VkMemoryBarrier toHost{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    toHost.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
+    toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &toHost, 0, nullptr, 0,
+                         nullptr);
     vkCheck(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
     VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     VkFence fence = VK_NULL_HANDLE;
