@@ -37,17 +37,19 @@ endif()
 
 # The driver ray tracing path on Mesa 25's lavapipe (tools/get_mesa25.sh unpacks it; never
 # installed over Debian 12's Mesa 22.3, which has no ray tracing); without it the tests fail, never
-# skip. Four ctest entries (gtest_discover_tests cannot pass several environment variables).
+# skip. Five ctest entries (gtest_discover_tests cannot pass several environment variables).
 set(mesa25 ${CANOPY_MESA25_DIR})
 set(first_half "Scenes/DriverScenes.*/2*:Scenes/DriverScenes.*/A*:Scenes/DriverScenes.*/B*:Scenes/DriverScenes.*/C*:Scenes/DriverScenes.*/a*:Scenes/DriverScenes.*/c*")
-foreach(part "scenes_a|${first_half}" "scenes_b|Scenes/DriverScenes.*-${first_half}"
-             "frames|DriverTraversal.*" "cli|DriverCli.*")
+# staging: the frames again with device-local buffers and staging copies (the GPU's memory path).
+foreach(part "scenes_a|${first_half}|0" "scenes_b|Scenes/DriverScenes.*-${first_half}|0"
+             "frames|DriverTraversal.*|0" "cli|DriverCli.*|0" "staging|DriverTraversal.*|1")
   string(REPLACE "|" ";" part "${part}")
   list(GET part 0 suffix)
   list(GET part 1 filter)
+  list(GET part 2 staging)
   add_test(NAME test_driver_gpu_${suffix} COMMAND test_driver_gpu --gtest_filter=${filter})
   set_tests_properties(test_driver_gpu_${suffix} PROPERTIES TIMEOUT 900 ENVIRONMENT
-    "CANOPY_VALIDATION=1;CANOPY_REQUIRE_RAY_TRACING=1;VK_DRIVER_FILES=${mesa25}/lvp_icd.json;VK_ICD_FILENAMES=${mesa25}/lvp_icd.json;LD_LIBRARY_PATH=${mesa25}/usr/lib/x86_64-linux-gnu")
+    "CANOPY_VALIDATION=1;CANOPY_TEST_STAGING=${staging};CANOPY_REQUIRE_RAY_TRACING=1;VK_DRIVER_FILES=${mesa25}/lvp_icd.json;VK_ICD_FILENAMES=${mesa25}/lvp_icd.json;LD_LIBRARY_PATH=${mesa25}/usr/lib/x86_64-linux-gnu")
 endforeach()
 
 # The GPU's memory path (device-local buffers, staging copies) exercised on lavapipe too.
