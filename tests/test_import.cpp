@@ -142,7 +142,7 @@ TEST_F(Import, EverySharedSceneMatchesTheReadmeTable) {
         // primitives are triangles (the README lists other modes under "modes").
         // The README's box is also the unmorphed one ("no skinning/morphing applied"), while our
         // triangles rest at the mesh's morph weights (glTF 3.7.2.2): skip where those are not
-        // all zero (SimpleMorph; test_animation checks its triangle by hand).
+        // all zero (SimpleMorph; test_animation_scenes checks its triangle by hand).
         bool morphedAtRest = false;
         for (const auto& inst : s.animation.geometry.instances)
             for (double w : s.animation.nodes[inst.node].weights) morphedAtRest |= inst.targetCount > 0 && w != 0.0;

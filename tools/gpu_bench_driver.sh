@@ -20,8 +20,9 @@ run() { # scene, extra args; a run that hangs is cut off so that the others stil
   echo "done: $*" >&2
 }
 report="2CylinderEngine StanfordBunny TransmissionTest MetalRoughSpheresNoTextures"
-core=(soup:1000000 skinned:1000000 "$G/assets/cornell_box.gltf")
+core=(soup:1000000 skinned:1000000)
 for n in $report; do core+=("$G"/shared/scenes/$n/$n.gl*); done
+core+=("$G/assets/cornell_box.gltf")
 rest=()
 for s in "$G"/shared/scenes/*/*.gl*; do
   case " $report " in *" $(basename "${s%.*}") "*) ;; *) rest+=("$s") ;; esac
