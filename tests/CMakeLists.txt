@@ -16,7 +16,8 @@ target_compile_definitions(canopy_test_support PUBLIC
   CANOPY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   CANOPY_SHARED_DIR="${CANOPY_SHARED_DIR}"
   CANOPY_BINARY_DIR="${CMAKE_BINARY_DIR}"
-  CANOPY_EXE="$<TARGET_FILE:canopy>")
+  CANOPY_EXE="$<TARGET_FILE:canopy>"
+  CANOPY_MESA25_DIR="${CANOPY_MESA25_DIR}")
 foreach(src ${CANOPY_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

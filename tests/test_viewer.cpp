@@ -174,6 +174,20 @@ TEST(ViewerWindow, ScreenshotIsTheHeadlessRender) {
     }
 }
 
+// --traversal driver in the window, on Mesa 25's lavapipe (the one CPU driver with ray tracing):
+// the screenshot is the headless render of Canopy's own traversal, and the overlay lists the driver.
+TEST(ViewerWindow, DriverTraversalShowsTheSameFrame) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-driver");
+    Image8 headless = render(cornell() + " --width 160 --height 120", dir + "/render.png");
+    if (!useMesa25()) return;
+    CommandResult r = view(cornell() + " --width 160 --height 120 --frames 2 --overlay off --traversal driver --screenshot " +
+                           dir + "/view.png");
+    unsetMesa25();
+    EXPECT_EQ(field(r.out, "frames"), "2, last 160x120") << r.out;
+    expectSameImage(readPng(dir + "/view.png"), headless, "viewer screenshot through the driver vs canopy render");
+}
+
 TEST(ViewerWindow, OverlayIsDrawnWhereItSays) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-overlay");

@@ -40,6 +40,29 @@ std::string tempDir(const std::string& name) {
     return p.string();
 }
 
+static std::string savedLibraryPath;
+
+bool useMesa25() {
+    const std::string dir = folder("CANOPY_MESA25_DIR", CANOPY_MESA25_DIR);
+    if (!fs::exists(dir + "/lvp_icd.json")) {
+        ADD_FAILURE() << "Mesa 25's lavapipe missing in " << dir << " (run tools/get_mesa25.sh)";
+        return false;
+    }
+    const char* lib = std::getenv("LD_LIBRARY_PATH");
+    savedLibraryPath = lib ? lib : "";
+    setenv("VK_DRIVER_FILES", (dir + "/lvp_icd.json").c_str(), 1);
+    setenv("VK_ICD_FILENAMES", (dir + "/lvp_icd.json").c_str(), 1);
+    setenv("LD_LIBRARY_PATH", (dir + "/usr/lib/x86_64-linux-gnu" + (lib && *lib ? ":" + savedLibraryPath : "")).c_str(), 1);
+    return true;
+}
+
+void unsetMesa25() {
+    unsetenv("VK_DRIVER_FILES");
+    unsetenv("VK_ICD_FILENAMES");
+    if (savedLibraryPath.empty()) unsetenv("LD_LIBRARY_PATH");
+    else setenv("LD_LIBRARY_PATH", savedLibraryPath.c_str(), 1);
+}
+
 static std::string slurp(const std::string& path) {
     std::ifstream f(path);
     std::stringstream ss;

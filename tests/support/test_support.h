@@ -13,6 +13,12 @@ std::string binaryPath(const std::string& relative);  ///< inside the build fold
 std::string scenePath(const std::string& name);       ///< ../shared/scenes/NAME/NAME.gl(b|tf)
 std::string tempDir(const std::string& name);         ///< a fresh folder under the build folder
 
+/// Mesa 25's lavapipe as tools/get_mesa25.sh unpacks it (CANOPY_MESA25_DIR moves it): the
+/// environment that selects it for the canopy processes a test starts, set until unsetMesa25().
+/// Fails the test (false) where it is missing.
+bool useMesa25();
+void unsetMesa25();
+
 struct CommandResult {
     int exitCode = -1;
     std::string out, err;
