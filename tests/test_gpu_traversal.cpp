@@ -63,14 +63,7 @@ TEST(StackTraversal, EmptySceneMissesEverything) {
 }
 
 TEST(StackTraversal, SingleTriangleIsHitAtTheExpectedDistance) {
-    Scene scene;
-    gpu::Triangle t{};
-    t.v0 = {-1, -1, 5};
-    t.v1 = {1, -1, 5};
-    t.v2 = {0, 1, 5};
-    scene.triangles = {t};
-    scene.boundsMin = {-1, -1, 5};
-    scene.boundsMax = {1, 1, 5};
+    Scene scene = oneTriangleScene();
     auto gpu = buildOnGpu(scene);
     std::vector<gpu::Ray> rays = {{glm::vec3(0, 0, 0), 0.0f, glm::vec3(0, 0, 1), 1e30f},
                                   {glm::vec3(0, 0, 0), 0.0f, glm::vec3(0, 0, -1), 1e30f},

@@ -90,14 +90,7 @@ TEST(TreeletTraversal, EmptyAndOneTriangleScenes) {
     for (auto& h : e->trace(rays, false)) EXPECT_EQ(h.prim, gpu::kInvalid);
     e.reset();
 
-    Scene one;
-    gpu::Triangle t{};
-    t.v0 = {-1, -1, 5};
-    t.v1 = {1, -1, 5};
-    t.v2 = {0, 1, 5};
-    one.triangles = {t};
-    one.boundsMin = {-1, -1, 5};
-    one.boundsMax = {1, 1, 5};
+    Scene one = oneTriangleScene();
     auto g = buildOnGpu(one);
     g->useTreelets(TreeletSettings{}, 64);
     std::vector<gpu::Ray> q = {{glm::vec3(0, 0, 0), 0.0f, glm::vec3(0, 0, 1), 1e30f},

@@ -104,6 +104,18 @@ static double tTolerance(const gpu::Ray& ray, const gpu::Triangle& tri, double t
     return relTol * t + 16.0 * eps * (double(m) / (glm::length(d) * std::max(cosine, 1e-6)) + t * conditioning);
 }
 
+Scene oneTriangleScene() {
+    Scene one;
+    gpu::Triangle t{};
+    t.v0 = {-1, -1, 5};
+    t.v1 = {1, -1, 5};
+    t.v2 = {0, 1, 5};
+    one.triangles = {t};
+    one.boundsMin = {-1, -1, 5};
+    one.boundsMax = {1, 1, 5};
+    return one;
+}
+
 HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>& rays,
                                 const std::vector<gpu::Hit>& gpuHits, bool closest, double relTol,
                                 double tieMargin) {

@@ -9,6 +9,9 @@ namespace canopy::test {
 
 enum class RayKind { Eye, Random, Inside, AxisParallel };
 
+/// One triangle (-1,-1,5), (1,-1,5), (0,1,5) facing the origin, for the traversals' smallest cases.
+Scene oneTriangleScene();
+
 /// count rays of one kind for the scene, reproducible from the seed.
 std::vector<gpu::Ray> makeRays(const Scene& scene, RayKind kind, uint32_t count, uint32_t seed);
 
