@@ -2,6 +2,7 @@
 #include <cstring>
 #include "core/compute_program.h"
 #include "core/error.h"
+#include "core/scope_exit.h"
 #include "shaders/shared/driver_args.h"
 
 namespace canopy {
@@ -94,14 +95,10 @@ void createPipeline(const VulkanContext& ctx, DriverTracer& d) {
     const uint32_t stageCount = d.flagged ? 4u : 3u;
     VkShaderModule modules[4] = {};
     VkPipelineShaderStageCreateInfo stages[4] = {};
-    struct Release {
-        const VulkanContext& ctx;
-        VkShaderModule* modules;
-        ~Release() {
-            for (int i = 0; i < 4; ++i)
-                if (modules[i]) vkDestroyShaderModule(ctx.device, modules[i], nullptr);
-        }
-    } release{ctx, modules};
+    ScopeExit release([&] { // the modules are needed only while the pipeline is made
+        for (VkShaderModule m : modules)
+            if (m) vkDestroyShaderModule(ctx.device, m, nullptr);
+    });
     for (uint32_t i = 0; i < stageCount; ++i) {
         modules[i] = createShaderModule(ctx, names[i]);
         stages[i] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, kinds[i], modules[i], "main", nullptr};

@@ -151,7 +151,8 @@ static void mergeBuild(FrameStats& stats, const FrameStats& build, uint32_t tree
     stats.treelets = treelets;
 }
 
-BvhView FrameSession::driverView() {
+BvhView FrameSession::driverView(const FrameSettings& settings) {
+    prepareDriver(settings);
     BvhView view;
     view.driver = driver.get();
     return view;
@@ -161,9 +162,8 @@ FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSetting
     if (settings.traversal == Traversal::Stack || settings.traversal == Traversal::Driver) {
         // The build, when needed, goes into the frame's own command buffer.
         const bool useDriver = settings.traversal == Traversal::Driver;
-        if (useDriver) prepareDriver(settings);
+        BvhView view = useDriver ? driverView(settings) : viewOf(builder);
         bool rebuild = (useDriver ? !driverBuilt : !built) || animated;
-        BvhView view = useDriver ? driverView() : viewOf(builder);
         if (!rebuild) return renderFrame(ctx, renderer, scene, view, targets, camera, settings);
         return renderFrame(ctx, renderer, scene, view, targets, camera, settings,
                            [&](VkCommandBuffer cmd) { recordBuild(cmd, settings); });
@@ -180,9 +180,8 @@ FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSet
     FrameStats build;
     BvhView view;
     if (settings.traversal == Traversal::Driver) {
-        prepareDriver(settings);
+        view = driverView(settings);
         if (!driverBuilt || animated) build = buildAlone(settings);
-        view = driverView();
     } else {
         view = prepareTree(settings, uint32_t(rays.size()), build);
     }

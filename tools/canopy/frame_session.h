@@ -62,7 +62,7 @@ public:
 private:
     void release();
     FrameStats buildAlone(const FrameSettings& settings);
-    BvhView driverView();
+    BvhView driverView(const FrameSettings& settings); ///< the driver's tracer, made or remade for the settings
     BvhView prepareTree(const FrameSettings& settings, uint32_t maxRays, FrameStats& buildStats);
     bool built = false;        ///< the LBVH is built for the scene as it is now
     bool driverBuilt = false;  ///< the driver's structure is
