@@ -163,12 +163,6 @@ TEST(DriverTraversal, EmptyAndOneTriangleScenes) {
 
 // ---- whole frames ------------------------------------------------------------------------------
 
-gpu::CameraGpu sceneCamera(const Scene& s, uint32_t w, uint32_t h) {
-    for (const SceneCamera& c : s.cameras)
-        if (!c.orthographic) return cameraToGpu(poseFromSceneCamera(c), w, h);
-    return cameraToGpu(defaultFraming(s), w, h);
-}
-
 struct Frame {
     Image8 image;
     FrameStats stats;

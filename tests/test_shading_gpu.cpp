@@ -83,13 +83,6 @@ Scene withLight(Scene s) {
     return s;
 }
 
-/// The scene's first perspective camera (as `canopy render` picks it), else the default framing.
-gpu::CameraGpu sceneCamera(const Scene& s, uint32_t w, uint32_t h) {
-    for (const SceneCamera& c : s.cameras)
-        if (!c.orthographic) return cameraToGpu(poseFromSceneCamera(c), w, h);
-    return cameraToGpu(defaultFraming(s), w, h);
-}
-
 std::string countsText(uint64_t primary, uint64_t shadow, uint64_t reflection, uint64_t refraction) {
     std::ostringstream o;
     o << "primary " << primary << ", shadow " << shadow << ", reflection " << reflection << ", refraction " << refraction;

@@ -36,6 +36,12 @@ void BuiltScene::useTreelets(const TreeletSettings& settings, uint32_t batch, bo
                             scene.features.alphaMask || scene.features.cullBack));
 }
 
+gpu::CameraGpu sceneCamera(const Scene& scene, uint32_t width, uint32_t height) {
+    for (const SceneCamera& c : scene.cameras)
+        if (!c.orthographic) return cameraToGpu(poseFromSceneCamera(c), width, height);
+    return cameraToGpu(defaultFraming(scene), width, height);
+}
+
 std::unique_ptr<BuiltScene> buildOnGpu(const Scene& scene, const reference::LbvhOptions& options) {
     auto b = std::make_unique<BuiltScene>();
     b->ctx = &lavapipe();

@@ -2,6 +2,7 @@
 #pragma once
 #include <memory>
 #include "engine/frame/bvh_builder.h"
+#include "engine/frame/camera.h"
 #include "engine/frame/driver_tracer.h"
 #include "engine/frame/treelet_tracer.h"
 
@@ -35,6 +36,9 @@ struct BuiltScene {
         return traceRays(*ctx, renderer, scene, view(), rays, anyHit, stats, countVisits);
     }
 };
+
+/// The scene's first perspective camera (as `canopy render` picks it), else the default framing.
+gpu::CameraGpu sceneCamera(const Scene& scene, uint32_t width, uint32_t height);
 
 /// Uploads the scene and builds its tree on the GPU (one submit), on the test context.
 std::unique_ptr<BuiltScene> buildOnGpu(const Scene& scene, const reference::LbvhOptions& options = {});
