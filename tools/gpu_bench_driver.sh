@@ -11,7 +11,6 @@ set -uo pipefail
 G=${G:-$PWD/.gpu}
 OUT=${OUT:-/tmp/canopy-bench}
 mkdir -p "$OUT/tmp"
-: > "$OUT/driver.jsonl"
 run() { # scene, extra args; a run that hangs is cut off so that the others still come back
   timeout 120 "$G/canopy" bench "$1" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} --frames 5 --warmup 2 --error off \
       --json "$OUT/tmp/r.json" "${@:2}" > "$OUT/tmp/log" 2>&1 \
@@ -40,6 +39,7 @@ bench() {
   done
 }
 mode=${1:-all}
+[ "$mode" = test ] || : > "$OUT/driver.jsonl" # the test mode keeps a bench mode's records
 case $mode in core|all) bench "${core[@]}" ;; esac
 # The hits: every scene and asset, on the GPU (the CLI cases need the validation layer: not here).
 case $mode in test|all)
