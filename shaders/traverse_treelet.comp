@@ -69,19 +69,35 @@ uvec2 leafAt(uint k) {
     return sLeaf[k];
 }
 
+// Indices read from the GPU's own buffers are checked before they are used to write (shared
+// memory and ray state): a bad one flags an error that the host reports, never a stray write.
+void outOfBounds() { atomicOr(args.control.c.outOfBounds, 1u); }
+
 void main() {
     uint rayId;
     if (TAIL != 0u) {
         uint index = threadIndex();
         if (index >= args.tailCount) return;
         rayId = args.rayIds.v[index];
-        if (args.states.v[rayId].treelet == kTreeletDone) return;
+        if (rayId >= args.rayCount) { outOfBounds(); return; }
+        uint treelet = args.states.v[rayId].treelet;
+        if (treelet == kTreeletDone) return;
+        if (treelet >= args.treeletCount) { outOfBounds(); return; }
     } else {
         uint queue = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
         if (queue >= args.control.c.queueCount) return; // the fold into Y overshoots (whole workgroups)
         WorkQueue wq = args.queues.v[queue];
+        // The same for the whole workgroup, so returning here keeps barrier() uniform.
+        if (wq.treelet >= args.treeletCount || wq.count > gl_WorkGroupSize.x || wq.start + wq.count > args.rayCount) {
+            if (gl_LocalInvocationID.x == 0u) outOfBounds();
+            return;
+        }
         treeletId = wq.treelet;
         tl = args.treelets.v[treeletId];
+        if (tl.nodeCount > MAX_NODES || tl.leafCount > MAX_LEAVES) {
+            if (gl_LocalInvocationID.x == 0u) outOfBounds();
+            return;
+        }
         uint lid = gl_LocalInvocationID.x;
         for (uint k = lid; k < tl.nodeCount; k += gl_WorkGroupSize.x) {
             TreeletNode n = args.nodes.v[tl.nodeBase + k];
@@ -97,6 +113,7 @@ void main() {
         barrier();
         if (lid >= wq.count) return;
         rayId = args.rayIds.v[wq.start + lid];
+        if (rayId >= args.rayCount) { outOfBounds(); return; }
     }
     Ray ray = args.rays.v[rayId];
     Hit best = args.hits.v[rayId];
@@ -123,6 +140,7 @@ void main() {
 
     while (mode < kDone || (TAIL != 0u && mode == kLeave)) {
         if (mode == kLeave) { // TAIL only: on into the next treelet at once
+            if (st.treelet >= args.treeletCount) { outOfBounds(); mode = kDone; break; }
             treeletId = st.treelet;
             tl = args.treelets.v[treeletId];
             ++treeletVisits;

@@ -6,6 +6,7 @@
 // without ray tracing a failure, never a skip); CANOPY_TEST_DEVICE=gpu runs it on the GPU.
 // The one-line error where the device has no ray tracing: test_cli (Debian 12's lavapipe).
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>

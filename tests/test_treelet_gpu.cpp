@@ -156,6 +156,29 @@ TEST(TreeletTraversal, DISABLED_HardCasesMatchTheStackTraversal) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
+// A treelet larger than the shared memory the traversal was made for (a layout that no longer
+// matches its tracer): the traversal reports an error instead of writing past its shared arrays
+// (on lavapipe, past a heap block of the process).
+TEST(TreeletTraversal, ATreeletBeyondItsSharedMemoryIsAnError) {
+    Scene scene = loadScene(scenePath("Duck"));
+    auto gpu = buildOnGpu(scene);
+    std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Eye, 2048, 5);
+    std::vector<gpu::Hit> stack = gpu->trace(rays, false);
+    gpu->useTreelets(TreeletSettings{4, 8, 0, false}, 4096);
+    std::string first;
+    ASSERT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << first; // the layout as made works
+    std::vector<gpu::Treelet> bad = gpu->layout.treelets;
+    bad[0].nodeCount = gpu->layout.maxNodeCount + 64; // the root treelet: every ray starts there
+    uploadVector(*gpu->ctx, gpu->tracer->treelets, bad);
+    try {
+        gpu->trace(rays, false);
+        FAIL() << "a treelet of " << bad[0].nodeCount << " nodes traversed with room for " << gpu->layout.maxNodeCount;
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("outside its buffers"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
 TEST(TreeletTraversal, StatsCountWarpOccupancyAndRounds) {
     Scene scene = loadScene(scenePath("Duck"));
     auto gpu = buildOnGpu(scene);

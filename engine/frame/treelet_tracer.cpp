@@ -111,6 +111,8 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
         uint32_t listed = n, sorted = 0, recorded = 0;
         const uint32_t tailLimit = uint32_t(double(t.tailFraction) * double(n));
         gpu::TraverseTreeletArgs trav{};
+        trav.treeletCount = t.treeletCount;
+        trav.rayCount = n;
         vkCmdFillBuffer(cmd, t.queues.control.buffer, 0, VK_WHOLE_SIZE, 0);
         computeBarrier(cmd);
         bool tailNext = false;
@@ -169,6 +171,15 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
             std::memcpy(&control, t.readback.mapped, sizeof(control));
             // live: rays live at the start of the last round; finished: those that finished since
             // (in that round and in the tail dispatches after it).
+            // The next round's sizes come from the GPU: a count beyond the list is a bug to report,
+            // not a size to sort by (on lavapipe the overrun would land in the process's heap).
+            if (control.outOfBounds)
+                throw Error("treelet traversal: a work queue, ray id or treelet index outside its buffers (a malformed "
+                            "treelet layout?); frame abandoned");
+            if (control.live > listed || control.queueCount > listed || control.finished > n)
+                throw Error("treelet traversal: the GPU's round counts are out of range (live " + std::to_string(control.live) +
+                            ", queues " + std::to_string(control.queueCount) + ", finished " +
+                            std::to_string(control.finished) + " of " + std::to_string(listed) + " rays); frame abandoned");
             listed = control.live;
             if (control.finished >= control.live) {
                 stats.rounds += control.rounds + tails;

@@ -40,7 +40,7 @@ struct QueueControl {
     uint live;         // rays not yet finished at the start of this round (sorted first)
     uint finished;     // rays that finished during this round's traversal
     uint rounds;       // rounds of this batch that had work (kept across rounds)
-    uint pad0;
+    uint outOfBounds;  // set by traverse_treelet where an index read from the GPU's buffers is out of range
 };
 
 // Traversal counters (compiled in only with STATS): warp occupancy as DESIGN.md defines it,
@@ -118,6 +118,8 @@ struct TraverseTreeletArgs {
     CANOPY_REF(SceneRefsBuffer) scene;         // with TRIANGLE_FLAGS: what the alpha test reads
     uint tailCount;                            // TAIL: rays of the list (the live ones among them go on)
     uint tailSteps;                            // TAIL: node steps after which a ray stops and waits
+    uint treeletCount;                         // bounds checked before anything is written (on lavapipe
+    uint rayCount;                             // a write past a buffer lands in the process's heap)
 };
 
 #ifdef __cplusplus
@@ -127,7 +129,7 @@ static_assert(sizeof(TraversalCounters) == 32, "TraversalCounters layout");
 static_assert(sizeof(QueuesTagArgs) == 80, "QueuesTagArgs layout");
 static_assert(sizeof(QueuesFlagsArgs) == 40, "QueuesFlagsArgs layout");
 static_assert(sizeof(QueuesWriteArgs) == 56, "QueuesWriteArgs layout");
-static_assert(sizeof(TraverseTreeletArgs) == 120, "TraverseTreeletArgs layout");
+static_assert(sizeof(TraverseTreeletArgs) == 128, "TraverseTreeletArgs layout");
 } // namespace canopy::gpu
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TraversalStateBuffer { TraversalState v[]; };
