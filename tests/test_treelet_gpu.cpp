@@ -108,13 +108,12 @@ TEST(TreeletTraversal, EmptyAndOneTriangleScenes) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-// DISABLED: on CI machines this test has corrupted the process heap twice in about 40 runs
-// ("malloc(): unaligned fastbin chunk detected", and once a std::bad_alloc), never locally in 30+
-// runs under load. On lavapipe device buffers are host memory, so a shader writing past a buffer
-// corrupts the heap: suspect the treelet tracer's several-rounds-per-submit, tail and small-timer
-// paths that only this test takes. Open bug (session note of 2026-12-13); run it with
-// --gtest_also_run_disabled_tests, under load, to chase it.
-TEST(TreeletTraversal, DISABLED_HardCasesMatchTheStackTraversal) {
+// This test once corrupted the heap now and then on CI: not the tracer but the validation layer
+// (1.3.239), whose thread retired a freed command buffer after the next one got its handle and
+// erased that one's debug labels while they were being recorded (valgrind: a write into freed
+// label blocks at the radix sort's passes of the rounds). submitAndWait now waits for the queue
+// with the layer on (engine/core/vk_context.cpp); valgrind with the layer is clean.
+TEST(TreeletTraversal, HardCasesMatchTheStackTraversal) {
     // Many triangles sharing one centroid (one deep chain of equal codes) and a huge ground plane
     // with a tiny object: the trees whose treelets are the least regular.
     bool manyRounds = false;

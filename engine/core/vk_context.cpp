@@ -425,6 +425,13 @@ void submitAndWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
         while (r == VK_NOT_READY && std::chrono::steady_clock::now() - start < std::chrono::milliseconds(2));
         if (r == VK_NOT_READY) r = vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX);
     }
+    // With the validation layer (1.3.239), a submission is retired on the layer's own thread. A
+    // command buffer freed before that thread is done is destroyed there later, and the layer then
+    // erases the debug labels kept under its handle: by then, those of the next command buffer,
+    // which the driver gives the same handle, while this thread records into them (a heap
+    // use-after-free, found with valgrind: the treelet rounds' many short submissions). Waiting for
+    // the queue lets the layer retire everything first; without the layer this costs nothing.
+    if (r == VK_SUCCESS && ctx.validation) r = vkQueueWaitIdle(ctx.queue);
     vkDestroyFence(ctx.device, fence, nullptr);
     vkFreeCommandBuffers(ctx.device, ctx.commandPool, 1, &cmd);
     vkCheck(r, "vkQueueSubmit");
