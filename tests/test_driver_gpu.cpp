@@ -166,6 +166,26 @@ TEST(DriverTraversal, EmptyAndOneTriangleScenes) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
+// The launch over the ray list (ray i = launch id y * width + x) traces every ray once whatever its
+// width: one row, a partial last row, one ray per row. Each width gets its own rays, so a ray left
+// untraced cannot pass on an earlier trace's hit.
+TEST(DriverTraversal, EveryLaunchWidthTracesEveryRay) {
+    REQUIRE_RAY_TRACING();
+    Scene scene = loadScene(scenePath("Duck"));
+    auto gpu = buildOnGpu(scene);
+    uint32_t seed = 40;
+    for (uint32_t width : {0u, 7u, 1u, 32768u}) {
+        gpu->useDriver();
+        gpu->driver->launchWidth = width;
+        std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Random, 1500, seed++);
+        HitComparison o = compareWithOracle(scene, rays, gpu->trace(rays, false), true, 1e-5, 1e-4);
+        EXPECT_EQ(o.mismatches, 0u) << "launch width " << width << ": " << o.firstMismatch;
+        EXPECT_GT(o.hits, 100u);
+    }
+    gpu.reset();
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
 // ---- whole frames ------------------------------------------------------------------------------
 
 struct Frame {

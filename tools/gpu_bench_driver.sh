@@ -6,7 +6,7 @@
 # Mrays/s of eye and incoherent rays (stack and driver; treelet too on the report's scenes), and
 # whole frames (eye + shadow + secondary rays). Then test_driver_gpu's hit comparison on the GPU.
 # Writes $OUT/driver.jsonl (one bench record per line) and $OUT/driver_test.log.
-# Usage on the device: bash tools/gpu_bench_driver.sh [core|test|rest|all]   (after the loader lines of the GPU README)
+# Usage on the device: bash tools/gpu_bench_driver.sh [core|test|rest|all|launch]   (after the loader lines of the GPU README)
 set -uo pipefail
 G=${G:-$PWD/.gpu}
 OUT=${OUT:-/tmp/canopy-bench}
@@ -14,7 +14,7 @@ mkdir -p "$OUT/tmp"
 run() { # scene, extra args; a run that hangs is cut off so that the others still come back
   timeout 120 "$G/canopy" bench "$1" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} --frames 5 --warmup 2 --error off \
       --json "$OUT/tmp/r.json" "${@:2}" > "$OUT/tmp/log" 2>&1 \
-    && python3 -c "import json; [print(json.dumps(r)) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$OUT/driver.jsonl" \
+    && python3 -c "import json, os; [print(json.dumps({**r, 'launch_width': os.environ.get('CANOPY_DRIVER_LAUNCH_WIDTH', '32768')})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
     || { echo "failed: $* :: $(tail -1 "$OUT/tmp/log")" >&2; }
   echo "done: $*" >&2
 }
@@ -39,7 +39,19 @@ bench() {
   done
 }
 mode=${1:-all}
-[ "$mode" = test ] || : > "$OUT/driver.jsonl" # the test mode keeps a bench mode's records
+jsonl=$OUT/driver.jsonl
+[ "$mode" = launch ] && jsonl=$OUT/launch.jsonl
+[ "$mode" = test ] || : > "$jsonl" # the test mode keeps a bench mode's records
+# launch: the driver's ray-generation launch shape (driver_tracer.h's launchWidth: 32768 ids per
+# row, one row, one image row) on the scenes that the GPU README frames the same way, both ray
+# sets, the stack traversal beside it; records carry "launch_width", in $OUT/launch.jsonl.
+case $mode in launch)
+  for width in 32768 0 1920; do
+    for s in "$G"/shared/scenes/StanfordBunny/StanfordBunny.glb "$G"/shared/scenes/MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb soup:1000000; do
+      for rays in eye incoherent; do CANOPY_DRIVER_LAUNCH_WIDTH=$width run "$s" --rays $rays --sweep traversal=stack,driver; done
+    done
+  done ;;
+esac
 case $mode in core|all) bench "${core[@]}" ;; esac
 # The hits: every scene and asset, on the GPU (the CLI cases need the validation layer: not here).
 case $mode in test|all)

@@ -229,6 +229,7 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
     ctx.limits.subgroupSize = subgroup.subgroupSize;
     ctx.limits.maxSharedMemory = lim.maxComputeSharedMemorySize;
     ctx.limits.maxWorkgroupSize = lim.maxComputeWorkGroupInvocations;
+    ctx.limits.maxLaunchWidth = uint64_t(lim.maxComputeWorkGroupCount[0]) * lim.maxComputeWorkGroupSize[0];
     ctx.limits.maxPushConstants = lim.maxPushConstantsSize;
     ctx.limits.maxStorageBufferRange = lim.maxStorageBufferRange;
     ctx.limits.timestampPeriodNs = lim.timestampPeriod;

@@ -14,6 +14,7 @@ struct DeviceLimits {
     uint32_t subgroupSize = 0;
     uint32_t maxSharedMemory = 0;       ///< bytes per workgroup
     uint32_t maxWorkgroupSize = 0;      ///< invocations
+    uint64_t maxLaunchWidth = 0;        ///< a dispatch's or ray launch's x extent: group count x group size
     uint32_t maxPushConstants = 0;      ///< bytes
     uint64_t maxStorageBufferRange = 0; ///< bytes (descriptor path; we use device addresses)
     uint64_t maxAllocation = 0;         ///< bytes per allocation

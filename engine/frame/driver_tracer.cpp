@@ -1,4 +1,6 @@
 #include "driver_tracer.h"
+#include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include "core/compute_program.h"
 #include "core/error.h"
@@ -174,6 +176,7 @@ DriverTracer createDriverTracer(const VulkanContext& ctx, const GpuScene& scene,
     d.fastBuild = fastBuild;
     d.flagged = scene.features.alphaMask || scene.features.cullBack;
     d.triangleCount = scene.triangleCount;
+    if (const char* env = std::getenv("CANOPY_DRIVER_LAUNCH_WIDTH")) d.launchWidth = uint32_t(std::strtoul(env, nullptr, 10));
     try {
         const VkDeviceSize scratchAlign = std::max<VkDeviceSize>(ctx.rt.scratchAlignment, 1);
         VkDeviceSize blasScratch = 0;
@@ -277,8 +280,8 @@ void recordDriverTrace(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer&
     args.triangles = scene.triangles.address;
     args.scene = scene.refs.address;
     args.rayCount = count;
-    // A 2D launch: the width stays far below every device's launch limits.
-    args.width = std::min(count, 32768u);
+    // A 2D launch of launchWidth ids per row (0: one row), within the device's launch width.
+    args.width = uint32_t(std::min<uint64_t>({d.launchWidth ? d.launchWidth : count, count, ctx.limits.maxLaunchWidth}));
     args.anyHit = anyHit ? 1u : 0u;
     const uint32_t height = (count + args.width - 1) / args.width;
     uint32_t pair = beginPass(ctx, cmd, timer, anyHit ? "traverse_shadow" : "traverse");

@@ -16,6 +16,10 @@ struct DriverTracer {
     bool fastBuild = false;   ///< PREFER_FAST_BUILD, else PREFER_FAST_TRACE
     bool flagged = false;     ///< alpha-masked or single-sided triangles: an any-hit stage, geometry not opaque
     uint32_t triangleCount = 0;
+    /// Launch ids per row of the ray-generation launch over the ray list (ray i = y * width + x).
+    /// How the driver groups launch ids into warps decides which rays share one: measured on the
+    /// GPU against 1D and image-wide launches (CANOPY_DRIVER_LAUNCH_WIDTH overrides; 0: 1D).
+    uint32_t launchWidth = 32768;
     VkAccelerationStructureKHR blas = VK_NULL_HANDLE, tlas = VK_NULL_HANDLE;
     GpuBuffer blasStorage, tlasStorage, scratch, instance, sbt;
     VkDeviceAddress blasScratch = 0, tlasScratch = 0;
