@@ -169,8 +169,6 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
             if (timer.used + 64 * t.roundsPerSubmit > timer.capacity) foldPassTimes(ctx, cmd, timer);
             gpu::QueueControl control;
             std::memcpy(&control, t.readback.mapped, sizeof(control));
-            // live: rays live at the start of the last round; finished: those that finished since
-            // (in that round and in the tail dispatches after it).
             // The next round's sizes come from the GPU: a count beyond the list is a bug to report,
             // not a size to sort by (on lavapipe the overrun would land in the process's heap).
             if (control.outOfBounds)
@@ -180,6 +178,8 @@ VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, Pas
                 throw Error("treelet traversal: the GPU's round counts are out of range (live " + std::to_string(control.live) +
                             ", queues " + std::to_string(control.queueCount) + ", finished " +
                             std::to_string(control.finished) + " of " + std::to_string(listed) + " rays); frame abandoned");
+            // live: rays live at the start of the last round; finished: those that finished since
+            // (in that round and in the tail dispatches after it).
             listed = control.live;
             if (control.finished >= control.live) {
                 stats.rounds += control.rounds + tails;
