@@ -14,7 +14,7 @@ mkdir -p "$OUT/tmp"
 run() { # scene, extra args; a run that hangs is cut off so that the others still come back
   timeout 120 "$G/canopy" bench "$1" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} --frames 5 --warmup 2 --error off \
       --json "$OUT/tmp/r.json" "${@:2}" > "$OUT/tmp/log" 2>&1 \
-    && python3 -c "import json, os; [print(json.dumps({**r, 'launch_width': os.environ.get('CANOPY_DRIVER_LAUNCH_WIDTH', '32768')})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
+    && python3 -c "import json, os; [print(json.dumps({**r, 'launch_width': os.environ.get('CANOPY_DRIVER_LAUNCH_WIDTH', 'default')})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
     || { echo "failed: $* :: $(tail -1 "$OUT/tmp/log")" >&2; }
   echo "done: $*" >&2
 }
