@@ -255,6 +255,22 @@ TEST(DriverCli, AnimatedSceneIsRebuiltEveryFrame) {
     EXPECT_GT(moved.fractionOver, 0.01) << "the two times show the same pose";
 }
 
+// The launch-width knob of measurements (CANOPY_DRIVER_LAUNCH_WIDTH) is checked like an option.
+TEST(DriverCli, ALaunchWidthThatIsNoNumberIsOneLine) {
+    REQUIRE_RAY_TRACING();
+    const std::string dir = tempDir("driver_launch");
+    const std::string args = "render " + sourcePath("assets/cornell_box.gltf") + " --validate --traversal driver --width 16 --height 16 -o " + dir;
+    ScopeExit unset([] { unsetenv("CANOPY_DRIVER_LAUNCH_WIDTH"); });
+    setenv("CANOPY_DRIVER_LAUNCH_WIDTH", "wide", 1);
+    CommandResult bad = runCanopy(args + "/bad.png");
+    EXPECT_NE(bad.exitCode, 0);
+    EXPECT_NE(bad.err.find("CANOPY_DRIVER_LAUNCH_WIDTH: 'wide' is not a number"), std::string::npos) << bad.err;
+    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+    setenv("CANOPY_DRIVER_LAUNCH_WIDTH", "5", 1);
+    CommandResult good = runCanopy(args + "/five.png");
+    EXPECT_EQ(good.exitCode, 0) << good.err;
+}
+
 TEST(DriverCli, BenchSweepsStackTreeletAndDriver) {
     REQUIRE_RAY_TRACING();
     const std::string dir = tempDir("driver_bench");

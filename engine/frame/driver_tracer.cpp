@@ -176,7 +176,13 @@ DriverTracer createDriverTracer(const VulkanContext& ctx, const GpuScene& scene,
     d.fastBuild = fastBuild;
     d.flagged = scene.features.alphaMask || scene.features.cullBack;
     d.triangleCount = scene.triangleCount;
-    if (const char* env = std::getenv("CANOPY_DRIVER_LAUNCH_WIDTH")) d.launchWidth = uint32_t(std::strtoul(env, nullptr, 10));
+    if (const char* env = std::getenv("CANOPY_DRIVER_LAUNCH_WIDTH")) {
+        char* end = nullptr;
+        unsigned long width = std::strtoul(env, &end, 10);
+        if (end == env || *end != '\0' || width > 0xffffffffu)
+            throw Error(std::string("CANOPY_DRIVER_LAUNCH_WIDTH: '") + env + "' is not a number of launch ids (0: one row)");
+        d.launchWidth = uint32_t(width);
+    }
     try {
         const VkDeviceSize scratchAlign = std::max<VkDeviceSize>(ctx.rt.scratchAlignment, 1);
         VkDeviceSize blasScratch = 0;
