@@ -4,6 +4,7 @@
 #include <cstring>
 #include "core/compute_program.h"
 #include "core/error.h"
+#include "core/parse_unsigned.h"
 #include "core/scope_exit.h"
 #include "shaders/shared/driver_args.h"
 
@@ -177,11 +178,9 @@ DriverTracer createDriverTracer(const VulkanContext& ctx, const GpuScene& scene,
     d.flagged = scene.features.alphaMask || scene.features.cullBack;
     d.triangleCount = scene.triangleCount;
     if (const char* env = std::getenv("CANOPY_DRIVER_LAUNCH_WIDTH")) {
-        char* end = nullptr;
-        unsigned long width = std::strtoul(env, &end, 10);
-        if (end == env || *end != '\0' || width > 0xffffffffu)
-            throw Error(std::string("CANOPY_DRIVER_LAUNCH_WIDTH: '") + env + "' is not a number of launch ids (0: one row)");
-        d.launchWidth = uint32_t(width);
+        std::optional<uint64_t> width = parseUnsigned(env, 0xffffffffu);
+        if (!width) throw Error(std::string("CANOPY_DRIVER_LAUNCH_WIDTH: '") + env + "' is not a number of launch ids (0: one row)");
+        d.launchWidth = uint32_t(*width);
     }
     try {
         const VkDeviceSize scratchAlign = std::max<VkDeviceSize>(ctx.rt.scratchAlignment, 1);

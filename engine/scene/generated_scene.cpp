@@ -1,25 +1,20 @@
 #include "generated_scene.h"
-#include <cstdlib>
 #include <random>
 #include "core/error.h"
+#include "core/parse_unsigned.h"
 
 namespace canopy {
 
 std::optional<Scene> generatedScene(const std::string& name) {
     if (name.rfind("skinned:", 0) == 0) {
-        std::string count = name.substr(8);
-        char* end = nullptr;
-        unsigned long long n = std::strtoull(count.c_str(), &end, 10);
-        if (count.empty() || *end != '\0' || n > (1ull << 25))
-            throw Error(name + ": expected skinned:N with N in [0, 2^25]");
-        return skinnedScene(name, n);
+        std::optional<uint64_t> n = parseUnsigned(name.substr(8), 1ull << 25);
+        if (!n) throw Error(name + ": expected skinned:N with N in [0, 2^25]");
+        return skinnedScene(name, *n);
     }
     if (name.rfind("soup:", 0) != 0) return std::nullopt;
-    std::string count = name.substr(5);
-    char* end = nullptr;
-    unsigned long long n = std::strtoull(count.c_str(), &end, 10);
-    if (count.empty() || *end != '\0' || n > (1ull << 26))
-        throw Error(name + ": expected soup:N with N in [0, 2^26]");
+    std::optional<uint64_t> count = parseUnsigned(name.substr(5), 1ull << 26);
+    if (!count) throw Error(name + ": expected soup:N with N in [0, 2^26]");
+    const uint64_t n = *count;
     Scene s;
     s.path = name;
     s.triangles.resize(size_t(n));
