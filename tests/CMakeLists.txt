@@ -22,7 +22,7 @@ foreach(src ${CANOPY_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE canopy_test_support GTest::gtest_main canopy_warnings)
-  add_dependencies(${name} canopy make_cornell_box)
+  add_dependencies(${name} canopy make_cornell_box fixtures)
   if(name STREQUAL "test_driver_gpu")
     continue() # registered below, with Mesa 25's lavapipe
   endif()
@@ -38,20 +38,24 @@ endif()
 
 # The driver ray tracing path on Mesa 25's lavapipe (tools/get_mesa25.sh unpacks it; never
 # installed over Debian 12's Mesa 22.3, which has no ray tracing); without it the tests fail, never
-# skip. Five ctest entries (gtest_discover_tests cannot pass several environment variables).
+# skip. Each test runs through a wrapper that selects it (gtest_discover_tests passes one
+# environment entry only: the rest are the wrapper's), so that ctest sees every test on its own
+# and a corpus scene that is absent shows as skipped.
 set(mesa25 ${CANOPY_MESA25_DIR})
-set(first_half "Scenes/DriverScenes.*/2*:Scenes/DriverScenes.*/A*:Scenes/DriverScenes.*/B*:Scenes/DriverScenes.*/C*:Scenes/DriverScenes.*/a*:Scenes/DriverScenes.*/c*")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/with_mesa25 CONTENT [=[#!/bin/sh
+# Runs its arguments on Mesa 25's lavapipe (tests/CMakeLists.txt writes this file).
+export VK_DRIVER_FILES=@mesa25@/lvp_icd.json VK_ICD_FILENAMES=@mesa25@/lvp_icd.json
+export LD_LIBRARY_PATH=@mesa25@/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+export CANOPY_REQUIRE_RAY_TRACING=1
+exec "$@"
+]=] @ONLY)
+file(CHMOD ${CMAKE_CURRENT_BINARY_DIR}/with_mesa25 PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+set_target_properties(test_driver_gpu PROPERTIES CROSSCOMPILING_EMULATOR ${CMAKE_CURRENT_BINARY_DIR}/with_mesa25)
+gtest_discover_tests(test_driver_gpu DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CANOPY_VALIDATION=1" TIMEOUT 600)
 # staging: the frames again with device-local buffers and staging copies (the GPU's memory path).
-foreach(part "scenes_a|${first_half}|0" "scenes_b|Scenes/DriverScenes.*-${first_half}|0"
-             "frames|DriverTraversal.*|0" "cli|DriverCli.*|0" "staging|DriverTraversal.*|1")
-  string(REPLACE "|" ";" part "${part}")
-  list(GET part 0 suffix)
-  list(GET part 1 filter)
-  list(GET part 2 staging)
-  add_test(NAME test_driver_gpu_${suffix} COMMAND test_driver_gpu --gtest_filter=${filter})
-  set_tests_properties(test_driver_gpu_${suffix} PROPERTIES TIMEOUT 900 ENVIRONMENT
-    "CANOPY_VALIDATION=1;CANOPY_TEST_STAGING=${staging};CANOPY_REQUIRE_RAY_TRACING=1;VK_DRIVER_FILES=${mesa25}/lvp_icd.json;VK_ICD_FILENAMES=${mesa25}/lvp_icd.json;LD_LIBRARY_PATH=${mesa25}/usr/lib/x86_64-linux-gnu")
-endforeach()
+add_test(NAME test_driver_gpu_staging COMMAND ${CMAKE_CURRENT_BINARY_DIR}/with_mesa25 $<TARGET_FILE:test_driver_gpu>
+  --gtest_filter=DriverTraversal.*)
+set_tests_properties(test_driver_gpu_staging PROPERTIES TIMEOUT 900 ENVIRONMENT "CANOPY_VALIDATION=1;CANOPY_TEST_STAGING=1")
 
 # The GPU's memory path (device-local buffers, staging copies) exercised on lavapipe too.
 foreach(name test_frame test_bvh_build_gpu)

@@ -1,6 +1,6 @@
 // The animate pass on lavapipe against the double-precision CPU evaluation of the same pose
 // (engine/scene/animation.h: animatedPositionsReference): every dynamic vertex of the animated
-// scenes of ../shared/scenes at several times, within 1e-5 relative to the scene's size.
+// fixtures (tools/make_fixtures.cpp) and of the corpus scenes (CANOPY_SCENES) at several times, within 1e-5 relative to the scene's size.
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
@@ -54,7 +54,8 @@ double worstNormalError(BuiltScene& b, const Scene& scene, const AnimationPose& 
 }
 
 TEST_P(AnimateGpu, VerticesMatchTheDoublePrecisionEvaluation) {
-    Scene scene = loadScene(scenePath(GetParam().scene));
+    CANOPY_SCENE(path, GetParam().scene);
+    Scene scene = loadScene(path);
     ASSERT_TRUE(scene.animated);
     const SceneAnimation& anim = scene.animation;
     ASSERT_FALSE(anim.geometry.instances.empty());
@@ -100,6 +101,12 @@ INSTANTIATE_TEST_SUITE_P(Shared, AnimateGpu,
                                            Animated{"AnimatedMorphCube"}, Animated{"RiggedSimple"}, Animated{"CesiumMan"},
                                            Animated{"CesiumMilkTruck"}),
                          [](const auto& p) { return std::string(p.param.scene); });
+
+// tools/make_fixtures.cpp: STEP, LINEAR and CUBICSPLINE TRS with a moving parent; two joint sets
+// with inverse binds; a dense and a sparse morph target.
+INSTANTIATE_TEST_SUITE_P(Fixtures, AnimateGpu,
+                         ::testing::Values(Animated{"fixture:trs_animation"}, Animated{"fixture:skinned"}, Animated{"fixture:morph"}),
+                         [](const auto& p) { return std::string(p.param.scene).substr(8); });
 
 // ---- made edge cases: scenes built in code, each with one or more dynamic instances ----------
 

@@ -1,6 +1,6 @@
-// The real animated scenes of ../shared/scenes through the importer: their dynamic instances hold
+// The animated fixtures (tools/make_fixtures.cpp) and corpus scenes through the importer: their dynamic instances hold
 // together, the rest triangles equal the CPU reference to the bit and vertices move later; static
-// scenes stay static, SimpleMorph rests at its mesh weights; and `canopy info --animation/--time`.
+// scenes stay static, morphs rest at their mesh weights; and `canopy info --animation/--time`.
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
@@ -89,7 +89,8 @@ class AnimationScenes : public ::testing::TestWithParam<AnimatedScene> {};
 
 TEST_P(AnimationScenes, RestTrianglesAreTheReferenceAndVerticesMoveLater) {
     const AnimatedScene& c = GetParam();
-    Scene s = loadScene(test::scenePath(c.name));
+    CANOPY_SCENE(path, c.name);
+    Scene s = loadScene(path);
     EXPECT_TRUE(s.animated);
     EXPECT_TRUE(s.animation.dynamic());
     ASSERT_EQ(s.animation.geometry.instances.size(), c.instances);
@@ -101,7 +102,7 @@ TEST_P(AnimationScenes, RestTrianglesAreTheReferenceAndVerticesMoveLater) {
     EXPECT_EQ(skinned, c.skins);
     EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
     expectConsistent(s);
-    ASSERT_EQ(s.animation.animations.size(), 1u);
+    ASSERT_GE(s.animation.animations.size(), 1u);
     const double duration = s.animation.animations[0].duration;
     ASSERT_GT(duration, 0.0);
 
@@ -127,6 +128,13 @@ TEST_P(AnimationScenes, RestTrianglesAreTheReferenceAndVerticesMoveLater) {
     EXPECT_GT(moved, 1e-2 * size) << "nothing moves";
 }
 
+// Counts from tools/make_fixtures.cpp: four of the cubes of trs_animation move (node 3 is static),
+// the skinned strip is one instance of one skin, the morphed quad has two targets.
+INSTANTIATE_TEST_SUITE_P(Made, AnimationScenes,
+                         ::testing::Values(AnimatedScene{"fixture:trs_animation", 4, 0, 0, true},
+                                           AnimatedScene{"fixture:skinned", 1, 1, 0, true},
+                                           AnimatedScene{"fixture:morph", 1, 0, 2, false}));
+
 // Counts from the files' JSON: BoxAnimated moves node 2's mesh through node 0's translation
 // (node 3's mesh stays static); the milk truck's two wheel nodes rotate, its body does not.
 INSTANTIATE_TEST_SUITE_P(Shared, AnimationScenes,
@@ -138,30 +146,56 @@ INSTANTIATE_TEST_SUITE_P(Shared, AnimationScenes,
                                            AnimatedScene{"CesiumMan", 1, 1, 0, false},
                                            AnimatedScene{"CesiumMilkTruck", 2, 0, 0, true}));
 
+void expectStatic(const std::string& path) {
+    Scene s = loadScene(path);
+    EXPECT_FALSE(s.animated) << path;
+    EXPECT_TRUE(s.animation.geometry.instances.empty()) << path;
+}
+
 TEST(AnimationScenesStatic, StaticScenesHaveNoDynamicInstances) {
+    for (const char* name : {"box", "negative_scale", "primitive_modes", "sparse", "lights"}) expectStatic(test::fixturePath(name));
+}
+
+TEST(AnimationScenesStatic, StaticCorpusScenesHaveNoDynamicInstances) {
     for (const char* name : {"Box", "Duck", "NegativeScaleTest", "MeshPrimitiveModes"}) {
-        Scene s = loadScene(test::scenePath(name));
-        EXPECT_FALSE(s.animated) << name;
-        EXPECT_TRUE(s.animation.geometry.instances.empty()) << name;
-        EXPECT_EQ(s.animation.nodes.size(), s.animation.nodes.size()) << name;
+        CANOPY_SCENE(path, name);
+    }
+    for (const char* name : {"Box", "Duck", "NegativeScaleTest", "MeshPrimitiveModes"}) expectStatic(test::corpusScene(name));
+}
+
+// The first triangle of a one-node morphed mesh whose two targets rest at `weights` is
+// base + w0 t0 + w1 t1.
+void expectRestAtMeshWeights(const std::string& path, double w0, double w1) {
+    Scene s = loadScene(path);
+    const AnimatedGeometry& g = s.animation.geometry;
+    ASSERT_EQ(g.instances.size(), 1u);
+    ASSERT_EQ(s.animation.nodes[0].weights, (std::vector<double>{w0, w1}));
+    const DynamicInstance& inst = g.instances[0];
+    for (size_t t = 0; t < s.triangles.size(); ++t) {
+        const gpu::Triangle& tri = s.triangles[t];
+        const glm::vec3 v[3] = {tri.v0, tri.v1, tri.v2};
+        for (size_t k = 0; k < 3; ++k) {
+            uint32_t i = g.corners[3 * t + k];
+            glm::vec3 want = g.positions[i] + float(w0) * g.positionDeltas[i] + float(w1) * g.positionDeltas[inst.vertexCount + i];
+            expectNear(v[k], want, 1e-6f, "triangle " + std::to_string(t) + " corner " + std::to_string(k));
+        }
     }
 }
 
+// The morph fixture: targets lift vertex 3 by (0,0,1) and (sparse) move vertex 2 by (0.5,0,0);
+// weights 0.5, 0.25 at rest, so vertex 3 rests at z 0.5 and vertex 2 at x 0.125.
+TEST(AnimationScenesStatic, MorphRestsAtItsMeshWeights) {
+    expectRestAtMeshWeights(test::fixturePath("morph"), 0.5, 0.25);
+    Scene s = loadScene(test::fixturePath("morph"));
+    ASSERT_EQ(s.triangles.size(), 2u);
+    expectNear(s.triangles[1].v2, {1.0f, 1.0f, 0.5f}, 1e-6f, "vertex 3");
+    expectNear(s.triangles[0].v2, {0.125f, 1.0f, 0.0f}, 1e-6f, "vertex 2");
+}
+
+// SimpleMorph: weights 0.5, 0.5 at rest.
 TEST(AnimationScenesStatic, SimpleMorphRestsAtItsMeshWeights) {
-    // SimpleMorph: base (0,0,0) (1,0,0) (0,0.5,0); targets (-1,0,0)/(0,1,0) on vertex... as in
-    // the file: weights 0.5, 0.5 at rest. The imported triangle is base + 0.5 t0 + 0.5 t1.
-    Scene s = loadScene(test::scenePath("SimpleMorph"));
-    const AnimatedGeometry& g = s.animation.geometry;
-    ASSERT_EQ(g.instances.size(), 1u);
-    ASSERT_EQ(s.animation.nodes[0].weights, (std::vector<double>{0.5, 0.5}));
-    const DynamicInstance& inst = g.instances[0];
-    const gpu::Triangle& tri = s.triangles[0];
-    const glm::vec3 v[3] = {tri.v0, tri.v1, tri.v2};
-    for (int k = 0; k < 3; ++k) {
-        uint32_t i = g.corners[size_t(k)];
-        glm::vec3 want = g.positions[i] + 0.5f * g.positionDeltas[i] + 0.5f * g.positionDeltas[inst.vertexCount + i];
-        expectNear(v[k], want, 1e-6f, "corner " + std::to_string(k));
-    }
+    CANOPY_SCENE(path, "SimpleMorph");
+    expectRestAtMeshWeights(path, 0.5, 0.5);
 }
 
 // ---- canopy info --animation / --time --------------------------------------------------------------
@@ -179,41 +213,49 @@ void expectCliError(const std::string& args, const std::string& mustMention) {
     EXPECT_NE(r.err.find(mustMention), std::string::npos) << args << ": '" << r.err << "' should name " << mustMention;
 }
 
+// tools/make_fixtures.cpp: trs_animation's 'Move' (2 s) and 'Spin' (1 s) move four cubes of 24
+// vertices and 12 triangles each; its rest bounds are those of cubes at (+-2, 0, 0), (0, +-2, 0), 0.
 TEST(AnimationCli, InfoListsAnimationsAndDynamicInstances) {
-    auto r = test::runCanopy("info '" + test::scenePath("CesiumMilkTruck") + "'");
+    auto r = test::runCanopy("info '" + test::fixturePath("trs_animation") + "'");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.out.find("animated: yes\n"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("animations: 1 (0 'Wheels' 1.25 s)\n"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("dynamic instances: 2 (1,656 vertices, 1,536 triangles, 0 skins)\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("animations: 2 (0 'Move' 2 s, 1 'Spin' 1 s)\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("dynamic instances: 4 (96 vertices, 48 triangles, 0 skins)\n"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("pose:"), std::string::npos) << "no pose without --time or --animation";
-    auto box = test::runCanopy("info '" + test::scenePath("Box") + "'");
+    auto skin = test::runCanopy("info '" + test::fixturePath("skinned") + "'");
+    EXPECT_NE(skin.out.find("dynamic instances: 1 (10 vertices, 8 triangles, 1 skins)\n"), std::string::npos) << skin.out;
+    auto box = test::runCanopy("info '" + test::fixturePath("box") + "'");
     EXPECT_NE(box.out.find("animations: 0\n"), std::string::npos) << box.out;
     EXPECT_NE(box.out.find("dynamic instances: 0 ("), std::string::npos) << box.out;
 }
 
 TEST(AnimationCli, InfoPosesAtATime) {
-    const std::string box = "info '" + test::scenePath("BoxAnimated") + "'";
-    auto rest = test::runCanopy(box + " --time 0");
+    const std::string trs = "info '" + test::fixturePath("trs_animation") + "'";
+    auto rest = test::runCanopy(trs + " --time 0");
     ASSERT_EQ(rest.exitCode, 0) << rest.err;
-    EXPECT_NE(rest.out.find("pose: animation 0 at 0 s: bounds min (-0.5, -0.5, -0.5) max (0.5, 0.5, 0.5)\n"), std::string::npos) << rest.out;
-    auto later = test::runCanopy(box + " --animation 0 --time 1.5");
+    EXPECT_NE(rest.out.find("pose: animation 0 'Move' at 0 s: bounds min (-2.5, -2.5, -0.5) max (2.5, 2.5, 0.5)\n"), std::string::npos) << rest.out;
+    auto later = test::runCanopy(trs + " --animation 0 --time 1.5");
     ASSERT_EQ(later.exitCode, 0) << later.err;
-    EXPECT_NE(later.out.find("pose: animation 0 at 1.5 s: bounds"), std::string::npos) << later.out;
-    auto named = test::runCanopy("info '" + test::scenePath("CesiumMilkTruck") + "' --animation Wheels --time=0.5");
+    EXPECT_NE(later.out.find("pose: animation 0 'Move' at 1.5 s: bounds"), std::string::npos) << later.out;
+    const size_t pose = later.out.find("pose: ");
+    ASSERT_NE(pose, std::string::npos) << later.out;
+    const std::string poseLine = later.out.substr(pose, later.out.find('\n', pose) - pose);
+    EXPECT_EQ(poseLine.find("min (-2.5, -2.5, -0.5) max (2.5, 2.5, 0.5)"), std::string::npos) << "the cubes moved: " << poseLine;
+    auto named = test::runCanopy(trs + " --animation Spin --time=0.5");
     ASSERT_EQ(named.exitCode, 0) << named.err;
-    EXPECT_NE(named.out.find("pose: animation 0 'Wheels' at 0.5 s: bounds"), std::string::npos) << named.out;
+    EXPECT_NE(named.out.find("pose: animation 1 'Spin' at 0.5 s: bounds"), std::string::npos) << named.out;
 }
 
 TEST(AnimationCli, BadTimesAndAnimations) {
-    const std::string truck = "info '" + test::scenePath("CesiumMilkTruck") + "'";
+    const std::string truck = "info '" + test::fixturePath("trs_animation") + "'";
     expectCliError(truck + " --time -1", "option --time: -1 is negative");
     expectCliError(truck + " --time nan", "option --time: 'nan' is not a finite number");
     expectCliError(truck + " --time inf", "option --time");
-    expectCliError(truck + " --animation Drive", "option --animation Drive: no animation of that number or name (the scene has 1: 0 'Wheels')");
-    expectCliError(truck + " --animation 1", "--animation 1: ");
+    expectCliError(truck + " --animation Drive", "option --animation Drive: no animation of that number or name (the scene has 2: 0 'Move', 1 'Spin')");
+    expectCliError(truck + " --animation 2", "--animation 2: ");
     expectCliError(truck + " --animation=", "option --animation: empty value");
-    expectCliError("info '" + test::scenePath("Box") + "' --animation 0", "option --animation 0: ");
-    expectCliError("info '" + test::scenePath("Box") + "' --animation 0", "is static");
+    expectCliError("info '" + test::fixturePath("box") + "' --animation 0", "option --animation 0: ");
+    expectCliError("info '" + test::fixturePath("box") + "' --animation 0", "is static");
     // bench takes both as frame options (and so as sweeps); values are checked before any GPU work.
     expectCliError("bench soup:10 --sweep time=0,-2", "option --sweep time=-2: option --time: -2 is negative");
     expectCliError("bench soup:10 --time x", "option --time: 'x' is not a finite number");

@@ -191,9 +191,9 @@ TEST(Bench, ErrorFallsAsDepthRisesOnAMirrorScene) {
 TEST(Bench, AnAnimatedSceneIsComparedAtItsImagesTime) {
     // Frames of an animated scene advance 1/60 s each; the image of the last timed frame (frame 2
     // of 3 here) is compared with a reference at that same time, so a scene without mirrors has
-    // no error. A reference at the run's --time instead would differ (the box moves).
+    // no error. A reference at the run's --time instead would differ (the cubes move).
     std::string dir = tempDir("bench-animated");
-    CommandResult r = runCanopy("bench " + scenePath("BoxAnimated") + kLavapipe + " --sweep time=0,0.5 --json " + dir +
+    CommandResult r = runCanopy("bench " + fixturePath("trs_animation") + kLavapipe + " --sweep time=0,0.5 --json " + dir +
                                 "/b.json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     nlohmann::json records = readJson(dir + "/b.json");
@@ -203,14 +203,14 @@ TEST(Bench, AnAnimatedSceneIsComparedAtItsImagesTime) {
         EXPECT_NEAR(rec["error"]["reference"]["time"].get<double>(), rec["config"]["time"].get<double>() + 2.0 / 60.0, 1e-9);
     }
     std::string a = dir + "/t0.png", b = dir + "/t1.png";
-    ASSERT_EQ(runCanopy("render " + scenePath("BoxAnimated") + " -o " + a + " --width 32 --height 32 --time 0.5").exitCode, 0);
-    ASSERT_EQ(runCanopy("render " + scenePath("BoxAnimated") + " -o " + b + " --width 32 --height 32 --time " +
+    ASSERT_EQ(runCanopy("render " + fixturePath("trs_animation") + " -o " + a + " --width 32 --height 32 --time 0.5").exitCode, 0);
+    ASSERT_EQ(runCanopy("render " + fixturePath("trs_animation") + " -o " + b + " --width 32 --height 32 --time " +
                         std::to_string(0.5 + 2.0 / 60.0))
                   .exitCode,
               0);
     CommandResult c = runCanopy("compare " + a + " " + b + " --json");
     ASSERT_EQ(c.exitCode, 0) << c.err;
-    EXPECT_GT(nlohmann::json::parse(c.out)["rmse"].get<double>(), 0.0) << "the box moves in 2/60 s";
+    EXPECT_GT(nlohmann::json::parse(c.out)["rmse"].get<double>(), 0.0) << "the cubes move in 2/60 s";
 }
 
 TEST(Bench, ErrorOffSkipsIt) {

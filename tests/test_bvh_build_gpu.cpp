@@ -54,9 +54,18 @@ Scene soupScene(uint32_t n, uint32_t seed) {
     return s;
 }
 
+TEST(BvhBuildGpu, ProjectScenesEqualTheReference) {
+    for (const char* name : {"cornell_box", "asset:cornell_box_glass", "asset:alpha_mask", "fixture:textured", "fixture:primitive_modes"})
+        expectSameTree(loadScene(scenePathOf(name)), {}, name);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
 TEST(BvhBuildGpu, RealScenesEqualTheReference) {
+    for (const char* name : {"2CylinderEngine", "TransmissionTest", "StanfordBunny", "Duck"}) {
+        CANOPY_SCENE(path, name);
+    }
     for (const char* name : {"2CylinderEngine", "TransmissionTest", "StanfordBunny", "Duck"})
-        expectSameTree(loadScene(scenePath(name)), {}, name);
+        expectSameTree(loadScene(corpusScene(name)), {}, name);
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 

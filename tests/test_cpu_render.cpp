@@ -544,15 +544,22 @@ TEST(CpuRender, DepthBeyondThePendingWordIsAnError) {
                  Error);
 }
 
-TEST(CpuRender, RealSceneHasNoNaN) {
-    const Scene scene = loadScene(test::scenePath("TransmissionTest"));
+void expectNoNaNAndRefraction(const std::string& path) {
+    const Scene scene = loadScene(path);
     const CameraPose pose = !scene.cameras.empty() && !scene.cameras[0].orthographic ? poseFromSceneCamera(scene.cameras[0])
                                                                                       : defaultFraming(scene);
     const ref::CpuRender r = ref::renderReference(scene, cameraToGpu(pose, 32, 32), defaults());
     EXPECT_FALSE(r.nanFound);
     EXPECT_EQ(r.rays.primary, 32u * 32u);
-    if (!scene.features.transmission) GTEST_SKIP() << "the importer does not set features.transmission yet";
+    EXPECT_TRUE(scene.features.transmission);
     EXPECT_GT(r.rays.refraction, 0u);
+}
+
+TEST(CpuRender, GlassSceneHasNoNaN) { expectNoNaNAndRefraction(test::scenePathOf("asset:glass_prism")); }
+
+TEST(CpuRender, RealSceneHasNoNaN) {
+    CANOPY_SCENE(path, "TransmissionTest");
+    expectNoNaNAndRefraction(path);
 }
 
 TEST(CpuRender, HundredThousandTrianglesAt64x64) {

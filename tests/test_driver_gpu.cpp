@@ -1,6 +1,6 @@
 // --traversal driver against Canopy's own traversal and the double-precision oracle: the driver's
 // hits (VK_KHR_ray_tracing_pipeline over its acceleration structure, both build flags) on seeded
-// rays of every scene of ../shared/scenes and assets/, frames shaded through it, the per-frame
+// rays of every asset, fixture and corpus scene, frames shaded through it, the per-frame
 // rebuild of an animated scene and the bench's sweep. ctest runs this binary on Mesa 25's lavapipe
 // (tools/get_mesa25.sh, selected by VK_DRIVER_FILES; CANOPY_REQUIRE_RAY_TRACING=1 makes a device
 // without ray tracing a failure, never a skip); CANOPY_TEST_DEVICE=gpu runs it on the GPU.
@@ -50,7 +50,8 @@ class DriverScenes : public ::testing::TestWithParam<SceneCase> {};
 
 TEST_P(DriverScenes, HitsEqualTheStackTraversalAndTheOracle) {
     REQUIRE_RAY_TRACING();
-    Scene scene = loadScene(GetParam().path());
+    CANOPY_SCENE(path, GetParam().name);
+    Scene scene = loadScene(path);
     auto gpu = buildOnGpu(scene);
     const uint32_t perKind = 3000;
     uint32_t seed = 11, rays = 0, hits = 0, ties = 0, stackTies = 0, originTies = 0, differ = 0;
@@ -113,9 +114,26 @@ TEST_P(DriverScenes, HitsEqualTheStackTraversalAndTheOracle) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
+// A gtest name of a scene case: "asset:x" -> "asset_x", "fixture:x" -> "fixture_x".
+std::string caseName(const ::testing::TestParamInfo<SceneCase>& param) {
+    std::string n = param.param.name;
+    const auto colon = n.find(':');
+    return colon == std::string::npos ? n : n.substr(0, colon) + "_" + n.substr(colon + 1);
+}
+
 INSTANTIATE_TEST_SUITE_P(
-    Scenes, DriverScenes,
-    ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"2CylinderEngine"}, SceneCase{"AnimatedMorphCube"},
+    Project, DriverScenes,
+    ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"asset:alpha_mask"}, SceneCase{"asset:cornell_box_glass"},
+                      SceneCase{"asset:glass_prism"}, SceneCase{"asset:glass_slab"}, SceneCase{"asset:lights_three"},
+                      SceneCase{"asset:vertex_colors"}, SceneCase{"fixture:trs_animation"}, SceneCase{"fixture:skinned"},
+                      SceneCase{"fixture:morph"}, SceneCase{"fixture:sparse"},
+                      SceneCase{"fixture:negative_scale"}, SceneCase{"fixture:cameras"}, SceneCase{"fixture:lights"},
+                      SceneCase{"fixture:box"}, SceneCase{"fixture:triangle"}, SceneCase{"fixture:textured"}),
+    caseName);
+
+INSTANTIATE_TEST_SUITE_P(
+    Corpus, DriverScenes,
+    ::testing::Values(SceneCase{"2CylinderEngine"}, SceneCase{"AnimatedMorphCube"},
                       SceneCase{"AnimatedTriangle"}, SceneCase{"Avocado"}, SceneCase{"Box"}, SceneCase{"BoxAnimated"},
                       SceneCase{"BoxInterleaved"}, SceneCase{"BoxTextured"}, SceneCase{"Cameras"}, SceneCase{"CesiumMan"},
                       SceneCase{"CesiumMilkTruck"}, SceneCase{"CornellBox"}, SceneCase{"Duck"},
@@ -124,13 +142,8 @@ INSTANTIATE_TEST_SUITE_P(
                       SceneCase{"OrientationTest"}, SceneCase{"RiggedSimple"}, SceneCase{"SimpleMorph"},
                       SceneCase{"SimpleSparseAccessor"}, SceneCase{"StanfordBunny"}, SceneCase{"TextureCoordinateTest"},
                       SceneCase{"TransmissionRoughnessTest"}, SceneCase{"TransmissionTest"}, SceneCase{"Triangle"},
-                      SceneCase{"WaterBottle"}, SceneCase{"asset:alpha_mask"}, SceneCase{"asset:cornell_box_glass"},
-                      SceneCase{"asset:glass_prism"}, SceneCase{"asset:glass_slab"}, SceneCase{"asset:lights_three"},
-                      SceneCase{"asset:vertex_colors"}),
-    [](const auto& param) {
-        std::string n = param.param.name;
-        return n.rfind("asset:", 0) == 0 ? "asset_" + n.substr(6) : n;
-    });
+                      SceneCase{"WaterBottle"}),
+    caseName);
 
 TEST(DriverTraversal, EmptyAndOneTriangleScenes) {
     REQUIRE_RAY_TRACING();
@@ -171,7 +184,7 @@ TEST(DriverTraversal, EmptyAndOneTriangleScenes) {
 // untraced cannot pass on an earlier trace's hit.
 TEST(DriverTraversal, EveryLaunchWidthTracesEveryRay) {
     REQUIRE_RAY_TRACING();
-    Scene scene = loadScene(scenePath("Duck"));
+    Scene scene = loadScene(scenePathOf("asset:vertex_colors"));
     auto gpu = buildOnGpu(scene);
     uint32_t seed = 40;
     for (uint32_t width : {0u, 7u, 1u, 32768u}) {
@@ -202,13 +215,9 @@ Frame render(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings& sett
     return f;
 }
 
-TEST(DriverTraversal, ShadedFramesEqualTheStackTraversals) {
-    REQUIRE_RAY_TRACING();
-    // Reflection, refraction through the ray stack, alpha mask, textures, several lights.
-    for (const char* name : {"assets/cornell_box_glass.gltf", "assets/alpha_mask.gltf", "assets/lights_three.gltf",
-                             "scene:TransmissionTest", "scene:BoxTextured"}) {
-        std::string n = name;
-        Scene scene = loadScene(n.rfind("scene:", 0) == 0 ? scenePath(n.substr(6)) : sourcePath(n));
+void expectShadedFramesOfTheStack(const std::vector<std::string>& paths) {
+    for (const std::string& name : paths) {
+        Scene scene = loadScene(name);
         auto b = buildOnGpu(scene);
         const gpu::CameraGpu cam = sceneCamera(scene, 96, 72);
         FrameSettings settings;
@@ -233,14 +242,28 @@ TEST(DriverTraversal, ShadedFramesEqualTheStackTraversals) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
+TEST(DriverTraversal, ShadedFramesEqualTheStackTraversals) {
+    REQUIRE_RAY_TRACING();
+    // Reflection, refraction through the ray stack, alpha mask, textures of every wrap mode, several lights.
+    expectShadedFramesOfTheStack({scenePathOf("asset:cornell_box_glass"), scenePathOf("asset:alpha_mask"),
+                                  scenePathOf("asset:lights_three"), scenePathOf("fixture:textured"), scenePathOf("fixture:box")});
+}
+
+TEST(DriverTraversal, ShadedCorpusFramesEqualTheStackTraversals) {
+    REQUIRE_RAY_TRACING();
+    CANOPY_SCENE(transmission, "TransmissionTest");
+    CANOPY_SCENE(textured, "BoxTextured");
+    expectShadedFramesOfTheStack({transmission, textured});
+}
+
 // ---- the command line: an animated scene, the bench sweep --------------------------------------
 
 TEST(DriverCli, AnimatedSceneIsRebuiltEveryFrame) {
     REQUIRE_RAY_TRACING();
-    // CesiumMan (a skin) at two times: each driver frame equals the stack traversal's frame of that
-    // time, so the driver's structure followed the animate pass.
+    // The skinned fixture at two times: each driver frame equals the stack traversal's frame of
+    // that time, so the driver's structure followed the animate pass.
     const std::string dir = tempDir("driver_cli");
-    const std::string scene = scenePath("CesiumMan");
+    const std::string scene = fixturePath("skinned");
     for (const char* time : {"0.3", "1.1"}) {
         for (const char* traversal : {"stack", "driver"}) {
             CommandResult r = runCanopy("render " + scene + " --validate --width 80 --height 80 --time " + time +
@@ -276,7 +299,7 @@ TEST(DriverCli, BenchSweepsStackTreeletAndDriver) {
     const std::string dir = tempDir("driver_bench");
     // An animated scene: every traversal rebuilds its tree each frame; the driver's build is its
     // two levels, with either flag.
-    CommandResult r = runCanopy("bench " + scenePath("CesiumMan") +
+    CommandResult r = runCanopy("bench " + fixturePath("skinned") +
                                 " --validate --width 48 --height 48 --frames 2 --warmup 1 --error off"
                                 " --sweep traversal=stack,treelet,driver --sweep driver-build=fast-trace,fast-build --json " +
                                 dir + "/bench.json");

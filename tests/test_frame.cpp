@@ -83,9 +83,9 @@ TEST(Frame, CornellBoxHasShadowsAndLitSurfaces) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-TEST(Frame, EyeRayDepthMatchesTheOracle) {
-    for (const char* name : {"Duck", "StanfordBunny"}) {
-        Scene scene = loadScene(scenePath(name));
+void expectEyeDepthOfTheOracle(const std::vector<std::string>& paths) {
+    for (const std::string& name : paths) {
+        Scene scene = loadScene(name);
         Rendered r = render(scene, 96, 96, defaultFraming(scene));
         // Brute force, accelerated by a conservative CPU BVH (equal answers: see test_reference).
         reference::Bvh oracle = reference::buildLbvh(scene.triangles, reference::LbvhOptions{});
@@ -103,6 +103,16 @@ TEST(Frame, EyeRayDepthMatchesTheOracle) {
         EXPECT_EQ(bad, 0u) << name;
     }
     EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(Frame, EyeRayDepthMatchesTheOracle) {
+    expectEyeDepthOfTheOracle({scenePathOf("asset:vertex_colors"), scenePathOf("fixture:lights"), scenePathOf("fixture:negative_scale")});
+}
+
+TEST(Frame, EyeRayDepthOfCorpusScenesMatchesTheOracle) {
+    CANOPY_SCENE(duck, "Duck");
+    CANOPY_SCENE(bunny, "StanfordBunny");
+    expectEyeDepthOfTheOracle({duck, bunny});
 }
 
 TEST(Frame, AovFilesFollowTheDesign) {

@@ -15,7 +15,8 @@ namespace {
 class StackTraversal : public ::testing::TestWithParam<SceneCase> {};
 
 TEST_P(StackTraversal, ClosestAndAnyHitMatchTheOracle) {
-    Scene scene = loadScene(GetParam().path());
+    CANOPY_SCENE(path, GetParam().name);
+    Scene scene = loadScene(path);
     auto gpu = buildOnGpu(scene); // the tree the frame traverses: built on the GPU
 
     const uint32_t perKind = 25000; // 4 kinds: 10^5 closest-hit rays per scene
@@ -47,9 +48,12 @@ TEST_P(StackTraversal, ClosestAndAnyHitMatchTheOracle) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, StackTraversal,
-                         ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"Box"}, SceneCase{"Duck"},
-                                           SceneCase{"StanfordBunny"}, SceneCase{"2CylinderEngine"},
-                                           SceneCase{"NegativeScaleTest"}),
+                         ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"fixture:box"}, SceneCase{"fixture:spheres"},
+                                           SceneCase{"fixture:negative_scale"}),
+                         [](const auto& param) { return std::string(param.param.name).substr(param.param.name[0] == 'f' ? 8 : 0); });
+INSTANTIATE_TEST_SUITE_P(Corpus, StackTraversal,
+                         ::testing::Values(SceneCase{"Box"}, SceneCase{"Duck"}, SceneCase{"StanfordBunny"},
+                                           SceneCase{"2CylinderEngine"}, SceneCase{"NegativeScaleTest"}),
                          [](const auto& param) { return std::string(param.param.name); });
 
 TEST(StackTraversal, EmptySceneMissesEverything) {

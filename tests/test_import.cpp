@@ -60,8 +60,13 @@ std::vector<std::string> splitCells(const std::string& line) {
     return cells;
 }
 
+// The table of the corpus's README.md (../shared/scenes has one; a glTF-Sample-Assets checkout
+// does not, and then ../shared/scenes/README.md is read where it exists).
 std::vector<ReadmeRow> readmeTable() {
-    std::istringstream in(readText(test::sharedPath("scenes/README.md")));
+    fs::path readme = fs::path(test::corpusDir()) / "README.md";
+    if (!fs::exists(readme)) readme = fs::path(CANOPY_SHARED_DIR) / "scenes" / "README.md";
+    if (!fs::exists(readme)) return {};
+    std::istringstream in(readText(readme));
     std::vector<ReadmeRow> rows;
     std::string line;
     while (std::getline(in, line)) {
@@ -114,14 +119,24 @@ GltfBuilder trsQuad(bool indexed = true) {
     return g;
 }
 
-// ---- the shared scenes ------------------------------------------------------------------------
+// ---- the corpus scenes ------------------------------------------------------------------------
 
-TEST_F(Import, EverySharedSceneMatchesTheReadmeTable) {
+TEST_F(Import, EveryCorpusSceneMatchesTheReadmeTable) {
     auto rows = readmeTable();
+    if (rows.empty()) {
+        if (test::corpusRequired()) FAIL() << "no scenes README.md in " << test::corpusDir() << " (CANOPY_REQUIRE_SCENES=1)";
+        GTEST_SKIP() << "no scenes README.md in " << test::corpusDir() << " (CANOPY_SCENES=DIR)";
+    }
     ASSERT_GE(rows.size(), 27u) << "README table not found or changed format";
+    std::vector<std::string> paths;
     for (const auto& r : rows) {
+        paths.push_back(test::corpusScene(fs::path(r.file).stem().string()));
+        if (paths.back().empty()) GTEST_SKIP() << test::corpusMissing(fs::path(r.file).stem().string());
+    }
+    for (size_t k = 0; k < rows.size(); ++k) {
+        const ReadmeRow& r = rows[k];
         SCOPED_TRACE(r.file);
-        std::string path = std::string(CANOPY_SHARED_DIR) + "/scenes/" + r.file;
+        const std::string& path = paths[k];
         Scene s;
         try {
             s = loadScene(path);
@@ -160,8 +175,9 @@ TEST_F(Import, EverySharedSceneMatchesTheReadmeTable) {
     }
 }
 
-TEST_F(Import, SparseAccessorSubstitutionIsApplied) {
-    std::string path = test::scenePath("SimpleSparseAccessor");
+// A scene whose accessor 0 holds the indices and accessor 1 the positions with a sparse
+// substitution (the sparse fixture, SimpleSparseAccessor).
+void expectSparseSubstitution(const std::string& path) {
     json doc = json::parse(readText(path));
     auto bin = readBytes(fs::path(path).parent_path() / doc["buffers"][0]["uri"].get<std::string>());
     auto viewAt = [&](int v) { return doc["bufferViews"][v].value("byteOffset", size_t(0)); };
@@ -196,19 +212,26 @@ TEST_F(Import, SparseAccessorSubstitutionIsApplied) {
     EXPECT_EQ(s.boundsMin, vec3Of(acc["min"]));
 }
 
-// The icospheres of NegativeScaleTest are closed and authored counter-clockwise outward; each is
-// instanced once with a mirroring world transform and once without. With the winding fixed up,
-// every triangle of every instance faces away from its sphere's centre.
-TEST_F(Import, NegativeScaleKeepsTrianglesFrontFacing) {
-    Scene s = loadScene(test::scenePath("NegativeScaleTest"));
+TEST_F(Import, SparseAccessorSubstitutionIsApplied) { expectSparseSubstitution(test::fixturePath("sparse")); }
+
+TEST_F(Import, SparseAccessorOfTheCorpus) {
+    CANOPY_SCENE(path, "SimpleSparseAccessor");
+    expectSparseSubstitution(path);
+}
+
+// `meshes` are closed and authored counter-clockwise outward, each instanced `instances` times,
+// with and without a mirroring world transform. With the winding fixed up, every triangle of
+// every instance faces away from its centre.
+void expectFrontFacing(const std::string& path, const std::vector<uint32_t>& meshes, size_t instances) {
+    Scene s = loadScene(path);
     std::map<uint32_t, std::vector<gpu::Triangle>> byMesh;
     for (const auto& t : s.triangles) byMesh[t.mesh].push_back(t);
-    for (uint32_t mesh : {5u, 6u, 7u}) { // the three icosphere meshes, two node instances each
+    for (uint32_t mesh : meshes) {
         const auto& tris = byMesh[mesh];
         ASSERT_FALSE(tris.empty());
-        ASSERT_EQ(tris.size() % 2, 0u);
-        size_t half = tris.size() / 2; // instances are consecutive in the flattened order
-        for (size_t inst = 0; inst < 2; ++inst) {
+        ASSERT_EQ(tris.size() % instances, 0u);
+        size_t half = tris.size() / instances; // instances are consecutive in the flattened order
+        for (size_t inst = 0; inst < instances; ++inst) {
             glm::dvec3 centre(0.0);
             for (size_t i = inst * half; i < (inst + 1) * half; ++i)
                 centre += glm::dvec3(tris[i].v0 + tris[i].v1 + tris[i].v2) / 3.0;
@@ -223,8 +246,17 @@ TEST_F(Import, NegativeScaleKeepsTrianglesFrontFacing) {
     }
 }
 
+// The octahedron of the negative_scale fixture: plain, mirrored in X, mirrored in all three axes.
+TEST_F(Import, NegativeScaleKeepsTrianglesFrontFacing) { expectFrontFacing(test::fixturePath("negative_scale"), {0}, 3); }
+
+// The three icosphere meshes of NegativeScaleTest, two node instances each.
+TEST_F(Import, NegativeScaleOfTheCorpus) {
+    CANOPY_SCENE(path, "NegativeScaleTest");
+    expectFrontFacing(path, {5, 6, 7}, 2);
+}
+
 TEST_F(Import, DefaultLightWhenTheSceneHasNone) {
-    Scene s = loadScene(test::scenePath("Box"));
+    Scene s = loadScene(test::fixturePath("box"));
     ASSERT_EQ(s.lights.size(), 1u);
     EXPECT_TRUE(s.defaultLight);
     const auto& l = s.lights[0];
@@ -235,7 +267,7 @@ TEST_F(Import, DefaultLightWhenTheSceneHasNone) {
 }
 
 TEST_F(Import, PunctualLightsOfTheLamp) {
-    std::string path = test::scenePath("LightsPunctualLamp");
+    CANOPY_SCENE(path, "LightsPunctualLamp");
     json doc = json::parse(readText(path));
     const json& defs = doc["extensions"]["KHR_lights_punctual"]["lights"];
     Scene s = loadScene(path);
@@ -261,10 +293,40 @@ TEST_F(Import, PunctualLightsOfTheLamp) {
     EXPECT_EQ(k, 5u);
 }
 
-TEST_F(Import, CamerasOfCamerasGltf) {
-    // Cameras.gltf: nodes 1 and 2 at translation (0.5, 0.5, 3), no rotation; camera 0 is
-    // perspective with yfov 0.7, camera 1 orthographic.
-    Scene s = loadScene(test::scenePath("Cameras"));
+// tools/make_fixtures.cpp's lights: a point light at (-1.5, 2.5, 1) of 20 cd, colour (1, 0.5, 0.25)
+// and range 10; a spot light at (1.5, 3, 0) turned -90 degrees about X (its -Z points down) with
+// cones 0.2 and 0.5 rad; a directional light turned -50 degrees about (1, 1, 0).
+TEST_F(Import, PunctualLightsOfThreeKinds) {
+    Scene s = loadScene(test::fixturePath("lights"));
+    EXPECT_FALSE(s.defaultLight);
+    ASSERT_EQ(s.lights.size(), 3u);
+    const gpu::Light& point = s.lights[0];
+    EXPECT_EQ(point.type, gpu::kLightPoint);
+    expectNear(point.position, {-1.5f, 2.5f, 1.0f}, 1e-6f, "point position");
+    expectNear(point.color, {1.0f, 0.5f, 0.25f}, 1e-6f, "point colour");
+    EXPECT_FLOAT_EQ(point.intensity, 20.0f);
+    EXPECT_FLOAT_EQ(point.range, 10.0f);
+    const gpu::Light& spot = s.lights[1];
+    EXPECT_EQ(spot.type, gpu::kLightSpot);
+    expectNear(spot.position, {1.5f, 3.0f, 0.0f}, 1e-6f, "spot position");
+    expectNear(spot.direction, {0.0f, -1.0f, 0.0f}, 1e-6f, "spot direction");
+    EXPECT_NEAR(spot.innerCos, std::cos(0.2f), 1e-6f);
+    EXPECT_NEAR(spot.outerCos, std::cos(0.5f), 1e-6f);
+    EXPECT_EQ(spot.range, 0.0f) << "not given: infinite";
+    const gpu::Light& sun = s.lights[2];
+    EXPECT_EQ(sun.type, gpu::kLightDirectional);
+    // Rodrigues: -Z turned by a = -50 degrees about the unit axis k = (1, 1, 0) / sqrt 2.
+    const double a = -50.0 * kPi / 180.0;
+    const glm::dvec3 k = glm::normalize(glm::dvec3(1, 1, 0)), v(0, 0, -1);
+    const glm::dvec3 want = v * std::cos(a) + glm::cross(k, v) * std::sin(a) + k * glm::dot(k, v) * (1 - std::cos(a));
+    expectNear(sun.direction, glm::vec3(want), 1e-6f, "sun direction");
+    EXPECT_FLOAT_EQ(sun.intensity, 2.0f);
+}
+
+// Cameras.gltf and the cameras fixture: nodes 1 and 2 at translation (0.5, 0.5, 3), no rotation;
+// camera 0 is perspective with yfov 0.7, camera 1 orthographic.
+void expectTwoCameras(const std::string& path) {
+    Scene s = loadScene(path);
     ASSERT_EQ(s.cameras.size(), 2u);
     EXPECT_FALSE(s.cameras[0].orthographic);
     EXPECT_FLOAT_EQ(s.cameras[0].yfov, 0.7f);
@@ -276,8 +338,15 @@ TEST_F(Import, CamerasOfCamerasGltf) {
     }
 }
 
-TEST_F(Import, PrimitiveModesTriangulatedAndLinesSkipped) {
-    std::string path = test::scenePath("MeshPrimitiveModes");
+TEST_F(Import, PerspectiveAndOrthographicCameras) { expectTwoCameras(test::fixturePath("cameras")); }
+
+TEST_F(Import, CamerasOfCamerasGltf) {
+    CANOPY_SCENE(path, "Cameras");
+    expectTwoCameras(path);
+}
+
+// One indexed primitive per mesh, modes 0..6, 16 triangles (MeshPrimitiveModes, the fixture).
+void expectPrimitiveModes(const std::string& path) {
     json doc = json::parse(readText(path));
     Scene s = loadScene(path);
     // Per mesh: TRIANGLES count/3, strips and fans count-2, other modes nothing.
@@ -291,7 +360,7 @@ TEST_F(Import, PrimitiveModesTriangulatedAndLinesSkipped) {
     }
     for (const auto& t : s.triangles) ++got[t.mesh];
     EXPECT_EQ(got, expected);
-    EXPECT_EQ(s.triangles.size(), 16u); // README
+    EXPECT_EQ(s.triangles.size(), 16u); // README, tools/make_fixtures.cpp
     EXPECT_EQ(s.meshCount, doc["meshes"].size());
     ASSERT_EQ(s.warnings.size(), 4u); // one line per skipped kind
     for (const char* kind : {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"}) {
@@ -302,8 +371,15 @@ TEST_F(Import, PrimitiveModesTriangulatedAndLinesSkipped) {
     for (const auto& w : s.warnings) EXPECT_EQ(w.rfind(path, 0), 0u) << "warnings name the file: " << w;
 }
 
+TEST_F(Import, PrimitiveModesTriangulatedAndLinesSkipped) { expectPrimitiveModes(test::fixturePath("primitive_modes")); }
+
+TEST_F(Import, PrimitiveModesOfTheCorpus) {
+    CANOPY_SCENE(path, "MeshPrimitiveModes");
+    expectPrimitiveModes(path);
+}
+
 TEST_F(Import, TriangleWithoutMaterialUsesTheDefault) {
-    Scene s = loadScene(test::scenePath("Triangle"));
+    Scene s = loadScene(test::fixturePath("triangle"));
     ASSERT_EQ(s.materials.size(), 1u);
     EXPECT_EQ(s.materials[0].baseColor, glm::vec4(1.0f));
     ASSERT_EQ(s.triangles.size(), 1u);
@@ -311,31 +387,41 @@ TEST_F(Import, TriangleWithoutMaterialUsesTheDefault) {
     EXPECT_EQ(s.meshCount, 1u);
 }
 
-TEST_F(Import, MissingTextureImageIsAWarningAndTheFactorAlone) {
-    // Avocado.gltf with its folder copied minus its base colour PNG (image 0, read by material 0):
-    // issue "robustness": a missing texture gets a fallback colour (the factor) and a warning.
-    fs::path src = fs::path(test::scenePath("Avocado")).parent_path();
-    json doc = json::parse(readText(src / "Avocado.gltf"));
+// A scene whose material 0 reads image 0 as base colour, image 1 as metallicRoughness and image 2
+// as normal map, and no other material image 0 (the textured fixture, Avocado), its folder copied
+// minus image 0: a missing texture gets a fallback colour (the factor) and a warning.
+void expectMissingTextureWarning(const std::string& scene, const fs::path& dir) {
+    fs::path src = fs::path(scene).parent_path();
+    const std::string file = fs::path(scene).filename().string();
+    json doc = json::parse(readText(scene));
+    const size_t triangles = loadScene(scene).triangles.size();
     fs::copy(src, dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
     std::string missing = doc["images"][0]["uri"];
     fs::remove(dir / missing);
-    Scene lost = loadScene((dir / "Avocado.gltf").string());
-    EXPECT_EQ(lost.triangles.size(), 682u);
+    Scene lost = loadScene((dir / file).string());
+    EXPECT_EQ(lost.triangles.size(), triangles);
     ASSERT_EQ(lost.warnings.size(), 1u);
-    EXPECT_EQ(lost.warnings[0], (dir / "Avocado.gltf").string() + ": image 0 '" + missing +
+    EXPECT_EQ(lost.warnings[0], (dir / file).string() + ": image 0 '" + missing +
                                     "': file not found; the materials that read it use their factors alone");
     EXPECT_EQ(lost.materials[0].baseColorTexture.texture, -1);
     EXPECT_GE(lost.materials[0].metallicRoughnessTexture.texture, 0);
-    EXPECT_EQ(lost.textures.size(), 1u);
+    const size_t lostTextures = lost.textures.size();
     // The normal map's image is never decoded (no TextureRef reads it): missing, no warning.
     fs::copy_file(src / missing, dir / missing);
     std::string normal = doc["images"][2]["uri"];
     ASSERT_EQ(doc["materials"][0]["normalTexture"]["index"], 2);
     fs::remove(dir / normal);
-    Scene s = loadScene((dir / "Avocado.gltf").string());
-    EXPECT_EQ(s.triangles.size(), 682u);
+    Scene s = loadScene((dir / file).string());
+    EXPECT_EQ(s.triangles.size(), triangles);
     EXPECT_TRUE(s.warnings.empty());
-    EXPECT_EQ(s.textures.size(), 2u); // base colour (sRGB), metallicRoughness (linear)
+    EXPECT_EQ(s.textures.size(), lostTextures + 1) << "image 0 is one texture (sRGB base colour); the metallicRoughness stays";
+}
+
+TEST_F(Import, MissingTextureImageIsAWarningAndTheFactorAlone) { expectMissingTextureWarning(test::fixturePath("textured"), dir); }
+
+TEST_F(Import, MissingTextureImageOfTheCorpus) {
+    CANOPY_SCENE(path, "Avocado");
+    expectMissingTextureWarning(path, dir);
 }
 
 // ---- hand-made fixtures -----------------------------------------------------------------------
@@ -496,8 +582,9 @@ TEST_F(Import, WithoutScenesEveryRootNodeIsShown) {
     EXPECT_EQ(s.triangles[2].v0.z, 7.0f);
 }
 
-TEST_F(Import, SummaryNamesTheCounts) {
-    Scene s = loadScene(test::scenePath("LightsPunctualLamp"));
+TEST_F(Import, SummaryNamesTheCountsOfTheLamp) {
+    CANOPY_SCENE(path, "LightsPunctualLamp");
+    Scene s = loadScene(path);
     std::string text = describeScene(s);
     EXPECT_NE(text.find(s.path), std::string::npos);
     EXPECT_NE(text.find("triangles: 6,000"), std::string::npos) << text; // README
@@ -507,8 +594,21 @@ TEST_F(Import, SummaryNamesTheCounts) {
     EXPECT_NE(text.find("features: textures, normals, reflection, transmission, emissive\n"), std::string::npos)
         << text;
     EXPECT_NE(text.find("texture memory: "), std::string::npos) << text;
-    Scene box = loadScene(test::scenePath("Box"));
-    EXPECT_NE(describeScene(box).find("default"), std::string::npos);
+}
+
+TEST_F(Import, SummaryNamesTheCounts) {
+    Scene s = loadScene(test::fixturePath("lights"));
+    std::string text = describeScene(s);
+    EXPECT_NE(text.find(s.path), std::string::npos);
+    EXPECT_NE(text.find("triangles: 14\n"), std::string::npos) << text; // floor 2 + cube 12
+    EXPECT_NE(text.find("1 point"), std::string::npos) << text;
+    EXPECT_NE(text.find("1 spot"), std::string::npos) << text;
+    EXPECT_NE(text.find("1 directional"), std::string::npos) << text;
+    EXPECT_NE(text.find("warnings: 0"), std::string::npos) << text;
+    Scene box = loadScene(test::fixturePath("box"));
+    const std::string boxText = describeScene(box);
+    EXPECT_NE(boxText.find("default"), std::string::npos) << boxText;
+    EXPECT_NE(boxText.find("texture memory: "), std::string::npos) << boxText;
 }
 
 // ---- malformed input: one line, naming the file ----------------------------------------------
@@ -534,7 +634,7 @@ TEST_F(Import, MissingBin) {
 }
 
 TEST_F(Import, TruncatedGlb) {
-    auto bytes = readBytes(test::scenePath("Box"));
+    auto bytes = readBytes(test::fixturePath("box"));
     std::string p = (dir / "cut.glb").string();
     std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), long(bytes.size() / 2));
     expectError(p, "GLB");
@@ -682,14 +782,14 @@ size_t lineCount(const std::string& s) {
 }
 
 TEST_F(Import, CliInfoOnAValidScene) {
-    auto r = test::runCanopy("info '" + test::scenePath("Box") + "'");
+    auto r = test::runCanopy("info '" + test::fixturePath("box") + "'");
     EXPECT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(r.out.find("triangles: 12\n"), std::string::npos) << r.out; // README
+    EXPECT_NE(r.out.find("triangles: 12\n"), std::string::npos) << r.out; // a cube
     EXPECT_EQ(r.err, "");
 }
 
 TEST_F(Import, CliInfoPrintsWarningsToStderr) {
-    auto r = test::runCanopy("info '" + test::scenePath("MeshPrimitiveModes") + "'");
+    auto r = test::runCanopy("info '" + test::fixturePath("primitive_modes") + "'");
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(lineCount(r.err), 4u) << r.err;
     EXPECT_NE(r.out.find("triangles: 16\n"), std::string::npos) << r.out;

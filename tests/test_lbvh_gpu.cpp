@@ -209,14 +209,22 @@ TEST(LbvhGpu, HugeGroundPlaneWithATinyObject) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-TEST(LbvhGpu, RealScenes) {
-    for (const char* name : {"TransmissionTest", "2CylinderEngine"}) {
-        Scene scene = loadScene(scenePath(name));
+void expectSameTrees(const std::vector<std::string>& paths) {
+    for (const std::string& name : paths) {
+        Scene scene = loadScene(name);
         ASSERT_FALSE(scene.triangles.empty()) << name;
         for (const LbvhOptions& o : {options(30, 30, 4), options(63, 63, 4), options(30, 18, 8)})
             expectSameTree(scene.triangles, o, name);
     }
     EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(LbvhGpu, ProjectScenes) { expectSameTrees({scenePathOf("fixture:spheres"), scenePathOf("asset:glass_prism")}); }
+
+TEST(LbvhGpu, RealScenes) {
+    CANOPY_SCENE(transmission, "TransmissionTest");
+    CANOPY_SCENE(engine, "2CylinderEngine");
+    expectSameTrees({transmission, engine});
 }
 
 // One GpuLbvh sized once serves builds of every size up to its capacity: nothing of an earlier,

@@ -95,8 +95,16 @@ TEST(MortonGpu, SharedCentroidAndFlatScenes) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
+TEST(MortonGpu, ProjectScenesMatchTheReference) {
+    for (const char* name : {"fixture:spheres", "asset:vertex_colors"}) expectSameCodes(loadScene(scenePathOf(name)).triangles, name);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
 TEST(MortonGpu, RealScenesMatchTheReference) {
-    for (const char* name : {"2CylinderEngine", "StanfordBunny"}) expectSameCodes(loadScene(scenePath(name)).triangles, name);
+    CANOPY_SCENE(engine, "2CylinderEngine");
+    CANOPY_SCENE(bunny, "StanfordBunny");
+    expectSameCodes(loadScene(engine).triangles, "2CylinderEngine");
+    expectSameCodes(loadScene(bunny).triangles, "StanfordBunny");
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 

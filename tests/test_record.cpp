@@ -86,8 +86,8 @@ TEST(Record, StaticSceneFramesAreTheRender) {
 
 TEST(Record, AnimatedSceneFrameKIsTheRenderAtKOverFps) {
     std::string dir = tempDir("record-animated");
-    // BoxAnimated: node rotation and translation over 3.7 s; 4 fps: t = 0, 0.25, 0.5.
-    auto images = recordAndCheck(dir, scenePath("BoxAnimated"), "", 3, 4.0, {0, 1, 2});
+    // trs_animation: cubes move and turn over 2 s; 4 fps: t = 0, 0.25, 0.5.
+    auto images = recordAndCheck(dir, fixturePath("trs_animation"), "", 3, 4.0, {0, 1, 2});
     ASSERT_EQ(images.size(), 3u);
     ImageMetrics moved = compareImages(images[0], images[2], kPixelThreshold);
     EXPECT_GT(moved.fractionOver, 0.01) << "the animation did not move between t = 0 and t = 0.5";

@@ -22,7 +22,7 @@ namespace {
 
 struct Case {
     const char* name;
-    const char* scene; // "asset:NAME" (assets/NAME.gltf) or a ../shared/scenes folder name
+    const char* scene; // as scenePathOf takes it: "asset:NAME", "fixture:NAME", or a corpus scene
     const char* args;
 };
 
@@ -36,9 +36,7 @@ class Regression : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Regression, MatchesReference) {
     const Case& c = GetParam();
-    std::string scene = std::string(c.scene).rfind("asset:", 0) == 0
-                            ? sourcePath(std::string("assets/") + (c.scene + 6) + ".gltf")
-                            : scenePath(c.scene);
+    CANOPY_SCENE(scene, c.scene);
     std::string key = deviceKey(lavapipe());
     std::string refDir = sourcePath("tests/references/" + key);
     std::string outDir = binaryPath("test-output/regression");
@@ -71,14 +69,28 @@ INSTANTIATE_TEST_SUITE_P(
     Scenes, Regression,
     ::testing::Values(Case{"cornell_box", "asset:cornell_box", "--width 256 --height 256"},
                       Case{"cornell_box_framed", "asset:cornell_box", "--width 192 --height 144 --eye 278,450,-300 --target 278,200,300"},
-                      Case{"duck", "Duck", "--width 160 --height 120"},
-                      Case{"engine", "2CylinderEngine", "--width 192 --height 144"},
-                      Case{"bunny", "StanfordBunny", "--width 160 --height 160"},
-                      Case{"lamp_lights", "LightsPunctualLamp", "--width 128 --height 192"},
-                      Case{"negative_scale", "NegativeScaleTest", "--width 192 --height 160"},
-                      Case{"primitive_modes", "MeshPrimitiveModes", "--width 128 --height 160"},
-                      // Shading (docs/shading.md): mirror and glass through the ray stack at every depth,
-                      // several lights, textures, vertex colours, transmission, alpha mask.
+                      // The fixtures of tools/make_fixtures.cpp: wrap modes and a texture transform,
+                      // a GLB texture, three kinds of light, mirrored instances, primitive modes, the
+                      // glTF camera; and animation: STEP/LINEAR/CUBICSPLINE TRS, a skin, morph targets.
+                      Case{"fixture_textured", "fixture:textured", "--width 160 --height 96"},
+                      Case{"fixture_box", "fixture:box", "--width 128 --height 128"},
+                      Case{"fixture_lights", "fixture:lights", "--width 160 --height 160"},
+                      Case{"fixture_negative_scale", "fixture:negative_scale", "--width 192 --height 96"},
+                      Case{"fixture_primitive_modes", "fixture:primitive_modes", "--width 192 --height 64"},
+                      Case{"fixture_cameras", "fixture:cameras", "--width 96 --height 96 --camera 0"},
+                      Case{"fixture_spheres", "fixture:spheres", "--width 160 --height 128"},
+                      Case{"fixture_trs_t0_7", "fixture:trs_animation", "--width 160 --height 128 --time 0.7"},
+                      Case{"fixture_trs_spin", "fixture:trs_animation", "--width 160 --height 128 --animation Spin --time 0.5"},
+                      Case{"fixture_skinned_t1", "fixture:skinned", "--width 96 --height 128 --time 1"},
+                      Case{"fixture_skinned_t1_treelets", "fixture:skinned", "--width 96 --height 128 --time 1 --traversal treelet"},
+                      Case{"fixture_morph_t1_5", "fixture:morph", "--width 128 --height 128 --time 1.5"},
+                      Case{"cornell_glass_treelets", "asset:cornell_box_glass", "--width 128 --height 128 --traversal treelet"},
+                      Case{"lights_three", "asset:lights_three", "--width 160 --height 160"},
+                      Case{"vertex_colors", "asset:vertex_colors", "--width 160 --height 160"},
+                      Case{"alpha_mask", "asset:alpha_mask", "--width 160 --height 160"},
+                      Case{"glass_slab", "asset:glass_slab", "--width 160 --height 160"},
+                      Case{"glass_prism", "asset:glass_prism", "--width 160 --height 160"},
+                      // Shading (docs/shading.md): mirror and glass through the ray stack at every depth.
                       Case{"cornell_glass_depth1", "asset:cornell_box_glass", "--width 128 --height 128 --depth 1"},
                       Case{"cornell_glass_depth2", "asset:cornell_box_glass", "--width 128 --height 128 --depth 2"},
                       Case{"cornell_glass_depth3", "asset:cornell_box_glass", "--width 128 --height 128 --depth 3"},
@@ -86,13 +98,19 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"cornell_glass_depth5", "asset:cornell_box_glass", "--width 128 --height 128 --depth 5"},
                       Case{"cornell_glass_depth6", "asset:cornell_box_glass", "--width 128 --height 128 --depth 6"},
                       Case{"cornell_glass_depth7", "asset:cornell_box_glass", "--width 128 --height 128 --depth 7"},
-                      Case{"cornell_glass_depth8", "asset:cornell_box_glass", "--width 128 --height 128 --depth 8"},
-                      Case{"cornell_glass_treelets", "asset:cornell_box_glass", "--width 128 --height 128 --traversal treelet"},
-                      Case{"lights_three", "asset:lights_three", "--width 160 --height 160"},
-                      Case{"vertex_colors", "asset:vertex_colors", "--width 160 --height 160"},
-                      Case{"alpha_mask", "asset:alpha_mask", "--width 160 --height 160"},
-                      Case{"glass_slab", "asset:glass_slab", "--width 160 --height 160"},
-                      Case{"glass_prism", "asset:glass_prism", "--width 160 --height 160"},
+                      Case{"cornell_glass_depth8", "asset:cornell_box_glass", "--width 128 --height 128 --depth 8"}),
+    [](const auto& param) { return std::string(param.param.name); });
+
+// Real scenes of the corpus (CANOPY_SCENES).
+INSTANTIATE_TEST_SUITE_P(
+    Corpus, Regression,
+    ::testing::Values(Case{"duck", "Duck", "--width 160 --height 120"},
+                      Case{"engine", "2CylinderEngine", "--width 192 --height 144"},
+                      Case{"bunny", "StanfordBunny", "--width 160 --height 160"},
+                      Case{"lamp_lights", "LightsPunctualLamp", "--width 128 --height 192"},
+                      Case{"negative_scale", "NegativeScaleTest", "--width 192 --height 160"},
+                      Case{"primitive_modes", "MeshPrimitiveModes", "--width 128 --height 160"},
+                      // Textures, transmission, metals.
                       Case{"box_textured", "BoxTextured", "--width 128 --height 128"},
                       Case{"texture_coordinates", "TextureCoordinateTest", "--width 160 --height 160"},
                       Case{"water_bottle", "WaterBottle", "--width 96 --height 160"},

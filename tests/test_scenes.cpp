@@ -1,4 +1,4 @@
-// `canopy render` on every static scene of ../shared/scenes: it succeeds, writes the image, the
+// `canopy render` on every static fixture and corpus scene: it succeeds, writes the image, the
 // AOVs and the stats, and the depth AOV matches the double-precision oracle for eye rays built
 // on the CPU by DESIGN.md's camera model from the stats' camera.
 #include <gtest/gtest.h>
@@ -21,9 +21,10 @@ glm::vec3 vec3Of(const nlohmann::json& a) { return {a[0].get<float>(), a[1].get<
 
 TEST_P(StaticScene, RendersAndDepthMatchesTheOracle) {
     const std::string name = GetParam();
+    CANOPY_SCENE(path, name);
     const uint32_t w = 48, h = 40;
-    std::string dir = tempDir("scenes/" + name);
-    CommandResult r = runCanopy("render " + scenePath(name) + " -o " + dir + "/x.png --width 48 --height 40 --validate" +
+    std::string dir = tempDir("scenes/" + name.substr(name.find(':') + 1));
+    CommandResult r = runCanopy("render " + path + " -o " + dir + "/x.png --width 48 --height 40 --validate" +
                                 " --aov depth,normal,prim --aov-prefix " + dir + "/x --stats " + dir + "/x.json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     Image8 img = readPng(dir + "/x.png");
@@ -34,7 +35,7 @@ TEST_P(StaticScene, RendersAndDepthMatchesTheOracle) {
     const nlohmann::json& cam = stats["config"]["camera"];
     CameraPose pose{vec3Of(cam["eye"]), vec3Of(cam["target"]), vec3Of(cam["up"]), cam["fov"].get<float>()};
 
-    Scene scene = loadScene(scenePath(name));
+    Scene scene = loadScene(path);
     EXPECT_EQ(stats["scene"]["triangles"].get<size_t>(), scene.triangles.size());
     gpu::CameraGpu c = cameraToGpu(pose, w, h);
     std::vector<gpu::Ray> rays(size_t(w) * h);
@@ -59,8 +60,14 @@ TEST_P(StaticScene, RendersAndDepthMatchesTheOracle) {
     EXPECT_GT(cmp.hits, 0u) << "the default camera sees the scene";
 }
 
-// Every scene of ../shared/scenes without animations.
-INSTANTIATE_TEST_SUITE_P(Shared, StaticScene,
+// The static fixtures of tools/make_fixtures.cpp.
+INSTANTIATE_TEST_SUITE_P(Fixtures, StaticScene,
+                         ::testing::Values("fixture:box", "fixture:sparse", "fixture:primitive_modes", "fixture:negative_scale",
+                                           "fixture:cameras", "fixture:lights", "fixture:triangle", "fixture:textured",
+                                           "fixture:spheres"));
+
+// Every corpus scene without animations.
+INSTANTIATE_TEST_SUITE_P(Corpus, StaticScene,
                          ::testing::Values("2CylinderEngine", "Avocado", "Box", "BoxInterleaved", "BoxTextured",
                                            "Cameras", "CornellBox", "Duck", "LightsPunctualLamp", "MeshPrimitiveModes",
                                            "MetalRoughSpheresNoTextures", "NegativeScaleTest", "OrientationTest",

@@ -178,8 +178,8 @@ TEST(ShadingGpu, AnalyticScenesMatchTheReferenceWithinOneLevel) {
 
 struct RealCase {
     const char* name;
-    bool asset; ///< assets/NAME.gltf, else ../shared/scenes/NAME
-    std::string path() const { return asset ? sourcePath(std::string("assets/") + name + ".gltf") : scenePath(name); }
+    bool asset; ///< assets/NAME.gltf, else a fixture ("fixture:NAME") or corpus scene (scenePathOf)
+    std::string path() const { return asset ? sourcePath(std::string("assets/") + name + ".gltf") : scenePathOf(name); }
 };
 
 void PrintTo(const RealCase& c, std::ostream* os) { *os << c.name; }
@@ -188,7 +188,9 @@ class ShadingGpuScenes : public ::testing::TestWithParam<RealCase> {};
 
 TEST_P(ShadingGpuScenes, MatchesTheReference) {
     const RealCase& c = GetParam();
-    const Scene scene = loadScene(c.path());
+    const std::string path = c.path();
+    if (path.empty()) GTEST_SKIP() << corpusMissing(c.name);
+    const Scene scene = loadScene(path);
     const uint32_t w = 64, h = 64;
     const gpu::CameraGpu cam = sceneCamera(scene, w, h);
     const FrameSettings settings;
@@ -217,8 +219,15 @@ TEST_P(ShadingGpuScenes, MatchesTheReference) {
 INSTANTIATE_TEST_SUITE_P(Scenes, ShadingGpuScenes,
                          ::testing::Values(RealCase{"cornell_box_glass", true}, RealCase{"glass_prism", true},
                                            RealCase{"alpha_mask", true}, RealCase{"vertex_colors", true},
-                                           RealCase{"lights_three", true}, RealCase{"TransmissionTest", false},
-                                           RealCase{"BoxTextured", false}),
+                                           RealCase{"lights_three", true}, RealCase{"fixture:textured", false},
+                                           RealCase{"fixture:box", false}, RealCase{"fixture:lights", false},
+                                           RealCase{"fixture:negative_scale", false}),
+                         [](const ::testing::TestParamInfo<RealCase>& i) {
+                             const std::string n = i.param.name;
+                             return n.rfind("fixture:", 0) == 0 ? "fixture_" + n.substr(8) : n;
+                         });
+INSTANTIATE_TEST_SUITE_P(Corpus, ShadingGpuScenes,
+                         ::testing::Values(RealCase{"TransmissionTest", false}, RealCase{"BoxTextured", false}),
                          [](const ::testing::TestParamInfo<RealCase>& i) { return std::string(i.param.name); });
 
 // ---- what the shading model promises ------------------------------------------------------

@@ -39,7 +39,8 @@ const Config kConfigs[] = {{1, 16}, {2, 0}, {3, 8}, {4, 1}, {5, 32}, {6, 8}, {7,
 class TreeletTraversal : public ::testing::TestWithParam<SceneCase> {};
 
 TEST_P(TreeletTraversal, MatchesTheOracleAndTheStackTraversal) {
-    Scene scene = loadScene(GetParam().path());
+    CANOPY_SCENE(path, GetParam().name);
+    Scene scene = loadScene(path);
     auto gpu = buildOnGpu(scene);
     const uint32_t perConfig = 12500; // x 8 configurations = 10^5 rays of each kind
     const uint32_t batch = 5000;      // smaller than the ray count: three batches per trace
@@ -78,8 +79,9 @@ TEST_P(TreeletTraversal, MatchesTheOracleAndTheStackTraversal) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, TreeletTraversal,
-                         ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"Duck"}, SceneCase{"StanfordBunny"}),
+INSTANTIATE_TEST_SUITE_P(Scenes, TreeletTraversal, ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"fixture:spheres"}),
+                         [](const auto& param) { return std::string(param.param.name).substr(param.param.name[0] == 'f' ? 8 : 0); });
+INSTANTIATE_TEST_SUITE_P(Corpus, TreeletTraversal, ::testing::Values(SceneCase{"Duck"}, SceneCase{"StanfordBunny"}),
                          [](const auto& param) { return std::string(param.param.name); });
 
 TEST(TreeletTraversal, EmptyAndOneTriangleScenes) {
@@ -159,7 +161,7 @@ TEST(TreeletTraversal, HardCasesMatchTheStackTraversal) {
 // matches its tracer): the traversal reports an error instead of writing past its shared arrays
 // (on lavapipe, past a heap block of the process).
 TEST(TreeletTraversal, ATreeletBeyondItsSharedMemoryIsAnError) {
-    Scene scene = loadScene(scenePath("Duck"));
+    Scene scene = loadScene(fixturePath("spheres"));
     auto gpu = buildOnGpu(scene);
     std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Eye, 2048, 5);
     std::vector<gpu::Hit> stack = gpu->trace(rays, false);
@@ -179,7 +181,7 @@ TEST(TreeletTraversal, ATreeletBeyondItsSharedMemoryIsAnError) {
 }
 
 TEST(TreeletTraversal, StatsCountWarpOccupancyAndRounds) {
-    Scene scene = loadScene(scenePath("Duck"));
+    Scene scene = loadScene(fixturePath("spheres"));
     auto gpu = buildOnGpu(scene);
     gpu->useTreelets(TreeletSettings{4, 8, 0, false}, 4096, true);
     std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Eye, 4096, 5);

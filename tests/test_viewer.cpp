@@ -240,7 +240,7 @@ TEST(ViewerWindow, ResizeAndFlightThenTheRenderOfThePrintedCamera) {
 TEST(ViewerWindow, RecordToggleWritesFramesThatRenderAgain) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-record");
-    std::string scene = scenePath("BoxAnimated");
+    std::string scene = fixturePath("trs_animation");
     // Playing while recording: the animation steps by exactly 1/fps per frame.
     view(scene + " --width 96 --height 72 --frames 3 --overlay off --record " + dir + "/rec/ --fps 8 --fly-at 1:0.1,0,0.2,15,0");
     for (int k = 0; k < 3; ++k) EXPECT_TRUE(fs::exists(dir + "/rec/frame_0000" + std::to_string(k) + ".png")) << k;
@@ -272,7 +272,7 @@ TEST(ViewerWindow, RecordToggleWritesFramesThatRenderAgain) {
 TEST(ViewerWindow, PausedAnimationAtTimeIsTheRenderAtThatTime) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-time");
-    std::string scene = scenePath("BoxAnimated");
+    std::string scene = fixturePath("trs_animation");
     view(scene + " --width 96 --height 72 --frames 2 --overlay off --play off --time 0.5 --screenshot " + dir + "/view.png");
     Image8 shot = readPng(dir + "/view.png");
     expectSameImage(shot, render(scene + " --width 96 --height 72 --time 0.5", dir + "/render.png"), "paused at t = 0.5");

@@ -12,13 +12,17 @@ bash tools/get_mesa25.sh >/dev/null
 build=${1:-build}
 jobs=$(nproc)
 
+# The corpus of real scenes (CANOPY_SCENES, else ../shared/scenes where it exists): the tests that
+# need it are skipped without it (failed under CANOPY_REQUIRE_SCENES=1, as .ci/run sets).
+corpus=${CANOPY_SCENES:-$(cd .. && pwd)/shared/scenes}
+
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCANOPY_WERROR=ON >/dev/null
 cmake --build "$build" -j"$jobs"
-ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900
+ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 | tee "$build/ctest.log"
 
 echo "== GPU tests again with synchronization validation"
 CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 \
-  -R '^(Frame|StackTraversal|Scenes/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Shared/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer)\.|^test_driver_gpu_(frames|cli)$'
+  -R '^(Frame|StackTraversal|Scenes/StackTraversal|Corpus/StackTraversal|TreeletTraversal|Scenes/TreeletTraversal|Corpus/TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Corpus/ShadingGpuScenes|Shared/AnimateGpu|Fixtures/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer|DriverTraversal|DriverCli)\.'
 
 echo "== the importer under libFuzzer for 30 s"
 bash tools/fuzz_import.sh 30 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }
@@ -34,3 +38,11 @@ cmake --build "$build-sanitize" -j"$jobs" --target canopy make_cornell_box "${cp
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --test-dir "$build-sanitize" --output-on-failure -j"$jobs" --timeout 900 \
   -R '^(Import|Lbvh|Morton|Rays|Validate|ImageFiles|ImageMetrics|CompareCli|CornellBoxAsset|Malformed|Flip)\.'
+
+# Last: how many corpus tests did not run (ctest lists them as skipped, never as passed).
+skipped=$(grep -c ' (Skipped)$' "$build/ctest.log" || true)
+if [ "$skipped" -gt 0 ]; then
+  echo "== corpus: $skipped tests skipped: no corpus scenes in $corpus. Run them with CANOPY_SCENES=DIR bash tools/test.sh (DIR: NAME/NAME.gltf|glb folders, or a glTF-Sample-Assets checkout)"
+else
+  echo "== corpus: every corpus test ran (scenes: $corpus)"
+fi

@@ -14,6 +14,7 @@
 #include "engine/core/error.h"
 #include "engine/scene/scene.h"
 #include "support/test_support.h"
+#include "tools/fixtures/gltf_builder.h"
 
 namespace canopy::test::import {
 
@@ -48,82 +49,7 @@ std::vector<unsigned char> pngBytes(int width, int height, const std::vector<uin
 /// "data:MEDIA;base64,...".
 std::string dataUri(const std::string& media, const std::vector<unsigned char>& bytes);
 
-class GltfBuilder {
-public:
-    json doc = {{"asset", {{"version", "2.0"}}}};
-    std::vector<unsigned char> bin;
-
-    int view(const void* data, size_t bytes, size_t stride = 0) {
-        while (bin.size() % 4) bin.push_back(0);
-        json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes}};
-        if (stride) v["byteStride"] = stride;
-        auto p = static_cast<const unsigned char*>(data);
-        bin.insert(bin.end(), p, p + bytes);
-        doc["bufferViews"].push_back(v);
-        return int(doc["bufferViews"].size()) - 1;
-    }
-    int accessor(json a) {
-        doc["accessors"].push_back(a);
-        return int(doc["accessors"].size()) - 1;
-    }
-    int positions(const std::vector<glm::vec3>& p) {
-        int v = view(p.data(), p.size() * sizeof(glm::vec3));
-        return accessor({{"bufferView", v}, {"componentType", 5126}, {"count", p.size()}, {"type", "VEC3"}});
-    }
-    int indices(const std::vector<uint16_t>& i) {
-        int v = view(i.data(), i.size() * 2);
-        return accessor({{"bufferView", v}, {"componentType", 5123}, {"count", i.size()}, {"type", "SCALAR"}});
-    }
-    /// A vertex attribute of `count` elements of `type` ("VEC2", ...), bytes as given.
-    template <class T>
-    int attribute(const std::vector<T>& data, int componentType, size_t count, const char* type, bool normalized = false) {
-        int v = view(data.data(), data.size() * sizeof(T));
-        json a = {{"bufferView", v}, {"componentType", componentType}, {"count", count}, {"type", type}};
-        if (normalized) a["normalized"] = true;
-        return accessor(a);
-    }
-    int mesh(json primitive, const std::string& name = "") {
-        json m = {{"primitives", json::array({primitive})}};
-        if (!name.empty()) m["name"] = name;
-        doc["meshes"].push_back(m);
-        return int(doc["meshes"].size()) - 1;
-    }
-    int node(json n) {
-        doc["nodes"].push_back(n);
-        return int(doc["nodes"].size()) - 1;
-    }
-    int material(json m) {
-        doc["materials"].push_back(m);
-        return int(doc["materials"].size()) - 1;
-    }
-    /// An image (any JSON: {"uri": ...} or {"bufferView": ..., "mimeType": ...}) and a texture of it.
-    int image(json i) {
-        doc["images"].push_back(i);
-        return int(doc["images"].size()) - 1;
-    }
-    int texture(int source, int sampler = -1) {
-        json t = {{"source", source}};
-        if (sampler >= 0) t["sampler"] = sampler;
-        doc["textures"].push_back(t);
-        return int(doc["textures"].size()) - 1;
-    }
-    int sampler(json s) {
-        doc["samplers"].push_back(s);
-        return int(doc["samplers"].size()) - 1;
-    }
-    void scene(std::vector<int> roots) {
-        doc["scenes"] = json::array({{{"nodes", roots}}});
-        doc["scene"] = 0;
-    }
-    // Writes NAME.gltf and NAME.bin (buffer 0) into dir; returns the .gltf path.
-    std::string write(const fs::path& dir, const std::string& name) const {
-        json d = doc;
-        if (!d.contains("buffers")) d["buffers"] = json::array({{{"uri", name + ".bin"}, {"byteLength", bin.size()}}});
-        std::ofstream(dir / (name + ".bin"), std::ios::binary).write(reinterpret_cast<const char*>(bin.data()), std::streamsize(bin.size()));
-        std::ofstream(dir / (name + ".gltf")) << d.dump(2);
-        return (dir / (name + ".gltf")).string();
-    }
-};
+using fixtures::GltfBuilder;
 
 /// The unit quad (0,0,0) (1,0,0) (0,1,0) (1,1,0), indices 0 1 2 / 2 1 3, TEXCOORD_0 = (x, y) as
 /// FLOAT and TEXCOORD_1 = (1 - x, y / 2) as normalized UNSIGNED_SHORT: one primitive per entry

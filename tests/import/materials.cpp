@@ -114,28 +114,52 @@ TEST_F(Import, FeaturesCountOnlyUsedMaterials) {
     EXPECT_FALSE(f.reflection || f.emissive || f.alphaMask || f.transmission || f.cullBack);
 }
 
+// The project's own scenes: the box fixture (a base colour texture), the assets' glass, alpha
+// mask and vertex colours.
+TEST_F(Import, FeaturesOfTheProjectScenes) {
+    Scene box = loadScene(test::fixturePath("box"));
+    EXPECT_TRUE(box.features.textures);
+    EXPECT_FALSE(box.features.transmission || box.features.alphaMask || box.features.vertexColors || box.features.emissive);
+    Scene glass = loadScene(test::scenePathOf("asset:cornell_box_glass"));
+    EXPECT_TRUE(glass.features.transmission);
+    EXPECT_FALSE(glass.features.textures);
+    Scene mask = loadScene(test::scenePathOf("asset:alpha_mask"));
+    EXPECT_TRUE(mask.features.alphaMask);
+    EXPECT_TRUE(mask.features.textures);
+    size_t masked = 0;
+    for (const auto& tri : mask.triangles) masked += (tri.flags & gpu::kTriangleAlphaMask) != 0;
+    EXPECT_GT(masked, 0u);
+    Scene colours = loadScene(test::scenePathOf("asset:vertex_colors"));
+    EXPECT_TRUE(colours.features.vertexColors);
+    EXPECT_EQ(colours.colors.size(), colours.triangles.size());
+}
+
 TEST_F(Import, FeaturesOfRealScenes) {
     struct Want {
         const char* scene;
         bool textures, transmission, reflection;
     };
-    for (const Want& w : {Want{"BoxTextured", true, false, false}, Want{"Duck", true, false, false},
-                          Want{"TransmissionTest", true, true, true}, Want{"MetalRoughSpheresNoTextures", false, false, true},
-                          Want{"2CylinderEngine", false, false, false}}) {
+    const std::vector<Want> wants = {Want{"BoxTextured", true, false, false}, Want{"Duck", true, false, false},
+                                     Want{"TransmissionTest", true, true, true}, Want{"MetalRoughSpheresNoTextures", false, false, true},
+                                     Want{"2CylinderEngine", false, false, false}};
+    for (const char* name : {"BoxTextured", "Duck", "TransmissionTest", "MetalRoughSpheresNoTextures", "2CylinderEngine", "CornellBox"}) {
+        CANOPY_SCENE(path, name);
+    }
+    for (const Want& w : wants) {
         SCOPED_TRACE(w.scene);
-        Scene s = loadScene(test::scenePath(w.scene));
+        Scene s = loadScene(test::corpusScene(w.scene));
         EXPECT_EQ(s.features.textures, w.textures);
         EXPECT_EQ(s.features.transmission, w.transmission);
         EXPECT_EQ(s.features.reflection, w.reflection);
         EXPECT_EQ(s.textures.empty(), !w.textures);
     }
-    Scene t = loadScene(test::scenePath("TransmissionTest"));
+    Scene t = loadScene(test::corpusScene("TransmissionTest"));
     EXPECT_TRUE(t.features.alphaMask); // README: alpha:MASK
     EXPECT_TRUE(t.features.emissive);
     size_t masked = 0;
     for (const auto& tri : t.triangles) masked += (tri.flags & gpu::kTriangleAlphaMask) != 0;
     EXPECT_GT(masked, 0u);
-    Scene c = loadScene(test::scenePath("CornellBox"));
+    Scene c = loadScene(test::corpusScene("CornellBox"));
     EXPECT_TRUE(c.features.vertexColors); // README: COLOR_0
     EXPECT_TRUE(c.features.emissive);
     EXPECT_EQ(c.colors.size(), c.triangles.size());

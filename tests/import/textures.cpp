@@ -189,10 +189,11 @@ TEST_F(Import, OnlyImagesOfUsedMaterialsAreDecoded) {
     EXPECT_TRUE(s.warnings.empty());
 }
 
-TEST_F(Import, RealScenesWithTextures) {
-    for (const char* name : {"BoxTextured", "Duck"}) { // one PNG in a GLB bufferView each
-        SCOPED_TRACE(name);
-        Scene s = loadScene(test::scenePath(name));
+// One PNG in a GLB bufferView, read as base colour.
+void expectOneGlbTexture(const std::string& path) {
+    {
+        SCOPED_TRACE(path);
+        Scene s = loadScene(path);
         EXPECT_TRUE(s.features.textures);
         ASSERT_EQ(s.textures.size(), 1u);
         const gpu::Texture& t = s.textures[0];
@@ -202,6 +203,15 @@ TEST_F(Import, RealScenesWithTextures) {
         EXPECT_TRUE(s.uv1.empty());
         EXPECT_EQ(s.normals.size(), s.triangles.size());
     }
+}
+
+TEST_F(Import, GlbWithATexture) { expectOneGlbTexture(test::fixturePath("box")); }
+
+TEST_F(Import, RealScenesWithTextures) {
+    CANOPY_SCENE(boxTextured, "BoxTextured");
+    CANOPY_SCENE(duck, "Duck");
+    expectOneGlbTexture(boxTextured);
+    expectOneGlbTexture(duck);
 }
 
 // ---- broken images and textures: one line naming the file and the object ------------------

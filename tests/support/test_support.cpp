@@ -19,18 +19,47 @@ static std::string folder(const char* env, const char* compiled) {
 
 std::string sourcePath(const std::string& relative) { return folder("CANOPY_SOURCE_DIR", CANOPY_SOURCE_DIR) + "/" + relative; }
 
-std::string sharedPath(const std::string& relative) {
-    std::string p = folder("CANOPY_SHARED_DIR", CANOPY_SHARED_DIR) + "/" + relative;
-    if (!fs::exists(p)) ADD_FAILURE() << "shared file missing: " << p << " (tests expect ../shared beside the repo)";
-    return p;
-}
-
 std::string binaryPath(const std::string& relative) { return folder("CANOPY_BINARY_DIR", CANOPY_BINARY_DIR) + "/" + relative; }
 
-std::string scenePath(const std::string& name) {
-    std::string base = folder("CANOPY_SHARED_DIR", CANOPY_SHARED_DIR) + "/scenes/" + name + "/" + name;
-    if (fs::exists(base + ".glb")) return base + ".glb";
-    return sharedPath("scenes/" + name + "/" + name + ".gltf");
+std::string fixturePath(const std::string& name) {
+    const std::string base = binaryPath("fixtures/" + name + "/" + name);
+    for (const char* ext : {".gltf", ".glb"})
+        if (fs::exists(base + ext)) return base + ext;
+    ADD_FAILURE() << "fixture " << name << " missing in " << binaryPath("fixtures") << " (the build writes it: tools/make_fixtures.cpp)";
+    return base + ".gltf";
+}
+
+std::string corpusDir() {
+    const char* scenes = std::getenv("CANOPY_SCENES");
+    if (scenes && *scenes) return scenes;
+    return folder("CANOPY_SHARED_DIR", CANOPY_SHARED_DIR) + "/scenes";
+}
+
+bool corpusRequired() {
+    const char* v = std::getenv("CANOPY_REQUIRE_SCENES");
+    return v && std::string(v) == "1";
+}
+
+std::string corpusScene(const std::string& name) {
+    const fs::path dir = corpusDir();
+    for (const fs::path& p : {dir / name / (name + ".glb"), dir / name / (name + ".gltf"),
+                              dir / "Models" / name / "glTF-Binary" / (name + ".glb"), dir / "Models" / name / "glTF" / (name + ".gltf"),
+                              dir / name / "glTF-Binary" / (name + ".glb"), dir / name / "glTF" / (name + ".gltf")})
+        if (fs::exists(p)) return p.string();
+    if (corpusRequired()) ADD_FAILURE() << corpusMissing(name) << " (CANOPY_REQUIRE_SCENES=1)";
+    return "";
+}
+
+std::string corpusMissing(const std::string& name) {
+    return "corpus scene " + name + " not found in " + corpusDir() +
+           " (CANOPY_SCENES=DIR: a folder of NAME/NAME.gltf|glb or a glTF-Sample-Assets checkout)";
+}
+
+std::string scenePathOf(const std::string& n) {
+    if (n.rfind("fixture:", 0) == 0) return fixturePath(n.substr(8));
+    if (n.rfind("asset:", 0) == 0) return sourcePath("assets/" + n.substr(6) + ".gltf");
+    if (n == "cornell_box") return sourcePath("assets/cornell_box.gltf");
+    return corpusScene(n);
 }
 
 std::string tempDir(const std::string& name) {
@@ -100,12 +129,6 @@ VulkanContext& lavapipe() {
         return createContext(o);
     }();
     return ctx;
-}
-
-std::string SceneCase::path() const {
-    std::string n = name;
-    if (n.rfind("asset:", 0) == 0) return sourcePath("assets/" + n.substr(6) + ".gltf");
-    return n == "cornell_box" ? sourcePath("assets/cornell_box.gltf") : scenePath(n);
 }
 
 void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.name; }
