@@ -12,7 +12,7 @@ G=${G:-$PWD/.gpu}
 OUT=${OUT:-/tmp/canopy-bench}
 mkdir -p "$OUT/tmp"
 run() { # scene, extra args; a run that hangs is cut off so that the others still come back
-  timeout 120 "$G/canopy" bench "$1" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} --frames 5 --warmup 2 --error off \
+  timeout 120 "$G/canopy" bench "$1" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} --frames ${frames:-5} --warmup 2 --error off \
       --json "$OUT/tmp/r.json" "${@:2}" > "$OUT/tmp/log" 2>&1 \
     && python3 -c "import json, os; [print(json.dumps({**r, 'launch_width': os.environ.get('CANOPY_DRIVER_LAUNCH_WIDTH', 'default')})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
     || { echo "failed: $* :: $(tail -1 "$OUT/tmp/log")" >&2; }
@@ -42,15 +42,70 @@ mode=${1:-all}
 jsonl=$OUT/driver.jsonl
 [ "$mode" = launch ] && jsonl=$OUT/launch.jsonl
 [ "$mode" = test ] || : > "$jsonl" # the test mode keeps a bench mode's records
-# launch: the driver's ray-generation launch shape (driver_tracer.h's launchWidth: 32768 ids per
-# row, one row, one image row) on the scenes that the GPU README frames the same way, both ray
-# sets, the stack traversal beside it; records carry "launch_width", in $OUT/launch.jsonl.
+# launch: the driver's ray-generation launch shape (driver_tracer.h's launchWidth) on the GPU
+# README's report scenes and soup:1000000, both ray sets, framed as that README frames them
+# (--up 0,1,0 keeps bench's default framing where a scene has a camera of its own), 20 frames.
+# Widths LAUNCH_WIDTHS (default 32768 ids per row, 0 = one row i.e. 1D, 1920), interleaved per
+# scene and ray set; the stack traversal beside the first width; eye rays once more in row-major
+# order (--zorder off) through a launch as wide as the image, so that launch id (x, y) is pixel
+# (x, y). Then opaque copies of the scenes (below), then widths EXTRA_WIDTHS (default 4096 256):
+# the most wanted first, in case the device's time ends. Records carry "launch_width", in
+# $OUT/launch.jsonl.
 case $mode in launch)
-  for width in 32768 0 1920; do
-    for s in "$G"/shared/scenes/StanfordBunny/StanfordBunny.glb "$G"/shared/scenes/MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb soup:1000000; do
-      for rays in eye incoherent; do CANOPY_DRIVER_LAUNCH_WIDTH=$width run "$s" --rays $rays --sweep traversal=stack,driver; done
+  frames=${FRAMES:-20}
+  scenes=()
+  for n in StanfordBunny MetalRoughSpheresNoTextures 2CylinderEngine TransmissionTest; do scenes+=("$G"/shared/scenes/$n/$n.gl*); done
+  scenes+=(soup:1000000)
+  widths=(${LAUNCH_WIDTHS:-32768 0 1920})
+  for s in "${scenes[@]}"; do
+    for rays in eye incoherent; do
+      traversal=stack,driver
+      for width in "${widths[@]}"; do
+        CANOPY_DRIVER_LAUNCH_WIDTH=$width run "$s" --rays $rays --up 0,1,0 --sweep traversal=$traversal
+        traversal=driver
+      done
     done
-  done ;;
+    CANOPY_DRIVER_LAUNCH_WIDTH=${WIDTH:-1920} run "$s" --rays eye --up 0,1,0 --zorder off --sweep traversal=stack,driver
+  done
+  # The same four scenes made opaque (every material double-sided, alphaMode OPAQUE; a primitive
+  # of no material gets a double-sided one): same triangles, bounds and rays, but no any-hit stage
+  # in the driver's pipeline (single-sided or alpha-masked triangles need one: driver_tracer.h).
+  # Scene names end in "-opaque". Widths OPAQUE_WIDTHS (default 32768 0), then row-major eye rays.
+  mkdir -p "$OUT/tmp/opaque"
+  for s in "${scenes[@]}"; do [ -f "$s" ] || continue
+    python3 - "$s" "$OUT/tmp/opaque/$(basename "${s%.*}")-opaque.glb" <<'PY' || continue
+import json, struct, sys
+b = open(sys.argv[1], "rb").read()
+n, = struct.unpack_from("<I", b, 12)
+g = json.loads(b[20:20 + n])
+mats = g.setdefault("materials", [])
+for m in mats:
+    m["doubleSided"] = True
+    m["alphaMode"] = "OPAQUE"
+    m.pop("alphaCutoff", None)
+for mesh in g.get("meshes", []):
+    for prim in mesh["primitives"]:
+        if "material" not in prim:
+            if not mats or "_opaque" not in mats[-1].get("name", ""):
+                mats.append({"name": "_opaque", "doubleSided": True})
+            prim["material"] = len(mats) - 1
+j = json.dumps(g).encode()
+j += b" " * (-len(j) % 4)
+rest = b[20 + n:]
+open(sys.argv[2], "wb").write(struct.pack("<III", 0x46546C67, 2, 20 + len(j) + len(rest)) + struct.pack("<I", len(j)) + b"JSON" + j + rest)
+PY
+    o=$OUT/tmp/opaque/$(basename "${s%.*}")-opaque.glb
+    for rays in eye incoherent; do
+      for width in ${OPAQUE_WIDTHS:-32768 0}; do CANOPY_DRIVER_LAUNCH_WIDTH=$width run "$o" --rays $rays --up 0,1,0 --sweep traversal=driver; done
+    done
+    CANOPY_DRIVER_LAUNCH_WIDTH=${WIDTH:-1920} run "$o" --rays eye --up 0,1,0 --zorder off --sweep traversal=driver
+  done
+  for s in "${scenes[@]}"; do
+    for rays in eye incoherent; do
+      for width in ${EXTRA_WIDTHS:-4096 256}; do CANOPY_DRIVER_LAUNCH_WIDTH=$width run "$s" --rays $rays --up 0,1,0 --sweep traversal=driver; done
+    done
+  done
+  rm -rf "$OUT/tmp/opaque" ;; # at most 8 files come back from the device
 esac
 case $mode in core|all) bench "${core[@]}" ;; esac
 # The hits: every scene and asset, on the GPU (the CLI cases need the validation layer: not here).
