@@ -5,8 +5,12 @@
 // candidates with their weights. Depth first: the reflection goes next and the refraction waits on
 // the stack; with neither (or a miss, which adds the sky) the deepest waiting ray comes back.
 // The pixel's sum lives in its slot, so no atomics blend pixels. Specialization constants leave
-// out what the scene cannot use.
+// out what the scene cannot use. With slotLists, only live slots are shaded: iteration 0 every
+// slot, iteration k > 0 those that iteration k - 1 listed (their count on the GPU); each appends
+// the slots that have a next ray, one atomic per subgroup (the host never reads the count).
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_ballot : require
 #include "shared/compute.glsl"
 #include "shared/intersect.glsl"
 #include "shared/texture_sample.glsl"
@@ -78,9 +82,25 @@ bool popPending(uint slot, inout PathState st, out Ray next) {
     return true;
 }
 
+// Counts the slots that have a next ray (live[iteration]) and, with slotLists, lists them for the
+// next iteration: one atomic per subgroup, each lane at its rank among the subgroup's live lanes.
+void listLive(uint slot, bool haveNext) {
+    uvec4 ballot = subgroupBallot(haveNext);
+    uint n = subgroupBallotBitCount(ballot);
+    if (n == 0u) return;
+    uint base = 0u;
+    if (subgroupElect()) base = atomicAdd(args.live.v[args.iteration], n);
+    base = subgroupBroadcastFirst(base);
+    if (haveNext && uint64_t(args.slotLists) != 0ul)
+        args.slotLists.v[(args.iteration & 1u) * args.slotCount + base + subgroupBallotExclusiveBitCount(ballot)] = slot;
+}
+
 void main() {
-    uint slot = threadIndex();
-    if (slot >= args.slotCount) return;
+    uint i = threadIndex();
+    bool listed = uint64_t(args.slotLists) != 0ul && args.iteration > 0u;
+    uint count = listed ? args.live.v[args.iteration - 1u] : args.slotCount;
+    if (i >= count) return;
+    uint slot = listed ? args.slotLists.v[((args.iteration - 1u) & 1u) * args.slotCount + i] : i;
     PathState st = args.states.v[slot];
     if (args.foldShadows != 0u)
         for (uint l = 0u; l < LIGHT_COUNT; ++l) {
@@ -88,10 +108,11 @@ void main() {
             if (args.shadowHits.v[s].prim == kInvalid) st.radiance += args.shadowContribution.v[s];
         }
     Ray ray = args.rays.v[slot];
-    if (!(ray.tmax >= ray.tmin)) { // done on an earlier iteration
+    if (!(ray.tmax >= ray.tmin)) { // done on an earlier iteration (never so for a listed slot)
         noShadows(slot);
         args.states.v[slot] = st;
         if (uint64_t(args.nextRays) != 0ul) args.nextRays.v[slot] = kInactive;
+        listLive(slot, false);
         return;
     }
     Hit hit = args.hits.v[slot];
@@ -229,5 +250,5 @@ void main() {
     if (!haveNext) haveNext = popPending(slot, st, next);
     if (uint64_t(args.nextRays) != 0ul) args.nextRays.v[slot] = haveNext ? next : kInactive;
     args.states.v[slot] = st;
-    if (haveNext) atomicAdd(args.live.v[args.iteration], 1u);
+    listLive(slot, haveNext);
 }

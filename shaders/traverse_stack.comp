@@ -1,7 +1,8 @@
 #version 460
 // traverse_stack: the baseline traversal, one ray per thread with a per-ray stack over the whole
 // BVH (the reference the treelet traversal is checked and timed against). Closest hit, or with
-// ANY_HIT the first hit found (shadow rays). Rays with tmax < tmin are inactive and miss.
+// ANY_HIT the first hit found (shadow rays). Rays with tmax < tmin are inactive and miss. Over
+// all rays of a buffer, or over the ray stack's list of live slots (its length read on the GPU).
 // TRIANGLE_FLAGS: triangles with flags pass the alpha test and back-face culling (surface.glsl).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
@@ -102,8 +103,12 @@ void trace(uint index) {
 }
 
 void main() {
-    uint index = threadIndex();
-    if (index >= args.rayCount) return;
+    uint i = threadIndex();
+    // With rayIds (the ray stack's live slots): the list's length is on the GPU, and entry i
+    // stands for raysPerId rays (ray id * raysPerId + k: a slot's shadow rays, one per light).
+    uint count = uint64_t(args.liveCount) != 0ul ? args.liveCount.v[0] * args.raysPerId : args.rayCount;
+    if (i >= count) return;
+    uint index = uint64_t(args.rayIds) != 0ul ? args.rayIds.v[i / args.raysPerId] * args.raysPerId + i % args.raysPerId : i;
     trace(index);
     if (STATS != 0u) countVisits();
 }

@@ -1,6 +1,6 @@
 #include "vk_context.h"
-#include <chrono>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -401,7 +401,12 @@ VkCommandBuffer beginCommands(const VulkanContext& ctx) {
     return cmd;
 }
 
+static std::atomic<uint64_t> hostWaits{0};
+
+uint64_t hostWaitCount() { return hostWaits.load(); }
+
 void submitAndWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
+    ++hostWaits;
     // Everything the submission wrote becomes visible to the host reads after the fence (read-back
     // copies, mapped buffers on lavapipe, the live counts): a fence alone orders, it does not make
     // device writes visible to the host.

@@ -98,5 +98,8 @@ void vkCheck(VkResult result, const char* what);
 /// One-shot command buffers for uploads and headless frames.
 VkCommandBuffer beginCommands(const VulkanContext& context);
 void submitAndWait(const VulkanContext& context, VkCommandBuffer cmd);
+/// Submissions that the host waited for (submitAndWait) in this process so far: tests count the
+/// submissions and waits of one frame with it.
+uint64_t hostWaitCount();
 
 } // namespace canopy

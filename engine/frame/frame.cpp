@@ -120,6 +120,8 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
     t.states = createBuffer(ctx, pixels * sizeof(gpu::PathState), "ray slots");
     t.live = createBuffer(ctx, kMaxShadeIterations * sizeof(uint32_t), "live slots per iteration");
     t.liveReadback = createReadbackBuffer(ctx, kMaxShadeIterations * sizeof(uint32_t), "live slots readback");
+    t.liveSlots = createBuffer(ctx, 2 * pixels * sizeof(uint32_t), "live slot lists");
+    t.liveGrids = createBuffer(ctx, kMaxShadeIterations * 6 * sizeof(uint32_t), "live slot grids");
     t.pixelOfRayHost = zorderPixels(width, height);
     t.pixelOfRay = createBuffer(ctx, pixels * sizeof(uint32_t), "pixel of eye ray (z-order)");
     uploadVector(ctx, t.pixelOfRay, t.pixelOfRayHost);
@@ -128,7 +130,8 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
 
 void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
     for (GpuBuffer* b : {&t.rays, &t.hits, &t.shadowRays, &t.shadowHits, &t.shadowContribution, &t.image, &t.counters,
-                         &t.pixelOfRay, &t.states, &t.pending, &t.live, &t.liveReadback, &t.bounceRays, &t.bounceHits})
+                         &t.pixelOfRay, &t.states, &t.pending, &t.live, &t.liveReadback, &t.liveSlots, &t.liveGrids,
+                         &t.bounceRays, &t.bounceHits})
         destroyBuffer(ctx, *b);
     t = FrameTargets{};
 }
@@ -137,7 +140,8 @@ Renderer createRenderer(const VulkanContext& ctx) {
     Renderer r;
     r.programs = createFramePrograms(ctx);
     // Treelet rounds fold their pairs between submissions (foldPassTimes), so this is per submission.
-    r.timer = createPassTimer(ctx, 2048);
+    // The ray stack records up to kMaxShadeIterations iterations of four passes in one frame.
+    r.timer = createPassTimer(ctx, 4 * kMaxShadeIterations + 256);
     r.visitCounters = createBuffer(ctx, sizeof(gpu::TraversalCounters), "visit counters");
     return r;
 }
@@ -181,11 +185,18 @@ static gpu::TraverseArgs traverseArgs(const VulkanContext& ctx, const Renderer& 
 }
 
 /// Records the traversal of `count` rays: the treelet rounds when the view has a tracer (they
-/// submit `cmd` and return a new one), else the stack traversal.
+/// submit `cmd` and return a new one), else the stack traversal. `live` (stack traversal only):
+/// the rays are the ray stack's listed slots, their count and grid on the GPU.
+struct LiveRays {
+    VkDeviceAddress ids = 0, count = 0; ///< the slot list and its length (0: every ray of the buffer)
+    uint32_t raysPerId = 1;
+    IndirectGrid grid;
+};
+
 static VkCommandBuffer recordTrace(const VulkanContext& ctx, VkCommandBuffer cmd, Renderer& r, const GpuScene& s,
                                    const BvhView& bvh, const GpuBuffer& rays, const GpuBuffer& hits,
                                    const GpuBuffer& counters, uint32_t count, bool anyHit, bool countVisits,
-                                   TreeletTraceStats& treeletStats) {
+                                   TreeletTraceStats& treeletStats, const LiveRays& live = {}) {
     if (bvh.driver) {
         recordDriverTrace(ctx, cmd, r.timer, *bvh.driver, s, rays.address, hits.address, count, anyHit);
         return cmd;
@@ -193,8 +204,11 @@ static VkCommandBuffer recordTrace(const VulkanContext& ctx, VkCommandBuffer cmd
     if (bvh.treelets)
         return traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, rays.address, hits.address, count, anyHit,
                              counters.address, treeletStats);
-    recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, traverseArgs(ctx, r, s, bvh, rays, hits, counters, count),
-                        countVisits, triangleFlags(s));
+    gpu::TraverseArgs a = traverseArgs(ctx, r, s, bvh, rays, hits, counters, count);
+    a.rayIds = live.ids;
+    a.liveCount = live.count;
+    a.raysPerId = live.raysPerId;
+    recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, a, countVisits, triangleFlags(s), live.grid);
     return cmd;
 }
 
@@ -278,22 +292,42 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     shade.coneSpread = std::atan(2.0f * camera.tanHalfFov / float(t.height));
 
     // Bulk synchronous: every slot's ray is traced, shaded (which writes its shadow rays and its
-    // next ray), its shadow rays traced; until no slot has a ray. The host looks at the live count
-    // every few iterations (a scene without secondary rays takes exactly one).
+    // next ray), its shadow rays traced; until no slot has a ray. With the stack traversal the GPU
+    // drives it: shade lists the slots that have a next ray, live_dispatch sizes the next
+    // iteration's grids from their count, and the host records `bound` iterations without waiting
+    // (an iteration past the last live ray dispatches empty grids). The treelet and driver
+    // traversals trace every slot, and the host looks at the live count every few iterations.
     const uint32_t bound = iterationBound(variant, settings.depth);
-    const uint32_t perSubmit = variant.transmission ? 4u : bound;
+    const bool gpuDriven = !bvh.treelets && !bvh.driver;
+    const uint32_t perSubmit = gpuDriven ? bound : variant.transmission ? 4u : bound;
+    shade.slotLists = gpuDriven ? t.liveSlots.address : 0;
+    const VkDeviceSize gridBytes = 3 * sizeof(uint32_t);
     uint32_t iteration = 0;
     for (;;) {
         const GpuBuffer& rays = iteration == 0 ? t.rays : t.bounceRays;
         const GpuBuffer& hits = iteration == 0 ? t.hits : t.bounceHits;
-        cmd = recordTrace(ctx, cmd, r, s, bvh, rays, hits, t.counters, pixels, false, countVisits, treeletStats);
+        // Iteration k > 0 of the GPU-driven stack: the slots iteration k - 1 listed.
+        LiveRays live, liveShadows;
+        if (gpuDriven && iteration > 0) {
+            live.ids = t.liveSlots.address + ((iteration - 1) & 1u) * uint64_t(pixels) * sizeof(uint32_t);
+            live.count = t.live.address + (iteration - 1) * sizeof(uint32_t);
+            live.grid = {t.liveGrids.buffer, iteration * 2 * gridBytes};
+            liveShadows = live;
+            liveShadows.raysPerId = s.lightCount;
+            liveShadows.grid.offset += gridBytes;
+        }
+        cmd = recordTrace(ctx, cmd, r, s, bvh, rays, hits, t.counters, pixels, false, countVisits, treeletStats, live);
         shade.rays = rays.address;
         shade.hits = hits.address;
         shade.iteration = iteration;
         shade.foldShadows = iteration > 0 ? 1u : 0u;
-        recordShade(ctx, cmd, r.timer, r.programs, variant, shade);
+        recordShade(ctx, cmd, r.timer, r.programs, variant, shade, live.grid);
+        if (gpuDriven && iteration + 1 < bound) {
+            gpu::LiveDispatchArgs next{t.live.address, t.liveGrids.address, iteration, s.lightCount, gpu::kWorkgroupSize, 0};
+            recordLiveDispatch(ctx, cmd, r.timer, r.programs, next);
+        }
         cmd = recordTrace(ctx, cmd, r, s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount, true,
-                          countVisits, treeletStats);
+                          countVisits, treeletStats, liveShadows);
         ++iteration;
         if (iteration >= bound) break;
         if (iteration % perSubmit == 0) {
@@ -302,12 +336,16 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
             submitAndWait(ctx, cmd);
             cmd = beginCommands(ctx);
             if (r.timer.used + 256 > r.timer.capacity) foldPassTimes(ctx, cmd, r.timer);
-            uint32_t live = 0;
-            std::memcpy(&live, t.liveReadback.mapped, sizeof(live));
-            if (live == 0) break;
+            uint32_t liveCount = 0;
+            std::memcpy(&liveCount, t.liveReadback.mapped, sizeof(liveCount));
+            if (liveCount == 0) break;
         }
     }
     stats.shadeIterations = iteration;
+    if (gpuDriven && bound > 1) { // the iterations that had live rays, read with the frame's results
+        VkBufferCopy region{0, 0, (bound - 1) * sizeof(uint32_t)};
+        vkCmdCopyBuffer(cmd, t.live.buffer, t.liveReadback.buffer, 1, &region);
+    }
 
     gpu::ResolveArgs resolve{};
     resolve.states = t.states.address;
@@ -321,6 +359,12 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     recordResolve(ctx, cmd, r.timer, r.programs, resolve);
 
     submitAndWait(ctx, cmd);
+    if (gpuDriven && bound > 1) {
+        std::vector<uint32_t> live(bound - 1);
+        std::memcpy(live.data(), t.liveReadback.mapped, live.size() * sizeof(uint32_t));
+        stats.shadeIterations = 1;
+        while (stats.shadeIterations < bound && live[stats.shadeIterations - 1] > 0) ++stats.shadeIterations;
+    }
     stats.queueRounds = treeletStats.rounds;
     stats.counters = treeletStats.gpu;
     if (countVisits) readbackBuffer(ctx, r.visitCounters, &stats.counters, sizeof(stats.counters));

@@ -65,6 +65,8 @@ struct FrameTargets {
     GpuBuffer pending;                     ///< gpu::PendingRay per slot and level
     uint32_t pendingLevels = 0;
     GpuBuffer live, liveReadback;          ///< slots with a next ray, per iteration
+    GpuBuffer liveSlots;                   ///< two lists of live slots (shade's slotLists), 2 x pixels
+    GpuBuffer liveGrids;                   ///< per iteration the grids live_dispatch wrote (6 uint32)
     GpuBuffer pixelOfRay;                  ///< uint32 per ray: zorderPixels(width, height)
     std::vector<uint32_t> pixelOfRayHost;  ///< the same table on the host (readPrimaryHits/Rays)
     bool zorder = false;                   ///< set by renderFrame: the last frame's rays are in Z-order

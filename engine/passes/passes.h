@@ -36,6 +36,14 @@ struct FramePrograms {
     ProgramVariants shade;           ///< shade: ShadeVariant
     ComputeProgram resolve;
     ComputeProgram animate, animateTriangles; ///< animate.comp, animate_triangles.comp
+    ComputeProgram liveDispatch;     ///< live_dispatch.comp: the ray stack's next grids
+};
+
+/// A workgroup grid that the GPU wrote (VkDispatchIndirectCommand at `offset` of `buffer`); a
+/// pass given one dispatches it instead of its thread count.
+struct IndirectGrid {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceSize offset = 0;
 };
 
 FramePrograms createFramePrograms(const VulkanContext& ctx);
@@ -44,9 +52,14 @@ void destroyFramePrograms(const VulkanContext& ctx, FramePrograms& programs);
 /// One pass = debug label + timestamps around one dispatch, then a barrier for the next pass.
 template <class Args>
 void recordPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const char* name,
-                const ComputeProgram& program, uint32_t threads, const Args& args) {
+                const ComputeProgram& program, uint32_t threads, const Args& args, const IndirectGrid& grid = {}) {
     uint32_t pair = beginPass(ctx, cmd, timer, name);
-    dispatch(cmd, program, threads, args);
+    if (grid.buffer) {
+        static_assert(sizeof(Args) <= 128, "push constants beyond the guaranteed 128 bytes");
+        dispatchIndirect(cmd, program, grid.buffer, grid.offset, &args, sizeof(Args));
+    } else {
+        dispatch(cmd, program, threads, args);
+    }
     endPass(ctx, cmd, timer, pair);
     computeBarrier(cmd);
 }
@@ -54,9 +67,13 @@ void recordPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer,
 void recordRaygen(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
                   const gpu::RaygenArgs& args);
 void recordTraverseStack(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& p,
-                         bool anyHit, const gpu::TraverseArgs& args, bool countVisits, bool triangleFlags);
+                         bool anyHit, const gpu::TraverseArgs& args, bool countVisits, bool triangleFlags,
+                         const IndirectGrid& grid = {});
 void recordShade(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& p,
-                 const ShadeVariant& variant, const gpu::ShadeArgs& args);
+                 const ShadeVariant& variant, const gpu::ShadeArgs& args, const IndirectGrid& grid = {});
+/// live_dispatch: iteration + 1's grids of the ray stack from the live count of `iteration`.
+void recordLiveDispatch(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
+                        const gpu::LiveDispatchArgs& args);
 /// animate: the dynamic vertices (morph, skin or node matrix), then their triangles written over
 /// the scene's (one timestamp pair around both kernels).
 void recordAnimatePass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,

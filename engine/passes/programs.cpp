@@ -22,6 +22,7 @@ FramePrograms createFramePrograms(const VulkanContext& ctx) {
     p.resolve = createProgram(ctx, "resolve", sizeof(ResolveArgs), kWorkgroupSize);
     p.animate = createProgram(ctx, "animate", sizeof(AnimateArgs), kWorkgroupSize);
     p.animateTriangles = createProgram(ctx, "animate_triangles", sizeof(AnimateTrianglesArgs), kWorkgroupSize);
+    p.liveDispatch = createProgram(ctx, "live_dispatch", sizeof(LiveDispatchArgs), kWorkgroupSize);
     return p;
 }
 
@@ -30,6 +31,7 @@ void destroyFramePrograms(const VulkanContext& ctx, FramePrograms& p) {
     destroyProgram(ctx, p.resolve);
     destroyProgram(ctx, p.animate);
     destroyProgram(ctx, p.animateTriangles);
+    destroyProgram(ctx, p.liveDispatch);
     for (ProgramVariants* v : {&p.traverseStack, &p.shade}) {
         for (auto& [specs, program] : v->made) destroyProgram(ctx, program);
         v->made.clear();

@@ -74,8 +74,12 @@ struct TraverseArgs {             // traverse_stack: closest hit or any hit per 
     CANOPY_REF(LbvhHeaderBuffer) header; // the root comes from the GPU build, never from the CPU
     CANOPY_REF(UintBuffer) stats;        // with STATS: leaf visits, leaf slots, node visits (TraversalCounters order)
     CANOPY_REF(SceneRefsBuffer) scene;   // with TRIANGLE_FLAGS: what the alpha test reads
+    CANOPY_REF(UintBuffer) rayIds;       // the ray stack's live slots (0: ray i is entry i)
+    CANOPY_REF(UintBuffer) liveCount;    // with rayIds: the list's length, on the GPU (0: rayCount)
     uint rayCount;
     uint stepCap;
+    uint raysPerId;                      // rays per list entry: 1, or a slot's shadow rays (one per light)
+    uint pad;
 };
 
 struct ShadeArgs {                // shade: one hit per ray slot -> light, shadow rays, the next ray of the stack
@@ -90,6 +94,8 @@ struct ShadeArgs {                // shade: one hit per ray slot -> light, shado
     CANOPY_REF(Vec3Buffer) shadowContribution;
     CANOPY_REF(CounterBuffer) counters;
     CANOPY_REF(UintBuffer) live;         // live[iteration]: slots that have a next ray
+    CANOPY_REF(UintBuffer) slotLists;    // two lists of live slots (0: every slot is shaded, no list):
+                                         // iteration k shades list (k-1)&1 (k > 0), appends to list k&1
     uint slotCount;
     uint iteration;
     uint maxDepth;                // --depth: a ray of depth k spawns rays only when k < maxDepth
@@ -97,6 +103,15 @@ struct ShadeArgs {                // shade: one hit per ray slot -> light, shado
     float minWeight;              // rays (and shadow contributions) below this are never traced
     float ambient;                // fraction of the albedo that stands for indirect light
     float coneSpread;             // ray-cone spread angle per unit distance (texture level of detail)
+    uint pad;
+};
+
+struct LiveDispatchArgs {         // live_dispatch: the next iteration's grids from its live count
+    CANOPY_REF(UintBuffer) live;         // live[iteration]: the slots of iteration + 1
+    CANOPY_REF(UintBuffer) grids;        // per iteration k: the slots' grid, then their shadow rays' grid
+    uint iteration;
+    uint lightCount;
+    uint localSize;
     uint pad;
 };
 
@@ -117,8 +132,9 @@ static_assert(sizeof(SceneRefs) == 80, "SceneRefs layout");
 static_assert(sizeof(PathState) == 48, "PathState layout");
 static_assert(sizeof(PendingRay) == 48, "PendingRay layout");
 static_assert(sizeof(RaygenArgs) == 88, "RaygenArgs layout");
-static_assert(sizeof(TraverseArgs) == 88, "TraverseArgs layout");
-static_assert(sizeof(ShadeArgs) == 120, "ShadeArgs layout");
+static_assert(sizeof(TraverseArgs) == 112, "TraverseArgs layout");
+static_assert(sizeof(ShadeArgs) == 128, "ShadeArgs layout");
+static_assert(sizeof(LiveDispatchArgs) == 32, "LiveDispatchArgs layout");
 static_assert(sizeof(ResolveArgs) == 56, "ResolveArgs layout");
 } // namespace canopy::gpu
 #endif

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Whole frames before and after a change, in one device call (the GPU-driven frame issue): two
+# bundles of canopy (BASE, NEW: ../shared/gpu/bundle.sh of each build) on the same card, 1920x1080,
+# default settings, the frame scenes of docs/benchmarks.md plus the glass scenes at depth 4 and an
+# animated million-triangle scene. Each record is tagged "version": base|new. Writes $OUT/frame.jsonl.
+# Usage on the device: bash tools/gpu_bench_frame.sh   (after the loader lines of the GPU README);
+# a dry run on lavapipe: DEVICE=lavapipe WIDTH=64 HEIGHT=48 bash tools/gpu_bench_frame.sh
+set -uo pipefail
+BASE=${BASE:-$PWD/.gpu-base}
+NEW=${NEW:-$PWD/.gpu}
+SCENES=${SCENES:-$NEW/shared/scenes}
+OUT=${OUT:-/tmp/canopy-bench}
+mkdir -p "$OUT/tmp"
+jsonl=$OUT/frame.jsonl
+: > "$jsonl"
+run() { # version, bundle, scene, extra args
+  timeout 150 "$2/canopy" bench "$3" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} --frames ${FRAMES:-10} \
+      --warmup 3 --error off --rays frame --json "$OUT/tmp/r.json" "${@:4}" > "$OUT/tmp/log" 2>&1 \
+    && python3 -c "import json; [print(json.dumps({**r, 'version': '$1'})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
+    || echo "failed: $1 $3 ${*:4} :: $(tail -1 "$OUT/tmp/log")" >&2
+}
+scenes=("$NEW/assets/cornell_box.gltf" "$NEW/assets/cornell_box_glass.gltf" skinned:1000000)
+for n in TransmissionTest CesiumMan 2CylinderEngine StanfordBunny; do
+  for f in "$SCENES"/$n/$n.gl*; do [ -f "$f" ] && scenes+=("$f"); done
+done
+# Alternate the versions scene by scene, so that a clock change of the card hits both alike.
+for s in "${scenes[@]}"; do
+  for v in base new; do
+    b=$BASE; [ $v = new ] && b=$NEW
+    run $v "$b" "$s" --depth 4
+  done
+done
+for v in base new; do
+  b=$BASE; [ $v = new ] && b=$NEW
+  run $v "$b" "$NEW/assets/cornell_box_glass.gltf" --sweep depth=0,8
+  run $v "$b" "$NEW/assets/cornell_box_glass.gltf" --traversal treelet
+done
+python3 - "$jsonl" <<'EOF'
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+print("%-28s %-8s %-5s %-6s %9s %9s %6s" % ("scene", "trav", "depth", "ver", "gpu ms", "wall ms", "iters"))
+for r in rows:
+    c = r["config"]; f = r["frame"]
+    name = r["scene"].get("path", "?").split("/")[-1] if isinstance(r.get("scene"), dict) else "?"
+    print("%-28s %-8s %-5s %-6s %9.3f %9.3f %6s" % (name[-28:], c.get("traversal"), c.get("depth"), r["version"],
+          f.get("gpu_ms", float("nan")), f.get("wall_ms", float("nan")), f.get("shade_iterations")))
+EOF
+rm -rf "$OUT/tmp"
