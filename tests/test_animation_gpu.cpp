@@ -96,7 +96,7 @@ TEST_P(AnimateGpu, VerticesMatchTheDoublePrecisionEvaluation) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shared, AnimateGpu,
+INSTANTIATE_TEST_SUITE_P(Corpus, AnimateGpu,
                          ::testing::Values(Animated{"AnimatedTriangle"}, Animated{"BoxAnimated"}, Animated{"SimpleMorph"},
                                            Animated{"AnimatedMorphCube"}, Animated{"RiggedSimple"}, Animated{"CesiumMan"},
                                            Animated{"CesiumMilkTruck"}),

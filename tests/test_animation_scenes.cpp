@@ -137,7 +137,7 @@ INSTANTIATE_TEST_SUITE_P(Made, AnimationScenes,
 
 // Counts from the files' JSON: BoxAnimated moves node 2's mesh through node 0's translation
 // (node 3's mesh stays static); the milk truck's two wheel nodes rotate, its body does not.
-INSTANTIATE_TEST_SUITE_P(Shared, AnimationScenes,
+INSTANTIATE_TEST_SUITE_P(Corpus, AnimationScenes,
                          ::testing::Values(AnimatedScene{"AnimatedTriangle", 1, 0, 0, true},
                                            AnimatedScene{"BoxAnimated", 1, 0, 0, true},
                                            AnimatedScene{"SimpleMorph", 1, 0, 2, false},

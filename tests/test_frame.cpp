@@ -115,6 +115,31 @@ TEST(Frame, EyeRayDepthOfCorpusScenesMatchesTheOracle) {
     expectEyeDepthOfTheOracle({duck, bunny});
 }
 
+// Frame targets too large for the device: one line naming the buffer, and nothing made before
+// it leaks (the validation layer's object tracker reports every object still alive when the
+// device is destroyed).
+TEST(Frame, TargetsTooLargeAreAnErrorThatLeaksNothing) {
+    ContextOptions o;
+    o.device = "lavapipe";
+    o.validation = true;
+    VulkanContext ctx = createContext(o);
+    const uint32_t before = validationMessageCount();
+    try {
+        // 1024 x 1024 eye rays and hits fit; 4000 lights' shadow rays (134 GB) do not.
+        FrameTargets t = createFrameTargets(ctx, 1024, 1024, 4000);
+        destroyFrameTargets(ctx, t);
+        ADD_FAILURE() << "4000 lights' shadow rays at 1024x1024 fitted the device";
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("shadow rays"), std::string::npos) << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+    Renderer r = createRenderer(ctx); // and what succeeds is released by its destroy function alone
+    destroyRenderer(ctx, r);
+    destroyContext(ctx);
+    EXPECT_EQ(validationMessageCount(), before) << "objects left alive at vkDestroyDevice";
+}
+
 TEST(Frame, AovFilesFollowTheDesign) {
     Scene scene = loadScene(sourcePath("assets/cornell_box.gltf"));
     const uint32_t w = 40, h = 30;

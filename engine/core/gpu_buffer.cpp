@@ -1,4 +1,5 @@
 #include "gpu_buffer.h"
+#include "scope_exit.h"
 #include <cstring>
 #include "error.h"
 
@@ -16,6 +17,7 @@ std::string mib(VkDeviceSize bytes) { return std::to_string((bytes + (1u << 20) 
 GpuBuffer createWithProperties(const VulkanContext& ctx, VkDeviceSize size, const std::string& name,
                                VkMemoryPropertyFlags preferred, VkMemoryPropertyFlags fallback, bool map) {
     GpuBuffer b;
+    OnFailure release([&] { destroyBuffer(ctx, b); });
     b.name = name;
     b.size = std::max<VkDeviceSize>(size, 16);
     if (b.size > ctx.limits.maxAllocation)
@@ -31,7 +33,9 @@ GpuBuffer createWithProperties(const VulkanContext& ctx, VkDeviceSize size, cons
         info.usage |= VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR |
                       VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR | VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    vkCheck(vkCreateBuffer(ctx.device, &info, nullptr, &b.buffer), ("vkCreateBuffer '" + name + "'").c_str());
+    VkBuffer buffer = VK_NULL_HANDLE;
+    vkCheck(vkCreateBuffer(ctx.device, &info, nullptr, &buffer), ("vkCreateBuffer '" + name + "'").c_str());
+    b.buffer = buffer;
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
     uint32_t type = findMemoryType(ctx, req.memoryTypeBits, preferred);
@@ -43,9 +47,10 @@ GpuBuffer createWithProperties(const VulkanContext& ctx, VkDeviceSize size, cons
     alloc.pNext = &flags;
     alloc.allocationSize = req.size;
     alloc.memoryTypeIndex = type;
-    VkResult r = vkAllocateMemory(ctx.device, &alloc, nullptr, &b.memory);
+    VkDeviceMemory memory = VK_NULL_HANDLE; // a failed allocation leaves its handle undefined
+    VkResult r = vkAllocateMemory(ctx.device, &alloc, nullptr, &memory);
+    if (r == VK_SUCCESS) b.memory = memory;
     if (r != VK_SUCCESS) {
-        vkDestroyBuffer(ctx.device, b.buffer, nullptr);
         throw Error("buffer '" + name + "': cannot allocate " + mib(b.size) + " on " + ctx.deviceName +
                     " (scene too large for the device?)");
     }

@@ -1,9 +1,11 @@
 #include "bvh_builder.h"
+#include "core/scope_exit.h"
 
 namespace canopy {
 
 BvhBuilder createBvhBuilder(const VulkanContext& ctx, uint32_t maxTriangles, const reference::LbvhOptions& options) {
     BvhBuilder b;
+    OnFailure release([&] { destroyBvhBuilder(ctx, b); });
     b.maxTriangles = maxTriangles;
     b.options = normalisedLbvhOptions(options);
     b.morton = createMortonPass(ctx);

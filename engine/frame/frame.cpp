@@ -73,6 +73,7 @@ static bool triangleFlags(const GpuScene& s) { return s.features.alphaMask || s.
 
 UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh) {
     UploadedBvh u;
+    OnFailure release([&] { destroyUploadedBvh(ctx, u); });
     u.triangles = uint32_t(bvh.primIndices.size());
     for (const gpu::BvhLeaf& leaf : bvh.leaves) u.maxLeafSize = std::max(u.maxLeafSize, leaf.count);
     u.nodes = createBuffer(ctx, bvh.nodes.size() * sizeof(gpu::BvhNode), "bvh nodes");
@@ -104,6 +105,7 @@ BvhView viewOf(const UploadedBvh& u) {
 
 FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32_t height, uint32_t lightCount) {
     FrameTargets t;
+    OnFailure release([&] { destroyFrameTargets(ctx, t); });
     t.width = width;
     t.height = height;
     t.lightCount = lightCount;
@@ -138,6 +140,7 @@ void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
 
 Renderer createRenderer(const VulkanContext& ctx) {
     Renderer r;
+    OnFailure release([&] { destroyRenderer(ctx, r); });
     r.programs = createFramePrograms(ctx);
     // Treelet rounds fold their pairs between submissions (foldPassTimes), so this is per submission.
     // The ray stack records up to kMaxShadeIterations iterations of four passes in one frame.

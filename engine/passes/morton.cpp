@@ -1,5 +1,6 @@
 // morton: the first pass of the LBVH build (the report's III.B.1; Karras 2012).
 #include "morton.h"
+#include "core/scope_exit.h"
 #include <algorithm>
 #include "passes.h"
 #include "shaders/shared/morton_args.h"
@@ -8,6 +9,7 @@ namespace canopy {
 
 MortonPass createMortonPass(const VulkanContext& ctx) {
     MortonPass p;
+    OnFailure release([&] { destroyMortonPass(ctx, p); });
     p.bounds = createProgram(ctx, "morton_bounds", sizeof(gpu::MortonBoundsArgs), gpu::kWorkgroupSize);
     p.codes = createProgram(ctx, "morton", sizeof(gpu::MortonArgs), gpu::kWorkgroupSize);
     p.centroidBounds = createBuffer(ctx, 6 * sizeof(uint32_t), "centroid bounds");

@@ -1,4 +1,5 @@
 #include "passes.h"
+#include "core/scope_exit.h"
 
 namespace canopy {
 
@@ -16,6 +17,7 @@ std::vector<uint32_t> ShadeVariant::constants() const {
 FramePrograms createFramePrograms(const VulkanContext& ctx) {
     using namespace gpu;
     FramePrograms p;
+    OnFailure release([&] { destroyFramePrograms(ctx, p); });
     p.raygen = createProgram(ctx, "raygen", sizeof(RaygenArgs), kWorkgroupSize);
     p.traverseStack = ProgramVariants{"traverse_stack", sizeof(TraverseArgs), kWorkgroupSize, {}};
     p.shade = ProgramVariants{"shade", sizeof(ShadeArgs), kWorkgroupSize, {}};
