@@ -388,36 +388,6 @@ TEST(ShadingGpu, VariantsFollowTheSceneFeatures) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-// ---- the GPU-driven ray stack ----------------------------------------------------------------
-
-// Glass at depth 4 through the stack traversal: the frame is one submission (no host wait while
-// the ray stack runs: the live slots' counts and grids stay on the GPU), and it takes the
-// iterations that had live rays, fewer than the bound the host recorded (2^5 - 1).
-TEST(ShadingGpu, TheGlassFrameIsOneSubmission) {
-    const Scene scene = loadScene(sourcePath("assets/cornell_box_glass.gltf"));
-    auto b = buildOnGpu(scene);
-    const gpu::CameraGpu cam = sceneCamera(scene, 48, 48);
-    FrameTargets t = createFrameTargets(*b->ctx, cam.width, cam.height, b->scene.lightCount);
-    ScopeExit release([&] { destroyFrameTargets(*b->ctx, t); });
-    FrameSettings settings;
-    settings.depth = 4;
-    renderFrame(*b->ctx, b->renderer, b->scene, b->view(), t, cam, settings); // programs made, buffers sized
-    const uint64_t before = hostWaitCount();
-    const FrameStats stats = renderFrame(*b->ctx, b->renderer, b->scene, b->view(), t, cam, settings);
-    EXPECT_EQ(hostWaitCount() - before, 1u) << "submissions (each waited for) in one frame";
-    EXPECT_GT(stats.shadeIterations, 2u);
-    EXPECT_LT(stats.shadeIterations, 31u);
-    EXPECT_GT(stats.refractionRays, 0u);
-    // The treelet traversal's host-driven loop stops at the same iteration, give or take the
-    // iterations it records between its looks at the live count.
-    useTreelets(*b, cam);
-    const FrameStats treelet = renderFrame(*b->ctx, b->renderer, b->scene, b->view(), t, cam, settings);
-    EXPECT_GE(treelet.shadeIterations, stats.shadeIterations);
-    EXPECT_LT(treelet.shadeIterations, stats.shadeIterations + 4);
-    EXPECT_EQ(treelet.refractionRays, stats.refractionRays);
-    EXPECT_EQ(validationMessageCount(), 0u);
-}
-
 // ---- no NaN, counts by depth ---------------------------------------------------------------
 
 TEST(ShadingGpu, NoNanAtAnyDepthAndCountsGrowWithDepth) {

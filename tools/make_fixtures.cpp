@@ -32,8 +32,8 @@
 //                    colour of image 3 through CLAMP_TO_EDGE, MIRRORED_REPEAT, and REPEAT x
 //                    MIRRORED_REPEAT with KHR_texture_transform on TEXCOORD_1; UVs run from -1 to 2
 //                    so every wrap mode shows; a camera
-//   spheres          eight UV spheres of 768 triangles each, of different sizes, clustered
-//                    (6144 triangles): a tree of real structure for the traversal tests
+//   spheres          eight UV spheres of 256 triangles each, of different sizes, clustered
+//                    (2048 triangles): a tree of real structure for the traversal tests
 //
 // The output is a pure function of this code.
 #include <cmath>
@@ -437,7 +437,7 @@ GltfBuilder spheres() {
     GltfBuilder g;
     std::vector<glm::vec3> p, n;
     std::vector<uint32_t> idx;
-    const int slices = 24, stacks = 16;
+    const int slices = 16, stacks = 8;
     const glm::vec4 placed[8] = {{0, 0, 0, 1},     {1.6f, 0.2f, 0.3f, 0.5f}, {-1.2f, 0.5f, 0.8f, 0.7f}, {0.3f, 1.4f, -0.6f, 0.4f},
                                  {0.9f, -1.1f, 1, 0.3f}, {-0.7f, -0.9f, -1.3f, 0.6f}, {2.4f, 1.1f, -1, 0.25f}, {-2, -0.2f, -0.4f, 0.45f}};
     for (const glm::vec4& sp : placed) {

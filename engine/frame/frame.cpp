@@ -124,6 +124,7 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
     t.liveReadback = createReadbackBuffer(ctx, kMaxShadeIterations * sizeof(uint32_t), "live slots readback");
     t.liveSlots = createBuffer(ctx, 2 * pixels * sizeof(uint32_t), "live slot lists");
     t.liveGrids = createBuffer(ctx, kMaxShadeIterations * 6 * sizeof(uint32_t), "live slot grids");
+    t.resultsReadback = createReadbackBuffer(ctx, sizeof(gpu::FrameCounters) + sizeof(gpu::TraversalCounters), "frame results readback");
     t.pixelOfRayHost = zorderPixels(width, height);
     t.pixelOfRay = createBuffer(ctx, pixels * sizeof(uint32_t), "pixel of eye ray (z-order)");
     uploadVector(ctx, t.pixelOfRay, t.pixelOfRayHost);
@@ -132,7 +133,7 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
 
 void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
     for (GpuBuffer* b : {&t.rays, &t.hits, &t.shadowRays, &t.shadowHits, &t.shadowContribution, &t.image, &t.counters,
-                         &t.pixelOfRay, &t.states, &t.pending, &t.live, &t.liveReadback, &t.liveSlots, &t.liveGrids,
+                         &t.pixelOfRay, &t.states, &t.pending, &t.live, &t.liveReadback, &t.liveSlots, &t.liveGrids, &t.resultsReadback,
                          &t.bounceRays, &t.bounceHits})
         destroyBuffer(ctx, *b);
     t = FrameTargets{};
@@ -215,8 +216,7 @@ static VkCommandBuffer recordTrace(const VulkanContext& ctx, VkCommandBuffer cmd
     return cmd;
 }
 
-static void checkErrorFlags(const VulkanContext& ctx, const GpuBuffer& counters, gpu::FrameCounters& out) {
-    readbackBuffer(ctx, counters, &out, sizeof(out));
+static void throwOnErrorFlags(const VulkanContext& ctx, const gpu::FrameCounters& out) {
     if (out.errorFlags & gpu::kErrorStepCap)
         throw Error(ctx.limits.shaderLoopLimit
                         ? "traversal ran past its step cap, which this driver's shader loop limit sets (" +
@@ -225,6 +225,11 @@ static void checkErrorFlags(const VulkanContext& ctx, const GpuBuffer& counters,
                         : std::string("traversal ran past its step cap (a malformed BVH?); frame abandoned"));
     if (out.errorFlags & gpu::kErrorStackOverflow)
         throw Error("traversal stack overflowed (BVH deeper than " + std::to_string(gpu::kStackSize) + ")");
+}
+
+static void checkErrorFlags(const VulkanContext& ctx, const GpuBuffer& counters, gpu::FrameCounters& out) {
+    readbackBuffer(ctx, counters, &out, sizeof(out));
+    throwOnErrorFlags(ctx, out);
 }
 
 /// The ray stack's levels a frame needs: only transmission stores a ray (the refraction waits
@@ -345,10 +350,6 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
         }
     }
     stats.shadeIterations = iteration;
-    if (gpuDriven && bound > 1) { // the iterations that had live rays, read with the frame's results
-        VkBufferCopy region{0, 0, (bound - 1) * sizeof(uint32_t)};
-        vkCmdCopyBuffer(cmd, t.live.buffer, t.liveReadback.buffer, 1, &region);
-    }
 
     gpu::ResolveArgs resolve{};
     resolve.states = t.states.address;
@@ -361,6 +362,17 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     resolve.lightCount = s.lightCount;
     recordResolve(ctx, cmd, r.timer, r.programs, resolve);
 
+    // The frame's results come back with it: no readback submission after the frame.
+    if (gpuDriven && bound > 1) { // the iterations that had live rays
+        VkBufferCopy region{0, 0, (bound - 1) * sizeof(uint32_t)};
+        vkCmdCopyBuffer(cmd, t.live.buffer, t.liveReadback.buffer, 1, &region);
+    }
+    VkBufferCopy countersRegion{0, 0, sizeof(gpu::FrameCounters)};
+    vkCmdCopyBuffer(cmd, t.counters.buffer, t.resultsReadback.buffer, 1, &countersRegion);
+    if (countVisits) {
+        VkBufferCopy visits{0, sizeof(gpu::FrameCounters), sizeof(gpu::TraversalCounters)};
+        vkCmdCopyBuffer(cmd, r.visitCounters.buffer, t.resultsReadback.buffer, 1, &visits);
+    }
     submitAndWait(ctx, cmd);
     if (gpuDriven && bound > 1) {
         std::vector<uint32_t> live(bound - 1);
@@ -370,11 +382,13 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     }
     stats.queueRounds = treeletStats.rounds;
     stats.counters = treeletStats.gpu;
-    if (countVisits) readbackBuffer(ctx, r.visitCounters, &stats.counters, sizeof(stats.counters));
+    const char* results = static_cast<const char*>(t.resultsReadback.mapped);
+    if (countVisits) std::memcpy(&stats.counters, results + sizeof(gpu::FrameCounters), sizeof(stats.counters));
     stats.passes = readPassTimes(ctx, r.timer);
     for (auto& p : stats.passes) stats.gpuMs += p.ms;
     gpu::FrameCounters counters{};
-    checkErrorFlags(ctx, t.counters, counters);
+    std::memcpy(&counters, results, sizeof(counters));
+    throwOnErrorFlags(ctx, counters);
     stats.primaryRays = pixels;
     stats.shadowRays = counters.shadowRays;
     stats.reflectionRays = counters.reflectionRays;

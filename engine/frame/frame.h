@@ -67,6 +67,7 @@ struct FrameTargets {
     GpuBuffer live, liveReadback;          ///< slots with a next ray, per iteration
     GpuBuffer liveSlots;                   ///< two lists of live slots (shade's slotLists), 2 x pixels
     GpuBuffer liveGrids;                   ///< per iteration the grids live_dispatch wrote (6 uint32)
+    GpuBuffer resultsReadback;             ///< the frame's counters and visit counters, copied by the frame itself
     GpuBuffer pixelOfRay;                  ///< uint32 per ray: zorderPixels(width, height)
     std::vector<uint32_t> pixelOfRayHost;  ///< the same table on the host (readPrimaryHits/Rays)
     bool zorder = false;                   ///< set by renderFrame: the last frame's rays are in Z-order
