@@ -64,8 +64,6 @@ foreach(name test_frame test_bvh_build_gpu)
 endforeach()
 
 # The importer's tests are one binary (test_import), split over tests/import/*.cpp, so that
-# `ctest -R Import` and the sanitizer run of tools/test.sh cover them all; the fixtures write
-# PNGs with stb_image_write.
+# `ctest -R Import` and the sanitizer run of tools/test.sh cover them all.
 file(GLOB CANOPY_IMPORT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/import/*.cpp)
 target_sources(test_import PRIVATE ${CANOPY_IMPORT_TEST_SOURCES})
-target_include_directories(test_import SYSTEM PRIVATE ${STB_INCLUDE_DIR})

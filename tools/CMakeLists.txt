@@ -23,8 +23,7 @@ endforeach()
 # make_shading_scenes embeds its PNG textures, written with stb_image_write (libstb-dev).
 target_include_directories(make_shading_scenes SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 # The fixture scenes of the tests (tools/make_fixtures.cpp), written into build/fixtures at build
-# time; its PNGs are written with stb_image_write.
-target_include_directories(make_fixtures SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+# time.
 add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/fixtures/written
   COMMAND make_fixtures ${CMAKE_BINARY_DIR}/fixtures
   COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_BINARY_DIR}/fixtures/written

@@ -43,22 +43,8 @@
 #include <vector>
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include "engine/image/image.h"
 #include "tools/fixtures/gltf_builder.h"
-
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wsign-conversion"
-#endif
-#include <stb_image_write.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace {
 
@@ -91,12 +77,7 @@ std::vector<unsigned char> checkerPng(int w, int h, glm::u8vec4 a, glm::u8vec4 b
             if (x == 0 && y == 0) c = {255, 255, 0, 255};
             for (int k = 0; k < 4; ++k) rgba[size_t((y * w + x) * 4 + k)] = c[k];
         }
-    std::vector<unsigned char> out;
-    stbi_write_png_to_func([](void* ctx, void* data, int size) {
-        auto* o = static_cast<std::vector<unsigned char>*>(ctx);
-        o->insert(o->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
-    }, &out, w, h, 4, rgba.data(), w * 4);
-    return out;
+    return canopy::encodePng(canopy::Image8{uint32_t(w), uint32_t(h), rgba});
 }
 
 void writeFile(const fs::path& p, const std::vector<unsigned char>& bytes) {

@@ -31,6 +31,20 @@
 
 namespace canopy {
 
+std::vector<uint8_t> encodePng(const Image8& image) {
+    if (image.width == 0 || image.height == 0 || image.rgba.size() != size_t(image.width) * image.height * 4)
+        throw Error("PNG: cannot encode an empty or inconsistent " + std::to_string(image.width) + "x" +
+                    std::to_string(image.height) + " image");
+    std::vector<uint8_t> out;
+    auto append = [](void* context, void* data, int size) {
+        auto* bytes = static_cast<std::vector<uint8_t>*>(context);
+        bytes->insert(bytes->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+    };
+    if (!stbi_write_png_to_func(append, &out, int(image.width), int(image.height), 4, image.rgba.data(), int(image.width * 4)))
+        throw Error("PNG: cannot encode a " + std::to_string(image.width) + "x" + std::to_string(image.height) + " image");
+    return out;
+}
+
 void writePng(const std::string& path, const Image8& image) {
     if (image.width == 0 || image.height == 0 || image.rgba.size() != size_t(image.width) * image.height * 4)
         throw Error(path + ": cannot write an empty or inconsistent " + std::to_string(image.width) + "x" +

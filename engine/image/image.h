@@ -14,6 +14,8 @@ struct Image8 {
 
 /// Throws canopy::Error naming the file on failure.
 void writePng(const std::string& path, const Image8& image);
+/// The PNG file's bytes in memory (images embedded in glTF files); throws on an inconsistent image.
+std::vector<uint8_t> encodePng(const Image8& image);
 Image8 readPng(const std::string& path);
 
 /// PFM as its format defines it (rows bottom to top, little-endian: scale -1). channels 1 or 3;

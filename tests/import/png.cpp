@@ -1,35 +1,13 @@
-// PNG bytes for the importer's fixtures (stb_image_write, a static copy) and data URIs.
+// PNG bytes for the importer's fixtures (the engine's encodePng) and data URIs.
 #include <cstring>
+#include "engine/image/image.h"
 #include "gltf_fixture.h"
-
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wshadow"
-#endif
-#include <stb_image_write.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace canopy::test::import {
 
-namespace {
-void append(void* context, void* data, int size) {
-    auto* out = static_cast<std::vector<unsigned char>*>(context);
-    auto* p = static_cast<unsigned char*>(data);
-    out->insert(out->end(), p, p + size);
-}
-} // namespace
-
 std::vector<unsigned char> pngBytes(int width, int height, const std::vector<uint8_t>& rgba) {
-    std::vector<unsigned char> out;
     EXPECT_EQ(rgba.size(), size_t(width) * size_t(height) * 4);
-    EXPECT_NE(stbi_write_png_to_func(&append, &out, width, height, 4, rgba.data(), width * 4), 0);
-    return out;
+    return encodePng(Image8{uint32_t(width), uint32_t(height), rgba});
 }
 
 std::string dataUri(const std::string& media, const std::vector<unsigned char>& in) {
