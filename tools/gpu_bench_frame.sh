@@ -20,7 +20,10 @@ run() { # version, bundle, scene, extra args
     || echo "failed: $1 $3 ${*:4} :: $(tail -1 "$OUT/tmp/log")" >&2
 }
 scenes=("$NEW/assets/cornell_box.gltf" "$NEW/assets/cornell_box_glass.gltf" skinned:1000000)
-for n in TransmissionTest CesiumMan 2CylinderEngine StanfordBunny; do
+# QUICK=1: the issue's scenes alone (glass, TransmissionTest, CesiumMan, the million-triangle skin).
+names="TransmissionTest CesiumMan 2CylinderEngine StanfordBunny"
+[ "${QUICK:-0}" = 1 ] && names="TransmissionTest CesiumMan"
+for n in $names; do
   for f in "$SCENES"/$n/$n.gl*; do [ -f "$f" ] && scenes+=("$f"); done
 done
 # Alternate the versions scene by scene, so that a clock change of the card hits both alike.
@@ -31,6 +34,7 @@ for s in "${scenes[@]}"; do
   done
 done
 for v in base new; do
+  [ "${QUICK:-0}" = 1 ] && break
   b=$BASE; [ $v = new ] && b=$NEW
   run $v "$b" "$NEW/assets/cornell_box_glass.gltf" --sweep depth=0,8
   run $v "$b" "$NEW/assets/cornell_box_glass.gltf" --traversal treelet
