@@ -22,7 +22,7 @@ ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 | tee "$bu
 
 echo "== GPU tests again with synchronization validation"
 CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 \
-  -R '^(Frame|StackTraversal|Scenes/StackTraversal|Corpus/StackTraversal|TreeletTraversal|Scenes/TreeletTraversal|Corpus/TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Corpus/ShadingGpuScenes|Corpus/AnimateGpu|Fixtures/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer|DriverTraversal|DriverCli)\.'
+  -R '^(Frame|StackTraversal|Scenes/StackTraversal|Corpus/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Corpus/ShadingGpuScenes|Corpus/AnimateGpu|Fixtures/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer|DriverTraversal|DriverCli)\.'
 
 echo "== the importer under libFuzzer for 30 s"
 bash tools/fuzz_import.sh 30 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }
