@@ -48,12 +48,10 @@ GpuBuffer createWithProperties(const VulkanContext& ctx, VkDeviceSize size, cons
     alloc.allocationSize = req.size;
     alloc.memoryTypeIndex = type;
     VkDeviceMemory memory = VK_NULL_HANDLE; // a failed allocation leaves its handle undefined
-    VkResult r = vkAllocateMemory(ctx.device, &alloc, nullptr, &memory);
-    if (r == VK_SUCCESS) b.memory = memory;
-    if (r != VK_SUCCESS) {
+    if (vkAllocateMemory(ctx.device, &alloc, nullptr, &memory) != VK_SUCCESS)
         throw Error("buffer '" + name + "': cannot allocate " + mib(b.size) + " on " + ctx.deviceName +
                     " (scene too large for the device?)");
-    }
+    b.memory = memory;
     vkCheck(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0), "vkBindBufferMemory");
     if (map && (ctx.memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT))
         vkCheck(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");

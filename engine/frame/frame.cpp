@@ -374,9 +374,8 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
         vkCmdCopyBuffer(cmd, r.visitCounters.buffer, t.resultsReadback.buffer, 1, &visits);
     }
     submitAndWait(ctx, cmd);
-    if (gpuDriven && bound > 1) {
-        std::vector<uint32_t> live(bound - 1);
-        std::memcpy(live.data(), t.liveReadback.mapped, live.size() * sizeof(uint32_t));
+    if (gpuDriven && bound > 1) { // iteration k + 1 ran when live[k] > 0
+        const uint32_t* live = static_cast<const uint32_t*>(t.liveReadback.mapped);
         stats.shadeIterations = 1;
         while (stats.shadeIterations < bound && live[stats.shadeIterations - 1] > 0) ++stats.shadeIterations;
     }
