@@ -106,7 +106,7 @@ INSTANTIATE_TEST_SUITE_P(Corpus, AnimateGpu,
 // with inverse binds; a dense and a sparse morph target.
 INSTANTIATE_TEST_SUITE_P(Fixtures, AnimateGpu,
                          ::testing::Values(Animated{"fixture:trs_animation"}, Animated{"fixture:skinned"}, Animated{"fixture:morph"}),
-                         [](const auto& p) { return std::string(p.param.scene).substr(8); });
+                         [](const auto& p) { return caseNameOf(p.param.scene); });
 
 // ---- made edge cases: scenes built in code, each with one or more dynamic instances ----------
 

@@ -29,10 +29,6 @@ protected:
     }
 };
 
-int floats(GltfBuilder& g, const std::vector<float>& v, const char* type, size_t components) {
-    return g.attribute(v, 5126, v.size() / components, type);
-}
-
 const std::vector<glm::vec3> kTri = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
 
 // One triangle on node 0 (translated by `at`), animated by a translation channel from (0,0,0)
@@ -42,7 +38,7 @@ GltfBuilder movingTriangle(bool animate = true) {
     int m = g.mesh({{"attributes", {{"POSITION", g.positions(kTri)}}}});
     g.scene({g.node({{"mesh", m}})});
     if (animate) {
-        int in = floats(g, {0, 1}, "SCALAR", 1), out = floats(g, {0, 0, 0, 1, 0, 0}, "VEC3", 3);
+        int in = g.floats({0, 1}, "SCALAR", 1), out = g.floats({0, 0, 0, 1, 0, 0}, "VEC3", 3);
         g.doc["animations"] = json::array({{{"name", "Slide"},
                                             {"samplers", json::array({{{"input", in}, {"output", out}}})},
                                             {"channels", json::array({{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}})}}});
@@ -82,7 +78,7 @@ TEST_F(AnimationImport, AnAnimatedAncestorMovesItsDescendantsOnly) {
     int animated = g.node({{"children", {mid}}});
     int other = g.node({{"mesh", m}, {"translation", {5, 0, 0}}});
     g.scene({animated, other});
-    int in = floats(g, {0, 1}, "SCALAR", 1), out = floats(g, {0, 0, 0, 0, 1, 0}, "VEC3", 3);
+    int in = g.floats({0, 1}, "SCALAR", 1), out = g.floats({0, 0, 0, 0, 1, 0}, "VEC3", 3);
     g.doc["animations"] = json::array({{{"samplers", json::array({{{"input", in}, {"output", out}}})},
                                         {"channels", json::array({{{"sampler", 0}, {"target", {{"node", animated}, {"path", "translation"}}}}})}}});
     Scene s = loadScene(g.write(dir, "ancestor"));
@@ -103,7 +99,7 @@ TEST_F(AnimationImport, HierarchyDeeperThan64ThroughTheImporter) {
     int child = g.node({{"mesh", m}, {"translation", {1, 0, 0}}});
     for (int i = 1; i < 100; ++i) child = g.node({{"children", {child}}, {"translation", {1, 0, 0}}});
     g.scene({child});
-    int in = floats(g, {0, 2}, "SCALAR", 1), out = floats(g, {1, 0, 0, 21, 0, 0}, "VEC3", 3);
+    int in = g.floats({0, 2}, "SCALAR", 1), out = g.floats({1, 0, 0, 21, 0, 0}, "VEC3", 3);
     g.doc["animations"] = json::array({{{"samplers", json::array({{{"input", in}, {"output", out}}})},
                                         {"channels", json::array({{{"sampler", 0}, {"target", {{"node", child}, {"path", "translation"}}}}})}}});
     Scene s = loadScene(g.write(dir, "deep"));
@@ -120,7 +116,7 @@ GltfBuilder skinnedTriangle(const std::vector<uint8_t>& joints, const std::vecto
     GltfBuilder g;
     int pos = g.positions(kTri);
     int j = g.attribute(joints, 5121, 3, "VEC4");
-    int w = floats(g, weights, "VEC4", 4);
+    int w = g.floats(weights, "VEC4", 4);
     int m = g.mesh({{"attributes", {{"POSITION", pos}, {"JOINTS_0", j}, {"WEIGHTS_0", w}}}});
     int node = g.node({{"mesh", m}, {"skin", 0}, {"translation", {100, 0, 0}}});
     json a = jointA;
@@ -235,7 +231,7 @@ TEST_F(AnimationImport, MorphWeightsAtRest) {
     EXPECT_EQ(node.triangles[0].v1, glm::vec3(1, 0, 2));
     // Animated weights from zero: dynamic, the rest triangle unmorphed.
     GltfBuilder g = morphTriangle(nullptr, nullptr);
-    int in = floats(g, {0, 1}, "SCALAR", 1), out = floats(g, {0, 1}, "SCALAR", 1);
+    int in = g.floats({0, 1}, "SCALAR", 1), out = g.floats({0, 1}, "SCALAR", 1);
     g.doc["animations"] = json::array({{{"samplers", json::array({{{"input", in}, {"output", out}}})},
                                         {"channels", json::array({{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}})}}});
     Scene animated = loadScene(g.write(dir, "animated"));
@@ -247,7 +243,7 @@ TEST_F(AnimationImport, MorphWeightsAtRest) {
 
 TEST_F(AnimationImport, NormalizedRotationOutput) {
     GltfBuilder g = movingTriangle(false);
-    int in = floats(g, {0, 1}, "SCALAR", 1);
+    int in = g.floats({0, 1}, "SCALAR", 1);
     // Identity, then 180 degrees about z as normalized SHORT (0, 0, 32767, 0).
     std::vector<int16_t> q = {0, 0, 0, 32767, 0, 0, 32767, 0};
     int out = g.attribute(q, 5122, 2, "VEC4", true);
@@ -294,9 +290,9 @@ TEST_F(AnimationImport, MalformedAnimations) {
         std::function<void(GltfBuilder&)> edit;
         const char* expected;
     };
-    auto setInput = [](GltfBuilder& g, std::vector<float> t) { g.doc["animations"][0]["samplers"][0]["input"] = floats(g, t, "SCALAR", 1); };
+    auto setInput = [](GltfBuilder& g, std::vector<float> t) { g.doc["animations"][0]["samplers"][0]["input"] = g.floats(t, "SCALAR", 1); };
     auto setOutput = [](GltfBuilder& g, std::vector<float> v, const char* type, size_t n) {
-        g.doc["animations"][0]["samplers"][0]["output"] = floats(g, v, type, n);
+        g.doc["animations"][0]["samplers"][0]["output"] = g.floats(v, type, n);
     };
     auto channel = [](GltfBuilder& g) -> json& { return g.doc["animations"][0]["channels"][0]; };
     const std::vector<Case> cases = {
@@ -363,7 +359,7 @@ TEST_F(AnimationImport, MalformedSkins) {
              g.doc["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = g.attribute(bad, 5121, 3, "VEC4");
          }, "must be normalized"},
         {"joints_float", [&](GltfBuilder& g) {
-             g.doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = floats(g, std::vector<float>(12, 0.0f), "VEC4", 4);
+             g.doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = g.floats(std::vector<float>(12, 0.0f), "VEC4", 4);
          }, "componentType 5126 (FLOAT), expected 5121 (UNSIGNED_BYTE) or 5123 (UNSIGNED_SHORT)"},
     };
     for (const Case& c : cases) {

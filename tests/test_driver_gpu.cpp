@@ -114,13 +114,6 @@ TEST_P(DriverScenes, HitsEqualTheStackTraversalAndTheOracle) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-// A gtest name of a scene case: "asset:x" -> "asset_x", "fixture:x" -> "fixture_x".
-std::string caseName(const ::testing::TestParamInfo<SceneCase>& param) {
-    std::string n = param.param.name;
-    const auto colon = n.find(':');
-    return colon == std::string::npos ? n : n.substr(0, colon) + "_" + n.substr(colon + 1);
-}
-
 INSTANTIATE_TEST_SUITE_P(
     Project, DriverScenes,
     ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"asset:alpha_mask"}, SceneCase{"asset:cornell_box_glass"},
@@ -129,7 +122,7 @@ INSTANTIATE_TEST_SUITE_P(
                       SceneCase{"fixture:morph"}, SceneCase{"fixture:sparse"},
                       SceneCase{"fixture:negative_scale"}, SceneCase{"fixture:cameras"}, SceneCase{"fixture:lights"},
                       SceneCase{"fixture:box"}, SceneCase{"fixture:triangle"}, SceneCase{"fixture:textured"}),
-    caseName);
+    sceneCaseName);
 
 INSTANTIATE_TEST_SUITE_P(
     Corpus, DriverScenes,
@@ -143,7 +136,7 @@ INSTANTIATE_TEST_SUITE_P(
                       SceneCase{"SimpleSparseAccessor"}, SceneCase{"StanfordBunny"}, SceneCase{"TextureCoordinateTest"},
                       SceneCase{"TransmissionRoughnessTest"}, SceneCase{"TransmissionTest"}, SceneCase{"Triangle"},
                       SceneCase{"WaterBottle"}),
-    caseName);
+    sceneCaseName);
 
 TEST(DriverTraversal, EmptyAndOneTriangleScenes) {
     REQUIRE_RAY_TRACING();

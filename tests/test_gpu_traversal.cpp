@@ -50,11 +50,11 @@ TEST_P(StackTraversal, ClosestAndAnyHitMatchTheOracle) {
 INSTANTIATE_TEST_SUITE_P(Scenes, StackTraversal,
                          ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"fixture:box"}, SceneCase{"fixture:spheres"},
                                            SceneCase{"fixture:negative_scale"}),
-                         [](const auto& param) { return std::string(param.param.name).substr(param.param.name[0] == 'f' ? 8 : 0); });
+                         sceneCaseName);
 INSTANTIATE_TEST_SUITE_P(Corpus, StackTraversal,
                          ::testing::Values(SceneCase{"Box"}, SceneCase{"Duck"}, SceneCase{"StanfordBunny"},
                                            SceneCase{"2CylinderEngine"}, SceneCase{"NegativeScaleTest"}),
-                         [](const auto& param) { return std::string(param.param.name); });
+                         sceneCaseName);
 
 TEST(StackTraversal, EmptySceneMissesEverything) {
     Scene scene;

@@ -222,10 +222,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ShadingGpuScenes,
                                            RealCase{"lights_three", true}, RealCase{"fixture:textured", false},
                                            RealCase{"fixture:box", false}, RealCase{"fixture:lights", false},
                                            RealCase{"fixture:negative_scale", false}),
-                         [](const ::testing::TestParamInfo<RealCase>& i) {
-                             const std::string n = i.param.name;
-                             return n.rfind("fixture:", 0) == 0 ? "fixture_" + n.substr(8) : n;
-                         });
+                         [](const ::testing::TestParamInfo<RealCase>& i) { return caseNameOf(i.param.name); });
 INSTANTIATE_TEST_SUITE_P(Corpus, ShadingGpuScenes,
                          ::testing::Values(RealCase{"TransmissionTest", false}, RealCase{"BoxTextured", false}),
                          [](const ::testing::TestParamInfo<RealCase>& i) { return std::string(i.param.name); });

@@ -80,9 +80,9 @@ TEST_P(TreeletTraversal, MatchesTheOracleAndTheStackTraversal) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, TreeletTraversal, ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"fixture:spheres"}),
-                         [](const auto& param) { return std::string(param.param.name).substr(param.param.name[0] == 'f' ? 8 : 0); });
+                         sceneCaseName);
 INSTANTIATE_TEST_SUITE_P(Corpus, TreeletTraversal, ::testing::Values(SceneCase{"Duck"}, SceneCase{"StanfordBunny"}),
-                         [](const auto& param) { return std::string(param.param.name); });
+                         sceneCaseName);
 
 TEST(TreeletTraversal, EmptyAndOneTriangleScenes) {
     Scene empty;

@@ -133,4 +133,9 @@ VulkanContext& lavapipe() {
 
 void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.name; }
 
+std::string caseNameOf(const std::string& n) {
+    const auto colon = n.find(':');
+    return colon == std::string::npos ? n : n.substr(0, colon) + "_" + n.substr(colon + 1);
+}
+
 } // namespace canopy::test

@@ -1,6 +1,7 @@
 // Shared by the tests: paths to the repo, ../shared and the build, running the CLI, and one
 // Vulkan context per test binary on lavapipe with the validation layer on.
 #pragma once
+#include <gtest/gtest.h>
 #include <ostream>
 #include <string>
 #include "engine/core/vk_context.h"
@@ -60,5 +61,9 @@ struct SceneCase {
 };
 /// gtest prints a parameter with PrintTo (ctest's test names would otherwise show its bytes).
 void PrintTo(const SceneCase& c, std::ostream* os);
+/// A scene's name as a gtest name: "asset:x" -> "asset_x", "fixture:x" -> "fixture_x".
+std::string caseNameOf(const std::string& sceneName);
+/// The name generator of INSTANTIATE_TEST_SUITE_P over SceneCase values.
+inline std::string sceneCaseName(const ::testing::TestParamInfo<SceneCase>& info) { return caseNameOf(info.param.name); }
 
 } // namespace canopy::test
