@@ -1,4 +1,5 @@
 #include "gpu_buffer.h"
+#include "buffer_guard.h"
 #include "scope_exit.h"
 #include <cstring>
 #include "error.h"
@@ -45,7 +46,8 @@ GpuBuffer createWithProperties(const VulkanContext& ctx, VkDeviceSize size, cons
     flags.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
     VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     alloc.pNext = &flags;
-    alloc.allocationSize = req.size;
+    const bool guarded = map && bufferGuardsOn() && (ctx.memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT);
+    alloc.allocationSize = req.size + (guarded ? bufferGuardBytes() : 0);
     alloc.memoryTypeIndex = type;
     VkDeviceMemory memory = VK_NULL_HANDLE; // a failed allocation leaves its handle undefined
     if (vkAllocateMemory(ctx.device, &alloc, nullptr, &memory) != VK_SUCCESS)
@@ -55,6 +57,7 @@ GpuBuffer createWithProperties(const VulkanContext& ctx, VkDeviceSize size, cons
     vkCheck(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0), "vkBindBufferMemory");
     if (map && (ctx.memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT))
         vkCheck(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
+    if (guarded) guardBuffer(ctx, b.memory, b.mapped, b.size, alloc.allocationSize, name);
     VkBufferDeviceAddressInfo addr{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
     addr.buffer = b.buffer;
     b.address = vkGetBufferDeviceAddress(ctx.device, &addr);
@@ -100,9 +103,11 @@ GpuBuffer createReadbackBuffer(const VulkanContext& ctx, VkDeviceSize size, cons
 }
 
 void destroyBuffer(const VulkanContext& ctx, GpuBuffer& b) {
-    if (b.mapped) vkUnmapMemory(ctx.device, b.memory);
     if (b.buffer) vkDestroyBuffer(ctx.device, b.buffer, nullptr);
-    if (b.memory) vkFreeMemory(ctx.device, b.memory, nullptr);
+    if (b.memory && !quarantineBuffer(b.memory)) {
+        if (b.mapped) vkUnmapMemory(ctx.device, b.memory);
+        vkFreeMemory(ctx.device, b.memory, nullptr);
+    }
     b = GpuBuffer{};
 }
 

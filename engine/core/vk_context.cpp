@@ -6,6 +6,7 @@
 #include <cstring>
 #include <mutex>
 #include <type_traits>
+#include "buffer_guard.h"
 #include "error.h"
 
 namespace canopy {
@@ -364,6 +365,9 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     poolInfo.queueFamilyIndex = ctx.queueFamily;
     vkCheck(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &ctx.commandPool), "vkCreateCommandPool");
+    ctx.submits = std::make_shared<SubmitResources>();
+    VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    vkCheck(vkCreateFence(ctx.device, &fenceInfo, nullptr, &ctx.submits->fence), "vkCreateFence");
     checkValidation(ctx);
 }
 
@@ -376,7 +380,9 @@ std::string rayTracingUnsupported(const VulkanContext& ctx) {
 void destroyContext(VulkanContext& ctx) {
     if (ctx.device) {
         vkDeviceWaitIdle(ctx.device);
-        if (ctx.commandPool) vkDestroyCommandPool(ctx.device, ctx.commandPool, nullptr);
+        releaseBufferGuards(ctx);
+        if (ctx.submits && ctx.submits->fence) vkDestroyFence(ctx.device, ctx.submits->fence, nullptr);
+        if (ctx.commandPool) vkDestroyCommandPool(ctx.device, ctx.commandPool, nullptr); // frees its command buffers
         vkDestroyDevice(ctx.device, nullptr);
     }
     if (ctx.messenger) {
@@ -389,12 +395,17 @@ void destroyContext(VulkanContext& ctx) {
 }
 
 VkCommandBuffer beginCommands(const VulkanContext& ctx) {
-    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = ctx.commandPool;
-    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    alloc.commandBufferCount = 1;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
-    vkCheck(vkAllocateCommandBuffers(ctx.device, &alloc, &cmd), "vkAllocateCommandBuffers");
+    if (!ctx.submits->idle.empty()) {
+        cmd = ctx.submits->idle.back(); // the pool resets it at vkBeginCommandBuffer
+        ctx.submits->idle.pop_back();
+    } else {
+        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        alloc.commandPool = ctx.commandPool;
+        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        alloc.commandBufferCount = 1;
+        vkCheck(vkAllocateCommandBuffers(ctx.device, &alloc, &cmd), "vkAllocateCommandBuffers");
+    }
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     vkCheck(vkBeginCommandBuffer(cmd, &begin), "vkBeginCommandBuffer");
@@ -416,9 +427,7 @@ void submitAndWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &toHost, 0, nullptr, 0,
                          nullptr);
     vkCheck(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
-    VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VkFence fence = VK_NULL_HANDLE;
-    vkCheck(vkCreateFence(ctx.device, &fenceInfo, nullptr, &fence), "vkCreateFence");
+    VkFence fence = ctx.submits->fence;
     VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     submit.commandBufferCount = 1;
     submit.pCommandBuffers = &cmd;
@@ -435,13 +444,16 @@ void submitAndWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
     // command buffer freed before that thread is done is destroyed there later, and the layer then
     // erases the debug labels kept under its handle: by then, those of the next command buffer,
     // which the driver gives the same handle, while this thread records into them (a heap
-    // use-after-free, found with valgrind: the treelet rounds' many short submissions). Waiting for
-    // the queue lets the layer retire everything first; without the layer this costs nothing.
+    // use-after-free, found with valgrind: the treelet rounds' many short submissions). Command
+    // buffers are therefore never freed while the context lives (they go back to the idle list),
+    // and waiting for the queue lets the layer retire a submission before its command buffer is
+    // begun again; without the layer this costs nothing.
     if (r == VK_SUCCESS && ctx.validation) r = vkQueueWaitIdle(ctx.queue);
-    vkDestroyFence(ctx.device, fence, nullptr);
-    vkFreeCommandBuffers(ctx.device, ctx.commandPool, 1, &cmd);
+    if (r == VK_SUCCESS) r = vkResetFences(ctx.device, 1, &fence);
+    ctx.submits->idle.push_back(cmd); // after a failure too: the next begin resets it
     vkCheck(r, "vkQueueSubmit");
     checkValidation(ctx);
+    checkBufferGuards(ctx, "a submission");
 }
 
 } // namespace canopy

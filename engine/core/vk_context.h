@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 #include <vulkan/vulkan.h>
@@ -57,6 +58,13 @@ struct RayTracingSupport {
     PFN_vkCmdTraceRaysKHR cmdTraceRays = nullptr;
 };
 
+/// What submitAndWait reuses from one submission to the next: idle command buffers and its fence,
+/// made on first use and kept until the context goes (no allocation per submission).
+struct SubmitResources {
+    std::vector<VkCommandBuffer> idle;
+    VkFence fence = VK_NULL_HANDLE;
+};
+
 struct VulkanContext {
     VkInstance instance = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
@@ -65,6 +73,7 @@ struct VulkanContext {
     VkQueue queue = VK_NULL_HANDLE;
     uint32_t queueFamily = 0;
     VkCommandPool commandPool = VK_NULL_HANDLE;
+    std::shared_ptr<SubmitResources> submits; ///< shared by the context's copies
     uint32_t deviceIndex = 0;
     std::string deviceName, driverName, driverInfo;
     bool isCpu = false;             ///< lavapipe (or another CPU implementation)
@@ -95,7 +104,8 @@ uint32_t validationMessageCount();
 /// Throws canopy::Error naming `what` when result is not VK_SUCCESS; a lost device says so.
 void vkCheck(VkResult result, const char* what);
 
-/// One-shot command buffers for uploads and headless frames.
+/// Command buffers for uploads and headless frames: begun from the context's idle ones (allocated
+/// only when none is idle), and idle again once submitAndWait has waited for them.
 VkCommandBuffer beginCommands(const VulkanContext& context);
 void submitAndWait(const VulkanContext& context, VkCommandBuffer cmd);
 /// Submissions that the host waited for (submitAndWait) in this process so far: tests count the
