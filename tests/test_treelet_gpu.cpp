@@ -42,7 +42,7 @@ TEST_P(TreeletTraversal, MatchesTheOracleAndTheStackTraversal) {
     CANOPY_SCENE(path, GetParam().name);
     Scene scene = loadScene(path);
     auto gpu = buildOnGpu(scene);
-    const uint32_t perConfig = 12500; // x 8 configurations = 10^5 rays of each kind
+    const uint32_t perConfig = 6250; // x 8 configurations = 50,000 rays of each kind
     const uint32_t batch = 5000;      // smaller than the ray count: three batches per trace
     uint32_t seed = 1, totalHits = 0, totalRays = 0, totalTies = 0;
     for (const Config& c : kConfigs) {

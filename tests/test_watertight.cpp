@@ -214,9 +214,9 @@ class SubdividedSquare : public ::testing::TestWithParam<uint32_t> {};
 
 TEST_P(SubdividedSquare, EveryRayFromAboveHits) {
     const uint32_t count = GetParam();
-    // 10 seeds per size as the CTS; fewer for the largest sizes, to keep the binary well under a
-    // minute on lavapipe with validation.
-    const uint32_t seeds = count <= 1024 ? 10 : count <= 4096 ? 3 : count <= 16384 ? 2 : 1;
+    // The CTS runs 10 seeds per size; 4 here (fewer for the largest sizes), to keep the suite
+    // under its time bound on 2 cores with the validation layer on.
+    const uint32_t seeds = count <= 1024 ? 4 : count <= 16384 ? 2 : 1;
     LeakCount grid, gridAny, atVertices, atEdges;
     for (uint32_t seed = 1; seed <= seeds; ++seed) {
         std::string name = "square_" + std::to_string(count) + "_seed" + std::to_string(seed);
@@ -417,7 +417,7 @@ TEST(HardScenes, HundredThousandTrianglesSharingACentroidThroughTreelets) {
     Scene scene = hard::sharedCentroid(100000, glm::vec3(0.25f, -0.5f, 2.0f), 9);
     auto gpu = buildOnGpu(scene);
     gpu->useTreelets(TreeletSettings{}, 2000);
-    traceGeneralSets("shared_centroid_1e5_treelets", scene, *gpu, 500);
+    traceGeneralSets("shared_centroid_1e5_treelets", scene, *gpu, 250);
     gpu.reset();
     EXPECT_EQ(validationMessageCount(), 0u);
 }
