@@ -14,7 +14,7 @@
 #include "engine/frame/bvh_builder.h"
 #include "engine/scene/generated_scene.h"
 #include "fly_camera.h"
-#include "frame_session.h"
+#include "engine/frame/session.h"
 #include "frame_sink.h"
 #include "overlay.h"
 #include "overlay_panel.h"
@@ -98,7 +98,7 @@ private:
     ViewOptions options_;
     Scene scene_;
     Window window_;
-    std::unique_ptr<cli::FrameSession> session_;
+    std::unique_ptr<FrameSession> session_;
     bool separate_ = false;       ///< the window has a device of its own (display_)
     VulkanContext display_;
     VkSurfaceKHR surface_ = VK_NULL_HANDLE;
@@ -209,9 +209,9 @@ void Viewer::startGpu() {
     frame.rayTracing = true; // where the device has it: the overlay may switch to --traversal driver
     if (separate_) {
         if (!display_.device) display_ = createContext(windowContext());
-        session_ = std::make_unique<cli::FrameSession>(frame, scene_);
+        session_ = std::make_unique<FrameSession>(cli::sessionOptions(frame, scene_), scene_);
     } else {
-        session_ = std::make_unique<cli::FrameSession>(frame, scene_, windowContext());
+        session_ = std::make_unique<FrameSession>(cli::sessionOptions(frame, scene_, windowContext()), scene_);
     }
     readout_.device = session_->ctx.deviceName;
     readout_.rayTracing = session_->ctx.rayTracing;

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include "engine/image/image.h"
 #include "frame_options.h"
-#include "frame_session.h"
+#include "engine/frame/session.h"
 
 namespace canopy::cli {
 

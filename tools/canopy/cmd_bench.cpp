@@ -26,7 +26,7 @@
 #include "engine/frame/zorder.h"
 #include "engine/scene/generated_scene.h"
 #include "frame_options.h"
-#include "frame_session.h"
+#include "engine/frame/session.h"
 
 namespace canopy::cli {
 namespace {
@@ -166,7 +166,7 @@ void fitSession(std::unique_ptr<FrameSession>& session, const FrameOptions* curr
                 const Scene& scene) {
     if (!session || !current || current->device != next.device || current->validate != next.validate) {
         session.reset(); // one context at a time
-        session = std::make_unique<FrameSession>(next, scene);
+        session = std::make_unique<FrameSession>(sessionOptions(next, scene), scene);
         return;
     }
     VulkanContext& ctx = session->ctx;

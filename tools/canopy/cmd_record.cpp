@@ -9,7 +9,7 @@
 #include "engine/frame/frame.h"
 #include "engine/scene/generated_scene.h"
 #include "frame_options.h"
-#include "frame_session.h"
+#include "engine/frame/session.h"
 #include "frame_sink.h"
 #include "progress_bar.h"
 
@@ -37,7 +37,7 @@ int runRecord(int argc, char** argv) {
 
     auto start = std::chrono::steady_clock::now();
     try {
-        FrameSession session(options, scene);
+        FrameSession session(sessionOptions(options, scene), scene);
         ProgressBar progress(frames, "record");
         for (uint32_t k = 0; k < frames; ++k) {
             // Frame k at animation time k / fps (after --time T where given: T + k / fps); a

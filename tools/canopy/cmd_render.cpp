@@ -11,7 +11,7 @@
 #include "engine/image/image.h"
 #include "engine/scene/generated_scene.h"
 #include "frame_options.h"
-#include "frame_session.h"
+#include "engine/frame/session.h"
 
 namespace canopy::cli {
 
@@ -34,7 +34,7 @@ int runRender(int argc, char** argv) {
     CameraPose pose = resolveCamera(options, scene);
     gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);
 
-    FrameSession session(options, scene);
+    FrameSession session(sessionOptions(options, scene), scene);
     VulkanContext& ctx = session.ctx;
     FrameStats stats = session.render(camera, options.settings);
     writePng(*out, readFrameImage(ctx, session.targets));

@@ -1,22 +1,21 @@
 #include "frame_options.h"
+#include <algorithm>
 #include <climits>
 #include "engine/core/error.h"
+#include "engine/frame/tunables.h"
 #include "engine/scene/scene_summary.h"
 
 namespace canopy::cli {
 
 std::set<std::string> frameValueOptions() {
-    return {"device",    "width",         "height",      "camera", "eye",      "target", "up", "fov",
-            "traversal", "treelet-depth", "treelet-min", "batch",  "ray-hash", "zorder",
-            "morton-bits", "leaf-bits", "max-leaf-size", "ambient", "depth", "min-weight", "time", "animation",
-            "driver-build"};
+    std::set<std::string> names = {"device", "width", "height", "camera", "eye", "target", "up", "fov", "time", "animation"};
+    for (const Tunable& t : tunableTable()) names.insert(t.name);
+    return names;
 }
 
 std::set<std::string> frameFlags() { return {"validate"}; }
 
-const char* traversalName(Traversal t) {
-    return t == Traversal::Treelet ? "treelet" : t == Traversal::Driver ? "driver" : "stack";
-}
+const char* traversalName(Traversal t) { return findTunable("traversal")->choices.at(size_t(t)).c_str(); }
 
 double parseTime(const Args& a) {
     double t = a.getDouble("time", 0.0);
@@ -31,35 +30,34 @@ int resolveAnimation(const std::string& spec, const Scene& scene) {
     return findAnimation(scene.animation, spec);
 }
 
-static Traversal parseTraversal(const Args& a) {
-    std::string name = a.getOr("traversal", traversalName(kDefaultTraversal));
-    if (name == "stack") return Traversal::Stack;
-    if (name == "treelet") return Traversal::Treelet;
-    if (name == "driver") return Traversal::Driver;
-    throw Error("option --traversal: '" + name + "' is not stack, treelet or driver");
+// The tunables, each by its row of engine/frame/tunables.h: absent ones keep their defaults.
+static void parseTunables(const Args& a, FrameOptions& o) {
+    Tunables v{o.settings, o.lbvh};
+    for (const Tunable& t : tunableTable()) {
+        if (std::optional<std::string> text = a.get(t.name)) setTunable(t, v, *text);
+        else if (t.defaultFrom) t.set(v, tunableDefault(t, v));
+    }
+    checkTunables(v);
+    o.settings = v.settings;
+    o.lbvh = v.lbvh;
+    o.settings.stats = a.has("stats");
 }
 
-// The tunables of renderFrame; their defaults are FrameSettings' and TreeletSettings'.
-static FrameSettings parseFrameSettings(const Args& a) {
-    FrameSettings s;
-    s.traversal = parseTraversal(a);
-    s.treelet.depth = uint32_t(a.getInt("treelet-depth", int(s.treelet.depth), 1, kMaxTreeletDepth));
-    s.treelet.minNodes = uint32_t(a.getInt("treelet-min", int(s.treelet.minNodes), 0, INT_MAX));
-    if (a.has("batch")) s.treelet.batch = uint32_t(a.getInt("batch", 1, 1, INT_MAX)); // absent: 0, all rays
-    s.treelet.rayHash = a.getOnOff("ray-hash", s.treelet.rayHash);
-    std::string build = a.getOr("driver-build", "fast-trace");
-    if (build != "fast-trace" && build != "fast-build")
-        throw Error("option --driver-build: '" + build + "' is not fast-trace or fast-build");
-    s.driverFastBuild = build == "fast-build";
-    s.zorder = a.getOnOff("zorder", s.zorder);
-    s.ambient = float(a.getDouble("ambient", s.ambient));
-    if (s.ambient < 0.0f || s.ambient > 1.0f) throw Error("option --ambient: " + *a.get("ambient") + " is not in [0, 1]");
-    s.depth = uint32_t(a.getInt("depth", int(s.depth), 0, int(kMaxDepth)));
-    s.minWeight = float(a.getDouble("min-weight", s.minWeight));
-    if (!(s.minWeight > 0.0f && s.minWeight <= 1.0f))
-        throw Error("option --min-weight: " + *a.get("min-weight") + " is not in (0, 1]");
-    s.stats = a.has("stats");
-    return s;
+SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, ContextOptions context) {
+    SessionOptions o;
+    o.context = std::move(context);
+    o.context.device = options.device;
+    o.context.validation = options.validate;
+    o.context.rayTracing = o.context.rayTracing || options.rayTracing;
+    o.width = options.width;
+    o.height = options.height;
+    o.lbvh = options.lbvh;
+    o.traversal = options.settings.traversal;
+    if (scene.animated) {
+        o.animation = resolveAnimation(options.animation, scene);
+        o.time = options.time;
+    }
+    return o;
 }
 
 FrameOptions parseFrameOptions(const Args& a) {
@@ -81,12 +79,7 @@ FrameOptions parseFrameOptions(const Args& a) {
     }
     if (o.camera && (o.eye || o.target || o.up))
         throw Error("option --camera: cannot be combined with --eye/--target/--up");
-    int bits = a.getInt("morton-bits", 30, 0, 64);
-    if (bits != 30 && bits != 63) throw Error("option --morton-bits: " + std::to_string(bits) + " is not 30 or 63");
-    o.lbvh.mortonBits = uint32_t(bits);
-    o.lbvh.leafBits = uint32_t(a.getInt("leaf-bits", bits, 1, bits));
-    o.lbvh.maxLeafSize = uint32_t(a.getInt("max-leaf-size", 4, 1, 64));
-    o.settings = parseFrameSettings(a);
+    parseTunables(a, o);
     return o;
 }
 
@@ -118,28 +111,22 @@ CameraPose resolveCamera(const FrameOptions& o, const Scene& scene) {
 
 nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
     auto v3 = [](glm::vec3 v) { return nlohmann::json::array({v.x, v.y, v.z}); };
-    return {{"device", o.device},
+    nlohmann::json config = {{"device", o.device},
             {"width", o.width},
             {"height", o.height},
             {"camera", {{"eye", v3(pose.eye)}, {"target", v3(pose.target)}, {"up", v3(pose.up)}, {"fov", pose.fovDegrees}}},
-            {"traversal", traversalName(o.settings.traversal)},
-            {"treelet_depth", o.settings.treelet.depth},
-            {"treelet_min", o.settings.treelet.minNodes},
-            {"batch", o.settings.treelet.batch},
-            {"ray_hash", o.settings.treelet.rayHash},
-            {"zorder", o.settings.zorder},
             {"stats", o.settings.stats},
-            {"morton_bits", o.lbvh.mortonBits},
-            {"leaf_bits", o.lbvh.leafBits},
-            {"max_leaf_size", o.lbvh.maxLeafSize},
             {"spp", 1},
-            {"depth", o.settings.depth},
-            {"min_weight", o.settings.minWeight},
-            {"ambient", o.settings.ambient},
             {"time", o.time},
             {"animation", o.animation},
-            {"driver_build", o.settings.driverFastBuild ? "fast-build" : "fast-trace"},
             {"bvh_build", o.settings.traversal == Traversal::Driver ? "driver" : "gpu"}};
+    const Tunables values{o.settings, o.lbvh};
+    for (const Tunable& t : tunableTable()) {
+        std::string key = t.name;
+        std::replace(key.begin(), key.end(), '-', '_');
+        config[key] = tunableJson(t, values);
+    }
+    return config;
 }
 
 } // namespace canopy::cli

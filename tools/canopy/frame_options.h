@@ -8,16 +8,12 @@
 #include "args.h"
 #include "engine/frame/camera.h"
 #include "engine/frame/frame.h"
+#include "engine/frame/session.h"
 #include "engine/reference/cpu_lbvh.h"
 #include "engine/scene/scene.h"
 
 namespace canopy::cli {
 
-/// The traversal without --traversal. Stack until the treelet traversal passes its tests; this is
-/// the one place to flip it.
-inline constexpr Traversal kDefaultTraversal = Traversal::Stack;
-/// --treelet-depth's upper bound here; the engine checks the device's shared memory again.
-inline constexpr int kMaxTreeletDepth = 8;
 
 struct FrameOptions {
     std::string device = "auto";
@@ -50,6 +46,10 @@ double parseTime(const Args& args);
 /// an error naming the option and listing the scene's animations, and --animation on a scene whose
 /// triangles never move (Scene::animated false) is an error too.
 int resolveAnimation(const std::string& spec, const Scene& scene);
+
+/// The engine session's options for these frame options and `scene` (its animation resolved);
+/// `context` carries what a window needs, its device and validation come from `options`.
+SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, ContextOptions context = {});
 
 /// The camera of a frame: --camera N, else --eye/--target (missing parts from the default),
 /// else the scene's first perspective camera, else the framing that shows the whole scene.

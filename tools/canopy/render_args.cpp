@@ -1,5 +1,6 @@
 #include "render_args.h"
 #include <charconv>
+#include "engine/frame/tunables.h"
 
 namespace canopy::cli {
 
@@ -17,24 +18,11 @@ std::string cameraArguments(const CameraPose& pose) {
 }
 
 std::string tunableArguments(const FrameSettings& s, const FrameOptions& o) {
-    const FrameSettings d;
-    const FrameOptions defaults;
+    const Tunables values{s, o.lbvh};
     std::string a;
-    auto add = [&](const std::string& name, const std::string& value) { a += (a.empty() ? "--" : " --") + name + " " + value; };
-    auto onOff = [](bool on) { return std::string(on ? "on" : "off"); };
-    if (s.traversal != kDefaultTraversal) add("traversal", traversalName(s.traversal));
-    if (s.driverFastBuild != d.driverFastBuild) add("driver-build", s.driverFastBuild ? "fast-build" : "fast-trace");
-    if (s.treelet.depth != d.treelet.depth) add("treelet-depth", std::to_string(s.treelet.depth));
-    if (s.treelet.minNodes != d.treelet.minNodes) add("treelet-min", std::to_string(s.treelet.minNodes));
-    if (s.treelet.batch != d.treelet.batch) add("batch", std::to_string(s.treelet.batch));
-    if (s.treelet.rayHash != d.treelet.rayHash) add("ray-hash", onOff(s.treelet.rayHash));
-    if (s.zorder != d.zorder) add("zorder", onOff(s.zorder));
-    if (s.depth != d.depth) add("depth", std::to_string(s.depth));
-    if (s.ambient != d.ambient) add("ambient", number(s.ambient));
-    if (s.minWeight != d.minWeight) add("min-weight", number(s.minWeight));
-    if (o.lbvh.mortonBits != defaults.lbvh.mortonBits) add("morton-bits", std::to_string(o.lbvh.mortonBits));
-    if (o.lbvh.leafBits != o.lbvh.mortonBits) add("leaf-bits", std::to_string(o.lbvh.leafBits));
-    if (o.lbvh.maxLeafSize != defaults.lbvh.maxLeafSize) add("max-leaf-size", std::to_string(o.lbvh.maxLeafSize));
+    for (const Tunable& t : tunableTable())
+        if (t.get(values) != tunableDefault(t, values))
+            a += (a.empty() ? "--" : " --") + std::string(t.name) + " " + tunableText(t, values);
     return a;
 }
 

@@ -1,0 +1,90 @@
+// The engine's frame session: what every user of the engine (the CLI's commands, bench, the
+// viewer) holds for one scene: the Vulkan context, the frame's programs, the scene on the GPU,
+// its LBVH builder, the frame's buffers, the animation and the tracer the settings ask for, made
+// in order and released in reverse (also when a step throws). A frame is
+// animate -> build -> raygen -> (trace -> shade -> shadow)* -> resolve (engine/frame/frame.h).
+#pragma once
+#include <memory>
+#include <nlohmann/json.hpp>
+#include "animator.h"
+#include "bvh_builder.h"
+#include "driver_tracer.h"
+#include "frame.h"
+#include "reference/cpu_lbvh.h"
+#include "treelet_tracer.h"
+
+namespace canopy {
+
+/// What a session is made with. `context` carries the device and validation, and what a window
+/// needs (extensions, a present-capable queue).
+struct SessionOptions {
+    ContextOptions context;
+    uint32_t width = 512, height = 512;
+    reference::LbvhOptions lbvh;          ///< the GPU build's Morton bits, leaf bits, leaf size
+    Traversal traversal = Traversal::Stack; ///< the first frame's: driver makes the context with ray tracing
+    int animation = -1;                   ///< which of the scene's animations plays (-1: rest pose)
+    double time = 0.0;                    ///< animation time of the first frame, seconds
+};
+
+class FrameSession {
+public:
+    /// Keeps a reference to `scene`'s animation: the scene outlives the session.
+    FrameSession(const SessionOptions& options, const Scene& scene);
+    ~FrameSession();
+    FrameSession(const FrameSession&) = delete;
+    FrameSession& operator=(const FrameSession&) = delete;
+
+    /// Records the build of the scene's tree (the per-frame rebuild), after the animate pass of an
+    /// animated scene at `time`: the LBVH, or with --traversal driver the driver's acceleration
+    /// structure alone (made here on first use, again when --driver-build changes).
+    void recordBuild(VkCommandBuffer cmd, const FrameSettings& settings);
+    /// One frame. The LBVH is built in the first frame (after `builder` changes) and in every
+    /// frame of an animated scene (DESIGN.md: no animation, no rebuild); with the treelet
+    /// traversal, the treelets are cut from the new tree before it is traced.
+    FrameStats render(const gpu::CameraGpu& camera, const FrameSettings& settings);
+    /// Traces rays (bench ray sets, closest hit) through the tree the settings ask for, built as
+    /// render builds it; the rays are uploaded once per set. Returns the trace's pass times alone.
+    FrameStats trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings);
+    /// New frame buffers of another size (the viewer's window was resized); the tree stays.
+    void resize(uint32_t width, uint32_t height);
+    /// Forget the built tree (the caller replaced `builder`).
+    void invalidateTree() {
+        built = false;
+        layoutValid = false;
+    }
+    /// The stats' "bvh" object of the tree the settings trace: the LBVH's (read back), or the
+    /// driver's structure sizes.
+    nlohmann::json treeJson(const FrameSettings& settings, uint32_t treelets) const;
+    /// The session's context can run --traversal driver, else an error naming the device.
+    void requireDriver() const;
+
+    VulkanContext ctx;
+    Renderer renderer;
+    GpuScene scene;
+    BvhBuilder builder;
+    FrameTargets targets;
+    bool animated = false;
+    GpuAnimation animation;                   ///< the dynamic instances on the GPU (animated scenes)
+    const SceneAnimation* sceneAnimation = nullptr;
+    int animationIndex = -1;                  ///< which of the scene's animations plays (-1: rest pose)
+    double time = 0.0;                        ///< animation time of the next frame, seconds
+    TreeletLayout treeletLayout;              ///< the last cut, with the treelet traversal
+    std::unique_ptr<TreeletTracer> tracer;
+    std::unique_ptr<DriverTracer> driver;     ///< with --traversal driver
+
+private:
+    void release();
+    FrameStats buildAlone(const FrameSettings& settings);
+    BvhView driverView(const FrameSettings& settings); ///< the driver's tracer, made or remade for the settings
+    BvhView prepareTree(const FrameSettings& settings, uint32_t maxRays, FrameStats& buildStats);
+    bool built = false;        ///< the LBVH is built for the scene as it is now
+    bool driverBuilt = false;  ///< the driver's structure is
+    void prepareDriver(const FrameSettings& settings);
+    TreeletSettings tracerSettings;
+    bool tracerStats = false;
+    bool layoutValid = false;  ///< treeletLayout was cut from the tree built now
+    RayQuery query;
+    const std::vector<gpu::Ray>* queryRays = nullptr;
+};
+
+} // namespace canopy
