@@ -9,8 +9,10 @@
 #include <tuple>
 #include <vector>
 #include <nlohmann/json.hpp>
+#include "engine/frame/tunables.h"
 #include "support/test_support.h"
 
+using namespace canopy;
 using namespace canopy::test;
 namespace fs = std::filesystem;
 
@@ -231,6 +233,45 @@ TEST(Cli, TunablesReachTheConfig) {
     EXPECT_EQ(c["batch"], 0) << "0: all rays at once";
     EXPECT_EQ(c["ray_hash"], false);
     EXPECT_EQ(c["zorder"], true);
+}
+
+// Every row of the tunables table (engine/frame/tunables.h): a value other than its default,
+// written as the command line writes it (tunableArguments' form), parses back to itself, and
+// reaches the stats' config under the row's key; the CLI accepts every row at once.
+TEST(Tunables, EveryRowRoundTripsAndReachesTheConfig) {
+    Tunables want;
+    std::string args;
+    for (const Tunable& t : tunableTable()) {
+        const double def = tunableDefault(t, want);
+        double x = def;
+        switch (t.kind) {
+        case TunableKind::Choice: x = double((size_t(def) + 1) % t.choices.size()); break;
+        case TunableKind::OnOff: x = def != 0.0 ? 0.0 : 1.0; break;
+        case TunableKind::Int:
+            if (!t.only.empty()) x = t.only.front() == int(def) ? t.only.back() : t.only.front();
+            else x = std::min(t.max, t.min + 64.0) == def ? t.min : std::min(t.max, t.min + 64.0);
+            break;
+        case TunableKind::Real: x = t.min + 0.25 * (t.max - t.min); break;
+        }
+        ASSERT_NE(x, def) << t.name;
+        t.set(want, x);
+        Tunables back = want;
+        t.set(back, def);
+        setTunable(t, back, tunableText(t, want));
+        EXPECT_EQ(t.get(back), x) << "--" << t.name << " " << tunableText(t, want);
+        args += " --" + std::string(t.name) + " " + tunableText(t, want);
+    }
+    checkTunables(want);
+    std::string dir = tempDir("cli-tunable-table");
+    CommandResult r = runCanopy("render " + cornell() + " -o " + dir + "/t.png --width 8 --height 8" + args +
+                                " --stats " + dir + "/t.json");
+    ASSERT_EQ(r.exitCode, 0) << args << ": " << r.err;
+    nlohmann::json config = readJson(dir + "/t.json")["config"];
+    for (const Tunable& t : tunableTable()) {
+        std::string key = t.name;
+        std::replace(key.begin(), key.end(), '-', '_');
+        EXPECT_EQ(config[key], tunableJson(t, want)) << key;
+    }
 }
 
 TEST(Cli, BenchSweepRunsEveryCombination) {

@@ -1,7 +1,11 @@
 #include "overlay_panel.h"
 #include <algorithm>
 #include <cinttypes>
+#include <cmath>
+#include <string_view>
+#include <vector>
 #include <imgui.h>
+#include "engine/frame/tunables.h"
 
 namespace canopy::viewer {
 
@@ -85,32 +89,59 @@ static void bvhSection(const ViewControls& c, const ViewReadout& r) {
     else ImGui::TextDisabled("treelets: stack traversal");
 }
 
-static void tunablesSection(ViewControls& c, const ViewReadout& r) {
-    FrameSettings& s = c.settings;
-    // The driver's ray tracing only where the device has it.
-    const Traversal kinds[] = {Traversal::Stack, Traversal::Treelet, Traversal::Driver};
-    int traversal = s.traversal == Traversal::Treelet ? 1 : s.traversal == Traversal::Driver ? 2 : 0;
-    if (ImGui::Combo("traversal", &traversal, r.rayTracing ? "stack\0treelet\0driver\0" : "stack\0treelet\0"))
-        s.traversal = kinds[traversal];
-    if (s.traversal == Traversal::Driver) {
-        int build = s.driverFastBuild ? 1 : 0;
-        if (ImGui::Combo("driver build", &build, "fast-trace\0fast-build\0")) s.driverFastBuild = build == 1;
+// One widget per live row of the tunables table (engine/frame/tunables.h), over the range the
+// command line accepts (and the row's default, where that lies outside: --batch's 0, all rays).
+static void tunableWidget(const Tunable& t, Tunables& v, const ViewReadout& r) {
+    double x = t.get(v);
+    switch (t.kind) {
+    case TunableKind::Choice: {
+        std::vector<const char*> items;
+        for (const std::string& name : t.choices) items.push_back(name.c_str());
+        // The driver's ray tracing only where the device has it.
+        if (std::string_view(t.name) == "traversal" && !r.rayTracing) items.resize(size_t(Traversal::Driver));
+        int i = int(x);
+        if (ImGui::Combo(t.name, &i, items.data(), int(items.size()))) t.set(v, double(i));
+        break;
     }
-    int depth = int(s.treelet.depth), minNodes = int(s.treelet.minNodes), batch = int(s.treelet.batch);
-    if (ImGui::SliderInt("treelet depth", &depth, 1, 8)) s.treelet.depth = uint32_t(depth);
-    if (ImGui::InputInt("treelet min", &minNodes)) s.treelet.minNodes = uint32_t(std::max(minNodes, 0));
-    if (ImGui::InputInt("batch (0: all)", &batch, 1024, 65536)) s.treelet.batch = uint32_t(std::max(batch, 0));
-    ImGui::Checkbox("ray hash", &s.treelet.rayHash);
-    ImGui::SameLine();
-    ImGui::Checkbox("z-order", &s.zorder);
-    int bounces = int(s.depth);
-    if (ImGui::SliderInt("depth", &bounces, 0, int(kMaxDepth))) s.depth = uint32_t(bounces);
-    ImGui::SliderFloat("ambient", &s.ambient, 0.0f, 1.0f, "%.3f");
-    if (ImGui::InputFloat("min weight", &s.minWeight, 0.0f, 0.0f, "%.1e")) s.minWeight = std::clamp(s.minWeight, 1e-8f, 1.0f);
+    case TunableKind::OnOff: {
+        bool on = x != 0.0;
+        if (ImGui::Checkbox(t.name, &on)) t.set(v, on ? 1.0 : 0.0);
+        break;
+    }
+    case TunableKind::Int: {
+        const double def = tunableDefault(t, v);
+        const int lo = int(std::min(t.min, def)), hi = int(std::max(t.max, def));
+        int i = int(x);
+        bool changed = hi - lo <= 64 ? ImGui::SliderInt(t.name, &i, lo, hi) : ImGui::InputInt(t.name, &i);
+        if (changed) t.set(v, double(std::clamp(i, lo, hi)));
+        break;
+    }
+    case TunableKind::Real: {
+        float f = float(x);
+        if (t.minOpen) { // a weight: a logarithmic scale, the open end kept out
+            const float lo = std::nextafter(float(t.min), float(t.max));
+            if (ImGui::InputFloat(t.name, &f, 0.0f, 0.0f, "%.1e")) t.set(v, double(std::clamp(f, lo, float(t.max))));
+        } else if (ImGui::SliderFloat(t.name, &f, float(t.min), float(t.max), "%.3f")) {
+            t.set(v, double(f));
+        }
+        break;
+    }
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("--%s %s: %s", t.name, tunableRange(t).c_str(), t.help);
+}
+
+static void tunablesSection(ViewControls& c, const ViewReadout& r) {
+    Tunables v{c.settings, {}};
+    for (const Tunable& t : tunableTable()) {
+        if (!t.live) continue;
+        if (std::string_view(t.name) == "driver-build" && v.settings.traversal != Traversal::Driver) continue;
+        tunableWidget(t, v, r);
+    }
+    c.settings = v.settings;
     if (ImGui::Button("defaults")) {
-        bool stats = s.stats;
-        s = FrameSettings{};
-        s.stats = stats;
+        bool stats = c.settings.stats;
+        c.settings = FrameSettings{};
+        c.settings.stats = stats;
     }
 }
 

@@ -1,4 +1,5 @@
 #include "view_state.h"
+#include "engine/frame/tunables.h"
 #include <numeric>
 
 namespace canopy::viewer {
@@ -35,10 +36,10 @@ double StatsHistory::meanWallMs() const {
 }
 
 bool sameSettings(const FrameSettings& a, const FrameSettings& b) {
-    return a.ambient == b.ambient && a.depth == b.depth && a.minWeight == b.minWeight && a.traversal == b.traversal &&
-           a.treelet.depth == b.treelet.depth && a.treelet.minNodes == b.treelet.minNodes &&
-           a.treelet.batch == b.treelet.batch && a.treelet.rayHash == b.treelet.rayHash && a.zorder == b.zorder &&
-           a.stats == b.stats;
+    const Tunables x{a, {}}, y{b, {}};
+    for (const Tunable& t : tunableTable())
+        if (t.live && t.get(x) != t.get(y)) return false;
+    return a.stats == b.stats;
 }
 
 } // namespace canopy::viewer

@@ -91,6 +91,8 @@ struct TreeletSettings {
 /// Iterations of the ray stack a frame may take at most: beyond it the frame reports an error.
 constexpr uint32_t kMaxShadeIterations = 1024;
 constexpr uint32_t kMaxDepth = 8;
+/// --treelet-depth's upper bound (the tracer checks the device's shared memory again).
+constexpr uint32_t kMaxTreeletDepth = 8;
 
 struct FrameSettings {
     float ambient = 0.05f; ///< fraction of the albedo added everywhere (stands in for indirect light)
