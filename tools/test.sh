@@ -18,6 +18,16 @@ corpus=${CANOPY_SCENES:-$(cd .. && pwd)/shared/scenes}
 
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCANOPY_WERROR=ON >/dev/null
 cmake --build "$build" -j"$jobs"
+
+echo "== the engine as a package: cmake --install, examples/render_png built on it, its frame = canopy render's"
+build_dir=$(cd "$build" && pwd)
+cmake --install "$build" --prefix "$build_dir/install" >/dev/null
+cmake -S examples/render_png -B "$build/example" -DCMAKE_PREFIX_PATH="$build_dir/install" -DCMAKE_CXX_FLAGS=-Werror >/dev/null
+cmake --build "$build/example" -j"$jobs" >/dev/null
+CANOPY_SHADER_DIR="$build_dir/install/share/canopy/shaders" "$build/example/render_png" assets/cornell_box.gltf \
+  "$build/example/render_png.png" 64 48
+"$build/canopy" render assets/cornell_box.gltf -o "$build/example/canopy.png" --width 64 --height 48 >/dev/null
+cmp "$build/example/render_png.png" "$build/example/canopy.png"
 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 | tee "$build/ctest.log"
 
 echo "== GPU tests again with synchronization validation"

@@ -14,7 +14,10 @@ namespace {
 
 constexpr unsigned char kPattern = 0xA7;
 constexpr VkDeviceSize kGuardBytes = 4096;
-constexpr VkDeviceSize kQuarantineBytes = 8u << 20; // freed memory kept for checking, oldest freed first
+constexpr VkDeviceSize kQuarantineBytes = 4u << 20; // freed memory kept for checking, oldest freed first
+// Larger buffers are checked and freed at once: filling and checking them costs more than the
+// small control, queue and count buffers whose stale addresses are the likely strays.
+constexpr VkDeviceSize kQuarantineLargest = 1u << 20;
 
 struct Guarded {
     VkDevice device;
@@ -88,6 +91,7 @@ bool quarantineBuffer(VkDeviceMemory memory) {
     Guarded g = std::move(it->second);
     r.live.erase(it);
     if (long long at = changedAt(g); at >= 0 && r.pending.empty()) r.pending = describe(g, at, false);
+    if (g.to > kQuarantineLargest) return false; // the caller frees it
     g.from = 0;
     std::memset(g.base, kPattern, size_t(g.to));
     r.freedBytes += g.to;

@@ -2,7 +2,7 @@
 // mapped host memory (lavapipe), a shader that writes past the end of a buffer, or into a buffer
 // already destroyed, writes into the process's own heap and corrupts it silently, to crash far
 // away and only now and then. With guards on, every mapped buffer gets a tail of a known pattern
-// past its end, destroyed buffers keep their memory (filled with the pattern) in a bounded
+// past its end, destroyed buffers of up to 1 MiB keep their memory (filled with the pattern) in a bounded
 // quarantine, and every host wait checks both: a stray write becomes an error naming the buffer.
 #pragma once
 #include <vulkan/vulkan.h>
@@ -18,7 +18,8 @@ VkDeviceSize bufferGuardBytes();
 /// Fills [size, allocated) of a mapped allocation with the pattern and registers it.
 void guardBuffer(const VulkanContext& ctx, VkDeviceMemory memory, void* mapped, VkDeviceSize size,
                  VkDeviceSize allocated, const std::string& name);
-/// Takes a guarded allocation into quarantine (true) instead of freeing it; false: not guarded.
+/// Takes a guarded allocation into quarantine (true) instead of freeing it; false: not guarded or
+/// too large to keep (its tail checked, the caller frees it).
 /// Never throws: what it finds is reported by the next check.
 bool quarantineBuffer(VkDeviceMemory memory);
 /// Throws canopy::Error naming each buffer whose guard or quarantined memory changed.

@@ -14,7 +14,9 @@ std::string shaderDirectory() {
         fs::path beside = exe.parent_path() / "shaders";
         if (fs::exists(beside / "raygen.spv")) return beside.string();
     }
-    return CANOPY_SHADER_DIR;
+    // The build's folder, else where `cmake --install` put them (a program built on the package).
+    if (fs::exists(fs::path(CANOPY_SHADER_DIR) / "raygen.spv")) return CANOPY_SHADER_DIR;
+    return CANOPY_INSTALLED_SHADER_DIR;
 }
 
 static std::vector<uint32_t> readSpirv(const std::string& path) {

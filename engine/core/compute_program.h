@@ -22,7 +22,7 @@ struct ComputeProgram {
 };
 
 /// Where the .spv files are: $CANOPY_SHADER_DIR, else `shaders/` beside the executable, else
-/// the build tree's shader folder.
+/// the build tree's shader folder, else the installed one (share/canopy/shaders).
 std::string shaderDirectory();
 
 /// shaders/NAME.spv as a shader module (also the driver ray tracing stages).
