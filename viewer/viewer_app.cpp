@@ -458,9 +458,9 @@ int Viewer::run() {
         readout_.height = session_->targets.height;
         history_.push(stats, wallMs);
         if (controls_.settings.traversal == Traversal::Driver) {
-            readout_.driverBytes = session_->driver ? session_->driver->blasBytes + session_->driver->tlasBytes : 0;
+            readout_.driverBytes = session_->tracer() ? session_->tracer()->driverBytes() : 0;
         } else if (!readout_.bvhKnown || (session_->animated && frame_ % 30 == 0)) {
-            readout_.bvh = reference::bvhStats(readbackBuiltBvh(ctx, session_->builder, session_->scene.triangleCount));
+            readout_.bvh = reference::bvhStats(readbackBuiltBvh(ctx, session_->lbvh.builder, session_->scene.triangleCount));
             readout_.bvhKnown = true;
         }
         // Screenshots of the window need readable swapchain images; without them, of the frame.

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <chrono>
 #include "core/error.h"
-#include "stats_json.h"
 
 namespace canopy {
 
@@ -14,7 +13,7 @@ FrameSession::FrameSession(const SessionOptions& options, const Scene& s) {
         if (options.traversal == Traversal::Driver) requireDriver();
         renderer = createRenderer(ctx);
         scene = createGpuScene(ctx, s);
-        builder = createBvhBuilder(ctx, scene.triangleCount, options.lbvh);
+        lbvh.builder = createBvhBuilder(ctx, scene.triangleCount, options.lbvh);
         targets = createFrameTargets(ctx, options.width, options.height, scene.lightCount);
         animated = s.animated;
         if (animated) {
@@ -34,13 +33,10 @@ FrameSession::~FrameSession() { release(); }
 void FrameSession::release() {
     if (!ctx.device) return;
     vkDeviceWaitIdle(ctx.device);
-    if (tracer) destroyTreeletTracer(ctx, *tracer);
-    tracer.reset();
-    if (driver) destroyDriverTracer(ctx, *driver);
-    driver.reset();
+    tracer_.reset();
     destroyRayQuery(ctx, query);
     destroyFrameTargets(ctx, targets);
-    destroyBvhBuilder(ctx, builder);
+    destroyBvhBuilder(ctx, lbvh.builder);
     destroyGpuAnimation(ctx, animation);
     destroyGpuScene(ctx, scene);
     destroyRenderer(ctx, renderer);
@@ -59,48 +55,42 @@ void FrameSession::requireDriver() const {
     if (std::string why = rayTracingUnsupported(ctx); !why.empty()) throw Error(why);
 }
 
-nlohmann::json FrameSession::treeJson(const FrameSettings& settings, uint32_t treelets) const {
-    if (settings.traversal == Traversal::Driver)
-        return {{"structure", "driver"},
-                {"blas_bytes", driver ? driver->blasBytes : 0},
-                {"tlas_bytes", driver ? driver->tlasBytes : 0},
-                {"build", settings.driverFastBuild ? "fast-build" : "fast-trace"}};
-    return bvhJson(reference::bvhStats(readbackBuiltBvh(ctx, builder, scene.triangleCount)), treelets);
-}
-
-void FrameSession::prepareDriver(const FrameSettings& settings) {
-    requireDriver();
-    if (driver && driver->fastBuild == settings.driverFastBuild) return;
+void FrameSession::replaceBuilder(const reference::LbvhOptions& options) {
     vkDeviceWaitIdle(ctx.device);
-    if (driver) destroyDriverTracer(ctx, *driver);
-    driver.reset();
-    driver = std::make_unique<DriverTracer>(createDriverTracer(ctx, scene, settings.driverFastBuild));
-    driverBuilt = false;
+    destroyBvhBuilder(ctx, lbvh.builder); // leaves it empty, so that release stays right if the next line throws
+    lbvh.builder = createBvhBuilder(ctx, scene.triangleCount, options);
+    lbvh.built = false;
 }
 
-void FrameSession::recordBuild(VkCommandBuffer cmd, const FrameSettings& settings) {
-    const bool useDriver = settings.traversal == Traversal::Driver;
-    if (useDriver) prepareDriver(settings);
+Tracer& FrameSession::tracerFor(const FrameSettings& settings) {
+    if (!tracer_ || tracer_->traversal() != settings.traversal) {
+        vkDeviceWaitIdle(ctx.device);
+        tracer_.reset();
+        tracer_ = makeTracer(TracerInputs{&ctx, &renderer, &scene, &lbvh, animated}, settings.traversal);
+    }
+    tracer_->fit(settings);
+    return *tracer_;
+}
+
+nlohmann::json FrameSession::treeJson(const FrameSettings& settings, uint32_t treelets) {
+    return tracerFor(settings).treeJson(treelets);
+}
+
+void FrameSession::recordAnimateAndBuild(VkCommandBuffer cmd, Tracer& t) {
     if (animation.active())
         recordAnimate(ctx, cmd, renderer.timer, renderer.programs, animation, scene, *sceneAnimation,
                       evaluatePose(*sceneAnimation, animationIndex, time));
-    // The scene moved (or was never built): whichever tree is not rebuilt now is stale.
-    if (useDriver) {
-        recordDriverBuild(ctx, cmd, renderer.timer, *driver, scene);
-        driverBuilt = true;
-        if (animated) built = layoutValid = false;
-    } else {
-        recordBvhBuild(ctx, cmd, renderer.timer, builder, scene.triangles.address, scene.triangleCount);
-        built = true;
-        layoutValid = false;
-        if (animated) driverBuilt = false;
-    }
+    t.recordBuild(cmd);
 }
 
-FrameStats FrameSession::buildAlone(const FrameSettings& settings) {
+void FrameSession::recordBuild(VkCommandBuffer cmd, const FrameSettings& settings) {
+    recordAnimateAndBuild(cmd, tracerFor(settings));
+}
+
+FrameStats FrameSession::buildAlone(Tracer& t) {
     VkCommandBuffer cmd = beginCommands(ctx);
     resetPassTimer(cmd, renderer.timer);
-    recordBuild(cmd, settings);
+    recordAnimateAndBuild(cmd, t);
     submitAndWait(ctx, cmd);
     FrameStats stats;
     stats.passes = readPassTimes(ctx, renderer.timer);
@@ -108,83 +98,32 @@ FrameStats FrameSession::buildAlone(const FrameSettings& settings) {
     return stats;
 }
 
-BvhView FrameSession::prepareTree(const FrameSettings& settings, uint32_t maxRays, FrameStats& buildStats) {
-    bool rebuild = !built || animated;
-    if (rebuild) buildStats = buildAlone(settings); // a new tree: the treelets are cut again
-    BvhView view = viewOf(builder);
-    if (settings.traversal == Traversal::Stack) return view;
-    // Treelets are cut on the host from the built tree (hence the build's own submission).
-    // A batch larger than the rays of the pass is all of them.
-    maxRays = std::max(settings.treelet.batch ? std::min(settings.treelet.batch, maxRays) : maxRays, 1u);
-    const TreeletSettings& want = settings.treelet;
-    // The cut depends on the tree and the treelet shape only; the tracer also on the batch, the
-    // hash and the counters (a stats frame in bench must not cut the tree again).
-    bool recut = rebuild || !layoutValid || tracerSettings.depth != want.depth || tracerSettings.minNodes != want.minNodes;
-    bool remake = recut || !tracer || tracer->queues.maxRays != maxRays || tracerStats != settings.stats ||
-                  tracerSettings.rayHash != want.rayHash;
-    if (remake) {
-        vkDeviceWaitIdle(ctx.device);
-        if (tracer) destroyTreeletTracer(ctx, *tracer);
-        tracer.reset();
-        auto start = std::chrono::steady_clock::now();
-        if (recut) {
-            reference::Bvh bvh = readbackBuiltBvh(ctx, builder, scene.triangleCount);
-            treeletLayout = buildTreelets(bvh, TreeletOptions{want.depth, want.minNodes, treeletSharedBytes(ctx)});
-            layoutValid = true;
-        }
-        tracer = std::make_unique<TreeletTracer>(createTreeletTracer(ctx, treeletLayout, maxRays, want, settings.stats,
-                                                                     view.maxLeafSize,
-                                                                     scene.features.alphaMask || scene.features.cullBack));
-        tracerSettings = want;
-        tracerStats = settings.stats;
-        buildStats.treeletCpuMs =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSettings& settings) {
+    Tracer& t = tracerFor(settings);
+    FrameStats build;
+    bool rebuild = t.stale();
+    if (rebuild && !t.buildsInFrame()) { // the treelet cut needs the built tree first
+        build = buildAlone(t);
+        rebuild = false;
     }
-    view.treelets = tracer.get();
-    return view;
-}
-
-static void mergeBuild(FrameStats& stats, const FrameStats& build, uint32_t treelets) {
+    const uint32_t pixels = targets.width * targets.height;
+    BvhView view = t.view(settings, std::max(pixels, pixels * scene.lightCount), build);
+    // Otherwise the build, when needed, goes into the frame's own command buffer.
+    FrameStats stats = rebuild ? renderFrame(ctx, renderer, scene, view, targets, camera, settings,
+                                             [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, t); })
+                               : renderFrame(ctx, renderer, scene, view, targets, camera, settings);
     stats.passes.insert(stats.passes.begin(), build.passes.begin(), build.passes.end());
     stats.gpuMs += build.gpuMs;
     stats.treeletCpuMs = build.treeletCpuMs;
-    stats.treelets = treelets;
-}
-
-BvhView FrameSession::driverView(const FrameSettings& settings) {
-    prepareDriver(settings);
-    BvhView view;
-    view.driver = driver.get();
-    return view;
-}
-
-FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSettings& settings) {
-    if (settings.traversal == Traversal::Stack || settings.traversal == Traversal::Driver) {
-        // The build, when needed, goes into the frame's own command buffer.
-        const bool useDriver = settings.traversal == Traversal::Driver;
-        BvhView view = useDriver ? driverView(settings) : viewOf(builder);
-        bool rebuild = (useDriver ? !driverBuilt : !built) || animated;
-        if (!rebuild) return renderFrame(ctx, renderer, scene, view, targets, camera, settings);
-        return renderFrame(ctx, renderer, scene, view, targets, camera, settings,
-                           [&](VkCommandBuffer cmd) { recordBuild(cmd, settings); });
-    }
-    uint32_t pixels = targets.width * targets.height;
-    FrameStats build;
-    BvhView view = prepareTree(settings, std::max(pixels, pixels * scene.lightCount), build);
-    FrameStats stats = renderFrame(ctx, renderer, scene, view, targets, camera, settings);
-    mergeBuild(stats, build, uint32_t(treeletLayout.treelets.size()));
+    stats.treelets = t.treelets();
     return stats;
 }
 
 FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings) {
+    Tracer& t = tracerFor(settings);
     FrameStats build;
-    BvhView view;
-    if (settings.traversal == Traversal::Driver) {
-        view = driverView(settings);
-        if (!driverBuilt || animated) build = buildAlone(settings);
-    } else {
-        view = prepareTree(settings, uint32_t(rays.size()), build);
-    }
+    if (t.stale()) build = buildAlone(t);
+    BvhView view = t.view(settings, uint32_t(rays.size()), build);
     if (query.count != rays.size() || queryRays != &rays) { // upload once per ray set
         vkDeviceWaitIdle(ctx.device);
         destroyRayQuery(ctx, query);
@@ -194,7 +133,7 @@ FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSet
     }
     FrameStats stats;
     traceQuery(ctx, renderer, scene, view, query, false, &stats, settings.stats);
-    if (settings.traversal == Traversal::Treelet) stats.treelets = uint32_t(treeletLayout.treelets.size());
+    stats.treelets = t.treelets();
     stats.treeletCpuMs = build.treeletCpuMs;
     return stats;
 }

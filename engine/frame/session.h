@@ -8,10 +8,9 @@
 #include <nlohmann/json.hpp>
 #include "animator.h"
 #include "bvh_builder.h"
-#include "driver_tracer.h"
 #include "frame.h"
 #include "reference/cpu_lbvh.h"
-#include "treelet_tracer.h"
+#include "tracers.h"
 
 namespace canopy {
 
@@ -34,55 +33,47 @@ public:
     FrameSession(const FrameSession&) = delete;
     FrameSession& operator=(const FrameSession&) = delete;
 
-    /// Records the build of the scene's tree (the per-frame rebuild), after the animate pass of an
-    /// animated scene at `time`: the LBVH, or with --traversal driver the driver's acceleration
-    /// structure alone (made here on first use, again when --driver-build changes).
+    /// Records the per-frame rebuild of the structure the settings trace (the LBVH, or with
+    /// --traversal driver the driver's acceleration structure), after the animate pass of an
+    /// animated scene at `time` (bench times it alone).
     void recordBuild(VkCommandBuffer cmd, const FrameSettings& settings);
-    /// One frame. The LBVH is built in the first frame (after `builder` changes) and in every
-    /// frame of an animated scene (DESIGN.md: no animation, no rebuild); with the treelet
+    /// One frame. The structure is built in the first frame (after the LBVH builder changes) and
+    /// in every frame of an animated scene (DESIGN.md: no animation, no rebuild); with the treelet
     /// traversal, the treelets are cut from the new tree before it is traced.
     FrameStats render(const gpu::CameraGpu& camera, const FrameSettings& settings);
-    /// Traces rays (bench ray sets, closest hit) through the tree the settings ask for, built as
-    /// render builds it; the rays are uploaded once per set. Returns the trace's pass times alone.
+    /// Traces rays (bench ray sets, closest hit) through the structure the settings ask for, built
+    /// as render builds it; the rays are uploaded once per set. Returns the trace's pass times alone.
     FrameStats trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings);
     /// New frame buffers of another size (the viewer's window was resized); the tree stays.
     void resize(uint32_t width, uint32_t height);
-    /// Forget the built tree (the caller replaced `builder`).
-    void invalidateTree() {
-        built = false;
-        layoutValid = false;
-    }
-    /// The stats' "bvh" object of the tree the settings trace: the LBVH's (read back), or the
+    /// A new LBVH builder (other --morton-bits, --leaf-bits, --max-leaf-size): the tree is built again.
+    void replaceBuilder(const reference::LbvhOptions& options);
+    /// The stats' "bvh" object of the structure the settings trace: the LBVH's (read back), or the
     /// driver's structure sizes.
-    nlohmann::json treeJson(const FrameSettings& settings, uint32_t treelets) const;
+    nlohmann::json treeJson(const FrameSettings& settings, uint32_t treelets);
     /// The session's context can run --traversal driver, else an error naming the device.
     void requireDriver() const;
+    /// The tracer of the last frame or trace (nullptr before the first).
+    const Tracer* tracer() const { return tracer_.get(); }
 
     VulkanContext ctx;
     Renderer renderer;
     GpuScene scene;
-    BvhBuilder builder;
+    LbvhState lbvh;                           ///< the GPU-built LBVH (the stack and treelet tracers trace it)
     FrameTargets targets;
     bool animated = false;
     GpuAnimation animation;                   ///< the dynamic instances on the GPU (animated scenes)
     const SceneAnimation* sceneAnimation = nullptr;
     int animationIndex = -1;                  ///< which of the scene's animations plays (-1: rest pose)
     double time = 0.0;                        ///< animation time of the next frame, seconds
-    TreeletLayout treeletLayout;              ///< the last cut, with the treelet traversal
-    std::unique_ptr<TreeletTracer> tracer;
-    std::unique_ptr<DriverTracer> driver;     ///< with --traversal driver
 
 private:
     void release();
-    FrameStats buildAlone(const FrameSettings& settings);
-    BvhView driverView(const FrameSettings& settings); ///< the driver's tracer, made or remade for the settings
-    BvhView prepareTree(const FrameSettings& settings, uint32_t maxRays, FrameStats& buildStats);
-    bool built = false;        ///< the LBVH is built for the scene as it is now
-    bool driverBuilt = false;  ///< the driver's structure is
-    void prepareDriver(const FrameSettings& settings);
-    TreeletSettings tracerSettings;
-    bool tracerStats = false;
-    bool layoutValid = false;  ///< treeletLayout was cut from the tree built now
+    /// The tracer for the settings' traversal (a new one when the traversal changes), fitted.
+    Tracer& tracerFor(const FrameSettings& settings);
+    void recordAnimateAndBuild(VkCommandBuffer cmd, Tracer& tracer);
+    FrameStats buildAlone(Tracer& tracer);
+    std::unique_ptr<Tracer> tracer_;
     RayQuery query;
     const std::vector<gpu::Ray>* queryRays = nullptr;
 };

@@ -174,11 +174,7 @@ void fitSession(std::unique_ptr<FrameSession>& session, const FrameOptions* curr
     bool newBuilder = a.mortonBits != b.mortonBits || a.leafBits != b.leafBits || a.maxLeafSize != b.maxLeafSize;
     bool newTargets = current->width != next.width || current->height != next.height;
     if (newBuilder || newTargets) vkDeviceWaitIdle(ctx.device);
-    if (newBuilder) {
-        destroyBvhBuilder(ctx, session->builder); // leaves it empty, so the session's release stays right
-        session->builder = createBvhBuilder(ctx, session->scene.triangleCount, next.lbvh);
-        session->invalidateTree();
-    }
+    if (newBuilder) session->replaceBuilder(next.lbvh);
     if (newTargets) {
         destroyFrameTargets(ctx, session->targets);
         session->targets = createFrameTargets(ctx, next.width, next.height, session->scene.lightCount);

@@ -1,0 +1,61 @@
+// The session's tracers (the GPU-driven frame issue's tracer interface): one implementation per
+// traversal, each owning its structure, when that structure is stale, its build and its stats:
+//   StackTracer    the stack traversal of the GPU-built LBVH
+//   TreeletTracing the treelet rounds over treelets cut on the host from that LBVH
+//   DriverTracing  the driver's ray tracing over its own acceleration structure
+// The session holds one, made for the settings' traversal (makeTracer), and never asks which.
+// The LBVH is the session's (LbvhState): the stack and treelet tracers share its tree.
+#pragma once
+#include <memory>
+#include <nlohmann/json.hpp>
+#include "bvh_builder.h"
+#include "frame.h"
+
+namespace canopy {
+
+/// The GPU-built LBVH and whether it matches the scene's triangles as they are now.
+struct LbvhState {
+    BvhBuilder builder;
+    bool built = false;   ///< built for the scene as it is now
+    uint64_t builds = 0;  ///< builds so far (a treelet cut remembers the build it was cut from)
+};
+
+/// What a tracer reaches: owned by the session, alive as long as the tracer.
+struct TracerInputs {
+    const VulkanContext* ctx = nullptr;
+    Renderer* renderer = nullptr;
+    const GpuScene* scene = nullptr;
+    LbvhState* lbvh = nullptr;
+    bool animated = false;  ///< the scene's triangles move: every frame builds again
+};
+
+class Tracer {
+public:
+    virtual ~Tracer() = default;
+    virtual Traversal traversal() const = 0;
+    /// Remakes what depends on the settings and needs no built tree (the driver's build flag).
+    virtual void fit(const FrameSettings&) {}
+    /// The next trace needs a build first: never built, or an animated scene.
+    virtual bool stale() const = 0;
+    /// Whether the build may go in the frame's own command buffer; else the session submits it
+    /// alone before the frame (the treelet cut reads the built tree back).
+    virtual bool buildsInFrame() const { return true; }
+    /// Records the structure's build from the scene's triangles as they are now (after animate).
+    virtual void recordBuild(VkCommandBuffer cmd) = 0;
+    /// The structure as renderFrame and traceQuery take it, fitted to the settings and to passes
+    /// of at most maxRays rays (the treelet cut and its tracer, made here when they change; the
+    /// host time of a cut goes into stats.treeletCpuMs).
+    virtual BvhView view(const FrameSettings& settings, uint32_t maxRays, FrameStats& stats) = 0;
+    /// The stats' "bvh" object of the structure; `treelets` as the frame counted them.
+    virtual nlohmann::json treeJson(uint32_t treelets) const = 0;
+    /// Treelets of the current cut (0: no treelets).
+    virtual uint32_t treelets() const { return 0; }
+    /// Bytes of a structure the driver made (0: Canopy's LBVH, whose size the overlay reads back).
+    virtual uint64_t driverBytes() const { return 0; }
+};
+
+/// The tracer for `traversal`. Throws canopy::Error naming the device where the driver's ray
+/// tracing is asked for and the context has none.
+std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal);
+
+} // namespace canopy
