@@ -18,10 +18,21 @@ target_compile_definitions(canopy_test_support PUBLIC
   CANOPY_BINARY_DIR="${CMAKE_BINARY_DIR}"
   CANOPY_EXE="$<TARGET_FILE:canopy>"
   CANOPY_MESA25_DIR="${CANOPY_MESA25_DIR}")
+# The tests' own files compile at -O1 (their loops are glue; the oracles they call live in
+# support/ and the engine, which keep the build type's level), with one precompiled header of
+# GoogleTest, JSON and GLM made once for all of them: most of the suite's build time otherwise.
+set(CANOPY_TEST_PCH_OWNER "")
 foreach(src ${CANOPY_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE canopy_test_support GTest::gtest_main canopy_warnings)
+  target_compile_options(${name} PRIVATE -O1)
+  if(CANOPY_TEST_PCH_OWNER STREQUAL "")
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <glm/glm.hpp> <string> <vector>)
+    set(CANOPY_TEST_PCH_OWNER ${name})
+  else()
+    target_precompile_headers(${name} REUSE_FROM ${CANOPY_TEST_PCH_OWNER})
+  endif()
   add_dependencies(${name} canopy make_cornell_box fixtures)
   if(name STREQUAL "test_driver_gpu")
     continue() # registered below, with Mesa 25's lavapipe

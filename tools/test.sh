@@ -11,15 +11,19 @@ bash tools/install_deps.sh
 bash tools/get_mesa25.sh >/dev/null
 build=${1:-build}
 jobs=$(nproc)
+start=$(date +%s)
+stage() { echo "== $1 ($(( $(date +%s) - start )) s so far)"; }
 
 # The corpus of real scenes (CANOPY_SCENES, else ../shared/scenes where it exists): the tests that
 # need it are skipped without it (failed under CANOPY_REQUIRE_SCENES=1, as .ci/run sets).
 corpus=${CANOPY_SCENES:-$(cd .. && pwd)/shared/scenes}
 
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCANOPY_WERROR=ON >/dev/null
+# -g1: line tables for backtraces, a third less compile time than full debug information.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+  -DCANOPY_WERROR=ON >/dev/null
 cmake --build "$build" -j"$jobs"
 
-echo "== the engine as a package: cmake --install, examples/render_png built on it, its frame = canopy render's"
+stage "the engine as a package: cmake --install, examples/render_png built on it, its frame = canopy render's"
 build_dir=$(cd "$build" && pwd)
 cmake --install "$build" --prefix "$build_dir/install" >/dev/null
 cmake -S examples/render_png -B "$build/example" -DCMAKE_PREFIX_PATH="$build_dir/install" -DCMAKE_CXX_FLAGS=-Werror >/dev/null
@@ -28,27 +32,30 @@ CANOPY_SHADER_DIR="$build_dir/install/share/canopy/shaders" "$build/example/rend
   "$build/example/render_png.png" 64 48
 "$build/canopy" render assets/cornell_box.gltf -o "$build/example/canopy.png" --width 64 --height 48 >/dev/null
 cmp "$build/example/render_png.png" "$build/example/canopy.png"
+stage "every test"
 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 | tee "$build/ctest.log"
 
-echo "== GPU tests again with synchronization validation"
-CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 \
+# Each kind of pass once (the per-scene corpus sweeps add scenes, not passes).
+stage "GPU tests again with synchronization validation"
+CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 -E 'Corpus' \
   -R '^(Frame|StackTraversal|Scenes/StackTraversal|Corpus/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Corpus/ShadingGpuScenes|Corpus/AnimateGpu|Fixtures/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer|DriverTraversal|DriverCli)\.'
 
-echo "== the importer under libFuzzer for 30 s"
+stage "the importer under libFuzzer for 30 s"
 bash tools/fuzz_import.sh 30 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }
 tail -3 "$build/fuzz.log"
 
 # Last, so that ctest's summary closes the output.
-echo "== CPU-side tests under AddressSanitizer and UndefinedBehaviorSanitizer"
+stage "CPU-side tests under AddressSanitizer and UndefinedBehaviorSanitizer"
 cpu_tests=(test_import test_reference test_image test_flip)
 [ -f tests/test_malformed.cpp ] && cpu_tests+=(test_malformed)
-cmake -S . -B "$build-sanitize" -DCMAKE_BUILD_TYPE=Debug -DCANOPY_SANITIZE=ON -DCANOPY_WERROR=ON \
+cmake -S . -B "$build-sanitize" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCANOPY_SANITIZE=ON -DCANOPY_WERROR=ON \
   -DCANOPY_BUILD_VIEWER=OFF >/dev/null
 cmake --build "$build-sanitize" -j"$jobs" --target canopy make_cornell_box "${cpu_tests[@]}"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --test-dir "$build-sanitize" --output-on-failure -j"$jobs" --timeout 900 \
   -R '^(Import|Lbvh|Morton|Rays|Validate|ImageFiles|ImageMetrics|CompareCli|CornellBoxAsset|Malformed|Flip)\.'
 
+stage "every stage passed"
 # Last: how many corpus tests did not run (ctest lists them as skipped, never as passed).
 skipped=$(grep -c ' (Skipped)$' "$build/ctest.log" || true)
 if [ "$skipped" -gt 0 ]; then
