@@ -21,18 +21,19 @@ target_compile_definitions(canopy_test_support PUBLIC
 # The tests' own files compile at -O1 (their loops are glue; the oracles they call live in
 # support/ and the engine, which keep the build type's level), with one precompiled header of
 # GoogleTest, JSON and GLM made once for all of them: most of the suite's build time otherwise.
-set(CANOPY_TEST_PCH_OWNER "")
+# The header's owner is a target of its own, so that building a few tests (the sanitizer run)
+# does not build another test for its header.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_pch_owner.cpp "// owns the tests' precompiled header\n")
+add_library(canopy_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch_owner.cpp)
+target_link_libraries(canopy_test_pch PRIVATE canopy_test_support GTest::gtest_main canopy_warnings)
+target_compile_options(canopy_test_pch PRIVATE -O1)
+target_precompile_headers(canopy_test_pch PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <glm/glm.hpp> <string> <vector>)
 foreach(src ${CANOPY_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE canopy_test_support GTest::gtest_main canopy_warnings)
   target_compile_options(${name} PRIVATE -O1)
-  if(CANOPY_TEST_PCH_OWNER STREQUAL "")
-    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <glm/glm.hpp> <string> <vector>)
-    set(CANOPY_TEST_PCH_OWNER ${name})
-  else()
-    target_precompile_headers(${name} REUSE_FROM ${CANOPY_TEST_PCH_OWNER})
-  endif()
+  target_precompile_headers(${name} REUSE_FROM canopy_test_pch)
   add_dependencies(${name} canopy make_cornell_box fixtures)
   if(name STREQUAL "test_driver_gpu")
     continue() # registered below, with Mesa 25's lavapipe

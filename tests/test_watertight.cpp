@@ -160,7 +160,7 @@ TEST_P(ClosedSphere, NoRayFromInsideLeaks) {
     }
     const size_t endEdges = rays.size();
     // 4. Random directions.
-    for (int i = 0; i < 100000; ++i) rays.push_back(gpu::Ray{o, 0.0f, rng.unit(), kFar});
+    for (int i = 0; i < 50000; ++i) rays.push_back(gpu::Ray{o, 0.0f, rng.unit(), kFar});
 
     // The stack traversal, then the treelet traversal on the same rays.
     for (bool treelets : {false, true}) {

@@ -11,6 +11,8 @@ bash tools/install_deps.sh
 bash tools/get_mesa25.sh >/dev/null
 build=${1:-build}
 jobs=$(nproc)
+# ctest runs one test more than the cores: a test's CPU oracle and setup leave lavapipe's threads idle.
+test_jobs=$((jobs + 1))
 start=$(date +%s)
 stage() { echo "== $1 ($(( $(date +%s) - start )) s so far)"; }
 
@@ -33,11 +35,11 @@ CANOPY_SHADER_DIR="$build_dir/install/share/canopy/shaders" "$build/example/rend
 "$build/canopy" render assets/cornell_box.gltf -o "$build/example/canopy.png" --width 64 --height 48 >/dev/null
 cmp "$build/example/render_png.png" "$build/example/canopy.png"
 stage "every test"
-ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 | tee "$build/ctest.log"
+ctest --test-dir "$build" --output-on-failure -j"$test_jobs" --timeout 900 | tee "$build/ctest.log"
 
 # Each kind of pass once (the per-scene corpus sweeps add scenes, not passes).
 stage "GPU tests again with synchronization validation"
-CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 -E 'Corpus' \
+CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$test_jobs" --timeout 900 -E 'Corpus' \
   -R '^(Frame|StackTraversal|Scenes/StackTraversal|Corpus/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Corpus/ShadingGpuScenes|Corpus/AnimateGpu|Fixtures/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer|DriverTraversal|DriverCli)\.'
 
 stage "the importer under libFuzzer for 30 s"
@@ -48,7 +50,8 @@ tail -3 "$build/fuzz.log"
 stage "CPU-side tests under AddressSanitizer and UndefinedBehaviorSanitizer"
 cpu_tests=(test_import test_reference test_image test_flip)
 [ -f tests/test_malformed.cpp ] && cpu_tests+=(test_malformed)
-cmake -S . -B "$build-sanitize" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCANOPY_SANITIZE=ON -DCANOPY_WERROR=ON \
+# -O0 -g1: the fastest build with line numbers in the reports (-O1 compiles half as fast again).
+cmake -S . -B "$build-sanitize" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g1" -DCANOPY_SANITIZE=ON -DCANOPY_WERROR=ON \
   -DCANOPY_BUILD_VIEWER=OFF >/dev/null
 cmake --build "$build-sanitize" -j"$jobs" --target canopy make_cornell_box "${cpu_tests[@]}"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
