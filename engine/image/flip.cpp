@@ -338,8 +338,10 @@ FlipMaps flipMaps(const Image8& reference, const Image8& test, double ppd) {
     std::vector<Vec3> labRef = filteredLab(ref, ppd), labTest = filteredLab(tst, ppd);
     const double cmax = flipMaxColourError(), pccmax = FlipConstants::pc * cmax, pt = FlipConstants::pt;
     FeatureKernels k = featureKernels(ppd);
-    auto [edgesRef, pointsRef] = features(ref.luminance, k);
-    auto [edgesTest, pointsTest] = features(tst.luminance, k);
+    // Named references, not structured bindings: clang 14 cannot capture those in a lambda.
+    const std::pair<Plane, Plane> featuresRef = features(ref.luminance, k), featuresTest = features(tst.luminance, k);
+    const Plane &edgesRef = featuresRef.first, &pointsRef = featuresRef.second;
+    const Plane &edgesTest = featuresTest.first, &pointsTest = featuresTest.second;
     const uint32_t w = m.width;
     forRows(m.height, [&](uint32_t first, uint32_t last) {
         for (size_t p = size_t(first) * w; p < size_t(last) * w; ++p) {
