@@ -109,8 +109,7 @@ public:
         built_ = true;
         if (in_.animated) in_.lbvh->built = false; // the triangles moved past the LBVH's tree
     }
-    BvhView view(const FrameSettings& settings, uint32_t, FrameStats&) override {
-        fit(settings);
+    BvhView view(const FrameSettings&, uint32_t, FrameStats&) override { // fit() made driver_
         BvhView view;
         view.driver = driver_.get();
         return view;

@@ -1,6 +1,5 @@
 #include "frame_options.h"
 #include <algorithm>
-#include <climits>
 #include "engine/core/error.h"
 #include "engine/frame/tunables.h"
 #include "engine/scene/scene_summary.h"
