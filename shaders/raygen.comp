@@ -1,5 +1,5 @@
 #version 460
-// raygen: one eye ray per pixel through the pixel centre, its ray slot reset (weight 1, depth 0), by DESIGN.md's camera model
+// raygen: one eye ray per pixel through the pixel centre, by DESIGN.md's camera model
 // (row 0 at the top). Directions are normalised, so t is the distance from the eye. With a
 // pixelOfRay table (--zorder on, engine/frame/zorder.h) ray i goes through pixel pixelOfRay[i]:
 // Z-order, so that neighbouring rays take similar paths through the tree; without, pixel i.
@@ -18,6 +18,5 @@ void main() {
     float sx = ((float(x) + 0.5) / float(cam.width) * 2.0 - 1.0) * cam.tanHalfFov * cam.aspect;
     float sy = (1.0 - (float(y) + 0.5) / float(cam.height) * 2.0) * cam.tanHalfFov;
     vec3 dir = normalize(cam.forward + sx * cam.right + sy * cam.up);
-    args.rays.v[index] = Ray(cam.eye, 0.0, dir, kBig);
-    args.states.v[index] = PathState(vec3(1.0), 0u, vec3(0.0), 0u, 0.0, 0u, 0u, 0u);
+    storeRay(args.rays, index, Ray(cam.eye, 0.0, dir, kBig));
 }

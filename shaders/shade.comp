@@ -11,6 +11,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
 #include "shared/compute.glsl"
 #include "shared/intersect.glsl"
 #include "shared/texture_sample.glsl"
@@ -64,7 +65,7 @@ vec3 lightIrradiance(Light light, vec3 p, out vec3 toLight, out float dist) {
 
 void noShadows(uint slot) {
     for (uint l = 0u; l < LIGHT_COUNT; ++l) {
-        args.shadowRays.v[slot * LIGHT_COUNT + l] = kInactive;
+        storeRay(args.shadowRays, slot * LIGHT_COUNT + l, kInactive);
         args.shadowContribution.v[slot * LIGHT_COUNT + l] = vec3(0.0);
     }
 }
@@ -95,31 +96,44 @@ void listLive(uint slot, bool haveNext) {
         args.slotLists.v[(args.iteration & 1u) * args.slotCount + base + subgroupBallotExclusiveBitCount(ballot)] = slot;
 }
 
+// The frame's ray counts: one atomic per subgroup and counter (one per ray made them the pass's
+// bottleneck: two million adds to one address).
+void countRays(uint shadows, uint reflections, uint refractions) {
+    uint s = subgroupAdd(shadows), r = subgroupAdd(reflections), t = subgroupAdd(refractions);
+    if (subgroupElect()) {
+        if (s > 0u) atomicAdd(args.counters.c.shadowRays, s);
+        if (r > 0u) atomicAdd(args.counters.c.reflectionRays, r);
+        if (t > 0u) atomicAdd(args.counters.c.refractionRays, t);
+    }
+}
+
 void main() {
     uint i = threadIndex();
     bool listed = uint64_t(args.slotLists) != 0ul && args.iteration > 0u;
     uint count = listed ? args.live.v[args.iteration - 1u] : args.slotCount;
     if (i >= count) return;
     uint slot = listed ? args.slotLists.v[((args.iteration - 1u) & 1u) * args.slotCount + i] : i;
-    PathState st = args.states.v[slot];
+    // Iteration 0 starts the slot: weight 1, depth 0, nothing summed, nothing waiting.
+    PathState st = args.iteration == 0u ? PathState(vec3(1.0), 0u, vec3(0.0), 0u, 0.0, 0u, 0u, 0u)
+                                        : loadState(args.states, slot);
     if (args.foldShadows != 0u)
         for (uint l = 0u; l < LIGHT_COUNT; ++l) {
             uint s = slot * LIGHT_COUNT + l;
             if (args.shadowHits.v[s].prim == kInvalid) st.radiance += args.shadowContribution.v[s];
         }
-    Ray ray = args.rays.v[slot];
+    Ray ray = loadRay(args.rays, slot);
     if (!(ray.tmax >= ray.tmin)) { // done on an earlier iteration (never so for a listed slot)
         noShadows(slot);
-        args.states.v[slot] = st;
-        if (uint64_t(args.nextRays) != 0ul) args.nextRays.v[slot] = kInactive;
+        storeState(args.states, slot, st);
+        if (uint64_t(args.nextRays) != 0ul) storeRay(args.nextRays, slot, kInactive);
         listLive(slot, false);
         return;
     }
-    Hit hit = args.hits.v[slot];
+    Hit hit = loadHit(args.hits, slot);
+    uint shadowsMade = 0u, reflectionsMade = 0u, refractionsMade = 0u;
     SceneRefs refs = args.scene.s;
     bool haveNext = false;
     Ray next = kInactive;
-    PathState after = st;
     if (hit.prim == kInvalid) {
         st.radiance += st.weight * sky(ray.dir);
         noShadows(slot);
@@ -192,11 +206,11 @@ void main() {
             float cosl = dot(ns, toLight);
             vec3 c = st.weight * kd / kPi * irradiance * cosl;
             if (cosl > 0.0 && dot(ng, toLight) > 0.0 && maxOf(c) >= args.minWeight) {
-                args.shadowRays.v[s] = Ray(up, -0.0, toLight, dist);
+                storeRay(args.shadowRays, s, Ray(up, -0.0, toLight, dist));
                 args.shadowContribution.v[s] = c;
-                atomicAdd(args.counters.c.shadowRays, 1u);
+                ++shadowsMade;
             } else {
-                args.shadowRays.v[s] = kInactive;
+                storeRay(args.shadowRays, s, kInactive);
                 args.shadowContribution.v[s] = vec3(0.0);
             }
         }
@@ -217,7 +231,7 @@ void main() {
             vec3 r = d + 2.0 * cosi * ns;
             if (dot(r, ng) <= 0.0) r = d - 2.0 * dot(d, ng) * ng;
             rRay = Ray(up, -0.0, normalize(r), kBig);
-            atomicAdd(args.counters.c.reflectionRays, 1u);
+            ++reflectionsMade;
         }
         if (keepT) {
             vec3 tr = normalize(eta * d + (eta * cosi - cost) * ns);
@@ -227,7 +241,7 @@ void main() {
                 tr = normalize(eta * d + (eta * cg - sqrt(max(1.0 - s2g, 0.0))) * ng);
             }
             tRay = Ray(offsetOrigin(tri, u, v, p, ng, -1.0), -0.0, tr, kBig);
-            atomicAdd(args.counters.c.refractionRays, 1u);
+            ++refractionsMade;
         }
         uint childDepth = st.depth + 1u;
         if (keepR && keepT) {
@@ -248,7 +262,8 @@ void main() {
         }
     }
     if (!haveNext) haveNext = popPending(slot, st, next);
-    if (uint64_t(args.nextRays) != 0ul) args.nextRays.v[slot] = haveNext ? next : kInactive;
-    args.states.v[slot] = st;
+    if (uint64_t(args.nextRays) != 0ul) storeRay(args.nextRays, slot, haveNext ? next : kInactive);
+    storeState(args.states, slot, st);
+    countRays(shadowsMade, reflectionsMade, refractionsMade);
     listLive(slot, haveNext);
 }

@@ -48,11 +48,11 @@ void countVisits() {
 }
 
 void trace(uint index) {
-    Ray ray = args.rays.v[index];
+    Ray ray = loadRay(args.rays, index);
     Hit best = Hit(ray.tmax, kInvalid, 0.0, 0.0);
     uint root = args.header.h.root;
     if (root == kInvalid || !(ray.tmax >= ray.tmin)) {
-        args.hits.v[index] = Hit(kBig, kInvalid, 0.0, 0.0);
+        storeHit(args.hits, index, Hit(kBig, kInvalid, 0.0, 0.0));
         return;
     }
     RaySetup rs = setupRay(ray.origin, ray.dir, ray.tmin);
@@ -99,7 +99,7 @@ void trace(uint index) {
         }
     }
     if (best.prim == kInvalid) best.t = kBig;
-    args.hits.v[index] = best;
+    storeHit(args.hits, index, best);
 }
 
 void main() {

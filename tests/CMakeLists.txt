@@ -8,16 +8,28 @@ file(GLOB CANOPY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test
 if(NOT CANOPY_BUILD_VIEWER)
   list(FILTER CANOPY_TEST_SOURCES EXCLUDE REGEX "/test_viewer\\.cpp$") # the viewer's own test needs it built
 endif()
-file(GLOB CANOPY_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
-add_library(canopy_test_support STATIC ${CANOPY_TEST_SUPPORT})
-target_link_libraries(canopy_test_support PUBLIC canopy_engine GTest::gtest canopy_warnings)
-target_include_directories(canopy_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(canopy_test_support PUBLIC
+# The test support in two halves: the CPU half (paths, the CLI runner, fixtures, ray sets) links the
+# engine's CPU side alone, so that the CPU tests below (the sanitizer run of tools/test.sh) build
+# without the GPU side; the GPU half adds the tests' Vulkan context and the built scenes.
+set(CANOPY_TEST_GPU_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR}/support/built_scene.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/lavapipe_context.cpp)
+file(GLOB CANOPY_TEST_CPU_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+list(REMOVE_ITEM CANOPY_TEST_CPU_SUPPORT ${CANOPY_TEST_GPU_SUPPORT})
+# The canopy binary the tests run (runCanopy); the sanitizer run points it at the main build's.
+set(CANOPY_TEST_EXE "" CACHE FILEPATH "The canopy binary the tests run (default: this build's)")
+add_library(canopy_test_cpu_support STATIC ${CANOPY_TEST_CPU_SUPPORT})
+target_link_libraries(canopy_test_cpu_support PUBLIC canopy_cpu GTest::gtest canopy_warnings)
+target_include_directories(canopy_test_cpu_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(canopy_test_cpu_support PUBLIC
   CANOPY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   CANOPY_SHARED_DIR="${CANOPY_SHARED_DIR}"
   CANOPY_BINARY_DIR="${CMAKE_BINARY_DIR}"
-  CANOPY_EXE="$<TARGET_FILE:canopy>"
+  CANOPY_EXE="$<IF:$<BOOL:${CANOPY_TEST_EXE}>,${CANOPY_TEST_EXE},$<TARGET_FILE:canopy>>"
   CANOPY_MESA25_DIR="${CANOPY_MESA25_DIR}")
+add_library(canopy_test_support STATIC ${CANOPY_TEST_GPU_SUPPORT})
+target_link_libraries(canopy_test_support PUBLIC canopy_test_cpu_support canopy_engine GTest::gtest canopy_warnings)
+# The tests that need no Vulkan device: import, the CPU reference, images, FLIP, malformed files.
+set(CANOPY_CPU_TESTS test_import test_reference test_image test_flip test_malformed)
+
 # The tests' own files compile at -O1 (their loops are glue; the oracles they call live in
 # support/ and the engine, which keep the build type's level), with one precompiled header of
 # GoogleTest, JSON and GLM made once for all of them: most of the suite's build time otherwise.
@@ -25,16 +37,23 @@ target_compile_definitions(canopy_test_support PUBLIC
 # does not build another test for its header.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_pch_owner.cpp "// owns the tests' precompiled header\n")
 add_library(canopy_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch_owner.cpp)
-target_link_libraries(canopy_test_pch PRIVATE canopy_test_support GTest::gtest_main canopy_warnings)
+target_link_libraries(canopy_test_pch PRIVATE canopy_test_cpu_support GTest::gtest_main canopy_warnings)
 target_compile_options(canopy_test_pch PRIVATE -O1)
 target_precompile_headers(canopy_test_pch PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <glm/glm.hpp> <string> <vector>)
 foreach(src ${CANOPY_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE canopy_test_support GTest::gtest_main canopy_warnings)
+  if(name IN_LIST CANOPY_CPU_TESTS)
+    target_link_libraries(${name} PRIVATE canopy_test_cpu_support GTest::gtest_main canopy_warnings)
+  else()
+    target_link_libraries(${name} PRIVATE canopy_test_support GTest::gtest_main canopy_warnings)
+  endif()
   target_compile_options(${name} PRIVATE -O1)
   target_precompile_headers(${name} REUSE_FROM canopy_test_pch)
-  add_dependencies(${name} canopy make_cornell_box fixtures)
+  add_dependencies(${name} make_cornell_box fixtures)
+  if(NOT CANOPY_TEST_EXE)
+    add_dependencies(${name} canopy)
+  endif()
   if(name STREQUAL "test_driver_gpu")
     continue() # registered below, with Mesa 25's lavapipe
   endif()

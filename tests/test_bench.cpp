@@ -73,7 +73,7 @@ TEST(Bench, EveryFieldOfTheStatsSchemaIsFilled) {
     const std::map<std::string, std::vector<std::string>> schema = {
         {"device", {"name", "driver", "subgroup_size"}},
         {"scene", {"path", "triangles", "meshes", "materials", "textures", "lights", "animated", "features"}},
-        {"frame", {"width", "height", "gpu_ms", "passes", "spread", "gpu_ms_spread", "build_ms", "wall_ms", "shade_iterations",
+        {"frame", {"width", "height", "gpu_ms", "passes", "spread", "gpu_ms_spread", "build_ms", "wall_ms", "host_ms", "shade_iterations",
                    "nan_pixels"}},
         {"rays", {"primary", "shadow", "reflection", "refraction", "total", "mrays_per_s"}},
         {"bvh", {"nodes", "leaves", "max_leaf_size", "depth", "sah_cost", "treelets"}},
@@ -123,7 +123,7 @@ TEST(Bench, EveryFieldOfTheStatsSchemaIsFilled) {
     for (size_t i = 0; i < rows.size(); ++i) {
         const nlohmann::json& rec = records[i];
         for (const char* column : {"traversal", "scene", "triangles", "device", "median_ms", "min_ms", "max_ms", "p25_ms",
-                                   "p75_ms", "build_ms", "mrays_per_s", "wall_ms", "rays_total", "warp_occupancy", "psnr",
+                                   "p75_ms", "build_ms", "mrays_per_s", "wall_ms", "host_ms", "rays_total", "warp_occupancy", "psnr",
                                    "rmse", "flip"}) {
             ASSERT_TRUE(rows[i].count(column)) << column;
             EXPECT_FALSE(rows[i][column].empty()) << "row " << i << ": " << column;

@@ -17,7 +17,7 @@ file(GLOB CANOPY_GENERATORS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/make_*
 foreach(src ${CANOPY_GENERATORS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE canopy_engine canopy_warnings)
+  target_link_libraries(${name} PRIVATE canopy_cpu canopy_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
 endforeach()
 # make_shading_scenes embeds its PNG textures, written with stb_image_write (libstb-dev).

@@ -40,7 +40,7 @@ ctest --test-dir "$build" --output-on-failure -j"$test_jobs" --timeout 900 | tee
 # Each kind of pass once (the per-scene corpus sweeps add scenes, not passes).
 stage "GPU tests again with synchronization validation"
 CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$test_jobs" --timeout 900 -E 'Corpus' \
-  -R '^(Frame|StackTraversal|Scenes/StackTraversal|Corpus/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Corpus/ShadingGpuScenes|Corpus/AnimateGpu|Fixtures/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer|DriverTraversal|DriverCli)\.'
+  -R '^(Frame|StackTraversal|Scenes/StackTraversal|Corpus/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Corpus/ShadingGpuScenes|Corpus/AnimateGpu|Fixtures/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer|DriverTraversal|DriverCli|FramesInFlight)\.'
 
 stage "the importer under libFuzzer for 30 s"
 bash tools/fuzz_import.sh 30 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }
@@ -48,15 +48,17 @@ tail -3 "$build/fuzz.log"
 
 # Last, so that ctest's summary closes the output.
 stage "CPU-side tests under AddressSanitizer and UndefinedBehaviorSanitizer"
-cpu_tests=(test_import test_reference test_image test_flip)
-[ -f tests/test_malformed.cpp ] && cpu_tests+=(test_malformed)
+# The CPU tests link the engine's CPU side alone (canopy_cpu): the GPU side is not built here. The
+# tests among them that run the canopy binary run the main build's (CANOPY_TEST_EXE), so they are
+# left out (-E): the main run has them.
+cpu_tests=(test_import test_reference test_image test_flip test_malformed)
 # -O0 -g1: the fastest build with line numbers in the reports (-O1 compiles half as fast again).
 cmake -S . -B "$build-sanitize" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g1" -DCANOPY_SANITIZE=ON -DCANOPY_WERROR=ON \
-  -DCANOPY_BUILD_VIEWER=OFF >/dev/null
-cmake --build "$build-sanitize" -j"$jobs" --target canopy make_cornell_box "${cpu_tests[@]}"
+  -DCANOPY_BUILD_VIEWER=OFF -DCANOPY_TEST_EXE="$build_dir/canopy" >/dev/null
+cmake --build "$build-sanitize" -j"$jobs" --target make_cornell_box "${cpu_tests[@]}"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --test-dir "$build-sanitize" --output-on-failure -j"$jobs" --timeout 900 \
-  -R '^(Import|Lbvh|Morton|Rays|Validate|ImageFiles|ImageMetrics|CompareCli|CornellBoxAsset|Malformed|Flip)\.'
+  -R '^(Import|Lbvh|Morton|Rays|Validate|ImageFiles|ImageMetrics|CornellBoxAsset|Flip)\.' -E 'Cli|CompareJson'
 
 stage "every stage passed"
 # Last: how many corpus tests did not run (ctest lists them as skipped, never as passed).

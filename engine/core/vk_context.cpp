@@ -382,6 +382,8 @@ void destroyContext(VulkanContext& ctx) {
         vkDeviceWaitIdle(ctx.device);
         releaseBufferGuards(ctx);
         if (ctx.submits && ctx.submits->fence) vkDestroyFence(ctx.device, ctx.submits->fence, nullptr);
+        if (ctx.submits)
+            for (VkFence f : ctx.submits->allFences) vkDestroyFence(ctx.device, f, nullptr);
         if (ctx.commandPool) vkDestroyCommandPool(ctx.device, ctx.commandPool, nullptr); // frees its command buffers
         vkDestroyDevice(ctx.device, nullptr);
     }
@@ -412,34 +414,82 @@ VkCommandBuffer beginCommands(const VulkanContext& ctx) {
     return cmd;
 }
 
-static std::atomic<uint64_t> hostWaits{0};
+static std::atomic<uint64_t> hostWaits{0}, submissions{0};
 
 uint64_t hostWaitCount() { return hostWaits.load(); }
+uint64_t submissionCount() { return submissions.load(); }
 
-void submitAndWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
-    ++hostWaits;
-    // Everything the submission wrote becomes visible to the host reads after the fence (read-back
-    // copies, mapped buffers on lavapipe, the live counts): a fence alone orders, it does not make
-    // device writes visible to the host.
+/// Ends `cmd` after a barrier that makes everything it wrote visible to host reads after its
+/// fence (read-back copies, mapped buffers on lavapipe, the live counts): a fence alone orders, it
+/// does not make device writes visible to the host. Then submits it with `fence`.
+static VkResult endAndSubmit(const VulkanContext& ctx, VkCommandBuffer cmd, VkFence fence) {
+    ++submissions;
     VkMemoryBarrier toHost{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     toHost.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
     toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &toHost, 0, nullptr, 0,
                          nullptr);
     vkCheck(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
-    VkFence fence = ctx.submits->fence;
     VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     submit.commandBufferCount = 1;
     submit.pCommandBuffers = &cmd;
-    VkResult r = vkQueueSubmit(ctx.queue, 1, &submit, fence);
-    // Poll briefly before blocking: a driver's blocking wait may sleep for a scheduler tick, which
-    // costs more than a short submission itself (the treelet rounds submit many short ones).
-    if (r == VK_SUCCESS) {
-        auto start = std::chrono::steady_clock::now();
-        do r = vkGetFenceStatus(ctx.device, fence);
-        while (r == VK_NOT_READY && std::chrono::steady_clock::now() - start < std::chrono::milliseconds(2));
-        if (r == VK_NOT_READY) r = vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX);
+    return vkQueueSubmit(ctx.queue, 1, &submit, fence);
+}
+
+/// Polls briefly before blocking: a driver's blocking wait may sleep for a scheduler tick, which
+/// costs more than a short submission itself (the treelet rounds submit many short ones).
+static VkResult waitForFence(const VulkanContext& ctx, VkFence fence) {
+    ++hostWaits;
+    auto start = std::chrono::steady_clock::now();
+    VkResult r;
+    do r = vkGetFenceStatus(ctx.device, fence);
+    while (r == VK_NOT_READY && std::chrono::steady_clock::now() - start < std::chrono::milliseconds(2));
+    if (r == VK_NOT_READY) r = vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX);
+    return r;
+}
+
+InFlight submitNoWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
+    InFlight s{cmd, VK_NULL_HANDLE};
+    if (!ctx.submits->idleFences.empty()) {
+        s.fence = ctx.submits->idleFences.back();
+        ctx.submits->idleFences.pop_back();
+    } else {
+        VkFenceCreateInfo info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        VkResult made = vkCreateFence(ctx.device, &info, nullptr, &s.fence);
+        if (made != VK_SUCCESS) ctx.submits->idle.push_back(cmd);
+        vkCheck(made, "vkCreateFence");
+        ctx.submits->allFences.push_back(s.fence);
     }
+    VkResult r = endAndSubmit(ctx, cmd, s.fence);
+    if (r != VK_SUCCESS) {
+        ctx.submits->idle.push_back(cmd);
+        ctx.submits->idleFences.push_back(s.fence);
+        vkCheck(r, "vkQueueSubmit");
+    }
+    return s;
+}
+
+void waitFor(const VulkanContext& ctx, InFlight& s) {
+    if (!s) return;
+    VkResult r = waitForFence(ctx, s.fence);
+    if (r == VK_SUCCESS && ctx.validation) r = vkQueueWaitIdle(ctx.queue); // as submitAndWait, below
+    if (r == VK_SUCCESS) r = vkResetFences(ctx.device, 1, &s.fence);
+    ctx.submits->idle.push_back(s.cmd);
+    ctx.submits->idleFences.push_back(s.fence);
+    s = InFlight{};
+    vkCheck(r, "vkWaitForFences");
+    checkValidation(ctx);
+    checkBufferGuards(ctx, "a submission");
+}
+
+void waitForAll(const VulkanContext& ctx, std::vector<InFlight>& all) {
+    for (InFlight& s : all) waitFor(ctx, s);
+}
+
+void submitAndWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
+    VkFence fence = ctx.submits->fence;
+    VkResult r = endAndSubmit(ctx, cmd, fence);
+    if (r == VK_SUCCESS) r = waitForFence(ctx, fence);
     // With the validation layer (1.3.239), a submission is retired on the layer's own thread. A
     // command buffer freed before that thread is done is destroyed there later, and the layer then
     // erases the debug labels kept under its handle: by then, those of the next command buffer,

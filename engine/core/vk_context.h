@@ -63,6 +63,8 @@ struct RayTracingSupport {
 struct SubmitResources {
     std::vector<VkCommandBuffer> idle;
     VkFence fence = VK_NULL_HANDLE;
+    std::vector<VkFence> idleFences;  ///< submitNoWait's, made as needed (one per frame in flight)
+    std::vector<VkFence> allFences;   ///< destroyed with the context
 };
 
 struct VulkanContext {
@@ -108,8 +110,23 @@ void vkCheck(VkResult result, const char* what);
 /// only when none is idle), and idle again once submitAndWait has waited for them.
 VkCommandBuffer beginCommands(const VulkanContext& context);
 void submitAndWait(const VulkanContext& context, VkCommandBuffer cmd);
-/// Submissions that the host waited for (submitAndWait) in this process so far: tests count the
-/// submissions and waits of one frame with it.
+/// A submission the host has not waited for yet (a frame in flight).
+struct InFlight {
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    explicit operator bool() const { return fence != VK_NULL_HANDLE; }
+};
+/// Submits `cmd` (begun by beginCommands) with a fence of its own and returns at once: the host
+/// records the next frame while the GPU runs this one.
+InFlight submitNoWait(const VulkanContext& context, VkCommandBuffer cmd);
+/// Waits for the submission (one host wait), then its command buffer and fence are idle again;
+/// checks validation and the buffer guards as submitAndWait does. Empty: nothing to wait for.
+void waitFor(const VulkanContext& context, InFlight& submission);
+/// Waits for every submission still in flight (before a buffer they use is replaced).
+void waitForAll(const VulkanContext& context, std::vector<InFlight>& submissions);
+/// Submissions that the host waited for (submitAndWait, waitFor) in this process so far, and
+/// every submission: tests count the submissions and waits of one frame with them.
 uint64_t hostWaitCount();
+uint64_t submissionCount();
 
 } // namespace canopy

@@ -86,8 +86,10 @@ void recordAnimate(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& tim
                    const GpuAnimation& g, const GpuScene& scene, const SceneAnimation& anim, const AnimationPose& pose) {
     if (!g.active()) return;
     const AnimatedGeometry& geo = anim.geometry;
-    std::vector<glm::mat4> matrices(std::max<uint32_t>(g.matrixCount, 1), glm::mat4(1.0f));
-    std::vector<float> weights(std::max<uint32_t>(g.weightCount, 1), 0.0f);
+    std::vector<glm::mat4>& matrices = g.hostMatrices;
+    std::vector<float>& weights = g.hostWeights;
+    matrices.assign(std::max<uint32_t>(g.matrixCount, 1), glm::mat4(1.0f));
+    weights.assign(std::max<uint32_t>(g.weightCount, 1), 0.0f);
     for (size_t i = 0; i < geo.instances.size(); ++i) {
         const DynamicInstance& in = geo.instances[i];
         if (in.skin < 0) matrices[g.matrixBase[i]] = glm::mat4(pose.world[in.node]);

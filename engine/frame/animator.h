@@ -16,6 +16,9 @@ struct GpuAnimation {
     uint32_t vertexCount = 0, triangleCount = 0, instanceCount = 0;
     uint32_t matrixCount = 0, weightCount = 0;
     std::vector<uint32_t> matrixBase, weightBase; ///< per instance, as uploaded in AnimInstance
+    /// recordAnimate's host copies of the frame's matrices and weights, kept between frames.
+    mutable std::vector<glm::mat4> hostMatrices;
+    mutable std::vector<float> hostWeights;
     bool active() const { return instanceCount > 0; }
 };
 

@@ -121,10 +121,8 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
     t.counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "frame counters");
     t.states = createBuffer(ctx, pixels * sizeof(gpu::PathState), "ray slots");
     t.live = createBuffer(ctx, kMaxShadeIterations * sizeof(uint32_t), "live slots per iteration");
-    t.liveReadback = createReadbackBuffer(ctx, kMaxShadeIterations * sizeof(uint32_t), "live slots readback");
     t.liveSlots = createBuffer(ctx, 2 * pixels * sizeof(uint32_t), "live slot lists");
     t.liveGrids = createBuffer(ctx, kMaxShadeIterations * 6 * sizeof(uint32_t), "live slot grids");
-    t.resultsReadback = createReadbackBuffer(ctx, sizeof(gpu::FrameCounters) + sizeof(gpu::TraversalCounters), "frame results readback");
     t.pixelOfRayHost = zorderPixels(width, height);
     t.pixelOfRay = createBuffer(ctx, pixels * sizeof(uint32_t), "pixel of eye ray (z-order)");
     uploadVector(ctx, t.pixelOfRay, t.pixelOfRayHost);
@@ -133,24 +131,51 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
 
 void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
     for (GpuBuffer* b : {&t.rays, &t.hits, &t.shadowRays, &t.shadowHits, &t.shadowContribution, &t.image, &t.counters,
-                         &t.pixelOfRay, &t.states, &t.pending, &t.live, &t.liveReadback, &t.liveSlots, &t.liveGrids, &t.resultsReadback,
-                         &t.bounceRays, &t.bounceHits})
+                         &t.pixelOfRay, &t.states, &t.pending, &t.live, &t.liveSlots, &t.liveGrids, &t.bounceRays, &t.bounceHits})
         destroyBuffer(ctx, *b);
     t = FrameTargets{};
+}
+
+// The slot's read-back: the frame's counters, then the visit counters, then the live count per iteration.
+constexpr VkDeviceSize kVisitsAt = sizeof(gpu::FrameCounters);
+constexpr VkDeviceSize kLiveAt = kVisitsAt + sizeof(gpu::TraversalCounters);
+
+// Treelet rounds fold their pairs between submissions (foldPassTimes), so this is per submission.
+// The ray stack records up to kMaxShadeIterations iterations of four passes in one frame.
+static PassTimer createFrameTimer(const VulkanContext& ctx) { return createPassTimer(ctx, 4 * kMaxShadeIterations + 256); }
+
+FrameSlot createFrameSlot(const VulkanContext& ctx) {
+    FrameSlot s;
+    OnFailure release([&] { destroyFrameSlot(ctx, s); });
+    s.timer = createFrameTimer(ctx);
+    s.results = createReadbackBuffer(ctx, kLiveAt + kMaxShadeIterations * sizeof(uint32_t), "frame results readback");
+    return s;
+}
+
+void destroyFrameSlot(const VulkanContext& ctx, FrameSlot& s) {
+    if (s.submission) {
+        try { // a frame still in flight: its results are dropped, its command buffer and fence kept
+            waitFor(ctx, s.submission);
+        } catch (const std::exception&) {
+        }
+    }
+    destroyBuffer(ctx, s.results);
+    destroyPassTimer(ctx, s.timer);
+    s = FrameSlot{};
 }
 
 Renderer createRenderer(const VulkanContext& ctx) {
     Renderer r;
     OnFailure release([&] { destroyRenderer(ctx, r); });
     r.programs = createFramePrograms(ctx);
-    // Treelet rounds fold their pairs between submissions (foldPassTimes), so this is per submission.
-    // The ray stack records up to kMaxShadeIterations iterations of four passes in one frame.
-    r.timer = createPassTimer(ctx, 4 * kMaxShadeIterations + 256);
+    r.timer = createFrameTimer(ctx);
     r.visitCounters = createBuffer(ctx, sizeof(gpu::TraversalCounters), "visit counters");
+    r.single = createFrameSlot(ctx);
     return r;
 }
 
 void destroyRenderer(const VulkanContext& ctx, Renderer& r) {
+    destroyFrameSlot(ctx, r.single);
     destroyBuffer(ctx, r.visitCounters);
     destroyFramePrograms(ctx, r.programs);
     destroyPassTimer(ctx, r.timer);
@@ -244,9 +269,10 @@ static uint32_t iterationBound(const ShadeVariant& v, uint32_t depth) {
     return std::min<uint32_t>((2u << depth) - 1u, kMaxShadeIterations);
 }
 
-FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh,
-                       FrameTargets& t, const gpu::CameraGpu& camera, const FrameSettings& settings,
-                       const std::function<void(VkCommandBuffer)>& build) {
+void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh, FrameTargets& t,
+                 const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot,
+                 const std::function<void(VkCommandBuffer)>& build) {
+    if (slot.submission) throw Error("submitFrame: the frame slot still has a frame in flight");
     if (camera.width != t.width || camera.height != t.height) throw Error("renderFrame: camera and targets differ in size");
     if (s.lightCount != t.lightCount) throw Error("renderFrame: targets sized for another light count");
     if (settings.depth > kMaxDepth) throw Error("--depth " + std::to_string(settings.depth) + ": at most " + std::to_string(kMaxDepth));
@@ -263,7 +289,17 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
         t.pending = createBuffer(ctx, uint64_t(levels) * pixels * sizeof(gpu::PendingRay), "ray stack");
         t.pendingLevels = levels;
     }
+    // The frame records into its slot's timer (the passes take the renderer's).
+    std::swap(r.timer, slot.timer);
+    ScopeExit restoreTimer([&] { std::swap(r.timer, slot.timer); });
     VkCommandBuffer cmd = beginCommands(ctx);
+    // Behind the frame before (frames in flight share the targets): everything it did is done and
+    // visible before this one starts.
+    VkMemoryBarrier behind{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    behind.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
+    behind.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 1, &behind, 0, nullptr,
+                         0, nullptr);
     resetPassTimer(cmd, r.timer);
     vkCmdFillBuffer(cmd, t.counters.buffer, 0, VK_WHOLE_SIZE, 0);
     vkCmdFillBuffer(cmd, t.live.buffer, 0, VK_WHOLE_SIZE, 0);
@@ -276,11 +312,9 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
     raygen.camera = camera;
     raygen.rays = t.rays.address;
     raygen.pixelOfRay = settings.zorder ? t.pixelOfRay.address : 0;
-    raygen.states = t.states.address;
     t.zorder = settings.zorder;
     recordRaygen(ctx, cmd, r.timer, r.programs, raygen);
 
-    FrameStats stats;
     TreeletTraceStats treeletStats;
     gpu::ShadeArgs shade{};
     shade.scene = s.refs.address;
@@ -339,17 +373,16 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
         ++iteration;
         if (iteration >= bound) break;
         if (iteration % perSubmit == 0) {
-            VkBufferCopy region{(iteration - 1) * sizeof(uint32_t), 0, sizeof(uint32_t)};
-            vkCmdCopyBuffer(cmd, t.live.buffer, t.liveReadback.buffer, 1, &region);
+            VkBufferCopy region{(iteration - 1) * sizeof(uint32_t), kLiveAt, sizeof(uint32_t)};
+            vkCmdCopyBuffer(cmd, t.live.buffer, slot.results.buffer, 1, &region);
             submitAndWait(ctx, cmd);
             cmd = beginCommands(ctx);
             if (r.timer.used + 256 > r.timer.capacity) foldPassTimes(ctx, cmd, r.timer);
             uint32_t liveCount = 0;
-            std::memcpy(&liveCount, t.liveReadback.mapped, sizeof(liveCount));
+            std::memcpy(&liveCount, static_cast<const char*>(slot.results.mapped) + kLiveAt, sizeof(liveCount));
             if (liveCount == 0) break;
         }
     }
-    stats.shadeIterations = iteration;
 
     gpu::ResolveArgs resolve{};
     resolve.states = t.states.address;
@@ -364,36 +397,60 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s,
 
     // The frame's results come back with it: no readback submission after the frame.
     if (gpuDriven && bound > 1) { // the iterations that had live rays
-        VkBufferCopy region{0, 0, (bound - 1) * sizeof(uint32_t)};
-        vkCmdCopyBuffer(cmd, t.live.buffer, t.liveReadback.buffer, 1, &region);
+        VkBufferCopy region{0, kLiveAt, (bound - 1) * sizeof(uint32_t)};
+        vkCmdCopyBuffer(cmd, t.live.buffer, slot.results.buffer, 1, &region);
     }
     VkBufferCopy countersRegion{0, 0, sizeof(gpu::FrameCounters)};
-    vkCmdCopyBuffer(cmd, t.counters.buffer, t.resultsReadback.buffer, 1, &countersRegion);
+    vkCmdCopyBuffer(cmd, t.counters.buffer, slot.results.buffer, 1, &countersRegion);
     if (countVisits) {
-        VkBufferCopy visits{0, sizeof(gpu::FrameCounters), sizeof(gpu::TraversalCounters)};
-        vkCmdCopyBuffer(cmd, r.visitCounters.buffer, t.resultsReadback.buffer, 1, &visits);
+        VkBufferCopy visits{0, kVisitsAt, sizeof(gpu::TraversalCounters)};
+        vkCmdCopyBuffer(cmd, r.visitCounters.buffer, slot.results.buffer, 1, &visits);
     }
-    submitAndWait(ctx, cmd);
-    if (gpuDriven && bound > 1) { // iteration k + 1 ran when live[k] > 0
-        const uint32_t* live = static_cast<const uint32_t*>(t.liveReadback.mapped);
+    slot.partial = FrameStats{};
+    slot.partial.shadeIterations = iteration;
+    slot.partial.queueRounds = treeletStats.rounds;
+    slot.partial.counters = treeletStats.gpu;
+    slot.partial.primaryRays = pixels;
+    slot.bound = bound;
+    slot.gpuDriven = gpuDriven;
+    slot.countVisits = countVisits;
+    slot.submission = submitNoWait(ctx, cmd);
+}
+
+FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot) {
+    waitFor(ctx, slot.submission);
+    FrameStats stats = slot.partial;
+    const char* results = static_cast<const char*>(slot.results.mapped);
+    if (slot.gpuDriven && slot.bound > 1) { // iteration k + 1 ran when live[k] > 0
+        const uint32_t* live = reinterpret_cast<const uint32_t*>(results + kLiveAt);
         stats.shadeIterations = 1;
-        while (stats.shadeIterations < bound && live[stats.shadeIterations - 1] > 0) ++stats.shadeIterations;
+        while (stats.shadeIterations < slot.bound && live[stats.shadeIterations - 1] > 0) ++stats.shadeIterations;
     }
-    stats.queueRounds = treeletStats.rounds;
-    stats.counters = treeletStats.gpu;
-    const char* results = static_cast<const char*>(t.resultsReadback.mapped);
-    if (countVisits) std::memcpy(&stats.counters, results + sizeof(gpu::FrameCounters), sizeof(stats.counters));
-    stats.passes = readPassTimes(ctx, r.timer);
-    for (auto& p : stats.passes) stats.gpuMs += p.ms;
+    if (slot.countVisits) std::memcpy(&stats.counters, results + kVisitsAt, sizeof(stats.counters));
+    stats.passes = slot.prefix.passes;
+    stats.gpuMs = slot.prefix.gpuMs;
+    stats.treeletCpuMs = slot.prefix.treeletCpuMs;
+    stats.treelets = slot.prefix.treelets;
+    slot.prefix = FrameStats{};
+    for (const PassTime& p : readPassTimes(ctx, slot.timer)) {
+        stats.passes.push_back(p);
+        stats.gpuMs += p.ms;
+    }
     gpu::FrameCounters counters{};
     std::memcpy(&counters, results, sizeof(counters));
     throwOnErrorFlags(ctx, counters);
-    stats.primaryRays = pixels;
     stats.shadowRays = counters.shadowRays;
     stats.reflectionRays = counters.reflectionRays;
     stats.refractionRays = counters.refractionRays;
     stats.nanPixels = counters.nanPixels;
     return stats;
+}
+
+FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh, FrameTargets& t,
+                       const gpu::CameraGpu& camera, const FrameSettings& settings,
+                       const std::function<void(VkCommandBuffer)>& build) {
+    submitFrame(ctx, r, s, bvh, t, camera, settings, r.single, build);
+    return collectFrame(ctx, r.single);
 }
 
 Image8 readFrameImage(const VulkanContext& ctx, const FrameTargets& t) {

@@ -64,10 +64,9 @@ struct FrameTargets {
     GpuBuffer bounceRays, bounceHits;      ///< the slots' rays after the eye rays (rays/hits keep those)
     GpuBuffer pending;                     ///< gpu::PendingRay per slot and level
     uint32_t pendingLevels = 0;
-    GpuBuffer live, liveReadback;          ///< slots with a next ray, per iteration
+    GpuBuffer live;                        ///< slots with a next ray, per iteration
     GpuBuffer liveSlots;                   ///< two lists of live slots (shade's slotLists), 2 x pixels
     GpuBuffer liveGrids;                   ///< per iteration the grids live_dispatch wrote (6 uint32)
-    GpuBuffer resultsReadback;             ///< the frame's counters and visit counters, copied by the frame itself
     GpuBuffer pixelOfRay;                  ///< uint32 per ray: zorderPixels(width, height)
     std::vector<uint32_t> pixelOfRayHost;  ///< the same table on the host (readPrimaryHits/Rays)
     bool zorder = false;                   ///< set by renderFrame: the last frame's rays are in Z-order
@@ -120,19 +119,47 @@ struct FrameStats {
 /// The shade variant a scene selects (its features, its light count).
 ShadeVariant shadeVariant(const GpuScene& scene);
 
-/// The per-frame engine state: programs and timer (nothing allocated per frame).
+/// What one frame in flight owns until the host collects it: its submission, its pass timer and
+/// the read-back of its results (counters, visit counters, the live count per iteration), and
+/// what collecting it needs. The frame's other buffers (FrameTargets) are shared: each frame
+/// begins with a barrier behind the one before, so the GPU runs them one after the other while
+/// the host records the next.
+struct FrameSlot {
+    InFlight submission;      ///< empty: the slot is free
+    PassTimer timer;
+    GpuBuffer results;        ///< host-visible: FrameCounters, TraversalCounters, live counts
+    FrameStats partial;       ///< what the host knew when it submitted (treelet rounds, iterations)
+    FrameStats prefix;        ///< set by the caller: a build run before the frame (its passes go first)
+    uint32_t bound = 1;       ///< iterations recorded; the GPU-driven ones ran while live[k] > 0
+    bool gpuDriven = false, countVisits = false;
+};
+FrameSlot createFrameSlot(const VulkanContext& ctx);
+void destroyFrameSlot(const VulkanContext& ctx, FrameSlot& slot);
+
+/// The per-frame engine state: programs and timer (nothing allocated per frame), and the slot of
+/// the frames that renderFrame runs alone.
 struct Renderer {
     FramePrograms programs;
     PassTimer timer;
     GpuBuffer visitCounters;  ///< the stack traversal's counters with FrameSettings::stats
+    FrameSlot single;
 };
 
 Renderer createRenderer(const VulkanContext& ctx);
 void destroyRenderer(const VulkanContext& ctx, Renderer& renderer);
 
-/// Records and runs one frame, waits for it, reads the timers. Throws canopy::Error when a
-/// traversal reports an error flag (step cap, stack overflow).
+/// Records one frame into a command buffer of its own and submits it into `slot` (which must be
+/// free) without waiting. The treelet traversal, and the driver's with transmission, still wait
+/// inside the frame: the host reads their live count every few iterations.
 /// `build`, when given, is recorded first in the same command buffer (the per-frame rebuild).
+void submitFrame(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, const BvhView& bvh,
+                 FrameTargets& targets, const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot,
+                 const std::function<void(VkCommandBuffer)>& build = {});
+/// Waits for the slot's frame, reads its timers and results, frees the slot. Throws canopy::Error
+/// when a traversal reported an error flag (step cap, stack overflow).
+FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot);
+
+/// submitFrame into the renderer's own slot, then collectFrame: one frame, run alone.
 FrameStats renderFrame(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, const BvhView& bvh,
                        FrameTargets& targets, const gpu::CameraGpu& camera, const FrameSettings& settings,
                        const std::function<void(VkCommandBuffer)>& build = {});

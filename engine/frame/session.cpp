@@ -15,6 +15,7 @@ FrameSession::FrameSession(const SessionOptions& options, const Scene& s) {
         scene = createGpuScene(ctx, s);
         lbvh.builder = createBvhBuilder(ctx, scene.triangleCount, options.lbvh);
         targets = createFrameTargets(ctx, options.width, options.height, scene.lightCount);
+        framesInFlight_ = std::max(1u, options.framesInFlight);
         animated = s.animated;
         if (animated) {
             animation = createGpuAnimation(ctx, s);
@@ -33,6 +34,8 @@ FrameSession::~FrameSession() { release(); }
 void FrameSession::release() {
     if (!ctx.device) return;
     vkDeviceWaitIdle(ctx.device);
+    for (FrameSlot& slot : slots_) destroyFrameSlot(ctx, slot);
+    slots_.clear();
     tracer_.reset();
     destroyRayQuery(ctx, query);
     destroyFrameTargets(ctx, targets);
@@ -78,8 +81,10 @@ nlohmann::json FrameSession::treeJson(const FrameSettings& settings, uint32_t tr
 
 void FrameSession::recordAnimateAndBuild(VkCommandBuffer cmd, Tracer& t) {
     if (animation.active())
-        recordAnimate(ctx, cmd, renderer.timer, renderer.programs, animation, scene, *sceneAnimation,
-                      evaluatePose(*sceneAnimation, animationIndex, time));
+    {
+        evaluatePoseInto(*sceneAnimation, animationIndex, time, pose_);
+        recordAnimate(ctx, cmd, renderer.timer, renderer.programs, animation, scene, *sceneAnimation, pose_);
+    }
     t.recordBuild(cmd);
 }
 
@@ -98,28 +103,71 @@ FrameStats FrameSession::buildAlone(Tracer& t) {
     return stats;
 }
 
-FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSettings& settings) {
+BvhView FrameSession::prepare(const FrameSettings& settings, bool& rebuild, FrameStats& prefix, Tracer*& tracer) {
     Tracer& t = tracerFor(settings);
-    FrameStats build;
-    bool rebuild = t.stale();
+    tracer = &t;
+    rebuild = t.stale();
     if (rebuild && !t.buildsInFrame()) { // the treelet cut needs the built tree first
-        build = buildAlone(t);
+        prefix = buildAlone(t);
         rebuild = false;
     }
     const uint32_t pixels = targets.width * targets.height;
-    BvhView view = t.view(settings, std::max(pixels, pixels * scene.lightCount), build);
+    return t.view(settings, std::max(pixels, pixels * scene.lightCount), prefix);
+}
+
+FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSettings& settings) {
+    drain();
+    bool rebuild = false;
+    FrameStats build;
+    Tracer* t = nullptr;
+    BvhView view = prepare(settings, rebuild, build, t);
     // Otherwise the build, when needed, goes into the frame's own command buffer.
+    renderer.single.prefix = build;
     FrameStats stats = rebuild ? renderFrame(ctx, renderer, scene, view, targets, camera, settings,
-                                             [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, t); })
+                                             [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, *t); })
                                : renderFrame(ctx, renderer, scene, view, targets, camera, settings);
-    stats.passes.insert(stats.passes.begin(), build.passes.begin(), build.passes.end());
-    stats.gpuMs += build.gpuMs;
-    stats.treeletCpuMs = build.treeletCpuMs;
-    stats.treelets = t.treelets();
+    stats.treelets = t->treelets();
     return stats;
 }
 
+void FrameSession::collectOldest() {
+    const size_t i = inFlight_.front();
+    inFlight_.pop_front();
+    finished_.push_back(collectFrame(ctx, slots_[i]));
+}
+
+void FrameSession::submit(const gpu::CameraGpu& camera, const FrameSettings& settings) {
+    if (slots_.empty())
+        for (uint32_t i = 0; i < framesInFlight_; ++i) slots_.push_back(createFrameSlot(ctx));
+    // The slot after the newest in flight; its frame (the oldest) is collected first when busy.
+    const size_t i = inFlight_.empty() ? 0 : (inFlight_.back() + 1) % slots_.size();
+    while (slots_[i].submission) collectOldest();
+    bool rebuild = false;
+    FrameStats build;
+    Tracer* t = nullptr;
+    BvhView view = prepare(settings, rebuild, build, t);
+    build.treelets = t->treelets();
+    slots_[i].prefix = build;
+    if (rebuild)
+        submitFrame(ctx, renderer, scene, view, targets, camera, settings, slots_[i],
+                    [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, *t); });
+    else
+        submitFrame(ctx, renderer, scene, view, targets, camera, settings, slots_[i]);
+    inFlight_.push_back(i);
+}
+
+std::vector<FrameStats> FrameSession::finished() {
+    std::vector<FrameStats> out;
+    out.swap(finished_);
+    return out;
+}
+
+void FrameSession::drain() {
+    while (!inFlight_.empty()) collectOldest();
+}
+
 FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings) {
+    drain();
     Tracer& t = tracerFor(settings);
     FrameStats build;
     if (t.stale()) build = buildAlone(t);

@@ -4,6 +4,7 @@
 // in order and released in reverse (also when a step throws). A frame is
 // animate -> build -> raygen -> (trace -> shade -> shadow)* -> resolve (engine/frame/frame.h).
 #pragma once
+#include <deque>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include "animator.h"
@@ -23,6 +24,10 @@ struct SessionOptions {
     Traversal traversal = Traversal::Stack; ///< the first frame's: driver makes the context with ray tracing
     int animation = -1;                   ///< which of the scene's animations plays (-1: rest pose)
     double time = 0.0;                    ///< animation time of the first frame, seconds
+    /// Frames the host may have submitted before it waits for the oldest (submit). Two: the host
+    /// records frame k+1 while the GPU runs frame k; a third bought nothing measurable (a frame's
+    /// host work is far shorter than its GPU time; docs/benchmarks.md).
+    uint32_t framesInFlight = 2;
 };
 
 class FrameSession {
@@ -41,6 +46,16 @@ public:
     /// in every frame of an animated scene (DESIGN.md: no animation, no rebuild); with the treelet
     /// traversal, the treelets are cut from the new tree before it is traced.
     FrameStats render(const gpu::CameraGpu& camera, const FrameSettings& settings);
+    /// Frames in flight: records the frame and submits it without waiting, as render would run it
+    /// (the frames before it still in flight are collected first). When every slot is busy, waits
+    /// for the oldest and keeps its stats for finished(). The frames share `targets`: read the
+    /// image after drain().
+    void submit(const gpu::CameraGpu& camera, const FrameSettings& settings);
+    /// The stats of the frames collected so far, oldest first (one or two frames late); then
+    /// forgotten. Error flags of a frame throw from the call that collects it.
+    std::vector<FrameStats> finished();
+    /// Waits for every frame in flight (their stats go to finished()).
+    void drain();
     /// Traces rays (bench ray sets, closest hit) through the structure the settings ask for, built
     /// as render builds it; the rays are uploaded once per set. Returns the trace's pass times alone.
     FrameStats trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings);
@@ -73,7 +88,15 @@ private:
     Tracer& tracerFor(const FrameSettings& settings);
     void recordAnimateAndBuild(VkCommandBuffer cmd, Tracer& tracer);
     FrameStats buildAlone(Tracer& tracer);
+    /// The frame's tracer and view, the build run alone before it (if any) in `prefix`.
+    BvhView prepare(const FrameSettings& settings, bool& rebuild, FrameStats& prefix, Tracer*& tracer);
+    void collectOldest();
     std::unique_ptr<Tracer> tracer_;
+    uint32_t framesInFlight_ = 2;
+    std::vector<FrameSlot> slots_;
+    std::deque<size_t> inFlight_;             ///< slots with a frame in flight, oldest first
+    std::vector<FrameStats> finished_;
+    AnimationPose pose_;                      ///< the frame's pose, its storage kept between frames
     RayQuery query;
     const std::vector<gpu::Ray>* queryRays = nullptr;
 };

@@ -96,12 +96,6 @@ void sample(const AnimationSampler& s, double time, bool isRotation, double* out
     }
 }
 
-// The local TRS of every node, as the animation leaves it.
-struct LocalPose {
-    std::vector<glm::dvec3> translation, scale;
-    std::vector<glm::dquat> rotation;
-};
-
 } // namespace
 
 glm::dmat4 nodeLocalMatrix(const AnimNode& n) {
@@ -116,11 +110,13 @@ glm::dmat4 nodeLocalMatrix(const glm::dvec3& translation, const glm::dquat& rota
     return t * glm::mat4_cast(rotation) * s;
 }
 
-std::vector<glm::dmat4> worldMatrices(const std::vector<AnimNode>& nodes, const std::vector<glm::dmat4>& local) {
+// World matrices from local ones, parents first; `done` and `chain` are working storage.
+static void worldMatricesInto(const std::vector<AnimNode>& nodes, const std::vector<glm::dmat4>& local,
+                              std::vector<glm::dmat4>& world, std::vector<char>& done, std::vector<uint32_t>& chain) {
     const size_t count = nodes.size();
-    std::vector<glm::dmat4> world(count, glm::dmat4(1.0));
-    std::vector<char> done(count, 0);
-    std::vector<uint32_t> chain; // explicit: a chain of 10^5 nodes must not need 10^5 C++ frames
+    world.assign(count, glm::dmat4(1.0));
+    done.assign(count, 0);
+    chain.clear(); // explicit: a chain of 10^5 nodes must not need 10^5 C++ frames
     for (size_t i = 0; i < count; ++i) {
         if (done[i]) continue;
         // Walk up to a root or a node already done, then down again.
@@ -137,31 +133,44 @@ std::vector<glm::dmat4> worldMatrices(const std::vector<AnimNode>& nodes, const 
             done[n] = 1;
         }
     }
+}
+
+std::vector<glm::dmat4> worldMatrices(const std::vector<AnimNode>& nodes, const std::vector<glm::dmat4>& local) {
+    std::vector<glm::dmat4> world;
+    std::vector<char> done;
+    std::vector<uint32_t> chain;
+    worldMatricesInto(nodes, local, world, done, chain);
     return world;
 }
 
 AnimationPose evaluatePose(const SceneAnimation& anim, int animation, double time) {
+    AnimationPose pose;
+    evaluatePoseInto(anim, animation, time, pose);
+    pose.scratch = AnimationPose::Scratch{};
+    return pose;
+}
+
+void evaluatePoseInto(const SceneAnimation& anim, int animation, double time, AnimationPose& pose) {
+    if (animation >= int(anim.animations.size()))
+        throw Error("animation " + std::to_string(animation) + " does not exist (" +
+                    std::to_string(anim.animations.size()) + " animations)");
     const size_t count = anim.nodes.size();
-    LocalPose lp;
+    AnimationPose::Scratch& lp = pose.scratch; // the local TRS of every node, as the animation leaves it
     lp.translation.resize(count);
     lp.rotation.resize(count);
     lp.scale.resize(count);
-    AnimationPose pose;
     pose.weights.resize(count);
     for (size_t i = 0; i < count; ++i) {
         const AnimNode& n = anim.nodes[i];
         lp.translation[i] = n.translation;
         lp.rotation[i] = n.rotation;
         lp.scale[i] = n.scale;
-        pose.weights[i] = n.weights;
+        pose.weights[i].assign(n.weights.begin(), n.weights.end());
     }
-    if (animation >= int(anim.animations.size()))
-        throw Error("animation " + std::to_string(animation) + " does not exist (" +
-                    std::to_string(anim.animations.size()) + " animations)");
-    std::vector<char> animated(count, 0); // a TRS channel set this node's local transform
+    lp.animated.assign(count, 0); // a TRS channel set this node's local transform
     if (animation >= 0) {
         const Animation& a = anim.animations[size_t(animation)];
-        std::vector<double> v;
+        std::vector<double>& v = lp.value;
         for (const AnimationChannel& c : a.channels) {
             if (c.node >= count || c.sampler >= a.samplers.size() || anim.nodes[c.node].hasMatrix) continue;
             const AnimationSampler& s = a.samplers[c.sampler];
@@ -170,23 +179,27 @@ AnimationPose evaluatePose(const SceneAnimation& anim, int animation, double tim
             sample(s, time, rotation, v.data());
             switch (c.path) {
             case ChannelPath::Translation:
-                if (v.size() == 3) lp.translation[c.node] = glm::dvec3(v[0], v[1], v[2]), animated[c.node] = 1;
+                if (v.size() == 3) lp.translation[c.node] = glm::dvec3(v[0], v[1], v[2]), lp.animated[c.node] = 1;
                 break;
             case ChannelPath::Rotation:
-                if (v.size() == 4) lp.rotation[c.node] = quatAt(v.data()), animated[c.node] = 1;
+                if (v.size() == 4) lp.rotation[c.node] = quatAt(v.data()), lp.animated[c.node] = 1;
                 break;
             case ChannelPath::Scale:
-                if (v.size() == 3) lp.scale[c.node] = glm::dvec3(v[0], v[1], v[2]), animated[c.node] = 1;
+                if (v.size() == 3) lp.scale[c.node] = glm::dvec3(v[0], v[1], v[2]), lp.animated[c.node] = 1;
                 break;
-            case ChannelPath::Weights: pose.weights[c.node] = v; break;
+            case ChannelPath::Weights: pose.weights[c.node].assign(v.begin(), v.end()); break;
             }
         }
     }
-    std::vector<glm::dmat4> local(count);
+    lp.local.resize(count);
     for (size_t i = 0; i < count; ++i)
-        local[i] = animated[i] ? nodeLocalMatrix(lp.translation[i], lp.rotation[i], lp.scale[i]) : nodeLocalMatrix(anim.nodes[i]);
-    pose.world = worldMatrices(anim.nodes, local);
-    pose.skinJointOffset.reserve(anim.skins.size());
+        lp.local[i] = lp.animated[i] ? nodeLocalMatrix(lp.translation[i], lp.rotation[i], lp.scale[i]) : nodeLocalMatrix(anim.nodes[i]);
+    worldMatricesInto(anim.nodes, lp.local, pose.world, lp.done, lp.chain);
+    pose.skinJointOffset.clear();
+    pose.jointMatrices.clear();
+    size_t joints = 0;
+    for (const Skin& skin : anim.skins) joints += skin.joints.size();
+    pose.jointMatrices.reserve(joints);
     for (const Skin& skin : anim.skins) {
         pose.skinJointOffset.push_back(uint32_t(pose.jointMatrices.size()));
         for (size_t j = 0; j < skin.joints.size(); ++j) {
@@ -195,7 +208,6 @@ AnimationPose evaluatePose(const SceneAnimation& anim, int animation, double tim
             pose.jointMatrices.push_back(w * ib);
         }
     }
-    return pose;
 }
 
 namespace {

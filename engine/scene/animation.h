@@ -95,6 +95,16 @@ struct AnimationPose {
     std::vector<std::vector<double>> weights;///< per node (morph weights)
     std::vector<glm::dmat4> jointMatrices;   ///< per skin joint, skins concatenated: world(joint) * inverseBind
     std::vector<uint32_t> skinJointOffset;   ///< first joint matrix of each skin
+    /// evaluatePoseInto's working storage, kept so that a frame loop poses without allocating
+    /// (a fresh megabyte per frame cost more in page faults than the pose's arithmetic).
+    struct Scratch {
+        std::vector<glm::dvec3> translation, scale;
+        std::vector<glm::dquat> rotation;
+        std::vector<char> animated, done;
+        std::vector<glm::dmat4> local;
+        std::vector<uint32_t> chain;
+        std::vector<double> value;
+    } scratch;
 };
 
 /// Evaluates animation `animation` (index into SceneAnimation::animations; -1: the rest pose) at
@@ -102,6 +112,8 @@ struct AnimationPose {
 /// the viewer loops by wrapping its time), STEP, LINEAR (slerp for rotations, shortest arc),
 /// CUBICSPLINE (Hermite with the tangents scaled by the key interval; rotations normalised).
 AnimationPose evaluatePose(const SceneAnimation& anim, int animation, double time);
+/// The same into `pose`, reusing its storage (the session's per-frame pose).
+void evaluatePoseInto(const SceneAnimation& anim, int animation, double time, AnimationPose& pose);
 
 /// The double-precision CPU reference of the animate pass: every dynamic instance's vertices in
 /// world space at `pose` (morph, then skin or node transform), concatenated as in the geometry.

@@ -56,11 +56,10 @@ struct PendingRay {
     vec3 weight; float coneWidth;
 };
 
-struct RaygenArgs {               // raygen: one eye ray per pixel, pixel centre; resets the ray slots
+struct RaygenArgs {               // raygen: one eye ray per pixel, pixel centre (shade's iteration 0 starts the slots)
     CameraGpu camera;
     CANOPY_REF(RayBuffer) rays;
     CANOPY_REF(UintBuffer) pixelOfRay;   // Z-order: row-major pixel of ray i; 0 (null): ray i is pixel i
-    CANOPY_REF(PathStateBuffer) states;
 };
 
 struct TraverseArgs {             // traverse_stack: closest hit or any hit per ray
@@ -131,7 +130,7 @@ static_assert(sizeof(FrameCounters) == 32, "FrameCounters layout");
 static_assert(sizeof(SceneRefs) == 80, "SceneRefs layout");
 static_assert(sizeof(PathState) == 48, "PathState layout");
 static_assert(sizeof(PendingRay) == 48, "PendingRay layout");
-static_assert(sizeof(RaygenArgs) == 88, "RaygenArgs layout");
+static_assert(sizeof(RaygenArgs) == 80, "RaygenArgs layout");
 static_assert(sizeof(TraverseArgs) == 112, "TraverseArgs layout");
 static_assert(sizeof(ShadeArgs) == 128, "ShadeArgs layout");
 static_assert(sizeof(LiveDispatchArgs) == 32, "LiveDispatchArgs layout");

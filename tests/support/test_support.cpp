@@ -114,23 +114,6 @@ CommandResult runCanopy(const std::string& args, int timeoutSeconds) {
     return r;
 }
 
-VulkanContext& lavapipe() {
-    static VulkanContext ctx = [] {
-        ContextOptions o;
-        // CANOPY_TEST_DEVICE=gpu runs the same checks on a GPU (the device tool's machine).
-        const char* device = std::getenv("CANOPY_TEST_DEVICE");
-        o.device = device && *device ? device : "lavapipe";
-        const char* validation = std::getenv("CANOPY_VALIDATION");
-        o.validation = !(validation && std::string(validation) == "0");
-        // CANOPY_TEST_STAGING=1: buffers unmapped, copies through staging, as on a GPU.
-        const char* staging = std::getenv("CANOPY_TEST_STAGING");
-        o.stagingOnly = staging && std::string(staging) == "1";
-        o.rayTracing = true; // where the device has it (Mesa 25's lavapipe, the GPU): test_driver_gpu
-        return createContext(o);
-    }();
-    return ctx;
-}
-
 void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.name; }
 
 std::string caseNameOf(const std::string& n) {

@@ -239,6 +239,22 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
         last = stats;
     }
 
+    // Steady state (whole frames): the same frames again with frames in flight, the host posing and
+    // recording frame k+1 while the GPU runs frame k; host time per frame over them all.
+    double hostMs = -1.0;
+    if (!buildOnly && rays.empty()) {
+        auto steadyStart = std::chrono::steady_clock::now();
+        for (uint32_t i = 0; i < frames; ++i) {
+            if (session.animated) session.time = startTime + double(warmup + i) / 60.0;
+            session.submit(camera, options.settings);
+        }
+        session.drain();
+        session.finished(); // timed above: these are the same frames
+        hostMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - steadyStart).count() /
+                 std::max(frames, 1u);
+        if (session.animated) session.time = startTime + double(warmup + frames - 1) / 60.0;
+    }
+
     // The error is that of the last timed frame's image (whole frames only: ray sets make none).
     const bool measureError = references && !buildOnly && rays.empty();
     Image8 image;
@@ -290,7 +306,10 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     result.record["frame"]["build_ms"] = result.buildMs;
     // Host time per frame, submissions and waits included (the treelet rounds wait on the GPU
     // once per round; GPU timestamps do not see those gaps).
+    // wall_ms: one frame alone, from recording to its results (latency); host_ms: per frame in
+    // steady state, frames in flight (whole frames only).
     result.record["frame"]["wall_ms"] = spreadOf(wallMs).median;
+    result.record["frame"]["host_ms"] = hostMs >= 0.0 ? nlohmann::json(hostMs) : nlohmann::json(nullptr);
     result.record["error"] = nullptr;
     if (measureError) {
         const ReferenceCache::Entry& reference = references->get(session, options, run.pose, imageTime);
@@ -343,7 +362,7 @@ void writeCsv(const std::string& path, const std::vector<Sweep>& sweeps, const s
     for (auto& s : sweeps) f << csvField(s.name == "device" ? "device_option" : s.name) << ",";
     f << "scene,triangles,device,median_ms,min_ms,max_ms,p25_ms,p75_ms,build_ms,mrays_per_s";
     for (auto& p : passes) f << "," << csvField(p + "_ms");
-    f << ",wall_ms,rays_total,warp_occupancy,psnr,rmse,flip\n";
+    f << ",wall_ms,host_ms,rays_total,warp_occupancy,psnr,rmse,flip\n";
     for (size_t i = 0; i < runs.size(); ++i) {
         const BenchResult& r = results[i];
         for (auto& [name, value] : runs[i].overrides) f << csvField(value) << ",";
@@ -357,7 +376,8 @@ void writeCsv(const std::string& path, const std::vector<Sweep>& sweeps, const s
                 if (p["name"] == name) f << p["ms"].get<double>();
         }
         const nlohmann::json& e = r.record["error"];
-        f << "," << csvNumber(r.record["frame"]["wall_ms"]) << "," << csvNumber(r.record["rays"]["total"]) << ","
+        f << "," << csvNumber(r.record["frame"]["wall_ms"]) << "," << csvNumber(r.record["frame"]["host_ms"]) << ","
+          << csvNumber(r.record["rays"]["total"]) << ","
           << csvNumber(r.record["traversal"]["warp_occupancy"]);
         for (const char* k : {"psnr", "rmse", "flip"}) f << "," << (e.is_object() ? csvNumber(e[k]) : "");
         f << "\n";
