@@ -83,9 +83,10 @@ exec "$@"
 file(CHMOD ${CMAKE_CURRENT_BINARY_DIR}/with_mesa25 PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 set_target_properties(test_driver_gpu PROPERTIES CROSSCOMPILING_EMULATOR ${CMAKE_CURRENT_BINARY_DIR}/with_mesa25)
 gtest_discover_tests(test_driver_gpu DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CANOPY_VALIDATION=1" TIMEOUT 600)
-# staging: the frames again with device-local buffers and staging copies (the GPU's memory path).
+# staging: the frames again with device-local buffers and staging copies (the GPU's memory path);
+# the corpus frames' sweep adds scenes, not memory paths.
 add_test(NAME test_driver_gpu_staging COMMAND ${CMAKE_CURRENT_BINARY_DIR}/with_mesa25 $<TARGET_FILE:test_driver_gpu>
-  --gtest_filter=DriverTraversal.*)
+  --gtest_filter=DriverTraversal.*:-DriverTraversal.ShadedCorpusFramesEqualTheStackTraversals)
 set_tests_properties(test_driver_gpu_staging PROPERTIES TIMEOUT 900 ENVIRONMENT "CANOPY_VALIDATION=1;CANOPY_TEST_STAGING=1")
 
 # The GPU's memory path (device-local buffers, staging copies) exercised on lavapipe too.

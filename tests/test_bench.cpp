@@ -73,7 +73,7 @@ TEST(Bench, EveryFieldOfTheStatsSchemaIsFilled) {
     const std::map<std::string, std::vector<std::string>> schema = {
         {"device", {"name", "driver", "subgroup_size"}},
         {"scene", {"path", "triangles", "meshes", "materials", "textures", "lights", "animated", "features"}},
-        {"frame", {"width", "height", "gpu_ms", "passes", "spread", "gpu_ms_spread", "build_ms", "wall_ms", "host_ms", "shade_iterations",
+        {"frame", {"width", "height", "gpu_ms", "gpu_span_ms", "record_ms", "passes", "spread", "gpu_ms_spread", "build_ms", "wall_ms", "host_ms", "shade_iterations",
                    "nan_pixels"}},
         {"rays", {"primary", "shadow", "reflection", "refraction", "total", "mrays_per_s"}},
         {"bvh", {"nodes", "leaves", "max_leaf_size", "depth", "sah_cost", "treelets"}},

@@ -16,7 +16,7 @@ using namespace canopy::test;
 
 namespace {
 
-SessionOptions lavapipeSession(const Scene& scene, uint32_t width, uint32_t height, uint32_t framesInFlight) {
+SessionOptions lavapipeSession(const Scene& scene, uint32_t width, uint32_t height) {
     SessionOptions o;
     o.context.device = "lavapipe";
     const char* validation = std::getenv("CANOPY_VALIDATION");
@@ -24,7 +24,6 @@ SessionOptions lavapipeSession(const Scene& scene, uint32_t width, uint32_t heig
     o.width = width;
     o.height = height;
     o.animation = scene.animated ? 0 : -1;
-    o.framesInFlight = framesInFlight;
     return o;
 }
 
@@ -36,14 +35,14 @@ void expectPipelinedEqualsAlone(const Scene& scene, const FrameSettings& setting
     std::vector<FrameStats> alone;
     Image8 lastAlone;
     {
-        FrameSession session(lavapipeSession(scene, w, h, 2), scene);
+        FrameSession session(lavapipeSession(scene, w, h), scene);
         for (double t : times) {
             session.time = t;
             alone.push_back(session.render(cam, settings));
         }
         lastAlone = readFrameImage(session.ctx, session.targets);
     }
-    FrameSession session(lavapipeSession(scene, w, h, 2), scene);
+    FrameSession session(lavapipeSession(scene, w, h), scene);
     for (double t : times) {
         session.time = t;
         session.submit(cam, settings);
@@ -83,7 +82,8 @@ TEST(FramesInFlight, SteadyStateIsOneSubmissionAndNoWaitInsideTheFrame) {
     const gpu::CameraGpu cam = sceneCamera(scene, 40, 32);
     FrameSettings settings;
     settings.depth = 4;
-    FrameSession session(lavapipeSession(scene, 40, 32, 3), scene);
+    settings.framesInFlight = 3;
+    FrameSession session(lavapipeSession(scene, 40, 32), scene);
     session.render(cam, settings); // programs made, the tree built, the ray stack sized
     const uint64_t waits = hostWaitCount(), submissions = submissionCount();
     for (int i = 0; i < 3; ++i) session.submit(cam, settings);

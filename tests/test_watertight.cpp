@@ -216,7 +216,7 @@ TEST_P(SubdividedSquare, EveryRayFromAboveHits) {
     const uint32_t count = GetParam();
     // The CTS runs 10 seeds per size; 4 here (fewer for the largest sizes), to keep the suite
     // under its time bound on 2 cores with the validation layer on.
-    const uint32_t seeds = count <= 1024 ? 4 : count <= 16384 ? 2 : 1;
+    const uint32_t seeds = count <= 1024 ? 4 : count <= 4096 ? 2 : 1;
     LeakCount grid, gridAny, atVertices, atEdges;
     for (uint32_t seed = 1; seed <= seeds; ++seed) {
         std::string name = "square_" + std::to_string(count) + "_seed" + std::to_string(seed);

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Whole frames before and after a change, in one device call (the GPU-driven frame issue): two
-# bundles of canopy (BASE, NEW: ../shared/gpu/bundle.sh of each build) on the same card, 1920x1080,
-# default settings, the frame scenes of docs/benchmarks.md plus the glass scenes at depth 4 and an
-# animated million-triangle scene. Each record is tagged "version": base|new. Writes $OUT/frame.jsonl.
+# Whole frames before and after a change, in one device call (the GPU-driven frame issue): bundles
+# of canopy (../shared/gpu/bundle.sh of each build; VERSIONS="name=folder ...", default
+# "base=$BASE new=$NEW") on the same card, 1920x1080, default settings, the frame scenes of
+# docs/benchmarks.md plus the glass scenes at depth 4 and an animated million-triangle scene; then,
+# with the last version, --frames-in-flight 1, 2 and 3 (a version without the option fails those
+# runs alone). Each record is tagged "version". Writes $OUT/frame.jsonl.
 # Usage on the device: bash tools/gpu_bench_frame.sh   (after the loader lines of the GPU README);
 # a dry run on lavapipe: DEVICE=lavapipe WIDTH=64 HEIGHT=48 bash tools/gpu_bench_frame.sh
 set -uo pipefail
@@ -26,27 +28,31 @@ names="TransmissionTest CesiumMan 2CylinderEngine StanfordBunny"
 for n in $names; do
   for f in "$SCENES"/$n/$n.gl*; do [ -f "$f" ] && scenes+=("$f"); done
 done
-# Alternate the versions scene by scene, so that a clock change of the card hits both alike.
+versions=(${VERSIONS:-base=$BASE new=$NEW})
+# Alternate the versions scene by scene, so that a clock change of the card hits them alike.
 for s in "${scenes[@]}"; do
-  for v in base new; do
-    b=$BASE; [ $v = new ] && b=$NEW
-    run $v "$b" "$s" --depth 4
-  done
+  for vb in "${versions[@]}"; do run "${vb%%=*}" "${vb#*=}" "$s" --depth 4; done
 done
-for v in base new; do
+for vb in "${versions[@]}"; do
   [ "${QUICK:-0}" = 1 ] && break
-  b=$BASE; [ $v = new ] && b=$NEW
-  run $v "$b" "$NEW/assets/cornell_box_glass.gltf" --sweep depth=0,8
-  run $v "$b" "$NEW/assets/cornell_box_glass.gltf" --traversal treelet
+  run "${vb%%=*}" "${vb#*=}" "$NEW/assets/cornell_box_glass.gltf" --sweep depth=0,8
+  run "${vb%%=*}" "${vb#*=}" "$NEW/assets/cornell_box_glass.gltf" --traversal treelet
+done
+last=${versions[${#versions[@]}-1]}
+for s in "$NEW/assets/cornell_box_glass.gltf" skinned:1000000 "$SCENES"/CesiumMan/CesiumMan.gl*; do
+  [ "${QUICK:-0}" = 1 ] && break
+  run "${last%%=*}-fif" "${last#*=}" "$s" --depth 4 --sweep frames-in-flight=1,2,3
 done
 python3 - "$jsonl" <<'EOF'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
-print("%-28s %-8s %-5s %-6s %9s %9s %6s" % ("scene", "trav", "depth", "ver", "gpu ms", "wall ms", "iters"))
+print("%-28s %-8s %-5s %-3s %-8s %9s %9s %9s %6s" % ("scene", "trav", "depth", "fif", "ver", "gpu ms", "wall ms", "host ms", "iters"))
 for r in rows:
     c = r["config"]; f = r["frame"]
     name = r["scene"].get("path", "?").split("/")[-1] if isinstance(r.get("scene"), dict) else "?"
-    print("%-28s %-8s %-5s %-6s %9.3f %9.3f %6s" % (name[-28:], c.get("traversal"), c.get("depth"), r["version"],
-          f.get("gpu_ms", float("nan")), f.get("wall_ms", float("nan")), f.get("shade_iterations")))
+    host = f.get("host_ms")
+    print("%-28s %-8s %-5s %-3s %-8s %9.3f %9.3f %9.3f %6s" % (name[-28:], c.get("traversal"), c.get("depth"), c.get("frames_in_flight", "-"),
+          r["version"], f.get("gpu_ms", float("nan")), f.get("wall_ms", float("nan")), host if host is not None else float("nan"),
+          f.get("shade_iterations")))
 EOF
 rm -rf "$OUT/tmp"

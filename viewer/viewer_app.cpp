@@ -110,6 +110,7 @@ private:
     ViewReadout readout_;
     StatsHistory history_;
     FrameSettings lastGood_;
+    FrameStats lastStats_;  ///< the newest collected frame's (frames in flight: one or two frames late)
     CameraPose pose_;
     FlyCamera fly_;
     std::vector<int> cameras_;
@@ -333,23 +334,28 @@ void Viewer::applyTestHooks() {
     }
 }
 
-// The frame at the controls' settings. A tunable the device refuses (a treelet depth beyond its
-// shared memory, say) is reported in the overlay and the last settings that rendered come back;
-// an error with those is the viewer's end.
+// The frame at the controls' settings, submitted with frames in flight (--frames-in-flight): the
+// host poses and records the next frame while the GPU runs this one, and the window shows each
+// frame in queue order behind it. The stats are those of the newest frame collected. A tunable the
+// device refuses (a treelet depth beyond its shared memory, say) is reported in the overlay and
+// the last settings that rendered come back; an error with those is the viewer's end.
 FrameStats Viewer::renderFrameNow() {
     gpu::CameraGpu camera = cameraToGpu(pose_, session_->targets.width, session_->targets.height);
     session_->time = controls_.time; // a static scene is the same at every time
     try {
-        FrameStats stats = session_->render(camera, controls_.settings);
+        session_->submit(camera, controls_.settings);
         lastGood_ = controls_.settings;
-        return stats;
     } catch (const Error& e) {
         if (sameSettings(controls_.settings, lastGood_)) throw;
         readout_.message = std::string("not applied: ") + e.what();
         std::fprintf(stderr, "canopy view: %s (settings restored)\n", e.what());
         controls_.settings = lastGood_;
-        return session_->render(camera, controls_.settings);
+        session_->drain();
+        session_->finished(); // of the refused settings
+        session_->submit(camera, controls_.settings);
     }
+    for (FrameStats& f : session_->finished()) lastStats_ = std::move(f);
+    return lastStats_;
 }
 
 void Viewer::stopRecording() {
@@ -460,6 +466,7 @@ int Viewer::run() {
         if (controls_.settings.traversal == Traversal::Driver) {
             readout_.driverBytes = session_->tracer() ? session_->tracer()->driverBytes() : 0;
         } else if (!readout_.bvhKnown || (session_->animated && frame_ % 30 == 0)) {
+            session_->drain(); // the tree of the frame just submitted
             readout_.bvh = reference::bvhStats(readbackBuiltBvh(ctx, session_->lbvh.builder, session_->scene.triangleCount));
             readout_.bvhKnown = true;
         }
@@ -474,8 +481,10 @@ int Viewer::run() {
 
         // The frame on the host: the window's own device needs it, screenshots and recording too.
         Image8 frameImage;
-        if (separate_ || controls_.recording || frameShot || (scriptedShot && !readable))
+        if (separate_ || controls_.recording || frameShot || (scriptedShot && !readable)) {
+            session_->drain(); // this frame's image, exactly
             frameImage = readFrameImage(ctx, session_->targets);
+        }
         updateRecording(frameImage);
         if (frameShot) {
             std::string name = screenshotName(options_.scene, controls_.time);
@@ -508,6 +517,8 @@ int Viewer::run() {
         ++frame_;
         if (options_.frames && frame_ >= options_.frames) break;
     }
+    session_->drain();
+    for (FrameStats& f : session_->finished()) readout_.stats = std::move(f);
     vkDeviceWaitIdle(presentContext().device);
     stopRecording();
     std::printf("camera: %s\n", cli::cameraArguments(pose_).c_str());

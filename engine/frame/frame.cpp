@@ -148,6 +148,12 @@ FrameSlot createFrameSlot(const VulkanContext& ctx) {
     FrameSlot s;
     OnFailure release([&] { destroyFrameSlot(ctx, s); });
     s.timer = createFrameTimer(ctx);
+    if (s.timer.timestamps) {
+        VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+        info.queryType = VK_QUERY_TYPE_TIMESTAMP;
+        info.queryCount = 2;
+        vkCheck(vkCreateQueryPool(ctx.device, &info, nullptr, &s.span), "vkCreateQueryPool");
+    }
     s.results = createReadbackBuffer(ctx, kLiveAt + kMaxShadeIterations * sizeof(uint32_t), "frame results readback");
     return s;
 }
@@ -160,6 +166,7 @@ void destroyFrameSlot(const VulkanContext& ctx, FrameSlot& s) {
         }
     }
     destroyBuffer(ctx, s.results);
+    if (s.span) vkDestroyQueryPool(ctx.device, s.span, nullptr);
     destroyPassTimer(ctx, s.timer);
     s = FrameSlot{};
 }
@@ -301,6 +308,10 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
     vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 1, &behind, 0, nullptr,
                          0, nullptr);
     resetPassTimer(cmd, r.timer);
+    if (slot.span) {
+        vkCmdResetQueryPool(cmd, slot.span, 0, 2);
+        vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, slot.span, 0);
+    }
     vkCmdFillBuffer(cmd, t.counters.buffer, 0, VK_WHOLE_SIZE, 0);
     vkCmdFillBuffer(cmd, t.live.buffer, 0, VK_WHOLE_SIZE, 0);
     const bool countVisits = settings.stats && !bvh.treelets && !bvh.driver;
@@ -394,6 +405,7 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
     resolve.slotCount = pixels;
     resolve.lightCount = s.lightCount;
     recordResolve(ctx, cmd, r.timer, r.programs, resolve);
+    if (slot.span) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, slot.span, 1);
 
     // The frame's results come back with it: no readback submission after the frame.
     if (gpuDriven && bound > 1) { // the iterations that had live rays
@@ -431,10 +443,20 @@ FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot) {
     stats.gpuMs = slot.prefix.gpuMs;
     stats.treeletCpuMs = slot.prefix.treeletCpuMs;
     stats.treelets = slot.prefix.treelets;
+    stats.recordMs = slot.prefix.recordMs;
+    const double prefixMs = slot.prefix.gpuMs; // a build run before the frame, alone
     slot.prefix = FrameStats{};
     for (const PassTime& p : readPassTimes(ctx, slot.timer)) {
         stats.passes.push_back(p);
         stats.gpuMs += p.ms;
+    }
+    if (slot.span) {
+        uint64_t stamps[2] = {0, 0};
+        vkCheck(vkGetQueryPoolResults(ctx.device, slot.span, 0, 2, sizeof(stamps), stamps, 8,
+                                      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+                "vkGetQueryPoolResults");
+        const uint64_t mask = ctx.limits.timestampValidBits >= 64 ? ~0ull : ((1ull << ctx.limits.timestampValidBits) - 1);
+        stats.gpuSpanMs = prefixMs + double((stamps[1] - stamps[0]) & mask) * ctx.limits.timestampPeriodNs * 1e-6;
     }
     gpu::FrameCounters counters{};
     std::memcpy(&counters, results, sizeof(counters));

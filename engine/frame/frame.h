@@ -92,6 +92,8 @@ constexpr uint32_t kMaxShadeIterations = 1024;
 constexpr uint32_t kMaxDepth = 8;
 /// --treelet-depth's upper bound (the tracer checks the device's shared memory again).
 constexpr uint32_t kMaxTreeletDepth = 8;
+/// --frames-in-flight's upper bound.
+constexpr uint32_t kMaxFramesInFlight = 4;
 
 struct FrameSettings {
     float ambient = 0.05f; ///< fraction of the albedo added everywhere (stands in for indirect light)
@@ -102,11 +104,20 @@ struct FrameSettings {
     bool driverFastBuild = false; ///< --driver-build fast-build (else fast-trace): the driver's build flag
     bool zorder = true;    ///< eye rays in Z-order (Morton) pixel order
     bool stats = false;    ///< compile in the traversal counters (warp occupancy, nodes, leaves per ray)
+    /// Frames the host may have submitted before it waits for the oldest (FrameSession::submit).
+    /// Two: the host records frame k+1 while the GPU runs frame k (docs/benchmarks.md measures 1 to 3).
+    uint32_t framesInFlight = 2;
 };
 
 struct FrameStats {
     std::vector<PassTime> passes;
-    double gpuMs = 0.0;
+    double gpuMs = 0.0;                ///< the passes' times summed
+    /// From the frame's first command to its last on the GPU: the passes and the barriers and
+    /// idle time between them (0 where the device has no timestamps).
+    double gpuSpanMs = 0.0;
+    /// Host time to pose, build-record and record the frame up to its submission (FrameSession;
+    /// waits for an older frame excluded, the treelet traversal's waits inside the frame included).
+    double recordMs = 0.0;
     uint64_t primaryRays = 0, shadowRays = 0, reflectionRays = 0, refractionRays = 0;
     uint32_t shadeIterations = 0;      ///< trace -> shade -> shadow iterations of the ray stack
     uint32_t nanPixels = 0;            ///< pixels whose sum was NaN (never expected)
@@ -127,6 +138,7 @@ ShadeVariant shadeVariant(const GpuScene& scene);
 struct FrameSlot {
     InFlight submission;      ///< empty: the slot is free
     PassTimer timer;
+    VkQueryPool span = VK_NULL_HANDLE; ///< two timestamps: the frame's first command and its last
     GpuBuffer results;        ///< host-visible: FrameCounters, TraversalCounters, live counts
     FrameStats partial;       ///< what the host knew when it submitted (treelet rounds, iterations)
     FrameStats prefix;        ///< set by the caller: a build run before the frame (its passes go first)

@@ -15,7 +15,6 @@ FrameSession::FrameSession(const SessionOptions& options, const Scene& s) {
         scene = createGpuScene(ctx, s);
         lbvh.builder = createBvhBuilder(ctx, scene.triangleCount, options.lbvh);
         targets = createFrameTargets(ctx, options.width, options.height, scene.lightCount);
-        framesInFlight_ = std::max(1u, options.framesInFlight);
         animated = s.animated;
         if (animated) {
             animation = createGpuAnimation(ctx, s);
@@ -115,19 +114,31 @@ BvhView FrameSession::prepare(const FrameSettings& settings, bool& rebuild, Fram
     return t.view(settings, std::max(pixels, pixels * scene.lightCount), prefix);
 }
 
-FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSettings& settings) {
-    drain();
+static double msSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void FrameSession::record(const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot) {
+    const auto start = std::chrono::steady_clock::now();
     bool rebuild = false;
     FrameStats build;
     Tracer* t = nullptr;
     BvhView view = prepare(settings, rebuild, build, t);
+    build.treelets = t->treelets();
+    slot.prefix = build;
     // Otherwise the build, when needed, goes into the frame's own command buffer.
-    renderer.single.prefix = build;
-    FrameStats stats = rebuild ? renderFrame(ctx, renderer, scene, view, targets, camera, settings,
-                                             [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, *t); })
-                               : renderFrame(ctx, renderer, scene, view, targets, camera, settings);
-    stats.treelets = t->treelets();
-    return stats;
+    if (rebuild)
+        submitFrame(ctx, renderer, scene, view, targets, camera, settings, slot,
+                    [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, *t); });
+    else
+        submitFrame(ctx, renderer, scene, view, targets, camera, settings, slot);
+    slot.prefix.recordMs = msSince(start);
+}
+
+FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSettings& settings) {
+    drain();
+    record(camera, settings, renderer.single);
+    return collectFrame(ctx, renderer.single);
 }
 
 void FrameSession::collectOldest() {
@@ -137,22 +148,17 @@ void FrameSession::collectOldest() {
 }
 
 void FrameSession::submit(const gpu::CameraGpu& camera, const FrameSettings& settings) {
-    if (slots_.empty())
-        for (uint32_t i = 0; i < framesInFlight_; ++i) slots_.push_back(createFrameSlot(ctx));
+    const size_t wanted = std::clamp<size_t>(settings.framesInFlight, 1, kMaxFramesInFlight);
+    if (slots_.size() != wanted) { // made on the first frame, again when the setting changes
+        drain();
+        for (FrameSlot& slot : slots_) destroyFrameSlot(ctx, slot);
+        slots_.clear();
+        for (size_t i = 0; i < wanted; ++i) slots_.push_back(createFrameSlot(ctx));
+    }
     // The slot after the newest in flight; its frame (the oldest) is collected first when busy.
     const size_t i = inFlight_.empty() ? 0 : (inFlight_.back() + 1) % slots_.size();
     while (slots_[i].submission) collectOldest();
-    bool rebuild = false;
-    FrameStats build;
-    Tracer* t = nullptr;
-    BvhView view = prepare(settings, rebuild, build, t);
-    build.treelets = t->treelets();
-    slots_[i].prefix = build;
-    if (rebuild)
-        submitFrame(ctx, renderer, scene, view, targets, camera, settings, slots_[i],
-                    [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, *t); });
-    else
-        submitFrame(ctx, renderer, scene, view, targets, camera, settings, slots_[i]);
+    record(camera, settings, slots_[i]);
     inFlight_.push_back(i);
 }
 

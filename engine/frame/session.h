@@ -24,10 +24,6 @@ struct SessionOptions {
     Traversal traversal = Traversal::Stack; ///< the first frame's: driver makes the context with ray tracing
     int animation = -1;                   ///< which of the scene's animations plays (-1: rest pose)
     double time = 0.0;                    ///< animation time of the first frame, seconds
-    /// Frames the host may have submitted before it waits for the oldest (submit). Two: the host
-    /// records frame k+1 while the GPU runs frame k; a third bought nothing measurable (a frame's
-    /// host work is far shorter than its GPU time; docs/benchmarks.md).
-    uint32_t framesInFlight = 2;
 };
 
 class FrameSession {
@@ -46,8 +42,8 @@ public:
     /// in every frame of an animated scene (DESIGN.md: no animation, no rebuild); with the treelet
     /// traversal, the treelets are cut from the new tree before it is traced.
     FrameStats render(const gpu::CameraGpu& camera, const FrameSettings& settings);
-    /// Frames in flight: records the frame and submits it without waiting, as render would run it
-    /// (the frames before it still in flight are collected first). When every slot is busy, waits
+    /// Frames in flight (settings.framesInFlight slots): records the frame and submits it without
+    /// waiting, as render would run it. When every slot is busy, waits
     /// for the oldest and keeps its stats for finished(). The frames share `targets`: read the
     /// image after drain().
     void submit(const gpu::CameraGpu& camera, const FrameSettings& settings);
@@ -91,8 +87,9 @@ private:
     /// The frame's tracer and view, the build run alone before it (if any) in `prefix`.
     BvhView prepare(const FrameSettings& settings, bool& rebuild, FrameStats& prefix, Tracer*& tracer);
     void collectOldest();
+    /// The frame into `slot` (free): its tracer prepared, recorded, submitted; the host time in prefix.recordMs.
+    void record(const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot);
     std::unique_ptr<Tracer> tracer_;
-    uint32_t framesInFlight_ = 2;
     std::vector<FrameSlot> slots_;
     std::deque<size_t> inFlight_;             ///< slots with a frame in flight, oldest first
     std::vector<FrameStats> finished_;

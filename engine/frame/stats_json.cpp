@@ -28,7 +28,8 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
                   {"animated", scene.animated},
                   {"features", featureNames(scene.features)}};
     j["config"] = config;
-    j["frame"] = {{"width", width}, {"height", height}, {"gpu_ms", frame.gpuMs}, {"passes", passes}};
+    j["frame"] = {{"width", width}, {"height", height}, {"gpu_ms", frame.gpuMs}, {"gpu_span_ms", frame.gpuSpanMs > 0.0 ? nlohmann::json(frame.gpuSpanMs) : nlohmann::json(nullptr)},
+                  {"record_ms", frame.recordMs > 0.0 ? nlohmann::json(frame.recordMs) : nlohmann::json(nullptr)}, {"passes", passes}};
     j["rays"] = {{"primary", frame.primaryRays},
                  {"shadow", frame.shadowRays},
                  {"reflection", frame.reflectionRays},

@@ -67,6 +67,9 @@ std::vector<Tunable> makeTable() {
     t.push_back(ranged(row("min-weight", "rays and shadow contributions below this weight are never traced", K::Real,
                            CANOPY_FIELD(settings.minWeight)),
                        0.0, 1.0, true));
+    t.push_back(ranged(row("frames-in-flight", "frames the host records ahead of the GPU (viewer, record, bench's host_ms)",
+                           K::Int, CANOPY_FIELD(settings.framesInFlight)),
+                       1, kMaxFramesInFlight));
     Tunable morton = ranged(row("morton-bits", "Morton code bits of the GPU build (10 or 21 per axis)", K::Int,
                                 CANOPY_FIELD(lbvh.mortonBits)),
                             30, 63);

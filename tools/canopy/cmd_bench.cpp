@@ -210,7 +210,7 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     };
     std::map<std::string, std::vector<double>> passMs;
     std::vector<std::string> order;
-    std::vector<double> totalMs, wallMs;
+    std::vector<double> totalMs, wallMs, spanMs, recordMs;
     FrameStats last;
     const double startTime = session.time;
     for (uint32_t i = 0; i < warmup + frames; ++i) {
@@ -235,6 +235,8 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
             passMs[p.name].push_back(p.ms);
         }
         totalMs.push_back(stats.gpuMs);
+        spanMs.push_back(stats.gpuSpanMs);
+        recordMs.push_back(stats.recordMs);
         wallMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wallStart).count());
         last = stats;
     }
@@ -275,6 +277,8 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
             if (m.name == p.name) m.dispatches = p.dispatches;
     result.frame = spreadOf(totalMs);
     median.gpuMs = result.frame.median;
+    median.gpuSpanMs = spreadOf(spanMs).median;
+    median.recordMs = spreadOf(recordMs).median;
     if (buildOnly) median.primaryRays = median.shadowRays = 0;
     if (!buildOnly) {
         // The traversal counters slow the traversal, so they come from one more, untimed frame.
