@@ -9,8 +9,9 @@ target_include_directories(canopy_cpu PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/engine>
   $<INSTALL_INTERFACE:include/canopy> $<INSTALL_INTERFACE:include/canopy/engine>)
 target_include_directories(canopy_cpu SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+find_package(Threads REQUIRED)
 target_link_libraries(canopy_cpu
-  PUBLIC Vulkan::Headers glm::glm nlohmann_json::nlohmann_json
+  PUBLIC Vulkan::Headers glm::glm nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE TinyGLTF::TinyGLTF canopy_warnings)
 
 # The GPU side: the Vulkan context, buffers, passes, tracers and the frame session.

@@ -111,7 +111,7 @@ case $mode in core|all) bench "${core[@]}" ;; esac
 # The hits: every scene and asset, on the GPU (the CLI cases need the validation layer: not here).
 case $mode in test|all)
   CANOPY_TEST_DEVICE=gpu CANOPY_VALIDATION=0 CANOPY_SHADER_DIR=$G/shaders CANOPY_SHARED_DIR=$G/shared CANOPY_SOURCE_DIR=$PWD \
-  CANOPY_BINARY_DIR=/tmp/testbin CANOPY_EXE=$G/canopy timeout 150 "$G/test_driver_gpu" --gtest_filter='Scenes/DriverScenes.*:DriverTraversal.*' > "$OUT/driver_test.log" 2>&1
+  CANOPY_SCENES=$G/shared/scenes CANOPY_BINARY_DIR=$G CANOPY_EXE=$G/canopy timeout 150 "$G/test_driver_gpu" --gtest_filter='*DriverScenes.*:DriverTraversal.*' > "$OUT/driver_test.log" 2>&1
   echo "test_driver_gpu exit $?" >&2
   tail -3 "$OUT/driver_test.log" >&2 ;;
 esac

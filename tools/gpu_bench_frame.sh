@@ -46,13 +46,13 @@ done
 python3 - "$jsonl" <<'EOF'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
-print("%-28s %-8s %-5s %-3s %-8s %9s %9s %9s %6s" % ("scene", "trav", "depth", "fif", "ver", "gpu ms", "wall ms", "host ms", "iters"))
+print("%-28s %-8s %-5s %-3s %-8s %8s %8s %8s %8s %8s %6s" % ("scene", "trav", "depth", "fif", "ver", "gpu ms", "span ms", "record", "wall ms", "host ms", "iters"))
 for r in rows:
     c = r["config"]; f = r["frame"]
     name = r["scene"].get("path", "?").split("/")[-1] if isinstance(r.get("scene"), dict) else "?"
-    host = f.get("host_ms")
-    print("%-28s %-8s %-5s %-3s %-8s %9.3f %9.3f %9.3f %6s" % (name[-28:], c.get("traversal"), c.get("depth"), c.get("frames_in_flight", "-"),
-          r["version"], f.get("gpu_ms", float("nan")), f.get("wall_ms", float("nan")), host if host is not None else float("nan"),
-          f.get("shade_iterations")))
+    num = lambda k: f.get(k) if f.get(k) is not None else float("nan")
+    print("%-28s %-8s %-5s %-3s %-8s %8.3f %8.3f %8.3f %8.3f %8.3f %6s" % (name[-28:], c.get("traversal"), c.get("depth"),
+          c.get("frames_in_flight", "-"), r["version"], num("gpu_ms"), num("gpu_span_ms"), num("record_ms"), num("wall_ms"),
+          num("host_ms"), f.get("shade_iterations")))
 EOF
 rm -rf "$OUT/tmp"

@@ -175,7 +175,8 @@ DriverTracer createDriverTracer(const VulkanContext& ctx, const GpuScene& scene,
     if (std::string why = rayTracingUnsupported(ctx); !why.empty()) throw Error(why);
     DriverTracer d;
     d.fastBuild = fastBuild;
-    d.flagged = scene.features.alphaMask || scene.features.cullBack;
+    d.cullByRayFlag = scene.features.everyTriangleCullsBack;
+    d.flagged = !d.cullByRayFlag && (scene.features.alphaMask || scene.features.cullBack);
     d.triangleCount = scene.triangleCount;
     if (const char* env = std::getenv("CANOPY_DRIVER_LAUNCH_WIDTH")) {
         std::optional<uint64_t> width = parseUnsigned(env, 0xffffffffu);
@@ -196,11 +197,16 @@ DriverTracer createDriverTracer(const VulkanContext& ctx, const GpuScene& scene,
                                      sizes.accelerationStructureSize);
             blasScratch = alignUp(sizes.buildScratchSize, scratchAlign);
         }
-        // One instance, identity transform, culling off (Canopy culls per triangle, in the any-hit stage).
+        // One instance, identity transform. Culling off (a flagged scene culls per triangle, in the
+        // any-hit stage), or, where every triangle is single-sided, on: Vulkan's default facing is
+        // the reverse of Canopy's (surface.glsl's acceptFlaggedHit culls where
+        // dot(cross(v1 - v0, v2 - v0), dir) >= 0, which Vulkan calls front facing), so the rays
+        // cull front-facing triangles (driver_trace.rgen). The facing is left at its default: Mesa
+        // 25's lavapipe does not flip it for FRONT_COUNTERCLOCKWISE.
         VkAccelerationStructureInstanceKHR instance{};
         instance.transform.matrix[0][0] = instance.transform.matrix[1][1] = instance.transform.matrix[2][2] = 1.0f;
         instance.mask = 0xFF;
-        instance.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
+        instance.flags = d.cullByRayFlag ? 0u : VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
         if (d.blas) {
             VkAccelerationStructureDeviceAddressInfoKHR addressInfo{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
             addressInfo.accelerationStructure = d.blas;
@@ -288,6 +294,7 @@ void recordDriverTrace(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer&
     // A 2D launch of launchWidth ids per row (0: one row), within the device's launch width.
     args.width = uint32_t(std::min<uint64_t>({d.launchWidth ? d.launchWidth : count, count, ctx.limits.maxLaunchWidth}));
     args.anyHit = anyHit ? 1u : 0u;
+    args.cullBack = d.cullByRayFlag ? 1u : 0u;
     const uint32_t height = (count + args.width - 1) / args.width;
     uint32_t pair = beginPass(ctx, cmd, timer, anyHit ? "traverse_shadow" : "traverse");
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, d.pipeline);

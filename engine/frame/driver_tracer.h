@@ -15,11 +15,16 @@ namespace canopy {
 struct DriverTracer {
     bool fastBuild = false;   ///< PREFER_FAST_BUILD, else PREFER_FAST_TRACE
     bool flagged = false;     ///< alpha-masked or single-sided triangles: an any-hit stage, geometry not opaque
+    /// Every triangle single-sided and none masked: opaque geometry, back faces culled by a ray flag
+    /// (the any-hit stage cost the flagged scenes 12 to 52% of their eye-ray speed on an H100).
+    bool cullByRayFlag = false;
     uint32_t triangleCount = 0;
-    /// Launch ids per row of the ray-generation launch over the ray list (ray i = y * width + x).
-    /// How the driver groups launch ids into warps decides which rays share one: measured on the
-    /// GPU against 1D and image-wide launches (CANOPY_DRIVER_LAUNCH_WIDTH overrides; 0: 1D).
-    uint32_t launchWidth = 32768;
+    /// Launch ids per row of the ray-generation launch over the ray list (ray i = y * width + x);
+    /// 0: one row (1D). How the driver groups launch ids into warps decides which rays share one:
+    /// on an H100 (docs/benchmarks.md) a 1D launch traced Z-ordered eye rays 2.1 to 2.7 times as
+    /// fast as rows of 32768 (StanfordBunny 7465 against 3499 M rays/s), rows of 1920 or 256 in
+    /// between; incoherent rays alike within 3% (CANOPY_DRIVER_LAUNCH_WIDTH overrides).
+    uint32_t launchWidth = 0;
     VkAccelerationStructureKHR blas = VK_NULL_HANDLE, tlas = VK_NULL_HANDLE;
     GpuBuffer blasStorage, tlasStorage, scratch, instance, sbt;
     VkDeviceAddress blasScratch = 0, tlasScratch = 0;

@@ -166,6 +166,7 @@ void destroyFrameSlot(const VulkanContext& ctx, FrameSlot& s) {
         }
     }
     destroyBuffer(ctx, s.results);
+    destroyBuffer(ctx, s.image);
     if (s.span) vkDestroyQueryPool(ctx.device, s.span, nullptr);
     destroyPassTimer(ctx, s.timer);
     s = FrameSlot{};
@@ -414,6 +415,17 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
     }
     VkBufferCopy countersRegion{0, 0, sizeof(gpu::FrameCounters)};
     vkCmdCopyBuffer(cmd, t.counters.buffer, slot.results.buffer, 1, &countersRegion);
+    if (slot.keepImage) {
+        const VkDeviceSize bytes = VkDeviceSize(pixels) * sizeof(uint32_t);
+        if (slot.image.size < bytes) {
+            destroyBuffer(ctx, slot.image);
+            slot.image = createReadbackBuffer(ctx, bytes, "frame image readback");
+        }
+        VkBufferCopy imageRegion{0, 0, bytes};
+        vkCmdCopyBuffer(cmd, t.image.buffer, slot.image.buffer, 1, &imageRegion);
+        slot.imageWidth = t.width;
+        slot.imageHeight = t.height;
+    }
     if (countVisits) {
         VkBufferCopy visits{0, kVisitsAt, sizeof(gpu::TraversalCounters)};
         vkCmdCopyBuffer(cmd, r.visitCounters.buffer, slot.results.buffer, 1, &visits);
@@ -457,6 +469,14 @@ FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot) {
                 "vkGetQueryPoolResults");
         const uint64_t mask = ctx.limits.timestampValidBits >= 64 ? ~0ull : ((1ull << ctx.limits.timestampValidBits) - 1);
         stats.gpuSpanMs = prefixMs + double((stamps[1] - stamps[0]) & mask) * ctx.limits.timestampPeriodNs * 1e-6;
+    }
+    if (slot.keepImage) {
+        auto image = std::make_shared<Image8>();
+        image->width = slot.imageWidth;
+        image->height = slot.imageHeight;
+        image->rgba.resize(size_t(slot.imageWidth) * slot.imageHeight * 4);
+        std::memcpy(image->rgba.data(), slot.image.mapped, image->rgba.size());
+        stats.image = std::move(image);
     }
     gpu::FrameCounters counters{};
     std::memcpy(&counters, results, sizeof(counters));

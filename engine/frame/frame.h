@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 #include "core/gpu_buffer.h"
@@ -118,6 +119,9 @@ struct FrameStats {
     /// Host time to pose, build-record and record the frame up to its submission (FrameSession;
     /// waits for an older frame excluded, the treelet traversal's waits inside the frame included).
     double recordMs = 0.0;
+    /// The frame's image, where it was submitted to keep it (FrameSession::submit's keepImage):
+    /// frames in flight share their targets, so a frame read after the next one started needs its copy.
+    std::shared_ptr<const Image8> image;
     uint64_t primaryRays = 0, shadowRays = 0, reflectionRays = 0, refractionRays = 0;
     uint32_t shadeIterations = 0;      ///< trace -> shade -> shadow iterations of the ray stack
     uint32_t nanPixels = 0;            ///< pixels whose sum was NaN (never expected)
@@ -140,6 +144,9 @@ struct FrameSlot {
     PassTimer timer;
     VkQueryPool span = VK_NULL_HANDLE; ///< two timestamps: the frame's first command and its last
     GpuBuffer results;        ///< host-visible: FrameCounters, TraversalCounters, live counts
+    bool keepImage = false;   ///< set by the caller: the frame copies its image into `image`
+    GpuBuffer image;          ///< host-visible copy of the frame's image (made on first use)
+    uint32_t imageWidth = 0, imageHeight = 0;
     FrameStats partial;       ///< what the host knew when it submitted (treelet rounds, iterations)
     FrameStats prefix;        ///< set by the caller: a build run before the frame (its passes go first)
     uint32_t bound = 1;       ///< iterations recorded; the GPU-driven ones ran while live[k] > 0

@@ -137,6 +137,7 @@ void FrameSession::record(const gpu::CameraGpu& camera, const FrameSettings& set
 
 FrameStats FrameSession::render(const gpu::CameraGpu& camera, const FrameSettings& settings) {
     drain();
+    renderer.single.keepImage = false;
     record(camera, settings, renderer.single);
     return collectFrame(ctx, renderer.single);
 }
@@ -147,7 +148,7 @@ void FrameSession::collectOldest() {
     finished_.push_back(collectFrame(ctx, slots_[i]));
 }
 
-void FrameSession::submit(const gpu::CameraGpu& camera, const FrameSettings& settings) {
+void FrameSession::submit(const gpu::CameraGpu& camera, const FrameSettings& settings, bool keepImage) {
     const size_t wanted = std::clamp<size_t>(settings.framesInFlight, 1, kMaxFramesInFlight);
     if (slots_.size() != wanted) { // made on the first frame, again when the setting changes
         drain();
@@ -158,6 +159,7 @@ void FrameSession::submit(const gpu::CameraGpu& camera, const FrameSettings& set
     // The slot after the newest in flight; its frame (the oldest) is collected first when busy.
     const size_t i = inFlight_.empty() ? 0 : (inFlight_.back() + 1) % slots_.size();
     while (slots_[i].submission) collectOldest();
+    slots_[i].keepImage = keepImage;
     record(camera, settings, slots_[i]);
     inFlight_.push_back(i);
 }

@@ -46,7 +46,8 @@ public:
     /// waiting, as render would run it. When every slot is busy, waits
     /// for the oldest and keeps its stats for finished(). The frames share `targets`: read the
     /// image after drain().
-    void submit(const gpu::CameraGpu& camera, const FrameSettings& settings);
+    /// keepImage: the frame's stats carry its image (FrameStats::image), copied in its own slot.
+    void submit(const gpu::CameraGpu& camera, const FrameSettings& settings, bool keepImage = false);
     /// The stats of the frames collected so far, oldest first (one or two frames late); then
     /// forgotten. Error flags of a frame throw from the call that collects it.
     std::vector<FrameStats> finished();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <thread>
 #include <glm/gtc/matrix_inverse.hpp>
 #include "engine/core/error.h"
 
@@ -96,6 +97,25 @@ void sample(const AnimationSampler& s, double time, bool isRotation, double* out
     }
 }
 
+// fn(i) for i in [0, n): on up to four threads where the work (n items, or `work` for items of
+// several) is large (a pose of thousands of nodes), else on this one. Each i writes its own
+// outputs only, so the result does not depend on the split.
+template <class F>
+void parallelFor(size_t n, const F& fn, size_t work = 0) {
+    const size_t threads = std::max(work, n) < 2048 || n < 2 ? 1 : std::min<size_t>({4, n, std::max<size_t>(1, std::thread::hardware_concurrency())});
+    if (threads <= 1) {
+        for (size_t i = 0; i < n; ++i) fn(i);
+        return;
+    }
+    auto range = [&](size_t t) {
+        for (size_t i = n * t / threads, end = n * (t + 1) / threads; i < end; ++i) fn(i);
+    };
+    std::vector<std::thread> helpers;
+    for (size_t t = 1; t < threads; ++t) helpers.emplace_back(range, t);
+    range(0);
+    for (std::thread& h : helpers) h.join();
+}
+
 } // namespace
 
 glm::dmat4 nodeLocalMatrix(const AnimNode& n) {
@@ -170,44 +190,58 @@ void evaluatePoseInto(const SceneAnimation& anim, int animation, double time, An
     lp.animated.assign(count, 0); // a TRS channel set this node's local transform
     if (animation >= 0) {
         const Animation& a = anim.animations[size_t(animation)];
-        std::vector<double>& v = lp.value;
-        for (const AnimationChannel& c : a.channels) {
-            if (c.node >= count || c.sampler >= a.samplers.size() || anim.nodes[c.node].hasMatrix) continue;
-            const AnimationSampler& s = a.samplers[c.sampler];
-            const bool rotation = c.path == ChannelPath::Rotation;
-            v.assign(s.components, 0.0);
-            sample(s, time, rotation, v.data());
+        auto used = [&](const AnimationChannel& c) {
+            return c.node < count && c.sampler < a.samplers.size() && !anim.nodes[c.node].hasMatrix;
+        };
+        // Every channel's value first (the slerps are most of a big pose's time: spread over
+        // threads), each into its own place; then applied in channel order, as glTF lists them.
+        lp.valueAt.assign(a.channels.size() + 1, 0);
+        for (size_t k = 0; k < a.channels.size(); ++k)
+            lp.valueAt[k + 1] = lp.valueAt[k] + (used(a.channels[k]) ? a.samplers[a.channels[k].sampler].components : 0);
+        lp.value.assign(lp.valueAt.back(), 0.0);
+        parallelFor(a.channels.size(), [&](size_t k) {
+            const AnimationChannel& c = a.channels[k];
+            if (used(c)) sample(a.samplers[c.sampler], time, c.path == ChannelPath::Rotation, lp.value.data() + lp.valueAt[k]);
+        });
+        for (size_t k = 0; k < a.channels.size(); ++k) {
+            const AnimationChannel& c = a.channels[k];
+            if (!used(c)) continue;
+            const double* v = lp.value.data() + lp.valueAt[k];
+            const size_t n = lp.valueAt[k + 1] - lp.valueAt[k];
             switch (c.path) {
             case ChannelPath::Translation:
-                if (v.size() == 3) lp.translation[c.node] = glm::dvec3(v[0], v[1], v[2]), lp.animated[c.node] = 1;
+                if (n == 3) lp.translation[c.node] = glm::dvec3(v[0], v[1], v[2]), lp.animated[c.node] = 1;
                 break;
             case ChannelPath::Rotation:
-                if (v.size() == 4) lp.rotation[c.node] = quatAt(v.data()), lp.animated[c.node] = 1;
+                if (n == 4) lp.rotation[c.node] = quatAt(v), lp.animated[c.node] = 1;
                 break;
             case ChannelPath::Scale:
-                if (v.size() == 3) lp.scale[c.node] = glm::dvec3(v[0], v[1], v[2]), lp.animated[c.node] = 1;
+                if (n == 3) lp.scale[c.node] = glm::dvec3(v[0], v[1], v[2]), lp.animated[c.node] = 1;
                 break;
-            case ChannelPath::Weights: pose.weights[c.node].assign(v.begin(), v.end()); break;
+            case ChannelPath::Weights: pose.weights[c.node].assign(v, v + n); break;
             }
         }
     }
     lp.local.resize(count);
-    for (size_t i = 0; i < count; ++i)
+    parallelFor(count, [&](size_t i) {
         lp.local[i] = lp.animated[i] ? nodeLocalMatrix(lp.translation[i], lp.rotation[i], lp.scale[i]) : nodeLocalMatrix(anim.nodes[i]);
+    });
     worldMatricesInto(anim.nodes, lp.local, pose.world, lp.done, lp.chain);
     pose.skinJointOffset.clear();
-    pose.jointMatrices.clear();
     size_t joints = 0;
-    for (const Skin& skin : anim.skins) joints += skin.joints.size();
-    pose.jointMatrices.reserve(joints);
     for (const Skin& skin : anim.skins) {
-        pose.skinJointOffset.push_back(uint32_t(pose.jointMatrices.size()));
+        pose.skinJointOffset.push_back(uint32_t(joints));
+        joints += skin.joints.size();
+    }
+    pose.jointMatrices.resize(joints);
+    parallelFor(anim.skins.size(), [&](size_t s) {
+        const Skin& skin = anim.skins[s];
         for (size_t j = 0; j < skin.joints.size(); ++j) {
             glm::dmat4 w = skin.joints[j] < count ? pose.world[skin.joints[j]] : glm::dmat4(1.0);
             glm::dmat4 ib = j < skin.inverseBind.size() ? skin.inverseBind[j] : glm::dmat4(1.0);
-            pose.jointMatrices.push_back(w * ib);
+            pose.jointMatrices[pose.skinJointOffset[s] + j] = w * ib;
         }
-    }
+    }, joints);
 }
 
 namespace {

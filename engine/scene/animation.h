@@ -103,7 +103,8 @@ struct AnimationPose {
         std::vector<char> animated, done;
         std::vector<glm::dmat4> local;
         std::vector<uint32_t> chain;
-        std::vector<double> value;
+        std::vector<double> value;     ///< every channel's sampled value, concatenated
+        std::vector<size_t> valueAt;   ///< where channel k's value starts in `value`
     } scratch;
 };
 

@@ -30,6 +30,9 @@ struct SceneFeatures {
     bool alphaMask = false;     ///< "alpha_mask": a used material has alphaMode MASK
     bool emissive = false;      ///< "emissive": a used material emits
     bool cullBack = false;      ///< "single_sided": some triangle has kTriangleCullBack
+    /// Every triangle is single-sided and none alpha-masked (kTriangleCullBack alone): the driver's
+    /// ray tracing culls them by a ray flag, with no any-hit stage (not a feature of the summary).
+    bool everyTriangleCullsBack = false;
 };
 
 struct Scene {

@@ -24,6 +24,7 @@ uint32_t flagsOf(const gpu::Material& m) {
 void computeFeatures(Scene& scene) {
     SceneFeatures f;
     std::vector<bool> used(scene.materials.size(), false);
+    f.everyTriangleCullsBack = !scene.triangles.empty();
     for (gpu::Triangle& t : scene.triangles) {
         if (t.material >= scene.materials.size()) { // no material to read: nothing to check
             t.flags = 0;
@@ -33,6 +34,7 @@ void computeFeatures(Scene& scene) {
         used[t.material] = true;
         f.cullBack |= (t.flags & gpu::kTriangleCullBack) != 0;
     }
+    for (const gpu::Triangle& t : scene.triangles) f.everyTriangleCullsBack &= t.flags == gpu::kTriangleCullBack;
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         if (!used[i]) continue;
         const gpu::Material& m = scene.materials[i];

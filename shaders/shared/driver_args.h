@@ -16,7 +16,7 @@ struct DriverTraceArgs {
     uint rayCount;
     uint width;                           // of the launch grid: ray = y * width + x
     uint anyHit;                          // shadow rays: the first hit found ends the ray
-    uint pad;
+    uint cullBack;                        // every triangle single-sided, none masked: culled by ray flag
 };
 
 #ifdef __cplusplus

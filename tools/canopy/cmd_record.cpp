@@ -39,14 +39,24 @@ int runRecord(int argc, char** argv) {
     try {
         FrameSession session(sessionOptions(options, scene), scene);
         ProgressBar progress(frames, "record");
+        // Frames in flight: the host poses and records frame k + 1 while the GPU runs frame k,
+        // and writes each frame's image (its own copy) once that frame is collected.
+        uint32_t written = 0;
+        auto write = [&] {
+            for (const FrameStats& f : session.finished()) {
+                writeFrame(sink, *f.image);
+                progress.update(++written);
+            }
+        };
         for (uint32_t k = 0; k < frames; ++k) {
             // Frame k at animation time k / fps (after --time T where given: T + k / fps); a
             // static scene is the same at every time.
             session.time = options.time + double(k) / fps;
-            session.render(camera, options.settings);
-            writeFrame(sink, readFrameImage(session.ctx, session.targets));
-            progress.update(k + 1);
+            session.submit(camera, options.settings, true);
+            write();
         }
+        session.drain();
+        write();
         progress.finish();
         closeFrameSink(sink);
     } catch (...) {
