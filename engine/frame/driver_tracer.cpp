@@ -198,15 +198,16 @@ DriverTracer createDriverTracer(const VulkanContext& ctx, const GpuScene& scene,
             blasScratch = alignUp(sizes.buildScratchSize, scratchAlign);
         }
         // One instance, identity transform. Culling off (a flagged scene culls per triangle, in the
-        // any-hit stage), or, where every triangle is single-sided, on: Vulkan's default facing is
-        // the reverse of Canopy's (surface.glsl's acceptFlaggedHit culls where
-        // dot(cross(v1 - v0, v2 - v0), dir) >= 0, which Vulkan calls front facing), so the rays
-        // cull front-facing triangles (driver_trace.rgen). The facing is left at its default: Mesa
-        // 25's lavapipe does not flip it for FRONT_COUNTERCLOCKWISE.
+        // any-hit stage), or, where every triangle is single-sided, on: with FRONT_COUNTERCLOCKWISE
+        // Vulkan calls front facing what Canopy culls (surface.glsl's acceptFlaggedHit: where
+        // dot(cross(v1 - v0, v2 - v0), dir) >= 0), so the rays cull front-facing triangles
+        // (driver_trace.rgen). Checked against the oracle on Mesa 25's lavapipe and an H100
+        // (test_driver_gpu); with the back-facing ray flag instead, every front face is lost.
         VkAccelerationStructureInstanceKHR instance{};
         instance.transform.matrix[0][0] = instance.transform.matrix[1][1] = instance.transform.matrix[2][2] = 1.0f;
         instance.mask = 0xFF;
-        instance.flags = d.cullByRayFlag ? 0u : VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
+        instance.flags = d.cullByRayFlag ? VK_GEOMETRY_INSTANCE_TRIANGLE_FRONT_COUNTERCLOCKWISE_BIT_KHR
+                                         : VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
         if (d.blas) {
             VkAccelerationStructureDeviceAddressInfoKHR addressInfo{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
             addressInfo.accelerationStructure = d.blas;

@@ -79,8 +79,7 @@ nlohmann::json FrameSession::treeJson(const FrameSettings& settings, uint32_t tr
 }
 
 void FrameSession::recordAnimateAndBuild(VkCommandBuffer cmd, Tracer& t) {
-    if (animation.active())
-    {
+    if (animation.active()) {
         evaluatePoseInto(*sceneAnimation, animationIndex, time, pose_);
         recordAnimate(ctx, cmd, renderer.timer, renderer.programs, animation, scene, *sceneAnimation, pose_);
     }
