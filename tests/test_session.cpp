@@ -3,7 +3,6 @@
 // recorded while frame k runs); and in steady state a frame is one submission with no host wait
 // inside it (the host waits only for the oldest frame, to reuse its slot).
 #include <gtest/gtest.h>
-#include <cstdlib>
 #include "engine/core/vk_context.h"
 #include "engine/frame/frame.h"
 #include "engine/frame/session.h"
@@ -18,9 +17,7 @@ namespace {
 
 SessionOptions lavapipeSession(const Scene& scene, uint32_t width, uint32_t height) {
     SessionOptions o;
-    o.context.device = "lavapipe";
-    const char* validation = std::getenv("CANOPY_VALIDATION");
-    o.context.validation = !(validation && std::string(validation) == "0");
+    o.context = testContextOptions();
     o.width = width;
     o.height = height;
     o.animation = scene.animated ? 0 : -1;

@@ -45,11 +45,13 @@ static std::vector<PassTime> readPairs(const VulkanContext& ctx, const PassTimer
         vkCheck(vkGetQueryPoolResults(ctx.device, t.pool, 0, t.used * 2, stamps.size() * 8, stamps.data(), 8,
                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
                 "vkGetQueryPoolResults");
-    uint64_t mask = ctx.limits.timestampValidBits >= 64 ? ~0ull : ((1ull << ctx.limits.timestampValidBits) - 1);
-    for (uint32_t i = 0; i < t.used; ++i)
-        addTo(out, t.names[i],
-              double((stamps[2 * i + 1] - stamps[2 * i]) & mask) * ctx.limits.timestampPeriodNs * 1e-6, t.dispatches[i]);
+    for (uint32_t i = 0; i < t.used; ++i) addTo(out, t.names[i], timestampMs(ctx, stamps[2 * i], stamps[2 * i + 1]), t.dispatches[i]);
     return out;
+}
+
+double timestampMs(const VulkanContext& ctx, uint64_t begin, uint64_t end) {
+    const uint64_t mask = ctx.limits.timestampValidBits >= 64 ? ~0ull : ((1ull << ctx.limits.timestampValidBits) - 1);
+    return double((end - begin) & mask) * ctx.limits.timestampPeriodNs * 1e-6;
 }
 
 void foldPassTimes(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t) {

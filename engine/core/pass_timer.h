@@ -39,5 +39,7 @@ void endPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, ui
 void foldPassTimes(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer);
 /// After the fence: per-name times in first-seen order (folded ones included).
 std::vector<PassTime> readPassTimes(const VulkanContext& ctx, const PassTimer& timer);
+/// Milliseconds between two timestamps of the context's queue (its valid bits and period).
+double timestampMs(const VulkanContext& ctx, uint64_t begin, uint64_t end);
 
 } // namespace canopy

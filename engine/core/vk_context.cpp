@@ -482,10 +482,6 @@ void waitFor(const VulkanContext& ctx, InFlight& s) {
     checkBufferGuards(ctx, "a submission");
 }
 
-void waitForAll(const VulkanContext& ctx, std::vector<InFlight>& all) {
-    for (InFlight& s : all) waitFor(ctx, s);
-}
-
 void submitAndWait(const VulkanContext& ctx, VkCommandBuffer cmd) {
     VkFence fence = ctx.submits->fence;
     VkResult r = endAndSubmit(ctx, cmd, fence);

@@ -122,8 +122,6 @@ InFlight submitNoWait(const VulkanContext& context, VkCommandBuffer cmd);
 /// Waits for the submission (one host wait), then its command buffer and fence are idle again;
 /// checks validation and the buffer guards as submitAndWait does. Empty: nothing to wait for.
 void waitFor(const VulkanContext& context, InFlight& submission);
-/// Waits for every submission still in flight (before a buffer they use is replaced).
-void waitForAll(const VulkanContext& context, std::vector<InFlight>& submissions);
 /// Submissions that the host waited for (submitAndWait, waitFor) in this process so far, and
 /// every submission: tests count the submissions and waits of one frame with them.
 uint64_t hostWaitCount();

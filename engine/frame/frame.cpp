@@ -467,8 +467,7 @@ FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot) {
         vkCheck(vkGetQueryPoolResults(ctx.device, slot.span, 0, 2, sizeof(stamps), stamps, 8,
                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
                 "vkGetQueryPoolResults");
-        const uint64_t mask = ctx.limits.timestampValidBits >= 64 ? ~0ull : ((1ull << ctx.limits.timestampValidBits) - 1);
-        stats.gpuSpanMs = prefixMs + double((stamps[1] - stamps[0]) & mask) * ctx.limits.timestampPeriodNs * 1e-6;
+        stats.gpuSpanMs = prefixMs + timestampMs(ctx, stamps[0], stamps[1]);
     }
     if (slot.keepImage) {
         auto image = std::make_shared<Image8>();

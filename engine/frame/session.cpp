@@ -101,34 +101,27 @@ FrameStats FrameSession::buildAlone(Tracer& t) {
     return stats;
 }
 
-BvhView FrameSession::prepare(const FrameSettings& settings, bool& rebuild, FrameStats& prefix, Tracer*& tracer) {
-    Tracer& t = tracerFor(settings);
-    tracer = &t;
-    rebuild = t.stale();
-    if (rebuild && !t.buildsInFrame()) { // the treelet cut needs the built tree first
-        prefix = buildAlone(t);
-        rebuild = false;
-    }
-    const uint32_t pixels = targets.width * targets.height;
-    return t.view(settings, std::max(pixels, pixels * scene.lightCount), prefix);
-}
-
 static double msSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 void FrameSession::record(const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot) {
     const auto start = std::chrono::steady_clock::now();
-    bool rebuild = false;
+    Tracer& t = tracerFor(settings);
     FrameStats build;
-    Tracer* t = nullptr;
-    BvhView view = prepare(settings, rebuild, build, t);
-    build.treelets = t->treelets();
+    bool rebuild = t.stale();
+    if (rebuild && !t.buildsInFrame()) { // the treelet cut needs the built tree first
+        build = buildAlone(t);
+        rebuild = false;
+    }
+    const uint32_t pixels = targets.width * targets.height;
+    BvhView view = t.view(settings, std::max(pixels, pixels * scene.lightCount), build);
+    build.treelets = t.treelets();
     slot.prefix = build;
     // Otherwise the build, when needed, goes into the frame's own command buffer.
     if (rebuild)
         submitFrame(ctx, renderer, scene, view, targets, camera, settings, slot,
-                    [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, *t); });
+                    [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, t); });
     else
         submitFrame(ctx, renderer, scene, view, targets, camera, settings, slot);
     slot.prefix.recordMs = msSince(start);

@@ -43,10 +43,9 @@ public:
     /// traversal, the treelets are cut from the new tree before it is traced.
     FrameStats render(const gpu::CameraGpu& camera, const FrameSettings& settings);
     /// Frames in flight (settings.framesInFlight slots): records the frame and submits it without
-    /// waiting, as render would run it. When every slot is busy, waits
-    /// for the oldest and keeps its stats for finished(). The frames share `targets`: read the
-    /// image after drain().
-    /// keepImage: the frame's stats carry its image (FrameStats::image), copied in its own slot.
+    /// waiting, as render would run it. When every slot is busy, waits for the oldest and keeps
+    /// its stats for finished(). The frames share `targets`: read the image after drain(), or
+    /// pass keepImage, and the frame's stats carry its image (FrameStats::image, copied in its slot).
     void submit(const gpu::CameraGpu& camera, const FrameSettings& settings, bool keepImage = false);
     /// The stats of the frames collected so far, oldest first (one or two frames late); then
     /// forgotten. Error flags of a frame throw from the call that collects it.
@@ -85,10 +84,9 @@ private:
     Tracer& tracerFor(const FrameSettings& settings);
     void recordAnimateAndBuild(VkCommandBuffer cmd, Tracer& tracer);
     FrameStats buildAlone(Tracer& tracer);
-    /// The frame's tracer and view, the build run alone before it (if any) in `prefix`.
-    BvhView prepare(const FrameSettings& settings, bool& rebuild, FrameStats& prefix, Tracer*& tracer);
     void collectOldest();
-    /// The frame into `slot` (free): its tracer prepared, recorded, submitted; the host time in prefix.recordMs.
+    /// The frame into `slot` (free): its tracer fitted, a build the frame cannot hold run first
+    /// (slot.prefix), recorded, submitted; the host time in slot.prefix.recordMs.
     void record(const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot);
     std::unique_ptr<Tracer> tracer_;
     std::vector<FrameSlot> slots_;

@@ -28,13 +28,14 @@ void computeFeatures(Scene& scene) {
     for (gpu::Triangle& t : scene.triangles) {
         if (t.material >= scene.materials.size()) { // no material to read: nothing to check
             t.flags = 0;
+            f.everyTriangleCullsBack = false;
             continue;
         }
         t.flags = flagsOf(scene.materials[t.material]);
         used[t.material] = true;
         f.cullBack |= (t.flags & gpu::kTriangleCullBack) != 0;
+        f.everyTriangleCullsBack &= t.flags == gpu::kTriangleCullBack;
     }
-    for (const gpu::Triangle& t : scene.triangles) f.everyTriangleCullsBack &= t.flags == gpu::kTriangleCullBack;
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         if (!used[i]) continue;
         const gpu::Material& m = scene.materials[i];

@@ -169,16 +169,10 @@ void fitSession(std::unique_ptr<FrameSession>& session, const FrameOptions* curr
         session = std::make_unique<FrameSession>(sessionOptions(next, scene), scene);
         return;
     }
-    VulkanContext& ctx = session->ctx;
     const reference::LbvhOptions &a = current->lbvh, &b = next.lbvh;
-    bool newBuilder = a.mortonBits != b.mortonBits || a.leafBits != b.leafBits || a.maxLeafSize != b.maxLeafSize;
-    bool newTargets = current->width != next.width || current->height != next.height;
-    if (newBuilder || newTargets) vkDeviceWaitIdle(ctx.device);
-    if (newBuilder) session->replaceBuilder(next.lbvh);
-    if (newTargets) {
-        destroyFrameTargets(ctx, session->targets);
-        session->targets = createFrameTargets(ctx, next.width, next.height, session->scene.lightCount);
-    }
+    if (a.mortonBits != b.mortonBits || a.leafBits != b.leafBits || a.maxLeafSize != b.maxLeafSize)
+        session->replaceBuilder(next.lbvh); // each waits for the device first
+    session->resize(next.width, next.height);
 }
 
 /// `references`: where the error's references come from (null: --error off).
@@ -309,9 +303,9 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
             result.buildMs += p.ms;
     result.record["frame"]["build_ms"] = result.buildMs;
     // Host time per frame, submissions and waits included (the treelet rounds wait on the GPU
-    // once per round; GPU timestamps do not see those gaps).
-    // wall_ms: one frame alone, from recording to its results (latency); host_ms: per frame in
-    // steady state, frames in flight (whole frames only).
+    // once per round; GPU timestamps do not see those gaps). wall_ms: one frame alone, from
+    // recording to its results (latency); host_ms: per frame in steady state, frames in flight
+    // (whole frames only).
     result.record["frame"]["wall_ms"] = spreadOf(wallMs).median;
     result.record["frame"]["host_ms"] = hostMs >= 0.0 ? nlohmann::json(hostMs) : nlohmann::json(nullptr);
     result.record["error"] = nullptr;
