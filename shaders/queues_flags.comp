@@ -24,7 +24,8 @@ uint runStart(uint i, uint t) {
 
 void main() {
     uint i = threadIndex();
-    if (i >= args.count) return;
+    uint count = args.control.c.count;
+    if (i >= count) return;
     uint t = treeletAt(i);
     uint flag = 0u;
     if (t >= args.doneTreelet) {

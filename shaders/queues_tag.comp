@@ -26,14 +26,17 @@ uint rayHash(Ray ray) {
     return (dx << 10) | (dy << 8) | (dz << 6) | (ox << 4) | (oy << 2) | oz;
 }
 
+// Entry i of the first round's list: ray batchOffset + i of the pass, or with liveIds that entry
+// of the ray stack's live slots (slot * raysPerId + k: a slot's shadow rays, one per light).
+uint firstRay(uint i) {
+    uint e = args.batchOffset + i;
+    return uint64_t(args.liveIds) != 0ul ? args.liveIds.v[e / args.raysPerId] * args.raysPerId + e % args.raysPerId : e;
+}
+
 void main() {
     uint i = threadIndex();
-    if (i == 0u) {
-        args.control.c.live = args.count;
-        args.control.c.finished = 0u;
-    }
-    if (i >= args.count) return;
-    uint ray = args.firstRound != 0u ? i : args.rayList.v[i];
+    if (i >= args.control.c.count) return; // queues_round set the list's length and this grid
+    uint ray = args.firstRound != 0u ? firstRay(i) : args.rayList.v[i];
     TraversalState s;
     if (args.firstRound != 0u) {
         Ray r = args.rays.v[ray];

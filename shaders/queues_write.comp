@@ -12,8 +12,8 @@ layout(push_constant, scalar) uniform Push { QueuesWriteArgs args; };
 uint treeletAt(uint i) { return uint(args.keys.v[i] >> args.hashBits); }
 
 // One past the last position in [i, count) whose treelet equals t.
-uint runEnd(uint i, uint t) {
-    uint lo = i, hi = args.count;
+uint runEnd(uint i, uint t, uint count) {
+    uint lo = i, hi = count;
     while (lo < hi) {
         uint mid = (lo + hi) / 2u;
         if (treeletAt(mid) <= t) lo = mid + 1u; else hi = mid;
@@ -23,15 +23,16 @@ uint runEnd(uint i, uint t) {
 
 void main() {
     uint i = threadIndex();
-    if (i >= args.count) return;
+    uint count = args.control.c.count;
+    if (i >= count) return;
     uint flag = args.flags.v[i];
     uint q = args.queueIndex.v[i];
     if (flag != 0u) {
         uint t = treeletAt(i);
-        uint end = min(runEnd(i, t), i + args.queueSize);
+        uint end = min(runEnd(i, t, count), i + args.queueSize);
         args.queues.v[q] = WorkQueue(t, i, end - i, 0u);
     }
-    if (i == args.count - 1u) {
+    if (i == count - 1u) {
         uint total = q + flag;
         uint groupsY = (total + 65534u) / 65535u;
         args.control.c.queueCount = total;

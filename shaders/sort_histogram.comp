@@ -17,8 +17,10 @@ const uint kTileSize = gl_WorkGroupSize.x * SORT_ITEMS;
 shared uint digitCounts[kRadix];
 
 void main() {
+    // The keys to sort: the push constant's count, or one the GPU wrote (the treelet rounds').
+    uint count = uint64_t(args.countRef) != 0ul ? args.countRef.v[0] : args.count;
     uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    uint tiles = args.count == 0u ? 0u : (args.count - 1u) / kTileSize + 1u;
+    uint tiles = count == 0u ? 0u : (count - 1u) / kTileSize + 1u;
     if (tile >= tiles) return; // the grid's fold into Y overshoots
     uint radix = 1u << args.bits;
     for (uint d = gl_LocalInvocationID.x; d < radix; d += gl_WorkGroupSize.x) digitCounts[d] = 0u;
@@ -26,7 +28,7 @@ void main() {
     uint base = tile * kTileSize;
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
         uint g = base + i * gl_WorkGroupSize.x + gl_LocalInvocationID.x;
-        if (g < args.count) {
+        if (g < count) {
             uint digit = uint(args.keysIn.v[g] >> args.shift) & (radix - 1u);
             atomicAdd(digitCounts[digit], 1u);
         }

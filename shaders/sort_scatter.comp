@@ -31,8 +31,10 @@ shared uint pool[SORT_POOL_WORDS];
 shared uint digitDelta[kRadix]; // output address minus tile position of each digit's first key
 
 void main() {
+    // The keys to sort: the push constant's count, or one the GPU wrote (the treelet rounds').
+    uint count = uint64_t(args.countRef) != 0ul ? args.countRef.v[0] : args.count;
     uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    uint tiles = args.count == 0u ? 0u : (args.count - 1u) / kTileSize + 1u;
+    uint tiles = count == 0u ? 0u : (count - 1u) / kTileSize + 1u;
     if (tile >= tiles) return;
     uint radix = 1u << args.bits;
     for (uint i = gl_LocalInvocationID.x; i < gl_NumSubgroups * radix; i += gl_WorkGroupSize.x) pool[i] = 0u;
@@ -45,12 +47,12 @@ void main() {
     uint64_t keys[SORT_ITEMS];
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
         uint g = first + i * gl_SubgroupSize;
-        keys[i] = g < args.count ? args.keysIn.v[g] : 0ul;
+        keys[i] = g < count ? args.keysIn.v[g] : 0ul;
     }
     uint digits[SORT_ITEMS];
     uint ranks[SORT_ITEMS]; // among the subgroup's keys of the same digit
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
-        bool valid = first + i * gl_SubgroupSize < args.count;
+        bool valid = first + i * gl_SubgroupSize < count;
         uint digit = uint(keys[i] >> args.shift) & (radix - 1u);
         digits[i] = digit;
         // Lanes with the same digit: intersect the ballots of each digit bit (or their complement).
@@ -88,7 +90,7 @@ void main() {
         barrier();
         for (uint i = 0u; i < SORT_ITEMS; ++i) {
             uint g = first + i * gl_SubgroupSize;
-            if (g < args.count) {
+            if (g < count) {
                 uint dst = digitDelta[digits[i]] + pool[row + digits[i]] + ranks[i];
                 args.keysOut.v[dst] = keys[i];
                 args.valuesOut.v[dst] = args.valuesIn.v[g];
@@ -122,14 +124,14 @@ void main() {
     barrier(); // the counters are read: the pool becomes the tile
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
         uint g = first + i * gl_SubgroupSize;
-        if (g < args.count) {
+        if (g < count) {
             pool[local[i]] = uint(keys[i]);
             pool[kTileSize + local[i]] = uint(keys[i] >> 32);
             pool[2u * kTileSize + local[i]] = args.valuesIn.v[g];
         }
     }
     barrier();
-    uint tileCount = min(kTileSize, args.count - tile * kTileSize);
+    uint tileCount = min(kTileSize, count - tile * kTileSize);
     for (uint p = gl_LocalInvocationID.x; p < tileCount; p += gl_WorkGroupSize.x) {
         uint64_t key = uint64_t(pool[p]) | (uint64_t(pool[kTileSize + p]) << 32);
         uint dst = digitDelta[uint(key >> args.shift) & (radix - 1u)] + p;

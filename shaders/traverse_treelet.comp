@@ -77,7 +77,7 @@ void main() {
     uint rayId;
     if (TAIL != 0u) {
         uint index = threadIndex();
-        if (index >= args.tailCount) return;
+        if (index >= args.control.c.count) return; // queues_round: the tail's list (its live rays go on)
         rayId = args.rayIds.v[index];
         if (rayId >= args.rayCount) { outOfBounds(); return; }
         uint treelet = args.states.v[rayId].treelet;
@@ -88,7 +88,7 @@ void main() {
         if (queue >= args.control.c.queueCount) return; // the fold into Y overshoots (whole workgroups)
         WorkQueue wq = args.queues.v[queue];
         // The same for the whole workgroup, so returning here keeps barrier() uniform.
-        if (wq.treelet >= args.treeletCount || wq.count > gl_WorkGroupSize.x || wq.start + wq.count > args.rayCount) {
+        if (wq.treelet >= args.treeletCount || wq.count > gl_WorkGroupSize.x || wq.start + wq.count > args.listCapacity) {
             if (gl_LocalInvocationID.x == 0u) outOfBounds();
             return;
         }

@@ -182,7 +182,7 @@ TEST(DriverTraversal, EveryLaunchWidthTracesEveryRay) {
     uint32_t seed = 40;
     for (uint32_t width : {0u, 7u, 1u, 32768u}) {
         gpu->useDriver();
-        gpu->driver->launchWidth = width;
+        gpu->driver()->launchWidth = width;
         std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Random, 1500, seed++);
         HitComparison o = compareWithOracle(scene, rays, gpu->trace(rays, false), true, 1e-5, 1e-4);
         EXPECT_EQ(o.mismatches, 0u) << "launch width " << width << ": " << o.firstMismatch;
@@ -203,7 +203,7 @@ Frame render(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings& sett
     FrameTargets t = createFrameTargets(*b.ctx, cam.width, cam.height, b.scene.lightCount);
     ScopeExit release([&] { destroyFrameTargets(*b.ctx, t); });
     Frame f;
-    f.stats = renderFrame(*b.ctx, b.renderer, b.scene, b.view(), t, cam, settings);
+    f.stats = b.render(t, cam, settings);
     f.image = readFrameImage(*b.ctx, t);
     return f;
 }

@@ -35,7 +35,9 @@ Rendered render(const Scene& scene, uint32_t w, uint32_t h, const CameraPose& po
     Rendered r;
     FrameSettings settings;
     settings.zorder = false; // the raw shadow hits below pair with pixel-ordered eye hits
-    r.stats = renderFrame(ctx, renderer, gs, viewOf(builder), t, cameraToGpu(pose, w, h), settings,
+    const BvhView view = viewOf(builder);
+    std::unique_ptr<Tracer> tracer = makeStackTracer(ctx, renderer, gs, view);
+    r.stats = renderFrame(ctx, renderer, gs, *tracer, t, cameraToGpu(pose, w, h), settings,
                           [&](VkCommandBuffer cmd) {
                               recordBvhBuild(ctx, cmd, renderer.timer, builder, gs.triangles.address, gs.triangleCount);
                           });
@@ -44,6 +46,7 @@ Rendered render(const Scene& scene, uint32_t w, uint32_t h, const CameraPose& po
     r.rays = readPrimaryRays(ctx, t);
     r.shadowHits = readbackVector<gpu::Hit>(ctx, t.shadowHits, size_t(w) * h * gs.lightCount);
     destroyFrameTargets(ctx, t);
+    tracer.reset();
     destroyBvhBuilder(ctx, builder);
     destroyGpuScene(ctx, gs);
     destroyRenderer(ctx, renderer);
@@ -122,7 +125,8 @@ TEST(Frame, EyeRayDepthOfCorpusScenesMatchesTheOracle) {
 // Glass at depth 4 through the stack traversal: the frame is one submission (no host wait while
 // the ray stack runs: the live slots' counts and grids stay on the GPU; its counters come back
 // with it, also through staging copies: test_frame_staging), and it takes the iterations that had
-// live rays, fewer than the bound the host recorded (2^5 - 1).
+// live rays, fewer than the bound the host recorded (2^5 - 1). The treelet traversal the same:
+// its rounds are recorded ahead and sized on the GPU.
 TEST(Frame, TheGlassFrameIsOneSubmission) {
     const Scene scene = loadScene(sourcePath("assets/cornell_box_glass.gltf"));
     auto b = buildOnGpu(scene);
@@ -131,20 +135,24 @@ TEST(Frame, TheGlassFrameIsOneSubmission) {
     ScopeExit release([&] { destroyFrameTargets(*b->ctx, t); });
     FrameSettings settings;
     settings.depth = 4;
-    renderFrame(*b->ctx, b->renderer, b->scene, b->view(), t, cam, settings); // programs made, buffers sized
-    const uint64_t before = hostWaitCount();
-    const FrameStats stats = renderFrame(*b->ctx, b->renderer, b->scene, b->view(), t, cam, settings);
-    EXPECT_EQ(hostWaitCount() - before, 1u) << "submissions (each waited for) in one frame";
+    b->render(t, cam, settings); // programs made, buffers sized
+    uint64_t before = hostWaitCount(), submitted = submissionCount();
+    const FrameStats stats = b->render(t, cam, settings);
+    EXPECT_EQ(hostWaitCount() - before, 1u) << "host waits in one frame";
+    EXPECT_EQ(submissionCount() - submitted, 1u) << "submissions in one frame";
     EXPECT_GT(stats.shadeIterations, 2u);
     EXPECT_LT(stats.shadeIterations, 31u);
     EXPECT_GT(stats.refractionRays, 0u);
-    // The treelet traversal's host-driven loop stops at the same iteration, give or take the
-    // iterations it records between its looks at the live count.
-    b->useTreelets(TreeletSettings{}, cam.width * cam.height * std::max(b->scene.lightCount, 1u));
-    const FrameStats treelet = renderFrame(*b->ctx, b->renderer, b->scene, b->view(), t, cam, settings);
-    EXPECT_GE(treelet.shadeIterations, stats.shadeIterations);
-    EXPECT_LT(treelet.shadeIterations, stats.shadeIterations + 4);
+    b->useTreelets(TreeletSettings{}, 0);
+    b->render(t, cam, settings); // the treelets cut, the tracer made
+    before = hostWaitCount();
+    submitted = submissionCount();
+    const FrameStats treelet = b->render(t, cam, settings);
+    EXPECT_EQ(hostWaitCount() - before, 1u) << "host waits in one treelet frame";
+    EXPECT_EQ(submissionCount() - submitted, 1u) << "submissions in one treelet frame";
+    EXPECT_EQ(treelet.shadeIterations, stats.shadeIterations);
     EXPECT_EQ(treelet.refractionRays, stats.refractionRays);
+    EXPECT_GT(treelet.queueRounds, 0u);
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 

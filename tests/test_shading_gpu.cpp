@@ -51,7 +51,7 @@ GpuFrame renderGpu(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings
     FrameTargets t = createFrameTargets(*b.ctx, cam.width, cam.height, b.scene.lightCount);
     ScopeExit release([&] { destroyFrameTargets(*b.ctx, t); });
     GpuFrame f;
-    f.stats = renderFrame(*b.ctx, b.renderer, b.scene, b.view(), t, cam, settings);
+    f.stats = b.render(t, cam, settings);
     f.image = readFrameImage(*b.ctx, t);
     f.hits = readPrimaryHits(*b.ctx, t);
     return f;

@@ -127,31 +127,39 @@ TEST(TreeletTraversal, HardCasesMatchTheStackTraversal) {
         gpu->useTreelets(TreeletSettings{4, 8, 2000, false}, 2000);
         std::string first;
         EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << first;
-        // Several rounds per submission (the host reads the live count less often) change nothing.
-        gpu->tracer->roundsPerSubmit = 3;
-        EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << "3 rounds per submit: " << first;
-        // No tail (rounds to the end), and everything left after the first readback in the tail.
-        for (float tail : {0.0f, 1.0f}) {
-            gpu->tracer->tailFraction = tail;
-            EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << "tail " << tail << ": " << first;
-            std::vector<gpu::Hit> any = gpu->trace(rays, true);
-            uint32_t blockedDiffer = 0;
-            for (size_t i = 0; i < any.size(); ++i)
-                blockedDiffer += (any[i].prim == gpu::kInvalid) != (stackAny[i].prim == gpu::kInvalid);
-            EXPECT_EQ(blockedDiffer, 0u) << "any hit, tail " << tail;
+        TreeletTracer& tracer = *gpu->treelets();
+        // Rounds ahead as the last trace needed them (learned), then one round with the rest in the
+        // tail, then every round the layout allows without a tail: the same hits.
+        EXPECT_FALSE(tracer.roundsSeen.empty()) << "the first trace's rounds were read back with it";
+        EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << "learned rounds: " << first;
+        for (uint32_t ahead : {1u, tracer.roundCap}) {
+            tracer.roundsAhead = ahead;
+            for (float tail : {0.0f, 1.0f / 16.0f, 1.0f}) {
+                tracer.tailFraction = tail;
+                if (ahead == 1 && tail == 0.0f) continue; // no tail would leave rays unfinished
+                EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u)
+                    << ahead << " rounds ahead, tail " << tail << ": " << first;
+                std::vector<gpu::Hit> any = gpu->trace(rays, true);
+                uint32_t blockedDiffer = 0;
+                for (size_t i = 0; i < any.size(); ++i)
+                    blockedDiffer += (any[i].prim == gpu::kInvalid) != (stackAny[i].prim == gpu::kInvalid);
+                EXPECT_EQ(blockedDiffer, 0u) << "any hit, " << ahead << " rounds ahead, tail " << tail;
+            }
         }
-        gpu->tracer->tailFraction = 0.0f;
-        // A pass timer far smaller than the frame's passes: the rounds fold their timings as they go.
+        // Rounds to the end, and a pass timer far smaller than the trace's passes: the timer
+        // grows while the trace records (no timestamp is read before the fence).
+        tracer.roundsAhead = tracer.roundCap;
+        tracer.tailFraction = 0.0f;
         destroyPassTimer(*gpu->ctx, gpu->renderer.timer);
         gpu->renderer.timer = createPassTimer(*gpu->ctx, 200);
-        gpu->tracer->roundsPerSubmit = 1;
         FrameStats stats;
         EXPECT_EQ(differencesFromStack(stack, gpu->trace(rays, false, &stats), first), 0u) << "small timer: " << first;
         uint32_t traverseDispatches = 0;
         for (const PassTime& p : stats.passes)
             if (p.name == "traverse") traverseDispatches = p.dispatches;
-        EXPECT_EQ(traverseDispatches, stats.queueRounds) << "one traverse per round (the last round of a batch is seen to finish every ray)";
-        manyRounds = manyRounds || stats.queueRounds * 8 > 200;
+        EXPECT_GE(traverseDispatches, stats.queueRounds) << "a round with work is a recorded traverse";
+        EXPECT_GT(stats.queueRounds, 1u);
+        manyRounds = manyRounds || traverseDispatches * 8 > 200;
     }
     EXPECT_TRUE(manyRounds) << "no scene had more passes than the small timer holds";
     EXPECT_EQ(validationMessageCount(), 0u);
@@ -168,14 +176,15 @@ TEST(TreeletTraversal, ATreeletBeyondItsSharedMemoryIsAnError) {
     gpu->useTreelets(TreeletSettings{4, 8, 0, false}, 4096);
     std::string first;
     ASSERT_EQ(differencesFromStack(stack, gpu->trace(rays, false), first), 0u) << first; // the layout as made works
-    std::vector<gpu::Treelet> bad = gpu->layout.treelets;
-    bad[0].nodeCount = gpu->layout.maxNodeCount + 64; // the root treelet: every ray starts there
-    uploadVector(*gpu->ctx, gpu->tracer->treelets, bad);
+    const TreeletLayout& layout = *treeletLayoutOf(*gpu->tracer);
+    std::vector<gpu::Treelet> bad = layout.treelets;
+    bad[0].nodeCount = layout.maxNodeCount + 64; // the root treelet: every ray starts there
+    uploadVector(*gpu->ctx, gpu->treelets()->treelets, bad);
     try {
         gpu->trace(rays, false);
-        FAIL() << "a treelet of " << bad[0].nodeCount << " nodes traversed with room for " << gpu->layout.maxNodeCount;
+        FAIL() << "a treelet of " << bad[0].nodeCount << " nodes traversed with room for " << layout.maxNodeCount;
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("outside its buffers"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("outside its range"), std::string::npos) << e.what();
     }
     EXPECT_EQ(validationMessageCount(), 0u);
 }
@@ -189,7 +198,7 @@ TEST(TreeletTraversal, StatsCountWarpOccupancyAndRounds) {
     std::vector<gpu::Hit> hits = gpu->trace(rays, false, &stats);
     const gpu::TraversalCounters& c = stats.counters;
     EXPECT_GT(stats.queueRounds, 1u);
-    EXPECT_LE(stats.queueRounds, gpu->tracer->roundCap);
+    EXPECT_LE(stats.queueRounds, gpu->treelets()->roundCap);
     EXPECT_GT(c.leafVisits, 0u);
     EXPECT_GE(c.leafSlots, c.leafVisits) << "occupancy above 1";
     EXPECT_GE(c.treeletVisits, uint32_t(rays.size() / 2));

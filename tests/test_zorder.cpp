@@ -96,11 +96,11 @@ struct ZorderFrames : ::testing::Test {
     FrameStats render(FrameTargets& t, bool zorder, bool treelets) {
         FrameSettings settings;
         settings.zorder = zorder;
-        settings.traversal = treelets ? Traversal::Treelet : Traversal::Stack;
-        BvhView view = built->view();
-        if (!treelets) view.treelets = nullptr;
-        return renderFrame(*built->ctx, built->renderer, built->scene, view, t,
-                           cameraToGpu(defaultFraming(*scene), t.width, t.height), settings);
+        const gpu::CameraGpu camera = cameraToGpu(defaultFraming(*scene), t.width, t.height);
+        if (treelets) return built->render(t, camera, settings);
+        const BvhView view = viewOf(built->builder);
+        std::unique_ptr<Tracer> stack = makeStackTracer(*built->ctx, built->renderer, built->scene, view);
+        return renderFrame(*built->ctx, built->renderer, built->scene, *stack, t, camera, settings);
     }
 };
 

@@ -37,6 +37,13 @@ void destroyProgram(const VulkanContext& ctx, ComputeProgram& program);
 void dispatchGroups(VkCommandBuffer cmd, const ComputeProgram& program, uint32_t groupsX, uint32_t groupsY,
                     const void* push, uint32_t pushBytes);
 
+/// A workgroup grid that the GPU wrote (VkDispatchIndirectCommand at `offset` of `buffer`); a
+/// pass given one dispatches it instead of its thread count.
+struct IndirectGrid {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceSize offset = 0;
+};
+
 /// Runs the workgroup grid that the GPU wrote at `offset` of `args` (VkDispatchIndirectCommand).
 void dispatchIndirect(VkCommandBuffer cmd, const ComputeProgram& program, VkBuffer args, VkDeviceSize offset,
                       const void* push, uint32_t pushBytes);

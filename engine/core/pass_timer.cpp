@@ -1,22 +1,35 @@
 #include "pass_timer.h"
+#include <algorithm>
 #include "error.h"
 
 namespace canopy {
 
-PassTimer createPassTimer(const VulkanContext& ctx, uint32_t maxPasses) {
-    PassTimer t;
-    t.capacity = maxPasses;
-    t.timestamps = ctx.limits.timestampValidBits > 0;
-    if (!t.timestamps) return t;
+namespace {
+// A frame of the treelet rounds, recorded ahead, times tens of thousands of passes; beyond this
+// many a frame is a bug (a loop that records without end).
+constexpr uint32_t kMaxPairs = 1u << 20;
+
+VkQueryPool createPool(const VulkanContext& ctx, uint32_t pairs) {
     VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     info.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    info.queryCount = maxPasses * 2;
-    vkCheck(vkCreateQueryPool(ctx.device, &info, nullptr, &t.pool), "vkCreateQueryPool");
+    info.queryCount = pairs * 2;
+    VkQueryPool pool = VK_NULL_HANDLE;
+    vkCheck(vkCreateQueryPool(ctx.device, &info, nullptr, &pool), "vkCreateQueryPool");
+    return pool;
+}
+} // namespace
+
+PassTimer createPassTimer(const VulkanContext& ctx, uint32_t maxPasses) {
+    PassTimer t;
+    t.chunk = std::max(maxPasses, 1u);
+    t.capacity = t.chunk;
+    t.timestamps = ctx.limits.timestampValidBits > 0;
+    if (t.timestamps) t.pools.push_back(createPool(ctx, t.chunk));
     return t;
 }
 
 void destroyPassTimer(const VulkanContext& ctx, PassTimer& t) {
-    if (t.pool) vkDestroyQueryPool(ctx.device, t.pool, nullptr);
+    for (VkQueryPool pool : t.pools) vkDestroyQueryPool(ctx.device, pool, nullptr);
     t = PassTimer{};
 }
 
@@ -24,8 +37,7 @@ void resetPassTimer(VkCommandBuffer cmd, PassTimer& t) {
     t.used = 0;
     t.names.clear();
     t.dispatches.clear();
-    t.folded.clear();
-    if (t.pool) vkCmdResetQueryPool(cmd, t.pool, 0, t.capacity * 2);
+    for (VkQueryPool pool : t.pools) vkCmdResetQueryPool(cmd, pool, 0, t.chunk * 2);
 }
 
 static void addTo(std::vector<PassTime>& out, const std::string& name, double ms, uint32_t dispatches) {
@@ -40,11 +52,13 @@ static void addTo(std::vector<PassTime>& out, const std::string& name, double ms
 
 static std::vector<PassTime> readPairs(const VulkanContext& ctx, const PassTimer& t) {
     std::vector<PassTime> out;
-    std::vector<uint64_t> stamps(t.used * 2, 0);
-    if (t.pool && t.used)
-        vkCheck(vkGetQueryPoolResults(ctx.device, t.pool, 0, t.used * 2, stamps.size() * 8, stamps.data(), 8,
+    std::vector<uint64_t> stamps(size_t(t.used) * 2, 0);
+    for (uint32_t first = 0, k = 0; first < t.used && k < t.pools.size(); first += t.chunk, ++k) {
+        const uint32_t pairs = std::min(t.chunk, t.used - first);
+        vkCheck(vkGetQueryPoolResults(ctx.device, t.pools[k], 0, pairs * 2, pairs * 16, stamps.data() + size_t(first) * 2, 8,
                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
                 "vkGetQueryPoolResults");
+    }
     for (uint32_t i = 0; i < t.used; ++i) addTo(out, t.names[i], timestampMs(ctx, stamps[2 * i], stamps[2 * i + 1]), t.dispatches[i]);
     return out;
 }
@@ -54,16 +68,16 @@ double timestampMs(const VulkanContext& ctx, uint64_t begin, uint64_t end) {
     return double((end - begin) & mask) * ctx.limits.timestampPeriodNs * 1e-6;
 }
 
-void foldPassTimes(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t) {
-    for (const PassTime& p : readPairs(ctx, t)) addTo(t.folded, p.name, p.ms, p.dispatches);
-    if (t.pool && t.used) vkCmdResetQueryPool(cmd, t.pool, 0, t.used * 2);
-    t.used = 0;
-    t.names.clear();
-    t.dispatches.clear();
-}
-
 uint32_t beginPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t, const std::string& name) {
-    if (t.used >= t.capacity) throw Error("pass timer: more than " + std::to_string(t.capacity) + " passes in one frame");
+    if (t.used >= t.capacity) { // one more pool, kept for later frames (reset here before its first use)
+        if (t.capacity + t.chunk > kMaxPairs)
+            throw Error("pass timer: more than " + std::to_string(kMaxPairs) + " passes in one frame");
+        if (t.timestamps) {
+            t.pools.push_back(createPool(ctx, t.chunk));
+            vkCmdResetQueryPool(cmd, t.pools.back(), 0, t.chunk * 2);
+        }
+        t.capacity += t.chunk;
+    }
     uint32_t pair = t.used++;
     t.names.push_back(name);
     t.dispatches.push_back(0);
@@ -72,20 +86,18 @@ uint32_t beginPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t, 
         label.pLabelName = t.names.back().c_str();
         ctx.cmdBeginLabel(cmd, &label);
     }
-    if (t.pool) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, t.pool, pair * 2);
+    if (t.timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, t.pools[pair / t.chunk], (pair % t.chunk) * 2);
     return pair;
 }
 
 void endPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t, uint32_t pair, uint32_t dispatchCount) {
-    if (t.pool) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, t.pool, pair * 2 + 1);
+    if (t.timestamps) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, t.pools[pair / t.chunk], (pair % t.chunk) * 2 + 1);
     t.dispatches[pair] += dispatchCount;
     if (ctx.cmdEndLabel) ctx.cmdEndLabel(cmd);
 }
 
 std::vector<PassTime> readPassTimes(const VulkanContext& ctx, const PassTimer& t) {
-    std::vector<PassTime> out = t.folded;
-    for (const PassTime& p : readPairs(ctx, t)) addTo(out, p.name, p.ms, p.dispatches);
-    return out;
+    return readPairs(ctx, t);
 }
 
 } // namespace canopy

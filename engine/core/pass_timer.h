@@ -15,14 +15,16 @@ struct PassTime {
     uint32_t dispatches = 0;
 };
 
+/// Pools of `chunk` timestamp pairs: a frame that times more passes than it has gets one more
+/// pool as it records (kept for the frames after), so no frame reads its timestamps early.
 struct PassTimer {
-    VkQueryPool pool = VK_NULL_HANDLE;
-    uint32_t capacity = 0;          ///< timestamp pairs
+    std::vector<VkQueryPool> pools;
+    uint32_t chunk = 0;             ///< timestamp pairs per pool
+    uint32_t capacity = 0;          ///< timestamp pairs of every pool
     uint32_t used = 0;
     std::vector<std::string> names; ///< per pair
     std::vector<uint32_t> dispatches;
     bool timestamps = false;        ///< false when the queue has no timestamp bits
-    std::vector<PassTime> folded;   ///< passes read back by foldPassTimes earlier in the frame
 };
 
 PassTimer createPassTimer(const VulkanContext& ctx, uint32_t maxPasses);
@@ -33,11 +35,7 @@ void resetPassTimer(VkCommandBuffer cmd, PassTimer& timer);
 /// Opens a pass: debug label + top timestamp. Returns the pair index for endPass.
 uint32_t beginPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const std::string& name);
 void endPass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, uint32_t pair, uint32_t dispatchCount = 1);
-/// Between two submissions of one frame (after the first's fence, before recording into `cmd`, the
-/// next): reads the pairs so far, adds them to the frame's totals and frees the pairs for reuse, so
-/// that a frame of many submissions (the treelet rounds) never runs out of pairs.
-void foldPassTimes(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer);
-/// After the fence: per-name times in first-seen order (folded ones included).
+/// After the fence: per-name times in first-seen order.
 std::vector<PassTime> readPassTimes(const VulkanContext& ctx, const PassTimer& timer);
 /// Milliseconds between two timestamps of the context's queue (its valid bits and period).
 double timestampMs(const VulkanContext& ctx, uint64_t begin, uint64_t end);

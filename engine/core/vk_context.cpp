@@ -305,10 +305,12 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
         VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
         f.pNext = &hasRt;
         vkGetPhysicalDeviceFeatures2(ctx.physical, &f);
-        if (hasAs.accelerationStructure && hasRt.rayTracingPipeline) {
+        // Indirect launches: the ray stack's iterations trace as many rays as the GPU counted.
+        if (hasAs.accelerationStructure && hasRt.rayTracingPipeline && hasRt.rayTracingPipelineTraceRaysIndirect) {
             ctx.rayTracing = true;
             onAs.accelerationStructure = VK_TRUE;
             onRt.rayTracingPipeline = VK_TRUE;
+            onRt.rayTracingPipelineTraceRaysIndirect = VK_TRUE;
             onRt.pNext = &onAs;
             on12.pNext = &onRt;
             for (const char* e : {VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME, VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME,
@@ -359,6 +361,7 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
         load(ctx.rt.createPipelines, "vkCreateRayTracingPipelinesKHR");
         load(ctx.rt.getGroupHandles, "vkGetRayTracingShaderGroupHandlesKHR");
         load(ctx.rt.cmdTraceRays, "vkCmdTraceRaysKHR");
+        load(ctx.rt.cmdTraceRaysIndirect, "vkCmdTraceRaysIndirectKHR");
     }
 
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
@@ -374,7 +377,7 @@ static void initContext(VulkanContext& ctx, const ContextOptions& options) {
 std::string rayTracingUnsupported(const VulkanContext& ctx) {
     if (ctx.rayTracing) return "";
     return "--traversal driver: not supported on this device ('" + ctx.deviceName + "', " + ctx.driverName + " " +
-           ctx.driverInfo + ": no VK_KHR_acceleration_structure and VK_KHR_ray_tracing_pipeline)";
+           ctx.driverInfo + ": no VK_KHR_acceleration_structure and VK_KHR_ray_tracing_pipeline with indirect launches)";
 }
 
 void destroyContext(VulkanContext& ctx) {
@@ -412,6 +415,11 @@ VkCommandBuffer beginCommands(const VulkanContext& ctx) {
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     vkCheck(vkBeginCommandBuffer(cmd, &begin), "vkBeginCommandBuffer");
     return cmd;
+}
+
+void discardCommands(const VulkanContext& ctx, VkCommandBuffer cmd) {
+    vkEndCommandBuffer(cmd); // its result does not matter: the next vkBeginCommandBuffer resets it
+    ctx.submits->idle.push_back(cmd);
 }
 
 static std::atomic<uint64_t> hostWaits{0}, submissions{0};

@@ -56,6 +56,7 @@ struct RayTracingSupport {
     PFN_vkCreateRayTracingPipelinesKHR createPipelines = nullptr;
     PFN_vkGetRayTracingShaderGroupHandlesKHR getGroupHandles = nullptr;
     PFN_vkCmdTraceRaysKHR cmdTraceRays = nullptr;
+    PFN_vkCmdTraceRaysIndirectKHR cmdTraceRaysIndirect = nullptr;
 };
 
 /// What submitAndWait reuses from one submission to the next: idle command buffers and its fence,
@@ -110,6 +111,8 @@ void vkCheck(VkResult result, const char* what);
 /// only when none is idle), and idle again once submitAndWait has waited for them.
 VkCommandBuffer beginCommands(const VulkanContext& context);
 void submitAndWait(const VulkanContext& context, VkCommandBuffer cmd);
+/// Ends `cmd` (begun by beginCommands) unsubmitted and makes it idle again: recording failed part way.
+void discardCommands(const VulkanContext& context, VkCommandBuffer cmd);
 /// A submission the host has not waited for yet (a frame in flight).
 struct InFlight {
     VkCommandBuffer cmd = VK_NULL_HANDLE;

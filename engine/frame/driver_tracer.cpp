@@ -281,27 +281,38 @@ void recordDriverBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer&
 }
 
 void recordDriverTrace(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const DriverTracer& d,
-                       const GpuScene& scene, VkDeviceAddress rays, VkDeviceAddress hits, uint32_t count, bool anyHit) {
-    if (count == 0) return;
-    // Rays written by compute passes (or uploads) before; hits read by compute passes after.
-    memoryBarrier(cmd, kComputeStages, VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT, kTraceStage,
-                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+                       const GpuScene& scene, const TraceRays& rays) {
+    if (rays.count == 0) return;
+    // Rays written by compute passes (or uploads) before; hits read by compute passes after; the
+    // launch size written by live_dispatch.
+    memoryBarrier(cmd, kComputeStages, VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
+                  kTraceStage | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
+                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT);
     gpu::DriverTraceArgs args{};
-    args.rays = rays;
-    args.hits = hits;
+    args.rays = rays.rays;
+    args.hits = rays.hits;
     args.triangles = scene.triangles.address;
     args.scene = scene.refs.address;
-    args.rayCount = count;
-    // A 2D launch of launchWidth ids per row (0: one row), within the device's launch width.
-    args.width = uint32_t(std::min<uint64_t>({d.launchWidth ? d.launchWidth : count, count, ctx.limits.maxLaunchWidth}));
-    args.anyHit = anyHit ? 1u : 0u;
+    args.rayIds = rays.ids;
+    args.liveCount = rays.liveCount;
+    args.rayCount = rays.count;
+    args.raysPerId = rays.raysPerId;
+    args.anyHit = rays.anyHit ? 1u : 0u;
     args.cullBack = d.cullByRayFlag ? 1u : 0u;
-    const uint32_t height = (count + args.width - 1) / args.width;
-    uint32_t pair = beginPass(ctx, cmd, timer, anyHit ? "traverse_shadow" : "traverse");
+    uint32_t pair = beginPass(ctx, cmd, timer, rays.anyHit ? "traverse_shadow" : "traverse");
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, d.pipeline);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, d.layout, 0, 1, &d.set, 0, nullptr);
     vkCmdPushConstants(cmd, d.layout, VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_ANY_HIT_BIT_KHR, 0, sizeof(args), &args);
-    ctx.rt.cmdTraceRays(cmd, &d.raygen, &d.miss, &d.hit, &d.callable, args.width, height, 1);
+    if (rays.launch.buffer) {
+        VkBufferDeviceAddressInfo at{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
+        at.buffer = rays.launch.buffer;
+        const VkDeviceAddress launch = vkGetBufferDeviceAddress(ctx.device, &at) + rays.launch.offset;
+        ctx.rt.cmdTraceRaysIndirect(cmd, &d.raygen, &d.miss, &d.hit, &d.callable, launch);
+    } else {
+        // Rows of launchWidth ids (0: one row), within the device's launch width.
+        const uint32_t width = uint32_t(std::min<uint64_t>({d.launchWidth ? d.launchWidth : rays.count, rays.count, ctx.limits.maxLaunchWidth}));
+        ctx.rt.cmdTraceRays(cmd, &d.raygen, &d.miss, &d.hit, &d.callable, width, (rays.count + width - 1) / width, 1);
+    }
     endPass(ctx, cmd, timer, pair);
     memoryBarrier(cmd, kTraceStage, VK_ACCESS_SHADER_WRITE_BIT, kComputeStages,
                   VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT);

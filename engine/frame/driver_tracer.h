@@ -46,9 +46,10 @@ void destroyDriverTracer(const VulkanContext& ctx, DriverTracer& tracer);
 void recordDriverBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, DriverTracer& tracer,
                        const GpuScene& scene);
 
-/// Records the trace of `count` rays (closest hit, or with anyHit the first hit found): pass
-/// "traverse" or "traverse_shadow", as the stack traversal names them.
+/// Records the trace of `rays` (closest hit, or with anyHit the first hit found): pass "traverse"
+/// or "traverse_shadow", as the stack traversal names them. The ray stack's live slots launch
+/// indirectly, by the size live_dispatch wrote.
 void recordDriverTrace(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const DriverTracer& tracer,
-                       const GpuScene& scene, VkDeviceAddress rays, VkDeviceAddress hits, uint32_t count, bool anyHit);
+                       const GpuScene& scene, const TraceRays& rays);
 
 } // namespace canopy

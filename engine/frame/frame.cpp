@@ -5,8 +5,7 @@
 #include "core/error.h"
 #include "core/scope_exit.h"
 #include "shaders/shared/lbvh_args.h"
-#include "driver_tracer.h"
-#include "treelet_tracer.h"
+#include "tracers.h"
 #include "zorder.h"
 
 namespace canopy {
@@ -69,7 +68,7 @@ ShadeVariant shadeVariant(const GpuScene& s) {
     return v;
 }
 
-static bool triangleFlags(const GpuScene& s) { return s.features.alphaMask || s.features.cullBack; }
+bool triangleFlags(const GpuScene& s) { return s.features.alphaMask || s.features.cullBack; }
 
 UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh) {
     UploadedBvh u;
@@ -122,7 +121,7 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
     t.states = createBuffer(ctx, pixels * sizeof(gpu::PathState), "ray slots");
     t.live = createBuffer(ctx, kMaxShadeIterations * sizeof(uint32_t), "live slots per iteration");
     t.liveSlots = createBuffer(ctx, 2 * pixels * sizeof(uint32_t), "live slot lists");
-    t.liveGrids = createBuffer(ctx, kMaxShadeIterations * 6 * sizeof(uint32_t), "live slot grids");
+    t.liveGrids = createBuffer(ctx, kMaxShadeIterations * gpu::kLiveGridWords * sizeof(uint32_t), "live slot grids");
     t.pixelOfRayHost = zorderPixels(width, height);
     t.pixelOfRay = createBuffer(ctx, pixels * sizeof(uint32_t), "pixel of eye ray (z-order)");
     uploadVector(ctx, t.pixelOfRay, t.pixelOfRayHost);
@@ -136,13 +135,13 @@ void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
     t = FrameTargets{};
 }
 
-// The slot's read-back: the frame's counters, then the visit counters, then the live count per iteration.
-constexpr VkDeviceSize kVisitsAt = sizeof(gpu::FrameCounters);
-constexpr VkDeviceSize kLiveAt = kVisitsAt + sizeof(gpu::TraversalCounters);
+// The slot's read-back: the frame's counters, then the tracer's, then the live count per iteration.
+constexpr VkDeviceSize kTracerAt = sizeof(gpu::FrameCounters);
+constexpr VkDeviceSize kLiveAt = kTracerAt + kTracerResultBytes;
 
-// Treelet rounds fold their pairs between submissions (foldPassTimes), so this is per submission.
-// The ray stack records up to kMaxShadeIterations iterations of four passes in one frame.
-static PassTimer createFrameTimer(const VulkanContext& ctx) { return createPassTimer(ctx, 4 * kMaxShadeIterations + 256); }
+// Pairs of a frame of the stack traversal at depth 4; a frame that times more passes (the treelet
+// rounds, a deeper ray stack) grows its timer once (engine/core/pass_timer.h).
+static PassTimer createFrameTimer(const VulkanContext& ctx) { return createPassTimer(ctx, 256); }
 
 FrameSlot createFrameSlot(const VulkanContext& ctx) {
     FrameSlot s;
@@ -203,52 +202,6 @@ uint32_t traversalStepCap(const VulkanContext& ctx, const BvhView& bvh) {
     return std::min(4u * bvh.maxTriangles + 16u, loopSafeSteps(ctx, bvh.maxLeafSize));
 }
 
-static gpu::TraverseArgs traverseArgs(const VulkanContext& ctx, const Renderer& r, const GpuScene& s, const BvhView& bvh, const GpuBuffer& rays,
-                                      const GpuBuffer& hits, const GpuBuffer& counters, uint32_t count) {
-    gpu::TraverseArgs a{};
-    a.rays = rays.address;
-    a.hits = hits.address;
-    a.nodes = bvh.nodes;
-    a.leaves = bvh.leaves;
-    a.prims = bvh.prims;
-    a.triangles = s.triangles.address;
-    a.counters = counters.address;
-    a.header = bvh.header;
-    a.stats = r.visitCounters.address;
-    a.scene = s.refs.address;
-    a.rayCount = count;
-    a.stepCap = traversalStepCap(ctx, bvh);
-    return a;
-}
-
-/// Records the traversal of `count` rays: the treelet rounds when the view has a tracer (they
-/// submit `cmd` and return a new one), else the stack traversal. `live` (stack traversal only):
-/// the rays are the ray stack's listed slots, their count and grid on the GPU.
-struct LiveRays {
-    VkDeviceAddress ids = 0, count = 0; ///< the slot list and its length (0: every ray of the buffer)
-    uint32_t raysPerId = 1;
-    IndirectGrid grid;
-};
-
-static VkCommandBuffer recordTrace(const VulkanContext& ctx, VkCommandBuffer cmd, Renderer& r, const GpuScene& s,
-                                   const BvhView& bvh, const GpuBuffer& rays, const GpuBuffer& hits,
-                                   const GpuBuffer& counters, uint32_t count, bool anyHit, bool countVisits,
-                                   TreeletTraceStats& treeletStats, const LiveRays& live = {}) {
-    if (bvh.driver) {
-        recordDriverTrace(ctx, cmd, r.timer, *bvh.driver, s, rays.address, hits.address, count, anyHit);
-        return cmd;
-    }
-    if (bvh.treelets)
-        return traceTreelets(ctx, cmd, r.timer, *bvh.treelets, s, bvh, rays.address, hits.address, count, anyHit,
-                             counters.address, treeletStats);
-    gpu::TraverseArgs a = traverseArgs(ctx, r, s, bvh, rays, hits, counters, count);
-    a.rayIds = live.ids;
-    a.liveCount = live.count;
-    a.raysPerId = live.raysPerId;
-    recordTraverseStack(ctx, cmd, r.timer, r.programs, anyHit, a, countVisits, triangleFlags(s), live.grid);
-    return cmd;
-}
-
 static void throwOnErrorFlags(const VulkanContext& ctx, const gpu::FrameCounters& out) {
     if (out.errorFlags & gpu::kErrorStepCap)
         throw Error(ctx.limits.shaderLoopLimit
@@ -258,6 +211,12 @@ static void throwOnErrorFlags(const VulkanContext& ctx, const gpu::FrameCounters
                         : std::string("traversal ran past its step cap (a malformed BVH?); frame abandoned"));
     if (out.errorFlags & gpu::kErrorStackOverflow)
         throw Error("traversal stack overflowed (BVH deeper than " + std::to_string(gpu::kStackSize) + ")");
+    if (out.errorFlags & gpu::kErrorTreeletBounds)
+        throw Error("treelet traversal: a work queue, ray id, treelet index or round count outside its range (a "
+                    "malformed treelet layout?); frame abandoned");
+    if (out.errorFlags & gpu::kErrorTreeletUnfinished)
+        throw Error("treelet traversal: rays still unfinished after every recorded round and tail dispatch (a "
+                    "malformed treelet layout?); frame abandoned");
 }
 
 static void checkErrorFlags(const VulkanContext& ctx, const GpuBuffer& counters, gpu::FrameCounters& out) {
@@ -277,7 +236,7 @@ static uint32_t iterationBound(const ShadeVariant& v, uint32_t depth) {
     return std::min<uint32_t>((2u << depth) - 1u, kMaxShadeIterations);
 }
 
-void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh, FrameTargets& t,
+void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Tracer& tracer, FrameTargets& t,
                  const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot,
                  const std::function<void(VkCommandBuffer)>& build) {
     if (slot.submission) throw Error("submitFrame: the frame slot still has a frame in flight");
@@ -297,10 +256,12 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
         t.pending = createBuffer(ctx, uint64_t(levels) * pixels * sizeof(gpu::PendingRay), "ray stack");
         t.pendingLevels = levels;
     }
-    // The frame records into its slot's timer (the passes take the renderer's).
+    // The frame records into its slot's timer (the passes and the tracer take the renderer's).
     std::swap(r.timer, slot.timer);
     ScopeExit restoreTimer([&] { std::swap(r.timer, slot.timer); });
     VkCommandBuffer cmd = beginCommands(ctx);
+    bool submitted = false; // a failure while recording gives the command buffer back
+    ScopeExit dropCommands([&] { if (!submitted) discardCommands(ctx, cmd); });
     // Behind the frame before (frames in flight share the targets): everything it did is done and
     // visible before this one starts.
     VkMemoryBarrier behind{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
@@ -315,8 +276,7 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
     }
     vkCmdFillBuffer(cmd, t.counters.buffer, 0, VK_WHOLE_SIZE, 0);
     vkCmdFillBuffer(cmd, t.live.buffer, 0, VK_WHOLE_SIZE, 0);
-    const bool countVisits = settings.stats && !bvh.treelets && !bvh.driver;
-    if (countVisits) vkCmdFillBuffer(cmd, r.visitCounters.buffer, 0, VK_WHOLE_SIZE, 0);
+    tracer.recordBegin(cmd);
     computeBarrier(cmd);
     if (build) build(cmd);
 
@@ -327,7 +287,6 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
     t.zorder = settings.zorder;
     recordRaygen(ctx, cmd, r.timer, r.programs, raygen);
 
-    TreeletTraceStats treeletStats;
     gpu::ShadeArgs shade{};
     shade.scene = s.refs.address;
     shade.states = t.states.address;
@@ -342,58 +301,49 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
     shade.maxDepth = settings.depth;
     shade.minWeight = settings.minWeight;
     shade.ambient = settings.ambient;
+    shade.slotLists = t.liveSlots.address;
     // Ray cones: the angle one pixel subtends at the eye (Akenine-Moller et al. 2019, eq. 30).
     shade.coneSpread = std::atan(2.0f * camera.tanHalfFov / float(t.height));
 
-    // Bulk synchronous: every slot's ray is traced, shaded (which writes its shadow rays and its
-    // next ray), its shadow rays traced; until no slot has a ray. With the stack traversal the GPU
-    // drives it: shade lists the slots that have a next ray, live_dispatch sizes the next
-    // iteration's grids from their count, and the host records `bound` iterations without waiting
-    // (an iteration past the last live ray dispatches empty grids). The treelet and driver
-    // traversals trace every slot, and the host looks at the live count every few iterations.
+    // Bulk synchronous and driven by the GPU: every live slot's ray is traced, shaded (which
+    // writes its shadow rays and its next ray, and lists the slot when it has one), its shadow
+    // rays traced; live_dispatch sizes the next iteration's grids and launches from the list's
+    // length. The host records `bound` iterations without waiting; one past the last live ray
+    // dispatches empty grids.
     const uint32_t bound = iterationBound(variant, settings.depth);
-    const bool gpuDriven = !bvh.treelets && !bvh.driver;
-    const uint32_t perSubmit = gpuDriven ? bound : variant.transmission ? 4u : bound;
-    shade.slotLists = gpuDriven ? t.liveSlots.address : 0;
-    const VkDeviceSize gridBytes = 3 * sizeof(uint32_t);
-    uint32_t iteration = 0;
-    for (;;) {
-        const GpuBuffer& rays = iteration == 0 ? t.rays : t.bounceRays;
-        const GpuBuffer& hits = iteration == 0 ? t.hits : t.bounceHits;
-        // Iteration k > 0 of the GPU-driven stack: the slots iteration k - 1 listed.
-        LiveRays live, liveShadows;
-        if (gpuDriven && iteration > 0) {
-            live.ids = t.liveSlots.address + ((iteration - 1) & 1u) * uint64_t(pixels) * sizeof(uint32_t);
-            live.count = t.live.address + (iteration - 1) * sizeof(uint32_t);
-            live.grid = {t.liveGrids.buffer, iteration * 2 * gridBytes};
-            liveShadows = live;
-            liveShadows.raysPerId = s.lightCount;
-            liveShadows.grid.offset += gridBytes;
+    const VkDeviceSize gridBytes = gpu::kLiveGridWords * sizeof(uint32_t);
+    for (uint32_t iteration = 0; iteration < bound; ++iteration) {
+        TraceRays rays{iteration == 0 ? t.rays.address : t.bounceRays.address,
+                       iteration == 0 ? t.hits.address : t.bounceHits.address, pixels};
+        rays.counters = t.counters.address;
+        if (iteration > 0) { // the slots iteration - 1 listed
+            rays.ids = t.liveSlots.address + ((iteration - 1) & 1u) * uint64_t(pixels) * sizeof(uint32_t);
+            rays.liveCount = t.live.address + (iteration - 1) * sizeof(uint32_t);
+            rays.grid = {t.liveGrids.buffer, iteration * gridBytes};
+            rays.launch = {t.liveGrids.buffer, iteration * gridBytes + 6 * sizeof(uint32_t)};
         }
-        cmd = recordTrace(ctx, cmd, r, s, bvh, rays, hits, t.counters, pixels, false, countVisits, treeletStats, live);
-        shade.rays = rays.address;
-        shade.hits = hits.address;
+        TraceRays shadows = rays;
+        shadows.rays = t.shadowRays.address;
+        shadows.hits = t.shadowHits.address;
+        shadows.count = pixels * s.lightCount;
+        shadows.raysPerId = s.lightCount;
+        shadows.anyHit = true;
+        if (iteration > 0) {
+            shadows.grid.offset += 3 * sizeof(uint32_t);
+            shadows.launch.offset += 3 * sizeof(uint32_t);
+        }
+        tracer.recordTrace(cmd, rays);
+        shade.rays = rays.rays;
+        shade.hits = rays.hits;
         shade.iteration = iteration;
         shade.foldShadows = iteration > 0 ? 1u : 0u;
-        recordShade(ctx, cmd, r.timer, r.programs, variant, shade, live.grid);
-        if (gpuDriven && iteration + 1 < bound) {
-            gpu::LiveDispatchArgs next{t.live.address, t.liveGrids.address, iteration, s.lightCount, gpu::kWorkgroupSize, 0};
+        recordShade(ctx, cmd, r.timer, r.programs, variant, shade, rays.grid);
+        if (iteration + 1 < bound) {
+            gpu::LiveDispatchArgs next{t.live.address, t.liveGrids.address, iteration, s.lightCount, gpu::kWorkgroupSize,
+                                       uint32_t(std::min<uint64_t>(ctx.limits.maxLaunchWidth, UINT32_MAX))};
             recordLiveDispatch(ctx, cmd, r.timer, r.programs, next);
         }
-        cmd = recordTrace(ctx, cmd, r, s, bvh, t.shadowRays, t.shadowHits, t.counters, pixels * s.lightCount, true,
-                          countVisits, treeletStats, liveShadows);
-        ++iteration;
-        if (iteration >= bound) break;
-        if (iteration % perSubmit == 0) {
-            VkBufferCopy region{(iteration - 1) * sizeof(uint32_t), kLiveAt, sizeof(uint32_t)};
-            vkCmdCopyBuffer(cmd, t.live.buffer, slot.results.buffer, 1, &region);
-            submitAndWait(ctx, cmd);
-            cmd = beginCommands(ctx);
-            if (r.timer.used + 256 > r.timer.capacity) foldPassTimes(ctx, cmd, r.timer);
-            uint32_t liveCount = 0;
-            std::memcpy(&liveCount, static_cast<const char*>(slot.results.mapped) + kLiveAt, sizeof(liveCount));
-            if (liveCount == 0) break;
-        }
+        tracer.recordTrace(cmd, shadows);
     }
 
     gpu::ResolveArgs resolve{};
@@ -409,12 +359,13 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
     if (slot.span) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, slot.span, 1);
 
     // The frame's results come back with it: no readback submission after the frame.
-    if (gpuDriven && bound > 1) { // the iterations that had live rays
+    if (bound > 1) { // the iterations that had live rays
         VkBufferCopy region{0, kLiveAt, (bound - 1) * sizeof(uint32_t)};
         vkCmdCopyBuffer(cmd, t.live.buffer, slot.results.buffer, 1, &region);
     }
     VkBufferCopy countersRegion{0, 0, sizeof(gpu::FrameCounters)};
     vkCmdCopyBuffer(cmd, t.counters.buffer, slot.results.buffer, 1, &countersRegion);
+    tracer.recordResults(cmd, slot.results, kTracerAt);
     if (slot.keepImage) {
         const VkDeviceSize bytes = VkDeviceSize(pixels) * sizeof(uint32_t);
         if (slot.image.size < bytes) {
@@ -426,18 +377,11 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
         slot.imageWidth = t.width;
         slot.imageHeight = t.height;
     }
-    if (countVisits) {
-        VkBufferCopy visits{0, kVisitsAt, sizeof(gpu::TraversalCounters)};
-        vkCmdCopyBuffer(cmd, r.visitCounters.buffer, slot.results.buffer, 1, &visits);
-    }
     slot.partial = FrameStats{};
-    slot.partial.shadeIterations = iteration;
-    slot.partial.queueRounds = treeletStats.rounds;
-    slot.partial.counters = treeletStats.gpu;
     slot.partial.primaryRays = pixels;
     slot.bound = bound;
-    slot.gpuDriven = gpuDriven;
-    slot.countVisits = countVisits;
+    slot.tracer = &tracer;
+    submitted = true;
     slot.submission = submitNoWait(ctx, cmd);
 }
 
@@ -445,12 +389,12 @@ FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot) {
     waitFor(ctx, slot.submission);
     FrameStats stats = slot.partial;
     const char* results = static_cast<const char*>(slot.results.mapped);
-    if (slot.gpuDriven && slot.bound > 1) { // iteration k + 1 ran when live[k] > 0
-        const uint32_t* live = reinterpret_cast<const uint32_t*>(results + kLiveAt);
-        stats.shadeIterations = 1;
-        while (stats.shadeIterations < slot.bound && live[stats.shadeIterations - 1] > 0) ++stats.shadeIterations;
-    }
-    if (slot.countVisits) std::memcpy(&stats.counters, results + kVisitsAt, sizeof(stats.counters));
+    // Iteration k + 1 ran when live[k] > 0.
+    const uint32_t* live = reinterpret_cast<const uint32_t*>(results + kLiveAt);
+    stats.shadeIterations = 1;
+    while (stats.shadeIterations < slot.bound && live[stats.shadeIterations - 1] > 0) ++stats.shadeIterations;
+    if (slot.tracer) slot.tracer->readResults(results + kTracerAt, stats);
+    slot.tracer = nullptr;
     stats.passes = slot.prefix.passes;
     stats.gpuMs = slot.prefix.gpuMs;
     stats.treeletCpuMs = slot.prefix.treeletCpuMs;
@@ -487,10 +431,10 @@ FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot) {
     return stats;
 }
 
-FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh, FrameTargets& t,
+FrameStats renderFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Tracer& tracer, FrameTargets& t,
                        const gpu::CameraGpu& camera, const FrameSettings& settings,
                        const std::function<void(VkCommandBuffer)>& build) {
-    submitFrame(ctx, r, s, bvh, t, camera, settings, r.single, build);
+    submitFrame(ctx, r, s, tracer, t, camera, settings, r.single, build);
     return collectFrame(ctx, r.single);
 }
 
@@ -527,45 +471,51 @@ RayQuery createRayQuery(const VulkanContext& ctx, uint32_t count) {
     q.rays = createBuffer(ctx, uint64_t(count) * sizeof(gpu::Ray), "query rays");
     q.hits = createBuffer(ctx, uint64_t(count) * sizeof(gpu::Hit), "query hits");
     q.counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "query counters");
+    q.results = createReadbackBuffer(ctx, kTracerResultBytes, "query results readback");
     return q;
 }
 
 void destroyRayQuery(const VulkanContext& ctx, RayQuery& q) {
-    for (GpuBuffer* b : {&q.rays, &q.hits, &q.counters}) destroyBuffer(ctx, *b);
+    for (GpuBuffer* b : {&q.rays, &q.hits, &q.counters, &q.results}) destroyBuffer(ctx, *b);
     q = RayQuery{};
 }
 
-void traceQuery(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh, RayQuery& q, bool anyHit,
-                FrameStats* stats, bool countVisits) {
+void traceQuery(const VulkanContext& ctx, Renderer& r, Tracer& tracer, RayQuery& q, bool anyHit, FrameStats* stats) {
     uint32_t n = q.count;
     VkCommandBuffer cmd = beginCommands(ctx);
+    bool submitted = false; // a failure while recording gives the command buffer back
+    ScopeExit dropCommands([&] { if (!submitted) discardCommands(ctx, cmd); });
     resetPassTimer(cmd, r.timer);
     vkCmdFillBuffer(cmd, q.counters.buffer, 0, VK_WHOLE_SIZE, 0);
-    countVisits = countVisits && !bvh.treelets && !bvh.driver;
-    if (countVisits) vkCmdFillBuffer(cmd, r.visitCounters.buffer, 0, VK_WHOLE_SIZE, 0);
+    tracer.recordBegin(cmd);
     computeBarrier(cmd);
-    TreeletTraceStats treeletStats;
-    cmd = recordTrace(ctx, cmd, r, s, bvh, q.rays, q.hits, q.counters, n, anyHit, countVisits, treeletStats);
+    TraceRays rays{q.rays.address, q.hits.address, n};
+    rays.anyHit = anyHit;
+    rays.counters = q.counters.address;
+    tracer.recordTrace(cmd, rays);
+    tracer.recordResults(cmd, q.results, 0);
+    submitted = true;
     submitAndWait(ctx, cmd);
+    FrameStats read;
+    tracer.readResults(q.results.mapped, read);
     if (stats) {
         stats->passes = readPassTimes(ctx, r.timer);
         stats->gpuMs = 0.0;
         for (auto& p : stats->passes) stats->gpuMs += p.ms;
         stats->primaryRays = n;
-        stats->queueRounds = treeletStats.rounds;
-        stats->counters = treeletStats.gpu;
-        if (countVisits) readbackBuffer(ctx, r.visitCounters, &stats->counters, sizeof(stats->counters));
+        stats->queueRounds = read.queueRounds;
+        stats->counters = read.counters;
     }
     gpu::FrameCounters c{};
     checkErrorFlags(ctx, q.counters, c);
 }
 
-std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const BvhView& bvh,
-                                const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats, bool countVisits) {
+std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& r, Tracer& tracer, const std::vector<gpu::Ray>& rays,
+                                bool anyHit, FrameStats* stats) {
     RayQuery q = createRayQuery(ctx, uint32_t(rays.size()));
     ScopeExit release([&] { destroyRayQuery(ctx, q); });
     uploadVector(ctx, q.rays, rays);
-    traceQuery(ctx, r, s, bvh, q, anyHit, stats, countVisits);
+    traceQuery(ctx, r, tracer, q, anyHit, stats);
     return readbackVector<gpu::Hit>(ctx, q.hits, rays.size());
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 #include "core/gpu_buffer.h"
+#include "core/compute_program.h"
 #include "core/pass_timer.h"
 #include "image/image.h"
 #include "passes/passes.h"
@@ -29,20 +30,32 @@ struct GpuScene {
 GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene);
 void destroyGpuScene(const VulkanContext& ctx, GpuScene& gpuScene);
 
-struct TreeletTracer;
-struct DriverTracer;
+class Tracer; // engine/frame/tracers.h: the traversal a frame traces through
 
-/// Where a traversal finds its tree: the GPU build's buffers or an uploaded CPU tree. The root
-/// and counts live in the header on the GPU (gpu::LbvhHeader). With `treelets`, the frame traces
-/// through the treelet traversal (engine/frame/treelet_tracer.h), with `driver` through the
-/// driver's ray tracing (engine/frame/driver_tracer.h), else through the stack one.
+/// A binary tree on the GPU: the GPU build's buffers or an uploaded CPU tree. The root and counts
+/// live in the header on the GPU (gpu::LbvhHeader).
 struct BvhView {
     VkDeviceAddress nodes = 0, leaves = 0, prims = 0, header = 0;
     uint32_t maxTriangles = 0; ///< bounds the tree's size, for the traversal's step cap
     uint32_t maxLeafSize = 1;  ///< triangles per leaf at most (bounds a step's loop iterations)
-    TreeletTracer* treelets = nullptr;
-    DriverTracer* driver = nullptr;
 };
+
+/// The rays of one trace: rays [0, count) of `rays`, or the ray stack's live slots (their list
+/// `ids` and its length on the GPU; entry i stands for raysPerId rays: id * raysPerId + k), their
+/// hits into `hits` at the same index. A tracer records it into the frame's command buffer.
+struct TraceRays {
+    VkDeviceAddress rays = 0, hits = 0;
+    uint32_t count = 0;               ///< rays; with ids, the most the list can name (x raysPerId)
+    VkDeviceAddress ids = 0, liveCount = 0;
+    uint32_t raysPerId = 1;
+    IndirectGrid grid;                ///< with ids: live_dispatch's workgroup grid over the rays
+    IndirectGrid launch;              ///< with ids: live_dispatch's ray launch size of the same rays
+    bool anyHit = false;              ///< shadow rays: any hit ends the ray
+    VkDeviceAddress counters = 0;     ///< the frame's counters (the traversals' error flags)
+};
+
+/// Bytes of a frame slot's read-back that a tracer's counters may take (Tracer::recordResults).
+constexpr VkDeviceSize kTracerResultBytes = 16384;
 
 /// A CPU-built tree uploaded as it is (the baseline that tests compare the GPU build with).
 struct UploadedBvh {
@@ -131,6 +144,9 @@ struct FrameStats {
     double treeletCpuMs = 0.0;         ///< host time to cut the treelets, when this frame did
 };
 
+/// The scene has alpha-masked or single-sided triangles: the traversals' variant that tests them.
+bool triangleFlags(const GpuScene& scene);
+
 /// The shade variant a scene selects (its features, its light count).
 ShadeVariant shadeVariant(const GpuScene& scene);
 
@@ -149,8 +165,8 @@ struct FrameSlot {
     uint32_t imageWidth = 0, imageHeight = 0;
     FrameStats partial;       ///< what the host knew when it submitted (treelet rounds, iterations)
     FrameStats prefix;        ///< set by the caller: a build run before the frame (its passes go first)
-    uint32_t bound = 1;       ///< iterations recorded; the GPU-driven ones ran while live[k] > 0
-    bool gpuDriven = false, countVisits = false;
+    uint32_t bound = 1;       ///< iterations recorded; they ran while live[k] > 0
+    Tracer* tracer = nullptr; ///< reads its counters from the results when the frame is collected
 };
 FrameSlot createFrameSlot(const VulkanContext& ctx);
 void destroyFrameSlot(const VulkanContext& ctx, FrameSlot& slot);
@@ -168,10 +184,10 @@ Renderer createRenderer(const VulkanContext& ctx);
 void destroyRenderer(const VulkanContext& ctx, Renderer& renderer);
 
 /// Records one frame into a command buffer of its own and submits it into `slot` (which must be
-/// free) without waiting. The treelet traversal, and the driver's with transmission, still wait
-/// inside the frame: the host reads their live count every few iterations.
+/// free) without waiting: every iteration of the ray stack is recorded ahead, sized on the GPU by
+/// the live slots of the one before. `tracer` has been prepared for the frame's rays.
 /// `build`, when given, is recorded first in the same command buffer (the per-frame rebuild).
-void submitFrame(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, const BvhView& bvh,
+void submitFrame(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, Tracer& tracer,
                  FrameTargets& targets, const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot,
                  const std::function<void(VkCommandBuffer)>& build = {});
 /// Waits for the slot's frame, reads its timers and results, frees the slot. Throws canopy::Error
@@ -179,7 +195,7 @@ void submitFrame(const VulkanContext& ctx, Renderer& renderer, const GpuScene& s
 FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot);
 
 /// submitFrame into the renderer's own slot, then collectFrame: one frame, run alone.
-FrameStats renderFrame(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, const BvhView& bvh,
+FrameStats renderFrame(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, Tracer& tracer,
                        FrameTargets& targets, const gpu::CameraGpu& camera, const FrameSettings& settings,
                        const std::function<void(VkCommandBuffer)>& build = {});
 
@@ -189,25 +205,24 @@ Image8 readFrameImage(const VulkanContext& ctx, const FrameTargets& targets);
 std::vector<gpu::Hit> readPrimaryHits(const VulkanContext& ctx, const FrameTargets& targets);
 std::vector<gpu::Ray> readPrimaryRays(const VulkanContext& ctx, const FrameTargets& targets);
 
-/// Traces arbitrary rays (tests, bench): closest hit or any hit, through the treelet traversal
-/// when bvh.treelets is set, else the stack traversal. `stats`, when given, receives the pass times
-/// and rounds; with countVisits the stack traversal's visit counters too (the treelet tracer counts
-/// when it was made with countStats).
-std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene,
-                                const BvhView& bvh, const std::vector<gpu::Ray>& rays, bool anyHit,
-                                FrameStats* stats = nullptr, bool countVisits = false);
+/// Traces arbitrary rays (tests, bench): closest hit or any hit, through `tracer` (prepared for
+/// them). `stats`, when given, receives the pass times, the rounds and the tracer's counters
+/// (with FrameSettings::stats at its prepare).
+std::vector<gpu::Hit> traceRays(const VulkanContext& ctx, Renderer& renderer, Tracer& tracer,
+                                const std::vector<gpu::Ray>& rays, bool anyHit, FrameStats* stats = nullptr);
 
 /// Rays traced without shading (bench ray sets), sized once: upload the rays, trace as often as
 /// wanted, read the hits.
 struct RayQuery {
     GpuBuffer rays, hits, counters;
+    GpuBuffer results; ///< host-visible: the tracer's counters
     uint32_t count = 0;
 };
 RayQuery createRayQuery(const VulkanContext& ctx, uint32_t count);
 void destroyRayQuery(const VulkanContext& ctx, RayQuery& query);
 /// traceRays on the query's buffers (no allocation, no copies).
-void traceQuery(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, const BvhView& bvh, RayQuery& query,
-                bool anyHit, FrameStats* stats = nullptr, bool countVisits = false);
+void traceQuery(const VulkanContext& ctx, Renderer& renderer, Tracer& tracer, RayQuery& query, bool anyHit,
+                FrameStats* stats = nullptr);
 
 /// Traversal step cap: generous for any valid tree, finite so that lavapipe (no watchdog) never
 /// hangs, and on a driver with a shader loop limit low enough that the driver never ends the loop

@@ -115,15 +115,15 @@ void FrameSession::record(const gpu::CameraGpu& camera, const FrameSettings& set
         rebuild = false;
     }
     const uint32_t pixels = targets.width * targets.height;
-    BvhView view = t.view(settings, std::max(pixels, pixels * scene.lightCount), build);
+    t.prepare(settings, std::max(pixels, pixels * scene.lightCount), build);
     build.treelets = t.treelets();
     slot.prefix = build;
     // Otherwise the build, when needed, goes into the frame's own command buffer.
     if (rebuild)
-        submitFrame(ctx, renderer, scene, view, targets, camera, settings, slot,
+        submitFrame(ctx, renderer, scene, t, targets, camera, settings, slot,
                     [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, t); });
     else
-        submitFrame(ctx, renderer, scene, view, targets, camera, settings, slot);
+        submitFrame(ctx, renderer, scene, t, targets, camera, settings, slot);
     slot.prefix.recordMs = msSince(start);
 }
 
@@ -171,7 +171,7 @@ FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSet
     Tracer& t = tracerFor(settings);
     FrameStats build;
     if (t.stale()) build = buildAlone(t);
-    BvhView view = t.view(settings, uint32_t(rays.size()), build);
+    t.prepare(settings, uint32_t(rays.size()), build);
     if (query.count != rays.size() || queryRays != &rays) { // upload once per ray set
         vkDeviceWaitIdle(ctx.device);
         destroyRayQuery(ctx, query);
@@ -180,7 +180,7 @@ FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSet
         queryRays = &rays;
     }
     FrameStats stats;
-    traceQuery(ctx, renderer, scene, view, query, false, &stats, settings.stats);
+    traceQuery(ctx, renderer, t, query, false, &stats);
     stats.treelets = t.treelets();
     stats.treeletCpuMs = build.treeletCpuMs;
     return stats;

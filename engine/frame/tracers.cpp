@@ -1,6 +1,7 @@
 #include "tracers.h"
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include "core/error.h"
 #include "driver_tracer.h"
 #include "stats_json.h"
@@ -10,10 +11,55 @@
 namespace canopy {
 namespace {
 
+/// The stack traversal of one tree: its visit counters (with FrameSettings::stats) in the renderer's.
+class StackTraversal {
+public:
+    StackTraversal(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene)
+        : ctx_(ctx), renderer_(renderer), scene_(scene) {}
+    void prepare(const FrameSettings& settings) { countVisits_ = settings.stats; }
+    void recordBegin(VkCommandBuffer cmd) const {
+        if (countVisits_) vkCmdFillBuffer(cmd, renderer_.visitCounters.buffer, 0, VK_WHOLE_SIZE, 0);
+    }
+    void recordTrace(VkCommandBuffer cmd, const BvhView& bvh, const TraceRays& rays) const {
+        gpu::TraverseArgs a{};
+        a.rays = rays.rays;
+        a.hits = rays.hits;
+        a.nodes = bvh.nodes;
+        a.leaves = bvh.leaves;
+        a.prims = bvh.prims;
+        a.triangles = scene_.triangles.address;
+        a.counters = rays.counters;
+        a.header = bvh.header;
+        a.stats = renderer_.visitCounters.address;
+        a.scene = scene_.refs.address;
+        a.rayCount = rays.count;
+        a.stepCap = traversalStepCap(ctx_, bvh);
+        a.rayIds = rays.ids;
+        a.liveCount = rays.liveCount;
+        a.raysPerId = rays.raysPerId;
+        recordTraverseStack(ctx_, cmd, renderer_.timer, renderer_.programs, rays.anyHit, a, countVisits_,
+                            triangleFlags(scene_), rays.grid);
+    }
+    void recordResults(VkCommandBuffer cmd, const GpuBuffer& results, VkDeviceSize offset) const {
+        if (!countVisits_) return;
+        VkBufferCopy region{0, offset, sizeof(gpu::TraversalCounters)};
+        vkCmdCopyBuffer(cmd, renderer_.visitCounters.buffer, results.buffer, 1, &region);
+    }
+    void readResults(const void* results, FrameStats& stats) const {
+        if (countVisits_) std::memcpy(&stats.counters, results, sizeof(stats.counters));
+    }
+
+private:
+    const VulkanContext& ctx_;
+    Renderer& renderer_;
+    const GpuScene& scene_;
+    bool countVisits_ = false;
+};
+
 /// The stack and treelet tracers: the session's LBVH, built here.
 class LbvhTracer : public Tracer {
 public:
-    explicit LbvhTracer(const TracerInputs& in) : in_(in) {}
+    explicit LbvhTracer(const TracerInputs& in) : in_(in), stack_(*in.ctx, *in.renderer, *in.scene) {}
     bool stale() const override { return !in_.lbvh->built || in_.animated; }
     void recordBuild(VkCommandBuffer cmd) override {
         recordBvhBuild(*in_.ctx, cmd, in_.renderer->timer, in_.lbvh->builder, in_.scene->triangles.address,
@@ -27,13 +73,44 @@ public:
 
 protected:
     TracerInputs in_;
+    StackTraversal stack_;
 };
 
 class StackTracer final : public LbvhTracer {
 public:
     using LbvhTracer::LbvhTracer;
     Traversal traversal() const override { return Traversal::Stack; }
-    BvhView view(const FrameSettings&, uint32_t, FrameStats&) override { return viewOf(in_.lbvh->builder); }
+    void prepare(const FrameSettings& settings, uint32_t, FrameStats&) override { stack_.prepare(settings); }
+    void recordBegin(VkCommandBuffer cmd) override { stack_.recordBegin(cmd); }
+    void recordTrace(VkCommandBuffer cmd, const TraceRays& rays) override {
+        stack_.recordTrace(cmd, viewOf(in_.lbvh->builder), rays);
+    }
+    void recordResults(VkCommandBuffer cmd, const GpuBuffer& results, VkDeviceSize offset) override {
+        stack_.recordResults(cmd, results, offset);
+    }
+    void readResults(const void* results, FrameStats& stats) override { stack_.readResults(results, stats); }
+};
+
+/// The stack traversal of a tree the caller made and keeps.
+class FixedStackTracer final : public Tracer {
+public:
+    FixedStackTracer(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene, const BvhView& view)
+        : view_(view), stack_(ctx, renderer, scene) {}
+    Traversal traversal() const override { return Traversal::Stack; }
+    bool stale() const override { return false; }
+    void recordBuild(VkCommandBuffer) override {}
+    void prepare(const FrameSettings& settings, uint32_t, FrameStats&) override { stack_.prepare(settings); }
+    void recordBegin(VkCommandBuffer cmd) override { stack_.recordBegin(cmd); }
+    void recordTrace(VkCommandBuffer cmd, const TraceRays& rays) override { stack_.recordTrace(cmd, view_, rays); }
+    void recordResults(VkCommandBuffer cmd, const GpuBuffer& results, VkDeviceSize offset) override {
+        stack_.recordResults(cmd, results, offset);
+    }
+    void readResults(const void* results, FrameStats& stats) override { stack_.readResults(results, stats); }
+    nlohmann::json treeJson(uint32_t) const override { return {{"structure", "uploaded"}}; }
+
+private:
+    BvhView view_;
+    StackTraversal stack_;
 };
 
 class TreeletTracing final : public LbvhTracer {
@@ -44,37 +121,47 @@ public:
     bool buildsInFrame() const override { return false; }
     uint32_t treelets() const override { return uint32_t(layout_.treelets.size()); }
 
-    BvhView view(const FrameSettings& settings, uint32_t maxRays, FrameStats& stats) override {
+    void prepare(const FrameSettings& settings, uint32_t maxRays, FrameStats& stats) override {
         const VulkanContext& ctx = *in_.ctx;
-        BvhView view = viewOf(in_.lbvh->builder);
+        const BvhView view = viewOf(in_.lbvh->builder);
+        maxRays = std::max(maxRays, 1u);
         // A batch larger than the rays of the pass is all of them.
-        maxRays = std::max(settings.treelet.batch ? std::min(settings.treelet.batch, maxRays) : maxRays, 1u);
+        const uint32_t batch = settings.treelet.batch ? std::min(settings.treelet.batch, maxRays) : maxRays;
         const TreeletSettings& want = settings.treelet;
         // The cut depends on the tree and the treelet shape only; the tracer also on the batch, the
         // hash and the counters (a stats frame in bench must not cut the tree again).
         bool recut = !cut_ || cutOf_ != in_.lbvh->builds || made_.depth != want.depth || made_.minNodes != want.minNodes;
-        bool remake = recut || !tracer_ || tracer_->queues.maxRays != maxRays || stats_ != settings.stats ||
-                      made_.rayHash != want.rayHash;
-        if (remake) {
-            vkDeviceWaitIdle(ctx.device);
-            release();
-            auto start = std::chrono::steady_clock::now();
-            if (recut) {
-                reference::Bvh bvh = readbackBuiltBvh(ctx, in_.lbvh->builder, in_.scene->triangleCount);
-                layout_ = buildTreelets(bvh, TreeletOptions{want.depth, want.minNodes, treeletSharedBytes(ctx)});
-                cut_ = true;
-                cutOf_ = in_.lbvh->builds;
-            }
-            tracer_ = std::make_unique<TreeletTracer>(createTreeletTracer(
-                ctx, layout_, maxRays, want, settings.stats, view.maxLeafSize,
-                in_.scene->features.alphaMask || in_.scene->features.cullBack));
-            made_ = want;
-            stats_ = settings.stats;
-            stats.treeletCpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        bool remake = recut || !tracer_ || tracer_->queues.maxRays != batch || tracer_->rayCapacity < maxRays ||
+                      stats_ != settings.stats || made_.rayHash != want.rayHash;
+        if (!remake) return;
+        vkDeviceWaitIdle(ctx.device);
+        release();
+        auto start = std::chrono::steady_clock::now();
+        if (recut) {
+            reference::Bvh bvh = readbackBuiltBvh(ctx, in_.lbvh->builder, in_.scene->triangleCount);
+            layout_ = buildTreelets(bvh, TreeletOptions{want.depth, want.minNodes, treeletSharedBytes(ctx)});
+            cut_ = true;
+            cutOf_ = in_.lbvh->builds;
         }
-        view.treelets = tracer_.get();
-        return view;
+        tracer_ = std::make_unique<TreeletTracer>(createTreeletTracer(ctx, layout_, batch, maxRays, want, settings.stats,
+                                                                      view.maxLeafSize, triangleFlags(*in_.scene)));
+        made_ = want;
+        stats_ = settings.stats;
+        stats.treeletCpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     }
+    void recordBegin(VkCommandBuffer cmd) override { recordTreeletBegin(cmd, *tracer_); }
+    void recordTrace(VkCommandBuffer cmd, const TraceRays& rays) override {
+        recordTreeletTrace(*in_.ctx, cmd, in_.renderer->timer, *tracer_, *in_.scene, viewOf(in_.lbvh->builder), rays);
+    }
+    void recordResults(VkCommandBuffer cmd, const GpuBuffer& results, VkDeviceSize offset) override {
+        recordTreeletResults(cmd, *tracer_, results, offset);
+    }
+    void readResults(const void* results, FrameStats& stats) override {
+        if (tracer_) readTreeletResults(*tracer_, results, stats);
+    }
+    /// The treelet tracer itself (tests and measurements set its knobs); nullptr before prepare.
+    TreeletTracer* tracer() { return tracer_.get(); }
+    const TreeletLayout& layout() const { return layout_; }
 
 private:
     void release() {
@@ -109,10 +196,9 @@ public:
         built_ = true;
         if (in_.animated) in_.lbvh->built = false; // the triangles moved past the LBVH's tree
     }
-    BvhView view(const FrameSettings&, uint32_t, FrameStats&) override { // fit() made driver_
-        BvhView view;
-        view.driver = driver_.get();
-        return view;
+    void prepare(const FrameSettings& settings, uint32_t, FrameStats&) override { fit(settings); }
+    void recordTrace(VkCommandBuffer cmd, const TraceRays& rays) override {
+        recordDriverTrace(*in_.ctx, cmd, in_.renderer->timer, *driver_, *in_.scene, rays);
     }
     nlohmann::json treeJson(uint32_t) const override {
         return {{"structure", "driver"},
@@ -121,6 +207,7 @@ public:
                 {"build", driver_ && driver_->fastBuild ? "fast-build" : "fast-trace"}};
     }
     uint64_t driverBytes() const override { return driver_ ? driver_->blasBytes + driver_->tlasBytes : 0; }
+    DriverTracer* driver() { return driver_.get(); }
 
 private:
     void release() {
@@ -141,6 +228,26 @@ std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal travers
     case Traversal::Driver: return std::make_unique<DriverTracing>(inputs);
     }
     throw Error("makeTracer: unknown traversal");
+}
+
+std::unique_ptr<Tracer> makeStackTracer(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene,
+                                        const BvhView& view) {
+    return std::make_unique<FixedStackTracer>(ctx, renderer, scene, view);
+}
+
+DriverTracer* driverTracerOf(Tracer& tracer) {
+    auto* t = dynamic_cast<DriverTracing*>(&tracer);
+    return t ? t->driver() : nullptr;
+}
+
+TreeletTracer* treeletTracerOf(Tracer& tracer) {
+    auto* t = dynamic_cast<TreeletTracing*>(&tracer);
+    return t ? t->tracer() : nullptr;
+}
+
+const TreeletLayout* treeletLayoutOf(Tracer& tracer) {
+    auto* t = dynamic_cast<TreeletTracing*>(&tracer);
+    return t && t->tracer() ? &t->layout() : nullptr;
 }
 
 } // namespace canopy

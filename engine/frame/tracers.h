@@ -3,8 +3,10 @@
 //   StackTracer    the stack traversal of the GPU-built LBVH
 //   TreeletTracing the treelet rounds over treelets cut on the host from that LBVH
 //   DriverTracing  the driver's ray tracing over its own acceleration structure
-// The session holds one, made for the settings' traversal (makeTracer), and never asks which.
-// The LBVH is the session's (LbvhState): the stack and treelet tracers share its tree.
+// The session holds one, made for the settings' traversal (makeTracer), and never asks which: the
+// frame (engine/frame/frame.cpp) hands each trace to it (recordTrace) and reads what it counted
+// when the frame's fence signals (readResults). The LBVH is the session's (LbvhState): the stack
+// and treelet tracers share its tree.
 #pragma once
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -42,10 +44,19 @@ public:
     virtual bool buildsInFrame() const { return true; }
     /// Records the structure's build from the scene's triangles as they are now (after animate).
     virtual void recordBuild(VkCommandBuffer cmd) = 0;
-    /// The structure as renderFrame and traceQuery take it, fitted to the settings and to passes
-    /// of at most maxRays rays (the treelet cut and its tracer, made here when they change; the
-    /// host time of a cut goes into stats.treeletCpuMs).
-    virtual BvhView view(const FrameSettings& settings, uint32_t maxRays, FrameStats& stats) = 0;
+    /// Fits the tracer to the settings and to traces of at most maxRays rays, after the build (the
+    /// treelet cut and its queues, made here when they change; the host time of a cut goes into
+    /// stats.treeletCpuMs). Before the frame or query is recorded.
+    virtual void prepare(const FrameSettings& settings, uint32_t maxRays, FrameStats& stats) = 0;
+    /// Before a frame's or query's first trace: the tracer's counters cleared.
+    virtual void recordBegin(VkCommandBuffer) {}
+    /// Records the trace of `rays` (timed as "traverse" or "traverse_shadow"); never submits or waits.
+    virtual void recordTrace(VkCommandBuffer cmd, const TraceRays& rays) = 0;
+    /// After the last trace: what the tracer counted, copied into `results` at `offset`
+    /// (kTracerResultBytes at most).
+    virtual void recordResults(VkCommandBuffer, const GpuBuffer& /*results*/, VkDeviceSize /*offset*/) {}
+    /// When that frame's fence has signalled: its counts (stats.counters, stats.queueRounds).
+    virtual void readResults(const void* /*results*/, FrameStats&) {}
     /// The stats' "bvh" object of the structure; `treelets` as the frame counted them.
     virtual nlohmann::json treeJson(uint32_t treelets) const = 0;
     /// Treelets of the current cut (0: no treelets).
@@ -57,5 +68,20 @@ public:
 /// The tracer for `traversal`. Throws canopy::Error naming the device where the driver's ray
 /// tracing is asked for and the context has none.
 std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal);
+
+struct TreeletTracer;
+struct TreeletLayout;
+struct DriverTracer;
+/// The treelet traversal's own tracer and its layout inside `tracer` (their knobs and data, for
+/// tests and measurements), or nullptr: another traversal, or not prepared yet.
+TreeletTracer* treeletTracerOf(Tracer& tracer);
+const TreeletLayout* treeletLayoutOf(Tracer& tracer);
+/// The driver's tracer inside `tracer`, or nullptr.
+DriverTracer* driverTracerOf(Tracer& tracer);
+
+/// The stack traversal of a tree made elsewhere (an uploaded CPU tree in the tests): never stale,
+/// nothing to build. `view` must outlive the tracer.
+std::unique_ptr<Tracer> makeStackTracer(const VulkanContext& ctx, Renderer& renderer, const GpuScene& scene,
+                                        const BvhView& view);
 
 } // namespace canopy

@@ -2,23 +2,23 @@
 #include <algorithm>
 #include <bit>
 #include <cstdlib>
+#include <cstddef>
 #include <cstring>
 #include "core/error.h"
+#include "passes/passes.h"
 
 namespace canopy {
 
 uint32_t treeletSharedBytes(const VulkanContext& ctx) { return ctx.limits.maxSharedMemory; }
 
 TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout& layout, uint32_t maxRays,
-                                  const TreeletSettings& settings, bool countStats, uint32_t maxLeafSize,
-                                  bool triangleFlags) {
+                                  uint32_t rayCapacity, const TreeletSettings& settings, bool countStats,
+                                  uint32_t maxLeafSize, bool triangleFlags) {
     TreeletTracer t;
     t.settings = settings;
     t.countStats = countStats;
     t.treeletCount = uint32_t(layout.treelets.size());
     t.roundCap = 2 * t.treeletCount + 2;
-    // Rounds recorded per submission (1: the host reads the live count after every round).
-    if (const char* env = std::getenv("CANOPY_TREELET_ROUNDS_PER_SUBMIT")) t.roundsPerSubmit = std::max(1, std::atoi(env));
     uint32_t maxNodes = std::max(layout.maxNodeCount, 1u), maxLeaves = std::max(layout.maxLeafCount, 1u);
     uint64_t shared = uint64_t(maxNodes) * 64 + uint64_t(maxLeaves) * 8;
     if (shared > ctx.limits.maxSharedMemory)
@@ -31,7 +31,14 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
                     std::to_string(maxLeafSize) + " triangles could run past " + ctx.deviceName +
                     "'s shader loop limit (" + std::to_string(ctx.limits.shaderLoopLimit) +
                     " iterations); lower --treelet-depth, --treelet-min or --max-leaf-size");
-    t.tailSteps = std::min(t.tailSteps, loopSafeSteps(ctx, maxLeafSize));
+    // Without a loop limit one tail dispatch finishes every ray. Under one (lavapipe), each ray
+    // stops after tailSteps and goes on in the next tail: enough tails for a walk through every
+    // node of the layout, at most 8 (a ray that needs more is reported, not cut short).
+    t.tailSteps = loopSafeSteps(ctx, maxLeafSize);
+    if (t.tailSteps != UINT32_MAX) {
+        const uint64_t walk = 4ull * (layout.nodes.size() + layout.leaves.size()) + 16;
+        t.tails = uint32_t(std::clamp<uint64_t>((walk + t.tailSteps - 1) / t.tailSteps, 1, 8));
+    }
     try { // a failed allocation (a batch too large for the device) releases what was made
         t.treelets = createBuffer(ctx, layout.treelets.size() * sizeof(gpu::Treelet), "treelets");
         t.nodes = createBuffer(ctx, layout.nodes.size() * sizeof(gpu::TreeletNode), "treelet nodes");
@@ -41,6 +48,7 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
         uploadVector(ctx, t.leaves, layout.leaves);
 
         maxRays = std::max(maxRays, 1u);
+        t.rayCapacity = std::max(rayCapacity, maxRays);
         QueueBuffers& q = t.queues;
         q.maxRays = maxRays;
         // Rays per work queue = the traversal's workgroup size (CANOPY_TREELET_QUEUE_SIZE overrides,
@@ -55,9 +63,9 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
         q.queueIndex = createBuffer(ctx, uint64_t(maxRays) * 4, "queue index");
         q.queues = createBuffer(ctx, uint64_t(maxRays) * sizeof(gpu::WorkQueue), "work queues");
         q.control = createBuffer(ctx, sizeof(gpu::QueueControl), "queue control");
-        t.states = createBuffer(ctx, uint64_t(maxRays) * sizeof(gpu::TraversalState), "traversal states");
+        t.states = createBuffer(ctx, uint64_t(t.rayCapacity) * sizeof(gpu::TraversalState), "traversal states");
         t.stats = createBuffer(ctx, sizeof(gpu::TraversalCounters), "traversal counters");
-        t.readback = createReadbackBuffer(ctx, sizeof(gpu::QueueControl), "queue control readback");
+        t.roundLog = createBuffer(ctx, (1 + kRoundLogTraces) * sizeof(uint32_t), "treelet round log");
         t.queuePrograms = createQueuePrograms(ctx);
         uint32_t stats = countStats ? 1u : 0u, flags = triangleFlags ? 1u : 0u;
         t.triangleFlags = triangleFlags;
@@ -78,7 +86,7 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
 }
 
 void destroyTreeletTracer(const VulkanContext& ctx, TreeletTracer& t) {
-    for (GpuBuffer* b : {&t.treelets, &t.nodes, &t.leaves, &t.states, &t.stats, &t.readback, &t.queues.flags,
+    for (GpuBuffer* b : {&t.treelets, &t.nodes, &t.leaves, &t.states, &t.stats, &t.roundLog, &t.queues.flags,
                          &t.queues.queueIndex, &t.queues.queues, &t.queues.control})
         destroyBuffer(ctx, *b);
     destroyRadixSort(ctx, t.queues.sort);
@@ -91,120 +99,128 @@ void destroyTreeletTracer(const VulkanContext& ctx, TreeletTracer& t) {
     t = TreeletTracer{};
 }
 
-VkCommandBuffer traceTreelets(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, TreeletTracer& t,
-                              const GpuScene& scene, const BvhView& bvh, VkDeviceAddress rays, VkDeviceAddress hits,
-                              uint32_t count, bool anyHit, VkDeviceAddress frameCounters, TreeletTraceStats& stats) {
+void recordTreeletBegin(VkCommandBuffer cmd, TreeletTracer& t) {
+    vkCmdFillBuffer(cmd, t.roundLog.buffer, 0, VK_WHOLE_SIZE, 0);
+    if (t.countStats) vkCmdFillBuffer(cmd, t.stats.buffer, 0, VK_WHOLE_SIZE, 0);
+    computeBarrier(cmd);
+    t.traces = 0;
+}
+
+void recordTreeletTrace(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, TreeletTracer& t,
+                        const GpuScene& scene, const BvhView& bvh, const TraceRays& rays) {
+    if (rays.count > t.rayCapacity)
+        throw Error("treelet traversal: " + std::to_string(rays.count) + " rays, more than the " +
+                    std::to_string(t.rayCapacity) + " its tracer was made for");
     const uint32_t hashBits = t.settings.rayHash ? gpu::kRayHashBits : 0u;
     // The finished-ray key (treelet count) must fit: bits for the treelet count, then the hash.
     const uint32_t keyBits = uint32_t(std::bit_width(std::max(t.treeletCount, 1u))) + hashBits;
     const uint32_t batch = t.queues.maxRays;
-    if (t.countStats) {
-        vkCmdFillBuffer(cmd, t.stats.buffer, 0, VK_WHOLE_SIZE, 0);
-        computeBarrier(cmd);
+    const uint32_t trace = t.traces++;
+    // Rounds ahead: as many as this trace had work for in the last frame, and two more; twice as
+    // many where it used all of them (the tail did the rest).
+    uint32_t ahead = t.roundsAhead;
+    if (ahead == 0) {
+        ahead = kFirstRoundsAhead;
+        if (trace < t.roundsSeen.size()) ahead = t.roundsSeen[trace] + 2;
     }
-    for (uint32_t offset = 0; offset < count; offset += batch) {
-        uint32_t n = std::min(batch, count - offset);
-        VkDeviceAddress batchRays = rays + VkDeviceAddress(offset) * sizeof(gpu::Ray);
-        VkDeviceAddress batchHits = hits + VkDeviceAddress(offset) * sizeof(gpu::Hit);
-        // listed: entries of the ray list that can hold live rays (they sort first; the rays that
-        // finish during a round are still among them until the next round's sort drops them).
-        uint32_t listed = n, sorted = 0, recorded = 0;
-        const uint32_t tailLimit = uint32_t(double(t.tailFraction) * double(n));
-        gpu::TraverseTreeletArgs trav{};
-        trav.treeletCount = t.treeletCount;
-        trav.rayCount = n;
-        vkCmdFillBuffer(cmd, t.queues.control.buffer, 0, VK_WHOLE_SIZE, 0);
-        computeBarrier(cmd);
-        bool tailNext = false;
-        uint32_t tails = 0;
-        for (;;) {
-            if (tailNext) {
-                // The few rays left go on in one dispatch, crossing treelets in global memory (each
-                // stops after a bounded amount of work; those that stop go on next time).
-                trav.rayIds = t.queues.sort.values[sorted].address;
-                trav.tailCount = listed;
-                trav.tailSteps = t.tailSteps;
-                uint32_t pair = beginPass(ctx, cmd, timer, anyHit ? "traverse_shadow.tail" : "traverse.tail");
-                dispatch(cmd, anyHit ? t.tailAny : t.tailClosest, listed, trav);
-                endPass(ctx, cmd, timer, pair);
-                computeBarrier(cmd);
-                ++tails;
-            }
-            // Otherwise roundsPerSubmit rounds per submission: each sorts the list as long as it
-            // was at the last readback (finished rays sort last and cost only their share).
-            for (uint32_t k = 0; !tailNext && k < t.roundsPerSubmit; ++k, ++recorded) {
-                gpu::QueuesTagArgs tag{};
-                tag.rayList = t.queues.sort.values[sorted].address;
-                tag.states = t.states.address;
-                tag.rays = batchRays;
-                tag.hits = batchHits;
-                tag.header = bvh.header;
-                tag.count = listed;
-                tag.firstRound = recorded == 0 ? 1u : 0u;
-                tag.doneTreelet = t.treeletCount;
-                tag.hashBits = hashBits;
-                sorted = recordQueues(ctx, cmd, timer, t.queuePrograms, t.queues, tag, keyBits);
+    ahead = std::clamp(ahead, 1u, t.roundCap);
+    const uint32_t tailDivisor = t.tailFraction > 0.0f ? uint32_t(std::max(1.0f, 1.0f / t.tailFraction)) : 0u;
+    const uint32_t sorted = radixSortResult(t.queues.sort, keyBits);
 
-                trav.queues = t.queues.queues.address;
-                trav.control = t.queues.control.address;
-                trav.rayIds = t.queues.sort.values[sorted].address;
-                trav.states = t.states.address;
-                trav.rays = batchRays;
-                trav.hits = batchHits;
-                trav.treelets = t.treelets.address;
-                trav.nodes = t.nodes.address;
-                trav.leaves = t.leaves.address;
-                trav.prims = bvh.prims;
-                trav.triangles = scene.triangles.address;
-                trav.scene = scene.refs.address;
-                trav.stats = t.stats.address;
-                trav.counters = frameCounters;
-                trav.tailCount = 0;
-                recordTraverseTreelet(ctx, cmd, timer, anyHit ? t.traverseAny : t.traverseClosest, t.queues, anyHit, trav);
+    gpu::QueuesRoundArgs step{};
+    step.liveCount = rays.liveCount;
+    step.counters = rays.counters;
+    step.roundLog = t.roundLog.address;
+    step.rayCount = rays.count;
+    step.raysPerId = rays.raysPerId;
+    step.batch = batch;
+    step.tailDivisor = tailDivisor;
+    step.logIndex = 1 + std::min(trace, kRoundLogTraces - 1);
+
+    gpu::TraverseTreeletArgs trav{};
+    trav.queues = t.queues.queues.address;
+    trav.control = t.queues.control.address;
+    trav.rayIds = t.queues.sort.values[sorted].address;
+    trav.states = t.states.address;
+    trav.rays = rays.rays;
+    trav.hits = rays.hits;
+    trav.treelets = t.treelets.address;
+    trav.nodes = t.nodes.address;
+    trav.leaves = t.leaves.address;
+    trav.prims = bvh.prims;
+    trav.triangles = scene.triangles.address;
+    trav.scene = scene.refs.address;
+    trav.stats = t.stats.address;
+    trav.counters = rays.counters;
+    trav.listCapacity = batch;
+    trav.tailSteps = t.tailSteps;
+    trav.treeletCount = t.treeletCount;
+    trav.rayCount = t.rayCapacity;
+    const IndirectGrid tailGrid{t.queues.control.buffer, offsetof(gpu::QueueControl, tailGroups)};
+
+    // Batches over the most rays the pass can have; those past the GPU's count are empty.
+    for (uint32_t offset = 0; offset < std::max(rays.count, 1u); offset += batch) {
+        step.batchOffset = offset;
+        step.step = gpu::kRoundStart;
+        recordRoundStep(ctx, cmd, timer, t.queuePrograms, t.queues, step);
+        for (uint32_t round = 0; round < ahead; ++round) {
+            if (round > 0) {
+                step.step = gpu::kRoundNext;
+                recordRoundStep(ctx, cmd, timer, t.queuePrograms, t.queues, step);
             }
-            VkBufferCopy region{0, 0, sizeof(gpu::QueueControl)};
-            vkCmdCopyBuffer(cmd, t.queues.control.buffer, t.readback.buffer, 1, &region);
-            submitAndWait(ctx, cmd);
-            cmd = beginCommands(ctx);
-            if (timer.used + 64 * t.roundsPerSubmit > timer.capacity) foldPassTimes(ctx, cmd, timer);
-            gpu::QueueControl control;
-            std::memcpy(&control, t.readback.mapped, sizeof(control));
-            // The next round's sizes come from the GPU: a count beyond the list is a bug to report,
-            // not a size to sort by (on lavapipe the overrun would land in the process's heap).
-            if (control.outOfBounds)
-                throw Error("treelet traversal: a work queue, ray id or treelet index outside its buffers (a malformed "
-                            "treelet layout?); frame abandoned");
-            if (control.live > listed || control.queueCount > listed || control.finished > n)
-                throw Error("treelet traversal: the GPU's round counts are out of range (live " + std::to_string(control.live) +
-                            ", queues " + std::to_string(control.queueCount) + ", finished " +
-                            std::to_string(control.finished) + " of " + std::to_string(listed) + " rays); frame abandoned");
-            // live: rays live at the start of the last round; finished: those that finished since
-            // (in that round and in the tail dispatches after it).
-            listed = control.live;
-            if (control.finished >= control.live) {
-                stats.rounds += control.rounds + tails;
-                break;
-            }
-            if (recorded >= t.roundCap || tails > t.roundCap)
-                throw Error("treelet traversal: rays still unfinished after " + std::to_string(t.roundCap) +
-                            " rounds (a malformed treelet layout?); frame abandoned");
-            tailNext = listed <= tailLimit;
+            gpu::QueuesTagArgs tag{};
+            tag.rayList = t.queues.sort.values[sorted].address;
+            tag.liveIds = rays.ids;
+            tag.raysPerId = rays.raysPerId;
+            tag.batchOffset = offset;
+            tag.states = t.states.address;
+            tag.rays = rays.rays;
+            tag.hits = rays.hits;
+            tag.header = bvh.header;
+            tag.firstRound = round == 0 ? 1u : 0u;
+            tag.doneTreelet = t.treeletCount;
+            tag.hashBits = hashBits;
+            recordQueues(ctx, cmd, timer, t.queuePrograms, t.queues, tag, keyBits);
+            recordTraverseTreelet(ctx, cmd, timer, rays.anyHit ? t.traverseAny : t.traverseClosest, t.queues, rays.anyHit, trav);
         }
+        // The few rays left (or all that the rounds ahead did not finish) go on in the tail,
+        // crossing treelets in global memory.
+        for (uint32_t k = 0; k < t.tails; ++k) {
+            step.step = gpu::kRoundTail;
+            recordRoundStep(ctx, cmd, timer, t.queuePrograms, t.queues, step);
+            recordPass(ctx, cmd, timer, rays.anyHit ? "traverse_shadow.tail" : "traverse.tail",
+                       rays.anyHit ? t.tailAny : t.tailClosest, 0, trav, tailGrid);
+        }
+        step.step = gpu::kRoundEnd;
+        recordRoundStep(ctx, cmd, timer, t.queuePrograms, t.queues, step);
     }
+}
+
+VkDeviceSize treeletResultBytes() { return (1 + kRoundLogTraces) * sizeof(uint32_t) + sizeof(gpu::TraversalCounters); }
+
+void recordTreeletResults(VkCommandBuffer cmd, const TreeletTracer& t, const GpuBuffer& results, VkDeviceSize offset) {
+    const VkDeviceSize logBytes = (1 + kRoundLogTraces) * sizeof(uint32_t);
+    VkBufferCopy log{0, offset, logBytes};
+    vkCmdCopyBuffer(cmd, t.roundLog.buffer, results.buffer, 1, &log);
     if (t.countStats) {
-        VkBufferCopy region{0, 0, sizeof(gpu::TraversalCounters)};
-        computeBarrier(cmd);
-        vkCmdCopyBuffer(cmd, t.stats.buffer, t.readback.buffer, 1, &region);
-        submitAndWait(ctx, cmd);
-        cmd = beginCommands(ctx);
-        gpu::TraversalCounters c;
-        std::memcpy(&c, t.readback.mapped, sizeof(c));
-        stats.gpu.leafVisits += c.leafVisits;
-        stats.gpu.leafSlots += c.leafSlots;
-        stats.gpu.nodeVisits += c.nodeVisits;
-        stats.gpu.treeletVisits += c.treeletVisits;
+        VkBufferCopy counters{0, offset + logBytes, sizeof(gpu::TraversalCounters)};
+        vkCmdCopyBuffer(cmd, t.stats.buffer, results.buffer, 1, &counters);
     }
-    return cmd;
+}
+
+void readTreeletResults(TreeletTracer& t, const void* results, FrameStats& stats) {
+    const uint32_t* log = static_cast<const uint32_t*>(results);
+    stats.queueRounds += log[0];
+    const uint32_t traces = std::min(t.traces, kRoundLogTraces);
+    t.roundsSeen.assign(log + 1, log + 1 + traces);
+    if (t.countStats) {
+        gpu::TraversalCounters c;
+        std::memcpy(&c, log + 1 + kRoundLogTraces, sizeof(c));
+        stats.counters.leafVisits += c.leafVisits;
+        stats.counters.leafSlots += c.leafSlots;
+        stats.counters.nodeVisits += c.nodeVisits;
+        stats.counters.treeletVisits += c.treeletVisits;
+    }
 }
 
 } // namespace canopy

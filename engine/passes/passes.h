@@ -39,13 +39,6 @@ struct FramePrograms {
     ComputeProgram liveDispatch;     ///< live_dispatch.comp: the ray stack's next grids
 };
 
-/// A workgroup grid that the GPU wrote (VkDispatchIndirectCommand at `offset` of `buffer`); a
-/// pass given one dispatches it instead of its thread count.
-struct IndirectGrid {
-    VkBuffer buffer = VK_NULL_HANDLE;
-    VkDeviceSize offset = 0;
-};
-
 FramePrograms createFramePrograms(const VulkanContext& ctx);
 void destroyFramePrograms(const VulkanContext& ctx, FramePrograms& programs);
 

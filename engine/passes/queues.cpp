@@ -1,7 +1,9 @@
 // queues: the treelet traversal's work queues, rebuilt every round (the report's III.D): tag each
 // ray with its next treelet (and a ray hash), sort, flag queue starts, exclusive scan, write
-// queues of at most one workgroup of rays and the traversal's indirect dispatch.
+// queues of at most one workgroup of rays and the traversal's indirect dispatch. The round's
+// length and grids come from queues_round, on the GPU.
 #include "treelet_passes.h"
+#include <cstddef>
 #include "passes.h"
 
 namespace canopy {
@@ -11,34 +13,49 @@ QueuePrograms createQueuePrograms(const VulkanContext& ctx) {
     p.tag = createProgram(ctx, "queues_tag", sizeof(gpu::QueuesTagArgs), gpu::kWorkgroupSize);
     p.flags = createProgram(ctx, "queues_flags", sizeof(gpu::QueuesFlagsArgs), gpu::kWorkgroupSize);
     p.write = createProgram(ctx, "queues_write", sizeof(gpu::QueuesWriteArgs), gpu::kWorkgroupSize);
+    p.round = createProgram(ctx, "queues_round", sizeof(gpu::QueuesRoundArgs), gpu::kWorkgroupSize);
     return p;
 }
 
 void destroyQueuePrograms(const VulkanContext& ctx, QueuePrograms& p) {
-    for (ComputeProgram* program : {&p.tag, &p.flags, &p.write}) destroyProgram(ctx, *program);
+    for (ComputeProgram* program : {&p.tag, &p.flags, &p.write, &p.round}) destroyProgram(ctx, *program);
+}
+
+namespace {
+/// The grid queues_round wrote at `field` of the control block.
+IndirectGrid gridAt(const QueueBuffers& b, VkDeviceSize field) { return {b.control.buffer, field}; }
+} // namespace
+
+void recordRoundStep(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const QueuePrograms& p,
+                     const QueueBuffers& b, gpu::QueuesRoundArgs args) {
+    args.control = b.control.address;
+    args.tileSize = b.sort.tileSize;
+    recordPass(ctx, cmd, timer, "queues.round", p.round, 1, args);
 }
 
 uint32_t recordQueues(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const QueuePrograms& p,
                       QueueBuffers& b, gpu::QueuesTagArgs tag, uint32_t keyBits) {
-    uint32_t count = tag.count;
+    // Every pass reads the round's list length (control.count) and runs the grid queues_round
+    // wrote: a round with nothing to do dispatches empty grids. The scans run at their largest.
+    const IndirectGrid rayGrid = gridAt(b, offsetof(gpu::QueueControl, rayGroups));
     tag.keys = b.sort.keys[0].address;
     tag.values = b.sort.values[0].address;
     tag.control = b.control.address;
-    recordPass(ctx, cmd, timer, "queues.tag", p.tag, count, tag);
+    recordPass(ctx, cmd, timer, "queues.tag", p.tag, 0, tag, rayGrid);
 
-    uint32_t sorted = recordRadixSort(ctx, cmd, timer, b.sort, count, keyBits);
+    uint32_t sorted = recordRadixSort(ctx, cmd, timer, b.sort, b.control.address + offsetof(gpu::QueueControl, count),
+                                      gridAt(b, offsetof(gpu::QueueControl, tileGroups)), keyBits);
 
     gpu::QueuesFlagsArgs flags{};
     flags.keys = b.sort.keys[sorted].address;
     flags.flags = b.flags.address;
     flags.control = b.control.address;
-    flags.count = count;
     flags.hashBits = tag.hashBits;
     flags.queueSize = b.queueSize;
     flags.doneTreelet = tag.doneTreelet;
-    recordPass(ctx, cmd, timer, "queues.flags", p.flags, count, flags);
+    recordPass(ctx, cmd, timer, "queues.flags", p.flags, 0, flags, rayGrid);
 
-    recordScan(ctx, cmd, timer, b.scan, b.flags.address, b.queueIndex.address, count, false, "queues.scan");
+    recordScan(ctx, cmd, timer, b.scan, b.flags.address, b.queueIndex.address, b.maxRays, false, "queues.scan");
 
     gpu::QueuesWriteArgs write{};
     write.keys = flags.keys;
@@ -46,11 +63,10 @@ uint32_t recordQueues(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& 
     write.queueIndex = b.queueIndex.address;
     write.queues = b.queues.address;
     write.control = b.control.address;
-    write.count = count;
     write.hashBits = tag.hashBits;
     write.queueSize = b.queueSize;
     write.doneTreelet = tag.doneTreelet;
-    recordPass(ctx, cmd, timer, "queues.write", p.write, count, write);
+    recordPass(ctx, cmd, timer, "queues.write", p.write, 0, write, rayGrid);
     return sorted;
 }
 

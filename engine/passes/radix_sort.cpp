@@ -129,8 +129,10 @@ uint32_t radixSortResult(const RadixSort& sort, uint32_t keyBits) { return passe
 
 uint32_t radixSortTimerPairs(const RadixSort& sort, uint32_t keyBits) { return 3 * passesOf(keyBits, sort.digitBits); }
 
-uint32_t recordRadixSort(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, RadixSort& sort,
-                         uint32_t count, uint32_t keyBits) {
+namespace {
+/// The passes of one sort: `count` keys, or with gpuCount a count on the GPU and `grid` its tiles'.
+uint32_t recordSortPasses(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, RadixSort& sort,
+                          uint32_t count, VkDeviceAddress gpuCount, const IndirectGrid& grid, uint32_t keyBits) {
     if (keyBits < 1 || keyBits > 64) throw Error("radix sort: keyBits " + std::to_string(keyBits) + " outside 1..64");
     if (count > sort.maxCount)
         throw Error("radix sort: " + std::to_string(count) + " pairs, more than the " + std::to_string(sort.maxCount) +
@@ -147,16 +149,29 @@ uint32_t recordRadixSort(const VulkanContext& ctx, VkCommandBuffer cmd, PassTime
         args.keysOut = sort.keys[to].address;
         args.valuesOut = sort.values[to].address;
         args.histogram = sort.digitCounts.address;
+        args.countRef = gpuCount;
         args.count = count;
         args.shift = pass * sort.digitBits;
         args.bits = std::min(sort.digitBits, keyBits - args.shift);
         // Only the 2^bits digits of this pass are in the table: the last pass may be narrower.
         uint32_t tableCount = (1u << args.bits) * tiles;
-        recordPass(ctx, cmd, timer, (sort.timerPrefix + ".histogram").c_str(), sort.histogram, tiles * sort.histogram.localSize, args);
+        recordPass(ctx, cmd, timer, (sort.timerPrefix + ".histogram").c_str(), sort.histogram, tiles * sort.histogram.localSize, args, grid);
         recordScan(ctx, cmd, timer, sort.scan, args.histogram, args.histogram, tableCount, false, (sort.timerPrefix + ".scan").c_str());
-        recordPass(ctx, cmd, timer, (sort.timerPrefix + ".scatter").c_str(), sort.scatter, tiles * sort.scatter.localSize, args);
+        recordPass(ctx, cmd, timer, (sort.timerPrefix + ".scatter").c_str(), sort.scatter, tiles * sort.scatter.localSize, args, grid);
     }
     return passes % 2;
+}
+} // namespace
+
+uint32_t recordRadixSort(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, RadixSort& sort,
+                         uint32_t count, uint32_t keyBits) {
+    return recordSortPasses(ctx, cmd, timer, sort, count, 0, {}, keyBits);
+}
+
+uint32_t recordRadixSort(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, RadixSort& sort,
+                         VkDeviceAddress count, const IndirectGrid& tiles, uint32_t keyBits) {
+    // Sized for the most keys: the shaders read the count and the tiles it has.
+    return recordSortPasses(ctx, cmd, timer, sort, sort.maxCount, count, tiles, keyBits);
 }
 
 double timeRadixSortMs(const VulkanContext& ctx, uint32_t count, uint32_t keyBits, const RadixSortOptions& options,

@@ -61,6 +61,12 @@ void destroyRadixSort(const VulkanContext& ctx, RadixSort& sort);
 uint32_t recordRadixSort(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, RadixSort& sort,
                          uint32_t count, uint32_t keyBits);
 
+/// The same sort of a count that the GPU wrote (uint32 at `count`), its tiles dispatched by the
+/// grid the GPU wrote for them (one workgroup per tileSize keys) and the table scanned at its
+/// largest (entries past the count's tiles only follow the part that is used).
+uint32_t recordRadixSort(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, RadixSort& sort,
+                         VkDeviceAddress count, const IndirectGrid& tiles, uint32_t keyBits);
+
 /// Which of keys[]/values[] holds the sorted pairs after a sort of keyBits bits.
 uint32_t radixSortResult(const RadixSort& sort, uint32_t keyBits);
 

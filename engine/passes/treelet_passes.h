@@ -20,14 +20,19 @@ struct QueueBuffers {
 };
 
 struct QueuePrograms {
-    ComputeProgram tag, flags, write;
+    ComputeProgram tag, flags, write, round;
 };
 
 QueuePrograms createQueuePrograms(const VulkanContext& ctx);
 void destroyQueuePrograms(const VulkanContext& ctx, QueuePrograms& programs);
 
-/// One round's queues for `count` rays: tag -> sort -> flags -> scan -> write. Returns which of
-/// sort.values[] holds the sorted ray list (the traversal's and the next round's input).
+/// queues_round's step `args.step` (shaders/queues_round.comp): the round's list length and grids.
+void recordRoundStep(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const QueuePrograms& programs,
+                     const QueueBuffers& buffers, gpu::QueuesRoundArgs args);
+
+/// One round's queues over the list queues_round sized (control.count): tag -> sort -> flags ->
+/// scan -> write. Returns which of sort.values[] holds the sorted ray list (the traversal's and
+/// the next round's input).
 uint32_t recordQueues(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const QueuePrograms& programs,
                       QueueBuffers& buffers, gpu::QueuesTagArgs tag, uint32_t keyBits);
 

@@ -15,6 +15,8 @@ CANOPY_CONST uint kWorkgroupSize = 64u;
 // Frame counters and error flags, one small buffer per frame.
 CANOPY_CONST uint kErrorStepCap = 1u;      // a traversal ran past its step cap
 CANOPY_CONST uint kErrorStackOverflow = 2u;// a traversal stack overflowed
+CANOPY_CONST uint kErrorTreeletBounds = 4u;     // treelet rounds: an index or count out of range
+CANOPY_CONST uint kErrorTreeletUnfinished = 8u; // treelet rounds: rays left after every recorded round and tail
 CANOPY_CONST uint kStackSize = 64u;        // LBVH depth <= key bits + index bits (Karras), under 64 for 30-bit codes
 struct FrameCounters {
     uint primaryRays;
@@ -105,13 +107,17 @@ struct ShadeArgs {                // shade: one hit per ray slot -> light, shado
     uint pad;
 };
 
+// uint32 words of live_dispatch's grids per iteration: 2 workgroup grids, 2 launch sizes.
+CANOPY_CONST uint kLiveGridWords = 12u;
+
 struct LiveDispatchArgs {         // live_dispatch: the next iteration's grids from its live count
     CANOPY_REF(UintBuffer) live;         // live[iteration]: the slots of iteration + 1
-    CANOPY_REF(UintBuffer) grids;        // per iteration k: the slots' grid, then their shadow rays' grid
+    CANOPY_REF(UintBuffer) grids;        // per iteration k (kLiveGridWords): the slots' grid, their shadow
+                                         // rays' grid, then the same two as ray launch sizes (driver traversal)
     uint iteration;
     uint lightCount;
     uint localSize;
-    uint pad;
+    uint launchWidth;                    // a launch's widest row (the device's limit)
 };
 
 struct ResolveArgs {              // resolve: the last shadows folded in, clamp, sRGB to RGBA8

@@ -26,6 +26,7 @@ struct SortPassArgs {             // sort_histogram and sort_scatter: one digit 
     CANOPY_REF(Uint64Buffer) keysOut;   // scatter only
     CANOPY_REF(UintBuffer) valuesOut;   // scatter only
     CANOPY_REF(UintBuffer) histogram;   // digit-major: [digit * tiles + tile]; scanned before scatter
+    CANOPY_REF(UintBuffer) countRef;    // 0: count keys; else the count is countRef[0], on the GPU
     uint count;
     uint shift;                   // the digit is (key >> shift) & ((1 << bits) - 1)
     uint bits;                    // 1..SORT_DIGIT_BITS: the last pass may take fewer
@@ -33,7 +34,7 @@ struct SortPassArgs {             // sort_histogram and sort_scatter: one digit 
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(SortPassArgs) == 56, "SortPassArgs layout");
+static_assert(sizeof(SortPassArgs) == 64, "SortPassArgs layout");
 } // namespace canopy::gpu
 #endif
 #endif

@@ -32,15 +32,51 @@ struct WorkQueue {
     uint treelet; uint start; uint count; uint pad;
 };
 
-// Written on the GPU each round: the indirect dispatch of the traversal, and what the host
-// reads back to size the next round. total: 32 bytes
+// The rounds' control block, on the GPU only (the host never reads it inside a frame):
+// queues_round sets each round's list length and the grids of its passes from the last round's
+// outcome, queues_write the traversal's indirect dispatch, traverse_treelet counts finished rays.
+// total: 96 bytes
 struct QueueControl {
-    uint groupsX; uint groupsY; uint groupsZ;   // vkCmdDispatchIndirect arguments
+    uint groupsX; uint groupsY; uint groupsZ;   // traverse's vkCmdDispatchIndirect arguments
     uint queueCount;
     uint live;         // rays not yet finished at the start of this round (sorted first)
-    uint finished;     // rays that finished during this round's traversal
-    uint rounds;       // rounds of this batch that had work (kept across rounds)
-    uint outOfBounds;  // set by traverse_treelet where an index read from the GPU's buffers is out of range
+    uint finished;     // rays that finished during this round's traversal (and the tails after it)
+    uint rounds;       // rounds of this batch that had work
+    uint outOfBounds;  // set where an index or count read from the GPU's buffers is out of range
+    uint count;        // entries of this round's list (the tail's, in kRoundsTail)
+    uint initial;      // rays of the batch (its first round's list)
+    uint state;        // kRoundsActive, kRoundsTail or kRoundsDone
+    uint tails;        // tail dispatches that had work
+    uint rayGroups[3];  // queues.tag, .flags, .write: kWorkgroupSize threads per group over count
+    uint tileGroups[3]; // the sort's histogram and scatter: one group per tile of count keys
+    uint tailGroups[3]; // traverse.tail: one thread per entry of the tail's list
+    uint pad0, pad1, pad2;
+};
+
+CANOPY_CONST uint kRoundsActive = 0u;
+CANOPY_CONST uint kRoundsTail = 1u;
+CANOPY_CONST uint kRoundsDone = 2u;
+
+// queues_round's steps (one thread): kRoundStart before a batch's first round, kRoundNext
+// before each later round, kRoundTail before each tail dispatch, kRoundEnd after the batch.
+CANOPY_CONST uint kRoundStart = 0u;
+CANOPY_CONST uint kRoundNext = 1u;
+CANOPY_CONST uint kRoundTail = 2u;
+CANOPY_CONST uint kRoundEnd = 3u;
+
+struct QueuesRoundArgs {
+    CANOPY_REF(QueueControlBuffer) control;
+    CANOPY_REF(UintBuffer) liveCount;          // kRoundStart: the ray stack's live slots (0: rayCount rays)
+    CANOPY_REF(CounterBuffer) counters;        // kRoundEnd: the frame's error flags
+    CANOPY_REF(UintBuffer) roundLog;           // kRoundEnd: roundLog[logIndex] = rounds, roundLog[0] += rounds + tails
+    uint step;                                 // kRoundStart ... kRoundEnd
+    uint rayCount;                             // kRoundStart without liveCount: the rays of the pass
+    uint raysPerId;                            // kRoundStart with liveCount: rays per live slot
+    uint batchOffset;                          // kRoundStart: the batch's first ray of the pass
+    uint batch;                                // kRoundStart: rays per batch at most
+    uint tailDivisor;                          // a batch of n rays goes to the tail at n / tailDivisor live (0: never)
+    uint tileSize;                             // the sort's keys per tile
+    uint logIndex;                             // kRoundEnd
 };
 
 // Traversal counters (compiled in only with STATS): warp occupancy as DESIGN.md defines it,
@@ -55,20 +91,23 @@ struct TraversalCounters {
     uint pad0, pad1, pad2;
 };
 
-// queues.tag: one thread per ray of the round's list. In the first round, every ray's state and
-// hit are initialised (rays with tmax < tmin finish at once). Writes key = treelet << hashBits |
-// hash, or doneTreelet << hashBits for a finished ray, and value = ray id.
+// queues.tag: one thread per ray of the round's list (control.count). In the first round, every
+// ray's state and hit are initialised (rays with tmax < tmin finish at once). Writes key =
+// treelet << hashBits | hash, or doneTreelet << hashBits for a finished ray, and value = ray id.
 struct QueuesTagArgs {
     CANOPY_REF(UintBuffer) rayList;            // last round's sorted ray ids (unused in round 0)
+    CANOPY_REF(UintBuffer) liveIds;            // round 0: the ray stack's live slots (0: ray i is entry i)
     CANOPY_REF(TraversalStateBuffer) states;
     CANOPY_REF(RayBuffer) rays;
     CANOPY_REF(HitBuffer) hits;
     CANOPY_REF(Uint64Buffer) keys;             // out
     CANOPY_REF(UintBuffer) values;             // out
     CANOPY_REF(LbvhHeaderBuffer) header;       // scene bounds for the origin hash
-    CANOPY_REF(QueueControlBuffer) control;    // live := count (then lowered by queues.flags)
-    uint count;
+    CANOPY_REF(QueueControlBuffer) control;    // count: the list's length
+    uint raysPerId;                            // round 0 with liveIds: rays per live slot
     uint firstRound;
+    uint batchOffset;                          // round 0: entry i of the list is ray batchOffset + i
+    uint pad;
     uint doneTreelet;                          // = treelet count: sorts after every treelet
     uint hashBits;                             // 0 or kRayHashBits
 };
@@ -78,11 +117,11 @@ struct QueuesTagArgs {
 struct QueuesFlagsArgs {
     CANOPY_REF(Uint64Buffer) keys;             // sorted
     CANOPY_REF(UintBuffer) flags;              // out
-    CANOPY_REF(QueueControlBuffer) control;
-    uint count;
+    CANOPY_REF(QueueControlBuffer) control;    // count: the list's length; live lowered here
     uint hashBits;
     uint queueSize;
     uint doneTreelet;
+    uint pad;
 };
 
 // queues.write: after the exclusive scan of the flags, one WorkQueue per flag; the last position
@@ -92,11 +131,11 @@ struct QueuesWriteArgs {
     CANOPY_REF(UintBuffer) flags;
     CANOPY_REF(UintBuffer) queueIndex;         // exclusive scan of flags
     CANOPY_REF(WorkQueueBuffer) queues;        // out
-    CANOPY_REF(QueueControlBuffer) control;
-    uint count;
+    CANOPY_REF(QueueControlBuffer) control;    // count: the list's length
     uint hashBits;
     uint queueSize;
     uint doneTreelet;
+    uint pad;
 };
 
 // traverse_treelet: one workgroup per work queue, the queue's treelet in shared memory, one ray
@@ -116,7 +155,7 @@ struct TraverseTreeletArgs {
     CANOPY_REF(TraversalCounterBuffer) stats;  // only read with STATS
     CANOPY_REF(CounterBuffer) counters;        // error flags
     CANOPY_REF(SceneRefsBuffer) scene;         // with TRIANGLE_FLAGS: what the alpha test reads
-    uint tailCount;                            // TAIL: rays of the list (the live ones among them go on)
+    uint listCapacity;                         // entries the ray lists hold (TAIL: control.count are used)
     uint tailSteps;                            // TAIL: node steps after which a ray stops and waits
     uint treeletCount;                         // bounds checked before anything is written (on lavapipe
     uint rayCount;                             // a write past a buffer lands in the process's heap)
@@ -124,9 +163,10 @@ struct TraverseTreeletArgs {
 
 #ifdef __cplusplus
 static_assert(sizeof(WorkQueue) == 16, "WorkQueue layout");
-static_assert(sizeof(QueueControl) == 32, "QueueControl layout");
+static_assert(sizeof(QueueControl) == 96, "QueueControl layout");
+static_assert(sizeof(QueuesRoundArgs) == 64, "QueuesRoundArgs layout");
 static_assert(sizeof(TraversalCounters) == 32, "TraversalCounters layout");
-static_assert(sizeof(QueuesTagArgs) == 80, "QueuesTagArgs layout");
+static_assert(sizeof(QueuesTagArgs) == 96, "QueuesTagArgs layout");
 static_assert(sizeof(QueuesFlagsArgs) == 40, "QueuesFlagsArgs layout");
 static_assert(sizeof(QueuesWriteArgs) == 56, "QueuesWriteArgs layout");
 static_assert(sizeof(TraverseTreeletArgs) == 128, "TraverseTreeletArgs layout");

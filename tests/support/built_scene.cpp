@@ -4,36 +4,45 @@
 namespace canopy::test {
 
 BuiltScene::~BuiltScene() {
-    if (tracer) destroyTreeletTracer(*ctx, *tracer);
-    if (driver) destroyDriverTracer(*ctx, *driver);
-    destroyBvhBuilder(*ctx, builder);
+    tracer.reset();
+    destroyBvhBuilder(*ctx, lbvh.builder);
     destroyGpuScene(*ctx, scene);
     destroyRenderer(*ctx, renderer);
 }
 
-void BuiltScene::useStack() {
-    if (tracer) destroyTreeletTracer(*ctx, *tracer);
+void BuiltScene::use(Traversal traversal) {
     tracer.reset();
-    if (driver) destroyDriverTracer(*ctx, *driver);
-    driver.reset();
+    settings.traversal = traversal;
+    tracer = makeTracer(TracerInputs{ctx, &renderer, &scene, &lbvh, false}, traversal);
+    tracer->fit(settings);
+    if (tracer->stale()) { // the driver's structure (the LBVH was built by buildOnGpu)
+        VkCommandBuffer cmd = beginCommands(*ctx);
+        resetPassTimer(cmd, renderer.timer);
+        tracer->recordBuild(cmd);
+        submitAndWait(*ctx, cmd);
+    }
 }
+
+void BuiltScene::useStack() { use(Traversal::Stack); }
 
 void BuiltScene::useDriver(bool fastBuild) {
-    useStack();
-    driver = std::make_unique<DriverTracer>(createDriverTracer(*ctx, scene, fastBuild));
-    VkCommandBuffer cmd = beginCommands(*ctx);
-    resetPassTimer(cmd, renderer.timer);
-    recordDriverBuild(*ctx, cmd, renderer.timer, *driver, scene);
-    submitAndWait(*ctx, cmd);
+    settings.driverFastBuild = fastBuild;
+    use(Traversal::Driver);
 }
 
-void BuiltScene::useTreelets(const TreeletSettings& settings, uint32_t batch, bool stats) {
-    useStack();
-    reference::Bvh bvh = readbackBuiltBvh(*ctx, builder, scene.triangleCount);
-    layout = buildTreelets(bvh, TreeletOptions{settings.depth, settings.minNodes, treeletSharedBytes(*ctx)});
-    tracer = std::make_unique<TreeletTracer>(
-        createTreeletTracer(*ctx, layout, batch, settings, stats, viewOf(builder).maxLeafSize,
-                            scene.features.alphaMask || scene.features.cullBack));
+void BuiltScene::useTreelets(const TreeletSettings& treelets, uint32_t batch, bool stats) {
+    settings.treelet = treelets;
+    settings.treelet.batch = batch;
+    settings.stats = stats;
+    use(Traversal::Treelet);
+}
+
+Tracer& BuiltScene::prepared(uint32_t maxRays, bool stats) {
+    FrameSettings s = settings;
+    s.stats = stats;
+    FrameStats ignored;
+    tracer->prepare(s, maxRays, ignored);
+    return *tracer;
 }
 
 gpu::CameraGpu sceneCamera(const Scene& scene, uint32_t width, uint32_t height) {
@@ -47,11 +56,13 @@ std::unique_ptr<BuiltScene> buildOnGpu(const Scene& scene, const reference::Lbvh
     b->ctx = &lavapipe();
     b->renderer = createRenderer(*b->ctx);
     b->scene = createGpuScene(*b->ctx, scene);
-    b->builder = createBvhBuilder(*b->ctx, b->scene.triangleCount, options);
+    b->lbvh.builder = createBvhBuilder(*b->ctx, b->scene.triangleCount, options);
     VkCommandBuffer cmd = beginCommands(*b->ctx);
     resetPassTimer(cmd, b->renderer.timer);
-    recordBvhBuild(*b->ctx, cmd, b->renderer.timer, b->builder, b->scene.triangles.address, b->scene.triangleCount);
+    recordBvhBuild(*b->ctx, cmd, b->renderer.timer, b->lbvh.builder, b->scene.triangles.address, b->scene.triangleCount);
     submitAndWait(*b->ctx, cmd);
+    b->lbvh.built = true;
+    b->useStack();
     return b;
 }
 
