@@ -12,6 +12,7 @@
 #include "shared/workgroup_scan.glsl"
 
 layout(push_constant, scalar) uniform Push { ScanArgs args; };
+#include "shared/scan_count.glsl"
 
 const uint kTileSize = gl_WorkGroupSize.x * kScanItemsPerThread;
 // One pad word per 32 keeps the per-invocation runs of consecutive elements on distinct banks.
@@ -20,13 +21,14 @@ shared uint tileData[kTileSize + kTileSize / 32u];
 uint padded(uint i) { return i + (i >> 5u); }
 
 void main() {
+    const uint count = scanCount();
     uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    if (args.count == 0u || tile > (args.count - 1u) / kTileSize) return;
+    if (count == 0u || tile > (count - 1u) / kTileSize) return;
     uint base = tile * kTileSize;
     for (uint i = 0u; i < kScanItemsPerThread; ++i) {
         uint local = i * gl_WorkGroupSize.x + gl_LocalInvocationID.x;
         uint g = base + local;
-        tileData[padded(local)] = g < args.count ? args.src.v[g] : 0u;
+        tileData[padded(local)] = g < count ? args.src.v[g] : 0u;
     }
     barrier();
 
@@ -48,6 +50,6 @@ void main() {
     for (uint i = 0u; i < kScanItemsPerThread; ++i) {
         uint local = i * gl_WorkGroupSize.x + gl_LocalInvocationID.x;
         uint g = base + local;
-        if (g < args.count) args.dst.v[g] = tileData[padded(local)];
+        if (g < count) args.dst.v[g] = tileData[padded(local)];
     }
 }

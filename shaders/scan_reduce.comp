@@ -10,16 +10,18 @@
 #include "shared/workgroup_scan.glsl"
 
 layout(push_constant, scalar) uniform Push { ScanArgs args; };
+#include "shared/scan_count.glsl"
 
 void main() {
+    const uint count = scanCount();
     const uint tileSize = gl_WorkGroupSize.x * kScanItemsPerThread;
     uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    if (args.count == 0u || tile > (args.count - 1u) / tileSize) return; // the grid's fold into Y overshoots
+    if (count == 0u || tile > (count - 1u) / tileSize) return; // the grid's fold into Y overshoots
     uint base = tile * tileSize;
     uint sum = 0u;
     for (uint i = 0u; i < kScanItemsPerThread; ++i) {
         uint g = base + i * gl_WorkGroupSize.x + gl_LocalInvocationID.x;
-        if (g < args.count) sum += args.src.v[g];
+        if (g < count) sum += args.src.v[g];
     }
     uint total = workgroupAdd(sum);
     if (gl_LocalInvocationID.x == 0u) args.tileSums.v[tile] = total;

@@ -4,7 +4,8 @@
 # "base=$BASE new=$NEW") on the same card, 1920x1080, default settings, the frame scenes of
 # docs/benchmarks.md plus the glass scenes at depth 4 and an animated million-triangle scene; then,
 # with the last version, --frames-in-flight 1, 2 and 3 (a version without the option fails those
-# runs alone). Each record is tagged "version". Writes $OUT/frame.jsonl.
+# runs alone); the glass box through the treelet traversal and the glass scenes through the
+# driver's. Each record is tagged "version". Writes $OUT/frame.jsonl.
 # Usage on the device: bash tools/gpu_bench_frame.sh   (after the loader lines of the GPU README);
 # a dry run on lavapipe: DEVICE=lavapipe WIDTH=64 HEIGHT=48 bash tools/gpu_bench_frame.sh
 set -uo pipefail
@@ -37,6 +38,10 @@ for vb in "${versions[@]}"; do
   [ "${QUICK:-0}" = 1 ] && break
   run "${vb%%=*}" "${vb#*=}" "$NEW/assets/cornell_box_glass.gltf" --sweep depth=0,8
   run "${vb%%=*}" "${vb#*=}" "$NEW/assets/cornell_box_glass.gltf" --traversal treelet
+  # The driver's traversal with transmission (indirect launches of the live slots).
+  for s in "$NEW/assets/cornell_box_glass.gltf" "$SCENES"/TransmissionTest/TransmissionTest.gl*; do
+    run "${vb%%=*}" "${vb#*=}" "$s" --depth 4 --traversal driver
+  done
 done
 last=${versions[${#versions[@]}-1]}
 for s in "$NEW/assets/cornell_box_glass.gltf" skinned:1000000 "$SCENES"/CesiumMan/CesiumMan.gl*; do

@@ -18,20 +18,26 @@ uint64_t scratchWords(uint32_t count, uint32_t tileSize) {
 }
 
 void recordLevel(VkCommandBuffer cmd, const PrefixScan& scan, VkDeviceAddress in, VkDeviceAddress out,
-                 uint32_t count, bool inclusive, uint64_t scratchOffset, uint32_t& dispatches) {
+                 uint32_t count, bool inclusive, uint64_t scratchOffset, uint32_t& dispatches,
+                 const GpuScanCount& gpuCount, uint32_t level) {
     uint32_t tiles = tilesOf(count, scan.tileSize);
     gpu::ScanArgs args{};
     args.src = in;
     args.dst = out;
+    args.countRef = gpuCount.at;
     args.count = count;
     args.inclusive = inclusive ? 1u : 0u;
+    args.countTile = gpuCount.tile;
+    args.countMul = gpuCount.mul;
+    args.level = level;
     if (tiles > 1) {
         // Tile sums, scanned exclusively in place one level down, seed the tiles of this level.
         args.tileSums = scan.tileSums.address + scratchOffset * 4;
         args.hasTileSums = 1;
         dispatch(cmd, scan.reduce, tiles * scan.reduce.localSize, args);
         computeBarrier(cmd);
-        recordLevel(cmd, scan, args.tileSums, args.tileSums, tiles, false, scratchOffset + tiles, dispatches);
+        recordLevel(cmd, scan, args.tileSums, args.tileSums, tiles, false, scratchOffset + tiles, dispatches, gpuCount,
+                    level + 1);
         dispatches += 1;
     }
     dispatch(cmd, scan.downsweep, tiles * scan.downsweep.localSize, args);
@@ -81,14 +87,15 @@ void destroyPrefixScan(const VulkanContext& ctx, PrefixScan& scan) {
 }
 
 void recordScan(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, PrefixScan& scan,
-                VkDeviceAddress in, VkDeviceAddress out, uint32_t count, bool inclusive, const char* timerName) {
+                VkDeviceAddress in, VkDeviceAddress out, uint32_t count, bool inclusive, const char* timerName,
+                const GpuScanCount& gpuCount) {
     if (count > scan.maxCount)
         throw Error("prefix scan: " + std::to_string(count) + " elements, more than the " + std::to_string(scan.maxCount) +
                     " it was created for");
     if (count == 0) return;
     uint32_t dispatches = 0;
     uint32_t pair = beginPass(ctx, cmd, timer, timerName);
-    recordLevel(cmd, scan, in, out, count, inclusive, 0, dispatches);
+    recordLevel(cmd, scan, in, out, count, inclusive, 0, dispatches, gpuCount, 0);
     endPass(ctx, cmd, timer, pair, dispatches);
 }
 

@@ -35,11 +35,19 @@ struct PrefixScan {
 PrefixScan createPrefixScan(const VulkanContext& ctx, uint32_t maxCount);
 void destroyPrefixScan(const VulkanContext& ctx, PrefixScan& scan);
 
+/// A count the GPU wrote, for recordScan: the scan covers count[0] elements, or with `tile` nonzero
+/// `mul` x count[0]'s tiles of `tile` (the radix sort's table), at most its `count` argument.
+struct GpuScanCount {
+    VkDeviceAddress at = 0;
+    uint32_t tile = 0, mul = 1;
+};
+
 /// Records out[i] = sum of in[0..i) (exclusive) or in[0..i] (inclusive). Throws canopy::Error when
-/// count > scan.maxCount.
+/// count > scan.maxCount. With gpuCount, the grids are count's and the workgroups past the GPU's
+/// count return at once.
 void recordScan(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, PrefixScan& scan,
                 VkDeviceAddress in, VkDeviceAddress out, uint32_t count, bool inclusive,
-                const char* timerName = "scan");
+                const char* timerName = "scan", const GpuScanCount& gpuCount = {});
 
 /// Throws canopy::Error naming `what` unless compute shaders have basic, arithmetic and ballot
 /// subgroup operations (the scan and the radix sort need them).

@@ -36,7 +36,8 @@ void recordRoundStep(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t
 uint32_t recordQueues(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const QueuePrograms& p,
                       QueueBuffers& b, gpu::QueuesTagArgs tag, uint32_t keyBits) {
     // Every pass reads the round's list length (control.count) and runs the grid queues_round
-    // wrote: a round with nothing to do dispatches empty grids. The scans run at their largest.
+    // wrote: a round with nothing to do dispatches empty grids. The scans' grids are their largest,
+    // their workgroups past the count return at once.
     const IndirectGrid rayGrid = gridAt(b, offsetof(gpu::QueueControl, rayGroups));
     tag.keys = b.sort.keys[0].address;
     tag.values = b.sort.values[0].address;
@@ -55,7 +56,8 @@ uint32_t recordQueues(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& 
     flags.doneTreelet = tag.doneTreelet;
     recordPass(ctx, cmd, timer, "queues.flags", p.flags, 0, flags, rayGrid);
 
-    recordScan(ctx, cmd, timer, b.scan, b.flags.address, b.queueIndex.address, b.maxRays, false, "queues.scan");
+    recordScan(ctx, cmd, timer, b.scan, b.flags.address, b.queueIndex.address, b.maxRays, false, "queues.scan",
+               GpuScanCount{b.control.address + offsetof(gpu::QueueControl, count)});
 
     gpu::QueuesWriteArgs write{};
     write.keys = flags.keys;

@@ -156,7 +156,9 @@ uint32_t recordSortPasses(const VulkanContext& ctx, VkCommandBuffer cmd, PassTim
         // Only the 2^bits digits of this pass are in the table: the last pass may be narrower.
         uint32_t tableCount = (1u << args.bits) * tiles;
         recordPass(ctx, cmd, timer, (sort.timerPrefix + ".histogram").c_str(), sort.histogram, tiles * sort.histogram.localSize, args, grid);
-        recordScan(ctx, cmd, timer, sort.scan, args.histogram, args.histogram, tableCount, false, (sort.timerPrefix + ".scan").c_str());
+        // A count on the GPU: its table is 2^bits digits per tile of its keys.
+        recordScan(ctx, cmd, timer, sort.scan, args.histogram, args.histogram, tableCount, false, (sort.timerPrefix + ".scan").c_str(),
+                   GpuScanCount{gpuCount, gpuCount ? sort.tileSize : 0u, 1u << args.bits});
         recordPass(ctx, cmd, timer, (sort.timerPrefix + ".scatter").c_str(), sort.scatter, tiles * sort.scatter.localSize, args, grid);
     }
     return passes % 2;

@@ -18,14 +18,17 @@ struct ScanArgs {
     CANOPY_REF(UintBuffer) dst;       // scan_downsweep only; may equal src
     CANOPY_REF(UintBuffer) tileSums;  // scan_reduce writes one sum per tile; scan_downsweep reads
                                       // the tiles' exclusive prefixes (unused when hasTileSums == 0)
-    uint count;
+    CANOPY_REF(UintBuffer) countRef;  // 0: count elements; else a count the GPU wrote (scan_count.glsl)
+    uint count;                       // the elements, or with countRef the most there can be
     uint inclusive;                   // 0: exclusive, 1: inclusive
     uint hasTileSums;                 // 0: one tile, its prefix is 0
-    uint pad;
+    uint countTile;                   // with countRef: nonzero, the count is countMul x its tiles of this size
+    uint countMul;
+    uint level;                       // with countRef: tile sums this many levels below the scan
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(ScanArgs) == 40, "ScanArgs layout");
+static_assert(sizeof(ScanArgs) == 56, "ScanArgs layout");
 } // namespace canopy::gpu
 #endif
 #endif
