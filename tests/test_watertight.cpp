@@ -386,7 +386,7 @@ void traceGeneralSetsOnce(const std::string& name, const Scene& scene, BuiltScen
 
 void traceGeneralSets(const std::string& name, const Scene& scene, BuiltScene& gpu, uint32_t perKind,
                       float excludeNearPlaneY) {
-    if (!gpu.tracer) {
+    if (gpu.settings.traversal == Traversal::Stack) {
         traceGeneralSetsOnce(name, scene, gpu, perKind, excludeNearPlaneY);
         gpu.useTreelets(TreeletSettings{}, 1u << 14);
         traceGeneralSetsOnce(name + "_treelet", scene, gpu, perKind, excludeNearPlaneY);

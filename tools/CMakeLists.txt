@@ -1,11 +1,18 @@
 # The `canopy` command line: a library of subcommands (canopy_cli) and a main that wires them
 # together. With the viewer, viewer/ makes the `canopy` executable instead (its main adds `view`),
 # so that nothing here includes GLFW or ImGui (DESIGN.md's layers).
+# What the command line and the viewer share (tools/options): argument parsing, the frame options
+# and their argv round trip, the frame sink (PNG files or ffmpeg). The viewer links it, not the CLI.
+file(GLOB CANOPY_OPTIONS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/options/*.cpp)
+add_library(canopy_options STATIC ${CANOPY_OPTIONS_SOURCES})
+target_include_directories(canopy_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/options)
+target_link_libraries(canopy_options PUBLIC canopy_engine PRIVATE canopy_warnings)
+
 file(GLOB CANOPY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/canopy/*.cpp)
 list(REMOVE_ITEM CANOPY_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/canopy/main.cpp)
 add_library(canopy_cli STATIC ${CANOPY_CLI_SOURCES})
 target_include_directories(canopy_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/canopy)
-target_link_libraries(canopy_cli PUBLIC canopy_engine PRIVATE canopy_warnings)
+target_link_libraries(canopy_cli PUBLIC canopy_options canopy_engine PRIVATE canopy_warnings)
 if(NOT CANOPY_BUILD_VIEWER)
   add_executable(canopy canopy/main.cpp)
   target_link_libraries(canopy PRIVATE canopy_cli canopy_warnings)

@@ -1,6 +1,7 @@
-# The GLFW viewer (DESIGN.md's top layer): `canopy view`. The `canopy` executable is made here, from
-# the tool commands (canopy_cli) and the viewer's `view`; nothing below this folder sees GLFW or
-# Dear ImGui.
+# The GLFW viewer (DESIGN.md's top layer): `canopy view`. It links the engine and the options it
+# shares with the command line (canopy_options), not the command line itself. The `canopy`
+# executable is made here, from the tool commands (canopy_cli) and the viewer's `view`; nothing
+# below this folder sees GLFW or Dear ImGui.
 find_package(glfw3 3.3 REQUIRED)
 find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
 find_library(IMGUI_LIBRARY imgui REQUIRED)
@@ -38,8 +39,9 @@ file(GLOB CANOPY_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 list(REMOVE_ITEM CANOPY_VIEWER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(canopy_viewer STATIC ${CANOPY_VIEWER_SOURCES})
 target_include_directories(canopy_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(canopy_viewer PUBLIC canopy_cli canopy_imgui_backends glfw PRIVATE canopy_warnings)
+target_link_libraries(canopy_viewer PUBLIC canopy_options canopy_imgui_backends glfw PRIVATE canopy_warnings)
 
+# The program: the tool commands and the viewer's `view`.
 add_executable(canopy main.cpp)
-target_link_libraries(canopy PRIVATE canopy_viewer canopy_warnings)
+target_link_libraries(canopy PRIVATE canopy_viewer canopy_cli canopy_warnings)
 set_target_properties(canopy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

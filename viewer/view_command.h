@@ -1,6 +1,6 @@
 // `canopy view`, the command the viewer layer adds to the canopy program.
 #pragma once
-#include "commands.h"
+#include "command.h"
 
 namespace canopy::viewer {
 

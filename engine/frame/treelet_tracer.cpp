@@ -33,11 +33,11 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
                     " iterations); lower --treelet-depth, --treelet-min or --max-leaf-size");
     // Without a loop limit one tail dispatch finishes every ray. Under one (lavapipe), each ray
     // stops after tailSteps and goes on in the next tail: enough tails for a walk through every
-    // node of the layout, at most 8 (a ray that needs more is reported, not cut short).
+    // treelet of the layout (the tails past the last live ray are empty dispatches).
     t.tailSteps = loopSafeSteps(ctx, maxLeafSize);
     if (t.tailSteps != UINT32_MAX) {
-        const uint64_t walk = 4ull * (layout.nodes.size() + layout.leaves.size()) + 16;
-        t.tails = uint32_t(std::clamp<uint64_t>((walk + t.tailSteps - 1) / t.tailSteps, 1, 8));
+        const uint64_t walk = 4ull * (layout.nodes.size() + layout.leaves.size()) + 16ull * (t.treeletCount + 1);
+        t.tails = uint32_t(std::clamp<uint64_t>((walk + t.tailSteps - 1) / t.tailSteps, 1, 4096));
     }
     try { // a failed allocation (a batch too large for the device) releases what was made
         t.treelets = createBuffer(ctx, layout.treelets.size() * sizeof(gpu::Treelet), "treelets");

@@ -35,7 +35,8 @@ struct TreeletTracer {
     /// (0: rounds to the end of those recorded); CANOPY_TREELET_TAIL_FRACTION overrides (measurements).
     float tailFraction = 1.0f / 16.0f;
     uint32_t tailSteps = UINT32_MAX;     ///< node steps per ray per tail dispatch (bounded under a loop limit)
-    uint32_t tails = 1;                  ///< tail dispatches recorded per batch (several under a loop limit)
+    uint32_t tails = 1;                  ///< tail dispatches recorded per batch (under a loop limit, enough
+                                         ///< for a walk through every treelet)
     uint32_t roundsAhead = 0;            ///< rounds recorded per batch (0: learned from the last frame)
     std::vector<uint32_t> roundsSeen;    ///< per trace of the last collected frame, rounds that had work
     uint32_t traces = 0;                 ///< traces recorded since recordTreeletBegin

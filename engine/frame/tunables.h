@@ -1,6 +1,6 @@
 // The frame's tunables, one row each (the GPU-driven frame issue's option table): the long option
 // name, what it does, its range or its choices, and the field it sets. The CLI's parsing and its
-// errors (tools/canopy/frame_options.cpp), the stats' "config" JSON, the argv round trip
+// errors (tools/options/frame_options.cpp), the stats' "config" JSON, the argv round trip
 // (tunableArguments: the viewer's P key, screenshots, camera_path.txt), --sweep and the viewer's
 // tunables panel all read this table: adding a tunable is a row here and the code that uses it.
 #pragma once

@@ -2,6 +2,7 @@
 // bad input (runCanopy prints it as one line and exits 1).
 #pragma once
 #include <vector>
+#include "command.h"
 
 namespace canopy::cli {
 
@@ -10,13 +11,6 @@ int runRecord(int argc, char** argv);
 int runInfo(int argc, char** argv);
 int runCompare(int argc, char** argv);
 int runBench(int argc, char** argv);
-
-/// One subcommand: `canopy NAME ...` calls run(argc, argv) (argv[1] is NAME).
-struct Command {
-    const char* name;
-    const char* usage; ///< the lines of `canopy --help` for it, each ending in '\n'
-    int (*run)(int argc, char** argv);
-};
 
 /// The commands of this layer: render, record, info, compare, bench.
 std::vector<Command> toolCommands();
