@@ -47,6 +47,7 @@ void main() {
         args.control.c.rounds = 0u;
         args.control.c.tails = 0u;
         args.control.c.outOfBounds = 0u;
+        args.control.c.cutShort = 0u;
         args.control.c.state = n > 0u ? kRoundsActive : kRoundsDone;
         setGrids(n, 0u);
         return;
@@ -62,7 +63,7 @@ void main() {
         if (c.outOfBounds != 0u) flags |= kErrorTreeletBounds;
         else if (c.state != kRoundsDone && c.finished < c.live) flags |= kErrorTreeletUnfinished;
         if (flags != 0u) atomicOr(args.counters.c.errorFlags, flags);
-        args.roundLog.v[args.logIndex] = c.rounds;
+        args.roundLog.v[args.logIndex] = c.rounds | (c.cutShort != 0u ? kRoundsCutShort : 0u);
         args.roundLog.v[0] += c.rounds + c.tails;
         return;
     }
@@ -71,6 +72,7 @@ void main() {
     if (c.state == kRoundsActive) {
         c.count = c.live; // the rays still live sorted first: the next list
         bool few = args.tailDivisor != 0u && c.live <= c.initial / args.tailDivisor;
+        if (args.step == kRoundTail && !few) args.control.c.cutShort = 1u;
         if (args.step == kRoundTail || few) c.state = kRoundsTail;
     }
     args.control.c.state = c.state;

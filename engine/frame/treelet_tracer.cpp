@@ -116,12 +116,16 @@ void recordTreeletTrace(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer
     const uint32_t keyBits = uint32_t(std::bit_width(std::max(t.treeletCount, 1u))) + hashBits;
     const uint32_t batch = t.queues.maxRays;
     const uint32_t trace = t.traces++;
-    // Rounds ahead: as many as this trace had work for in the last frame, and two more; twice as
-    // many where it used all of them (the tail did the rest).
+    // Rounds ahead: as many as this trace had work for in the last frame (a round recorded past
+    // them costs its ~27 empty dispatches, on an H200 about 0.13 ms); twice as many where they ran
+    // out before the batch reached its tail (the tail did the rest, with the same hits).
     uint32_t ahead = t.roundsAhead;
     if (ahead == 0) {
         ahead = kFirstRoundsAhead;
-        if (trace < t.roundsSeen.size()) ahead = t.roundsSeen[trace] + 2;
+        if (trace < t.roundsSeen.size()) {
+            const uint32_t seen = t.roundsSeen[trace] & ~gpu::kRoundsCutShort;
+            ahead = t.roundsSeen[trace] & gpu::kRoundsCutShort ? 2 * seen : seen;
+        }
     }
     ahead = std::clamp(ahead, 1u, t.roundCap);
     const uint32_t tailDivisor = t.tailFraction > 0.0f ? uint32_t(std::max(1.0f, 1.0f / t.tailFraction)) : 0u;

@@ -39,6 +39,7 @@ struct TreeletTracer {
                                          ///< for a walk through every treelet)
     uint32_t roundsAhead = 0;            ///< rounds recorded per batch (0: learned from the last frame)
     std::vector<uint32_t> roundsSeen;    ///< per trace of the last collected frame, rounds that had work
+                                         ///< (| gpu::kRoundsCutShort where they ran out before the tail)
     uint32_t traces = 0;                 ///< traces recorded since recordTreeletBegin
     TreeletSettings settings;
     bool countStats = false;

@@ -50,12 +50,15 @@ struct QueueControl {
     uint rayGroups[3];  // queues.tag, .flags, .write: kWorkgroupSize threads per group over count
     uint tileGroups[3]; // the sort's histogram and scatter: one group per tile of count keys
     uint tailGroups[3]; // traverse.tail: one thread per entry of the tail's list
-    uint pad0, pad1, pad2;
+    uint cutShort;     // 1: the rounds recorded ran out before the batch reached its tail
+    uint pad1, pad2;
 };
 
 CANOPY_CONST uint kRoundsActive = 0u;
 CANOPY_CONST uint kRoundsTail = 1u;
 CANOPY_CONST uint kRoundsDone = 2u;
+// In the round log: the trace's rounds ran out before its tail (the next frame records more).
+CANOPY_CONST uint kRoundsCutShort = 0x80000000u;
 
 // queues_round's steps (one thread): kRoundStart before a batch's first round, kRoundNext
 // before each later round, kRoundTail before each tail dispatch, kRoundEnd after the batch.
@@ -68,7 +71,8 @@ struct QueuesRoundArgs {
     CANOPY_REF(QueueControlBuffer) control;
     CANOPY_REF(UintBuffer) liveCount;          // kRoundStart: the ray stack's live slots (0: rayCount rays)
     CANOPY_REF(CounterBuffer) counters;        // kRoundEnd: the frame's error flags
-    CANOPY_REF(UintBuffer) roundLog;           // kRoundEnd: roundLog[logIndex] = rounds, roundLog[0] += rounds + tails
+    CANOPY_REF(UintBuffer) roundLog;           // kRoundEnd: roundLog[logIndex] = rounds (| kRoundsCutShort),
+                                               // roundLog[0] += rounds + tails
     uint step;                                 // kRoundStart ... kRoundEnd
     uint rayCount;                             // kRoundStart without liveCount: the rays of the pass
     uint raysPerId;                            // kRoundStart with liveCount: rays per live slot
