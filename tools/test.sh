@@ -51,7 +51,7 @@ stage "CPU-side tests under AddressSanitizer and UndefinedBehaviorSanitizer"
 # The CPU tests link the engine's CPU side alone (canopy_cpu): the GPU side is not built here. The
 # tests among them that run the canopy binary run the main build's (CANOPY_TEST_EXE), so they are
 # left out (-E): the main run has them.
-cpu_tests=(test_import test_reference test_image test_flip test_malformed)
+cpu_tests=(test_import test_reference test_image test_flip test_malformed test_tonemap)
 # -O0 -g1: the fastest build with line numbers in the reports (-O1 compiles half as fast again).
 cmake -S . -B "$build-sanitize" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g1" -DCANOPY_SANITIZE=ON -DCANOPY_WERROR=ON \
   -DCANOPY_BUILD_VIEWER=OFF -DCANOPY_TEST_EXE="$build_dir/canopy" >/dev/null

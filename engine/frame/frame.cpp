@@ -131,7 +131,8 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
 
 void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
     for (GpuBuffer* b : {&t.rays, &t.hits, &t.shadowRays, &t.shadowHits, &t.shadowContribution, &t.image, &t.counters,
-                         &t.pixelOfRay, &t.states, &t.pending, &t.live, &t.liveSlots, &t.liveGrids, &t.bounceRays, &t.bounceHits})
+                         &t.pixelOfRay, &t.states, &t.pending, &t.live, &t.liveSlots, &t.liveGrids, &t.bounceRays, &t.bounceHits,
+                         &t.linear})
         destroyBuffer(ctx, *b);
     t = FrameTargets{};
 }
@@ -405,7 +406,10 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
     resolve.counters = t.counters.address;
     resolve.slotCount = pixels;
     resolve.lightCount = s.lightCount;
-    recordResolve(ctx, cmd, r.timer, r.programs, resolve);
+    resolve.exposureScale = exposureScale(settings.exposure);
+    if (settings.linearImage && !t.linear.buffer) t.linear = createBuffer(ctx, uint64_t(pixels) * sizeof(glm::vec3), "linear image");
+    resolve.linear = settings.linearImage ? t.linear.address : 0;
+    recordResolve(ctx, cmd, r.timer, r.programs, ResolveVariant{settings.toneMap, settings.linearImage}, resolve);
     if (slot.span) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, slot.span, 1);
 
     // The frame's results come back with it: no readback submission after the frame.
@@ -500,6 +504,17 @@ Image8 readFrameImage(const VulkanContext& ctx, const FrameTargets& t) {
     img.height = t.height;
     img.rgba.resize(size_t(t.width) * t.height * 4);
     readbackBuffer(ctx, t.image, img.rgba.data(), img.rgba.size());
+    return img;
+}
+
+ImageF readFrameLinear(const VulkanContext& ctx, const FrameTargets& t) {
+    if (!t.linear.buffer) throw Error("readFrameLinear: no frame ran with FrameSettings::linearImage");
+    ImageF img;
+    img.width = t.width;
+    img.height = t.height;
+    img.channels = 3;
+    img.data.resize(size_t(t.width) * t.height * 3);
+    readbackBuffer(ctx, t.linear, img.data.data(), img.data.size() * sizeof(float));
     return img;
 }
 

@@ -9,6 +9,7 @@
 #include "core/gpu_buffer.h"
 #include "core/pass_timer.h"
 #include "image/image.h"
+#include "image/tonemap.h"
 #include "passes/passes.h"
 #include "reference/cpu_lbvh.h"
 #include "scene/scene.h"
@@ -69,6 +70,7 @@ struct FrameTargets {
     GpuBuffer liveSlots;                   ///< two lists of live slots (shade's slotLists), 2 x pixels
     GpuBuffer liveGrids;                   ///< per iteration the grids live_dispatch wrote (6 uint32)
     GpuBuffer pixelOfRay;                  ///< uint32 per ray: zorderPixels(width, height)
+    GpuBuffer linear;                      ///< vec3 per pixel, with FrameSettings::linearImage (made on first use)
     std::vector<uint32_t> pixelOfRayHost;  ///< the same table on the host (readPrimaryHits/Rays)
     bool zorder = false;                   ///< set by renderFrame: the last frame's rays are in Z-order
 };
@@ -100,6 +102,10 @@ struct FrameSettings {
     float ambient = 0.05f; ///< fraction of the albedo added everywhere (stands in for indirect light)
     uint32_t depth = 4;    ///< --depth: bounces at most (a ray of depth k spawns rays only when k < depth)
     float minWeight = 1e-4f; ///< rays and shadow contributions below this are never traced
+    float exposure = 0.0f; ///< --exposure EV: the radiance times 2^EV before the tone mapping
+    ToneMap toneMap = ToneMap::KhrNeutral; ///< --tonemap: the operator before the sRGB encode (engine/image/tonemap.h)
+    /// resolve also writes each pixel's linear radiance, before exposure (FrameTargets::linear; render -o X.hdr).
+    bool linearImage = false;
     Traversal traversal = Traversal::Stack;
     TreeletSettings treelet;
     bool driverFastBuild = false; ///< --driver-build fast-build (else fast-trace): the driver's build flag
@@ -184,6 +190,9 @@ FrameStats renderFrame(const VulkanContext& ctx, Renderer& renderer, const GpuSc
                        const std::function<void(VkCommandBuffer)>& build = {});
 
 Image8 readFrameImage(const VulkanContext& ctx, const FrameTargets& targets);
+/// The last frame's linear radiance, RGB per pixel row-major, before exposure and tone mapping; the
+/// frame must have run with FrameSettings::linearImage (else canopy::Error).
+ImageF readFrameLinear(const VulkanContext& ctx, const FrameTargets& targets);
 /// The last frame's eye hits and rays in row-major pixel order (un-permuted from ray order when the
 /// frame ran in Z-order); read targets.hits / targets.rays directly for the ray order.
 std::vector<gpu::Hit> readPrimaryHits(const VulkanContext& ctx, const FrameTargets& targets);

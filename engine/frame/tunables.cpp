@@ -67,6 +67,13 @@ std::vector<Tunable> makeTable() {
     t.push_back(ranged(row("min-weight", "rays and shadow contributions below this weight are never traced", K::Real,
                            CANOPY_FIELD(settings.minWeight)),
                        0.0, 1.0, true));
+    t.push_back(ranged(row("exposure", "radiance times 2^EV before the tone mapping (EV stops; a .hdr/.pfm image is written without it)",
+                           K::Real, CANOPY_FIELD(settings.exposure)),
+                       -20.0, 20.0));
+    Tunable tonemap = row("tonemap", "linear radiance to the display: clamp, the ACES fit, or Khronos PBR Neutral", K::Choice,
+                          CANOPY_FIELD(settings.toneMap));
+    tonemap.choices = {"clamp", "aces", "khr-neutral"}; // the order of enum class ToneMap
+    t.push_back(tonemap);
     t.push_back(ranged(row("frames-in-flight", "frames the host records ahead of the GPU (viewer, record, bench's host_ms)",
                            K::Int, CANOPY_FIELD(settings.framesInFlight)),
                        1, kMaxFramesInFlight));

@@ -1,5 +1,5 @@
-// PNG through stb (static copies, so nothing clashes with the stb symbols that libtinygltf pulls
-// in from libstb), PFM by hand, and the image metrics behind `canopy compare`.
+// PNG and Radiance HDR through stb (static copies, so nothing clashes with the stb symbols that
+// libtinygltf pulls in from libstb), PFM by hand, and the image metrics behind `canopy compare`.
 #include "image.h"
 #include <algorithm>
 #include <cerrno>
@@ -15,6 +15,7 @@
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_ONLY_PNG
+#define STBI_ONLY_HDR
 #define STB_IMAGE_WRITE_STATIC
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #if defined(__GNUC__)
@@ -55,6 +56,8 @@ void writePng(const std::string& path, const Image8& image) {
 }
 
 Image8 readPng(const std::string& path) {
+    // stb would convert an HDR file to 8 bits with a gamma of its own: not a PNG here.
+    if (stbi_is_hdr(path.c_str())) throw Error(path + ": a Radiance HDR image, not a PNG");
     int w = 0, h = 0, n = 0;
     std::unique_ptr<stbi_uc, void (*)(void*)> pixels(stbi_load(path.c_str(), &w, &h, &n, 4), stbi_image_free);
     if (!pixels) throw Error(path + ": cannot read PNG (" + stbi_failure_reason() + ")");
@@ -107,6 +110,33 @@ ImageF readPfm(const std::string& path) {
             u = __builtin_bswap32(u);
             std::memcpy(&f, &u, 4);
         }
+    return image;
+}
+
+void writeHdr(const std::string& path, const ImageF& image) {
+    if (image.channels != 3 || image.width == 0 || image.height == 0 ||
+        image.data.size() != size_t(image.width) * image.height * 3)
+        throw Error(path + ": cannot write an empty or inconsistent " + std::to_string(image.width) + "x" +
+                    std::to_string(image.height) + "x" + std::to_string(image.channels) + " HDR image");
+    if (!stbi_write_hdr(path.c_str(), int(image.width), int(image.height), 3, image.data.data()))
+        throw Error(path + ": cannot write HDR (" + std::strerror(errno) + ")");
+}
+
+ImageF readHdr(const std::string& path) {
+    if (!stbi_is_hdr(path.c_str())) {
+        std::FILE* f = std::fopen(path.c_str(), "rb");
+        if (!f) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
+        std::fclose(f);
+        throw Error(path + ": not a Radiance HDR file");
+    }
+    int w = 0, h = 0, n = 0;
+    std::unique_ptr<float, void (*)(void*)> pixels(stbi_loadf(path.c_str(), &w, &h, &n, 3), stbi_image_free);
+    if (!pixels) throw Error(path + ": cannot read HDR (" + stbi_failure_reason() + ")");
+    ImageF image;
+    image.width = uint32_t(w);
+    image.height = uint32_t(h);
+    image.channels = 3;
+    image.data.assign(pixels.get(), pixels.get() + size_t(w) * h * 3);
     return image;
 }
 

@@ -1,4 +1,4 @@
-// Images on the CPU: 8-bit sRGB PNG in and out (stb), PFM out and in, error metrics.
+// Images on the CPU: 8-bit sRGB PNG in and out (stb), PFM and Radiance HDR out and in, error metrics.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -23,6 +23,11 @@ Image8 readPng(const std::string& path);
 void writePfm(const std::string& path, uint32_t width, uint32_t height, uint32_t channels, const std::vector<float>& data);
 struct ImageF { uint32_t width = 0, height = 0, channels = 0; std::vector<float> data; }; // row 0 at the top
 ImageF readPfm(const std::string& path);
+
+/// Radiance RGBE (.hdr) through stb: 3 channels, row 0 at the top, linear (RGBE keeps 8 mantissa
+/// bits per channel over a shared exponent: about 1/128 of the pixel's largest channel).
+void writeHdr(const std::string& path, const ImageF& image);
+ImageF readHdr(const std::string& path);
 
 struct ImageMetrics {
     double rmse = 0.0;          ///< over RGB in [0,1]

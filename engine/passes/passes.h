@@ -7,6 +7,7 @@
 #include "core/compute_program.h"
 #include "core/gpu_buffer.h"
 #include "core/pass_timer.h"
+#include "image/tonemap.h"
 #include "shaders/shared/animate_args.h"
 #include "shaders/shared/pass_args.h"
 
@@ -30,11 +31,19 @@ struct ShadeVariant {
     std::vector<uint32_t> constants() const;
 };
 
+/// What the resolve pass compiles in (resolve.comp's specialization constants 1..2): the tone
+/// mapping operator (clamp runs none) and the linear image's write.
+struct ResolveVariant {
+    ToneMap toneMap = ToneMap::KhrNeutral;
+    bool linearImage = false;
+    std::vector<uint32_t> constants() const;
+};
+
 struct FramePrograms {
     ComputeProgram raygen;
     ProgramVariants traverseStack;   ///< traverse_stack: ANY_HIT, STATS, TRIANGLE_FLAGS
     ProgramVariants shade;           ///< shade: ShadeVariant
-    ComputeProgram resolve;
+    ProgramVariants resolve;         ///< resolve: ResolveVariant
     ComputeProgram animate, animateTriangles; ///< animate.comp, animate_triangles.comp
     ComputeProgram liveDispatch;     ///< live_dispatch.comp: the ray stack's next grids
 };
@@ -78,7 +87,7 @@ void recordLiveDispatch(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer
 /// the scene's (one timestamp pair around both kernels).
 void recordAnimatePass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
                        const gpu::AnimateArgs& vertices, const gpu::AnimateTrianglesArgs& triangles);
-void recordResolve(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
-                   const gpu::ResolveArgs& args);
+void recordResolve(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& p,
+                   const ResolveVariant& variant, const gpu::ResolveArgs& args);
 
 } // namespace canopy

@@ -14,6 +14,8 @@ std::vector<uint32_t> ShadeVariant::constants() const {
     return {b(textures), b(vertexColors), b(normals), b(reflection), b(transmission), b(emissive), lightCount};
 }
 
+std::vector<uint32_t> ResolveVariant::constants() const { return {uint32_t(toneMap), linearImage ? 1u : 0u}; }
+
 FramePrograms createFramePrograms(const VulkanContext& ctx) {
     using namespace gpu;
     FramePrograms p;
@@ -21,7 +23,7 @@ FramePrograms createFramePrograms(const VulkanContext& ctx) {
     p.raygen = createProgram(ctx, "raygen", sizeof(RaygenArgs), kWorkgroupSize);
     p.traverseStack = ProgramVariants{"traverse_stack", sizeof(TraverseArgs), kWorkgroupSize, {}};
     p.shade = ProgramVariants{"shade", sizeof(ShadeArgs), kWorkgroupSize, {}};
-    p.resolve = createProgram(ctx, "resolve", sizeof(ResolveArgs), kWorkgroupSize);
+    p.resolve = ProgramVariants{"resolve", sizeof(ResolveArgs), kWorkgroupSize, {}};
     p.animate = createProgram(ctx, "animate", sizeof(AnimateArgs), kWorkgroupSize);
     p.animateTriangles = createProgram(ctx, "animate_triangles", sizeof(AnimateTrianglesArgs), kWorkgroupSize);
     p.liveDispatch = createProgram(ctx, "live_dispatch", sizeof(LiveDispatchArgs), kWorkgroupSize);
@@ -30,11 +32,10 @@ FramePrograms createFramePrograms(const VulkanContext& ctx) {
 
 void destroyFramePrograms(const VulkanContext& ctx, FramePrograms& p) {
     destroyProgram(ctx, p.raygen);
-    destroyProgram(ctx, p.resolve);
     destroyProgram(ctx, p.animate);
     destroyProgram(ctx, p.animateTriangles);
     destroyProgram(ctx, p.liveDispatch);
-    for (ProgramVariants* v : {&p.traverseStack, &p.shade}) {
+    for (ProgramVariants* v : {&p.traverseStack, &p.shade, &p.resolve}) {
         for (auto& [specs, program] : v->made) destroyProgram(ctx, program);
         v->made.clear();
     }

@@ -1,11 +1,12 @@
-// resolve: unoccluded contributions, sky, sRGB encode (shaders/resolve.comp).
+// resolve: unoccluded contributions, exposure, the tone mapping operator, sRGB encode
+// (shaders/resolve.comp), one variant per operator and per linear-image write.
 #include "passes.h"
 
 namespace canopy {
 
-void recordResolve(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
-                   const gpu::ResolveArgs& args) {
-    recordPass(ctx, cmd, timer, "resolve", p.resolve, args.slotCount, args);
+void recordResolve(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& p,
+                   const ResolveVariant& variant, const gpu::ResolveArgs& args) {
+    recordPass(ctx, cmd, timer, "resolve", programVariant(ctx, p.resolve, variant.constants()), args.slotCount, args);
 }
 
 } // namespace canopy

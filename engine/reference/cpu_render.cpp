@@ -139,6 +139,7 @@ CpuRender renderReference(const Scene& scene, const gpu::CameraGpu& camera, cons
     out.image.width = camera.width;
     out.image.height = camera.height;
     out.image.rgba.resize(pixels * 4);
+    const float scale = exposureScale(settings.exposure);
     for (uint32_t y = 0; y < camera.height; ++y)
         for (uint32_t x = 0; x < camera.width; ++x) {
             const CpuPath path = shadePixel(cpuScene, camera, settings, x, y);
@@ -151,7 +152,9 @@ CpuRender renderReference(const Scene& scene, const gpu::CameraGpu& camera, cons
             glm::vec3 c = path.radiance;
             if (std::isnan(c.r) || std::isnan(c.g) || std::isnan(c.b)) {
                 out.nanFound = true;
-                c = glm::vec3(1.0f, 0.0f, 1.0f);
+                c = glm::vec3(1.0f, 0.0f, 1.0f); // the marker, never tone mapped
+            } else {
+                c = toneMap(settings.toneMap, c * scale);
             }
             for (int k = 0; k < 3; ++k) out.image.rgba[i * 4 + size_t(k)] = uint8_t(linearToSrgb(c[k]) * 255.0f + 0.5f);
             out.image.rgba[i * 4 + 3] = 255;

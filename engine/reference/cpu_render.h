@@ -9,6 +9,7 @@
 #include <vector>
 #include <glm/glm.hpp>
 #include "image/image.h"
+#include "image/tonemap.h"
 #include "reference/scene_query.h"
 #include "scene/scene.h"
 
@@ -18,6 +19,8 @@ struct CpuRenderSettings {
     uint32_t depth = 4;       ///< --depth: a hit of a ray at depth k spawns rays only when k < depth (at most 32)
     float minWeight = 1e-4f;  ///< FrameSettings::minWeight: lighter rays and shadow contributions are not traced
     float ambient = 0.05f;    ///< FrameSettings::ambient: fraction of kd added everywhere
+    float exposure = 0.0f;    ///< FrameSettings::exposure: the image's radiance times 2^exposure
+    ToneMap toneMap = ToneMap::KhrNeutral; ///< FrameSettings::toneMap: the operator before the sRGB encode
     /// The compiled-in variants; unset: scene.features.reflection / .transmission, as the frame
     /// picks them. R is kept with either variant (a transmissive material reflects too), T only
     /// with transmission.
@@ -31,8 +34,9 @@ struct CpuRayCounts {
 
 struct CpuRender {
     uint32_t width = 0, height = 0;
-    std::vector<glm::vec3> linear;  ///< row-major, row 0 at the top, before clamping
-    Image8 image;                   ///< clamped, 8-bit sRGB (round to nearest); NaN pixels magenta as the GPU's resolve
+    std::vector<glm::vec3> linear;  ///< row-major, row 0 at the top, before exposure and tone mapping
+    /// Exposed, tone mapped, clamped, 8-bit sRGB (round to nearest); NaN pixels magenta as the GPU's resolve.
+    Image8 image;
     CpuRayCounts rays;
     bool nanFound = false;          ///< some pixel's sum has a NaN component
 };

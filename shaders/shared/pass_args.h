@@ -114,15 +114,18 @@ struct LiveDispatchArgs {         // live_dispatch: the next iteration's grids f
     uint pad;
 };
 
-struct ResolveArgs {              // resolve: the last shadows folded in, clamp, sRGB to RGBA8
+struct ResolveArgs {              // resolve: the last shadows folded in, exposure, tone map, sRGB to RGBA8
     CANOPY_REF(PathStateBuffer) states;
     CANOPY_REF(HitBuffer) shadowHits;
     CANOPY_REF(Vec3Buffer) shadowContribution;
     CANOPY_REF(UintBuffer) image;        // row-major pixels
     CANOPY_REF(UintBuffer) pixelOfRay;   // raygen's table (0: ray i is pixel i); slots and shadows per ray
     CANOPY_REF(CounterBuffer) counters;
+    CANOPY_REF(Vec3Buffer) linear;       // with LINEAR_IMAGE: row-major radiance before exposure (0 without)
     uint slotCount;
     uint lightCount;
+    float exposureScale;                 // 2^--exposure, computed on the host (exposureScale, as the CPU reference)
+    uint pad;
 };
 
 #ifdef __cplusplus
@@ -134,7 +137,7 @@ static_assert(sizeof(RaygenArgs) == 80, "RaygenArgs layout");
 static_assert(sizeof(TraverseArgs) == 112, "TraverseArgs layout");
 static_assert(sizeof(ShadeArgs) == 128, "ShadeArgs layout");
 static_assert(sizeof(LiveDispatchArgs) == 32, "LiveDispatchArgs layout");
-static_assert(sizeof(ResolveArgs) == 56, "ResolveArgs layout");
+static_assert(sizeof(ResolveArgs) == 72, "ResolveArgs layout");
 } // namespace canopy::gpu
 #endif
 #endif

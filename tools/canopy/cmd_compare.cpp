@@ -2,6 +2,9 @@
 // Image error metrics over RGB in [0,1] (alpha ignored). With --tolerance it is a regression
 // check: exit 1 when rmse > tolerance. --diff writes |A-B| scaled by kDiffGain. FLIP is LDR-FLIP
 // (engine/image/flip.h) of B against A as the reference, at the paper's 67 pixels per degree.
+// Linear images (A.hdr B.hdr, or .pfm: `canopy render -o X.hdr`) are compared by their relative
+// error (engine/image/linear_image.h): rmse is the relative RMSE, the threshold a relative one,
+// and there is no FLIP (it needs a displayed image).
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -10,6 +13,7 @@
 #include "engine/core/error.h"
 #include "engine/image/flip.h"
 #include "engine/image/image.h"
+#include "engine/image/linear_image.h"
 
 namespace canopy::cli {
 
@@ -19,10 +23,55 @@ static constexpr double kDefaultThreshold = 2.0 / 255.0;
 // Differences worth seeing are often a few code values; x4 makes them visible without a viewer.
 static constexpr double kDiffGain = 4.0;
 
+// RGBE keeps about 1/128 of a pixel's largest channel: a file read back differs by up to that.
+static constexpr double kDefaultLinearThreshold = 0.01;
+// A relative difference of 1/10 shows white.
+static constexpr double kLinearDiffGain = 10.0;
+
 static double nonNegative(const Args& args, const std::string& name, double fallback) {
     double v = args.getDouble(name, fallback);
     if (v < 0.0) throw Error("option --" + name + ": must be >= 0, got " + *args.get(name));
     return v;
+}
+
+static int verdict(bool pass, double rmse, double tolerance) {
+    if (pass) return 0;
+    std::fflush(stdout);
+    std::fprintf(stderr, "canopy compare: rmse %.6f exceeds --tolerance %g\n", rmse, tolerance);
+    return 1;
+}
+
+static int compareLinearFiles(const Args& args, const std::string& pathA, const std::string& pathB, double threshold,
+                              bool hasTolerance, double tolerance) {
+    ImageF a = readLinearImage(pathA);
+    ImageF b = readLinearImage(pathB);
+    if (a.width != b.width || a.height != b.height)
+        throw Error(pathA + " (" + std::to_string(a.width) + "x" + std::to_string(a.height) + ") and " + pathB + " (" +
+                    std::to_string(b.width) + "x" + std::to_string(b.height) + ") differ in size");
+    LinearMetrics m = compareLinear(a, b, threshold);
+    bool pass = !hasTolerance || m.relativeRmse <= tolerance;
+    if (auto diffPath = args.get("diff")) writePng(*diffPath, linearDifferenceImage(a, b, kLinearDiffGain));
+    if (args.has("json")) {
+        nlohmann::json j = {
+            {"a", pathA},          {"b", pathB},
+            {"width", a.width},    {"height", a.height},
+            {"linear", true},      {"rmse", m.relativeRmse},
+            {"metric", "relative"}, {"relative_floor", kRelativeFloor},
+            {"flip", nullptr},     {"max_diff", m.maxRelative},
+            {"fraction_over", m.fractionOver}, {"threshold", threshold},
+            {"identical", a.data == b.data},
+        };
+        if (hasTolerance) {
+            j["tolerance"] = tolerance;
+            j["pass"] = pass;
+        }
+        if (auto diffPath = args.get("diff")) j["diff"] = *diffPath;
+        std::printf("%s\n", j.dump(2).c_str());
+    } else {
+        std::printf("linear: relative rmse %.6f  max relative %.6f  pixels over %g: %.4f%%%s\n", m.relativeRmse,
+                    m.maxRelative, threshold, m.fractionOver * 100.0, a.data == b.data ? "  (identical)" : "");
+    }
+    return verdict(pass, m.relativeRmse, tolerance);
 }
 
 int runCompare(int argc, char** argv) {
@@ -32,9 +81,13 @@ int runCompare(int argc, char** argv) {
                     "[--tolerance RMSE] [--threshold T]");
     const std::string& pathA = args.positional()[0];
     const std::string& pathB = args.positional()[1];
-    double threshold = nonNegative(args, "threshold", kDefaultThreshold);
+    const bool linear = isLinearImagePath(pathA);
+    if (linear != isLinearImagePath(pathB))
+        throw Error(pathA + " and " + pathB + ": one is a linear image (.hdr, .pfm) and one is not; compare two of one kind");
+    double threshold = nonNegative(args, "threshold", linear ? kDefaultLinearThreshold : kDefaultThreshold);
     bool hasTolerance = args.get("tolerance").has_value();
     double tolerance = nonNegative(args, "tolerance", 0.0);
+    if (linear) return compareLinearFiles(args, pathA, pathB, threshold, hasTolerance, tolerance);
 
     Image8 a = readPng(pathA);
     Image8 b = readPng(pathB);
@@ -70,12 +123,7 @@ int runCompare(int argc, char** argv) {
                     psnr, flipMean, m.maxDiff, std::lround(m.maxDiff * 255.0), threshold * 255.0,
                     m.fractionOver * 100.0);
     }
-    if (!pass) {
-        std::fflush(stdout);
-        std::fprintf(stderr, "canopy compare: rmse %.6f exceeds --tolerance %g\n", m.rmse, tolerance);
-        return 1;
-    }
-    return 0;
+    return verdict(pass, m.rmse, tolerance);
 }
 
 } // namespace canopy::cli

@@ -1,6 +1,9 @@
-// canopy render SCENE -o OUT.png [options]: one frame, headless.
+// canopy render SCENE -o OUT.png|OUT.hdr|OUT.pfm [options]: one frame, headless. A PNG is the
+// displayed image (exposed, tone mapped, sRGB); .hdr and .pfm are the linear radiance before
+// exposure and tone mapping (docs/shading.md), which `canopy compare` reads back.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include "commands.h"
 #include "engine/core/error.h"
@@ -9,6 +12,7 @@
 #include "engine/frame/frame.h"
 #include "engine/frame/stats_json.h"
 #include "engine/image/image.h"
+#include "engine/image/linear_image.h"
 #include "engine/scene/generated_scene.h"
 #include "frame_options.h"
 #include "engine/frame/session.h"
@@ -22,6 +26,9 @@ int runRender(int argc, char** argv) {
     if (args.positional().size() != 1) throw Error("render: expected one SCENE (canopy render SCENE -o OUT.png)");
     auto out = args.get("o");
     if (!out) throw Error("render: missing -o OUT.png");
+    const bool linear = isLinearImagePath(*out);
+    if (std::filesystem::path(*out).extension() == ".exr")
+        throw Error("-o " + *out + ": OpenEXR is not supported; the linear image is .hdr (Radiance RGBE) or .pfm, the displayed one .png");
     FrameOptions options = parseFrameOptions(args);
     std::vector<Aov> aovs;
     if (args.has("aov")) {
@@ -36,8 +43,11 @@ int runRender(int argc, char** argv) {
 
     FrameSession session(sessionOptions(options, scene), scene);
     VulkanContext& ctx = session.ctx;
-    FrameStats stats = session.render(camera, options.settings);
-    writePng(*out, readFrameImage(ctx, session.targets));
+    FrameSettings settings = options.settings;
+    settings.linearImage = linear;
+    FrameStats stats = session.render(camera, settings);
+    if (linear) writeLinearImage(*out, readFrameLinear(ctx, session.targets));
+    else writePng(*out, readFrameImage(ctx, session.targets));
     if (!aovs.empty())
         writeAovs(*args.get("aov-prefix"), aovs, scene, readPrimaryHits(ctx, session.targets), options.width, options.height);
     if (auto statsPath = args.get("stats")) {

@@ -10,7 +10,8 @@ namespace canopy::cli {
 
 std::vector<Command> toolCommands() {
     return {
-        {"render", "  render  SCENE -o OUT.png [options]   one frame, headless\n", runRender},
+        {"render", "  render  SCENE -o OUT.png|OUT.hdr|OUT.pfm [options]   one frame, headless (.hdr, .pfm: linear)\n",
+         runRender},
         {"record", "  record  SCENE --frames N [--fps F] -o DIR/|OUT.mp4 [options]\n"
                    "          frames at time k/fps: DIR/frame_00000.png ... or a video through ffmpeg\n",
          runRecord},
@@ -19,7 +20,9 @@ std::vector<Command> toolCommands() {
                   "          [--sweep NAME=v1,v2,...]... [--error on|off] [options]   every combination of the swept\n"
                   "          options, one run each, with its error against the most exact render (PSNR, RMSE, FLIP)\n",
          runBench},
-        {"compare", "  compare A.png B.png [--json] [--diff OUT.png] [--tolerance RMSE] [--threshold T]   RMSE, PSNR, FLIP\n", runCompare},
+        {"compare", "  compare A.png B.png [--json] [--diff OUT.png] [--tolerance RMSE] [--threshold T]   RMSE, PSNR, FLIP\n"
+                    "          (A.hdr B.hdr, .pfm: the relative error of linear images)\n",
+         runCompare},
     };
 }
 
