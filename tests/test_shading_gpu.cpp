@@ -67,6 +67,8 @@ ref::CpuRenderSettings cpuSettings(const FrameSettings& s) {
     c.depth = s.depth;
     c.minWeight = s.minWeight;
     c.ambient = s.ambient;
+    c.exposure = s.exposure;
+    c.toneMap = s.toneMap;
     return c;
 }
 
