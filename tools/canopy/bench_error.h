@@ -1,6 +1,6 @@
 // The error of a benchmarked frame: its image against a reference rendered by the same engine at
 // its most exact settings (the stack traversal, --depth 8, --min-weight at its smallest value),
-// of the same view (size, camera, animation time, ambient) on the same device. The engine takes
+// of the same view (size, camera, animation time, ambient, exposure and tone mapping) on the same device. The engine takes
 // one sample per pixel (there is no --spp yet), so "most exact" means the deepest ray trees and
 // no ray cut for its weight; a reference is rendered once per view and kept for the whole bench.
 #pragma once
