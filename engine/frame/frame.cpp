@@ -407,7 +407,8 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, const
     resolve.slotCount = pixels;
     resolve.lightCount = s.lightCount;
     resolve.exposureScale = exposureScale(settings.exposure);
-    if (settings.linearImage && !t.linear.buffer) t.linear = createBuffer(ctx, uint64_t(pixels) * sizeof(glm::vec3), "linear image");
+    if (settings.linearImage && !t.linear.buffer)
+        t.linear = createBuffer(ctx, uint64_t(pixels) * sizeof(glm::vec3), "linear image");
     resolve.linear = settings.linearImage ? t.linear.address : 0;
     recordResolve(ctx, cmd, r.timer, r.programs, ResolveVariant{settings.toneMap, settings.linearImage}, resolve);
     if (slot.span) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, slot.span, 1);

@@ -28,7 +28,8 @@ int runRender(int argc, char** argv) {
     if (!out) throw Error("render: missing -o OUT.png");
     const bool linear = isLinearImagePath(*out);
     if (std::filesystem::path(*out).extension() == ".exr")
-        throw Error("-o " + *out + ": OpenEXR is not supported; the linear image is .hdr (Radiance RGBE) or .pfm, the displayed one .png");
+        throw Error("-o " + *out +
+                    ": OpenEXR is not supported; the linear image is .hdr (Radiance RGBE) or .pfm, the displayed one .png");
     FrameOptions options = parseFrameOptions(args);
     std::vector<Aov> aovs;
     if (args.has("aov")) {
