@@ -156,7 +156,11 @@ TEST_P(FarFromTheOrigin, RendersLikeTheBoxAtTheOrigin) {
                       278 + o, 273 + o, o);
         return std::string(buf);
     };
-    const std::string common = " --device lavapipe --validate --width 128 --height 128";
+    // Clamped, not tone mapped: this compares geometry, and its tolerance was measured on the
+    // clamped image. PBR Neutral's offset darkens the shadows, where the sRGB encode is steepest,
+    // so the few pixels whose wall edge moves with the float grid at 10^6 differ more (rmse 0.0035
+    // clamped, 0.0043 with khr-neutral, against the bound of 1/255).
+    const std::string common = " --device lavapipe --validate --width 128 --height 128 --tonemap clamp";
     CommandResult a = runCanopy("render " + originGltf + " -o " + dir + "/origin.png" + common + camera(0.0));
     ASSERT_EQ(a.exitCode, 0) << a.err;
     CommandResult b = runCanopy("render " + moved + " -o " + dir + "/moved.png" + common + camera(offset));
