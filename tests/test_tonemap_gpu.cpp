@@ -45,7 +45,7 @@ GpuFrame renderGpu(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings
     FrameTargets t = createFrameTargets(*b.ctx, cam.width, cam.height, b.scene.lightCount);
     ScopeExit release([&] { destroyFrameTargets(*b.ctx, t); });
     GpuFrame f;
-    f.stats = renderFrame(*b.ctx, b.renderer, b.scene, b.view(), t, cam, settings);
+    f.stats = b.render(t, cam, settings);
     f.image = readFrameImage(*b.ctx, t);
     if (settings.linearImage) f.linear = readFrameLinear(*b.ctx, t);
     else EXPECT_EQ(t.linear.buffer, VkBuffer(VK_NULL_HANDLE)) << "no linear image unless asked";
