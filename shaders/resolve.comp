@@ -1,8 +1,7 @@
 #version 460
-// resolve: the last iteration's unblocked shadow rays folded into each slot's sum, then exposure,
-// the tone mapping operator and the encode to 8-bit sRGB (RGBA8 packed, alpha 255). One thread
-// per ray slot; the colour goes to the slot's pixel (pixelOfRay[slot] in Z-order, else the
-// slot's index). The operators are those of engine/image/tonemap.cpp (the CPU reference), in the
+// resolve: each pixel's mean radiance (accumulate's sum times 1 / its samples), then exposure, the
+// tone mapping operator and the encode to 8-bit sRGB (RGBA8 packed, alpha 255). One thread per
+// pixel, row-major. The operators are those of engine/image/tonemap.cpp (the CPU reference), in the
 // same order of operations: Khronos PBR Neutral from its specification (KhronosGroup/ToneMapping,
 // PBR_Neutral/README.md, 2024) and ACES as Narkowicz's fit of the RRT + sRGB ODT (K. Narkowicz
 // 2016, "ACES Filmic Tone Mapping Curve"). One variant per operator: clamp runs no operator code.
@@ -41,14 +40,9 @@ vec3 acesNarkowicz(vec3 c) {
 }
 
 void main() {
-    uint slot = threadIndex();
-    if (slot >= args.slotCount) return;
-    vec3 color = args.states.v[slot].radiance;
-    for (uint l = 0u; l < args.lightCount; ++l) {
-        uint s = slot * args.lightCount + l;
-        if (args.shadowHits.v[s].prim == kInvalid) color += args.shadowContribution.v[s];
-    }
-    uint pixel = uint64_t(args.pixelOfRay) != 0ul ? args.pixelOfRay.v[slot] : slot;
+    uint pixel = threadIndex();
+    if (pixel >= args.pixelCount) return;
+    vec3 color = args.sum.v[pixel] * args.sampleScale; // one sample: times 1, exactly the sum
     bool nan = any(isnan(color));
     if (nan) { // never expected: shown magenta (in the linear image too, never tone mapped) and counted (tests want none)
         color = vec3(1.0, 0.0, 1.0);

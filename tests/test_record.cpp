@@ -1,5 +1,6 @@
-// canopy record: N frames written, frame k the render at time k/fps with the same camera (a static
-// scene and an animated one), the raw frames piped to ffmpeg (a stand-in script here), a clear
+// canopy record: N frames written, frame k the render at time k/fps with the same camera (an
+// animated scene), or of a static scene the render of k + 1 times the samples (accumulation; with
+// --accumulate off every frame is the one render), the raw frames piped to ffmpeg (a stand-in script here), a clear
 // error without ffmpeg, progress lines on a non-terminal, one-line errors for bad options.
 #include <gtest/gtest.h>
 #include <cstdio>
@@ -50,15 +51,17 @@ void expectSameImage(const Image8& a, const Image8& b, const std::string& what) 
     EXPECT_LE(m.fractionOver, kMaxFractionOver) << what;
 }
 
-/// Records `frames` frames of `scene` at `fps` with `camera`; checks that exactly those files
-/// exist and that frame k is `canopy render --time k/fps` for each k in `check`.
+/// Records `frames` frames of `scene` at `fps` with `camera` (and `recordOptions`); checks that
+/// exactly those files exist and that frame k is `canopy render --time k/fps` for each k in
+/// `check`, with --spp k + 1 where the frames `accumulate`.
 std::vector<Image8> recordAndCheck(const std::string& dir, const std::string& scene, const std::string& camera, int frames,
-                                   double fps, std::vector<int> check) {
+                                   double fps, std::vector<int> check, const std::string& recordOptions = "",
+                                   bool accumulate = false) {
     std::string options = " --width 64 --height 48 " + camera;
     char fpsText[32];
     std::snprintf(fpsText, sizeof fpsText, "%g", fps);
     CommandResult r = runCanopy("record " + scene + " --frames " + std::to_string(frames) + " --fps " + fpsText + " -o " + dir +
-                                "/frames/" + options, 120);
+                                "/frames/" + options + recordOptions, 120);
     EXPECT_EQ(r.exitCode, 0) << r.err;
     std::vector<Image8> images;
     for (int k = 0; k < frames; ++k) {
@@ -68,7 +71,8 @@ std::vector<Image8> recordAndCheck(const std::string& dir, const std::string& sc
     EXPECT_FALSE(fs::exists(dir + "/frames/" + frameName(frames)));
     for (int k : check) {
         std::string out = dir + "/render" + std::to_string(k) + ".png";
-        CommandResult rr = runCanopy("render " + scene + options + " --time " + timeOf(k, fps) + " -o " + out, 120);
+        const std::string spp = accumulate ? " --spp " + std::to_string(k + 1) : "";
+        CommandResult rr = runCanopy("render " + scene + options + spp + " --time " + timeOf(k, fps) + " -o " + out, 120);
         EXPECT_EQ(rr.exitCode, 0) << rr.err;
         expectSameImage(images[size_t(k)], readPng(out), "frame " + std::to_string(k) + " vs render --time " + timeOf(k, fps));
     }
@@ -77,11 +81,18 @@ std::vector<Image8> recordAndCheck(const std::string& dir, const std::string& sc
 
 } // namespace
 
-TEST(Record, StaticSceneFramesAreTheRender) {
+TEST(Record, StaticSceneFramesAccumulateOrAreTheRender) {
     std::string dir = tempDir("record-static");
-    auto images = recordAndCheck(dir, cornell(), "--eye 278,273,-700 --target 278,273,0 --fov 40", 3, 10.0, {0, 2});
+    const std::string camera = "--eye 278,273,-700 --target 278,273,0 --fov 40";
+    // Accumulating: frame k holds samples 0..k, as one frame of --spp k + 1 draws them.
+    auto images = recordAndCheck(dir, cornell(), camera, 3, 10.0, {0, 2}, "", true);
     ASSERT_EQ(images.size(), 3u);
-    EXPECT_EQ(images[0].rgba, images[1].rgba) << "a static scene is the same at every time";
+    EXPECT_NE(images[0].rgba, images[1].rgba) << "the second frame added no samples";
+    // Without: a static scene is the same at every time.
+    auto alone = recordAndCheck(dir + "/off", cornell(), camera, 3, 10.0, {0, 2}, " --accumulate off");
+    ASSERT_EQ(alone.size(), 3u);
+    EXPECT_EQ(alone[0].rgba, alone[1].rgba) << "a static scene is the same at every time";
+    EXPECT_EQ(alone[0].rgba, images[0].rgba);
 }
 
 TEST(Record, AnimatedSceneFrameKIsTheRenderAtKOverFps) {
@@ -113,7 +124,8 @@ TEST(Record, VideoFramesArePipedRawToFfmpeg) {
     std::ifstream raw(dir + "/out.mp4", std::ios::binary);
     std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(raw)), std::istreambuf_iterator<char>());
     ASSERT_EQ(bytes.size(), size_t(2 * 32 * 24 * 4));
-    CommandResult rr = runCanopy("render " + cornell() + " --width 32 --height 24 -o " + dir + "/render.png", 120);
+    // A static scene: frame 1 has accumulated two samples.
+    CommandResult rr = runCanopy("render " + cornell() + " --width 32 --height 24 --spp 2 -o " + dir + "/render.png", 120);
     ASSERT_EQ(rr.exitCode, 0) << rr.err;
     Image8 frame{32, 24, std::vector<uint8_t>(bytes.begin() + 32 * 24 * 4, bytes.end())};
     expectSameImage(frame, readPng(dir + "/render.png"), "piped frame 1");
@@ -155,6 +167,8 @@ TEST(Record, BadOptionsAreOneLineErrors) {
         {cornell() + " --frames 2 -o /proc/no/such/dir/", "/proc/no/such/dir/"},
         {cornell() + " --frames 2 -o " + dir + "/a/ --time -1", "--time"},
         {cornell() + " --frames 2 -o " + dir + "/a/ --frobnicate 1", "--frobnicate"},
+        {cornell() + " --frames 2 -o " + dir + "/a/ --accumulate maybe", "--accumulate"},
+        {cornell() + " --frames 2 -o " + dir + "/a/ --spp 0", "--spp"},
         {"--frames 2 -o " + dir + "/a/", "SCENE"},
         {"/nonexistent/scene.gltf --frames 2 -o " + dir + "/a/", "/nonexistent/scene.gltf"},
     };

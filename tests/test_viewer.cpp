@@ -157,12 +157,14 @@ bool pixelDiffers(const Image8& a, const Image8& b, uint32_t x, uint32_t y) {
 TEST(ViewerWindow, ScreenshotIsTheHeadlessRender) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-plain");
-    Image8 headless = render(cornell() + " --width 160 --height 120", dir + "/render.png");
+    // Two frames of a still view: the second has accumulated two samples per pixel.
+    Image8 headless = render(cornell() + " --width 160 --height 120 --spp 2", dir + "/render.png");
     for (std::string device : {"same", "separate"}) {
         std::string shotPath = dir + "/view-" + device + ".png";
         CommandResult r = view(cornell() + " --width 160 --height 120 --frames 2 --overlay off --present-device " + device +
                                " --screenshot " + shotPath);
         EXPECT_EQ(field(r.out, "frames"), "2, last 160x120") << device;
+        EXPECT_EQ(field(r.out, "samples"), "2 per pixel in the last frame") << device;
         EXPECT_EQ(field(r.out, "overlay"), "hidden") << device;
         expectSameImage(readPng(shotPath), headless, "viewer screenshot (" + device + " device) vs canopy render");
         if (device == "separate") {
@@ -179,7 +181,7 @@ TEST(ViewerWindow, ScreenshotIsTheHeadlessRender) {
 TEST(ViewerWindow, DriverTraversalShowsTheSameFrame) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-driver");
-    Image8 headless = render(cornell() + " --width 160 --height 120", dir + "/render.png");
+    Image8 headless = render(cornell() + " --width 160 --height 120 --spp 2", dir + "/render.png"); // two frames accumulated
     if (!useMesa25()) return;
     CommandResult r = view(cornell() + " --width 160 --height 120 --frames 2 --overlay off --traversal driver --screenshot " +
                            dir + "/view.png");
@@ -195,7 +197,7 @@ TEST(ViewerWindow, OverlayIsDrawnWhereItSays) {
     int x = 0, y = 0, w = 0, h = 0;
     ASSERT_EQ(std::sscanf(field(r.out, "overlay").c_str(), "%d %d %d %d", &x, &y, &w, &h), 4) << r.out;
     Image8 shot = readPng(dir + "/view.png");
-    Image8 headless = render(cornell() + " --width 420 --height 240", dir + "/render.png");
+    Image8 headless = render(cornell() + " --width 420 --height 240 --spp 2", dir + "/render.png"); // two frames accumulated
     ASSERT_EQ(shot.width, headless.width);
     ASSERT_EQ(shot.height, headless.height);
     ASSERT_GT(w, 100);
@@ -224,6 +226,7 @@ TEST(ViewerWindow, ResizeAndFlightThenTheRenderOfThePrintedCamera) {
     CommandResult r = view(cornell() + " --width 200 --height 150 --frames 3 --overlay off --resize-at 2:160x100"
                                        " --fly-at 1:20,10,100,10,-5 --screenshot " + dir + "/view.png");
     EXPECT_EQ(field(r.out, "frames"), "3, last 160x100");
+    EXPECT_EQ(field(r.out, "samples"), "1 per pixel in the last frame") << "the resize did not restart the accumulation";
     unsigned made = 0;
     EXPECT_EQ(std::sscanf(field(r.out, "swapchain").c_str(), "%u made", &made), 1) << r.out;
     EXPECT_GE(made, 2u) << "the resize did not make the swapchain again";
@@ -273,11 +276,31 @@ TEST(ViewerWindow, PausedAnimationAtTimeIsTheRenderAtThatTime) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-time");
     std::string scene = fixturePath("trs_animation");
-    view(scene + " --width 96 --height 72 --frames 2 --overlay off --play off --time 0.5 --screenshot " + dir + "/view.png");
+    CommandResult r = view(scene + " --width 96 --height 72 --frames 2 --overlay off --play off --time 0.5 --screenshot " + dir + "/view.png");
+    EXPECT_EQ(field(r.out, "samples"), "2 per pixel in the last frame") << "paused, the pose is still: it accumulates";
     Image8 shot = readPng(dir + "/view.png");
-    expectSameImage(shot, render(scene + " --width 96 --height 72 --time 0.5", dir + "/render.png"), "paused at t = 0.5");
+    expectSameImage(shot, render(scene + " --width 96 --height 72 --time 0.5 --spp 2", dir + "/render.png"), "paused at t = 0.5");
     ImageMetrics rest = compareImages(shot, render(scene + " --width 96 --height 72", dir + "/rest.png"), kPixelThreshold);
     EXPECT_GT(rest.fractionOver, 0.01) << "t = 0.5 looks like the rest pose: the time did not reach the frame";
+}
+
+// Accumulation: frames of a still view add their samples (the screenshot is one frame of that
+// many samples, bit for bit), a move restarts it, --accumulate off shows each frame alone; the
+// playing animation of RecordToggleWritesFramesThatRenderAgain restarts it every frame.
+TEST(ViewerWindow, StillViewAccumulatesAndAMoveRestarts) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-accumulate");
+    CommandResult r = view(cornell() + " --width 96 --height 72 --frames 5 --overlay off --fly-at 2:5,0,20,3,0 --screenshot " +
+                           dir + "/view.png");
+    EXPECT_EQ(field(r.out, "samples"), "3 per pixel in the last frame") << "frames 2, 3 and 4 after the move";
+    std::string camera = field(r.out, "camera");
+    ASSERT_FALSE(camera.empty()) << r.out;
+    Image8 again = render(cornell() + " --width 96 --height 72 --spp 3 " + camera, dir + "/render.png");
+    EXPECT_TRUE(readPng(dir + "/view.png").rgba == again.rgba) << "three accumulated frames vs one of --spp 3";
+    CommandResult off = view(cornell() + " --width 96 --height 72 --frames 3 --overlay off --accumulate off --screenshot " +
+                             dir + "/off.png");
+    EXPECT_EQ(field(off.out, "samples"), "1 per pixel in the last frame");
+    expectSameImage(readPng(dir + "/off.png"), render(cornell() + " --width 96 --height 72", dir + "/one.png"), "--accumulate off");
 }
 
 TEST(ViewerWindow, LostDeviceIsOneLineAndAnExit) {
@@ -313,6 +336,8 @@ TEST(ViewerCli, BadOptionsAreOneLineErrors) {
         {cornell() + " --resize-at 2:0x10", "--resize-at"},
         {cornell() + " --fly-at 1:2,3", "--fly-at"},
         {cornell() + " --overlay maybe", "--overlay"},
+        {cornell() + " --accumulate maybe", "--accumulate"},
+        {cornell() + " --spp 0", "--spp"},
         {cornell() + " --present-device other", "--present-device"},
         {cornell() + " --fps 0", "--fps"},
         {cornell() + " --frobnicate 1", "--frobnicate"},

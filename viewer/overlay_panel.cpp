@@ -30,6 +30,7 @@ static void frameSection(const ViewReadout& r, const StatsHistory& h) {
     uint64_t total = s.primaryRays + s.shadowRays + s.reflectionRays + s.refractionRays;
     ImGui::Text("%.2f Mrays/s  %" PRIu64 " rays  %u iterations", s.gpuMs > 0.0 ? double(total) / (s.gpuMs * 1e3) : 0.0, total,
                 s.shadeIterations);
+    ImGui::Text("samples %u per pixel", s.samples); // the image's: accumulated while the view is still
     ImGui::Text("primary %" PRIu64 "  shadow %" PRIu64, s.primaryRays, s.shadowRays);
     ImGui::Text("reflection %" PRIu64 "  refraction %" PRIu64, s.reflectionRays, s.refractionRays);
 }
@@ -183,6 +184,8 @@ static void outputSection(ViewControls& c, const ViewReadout& r) {
     if (ImGui::Button("screenshot (F12)")) c.screenshot = true;
     ImGui::SameLine();
     ImGui::Checkbox("with overlay", &c.screenshotOverlay);
+    ImGui::Checkbox("accumulate", &c.accumulate);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("--accumulate on|off: a still view adds each frame's samples to the image");
     ImGui::Checkbox("record", &c.recording);
     ImGui::SameLine();
     ImGui::SetNextItemWidth(80.0f);

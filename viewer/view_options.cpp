@@ -24,7 +24,7 @@ static ViewOptions::Fly parseFly(const std::string& v) {
 
 ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultScene) {
     auto valueOptions = cli::frameValueOptions();
-    valueOptions.insert({"frames", "screenshot", "overlay", "play", "counters", "vsync", "present-device", "render-scale", "record", "fps", "resize-at", "fly-at", "lose-device-at"});
+    valueOptions.insert({"frames", "screenshot", "overlay", "play", "counters", "vsync", "present-device", "render-scale", "record", "fps", "accumulate", "resize-at", "fly-at", "lose-device-at"});
     cli::Args args(argc, argv, 2, valueOptions, cli::frameFlags());
     ViewOptions o;
     if (args.positional().size() > 1)
@@ -40,6 +40,7 @@ ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultSc
     o.play = args.getOnOff("play", true);
     o.frame.settings.stats = args.getOnOff("counters", false); // the traversal counters (warp occupancy)
     o.vsync = args.getOnOff("vsync", true);
+    o.accumulate = args.getOnOff("accumulate", true);
     o.presentDevice = args.getOr("present-device", "auto");
     if (o.presentDevice != "same" && o.presentDevice != "separate" && o.presentDevice != "auto")
         throw Error("option --present-device: '" + o.presentDevice + "' is not same, separate or auto");

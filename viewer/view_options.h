@@ -22,6 +22,9 @@ struct ViewOptions {
     float renderScale = 1.0f;              ///< --render-scale 1|0.5|0.25
     std::optional<std::string> record;     ///< --record DIR/: record from the first frame
     float recordFps = 30.0f;               ///< --fps F
+    /// --accumulate on|off: while nothing changes, each frame adds its samples to the image's
+    /// running mean (FrameSession::accumulate); any change starts it again.
+    bool accumulate = true;
     /// --resize-at K:WxH (tests): the window is resized before frame K.
     struct Resize {
         uint32_t frame = 0, width = 0, height = 0;

@@ -22,6 +22,7 @@ struct ViewControls {
     bool screenshotOverlay = false; ///< screenshots of the window (overlay included) instead of the frame
     bool recording = false;         ///< record toggle
     float recordFps = 30.0f;        ///< recording steps the animation by 1 / recordFps per frame
+    bool accumulate = true;         ///< a still view adds each frame's samples to the image's mean
     // One-shot requests from buttons and keys, taken by the viewer each frame.
     bool screenshot = false, copyCamera = false, frameScene = false, nextCamera = false;
 };

@@ -144,6 +144,7 @@ Viewer::Viewer(const ViewOptions& options) : options_(options) {
     controls_.cameraSpeed = fly_.speed;
     controls_.recordFps = options.recordFps;
     controls_.recording = options.record.has_value();
+    controls_.accumulate = options.accumulate;
     lastGood_ = controls_.settings;
     readout_.scene = options.scene;
     readout_.triangles = scene_.triangles.size();
@@ -247,7 +248,11 @@ void Viewer::setPose(const CameraPose& pose, int cameraSlot) {
 }
 
 std::string Viewer::renderCommand(const std::string& out) const {
-    std::string tunables = cli::tunableArguments(controls_.settings, options_.frame);
+    // The image shown holds the samples accumulated so far: one frame of that many samples per
+    // pixel is the same image (the same samples summed in the same order).
+    FrameSettings settings = controls_.settings;
+    settings.spp = std::max(session_->targets.samplesInSum, 1u);
+    std::string tunables = cli::tunableArguments(settings, options_.frame);
     char time[64] = "";
     if (session_->animated) std::snprintf(time, sizeof time, " --time %.17g", controls_.time);
     if (session_->animated && session_->animationIndex > 0)
@@ -342,6 +347,7 @@ void Viewer::applyTestHooks() {
 FrameStats Viewer::renderFrameNow() {
     gpu::CameraGpu camera = cameraToGpu(pose_, session_->targets.width, session_->targets.height);
     session_->time = controls_.time; // a static scene is the same at every time
+    session_->accumulate = controls_.accumulate;
     try {
         session_->submit(camera, controls_.settings);
         lastGood_ = controls_.settings;
@@ -525,6 +531,7 @@ int Viewer::run() {
     if (panelDrawn_) std::printf("overlay: %d %d %d %d\n", panel_.x, panel_.y, panel_.width, panel_.height);
     else std::printf("overlay: hidden\n");
     std::printf("frames: %u, last %ux%u\n", frame_, session_->targets.width, session_->targets.height);
+    std::printf("samples: %u per pixel in the last frame\n", session_->targets.samplesInSum);
     std::printf("gpu: %.3f ms, the last frame's passes\n", readout_.stats.gpuMs);
     std::printf("swapchain: %u made, %u out of date or suboptimal\n", presenter_.swapchainsMade, presenter_.outOfDateCount);
     if (uint32_t n = validationMessageCount()) throw Error(std::to_string(n) + " Vulkan validation messages (above)");

@@ -117,6 +117,7 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
     t.shadowHits = createBuffer(ctx, shadows * sizeof(gpu::Hit), "shadow hits");
     t.shadowContribution = createBuffer(ctx, shadows * sizeof(glm::vec3), "shadow contributions");
     t.image = createBuffer(ctx, pixels * sizeof(uint32_t), "image");
+    t.sum = createBuffer(ctx, pixels * sizeof(glm::vec3), "radiance sum");
     t.counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "frame counters");
     t.states = createBuffer(ctx, pixels * sizeof(gpu::PathState), "ray slots");
     t.live = createBuffer(ctx, kMaxShadeIterations * sizeof(uint32_t), "live slots per iteration");
@@ -131,7 +132,7 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
 void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& t) {
     for (GpuBuffer* b : {&t.rays, &t.hits, &t.shadowRays, &t.shadowHits, &t.shadowContribution, &t.image, &t.counters,
                          &t.pixelOfRay, &t.states, &t.pending, &t.live, &t.liveSlots, &t.liveGrids, &t.bounceRays, &t.bounceHits,
-                         &t.linear})
+                         &t.linear, &t.sum})
         destroyBuffer(ctx, *b);
     t = FrameTargets{};
 }
@@ -244,6 +245,8 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
     if (camera.width != t.width || camera.height != t.height) throw Error("renderFrame: camera and targets differ in size");
     if (s.lightCount != t.lightCount) throw Error("renderFrame: targets sized for another light count");
     if (settings.depth > kMaxDepth) throw Error("--depth " + std::to_string(settings.depth) + ": at most " + std::to_string(kMaxDepth));
+    if (settings.spp < 1 || settings.spp > kMaxSamplesPerPixel)
+        throw Error("--spp " + std::to_string(settings.spp) + ": outside [1, " + std::to_string(kMaxSamplesPerPixel) + "]");
     const uint32_t pixels = t.width * t.height;
     const ShadeVariant variant = shadeVariant(s);
     const uint32_t levels = pendingLevelsFor(variant, settings.depth);
@@ -286,7 +289,6 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
     raygen.rays = t.rays.address;
     raygen.pixelOfRay = settings.zorder ? t.pixelOfRay.address : 0;
     t.zorder = settings.zorder;
-    recordRaygen(ctx, cmd, r.timer, r.programs, raygen);
 
     gpu::ShadeArgs shade{};
     shade.scene = s.refs.address;
@@ -306,56 +308,82 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
     // Ray cones: the angle one pixel subtends at the eye (Akenine-Moller et al. 2019, eq. 30).
     shade.coneSpread = std::atan(2.0f * camera.tanHalfFov / float(t.height));
 
+    gpu::AccumulateArgs accumulate{};
+    accumulate.states = t.states.address;
+    accumulate.shadowHits = t.shadowHits.address;
+    accumulate.shadowContribution = t.shadowContribution.address;
+    accumulate.pixelOfRay = raygen.pixelOfRay;
+    accumulate.sum = t.sum.address;
+    accumulate.slotCount = pixels;
+    accumulate.lightCount = s.lightCount;
+
+    // The sum goes on from the samples of the frames before (recorded before this one, so run
+    // before it) or restarts; a sum of kMaxAccumulatedSamples takes no more.
+    if (!slot.accumulate) t.samplesInSum = 0;
+    const uint32_t firstSample = t.samplesInSum;
+    const uint32_t samples = std::min(settings.spp, kMaxAccumulatedSamples - firstSample);
+
     // Bulk synchronous and driven by the GPU: every live slot's ray is traced, shaded (which
     // writes its shadow rays and its next ray, and lists the slot when it has one), its shadow
     // rays traced; live_dispatch sizes the next iteration's grids and launches from the list's
     // length. The host records `bound` iterations without waiting; one past the last live ray
-    // dispatches empty grids.
+    // dispatches empty grids. Each sample runs the whole ray stack again from its own eye rays,
+    // then adds its radiance to the pixels' sums.
     const uint32_t bound = iterationBound(variant, settings.depth);
     const VkDeviceSize gridBytes = gpu::kLiveGridWords * sizeof(uint32_t);
-    for (uint32_t iteration = 0; iteration < bound; ++iteration) {
-        TraceRays rays{iteration == 0 ? t.rays.address : t.bounceRays.address,
-                       iteration == 0 ? t.hits.address : t.bounceHits.address, pixels};
-        rays.counters = t.counters.address;
-        if (iteration > 0) { // the slots iteration - 1 listed
-            rays.ids = t.liveSlots.address + ((iteration - 1) & 1u) * uint64_t(pixels) * sizeof(uint32_t);
-            rays.liveCount = t.live.address + (iteration - 1) * sizeof(uint32_t);
-            rays.grid = {t.liveGrids.buffer, iteration * gridBytes};
-            rays.launch = {t.liveGrids.buffer, iteration * gridBytes + 6 * sizeof(uint32_t)};
+    for (uint32_t sample = 0; sample < samples; ++sample) {
+        if (sample > 0) { // the live counts start again (the sample before has read its own)
+            vkCmdFillBuffer(cmd, t.live.buffer, 0, VK_WHOLE_SIZE, 0);
+            computeBarrier(cmd);
         }
-        TraceRays shadows = rays;
-        shadows.rays = t.shadowRays.address;
-        shadows.hits = t.shadowHits.address;
-        shadows.count = pixels * s.lightCount;
-        shadows.raysPerId = s.lightCount;
-        shadows.anyHit = true;
-        if (iteration > 0) {
-            shadows.grid.offset += 3 * sizeof(uint32_t);
-            shadows.launch.offset += 3 * sizeof(uint32_t);
+        raygen.sampleIndex = firstSample + sample;
+        recordRaygen(ctx, cmd, r.timer, r.programs, raygen);
+        for (uint32_t iteration = 0; iteration < bound; ++iteration) {
+            TraceRays rays{iteration == 0 ? t.rays.address : t.bounceRays.address,
+                           iteration == 0 ? t.hits.address : t.bounceHits.address, pixels};
+            rays.counters = t.counters.address;
+            rays.trace = 2 * iteration;
+            if (iteration > 0) { // the slots iteration - 1 listed
+                rays.ids = t.liveSlots.address + ((iteration - 1) & 1u) * uint64_t(pixels) * sizeof(uint32_t);
+                rays.liveCount = t.live.address + (iteration - 1) * sizeof(uint32_t);
+                rays.grid = {t.liveGrids.buffer, iteration * gridBytes};
+                rays.launch = {t.liveGrids.buffer, iteration * gridBytes + 6 * sizeof(uint32_t)};
+            }
+            TraceRays shadows = rays;
+            shadows.rays = t.shadowRays.address;
+            shadows.hits = t.shadowHits.address;
+            shadows.count = pixels * s.lightCount;
+            shadows.raysPerId = s.lightCount;
+            shadows.anyHit = true;
+            shadows.trace = 2 * iteration + 1;
+            if (iteration > 0) {
+                shadows.grid.offset += 3 * sizeof(uint32_t);
+                shadows.launch.offset += 3 * sizeof(uint32_t);
+            }
+            tracer.recordTrace(cmd, rays);
+            shade.rays = rays.rays;
+            shade.hits = rays.hits;
+            shade.iteration = iteration;
+            shade.foldShadows = iteration > 0 ? 1u : 0u;
+            recordShade(ctx, cmd, r.timer, r.programs, variant, shade, rays.grid);
+            if (iteration + 1 < bound) {
+                gpu::LiveDispatchArgs next{t.live.address, t.liveGrids.address, iteration, s.lightCount, gpu::kWorkgroupSize,
+                                           uint32_t(std::min<uint64_t>(ctx.limits.maxLaunchWidth, UINT32_MAX))};
+                recordLiveDispatch(ctx, cmd, r.timer, r.programs, next);
+            }
+            tracer.recordTrace(cmd, shadows);
         }
-        tracer.recordTrace(cmd, rays);
-        shade.rays = rays.rays;
-        shade.hits = rays.hits;
-        shade.iteration = iteration;
-        shade.foldShadows = iteration > 0 ? 1u : 0u;
-        recordShade(ctx, cmd, r.timer, r.programs, variant, shade, rays.grid);
-        if (iteration + 1 < bound) {
-            gpu::LiveDispatchArgs next{t.live.address, t.liveGrids.address, iteration, s.lightCount, gpu::kWorkgroupSize,
-                                       uint32_t(std::min<uint64_t>(ctx.limits.maxLaunchWidth, UINT32_MAX))};
-            recordLiveDispatch(ctx, cmd, r.timer, r.programs, next);
-        }
-        tracer.recordTrace(cmd, shadows);
+        accumulate.restart = firstSample + sample == 0 ? 1u : 0u;
+        recordAccumulate(ctx, cmd, r.timer, r.programs, accumulate);
     }
+    t.samplesInSum = firstSample + samples;
 
     gpu::ResolveArgs resolve{};
-    resolve.states = t.states.address;
-    resolve.shadowHits = t.shadowHits.address;
-    resolve.shadowContribution = t.shadowContribution.address;
+    resolve.sum = t.sum.address;
     resolve.image = t.image.address;
-    resolve.pixelOfRay = raygen.pixelOfRay;
     resolve.counters = t.counters.address;
-    resolve.slotCount = pixels;
-    resolve.lightCount = s.lightCount;
+    resolve.pixelCount = pixels;
+    resolve.sampleScale = sampleScale(t.samplesInSum);
     resolve.exposureScale = exposureScale(settings.exposure);
     if (settings.linearImage && !t.linear.buffer)
         t.linear = createBuffer(ctx, uint64_t(pixels) * sizeof(glm::vec3), "linear image");
@@ -383,7 +411,8 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
         slot.imageHeight = t.height;
     }
     slot.partial = FrameStats{};
-    slot.partial.primaryRays = pixels;
+    slot.partial.primaryRays = uint64_t(pixels) * samples;
+    slot.partial.samples = t.samplesInSum;
     slot.bound = bound;
     slot.tracer = &tracer;
     submitted = true;

@@ -49,6 +49,10 @@ struct TraceRays {
     uint32_t count = 0;               ///< rays; with ids, the most the list can name (x raysPerId)
     VkDeviceAddress ids = 0, liveCount = 0;
     uint32_t raysPerId = 1;
+    /// The trace's place in its sample (2k: iteration k's rays, 2k + 1: their shadow rays): a tracer
+    /// that learns per trace from the last frame (the treelet rounds ahead) keys on it, so that
+    /// every sample of a frame (--spp) reads what the same trace needed.
+    uint32_t trace = 0;
     IndirectGrid grid;                ///< with ids: live_dispatch's workgroup grid over the rays
     IndirectGrid launch;              ///< with ids: live_dispatch's ray launch size of the same rays
     bool anyHit = false;              ///< shadow rays: any hit ends the ray
@@ -84,6 +88,10 @@ struct FrameTargets {
     GpuBuffer liveGrids;                   ///< per iteration the grids live_dispatch wrote (6 uint32)
     GpuBuffer pixelOfRay;                  ///< uint32 per ray: zorderPixels(width, height)
     GpuBuffer linear;                      ///< vec3 per pixel, with FrameSettings::linearImage (made on first use)
+    GpuBuffer sum;                         ///< vec3 per pixel: the radiance summed over the samples (accumulate.comp)
+    /// Samples in `sum`, as the frames recorded so far leave it (frames run in the order they were
+    /// recorded, so the host's count is the GPU's); 0: the next frame restarts the sum.
+    uint32_t samplesInSum = 0;
     std::vector<uint32_t> pixelOfRayHost;  ///< the same table on the host (readPrimaryHits/Rays)
     bool zorder = false;                   ///< set by renderFrame: the last frame's rays are in Z-order
 };
@@ -101,6 +109,7 @@ struct TreeletSettings {
     uint32_t minNodes = 8;    ///< treelets with fewer internal nodes merge into the one above
     uint32_t batch = 0;       ///< rays in flight per traversal (0: all rays of the pass at once)
     bool rayHash = false;     ///< sort rays by a hash of origin and direction within each treelet
+    bool operator==(const TreeletSettings&) const = default;
 };
 
 /// Iterations of the ray stack a frame may take at most: beyond it the frame reports an error.
@@ -110,6 +119,12 @@ constexpr uint32_t kMaxDepth = 8;
 constexpr uint32_t kMaxTreeletDepth = 8;
 /// --frames-in-flight's upper bound.
 constexpr uint32_t kMaxFramesInFlight = 4;
+/// --spp's upper bound: samples per pixel that one frame records (each a full ray stack).
+constexpr uint32_t kMaxSamplesPerPixel = 4096;
+/// Samples a pixel's sum accumulates at most: later frames add none and resolve the sum again
+/// (the image has converged; FrameStats::samples stays here). As --spp's bound, so that one
+/// frame of --spp N renders any accumulated image again.
+constexpr uint32_t kMaxAccumulatedSamples = kMaxSamplesPerPixel;
 
 struct FrameSettings {
     float ambient = 0.05f; ///< fraction of the albedo added everywhere (stands in for indirect light)
@@ -124,9 +139,13 @@ struct FrameSettings {
     bool driverFastBuild = false; ///< --driver-build fast-build (else fast-trace): the driver's build flag
     bool zorder = true;    ///< eye rays in Z-order (Morton) pixel order
     bool stats = false;    ///< compile in the traversal counters (warp occupancy, nodes, leaves per ray)
+    /// --spp: samples per pixel in one frame, each an eye ray at its own sub-pixel offset through
+    /// the whole ray stack; their radiance is averaged before exposure (docs/shading.md).
+    uint32_t spp = 1;
     /// Frames the host may have submitted before it waits for the oldest (FrameSession::submit).
     /// Two: the host records frame k+1 while the GPU runs frame k (docs/benchmarks.md measures 1 to 3).
     uint32_t framesInFlight = 2;
+    bool operator==(const FrameSettings&) const = default; ///< FrameSession's accumulation restarts on any change
 };
 
 struct FrameStats {
@@ -142,7 +161,8 @@ struct FrameStats {
     /// frames in flight share their targets, so a frame read after the next one started needs its copy.
     std::shared_ptr<const Image8> image;
     uint64_t primaryRays = 0, shadowRays = 0, reflectionRays = 0, refractionRays = 0;
-    uint32_t shadeIterations = 0;      ///< trace -> shade -> shadow iterations of the ray stack
+    uint32_t shadeIterations = 0;      ///< trace -> shade -> shadow iterations of the ray stack (the frame's last sample)
+    uint32_t samples = 0;              ///< samples per pixel in the frame's image: its own and those accumulated before it
     uint32_t nanPixels = 0;            ///< pixels whose sum was NaN (never expected)
     uint32_t queueRounds = 0;          ///< treelet traversal: rounds over every ray kind
     gpu::TraversalCounters counters{}; ///< treelet traversal with FrameSettings::stats
@@ -167,6 +187,9 @@ struct FrameSlot {
     VkQueryPool span = VK_NULL_HANDLE; ///< two timestamps: the frame's first command and its last
     GpuBuffer results;        ///< host-visible: FrameCounters, TraversalCounters, live counts
     bool keepImage = false;   ///< set by the caller: the frame copies its image into `image`
+    /// Set by the caller: the frame adds its samples to the targets' sum (FrameTargets::samplesInSum),
+    /// continuing their sample sequence; else the sum restarts with sample 0.
+    bool accumulate = false;
     GpuBuffer image;          ///< host-visible copy of the frame's image (made on first use)
     uint32_t imageWidth = 0, imageHeight = 0;
     FrameStats partial;       ///< what the host knew when it submitted (treelet rounds, iterations)

@@ -1,6 +1,7 @@
 #include "session.h"
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include "core/error.h"
 
 namespace canopy {
@@ -50,7 +51,7 @@ void FrameSession::resize(uint32_t width, uint32_t height) {
     vkDeviceWaitIdle(ctx.device);
     uint32_t lights = targets.lightCount;
     destroyFrameTargets(ctx, targets);
-    targets = createFrameTargets(ctx, width, height, lights);
+    targets = createFrameTargets(ctx, width, height, lights); // its sum holds no samples: accumulation restarts
 }
 
 void FrameSession::requireDriver() const {
@@ -62,6 +63,7 @@ void FrameSession::replaceBuilder(const reference::LbvhOptions& options) {
     destroyBvhBuilder(ctx, lbvh.builder); // leaves it empty, so that release stays right if the next line throws
     lbvh.builder = createBvhBuilder(ctx, scene.triangleCount, options);
     lbvh.built = false;
+    last_.reset(); // another tree: the image may differ where ties break otherwise
 }
 
 Tracer& FrameSession::tracerFor(const FrameSettings& settings) {
@@ -105,8 +107,19 @@ static double msSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+bool FrameSession::sameAsLastFrame(const gpu::CameraGpu& camera, const FrameSettings& settings) const {
+    if (!last_) return false;
+    // A static scene looks the same at every time; an animated one only at the same time.
+    const bool samePose = !animated || (last_->animationIndex == animationIndex && last_->time == time);
+    return samePose && std::memcmp(&last_->camera, &camera, sizeof(camera)) == 0 && last_->settings == settings;
+}
+
 void FrameSession::record(const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot) {
     const auto start = std::chrono::steady_clock::now();
+    // Frames reach the GPU in the order they are recorded (each behind the one before), so the
+    // frame recorded after this one sees the sum this one leaves.
+    slot.accumulate = accumulate && sameAsLastFrame(camera, settings);
+    last_.reset(); // set again once the frame is submitted: a frame that fails restarts the sum
     Tracer& t = tracerFor(settings);
     FrameStats build;
     bool rebuild = t.stale();
@@ -124,6 +137,7 @@ void FrameSession::record(const gpu::CameraGpu& camera, const FrameSettings& set
                     [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, t); });
     else
         submitFrame(ctx, renderer, scene, t, targets, camera, settings, slot);
+    last_ = LastFrame{camera, settings, animationIndex, time};
     slot.prefix.recordMs = msSince(start);
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 #include <deque>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include "animator.h"
 #include "bvh_builder.h"
@@ -77,6 +78,10 @@ public:
     const SceneAnimation* sceneAnimation = nullptr;
     int animationIndex = -1;                  ///< which of the scene's animations plays (-1: rest pose)
     double time = 0.0;                        ///< animation time of the next frame, seconds
+    /// Accumulation (the viewer, record): a frame whose camera, settings, size, animation and time
+    /// equal the frame before adds its samples to the image's running sum, with the sample
+    /// sequence going on from there; any change restarts the sum (FrameStats::samples counts it).
+    bool accumulate = false;
 
 private:
     void release();
@@ -88,6 +93,8 @@ private:
     /// The frame into `slot` (free): its tracer fitted, a build the frame cannot hold run first
     /// (slot.prefix), recorded, submitted; the host time in slot.prefix.recordMs.
     void record(const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot);
+    /// Nothing that shows in the image changed since the last frame recorded (accumulation).
+    bool sameAsLastFrame(const gpu::CameraGpu& camera, const FrameSettings& settings) const;
     std::unique_ptr<Tracer> tracer_;
     std::vector<FrameSlot> slots_;
     std::deque<size_t> inFlight_;             ///< slots with a frame in flight, oldest first
@@ -95,6 +102,13 @@ private:
     AnimationPose pose_;                      ///< the frame's pose, its storage kept between frames
     RayQuery query;
     const std::vector<gpu::Ray>* queryRays = nullptr;
+    struct LastFrame {                        ///< what the last frame recorded was made of
+        gpu::CameraGpu camera{};
+        FrameSettings settings;
+        int animationIndex = -1;
+        double time = 0.0;
+    };
+    std::optional<LastFrame> last_;           ///< none: the next frame restarts the sum
 };
 
 } // namespace canopy

@@ -115,7 +115,10 @@ void recordTreeletTrace(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer
     // The finished-ray key (treelet count) must fit: bits for the treelet count, then the hash.
     const uint32_t keyBits = uint32_t(std::bit_width(std::max(t.treeletCount, 1u))) + hashBits;
     const uint32_t batch = t.queues.maxRays;
-    const uint32_t trace = t.traces++;
+    // Keyed by the trace's place in its sample, so that each sample of a frame learns from the
+    // same trace (their log entries are one: the last sample's writes it).
+    const uint32_t trace = rays.trace;
+    t.traces = std::max(t.traces, trace + 1);
     // Rounds ahead: as many as this trace had work for in the last frame (a round recorded past
     // them costs its ~27 empty dispatches, on an H200 about 0.13 ms); twice as many where they ran
     // out before the batch reached its tail (the tail did the rest, with the same hits).

@@ -40,7 +40,7 @@ struct TreeletTracer {
     uint32_t roundsAhead = 0;            ///< rounds recorded per batch (0: learned from the last frame)
     std::vector<uint32_t> roundsSeen;    ///< per trace of the last collected frame, rounds that had work
                                          ///< (| gpu::kRoundsCutShort where they ran out before the tail)
-    uint32_t traces = 0;                 ///< traces recorded since recordTreeletBegin
+    uint32_t traces = 0;                 ///< traces of a sample recorded since recordTreeletBegin (TraceRays::trace + 1 at most)
     TreeletSettings settings;
     bool countStats = false;
     bool triangleFlags = false;  ///< traversal variant with the alpha test and back-face culling

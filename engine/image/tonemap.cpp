@@ -9,6 +9,8 @@ namespace canopy {
 
 float exposureScale(float ev) { return std::exp2(ev); }
 
+float sampleScale(uint32_t samples) { return 1.0f / float(std::max(samples, 1u)); }
+
 glm::vec3 khrPbrNeutral(glm::vec3 c) {
     const float f90 = 0.04f;                      // Fresnel at normal incidence of IOR 1.5
     const float startCompression = 0.8f - f90;    // Ks: compression starts above this peak

@@ -8,6 +8,7 @@
 //  - aces: Narkowicz's fit of the ACES RRT + sRGB ODT (K. Narkowicz 2016, "ACES Filmic Tone
 //    Mapping Curve"), per channel, pre-exposed as he fitted it (1 maps to about 0.8).
 #pragma once
+#include <cstdint>
 #include <glm/glm.hpp>
 
 namespace canopy {
@@ -17,6 +18,9 @@ enum class ToneMap { Clamp = 0, Aces = 1, KhrNeutral = 2 };
 
 /// --exposure EV: the factor 2^EV that radiance is multiplied by before the operator.
 float exposureScale(float ev);
+/// The factor that turns a pixel's sum of `samples` samples (--spp, accumulation) into their mean,
+/// before exposure: 1 / samples in float (1 for one sample, so the sum passes exactly).
+float sampleScale(uint32_t samples);
 
 /// Khronos PBR Neutral of a non-negative linear colour: linear, in [0, 1].
 glm::vec3 khrPbrNeutral(glm::vec3 c);

@@ -46,6 +46,7 @@ struct FramePrograms {
     ProgramVariants resolve;         ///< resolve: ResolveVariant
     ComputeProgram animate, animateTriangles; ///< animate.comp, animate_triangles.comp
     ComputeProgram liveDispatch;     ///< live_dispatch.comp: the ray stack's next grids
+    ComputeProgram accumulate;       ///< accumulate.comp: a sample's radiance into the pixels' sums
 };
 
 FramePrograms createFramePrograms(const VulkanContext& ctx);
@@ -80,6 +81,9 @@ void recordLiveDispatch(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer
 /// the scene's (one timestamp pair around both kernels).
 void recordAnimatePass(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
                        const gpu::AnimateArgs& vertices, const gpu::AnimateTrianglesArgs& triangles);
+/// accumulate: one sample's slots (their last shadows folded in) written or added to the pixels' sums.
+void recordAccumulate(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const FramePrograms& p,
+                      const gpu::AccumulateArgs& args);
 void recordResolve(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& p,
                    const ResolveVariant& variant, const gpu::ResolveArgs& args);
 

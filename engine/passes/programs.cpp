@@ -27,6 +27,7 @@ FramePrograms createFramePrograms(const VulkanContext& ctx) {
     p.animate = createProgram(ctx, "animate", sizeof(AnimateArgs), kWorkgroupSize);
     p.animateTriangles = createProgram(ctx, "animate_triangles", sizeof(AnimateTrianglesArgs), kWorkgroupSize);
     p.liveDispatch = createProgram(ctx, "live_dispatch", sizeof(LiveDispatchArgs), kWorkgroupSize);
+    p.accumulate = createProgram(ctx, "accumulate", sizeof(AccumulateArgs), kWorkgroupSize);
     return p;
 }
 
@@ -35,6 +36,7 @@ void destroyFramePrograms(const VulkanContext& ctx, FramePrograms& p) {
     destroyProgram(ctx, p.animate);
     destroyProgram(ctx, p.animateTriangles);
     destroyProgram(ctx, p.liveDispatch);
+    destroyProgram(ctx, p.accumulate);
     for (ProgramVariants* v : {&p.traverseStack, &p.shade, &p.resolve}) {
         for (auto& [specs, program] : v->made) destroyProgram(ctx, program);
         v->made.clear();

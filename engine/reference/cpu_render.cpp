@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "reference/hit_shading.h"
 #include "reference/texture_sampling.h"
+#include "shaders/shared/sample_sequence.h"
 
 namespace canopy::reference {
 namespace {
@@ -50,6 +51,7 @@ void checkSettings(const CpuRenderSettings& settings) {
     if (settings.depth > kMaxDepth)
         throw Error("CPU reference: depth " + std::to_string(settings.depth) + " exceeds " + std::to_string(kMaxDepth) +
                     " (one pending bit per depth in 32 bits)");
+    if (settings.spp == 0) throw Error("CPU reference: spp 0 (at least one sample per pixel)");
 }
 
 // The deepest waiting ray becomes the slot's ray; false when nothing waits.
@@ -66,9 +68,10 @@ bool popPending(RaySlot& slot, const std::array<PendingRay, kMaxDepth>& stack) {
 
 } // namespace
 
-gpu::Ray eyeRay(const gpu::CameraGpu& cam, uint32_t x, uint32_t y) {
-    const float sx = ((float(x) + 0.5f) / float(cam.width) * 2.0f - 1.0f) * cam.tanHalfFov * cam.aspect;
-    const float sy = (1.0f - (float(y) + 0.5f) / float(cam.height) * 2.0f) * cam.tanHalfFov;
+gpu::Ray eyeRay(const gpu::CameraGpu& cam, uint32_t x, uint32_t y, uint32_t sample) {
+    const glm::vec2 jitter = gpu::samplePixelOffset(sample);
+    const float sx = ((float(x) + jitter.x) / float(cam.width) * 2.0f - 1.0f) * cam.tanHalfFov * cam.aspect;
+    const float sy = (1.0f - (float(y) + jitter.y) / float(cam.height) * 2.0f) * cam.tanHalfFov;
     const glm::vec3 dir = glm::normalize(cam.forward + sx * cam.right + sy * cam.up);
     return gpu::Ray{cam.eye, 0.0f, dir, kBigDistance};
 }
@@ -124,8 +127,8 @@ CpuPath tracePath(const CpuScene& cpuScene, const gpu::Ray& ray, float coneSprea
 }
 
 CpuPath shadePixel(const CpuScene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings, uint32_t x,
-                   uint32_t y) {
-    return tracePath(scene, eyeRay(camera, x, y), coneSpread(camera.tanHalfFov, camera.height), settings);
+                   uint32_t y, uint32_t sample) {
+    return tracePath(scene, eyeRay(camera, x, y, sample), coneSpread(camera.tanHalfFov, camera.height), settings);
 }
 
 CpuRender renderReference(const Scene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings) {
@@ -140,16 +143,22 @@ CpuRender renderReference(const Scene& scene, const gpu::CameraGpu& camera, cons
     out.image.height = camera.height;
     out.image.rgba.resize(pixels * 4);
     const float scale = exposureScale(settings.exposure);
+    const float mean = sampleScale(settings.spp);
     for (uint32_t y = 0; y < camera.height; ++y)
         for (uint32_t x = 0; x < camera.width; ++x) {
-            const CpuPath path = shadePixel(cpuScene, camera, settings, x, y);
+            // The samples in order, the first written and the rest added, as accumulate.comp sums them.
+            glm::vec3 sum(0.0f);
+            for (uint32_t sample = 0; sample < settings.spp; ++sample) {
+                const CpuPath path = shadePixel(cpuScene, camera, settings, x, y, sample);
+                sum = sample == 0 ? path.radiance : sum + path.radiance;
+                out.rays.primary += path.rays.primary;
+                out.rays.shadow += path.rays.shadow;
+                out.rays.reflection += path.rays.reflection;
+                out.rays.refraction += path.rays.refraction;
+            }
             const size_t i = size_t(y) * camera.width + x;
-            out.linear[i] = path.radiance;
-            out.rays.primary += path.rays.primary;
-            out.rays.shadow += path.rays.shadow;
-            out.rays.reflection += path.rays.reflection;
-            out.rays.refraction += path.rays.refraction;
-            glm::vec3 c = path.radiance;
+            glm::vec3 c = sum * mean;
+            out.linear[i] = c;
             if (std::isnan(c.r) || std::isnan(c.g) || std::isnan(c.b)) {
                 out.nanFound = true;
                 c = glm::vec3(1.0f, 0.0f, 1.0f); // the marker, never tone mapped

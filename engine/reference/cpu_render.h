@@ -21,6 +21,10 @@ struct CpuRenderSettings {
     float ambient = 0.05f;    ///< FrameSettings::ambient: fraction of kd added everywhere
     float exposure = 0.0f;    ///< FrameSettings::exposure: the image's radiance times 2^exposure
     ToneMap toneMap = ToneMap::KhrNeutral; ///< FrameSettings::toneMap: the operator before the sRGB encode
+    /// Samples per pixel: samples 0..spp-1 of the sequence (shaders/shared/sample_sequence.h), summed
+    /// in that order, times sampleScale(spp). One GPU frame of --spp N, and N frames of --spp 1
+    /// accumulated, are both this with spp = N.
+    uint32_t spp = 1;
     /// The compiled-in variants; unset: scene.features.reflection / .transmission, as the frame
     /// picks them. R is kept with either variant (a transmissive material reflects too), T only
     /// with transmission.
@@ -34,15 +38,16 @@ struct CpuRayCounts {
 
 struct CpuRender {
     uint32_t width = 0, height = 0;
-    std::vector<glm::vec3> linear;  ///< row-major, row 0 at the top, before exposure and tone mapping
+    std::vector<glm::vec3> linear;  ///< row-major, row 0 at the top: the samples' mean, before exposure and tone mapping
     /// Exposed, tone mapped, clamped, 8-bit sRGB (round to nearest); NaN pixels magenta as the GPU's resolve.
     Image8 image;
     CpuRayCounts rays;
     bool nanFound = false;          ///< some pixel's sum has a NaN component
 };
 
-/// The eye ray through pixel (x, y)'s centre, exactly as shaders/raygen.comp computes it.
-gpu::Ray eyeRay(const gpu::CameraGpu& camera, uint32_t x, uint32_t y);
+/// The eye ray of pixel (x, y)'s sample `sample` (0: through its centre), exactly as
+/// shaders/raygen.comp computes it.
+gpu::Ray eyeRay(const gpu::CameraGpu& camera, uint32_t x, uint32_t y, uint32_t sample = 0);
 
 /// One pixel's (or any ray's) path through the ray stack.
 struct CpuPath {
@@ -54,11 +59,12 @@ struct CpuPath {
 /// The ray stack from `ray` (depth 0, weight 1, cone width 0; coneSpread: the camera's).
 CpuPath tracePath(const CpuScene& scene, const gpu::Ray& ray, float coneSpread, const CpuRenderSettings& settings);
 
-/// tracePath of pixel (x, y)'s eye ray.
+/// tracePath of pixel (x, y)'s eye ray of sample `sample`.
 CpuPath shadePixel(const CpuScene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings, uint32_t x,
-                   uint32_t y);
+                   uint32_t y, uint32_t sample = 0);
 
-/// The whole frame (camera.width x camera.height). Throws canopy::Error for depth > 32.
+/// The whole frame (camera.width x camera.height), settings.spp samples per pixel. Throws
+/// canopy::Error for depth > 32 or spp 0.
 CpuRender renderReference(const Scene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings = {});
 
 } // namespace canopy::reference

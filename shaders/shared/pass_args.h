@@ -58,10 +58,12 @@ struct PendingRay {
     vec3 weight; float coneWidth;
 };
 
-struct RaygenArgs {               // raygen: one eye ray per pixel, pixel centre (shade's iteration 0 starts the slots)
+struct RaygenArgs {               // raygen: one eye ray per pixel at sample `sampleIndex`'s offset (shade's iteration 0 starts the slots)
     CameraGpu camera;
     CANOPY_REF(RayBuffer) rays;
     CANOPY_REF(UintBuffer) pixelOfRay;   // Z-order: row-major pixel of ray i; 0 (null): ray i is pixel i
+    uint sampleIndex;                    // the sample's index in the pixel's sequence (sample_sequence.h; 0: the centre)
+    uint pad;
 };
 
 struct TraverseArgs {             // traverse_stack: closest hit or any hit per ray
@@ -120,16 +122,25 @@ struct LiveDispatchArgs {         // live_dispatch: the next iteration's grids f
     uint launchWidth;                    // a launch's widest row (the device's limit)
 };
 
-struct ResolveArgs {              // resolve: the last shadows folded in, exposure, tone map, sRGB to RGBA8
+struct AccumulateArgs {           // accumulate: one sample's slots, their last shadows folded in, added to the pixels' sums
     CANOPY_REF(PathStateBuffer) states;
     CANOPY_REF(HitBuffer) shadowHits;
     CANOPY_REF(Vec3Buffer) shadowContribution;
-    CANOPY_REF(UintBuffer) image;        // row-major pixels
     CANOPY_REF(UintBuffer) pixelOfRay;   // raygen's table (0: ray i is pixel i); slots and shadows per ray
-    CANOPY_REF(CounterBuffer) counters;
-    CANOPY_REF(Vec3Buffer) linear;       // with LINEAR_IMAGE: row-major radiance before exposure (0 without)
+    CANOPY_REF(Vec3Buffer) sum;          // row-major: the radiance summed over the samples since the sum restarted
     uint slotCount;
     uint lightCount;
+    uint restart;                        // 1: this sample starts the sum (written, not added)
+    uint pad;
+};
+
+struct ResolveArgs {              // resolve: the pixels' mean radiance, exposure, tone map, sRGB to RGBA8
+    CANOPY_REF(Vec3Buffer) sum;          // accumulate's sums, row-major
+    CANOPY_REF(UintBuffer) image;        // row-major pixels
+    CANOPY_REF(CounterBuffer) counters;
+    CANOPY_REF(Vec3Buffer) linear;       // with LINEAR_IMAGE: row-major radiance before exposure (0 without)
+    uint pixelCount;
+    float sampleScale;                   // 1 / the samples in the sum, computed on the host (as the CPU reference)
     float exposureScale;                 // 2^--exposure, computed on the host (exposureScale, as the CPU reference)
     uint pad;
 };
@@ -139,11 +150,12 @@ static_assert(sizeof(FrameCounters) == 32, "FrameCounters layout");
 static_assert(sizeof(SceneRefs) == 80, "SceneRefs layout");
 static_assert(sizeof(PathState) == 48, "PathState layout");
 static_assert(sizeof(PendingRay) == 48, "PendingRay layout");
-static_assert(sizeof(RaygenArgs) == 80, "RaygenArgs layout");
+static_assert(sizeof(RaygenArgs) == 88, "RaygenArgs layout");
 static_assert(sizeof(TraverseArgs) == 112, "TraverseArgs layout");
 static_assert(sizeof(ShadeArgs) == 128, "ShadeArgs layout");
 static_assert(sizeof(LiveDispatchArgs) == 32, "LiveDispatchArgs layout");
-static_assert(sizeof(ResolveArgs) == 72, "ResolveArgs layout");
+static_assert(sizeof(AccumulateArgs) == 56, "AccumulateArgs layout");
+static_assert(sizeof(ResolveArgs) == 48, "ResolveArgs layout");
 } // namespace canopy::gpu
 #endif
 #endif

@@ -18,7 +18,7 @@ BenchError imageError(const Image8& reference, const Image8& image) {
 }
 
 FrameOptions referenceOptions(const FrameOptions& run) {
-    FrameOptions ref = run; // the view: device, size, camera, time, animation, ambient, exposure, tone map, the tree
+    FrameOptions ref = run; // the view: device, size, camera, time, animation, ambient, spp, exposure, tone map, the tree
     ref.settings.traversal = Traversal::Stack;
     ref.settings.depth = kMaxDepth;
     ref.settings.minWeight = smallestMinWeight();

@@ -12,8 +12,9 @@ std::vector<Command> toolCommands() {
     return {
         {"render", "  render  SCENE -o OUT.png|OUT.hdr|OUT.pfm [options]   one frame, headless (.hdr, .pfm: linear)\n",
          runRender},
-        {"record", "  record  SCENE --frames N [--fps F] -o DIR/|OUT.mp4 [options]\n"
-                   "          frames at time k/fps: DIR/frame_00000.png ... or a video through ffmpeg\n",
+        {"record", "  record  SCENE --frames N [--fps F] [--accumulate on|off] -o DIR/|OUT.mp4 [options]\n"
+                   "          frames at time k/fps: DIR/frame_00000.png ... or a video through ffmpeg\n"
+                   "          (a static scene accumulates: frame k holds k + 1 frames' samples)\n",
          runRecord},
         {"info", "  info    SCENE                        what the scene holds, or what is wrong\n", runInfo},
         {"bench", "  bench   SCENE|soup:N [--frames N] [--warmup N] [--json F] [--csv F] [--build-only]\n"

@@ -1,0 +1,23 @@
+#version 460
+// accumulate: after one sample's last iteration, each slot's unblocked last shadow rays are folded
+// into its sum (those that no next shade folded in), and the slot's radiance goes into its pixel's
+// running sum: written by the sample that restarts the sum, added by every later one, in sample
+// order (the samples of one frame, then those of the frames after it while nothing changes:
+// FrameSession's accumulation). One thread per ray slot; the slot's pixel is pixelOfRay[slot] in
+// Z-order, else the slot's index. Each pixel has one slot, so no atomics.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/compute.glsl"
+
+layout(push_constant, scalar) uniform Push { AccumulateArgs args; };
+
+void main() {
+    uint slot = threadIndex();
+    if (slot >= args.slotCount) return;
+    vec3 color = args.states.v[slot].radiance;
+    for (uint l = 0u; l < args.lightCount; ++l) {
+        uint s = slot * args.lightCount + l;
+        if (args.shadowHits.v[s].prim == kInvalid) color += args.shadowContribution.v[s];
+    }
+    uint pixel = uint64_t(args.pixelOfRay) != 0ul ? args.pixelOfRay.v[slot] : slot;
+    args.sum.v[pixel] = args.restart != 0u ? color : args.sum.v[pixel] + color;
+}
