@@ -259,6 +259,12 @@ TEST(Tunables, EveryRowRoundTripsAndReachesTheConfig) {
         t.set(back, def);
         setTunable(t, back, tunableText(t, want));
         EXPECT_EQ(t.get(back), x) << "--" << t.name << " " << tunableText(t, want);
+        // --bvh sah wants --traversal stack (checkTunables): the run below keeps the LBVH, and
+        // --bvh sah goes through the command line alone after it.
+        if (std::string(t.name) == "bvh") {
+            t.set(want, def);
+            continue;
+        }
         args += " --" + std::string(t.name) + " " + tunableText(t, want);
     }
     checkTunables(want);
@@ -272,6 +278,12 @@ TEST(Tunables, EveryRowRoundTripsAndReachesTheConfig) {
         std::replace(key.begin(), key.end(), '-', '_');
         EXPECT_EQ(config[key], tunableJson(t, want)) << key;
     }
+    r = runCanopy("render " + cornell() + " -o " + dir + "/s.png --width 8 --height 8 --bvh sah --stats " + dir + "/s.json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(readJson(dir + "/s.json")["config"]["bvh"], "sah");
+    r = runCanopy("render " + cornell() + " -o " + dir + "/s.png --width 8 --height 8 --bvh sah --traversal treelet");
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.err.find("--bvh: sah is traced by --traversal stack only"), std::string::npos) << r.err;
 }
 
 TEST(Cli, BenchSweepRunsEveryCombination) {

@@ -13,6 +13,7 @@
 
 #include "reference/brute_force.h"
 #include "reference/cpu_lbvh.h"
+#include "reference/cpu_sah.h"
 
 namespace ref = canopy::reference;
 namespace gpu = canopy::gpu;
@@ -597,4 +598,62 @@ TEST(Rays, InsideAClosedBoxEveryRayHitsItsWall) {
             }
         }
     }
+}
+
+// ---- the binned SAH tree (engine/reference/cpu_sah.h) ------------------------------------------
+
+TEST(Sah, RandomSoupsAreValidTreesWithSmallLeaves) {
+    for (uint32_t seed = 1; seed <= 3; ++seed)
+        for (size_t n : {1, 2, 3, 17, 500, 5000}) {
+            const auto tris = randomSoup(seed, n);
+            for (uint32_t leaf : {1u, 4u}) {
+                const auto bvh = ref::buildBinnedSah(tris, {16, leaf});
+                SCOPED_TRACE(testing::Message() << seed << " " << n << " leaf " << leaf);
+                ASSERT_EQ(ref::validateBvh(bvh, tris), "");
+                EXPECT_LE(ref::bvhStats(bvh).maxLeafSize, leaf);
+                EXPECT_NEAR(ref::bvhStats(bvh).sahCost, walkSah(bvh), 1e-9 * ref::bvhStats(bvh).sahCost);
+            }
+        }
+    EXPECT_EQ(ref::buildBinnedSah({}).root, gpu::kInvalid);
+}
+
+// The point of the SAH tree: cheaper than the LBVH by its own measure on soups of small and of
+// long, thin triangles (the LBVH orders centroids only; slivers span many Morton cells), and
+// about as cheap as the median split on an even soup.
+TEST(Sah, CheaperThanTheLbvhAndTheMedianSplit) {
+    for (uint32_t seed : {21u, 22u}) {
+        auto soup = randomSoup(seed, 4000, 0.02f);
+        std::vector<gpu::Triangle> slivers = soup;
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+        for (auto& t : slivers) t.v1 = t.v0 + vec3(u(rng), u(rng), u(rng)) * 0.8f; // one long edge
+        for (const auto* tris : {&soup, &slivers}) {
+            const double lbvh = ref::bvhStats(ref::buildLbvh(*tris, {30, 30, 4})).sahCost;
+            const double sah = ref::bvhStats(ref::buildBinnedSah(*tris, {16, 4})).sahCost;
+            EXPECT_LT(sah, 0.95 * lbvh) << "seed " << seed << (tris == &soup ? " soup" : " slivers");
+            EXPECT_LT(sah, 1.05 * medianSplitSah(*tris, 4)) << "seed " << seed;
+        }
+    }
+}
+
+TEST(Sah, SameClosestHitsAsBruteForceAndCoincidentCentroidsSplit) {
+    const auto tris = randomSoup(41, 2000);
+    const auto bvh = ref::buildBinnedSah(tris);
+    ASSERT_EQ(ref::validateBvh(bvh, tris), "");
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (int i = 0; i < 3000; ++i) {
+        const gpu::Ray r = ray(draw3(u, rng) * 1.5f, draw3(u, rng));
+        ASSERT_NO_FATAL_FAILURE(expectSameHit(ref::closestHitBvh(bvh, tris, r), ref::closestHit(tris, r), "sah", size_t(i)));
+    }
+    // Every centroid the same float: no bin border separates them, the ranges are halved by index.
+    std::uniform_int_distribution<int> k(-1000, 1000);
+    const vec3 C(4.0f, -2.0f, 8.0f);
+    std::vector<gpu::Triangle> same;
+    for (int i = 0; i < 20000; ++i) { const vec3 a = draw3(k, rng) / 1024.0f; same.push_back(tri(C + a, C - a, C)); }
+    const auto halved = ref::buildBinnedSah(same, {16, 4});
+    ASSERT_EQ(ref::validateBvh(halved, same), "");
+    EXPECT_GE(halved.leaves.size(), 5000u);  // at most 4 per leaf
+    EXPECT_LE(halved.leaves.size(), 10000u); // halving leaves no run of single triangles
+    EXPECT_LE(ref::bvhStats(halved).depth, ceilLog2(20000));
 }

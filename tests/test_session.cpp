@@ -98,3 +98,45 @@ TEST(FramesInFlight, SteadyStateIsOneSubmissionAndNoWaitInsideTheFrame) {
     for (const FrameStats& f : done) EXPECT_GT(f.refractionRays, 0u);
     EXPECT_EQ(validationMessageCount(), 0u);
 }
+
+// --bvh sah: the stack traversal over the CPU-built SAH tree finds the same surfaces as over the
+// GPU's LBVH (the same image, up to ties between coincident triangles), counts the same rays, and
+// its tree is cheaper by the SAH measure; on an animated scene it is a one-line error.
+TEST(SahTree, RendersTheImageOfTheLbvhWithACheaperTree) {
+    const Scene scene = loadScene(sourcePath("assets/cornell_box_glass.gltf"));
+    const uint32_t w = 48, h = 40;
+    const gpu::CameraGpu cam = sceneCamera(scene, w, h);
+    FrameSession session(lavapipeSession(scene, w, h), scene);
+    FrameSettings lbvh;
+    const FrameStats a = session.render(cam, lbvh);
+    const Image8 lbvhImage = readFrameImage(session.ctx, session.targets);
+    const double lbvhSah = session.treeJson(lbvh, 0)["sah_cost"].get<double>();
+    FrameSettings sah;
+    sah.tree = TreeKind::Sah;
+    const FrameStats b = session.render(cam, sah);
+    const Image8 sahImage = readFrameImage(session.ctx, session.targets);
+    EXPECT_EQ(session.tracer()->tree(), TreeKind::Sah);
+    const nlohmann::json tree = session.treeJson(sah, 0);
+    EXPECT_EQ(tree["structure"], "sah");
+    EXPECT_LT(tree["sah_cost"].get<double>(), lbvhSah);
+    EXPECT_EQ(a.refractionRays, b.refractionRays);
+    EXPECT_EQ(a.shadowRays, b.shadowRays);
+    size_t differ = 0;
+    for (size_t i = 0; i < lbvhImage.rgba.size(); ++i) differ += std::abs(int(lbvhImage.rgba[i]) - int(sahImage.rgba[i])) > 2;
+    EXPECT_LE(differ, lbvhImage.rgba.size() / 200) << "channels more than 2/255 apart";
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(SahTree, AnAnimatedSceneIsAnError) {
+    const Scene scene = loadScene(fixturePath("skinned"));
+    ASSERT_TRUE(scene.animated);
+    FrameSession session(lavapipeSession(scene, 16, 16), scene);
+    FrameSettings sah;
+    sah.tree = TreeKind::Sah;
+    try {
+        session.render(sceneCamera(scene, 16, 16), sah);
+        FAIL() << "an animated scene traced through a tree built once";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("static scenes"), std::string::npos) << e.what();
+    }
+}

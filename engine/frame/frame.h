@@ -95,6 +95,10 @@ void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& targets);
 /// own acceleration structure (the baseline).
 enum class Traversal { Stack, Treelet, Driver };
 
+/// The tree the stack traversal walks: the LBVH the GPU builds (every frame of an animated scene),
+/// or a binned SAH tree built once on the CPU for a static scene (engine/reference/cpu_sah.h).
+enum class TreeKind { Lbvh, Sah };
+
 /// Tunables of the treelet traversal (DESIGN.md: --treelet-depth, --treelet-min, --batch, --ray-hash).
 struct TreeletSettings {
     uint32_t depth = 4;       ///< a treelet root every `depth` levels of the LBVH (1..8)
@@ -120,6 +124,7 @@ struct FrameSettings {
     /// resolve also writes each pixel's linear radiance, before exposure (FrameTargets::linear; render -o X.hdr).
     bool linearImage = false;
     Traversal traversal = Traversal::Stack;
+    TreeKind tree = TreeKind::Lbvh; ///< --bvh
     TreeletSettings treelet;
     bool driverFastBuild = false; ///< --driver-build fast-build (else fast-trace): the driver's build flag
     bool zorder = true;    ///< eye rays in Z-order (Morton) pixel order
@@ -147,7 +152,7 @@ struct FrameStats {
     uint32_t queueRounds = 0;          ///< treelet traversal: rounds over every ray kind
     gpu::TraversalCounters counters{}; ///< treelet traversal with FrameSettings::stats
     uint32_t treelets = 0;             ///< treelet traversal: treelets of the layout traced
-    double treeletCpuMs = 0.0;         ///< host time to cut the treelets, when this frame did
+    double treeletCpuMs = 0.0;         ///< host time to cut the treelets (or build the --bvh sah tree), when this frame did
 };
 
 /// The scene has alpha-masked or single-sided triangles: the traversals' variant that tests them.

@@ -4,6 +4,7 @@
 #include <cstring>
 #include "core/error.h"
 #include "driver_tracer.h"
+#include "reference/cpu_sah.h"
 #include "stats_json.h"
 #include "treelet_tracer.h"
 #include "treelets.h"
@@ -111,6 +112,52 @@ public:
 private:
     BvhView view_;
     StackTraversal stack_;
+};
+
+/// The stack traversal of a binned SAH tree built once on the CPU from the scene's triangles (read
+/// back from the GPU at the first prepare), for static scenes.
+class SahTracer final : public Tracer {
+public:
+    explicit SahTracer(const TracerInputs& in) : in_(in), stack_(*in.ctx, *in.renderer, *in.scene) {
+        if (in.animated)
+            throw Error("--bvh sah: the SAH tree is built once on the CPU, for static scenes; this scene is animated "
+                        "(--bvh lbvh rebuilds on the GPU every frame)");
+    }
+    ~SahTracer() override { destroyUploadedBvh(*in_.ctx, uploaded_); }
+    Traversal traversal() const override { return Traversal::Stack; }
+    TreeKind tree() const override { return TreeKind::Sah; }
+    bool stale() const override { return false; }
+    void recordBuild(VkCommandBuffer) override {}
+    void prepare(const FrameSettings& settings, uint32_t, FrameStats& stats) override {
+        stack_.prepare(settings);
+        if (built_) return;
+        const auto start = std::chrono::steady_clock::now();
+        const auto triangles = readbackVector<gpu::Triangle>(*in_.ctx, in_.scene->triangles, in_.scene->triangleCount);
+        tree_ = reference::buildBinnedSah(triangles);
+        uploaded_ = uploadBvh(*in_.ctx, tree_);
+        view_ = viewOf(uploaded_);
+        built_ = true;
+        stats.treeletCpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    }
+    void recordBegin(VkCommandBuffer cmd) override { stack_.recordBegin(cmd); }
+    void recordTrace(VkCommandBuffer cmd, const TraceRays& rays) override { stack_.recordTrace(cmd, view_, rays); }
+    void recordResults(VkCommandBuffer cmd, const GpuBuffer& results, VkDeviceSize offset) override {
+        stack_.recordResults(cmd, results, offset);
+    }
+    void readResults(const void* results, FrameStats& stats) override { stack_.readResults(results, stats); }
+    nlohmann::json treeJson(uint32_t treelets) const override {
+        nlohmann::json j = bvhJson(reference::bvhStats(tree_), treelets);
+        j["structure"] = "sah";
+        return j;
+    }
+
+private:
+    TracerInputs in_;
+    StackTraversal stack_;
+    bool built_ = false;
+    reference::Bvh tree_;
+    UploadedBvh uploaded_;
+    BvhView view_;
 };
 
 class TreeletTracing final : public LbvhTracer {
@@ -221,7 +268,12 @@ private:
 
 } // namespace
 
-std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal) {
+std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal, TreeKind tree) {
+    if (tree == TreeKind::Sah) {
+        if (traversal != Traversal::Stack)
+            throw Error("--bvh sah: traced by --traversal stack only (the treelets are cut from the LBVH, the driver builds its own)");
+        return std::make_unique<SahTracer>(inputs);
+    }
     switch (traversal) {
     case Traversal::Stack: return std::make_unique<StackTracer>(inputs);
     case Traversal::Treelet: return std::make_unique<TreeletTracing>(inputs);

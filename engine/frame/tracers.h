@@ -35,6 +35,8 @@ class Tracer {
 public:
     virtual ~Tracer() = default;
     virtual Traversal traversal() const = 0;
+    /// The tree it walks (--bvh).
+    virtual TreeKind tree() const { return TreeKind::Lbvh; }
     /// Remakes what depends on the settings and needs no built tree (the driver's build flag).
     virtual void fit(const FrameSettings&) {}
     /// The next trace needs a build first: never built, or an animated scene.
@@ -65,9 +67,10 @@ public:
     virtual uint64_t driverBytes() const { return 0; }
 };
 
-/// The tracer for `traversal`. Throws canopy::Error naming the device where the driver's ray
-/// tracing is asked for and the context has none.
-std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal);
+/// The tracer for `traversal` over `tree`. Throws canopy::Error naming the device where the
+/// driver's ray tracing is asked for and the context has none, and for --bvh sah with another
+/// traversal than the stack one or on an animated scene.
+std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal, TreeKind tree = TreeKind::Lbvh);
 
 struct TreeletTracer;
 struct TreeletLayout;

@@ -43,6 +43,10 @@ std::vector<Tunable> makeTable() {
                             K::Choice, CANOPY_FIELD(settings.traversal));
     traversal.choices = {"stack", "treelet", "driver"}; // the order of enum class Traversal
     t.push_back(traversal);
+    Tunable tree = row("bvh", "the stack traversal's tree: the LBVH built on the GPU, or a binned SAH tree built once on the CPU "
+                              "(static scenes)", K::Choice, CANOPY_FIELD(settings.tree));
+    tree.choices = {"lbvh", "sah"}; // the order of enum class TreeKind
+    t.push_back(tree);
     Tunable build = row("driver-build", "the driver's acceleration structure build flag (--traversal driver)", K::Choice,
                         CANOPY_FIELD(settings.driverFastBuild));
     build.choices = {"fast-trace", "fast-build"};
@@ -192,6 +196,9 @@ void checkTunables(const Tunables& v) {
     if (v.lbvh.leafBits > v.lbvh.mortonBits)
         throw Error("option --leaf-bits: " + std::to_string(v.lbvh.leafBits) + " is outside [1, " +
                     std::to_string(v.lbvh.mortonBits) + "] (at most --morton-bits)");
+    if (v.settings.tree == TreeKind::Sah && v.settings.traversal != Traversal::Stack)
+        throw Error("option --bvh: sah is traced by --traversal stack only (the treelets are cut from the LBVH, the "
+                    "driver builds its own)");
 }
 
 double tunableDefault(const Tunable& t, const Tunables& values) {

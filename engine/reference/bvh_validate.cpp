@@ -51,19 +51,22 @@ std::string refName(uint32_t ref) {
 
 // Checks the arrays' sizes and the primitive side: primIndices a permutation, codes sorted, leaf
 // ranges partitioning [0, N) in order, leaf boxes equal to their triangles' bounds.
+// (codes sorted only where the tree has codes)
 std::string checkLeaves(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, std::vector<Box>& leafBoxes) {
     const size_t n = tris.size();
     auto sizeError = [](const char* what, size_t got, size_t expected) {
         return std::string(what) + " has " + std::to_string(got) + " entries, expected " + std::to_string(expected);
     };
     if (bvh.primIndices.size() != n) return sizeError("primIndices", bvh.primIndices.size(), n);
-    if (bvh.mortonCodes.size() != n) return sizeError("mortonCodes", bvh.mortonCodes.size(), n);
+    // Morton codes where the tree has them (an LBVH); a SAH tree (cpu_sah.h) has none.
+    const bool coded = !bvh.mortonCodes.empty();
+    if (coded && bvh.mortonCodes.size() != n) return sizeError("mortonCodes", bvh.mortonCodes.size(), n);
     std::vector<uint8_t> seen(n, 0);
     for (size_t i = 0; i < n; ++i) {
         const uint32_t p = bvh.primIndices[i];
         if (p >= n) return "primIndices[" + std::to_string(i) + "] = " + std::to_string(p) + " is out of range";
         if (seen[p]++) return "triangle " + std::to_string(p) + " appears twice in primIndices";
-        if (i > 0 && (bvh.mortonCodes[i - 1] > bvh.mortonCodes[i] ||
+        if (coded && i > 0 && (bvh.mortonCodes[i - 1] > bvh.mortonCodes[i] ||
                       (bvh.mortonCodes[i - 1] == bvh.mortonCodes[i] && bvh.primIndices[i - 1] > p)))
             return "sorted position " + std::to_string(i) + " breaks the (code, index) order";
     }
