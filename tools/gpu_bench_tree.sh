@@ -32,12 +32,12 @@ done
 python3 - "$jsonl" <<'PY'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
-print("%-32s %-10s %-7s %10s %10s %9s %8s" % ("scene", "rays", "tree", "Mrays/s", "gpu ms", "sah cost", "build"))
+print("%-32s %-10s %-7s %10s %10s %9s %8s" % ("scene", "rays", "tree", "Mrays/s", "gpu ms", "sah cost", "cpu ms"))
 for r in rows:
     name = r["scene"].get("path", "?").split("/")[-1] if isinstance(r.get("scene"), dict) else "?"
     f = r["frame"]; ray = r.get("rays", {})
     print("%-32s %-10s %-7s %10.1f %10.3f %9s %8.1f" % (name[-32:], r["config"].get("rays"), r["tag"], ray.get("mrays_per_s") or 0.0,
           f.get("gpu_ms") or 0.0, "%.1f" % r["bvh"]["sah_cost"] if r.get("bvh", {}).get("sah_cost") else "-",
-          f.get("treelet_cpu_ms") or 0.0))
+          f.get("treelets_cpu_ms") or 0.0))
 PY
 rm -rf "$OUT/tmp"
