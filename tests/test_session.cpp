@@ -124,6 +124,13 @@ TEST(SahTree, RendersTheImageOfTheLbvhWithACheaperTree) {
     size_t differ = 0;
     for (size_t i = 0; i < lbvhImage.rgba.size(); ++i) differ += std::abs(int(lbvhImage.rgba[i]) - int(sahImage.rgba[i])) > 2;
     EXPECT_LE(differ, lbvhImage.rgba.size() / 200) << "channels more than 2/255 apart";
+    FrameSettings automatic;
+    automatic.tree = TreeKind::Auto;
+    session.render(cam, automatic);
+    EXPECT_EQ(session.tracer()->tree(), TreeKind::Sah) << "--bvh auto on a static scene";
+    automatic.traversal = Traversal::Treelet;
+    session.render(cam, automatic);
+    EXPECT_EQ(session.tracer()->tree(), TreeKind::Lbvh) << "--bvh auto with the treelet traversal";
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
@@ -139,4 +146,8 @@ TEST(SahTree, AnAnimatedSceneIsAnError) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("static scenes"), std::string::npos) << e.what();
     }
+    FrameSettings automatic;
+    automatic.tree = TreeKind::Auto;
+    session.render(sceneCamera(scene, 16, 16), automatic);
+    EXPECT_EQ(session.tracer()->tree(), TreeKind::Lbvh) << "--bvh auto on an animated scene";
 }

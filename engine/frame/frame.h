@@ -96,8 +96,9 @@ void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& targets);
 enum class Traversal { Stack, Treelet, Driver };
 
 /// The tree the stack traversal walks: the LBVH the GPU builds (every frame of an animated scene),
-/// or a binned SAH tree built once on the CPU for a static scene (engine/reference/cpu_sah.h).
-enum class TreeKind { Lbvh, Sah };
+/// or a binned SAH tree built once on the CPU for a static scene (engine/reference/cpu_sah.h);
+/// Auto: the SAH tree where it can be used (a static scene, the stack traversal), else the LBVH.
+enum class TreeKind { Auto, Lbvh, Sah };
 
 /// Tunables of the treelet traversal (DESIGN.md: --treelet-depth, --treelet-min, --batch, --ray-hash).
 struct TreeletSettings {
@@ -124,7 +125,7 @@ struct FrameSettings {
     /// resolve also writes each pixel's linear radiance, before exposure (FrameTargets::linear; render -o X.hdr).
     bool linearImage = false;
     Traversal traversal = Traversal::Stack;
-    TreeKind tree = TreeKind::Lbvh; ///< --bvh
+    TreeKind tree = TreeKind::Lbvh; ///< --bvh (tracers.h: treeFor resolves Auto)
     TreeletSettings treelet;
     bool driverFastBuild = false; ///< --driver-build fast-build (else fast-trace): the driver's build flag
     bool zorder = true;    ///< eye rays in Z-order (Morton) pixel order

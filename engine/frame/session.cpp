@@ -65,10 +65,11 @@ void FrameSession::replaceBuilder(const reference::LbvhOptions& options) {
 }
 
 Tracer& FrameSession::tracerFor(const FrameSettings& settings) {
-    if (!tracer_ || tracer_->traversal() != settings.traversal || tracer_->tree() != settings.tree) {
+    const TreeKind tree = treeFor(settings, animated);
+    if (!tracer_ || tracer_->traversal() != settings.traversal || tracer_->tree() != tree) {
         vkDeviceWaitIdle(ctx.device);
         tracer_.reset();
-        tracer_ = makeTracer(TracerInputs{&ctx, &renderer, &scene, &lbvh, animated}, settings.traversal, settings.tree);
+        tracer_ = makeTracer(TracerInputs{&ctx, &renderer, &scene, &lbvh, animated}, settings.traversal, tree);
     }
     tracer_->fit(settings);
     return *tracer_;

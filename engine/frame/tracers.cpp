@@ -268,6 +268,11 @@ private:
 
 } // namespace
 
+TreeKind treeFor(const FrameSettings& settings, bool animated) {
+    if (settings.tree != TreeKind::Auto) return settings.tree;
+    return animated || settings.traversal != Traversal::Stack ? TreeKind::Lbvh : TreeKind::Sah;
+}
+
 std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal, TreeKind tree) {
     if (tree == TreeKind::Sah) {
         if (traversal != Traversal::Stack)

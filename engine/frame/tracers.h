@@ -67,6 +67,9 @@ public:
     virtual uint64_t driverBytes() const { return 0; }
 };
 
+/// The tree the settings ask for on a scene (animated or not): Auto resolved.
+TreeKind treeFor(const FrameSettings& settings, bool animated);
+
 /// The tracer for `traversal` over `tree`. Throws canopy::Error naming the device where the
 /// driver's ray tracing is asked for and the context has none, and for --bvh sah with another
 /// traversal than the stack one or on an animated scene.

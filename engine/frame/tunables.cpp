@@ -43,9 +43,9 @@ std::vector<Tunable> makeTable() {
                             K::Choice, CANOPY_FIELD(settings.traversal));
     traversal.choices = {"stack", "treelet", "driver"}; // the order of enum class Traversal
     t.push_back(traversal);
-    Tunable tree = row("bvh", "the stack traversal's tree: the LBVH built on the GPU, or a binned SAH tree built once on the CPU "
-                              "(static scenes)", K::Choice, CANOPY_FIELD(settings.tree));
-    tree.choices = {"lbvh", "sah"}; // the order of enum class TreeKind
+    Tunable tree = row("bvh", "the stack traversal's tree: the LBVH built on the GPU, a binned SAH tree built once on the CPU "
+                              "(static scenes), or auto: sah where it can be used, else lbvh", K::Choice, CANOPY_FIELD(settings.tree));
+    tree.choices = {"auto", "lbvh", "sah"}; // the order of enum class TreeKind
     t.push_back(tree);
     Tunable build = row("driver-build", "the driver's acceleration structure build flag (--traversal driver)", K::Choice,
                         CANOPY_FIELD(settings.driverFastBuild));

@@ -118,7 +118,8 @@ nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
             {"spp", 1},
             {"time", o.time},
             {"animation", o.animation},
-            {"bvh_build", o.settings.traversal == Traversal::Driver ? "driver" : o.settings.tree == TreeKind::Sah ? "cpu" : "gpu"}};
+            {"bvh_build", o.settings.traversal == Traversal::Driver ? "driver" : o.settings.tree == TreeKind::Sah ? "cpu"
+                              : o.settings.tree == TreeKind::Auto ? "auto" : "gpu"}};
     const Tunables values{o.settings, o.lbvh};
     for (const Tunable& t : tunableTable()) {
         std::string key = t.name;
