@@ -1,8 +1,8 @@
 #version 460
 // shade: one thread per ray slot (the report's III.E ray stack, docs/shading.md). Folds in the
-// previous iteration's unblocked shadow rays, then at the slot's hit: emission, ambient, one
-// shadow ray per light (KHR_lights_punctual falloff), and the reflection and refraction
-// candidates with their weights. Depth first: the reflection goes next and the refraction waits on
+// previous iteration's unblocked shadow rays, then at the slot's hit: the normal texture,
+// emission, ambient (times the occlusion texture), one shadow ray per light (KHR_lights_punctual
+// falloff), and the reflection and refraction candidates with their weights. Depth first: the reflection goes next and the refraction waits on
 // the stack; with neither (or a miss, which adds the sky) the deepest waiting ray comes back.
 // The pixel's sum lives in its slot, so no atomics blend pixels. Specialization constants leave
 // out what the scene cannot use. With slotLists, only live slots are shaded: iteration 0 every
@@ -24,6 +24,8 @@ layout(constant_id = 4) const uint REFLECTION = 0;
 layout(constant_id = 5) const uint TRANSMISSION = 0;
 layout(constant_id = 6) const uint EMISSIVE = 0;
 layout(constant_id = 7) const uint LIGHT_COUNT = 1;
+layout(constant_id = 8) const uint NORMAL_TEXTURES = 0;
+layout(constant_id = 9) const uint OCCLUSION = 0;
 
 layout(push_constant, scalar) uniform Push { ShadeArgs args; };
 
@@ -151,12 +153,19 @@ void main() {
             vec3 n = tn.a * w0 + tn.b * u + tn.c * v;
             if (dot(n, n) > 0.0) ns = normalize(n);
         }
+        float coneWidth = st.coneWidth + args.coneSpread * hit.t;
+        float worldArea = TEXTURES != 0u ? triangleArea(tri.v0, tri.v1, tri.v2) : 0.0;
+        // The normal texture bends the front side's normal; the flips below turn it with ng.
+        if (NORMAL_TEXTURES != 0u && m.normalTexture.texture >= 0) {
+            TriangleTangents tt = refs.tangents.v[hit.prim];
+            vec4 tangent = tt.a * w0 + tt.b * u + tt.c * v;
+            vec3 texel = materialTexture(refs, m.normalTexture, hit.prim, u, v, coneWidth, dot(ng, d), worldArea, false).rgb;
+            ns = normalFromTexture(ns, tangent, texel, m.normalScale);
+        }
         if (!front) { ng = -ng; ns = -ns; }
         if (dot(ns, -d) <= 0.0) ns = ng;
         float cosi = clamp(dot(-d, ns), 0.0, 1.0);
 
-        float coneWidth = st.coneWidth + args.coneSpread * hit.t;
-        float worldArea = TEXTURES != 0u ? triangleArea(tri.v0, tri.v1, tri.v2) : 0.0;
         float cosGeo = dot(ng, d);
         vec4 base = m.baseColor;
         float metallic = m.metallic, roughness = m.roughness;
@@ -195,7 +204,12 @@ void main() {
         }
         vec3 kd = (1.0 - t) * (1.0 - g * Fs) * (1.0 - metallic * g) * base.rgb;
         if (EMISSIVE != 0u) st.radiance += st.weight * emissive;
-        st.radiance += st.weight * kd * args.ambient;
+        if (OCCLUSION != 0u && m.occlusionTexture.texture >= 0) {
+            float ao = materialTexture(refs, m.occlusionTexture, hit.prim, u, v, coneWidth, cosGeo, worldArea, false).r;
+            st.radiance += st.weight * kd * args.ambient * (1.0 + m.occlusionStrength * (ao - 1.0));
+        } else {
+            st.radiance += st.weight * kd * args.ambient;
+        }
 
         vec3 up = offsetOrigin(tri, u, v, p, ng, 1.0);
         for (uint l = 0u; l < LIGHT_COUNT; ++l) {

@@ -356,6 +356,54 @@ TEST(CpuRenderHit, NormalsTexturesAndVertexColours) {
     EXPECT_FLOAT_EQ(a.ambient.r, 0.05f * a.kd.r);
 }
 
+TEST(CpuRenderHit, NormalTextureFrameAndOcclusion) {
+    // glTF 3.9.3: c = texel * 2 - 1 in the frame (t, cross(ns, t) * w, ns), x and y times the scale.
+    const vec3 z(0, 0, 1);
+    const vec4 tangent(1, 0, 0, 1);
+    EXPECT_EQ(ref::normalFromTexture(z, tangent, vec3(0.5f, 0.5f, 1.0f), 1.0f), z) << "a flat texel keeps ns";
+    EXPECT_EQ(ref::normalFromTexture(z, tangent, vec3(1.0f, 0.5f, 0.5f), 1.0f), vec3(1, 0, 0)) << "+x along the tangent";
+    EXPECT_EQ(ref::normalFromTexture(z, tangent, vec3(0.5f, 1.0f, 0.5f), 1.0f), vec3(0, 1, 0)) << "+y along cross(ns, t)";
+    EXPECT_EQ(ref::normalFromTexture(z, vec4(1, 0, 0, -1), vec3(0.5f, 1.0f, 0.5f), 1.0f), vec3(0, -1, 0)) << "w = -1 mirrors y";
+    EXPECT_EQ(ref::normalFromTexture(z, tangent, vec3(1.0f, 1.0f, 1.0f), 0.0f), z) << "scale 0 flattens";
+    const vec3 tilted = ref::normalFromTexture(z, tangent, vec3(1.0f, 0.5f, 1.0f), 0.5f);
+    EXPECT_NEAR(tilted.x, 0.5f / std::sqrt(1.25f), 1e-6f) << "scale on x and y only";
+    EXPECT_NEAR(tilted.z, 1.0f / std::sqrt(1.25f), 1e-6f);
+    // A tangent not quite perpendicular is made so; one along ns leaves ns as it is.
+    const vec3 skew = ref::normalFromTexture(z, vec4(1, 0, 0.5f, 1), vec3(1.0f, 0.5f, 0.5f), 1.0f);
+    EXPECT_NEAR(glm::distance(skew, vec3(1, 0, 0)), 0.0f, 1e-6f);
+    EXPECT_EQ(ref::normalFromTexture(z, vec4(0, 0, 2, 1), vec3(1.0f, 0.5f, 0.5f), 1.0f), z);
+
+    // At a hit: a quad facing +z with a normal texture of one texel (255, 128, 128): bent towards
+    // +x; an occlusion texel of red 51 at strength 0.5: occ = 1 + 0.5 * (0.2 - 1) = 0.6, ambient only.
+    Scene s = textureScene(1, 1, {{packRgba(255, 128, 128, 255)}}, gpu::kWrapRepeat);
+    s.textures.push_back(s.textures[0]);
+    s.textures[1].texelOffset = uint32_t(s.texels.size());
+    s.texels.push_back(packRgba(51, 255, 255, 255));
+    gpu::Material m = diffuse(vec3(1.0f));
+    m.normalTexture = textureRef();
+    m.occlusionTexture = textureRef();
+    m.occlusionTexture.texture = 1;
+    m.occlusionStrength = 0.5f;
+    addMaterial(s, m);
+    addQuad(s, vec3(-1, -1, 0), vec3(1, -1, 0), vec3(1, 1, 0), vec3(-1, 1, 0), 0);
+    s.uv0 = {gpu::TriangleUvs{vec2(0, 1), vec2(1, 1), vec2(1, 0)}, gpu::TriangleUvs{vec2(0, 1), vec2(1, 0), vec2(0, 0)}};
+    const gpu::TriangleTangents t{tangent, tangent, tangent};
+    s.tangents = {t, t};
+    finish(s);
+    ASSERT_TRUE(s.features.normalTextures && s.features.occlusion);
+    const ref::CpuScene cs = ref::prepareCpuScene(s);
+    const gpu::Ray ray{vec3(0.5f, -0.5f, 3), 0.0f, vec3(0, 0, -1), 1e30f};
+    const gpu::Hit hit = ref::closestHitScene(cs, ray);
+    ASSERT_EQ(hit.prim, 0u);
+    const ref::HitShading h = ref::shadeHit(s, ray, hit, ref::RayContext{});
+    const float cy = 128.0f / 255.0f * 2.0f - 1.0f;
+    const vec3 want = glm::normalize(vec3(1.0f, cy, cy));
+    EXPECT_NEAR(glm::distance(h.ns, want), 0.0f, 1e-6f);
+    EXPECT_NEAR(h.occlusion, 0.6f, 1e-6f);
+    EXPECT_NEAR(h.ambient.r, 0.05f * h.kd.r * 0.6f, 1e-7f);
+    EXPECT_EQ(h.kd, vec3(1.0f)) << "occlusion leaves the albedo (the lights' term) alone";
+}
+
 TEST(CpuRenderHit, ShadowRaysBlockedByGeometry) {
     // A floor lit from straight above; a roof between the light and half the floor. Per pixel:
     // ambient (kd * 0.05) everywhere, plus kd * E / pi * 1 where the roof does not shadow.

@@ -274,8 +274,9 @@ TEST_F(Import, TriangleWithoutMaterialUsesTheDefault) {
 }
 
 // A scene whose material 0 reads image 0 as base colour, image 1 as metallicRoughness and image 2
-// as normal map, and no other material image 0 (the textured fixture, Avocado), its folder copied
-// minus image 0: a missing texture gets a fallback colour (the factor) and a warning.
+// as normal texture, and no other material image 0 or 2 (the textured fixture, Avocado), its folder
+// copied minus image 0, then minus image 2: a missing texture gets a fallback (the factor, or the
+// vertex normals) and a warning.
 void expectMissingTextureWarning(const std::string& scene, const fs::path& dir) {
     fs::path src = fs::path(scene).parent_path();
     const std::string file = fs::path(scene).filename().string();
@@ -291,16 +292,22 @@ void expectMissingTextureWarning(const std::string& scene, const fs::path& dir) 
                                     "': file not found; the materials that read it use their factors alone");
     EXPECT_EQ(lost.materials[0].baseColorTexture.texture, -1);
     EXPECT_GE(lost.materials[0].metallicRoughnessTexture.texture, 0);
+    EXPECT_GE(lost.materials[0].normalTexture.texture, 0);
     const size_t lostTextures = lost.textures.size();
-    // The normal map's image is never decoded (no TextureRef reads it): missing, no warning.
+    // The normal texture's image missing: the same warning, and the vertex normals alone.
     fs::copy_file(src / missing, dir / missing);
     std::string normal = doc["images"][2]["uri"];
     ASSERT_EQ(doc["materials"][0]["normalTexture"]["index"], 2);
     fs::remove(dir / normal);
     Scene s = loadScene((dir / file).string());
     EXPECT_EQ(s.triangles.size(), triangles);
-    EXPECT_TRUE(s.warnings.empty());
-    EXPECT_EQ(s.textures.size(), lostTextures + 1) << "image 0 is one texture (sRGB base colour); the metallicRoughness stays";
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_EQ(s.warnings[0], (dir / file).string() + ": image 2 '" + normal +
+                                 "': file not found; the materials that read it use their factors alone");
+    EXPECT_EQ(s.materials[0].normalTexture.texture, -1);
+    EXPECT_FALSE(s.features.normalTextures);
+    EXPECT_TRUE(s.tangents.empty());
+    EXPECT_EQ(s.textures.size(), lostTextures) << "image 0 back (sRGB base colour), image 2 (the linear normal texture) gone";
 }
 
 TEST_F(Import, MissingTextureImageIsAWarningAndTheFactorAlone) { expectMissingTextureWarning(test::fixturePath("textured"), dir); }
@@ -477,7 +484,7 @@ TEST_F(Import, SummaryNamesTheCountsOfTheLamp) {
     EXPECT_NE(text.find("5 point"), std::string::npos) << text;
     // Its two warnings: material 1 is alphaMode BLEND, material 2 has a transmissionTexture.
     EXPECT_NE(text.find("warnings: 2"), std::string::npos) << text;
-    EXPECT_NE(text.find("features: textures, normals, reflection, transmission, emissive\n"), std::string::npos)
+    EXPECT_NE(text.find("features: textures, normals, reflection, transmission, emissive, normal_textures\n"), std::string::npos)
         << text;
     EXPECT_NE(text.find("texture memory: "), std::string::npos) << text;
 }

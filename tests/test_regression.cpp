@@ -73,6 +73,7 @@ INSTANTIATE_TEST_SUITE_P(
                       // a GLB texture, three kinds of light, mirrored instances, primitive modes, the
                       // glTF camera; and animation: STEP/LINEAR/CUBICSPLINE TRS, a skin, morph targets.
                       Case{"fixture_textured", "fixture:textured", "--width 160 --height 96"},
+                      Case{"fixture_normal_map", "fixture:normal_map", "--width 192 --height 96"},
                       Case{"fixture_box", "fixture:box", "--width 128 --height 128"},
                       Case{"fixture_lights", "fixture:lights", "--width 160 --height 160"},
                       Case{"fixture_negative_scale", "fixture:negative_scale", "--width 192 --height 96"},

@@ -25,9 +25,11 @@
 #include "engine/image/image.h"
 #include "engine/reference/cpu_render.h"
 #include "engine/scene/scene.h"
+#include "engine/reference/texture_sampling.h"
 #include "support/built_scene.h"
 #include "support/shading_scenes.h"
 #include "support/test_support.h"
+#include "tools/fixtures/gltf_builder.h"
 
 using namespace canopy;
 using namespace canopy::test;
@@ -223,10 +225,11 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ShadingGpuScenes,
                                            RealCase{"alpha_mask", true}, RealCase{"vertex_colors", true},
                                            RealCase{"lights_three", true}, RealCase{"fixture:textured", false},
                                            RealCase{"fixture:box", false}, RealCase{"fixture:lights", false},
-                                           RealCase{"fixture:negative_scale", false}),
+                                           RealCase{"fixture:negative_scale", false}, RealCase{"fixture:normal_map", false}),
                          [](const ::testing::TestParamInfo<RealCase>& i) { return caseNameOf(i.param.name); });
 INSTANTIATE_TEST_SUITE_P(Corpus, ShadingGpuScenes,
-                         ::testing::Values(RealCase{"TransmissionTest", false}, RealCase{"BoxTextured", false}),
+                         ::testing::Values(RealCase{"TransmissionTest", false}, RealCase{"BoxTextured", false},
+                                           RealCase{"WaterBottle", false}, RealCase{"Avocado", false}),
                          [](const ::testing::TestParamInfo<RealCase>& i) { return std::string(i.param.name); });
 
 // ---- what the shading model promises ------------------------------------------------------
@@ -383,6 +386,117 @@ TEST(ShadingGpu, VariantsFollowTheSceneFeatures) {
         ASSERT_EQ(b->renderer.programs.shade.made.size(), 1u);
         EXPECT_EQ(b->renderer.programs.shade.made.begin()->first, v.constants());
         EXPECT_EQ(b->renderer.programs.shade.made.begin()->first.at(kTransmissionConstant), 1u);
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+// ---- normal, occlusion and emissive strength (the normal_map fixture, tools/make_fixtures.cpp) ----
+
+/// The scene without its materials' normal textures (or occlusion textures), as if the file had none.
+Scene without(Scene s, bool normal, bool occlusion) {
+    for (gpu::Material& m : s.materials) {
+        if (normal) m.normalTexture.texture = -1;
+        if (occlusion) m.occlusionTexture.texture = -1;
+    }
+    if (normal) s.tangents.clear();
+    computeFeatures(s);
+    return s;
+}
+
+/// GPU against CPU at the real scenes' tolerance; returns the GPU's frame.
+GpuFrame expectMatchesTheReference(const Scene& scene, const gpu::CameraGpu& cam, const FrameSettings& settings,
+                                   const std::string& what) {
+    const ref::CpuRender cpu = ref::renderReference(scene, cam, cpuSettings(settings));
+    auto b = buildOnGpu(scene);
+    GpuFrame g = renderGpu(*b, cam, settings);
+    const ImageMetrics m = compareImages(g.image, cpu.image, kPixelThreshold);
+    std::printf("%-28s %s\n", what.c_str(), metricsText(m).c_str());
+    EXPECT_TRUE(m.fractionOver < kMaxFractionOver && m.rmse < kMaxRmse) << what << ": " << metricsText(m);
+    EXPECT_EQ(g.stats.nanPixels, 0u) << what;
+    EXPECT_FALSE(cpu.nanFound) << what;
+    return g;
+}
+
+TEST(ShadingGpu, NormalTextureBendsTheShadingAsTheReferenceDoes) {
+    const Scene scene = loadScene(fixturePath("normal_map"));
+    ASSERT_TRUE(scene.features.normalTextures);
+    const uint32_t w = 96, h = 96;
+    const gpu::CameraGpu cam = sceneCamera(scene, w, h);
+    const FrameSettings settings;
+    const GpuFrame bumpy = expectMatchesTheReference(scene, cam, settings, "normal_map");
+    const Scene flat = without(scene, true, false);
+    ASSERT_FALSE(flat.features.normalTextures);
+    const GpuFrame plain = expectMatchesTheReference(flat, cam, settings, "normal_map, no normal texture");
+    // The bumps under a grazing light: lit on one side, dark on the other, the flat quad even.
+    const ImageMetrics m = compareImages(bumpy.image, plain.image, kPixelThreshold);
+    EXPECT_GT(m.fractionOver, 0.15) << "the normal texture changes the image clearly: " << metricsText(m);
+    EXPECT_GT(m.rmse, 10.0 / 255.0) << metricsText(m);
+    {
+        auto b = buildOnGpu(scene);
+        EXPECT_TRUE(shadeVariant(b->scene).normalTextures);
+        auto f = buildOnGpu(flat);
+        EXPECT_FALSE(shadeVariant(f->scene).normalTextures) << "a scene without normal textures runs no code for them";
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(ShadingGpu, OcclusionDarkensTheAmbientTermAlone) {
+    const Scene scene = loadScene(fixturePath("normal_map"));
+    ASSERT_TRUE(scene.features.occlusion);
+    const Scene open = without(scene, false, true);
+    ASSERT_FALSE(open.features.occlusion);
+    const uint32_t w = 64, h = 64;
+    const gpu::CameraGpu cam = sceneCamera(scene, w, h);
+    FrameSettings strong;
+    strong.ambient = 0.6f;
+    const GpuFrame occluded = expectMatchesTheReference(scene, cam, strong, "occlusion, ambient 0.6");
+    const GpuFrame plain = expectMatchesTheReference(open, cam, strong, "no occlusion, ambient 0.6");
+    uint64_t darker = 0, lighter = 0;
+    for (size_t i = 0; i < occluded.image.rgba.size(); i += 4) {
+        const int a = occluded.image.rgba[i], b = plain.image.rgba[i];
+        darker += a + 4 < b;
+        lighter += a > b + 1;
+    }
+    EXPECT_EQ(lighter, 0u) << "occlusion never brightens";
+    EXPECT_GT(darker, uint64_t(w * h / 8)) << "the bars of occlusion 64/255 darken the ambient part";
+    // Without the ambient term the occlusion texture changes nothing: lights and shadows keep it.
+    FrameSettings none;
+    none.ambient = 0.0f;
+    auto b = buildOnGpu(scene);
+    auto c = buildOnGpu(open);
+    const ImageMetrics m = compareImages(renderGpu(*b, cam, none).image, renderGpu(*c, cam, none).image, kOneLevel);
+    EXPECT_LE(m.maxDiff, kOneLevel + 1e-9) << "ambient 0: " << metricsText(m);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(ShadingGpu, EmissiveStrengthScalesTheEmission) {
+    // A black quad (kd = 0, roughness 1: nothing but its emission) of emissiveFactor (0.1, 0.05,
+    // 0.02) times KHR_materials_emissive_strength, seen head-on, the clamp tone mapper: the centre
+    // pixel is the sRGB encoding of factor x strength.
+    const std::string dir = tempDir("shading-gpu-emissive");
+    const uint32_t w = 8, h = 8;
+    const gpu::CameraGpu cam = camera(vec3(0, 0, 3), vec3(0, 0, -1), vec3(0, 1, 0), vec3(1, 0, 0), 20.0f, w, h);
+    FrameSettings settings;
+    settings.toneMap = ToneMap::Clamp;
+    const vec3 factor(0.1f, 0.05f, 0.02f);
+    for (float strength : {1.0f, 4.0f, 8.0f}) {
+        SCOPED_TRACE(strength);
+        fixtures::GltfBuilder g;
+        g.doc["extensionsUsed"] = {"KHR_materials_emissive_strength"};
+        g.material({{"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 0, 1}}, {"metallicFactor", 0.0}}},
+                    {"emissiveFactor", {factor.x, factor.y, factor.z}},
+                    {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", strength}}}}}});
+        const int mesh = g.mesh({{"attributes", {{"POSITION", g.positions({{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}})}}},
+                                 {"indices", g.indices({0, 1, 2, 0, 2, 3})}, {"material", 0}});
+        g.scene({g.node({{"mesh", mesh}})});
+        const Scene scene = loadScene(g.write(dir, "emissive"));
+        auto b = buildOnGpu(scene);
+        const GpuFrame f = renderGpu(*b, cam, settings);
+        const size_t centre = (size_t(h / 2) * w + w / 2) * 4;
+        for (int c = 0; c < 3; ++c) {
+            const int want = int(std::lround(255.0f * ref::linearToSrgb(factor[c] * strength)));
+            EXPECT_NEAR(int(f.image.rgba[centre + size_t(c)]), want, 1) << "channel " << c;
+        }
     }
     EXPECT_EQ(validationMessageCount(), 0u);
 }

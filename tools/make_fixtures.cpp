@@ -34,6 +34,13 @@
 //                    so every wrap mode shows; a camera
 //   spheres          eight UV spheres of 256 triangles each, of different sizes, clustered
 //                    (2048 triangles): a tree of real structure for the traversal tests
+//   normal_map       two grey quads side by side facing +z under a grazing directional light,
+//                    both with a normal texture of 4 x 4 round bumps (bumps.png, 64 x 64) and an
+//                    occlusion texture of vertical bars (occlusion.png: red 255 and 64 in bars of
+//                    8 texels; green and blue 255): quad 0 'Generated' has upright uvs and no
+//                    TANGENT (the importer generates it), quad 1 'Given' mirrored uvs (u runs
+//                    right to left), TANGENT (-1, 0, 0, -1) and normal scale 0.7, occlusion
+//                    strength 0.5; a camera
 //
 // The output is a pure function of this code.
 #include <cmath>
@@ -447,6 +454,71 @@ GltfBuilder spheres() {
     return g;
 }
 
+// A tangent-space normal texture of 4 x 4 round bumps (spherical caps tilting up to 60 degrees),
+// +Y up in the image as glTF's normal textures are: a texel's y is minus its row's direction.
+std::vector<unsigned char> bumpsPng(int size) {
+    std::vector<uint8_t> rgba(size_t(size * size * 4));
+    const float cell = float(size) / 4.0f;
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const float fx = std::fmod(float(x) + 0.5f, cell) / cell * 2.0f - 1.0f; // -1..1 across the cell
+            const float fy = std::fmod(float(y) + 0.5f, cell) / cell * 2.0f - 1.0f;
+            const float r2 = fx * fx + fy * fy;
+            glm::vec3 n(0.0f, 0.0f, 1.0f);
+            if (r2 < 0.81f) n = glm::normalize(glm::vec3(0.9f * fx, -0.9f * fy, std::sqrt(1.0f - 0.75f * r2) * 0.6f));
+            const glm::vec3 c = (n * 0.5f + 0.5f) * 255.0f + 0.5f;
+            for (int k = 0; k < 3; ++k) rgba[size_t((y * size + x) * 4 + k)] = uint8_t(c[k]);
+            rgba[size_t((y * size + x) * 4 + 3)] = 255;
+        }
+    return canopy::encodePng(canopy::Image8{uint32_t(size), uint32_t(size), rgba});
+}
+
+std::vector<unsigned char> barsPng(int size) {
+    std::vector<uint8_t> rgba(size_t(size * size * 4), 255);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) rgba[size_t((y * size + x) * 4)] = (x / 8) % 2 ? 64 : 255;
+    return canopy::encodePng(canopy::Image8{uint32_t(size), uint32_t(size), rgba});
+}
+
+// Writes its PNGs beside the .gltf (dir) and returns the document.
+GltfBuilder normalMap(const fs::path& dir) {
+    GltfBuilder g;
+    writeFile(dir / "bumps.png", bumpsPng(64));
+    writeFile(dir / "occlusion.png", barsPng(32));
+    g.image({{"uri", "bumps.png"}});
+    g.image({{"uri", "occlusion.png"}});
+    int bumps = g.texture(0), bars = g.texture(1);
+    const json grey = {{"baseColorFactor", {0.8, 0.8, 0.8, 1}}, {"metallicFactor", 0.0}};
+    g.material({{"name", "Generated"}, {"pbrMetallicRoughness", grey}, {"normalTexture", {{"index", bumps}}},
+                {"occlusionTexture", {{"index", bars}}}});
+    g.material({{"name", "Given"}, {"pbrMetallicRoughness", grey}, {"normalTexture", {{"index", bumps}, {"scale", 0.7}}},
+                {"occlusionTexture", {{"index", bars}, {"strength", 0.5}}}});
+    json prims = json::array();
+    for (int k = 0; k < 2; ++k) {
+        const float x = 2.1f * float(k) - 2.05f;
+        const std::vector<glm::vec3> p = {{x, -1, 0}, {x + 2, -1, 0}, {x + 2, 1, 0}, {x, 1, 0}};
+        // Upright: u to the right, v down (v = 0 is the image's top row); mirrored: u to the left.
+        std::vector<glm::vec2> uv = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+        if (k == 1)
+            for (glm::vec2& t : uv) t.x = 1.0f - t.x;
+        json attributes = {{"POSITION", g.positions(p)},
+                           {"NORMAL", g.attribute(std::vector<glm::vec3>(4, {0, 0, 1}), kFloat, 4, "VEC3")},
+                           {"TEXCOORD_0", g.attribute(uv, kFloat, 4, "VEC2")}};
+        if (k == 1) attributes["TANGENT"] = g.attribute(std::vector<glm::vec4>(4, {-1, 0, 0, -1}), kFloat, 4, "VEC4");
+        prims.push_back({{"attributes", attributes}, {"indices", g.indices({0, 1, 2, 0, 2, 3})}, {"material", k}});
+    }
+    g.doc["meshes"].push_back({{"name", "Quads"}, {"primitives", prims}});
+    g.doc["extensionsUsed"] = {"KHR_lights_punctual"};
+    // The light comes from the right, 20 degrees above the quads' plane (bumps lit on their right):
+    // 70 degrees about +Y turn the light's -Z into (-cos 20, 0, -sin 20).
+    g.doc["extensions"] = {{"KHR_lights_punctual", {{"lights", json::array({{{"type", "directional"}, {"intensity", 3.0}}})}}}};
+    g.doc["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"aspectRatio", 1.0}, {"yfov", 0.9}, {"znear", 0.01}}}}});
+    g.scene({g.node({{"mesh", 0}}),
+             g.node({{"name", "Sun"}, {"rotation", quat({0, 1, 0}, 70)}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}}),
+             g.node({{"camera", 0}, {"translation", {0, 0, 5.5}}})});
+    return g;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -473,5 +545,7 @@ int main(int argc, char** argv) {
     const fs::path tex = folder("textured");
     textured(tex).write(tex, "textured");
     spheres().write(folder("spheres"), "spheres");
+    const fs::path maps = folder("normal_map");
+    normalMap(maps).write(maps, "normal_map");
     return 0;
 }

@@ -26,6 +26,7 @@ GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
         uploadIfAny(ctx, g.uv0, scene.uv0, "texcoords 0");
         uploadIfAny(ctx, g.uv1, scene.uv1, "texcoords 1");
         uploadIfAny(ctx, g.colors, scene.colors, "vertex colours");
+        if (scene.features.normalTextures) uploadIfAny(ctx, g.tangents, scene.tangents, "vertex tangents");
         uploadIfAny(ctx, g.textures, scene.textures, "textures");
         uploadIfAny(ctx, g.texels, scene.texels, "texels");
         gpu::SceneRefs refs{};
@@ -38,6 +39,7 @@ GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
         refs.colors = g.colors.address;
         refs.textures = g.textures.address;
         refs.texels = g.texels.address;
+        refs.tangents = g.tangents.address;
         refs.triangleCount = g.triangleCount;
         refs.lightCount = g.lightCount;
         g.refs = createBuffer(ctx, sizeof(refs), "scene refs");
@@ -51,7 +53,7 @@ GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
 
 void destroyGpuScene(const VulkanContext& ctx, GpuScene& g) {
     for (GpuBuffer* b : {&g.triangles, &g.materials, &g.lights, &g.normals, &g.uv0, &g.uv1, &g.colors, &g.textures,
-                         &g.texels, &g.refs})
+                         &g.texels, &g.tangents, &g.refs})
         destroyBuffer(ctx, *b);
     g = GpuScene{};
 }
@@ -64,6 +66,8 @@ ShadeVariant shadeVariant(const GpuScene& s) {
     v.reflection = s.features.reflection;
     v.transmission = s.features.transmission;
     v.emissive = s.features.emissive;
+    v.normalTextures = s.features.normalTextures;
+    v.occlusion = s.features.occlusion;
     v.lightCount = s.lightCount;
     return v;
 }

@@ -22,7 +22,7 @@ namespace canopy {
 /// `refs` holds every address (gpu::SceneRefs) for the passes that read several.
 struct GpuScene {
     GpuBuffer triangles, materials, lights;
-    GpuBuffer normals, uv0, uv1, colors, textures, texels;
+    GpuBuffer normals, uv0, uv1, colors, textures, texels, tangents;
     GpuBuffer refs;
     uint32_t triangleCount = 0, lightCount = 0;
     SceneFeatures features;

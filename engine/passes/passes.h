@@ -23,11 +23,12 @@ struct ProgramVariants {
 const ComputeProgram& programVariant(const VulkanContext& ctx, ProgramVariants& variants,
                                      const std::vector<uint32_t>& specConstants);
 
-/// What a scene's shade pass compiles in (shade.comp's specialization constants 1..7).
+/// What a scene's shade pass compiles in (shade.comp's specialization constants 1..9).
 struct ShadeVariant {
     bool textures = false, vertexColors = false, normals = false, reflection = false, transmission = false,
          emissive = false;
     uint32_t lightCount = 1;
+    bool normalTextures = false, occlusion = false; ///< constants 8 and 9 (after lightCount: older indices stay)
     std::vector<uint32_t> constants() const;
 };
 

@@ -3,7 +3,8 @@
 // Graphics Forum 13(3)) for the specular lobe; the exact unpolarised Fresnel equations of a
 // dielectric for transmission (PBRT v3, 8.2.1). Ray origins: Pharr, Jakob & Humphreys,
 // "Physically Based Rendering" 3rd ed., 3.9.4-3.9.5 (the error bound of the barycentric hit point).
-// Lights: KHR_lights_punctual as shaders/shade.comp evaluates them.
+// Lights: KHR_lights_punctual as shaders/shade.comp evaluates them. Normal and occlusion textures:
+// glTF 2.0 3.9.3-3.9.4.
 #include "hit_shading.h"
 
 #include <algorithm>
@@ -86,6 +87,16 @@ LightSample sampleLight(const gpu::Light& light, glm::vec3 p) {
     return s;
 }
 
+glm::vec3 normalFromTexture(glm::vec3 ns, glm::vec4 tangent, glm::vec3 texel, float scale) {
+    glm::vec3 t = glm::vec3(tangent) - ns * glm::dot(ns, glm::vec3(tangent));
+    if (!(glm::dot(t, t) > 0.0f)) return ns;
+    t = glm::normalize(t);
+    const glm::vec3 b = glm::cross(ns, t) * (tangent.w < 0.0f ? -1.0f : 1.0f);
+    const glm::vec3 c = texel * 2.0f - 1.0f;
+    const glm::vec3 n = t * (c.x * scale) + b * (c.y * scale) + ns * c.z;
+    return glm::dot(n, n) > 0.0f ? glm::normalize(n) : ns;
+}
+
 HitShading shadeHit(const Scene& scene, const gpu::Ray& ray, const gpu::Hit& hit, const RayContext& context) {
     HitShading h;
     const uint32_t prim = hit.prim;
@@ -104,6 +115,18 @@ HitShading shadeHit(const Scene& scene, const gpu::Ray& ray, const gpu::Hit& hit
         const glm::vec3 n = tn.a * w0 + tn.b * u + tn.c * v;
         if (glm::dot(n, n) > 0.0f) h.ns = glm::normalize(n);
     }
+    h.coneWidth = context.coneWidth + context.coneSpread * hit.t;
+    auto tex = [&](const gpu::TextureRef& ref, float cosGeo) {
+        if (ref.texture < 0) return glm::vec4(1.0f);
+        return sampleTexture(scene, ref, hitUv(scene, ref.texCoord, prim, u, v),
+                             textureLod(scene, ref, prim, h.coneWidth, cosGeo));
+    };
+    // The normal texture bends the front side's normal; the flips below turn it with ng.
+    if (m.normalTexture.texture >= 0 && prim < scene.tangents.size()) {
+        const gpu::TriangleTangents& tt = scene.tangents[prim];
+        const glm::vec4 tangent = tt.a * w0 + tt.b * u + tt.c * v;
+        h.ns = normalFromTexture(h.ns, tangent, glm::vec3(tex(m.normalTexture, glm::dot(h.ng, d))), m.normalScale);
+    }
     if (!h.front) {
         h.ng = -h.ng;
         h.ns = -h.ns;
@@ -112,20 +135,16 @@ HitShading shadeHit(const Scene& scene, const gpu::Ray& ray, const gpu::Hit& hit
     h.cosi = std::clamp(glm::dot(-d, h.ns), 0.0f, 1.0f);
 
     // Material values, textures at the ray cone's level of detail.
-    h.coneWidth = context.coneWidth + context.coneSpread * hit.t;
     const float cosGeo = glm::dot(h.ng, d);
-    auto tex = [&](const gpu::TextureRef& ref) {
-        if (ref.texture < 0) return glm::vec4(1.0f);
-        return sampleTexture(scene, ref, hitUv(scene, ref.texCoord, prim, u, v),
-                             textureLod(scene, ref, prim, h.coneWidth, cosGeo));
-    };
     h.base = m.baseColor;
-    h.base *= tex(m.baseColorTexture);
+    h.base *= tex(m.baseColorTexture, cosGeo);
     h.base *= hitColor(scene, prim, u, v);
-    const glm::vec4 mr = tex(m.metallicRoughnessTexture);
+    const glm::vec4 mr = tex(m.metallicRoughnessTexture, cosGeo);
     h.metallic = m.metallic * mr.b;
     h.roughness = m.roughness * mr.g;
-    h.emissive = m.emissive * glm::vec3(tex(m.emissiveTexture));
+    h.emissive = m.emissive * glm::vec3(tex(m.emissiveTexture, cosGeo));
+    h.occlusion = 1.0f;
+    if (m.occlusionTexture.texture >= 0) h.occlusion = 1.0f + m.occlusionStrength * (tex(m.occlusionTexture, cosGeo).r - 1.0f);
 
     // Fresnel and weights.
     const float g = (1.0f - h.roughness) * (1.0f - h.roughness);
@@ -144,6 +163,7 @@ HitShading shadeHit(const Scene& scene, const gpu::Ray& ray, const gpu::Hit& hit
     h.kd = (1.0f - t) * (1.0f - g * fs) * (1.0f - h.metallic * g) * base;
     h.emitted = context.weight * h.emissive;
     h.ambient = context.weight * h.kd * context.ambient;
+    if (m.occlusionTexture.texture >= 0) h.ambient = h.ambient * h.occlusion; // as shade.comp: one more product
     h.wr = context.weight * ((1.0f - t) * g * fs + t * fd);
     h.wt = context.weight * t * (1.0f - fd) * base;
 

@@ -35,6 +35,12 @@ struct LightSample {
 };
 LightSample sampleLight(const gpu::Light& light, glm::vec3 p);
 
+/// glTF's normal texture: `texel` (rgb in [0, 1]) * 2 - 1 with x and y times `scale`, in the frame
+/// of `tangent` (xyz; w the bitangent's sign) made orthonormal to the unit normal `ns`, normalised;
+/// `ns` where the tangent has no part off ns or the result is zero (shared/surface.glsl's
+/// normalFromTexture, operation for operation).
+glm::vec3 normalFromTexture(glm::vec3 ns, glm::vec4 tangent, glm::vec3 texel, float scale);
+
 /// The state a ray brings to its hit.
 struct RayContext {
     glm::vec3 weight{1.0f};
@@ -53,9 +59,10 @@ struct HitShading {
     glm::vec4 base{1.0f};
     float metallic = 0.0f, roughness = 0.0f, transmission = 0.0f; ///< transmission: t = transmission * (1 - metallic)
     glm::vec3 emissive{0.0f};
+    float occlusion = 1.0f;       ///< 1 + strength * (occlusion texel.r - 1); 1 without an occlusion texture
     glm::vec3 kd{0.0f};           ///< Lambertian albedo
     glm::vec3 emitted{0.0f};      ///< weight * emissive (the pixel gains it first)
-    glm::vec3 ambient{0.0f};      ///< weight * kd * ambient (then this)
+    glm::vec3 ambient{0.0f};      ///< weight * kd * ambient * occlusion (then this)
     glm::vec3 wr{0.0f}, wt{0.0f}; ///< candidate weights (weight included)
     bool tir = false;             ///< total internal reflection (T impossible)
     glm::vec3 reflectDir{0.0f};   ///< R, normalised

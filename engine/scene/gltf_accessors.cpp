@@ -295,6 +295,19 @@ std::vector<glm::vec3> readNormals(const tinygltf::Model& model, int accessor, s
     return out;
 }
 
+std::vector<glm::vec4> readTangents(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                    const std::string& file, const std::string& use) {
+    Components c = readComponents(model, accessor, file, use, {{TINYGLTF_COMPONENT_TYPE_FLOAT}, {TINYGLTF_TYPE_VEC4}});
+    checkCount(c, vertexCount, accessor, file, use);
+    checkFinite(c, accessor, file, use);
+    std::vector<glm::vec4> out(c.count());
+    for (size_t i = 0; i < out.size(); ++i) {
+        const double* v = &c.values[4 * i];
+        out[i] = glm::vec4(float(v[0]), float(v[1]), float(v[2]), float(v[3]));
+    }
+    return out;
+}
+
 std::vector<glm::vec2> readTexCoords(const tinygltf::Model& model, int accessor, size_t vertexCount,
                                      const std::string& file, const std::string& use) {
     Components c = readComponents(model, accessor, file, use,

@@ -30,6 +30,9 @@ std::vector<uint32_t> readIndices(const tinygltf::Model& model, int accessor, si
 /// NORMAL: FLOAT VEC3 (as stored; the caller transforms and normalises).
 std::vector<glm::vec3> readNormals(const tinygltf::Model& model, int accessor, size_t vertexCount,
                                    const std::string& file, const std::string& use);
+/// TANGENT: FLOAT VEC4 (xyz as stored, w the bitangent's sign; the caller transforms them).
+std::vector<glm::vec4> readTangents(const tinygltf::Model& model, int accessor, size_t vertexCount,
+                                    const std::string& file, const std::string& use);
 /// TEXCOORD_n: VEC2 of FLOAT, or of normalized UNSIGNED_BYTE / UNSIGNED_SHORT.
 std::vector<glm::vec2> readTexCoords(const tinygltf::Model& model, int accessor, size_t vertexCount,
                                      const std::string& file, const std::string& use);

@@ -6,6 +6,7 @@
 #include <tiny_gltf.h>
 #include "gltf_accessors.h"
 #include "gltf_source.h"
+#include "tangents.h"
 
 namespace canopy::gltf {
 
@@ -150,7 +151,122 @@ private:
     }
 };
 
+// The tangents of the instances whose material has a normal texture: TANGENT by the world matrix
+// (w flipped by a mirroring one) where a static primitive has it, else generated from the placed
+// triangles, their normals and the normal texture's uvs.
+class TangentReader {
+public:
+    TangentReader(const tinygltf::Model& m, const std::string& file, Scene& scene) : m_(m), file_(file), scene_(scene) {}
+
+    void run(const std::vector<PrimitiveInstance>& instances, const std::vector<bool>& dynamic) {
+        bool any = false;
+        for (const auto& t : scene_.triangles) any |= needs(t.material);
+        if (!any) return;
+        const gpu::TriangleTangents none{glm::vec4(1, 0, 0, 1), glm::vec4(1, 0, 0, 1), glm::vec4(1, 0, 0, 1)};
+        scene_.tangents.assign(scene_.triangles.size(), none);
+        std::vector<std::string> animated;
+        for (size_t i = 0; i < instances.size(); ++i) {
+            const PrimitiveInstance& inst = instances[i];
+            if (!inst.triangles || !needs(scene_.triangles[inst.firstTriangle].material)) continue;
+            const auto& attributes = m_.meshes[size_t(inst.mesh)].primitives[inst.primitive].attributes;
+            auto it = attributes.find("TANGENT");
+            // An animated instance's TANGENT would need the animate pass to move it; its rest
+            // pose's generated tangents are the nearer thing (shade orthonormalises them against the
+            // animated normal).
+            if (i < dynamic.size() && dynamic[i]) {
+                animated.push_back(named("mesh", size_t(inst.mesh), m_.meshes[size_t(inst.mesh)].name));
+                generate(inst);
+            } else if (it != attributes.end()) {
+                fromAttribute(inst, it->second);
+            } else {
+                generate(inst);
+            }
+        }
+        if (!animated.empty())
+            scene_.warnings.push_back(file_ + ": " + animated[0] +
+                                      (animated.size() > 1 ? " (and " + std::to_string(animated.size() - 1) + " more instances)" : "") +
+                                      ": normal texture on an animated mesh: its tangents stay those of the rest pose");
+    }
+
+private:
+    const tinygltf::Model& m_;
+    const std::string& file_;
+    Scene& scene_;
+
+    bool needs(uint32_t material) const {
+        return material < scene_.materials.size() && scene_.materials[material].normalTexture.texture >= 0;
+    }
+
+    std::array<size_t, 3> vertices(const PrimitiveInstance& inst, uint64_t t) const {
+        std::array<size_t, 3> c = triangleCorners(m_.meshes[size_t(inst.mesh)].primitives[inst.primitive].mode, t, inst.flip);
+        if (inst.indices)
+            for (size_t& k : c) k = (*inst.indices)[k];
+        return c;
+    }
+
+    // The corner normals shade would interpolate: the vertex normals, else the face normal.
+    std::array<glm::vec3, 3> normalsOf(size_t prim) const {
+        if (prim < scene_.normals.size()) {
+            const gpu::TriangleNormals& n = scene_.normals[prim];
+            return {n.a, n.b, n.c};
+        }
+        const gpu::Triangle& tri = scene_.triangles[prim];
+        glm::dvec3 cross = glm::cross(glm::dvec3(tri.v1 - tri.v0), glm::dvec3(tri.v2 - tri.v0));
+        double len = glm::length(cross);
+        glm::vec3 face = len > 0.0 && std::isfinite(len) ? glm::vec3(cross / len) : glm::vec3(0.0f, 0.0f, 1.0f);
+        return {face, face, face};
+    }
+
+    void fromAttribute(const PrimitiveInstance& inst, int accessor) {
+        const std::string use = "TANGENT of " + named("mesh", size_t(inst.mesh), m_.meshes[size_t(inst.mesh)].name) +
+                                " primitive " + std::to_string(inst.primitive);
+        const std::vector<glm::vec4> local = readTangents(m_, accessor, inst.vertexCount, file_, use);
+        // A tangent lies in the surface: it moves with the world matrix (normals take its inverse
+        // transpose); a mirroring matrix turns the bitangent's side.
+        const glm::dmat3 toWorld(inst.world);
+        const float mirror = glm::determinant(toWorld) < 0.0 ? -1.0f : 1.0f;
+        for (uint64_t t = 0; t < inst.triangles; ++t) {
+            const size_t prim = inst.firstTriangle + t;
+            const std::array<size_t, 3> v = vertices(inst, t);
+            const std::array<glm::vec3, 3> n = normalsOf(prim);
+            glm::vec4 out[3];
+            for (int k = 0; k < 3; ++k) {
+                const glm::vec4 l = local[v[size_t(k)]];
+                glm::dvec3 d = toWorld * glm::dvec3(l);
+                const double len = glm::length(d);
+                const float w = (l.w < 0.0f ? -1.0f : 1.0f) * mirror;
+                out[k] = len > 0.0 && std::isfinite(len) ? glm::vec4(glm::vec3(d / len), w)
+                                                         : glm::vec4(perpendicularTo(n[size_t(k)]), 1.0f);
+            }
+            scene_.tangents[prim] = {out[0], out[1], out[2]};
+        }
+    }
+
+    void generate(const PrimitiveInstance& inst) {
+        const uint32_t set = scene_.materials[scene_.triangles[inst.firstTriangle].material].normalTexture.texCoord;
+        const std::vector<gpu::TriangleUvs>& uvs = set == 0 ? scene_.uv0 : scene_.uv1;
+        std::vector<TangentCorner> corners(3 * inst.triangles);
+        for (uint64_t t = 0; t < inst.triangles; ++t) {
+            const size_t prim = inst.firstTriangle + t;
+            const gpu::Triangle& tri = scene_.triangles[prim];
+            const std::array<glm::vec3, 3> n = normalsOf(prim);
+            const gpu::TriangleUvs uv = prim < uvs.size() ? uvs[prim] : gpu::TriangleUvs{};
+            corners[3 * t] = {tri.v0, n[0], uv.a};
+            corners[3 * t + 1] = {tri.v1, n[1], uv.b};
+            corners[3 * t + 2] = {tri.v2, n[2], uv.c};
+        }
+        const std::vector<glm::vec4> tangents = generateTangents(corners);
+        for (uint64_t t = 0; t < inst.triangles; ++t)
+            scene_.tangents[inst.firstTriangle + t] = {tangents[3 * t], tangents[3 * t + 1], tangents[3 * t + 2]};
+    }
+};
+
 } // namespace
+
+void readTangents(const tinygltf::Model& model, const std::string& file, const std::vector<PrimitiveInstance>& instances,
+                  const std::vector<bool>& dynamic, Scene& scene) {
+    TangentReader(model, file, scene).run(instances, dynamic);
+}
 
 void readAttributes(const tinygltf::Model& model, const std::string& file, const std::vector<PrimitiveInstance>& instances,
                     const std::vector<uint32_t>& setsRead, Scene& scene) {

@@ -1,4 +1,4 @@
-// Per-triangle vertex attributes (NORMAL, TEXCOORD_0/1, COLOR_0) of the primitive instances the
+// Per-triangle vertex attributes (NORMAL, TEXCOORD_0/1, COLOR_0, TANGENT) of the primitive instances the
 // importer emitted, in the order of their triangles, corners in the emitted order. Internal to
 // engine/scene.
 #pragma once
@@ -41,5 +41,14 @@ struct PrimitiveInstance {
 /// `setsRead[m]`: bit n set when material m samples TEXCOORD_n.
 void readAttributes(const tinygltf::Model& model, const std::string& file, const std::vector<PrimitiveInstance>& instances,
                     const std::vector<uint32_t>& setsRead, Scene& scene);
+
+/// Fills scene.tangents when a triangle's material has a normal texture (after readAttributes and
+/// the dynamic instances' rest normals): for each instance whose material has one, TANGENT
+/// transformed by its world matrix (w times the sign of its determinant) where the primitive has
+/// it and the instance is static (`dynamic[i]` false), else generated from its placed triangles,
+/// their normals and the normal texture's uvs (tangents.h), with one warning for the animated
+/// instances (their tangents stay the rest pose's).
+void readTangents(const tinygltf::Model& model, const std::string& file, const std::vector<PrimitiveInstance>& instances,
+                  const std::vector<bool>& dynamic, Scene& scene);
 
 } // namespace canopy::gltf

@@ -60,11 +60,15 @@ public:
         std::vector<uint32_t> setsRead(scene_.materials.size(), 0);
         for (size_t i = 0; i < scene_.materials.size(); ++i) {
             const gpu::Material& g = scene_.materials[i];
-            for (const gpu::TextureRef& r : {g.baseColorTexture, g.metallicRoughnessTexture, g.emissiveTexture})
+            for (const gpu::TextureRef& r : {g.baseColorTexture, g.metallicRoughnessTexture, g.emissiveTexture,
+                                             g.normalTexture, g.occlusionTexture})
                 if (r.texture >= 0) setsRead[i] |= 1u << r.texCoord;
         }
         gltf::readAttributes(m_, file_, instances_, setsRead, scene_);
         placeDynamicNormals();
+        std::vector<bool> dynamic(instances_.size(), false);
+        for (size_t source : dynamicSource_) dynamic[source] = true;
+        gltf::readTangents(m_, file_, instances_, dynamic, scene_);
         finishGeometry();
         finish();
         computeFeatures(scene_);

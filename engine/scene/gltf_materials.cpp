@@ -1,7 +1,8 @@
-// glTF 2.0 materials (spec 3.9, metallic-roughness) with KHR_materials_emissive_strength,
-// KHR_materials_transmission, KHR_materials_ior and KHR_texture_transform, each value checked
-// against the schema's range; then the textures of the used materials (spec 3.8: textures,
-// images, samplers) decoded and mipmapped (textures.cpp).
+// glTF 2.0 materials (spec 3.9, metallic-roughness, normal and occlusion textures) with
+// KHR_materials_emissive_strength, KHR_materials_transmission, KHR_materials_ior and
+// KHR_texture_transform, each value checked against the schema's range; then the textures of the
+// used materials (spec 3.8: textures, images, samplers) decoded and mipmapped (textures.cpp), and
+// one warning line per material feature that the used materials ask for and Canopy ignores.
 #include "gltf_materials.h"
 #include <cmath>
 #include <map>
@@ -19,7 +20,15 @@ namespace {
 // single precision: f0 = ((ior - 1) / (ior + 1))^2 rounds to 1, 1/ior^2 stays a normal float.
 constexpr float kInfiniteIor = 1e18f;
 
-constexpr const char* kSlotNames[3] = {"baseColorTexture", "metallicRoughnessTexture", "emissiveTexture"};
+constexpr const char* kSlotNames[kMaterialTextureSlots] = {"baseColorTexture", "metallicRoughnessTexture", "emissiveTexture",
+                                                           "normalTexture", "occlusionTexture"};
+// Colour (sRGB) or data (linear) per slot: glTF 3.9.2-3.9.5.
+constexpr bool kSlotSrgb[kMaterialTextureSlots] = {true, false, true, false, false};
+
+// The material extensions Canopy models (docs/shading.md); any other a used material has is one
+// warning line naming the materials.
+constexpr const char* kModelledExtensions[] = {"KHR_materials_emissive_strength", "KHR_materials_transmission",
+                                               "KHR_materials_ior"};
 
 class MaterialReader {
 public:
@@ -61,6 +70,14 @@ public:
         g.baseColorTexture = textureRef(pbr.baseColorTexture, 0, textures);
         g.metallicRoughnessTexture = textureRef(pbr.metallicRoughnessTexture, 1, textures);
         g.emissiveTexture = textureRef(mat_.emissiveTexture, 2, textures);
+        g.normalTexture = textureRef(mat_.normalTexture, 3, textures);
+        g.occlusionTexture = textureRef(mat_.occlusionTexture, 4, textures);
+        if (textures.index[3] >= 0) {
+            // The schema gives scale no range; a non-finite one would make every normal NaN.
+            if (!std::isfinite(mat_.normalTexture.scale)) bad("normalTexture scale " + number(mat_.normalTexture.scale) + " is not finite");
+            g.normalScale = float(mat_.normalTexture.scale);
+        }
+        if (textures.index[4] >= 0) g.occlusionStrength = unit("occlusionTexture strength", mat_.occlusionTexture.strength);
         return g;
     }
 
@@ -121,7 +138,9 @@ private:
         return glm::vec2(d);
     }
 
-    gpu::TextureRef textureRef(const tinygltf::TextureInfo& info, int slotIndex, MaterialTextures& textures) const {
+    // TextureInfo, NormalTextureInfo or OcclusionTextureInfo (tinygltf's three; the same fields).
+    template <class Info>
+    gpu::TextureRef textureRef(const Info& info, int slotIndex, MaterialTextures& textures) const {
         gpu::TextureRef ref = gpu::Material{}.baseColorTexture; // none, identity transform
         if (info.index == -1) return ref;
         const std::string slot = kSlotNames[slotIndex];
@@ -267,6 +286,40 @@ std::string firstOf(const tinygltf::Model& m, const std::vector<size_t>& list) {
     return s;
 }
 
+// "Coat, Car paint, material 4": each material's name, or its index where it has none; the
+// first kNamesShown and how many more.
+std::string materialNames(const tinygltf::Model& m, const std::vector<size_t>& list) {
+    constexpr size_t kNamesShown = 8;
+    std::string s;
+    for (size_t k = 0; k < list.size() && k < kNamesShown; ++k) {
+        const std::string& name = m.materials[list[k]].name;
+        s += (k ? ", " : "") + (name.empty() ? "material " + std::to_string(list[k]) : firstLine(name));
+    }
+    if (list.size() > kNamesShown) s += " and " + std::to_string(list.size() - kNamesShown) + " more";
+    return s;
+}
+
+// One line per material extension that a used material has and Canopy does not model
+// (KHR_materials_clearcoat, _sheen, _specular, _volume, _iridescence, _anisotropy, ...), in name
+// order; KHR_materials_variants lives on primitives, so it is named from extensionsUsed.
+void warnUnmodelledExtensions(const tinygltf::Model& model, const std::string& file, const std::vector<bool>& used,
+                              std::vector<std::string>& warnings) {
+    std::map<std::string, std::vector<size_t>> users;
+    for (size_t i = 0; i < model.materials.size(); ++i) {
+        if (i >= used.size() || !used[i]) continue;
+        for (const auto& [name, value] : model.materials[i].extensions) {
+            bool modelled = false;
+            for (const char* known : kModelledExtensions) modelled |= name == known;
+            if (!modelled) users[name].push_back(i);
+        }
+    }
+    for (const auto& [name, list] : users)
+        warnings.push_back(file + ": " + firstLine(name) + " ignored (materials: " + materialNames(model, list) + ")");
+    for (const std::string& name : model.extensionsUsed)
+        if (name == "KHR_materials_variants")
+            warnings.push_back(file + ": KHR_materials_variants ignored (each primitive's own material is used)");
+}
+
 } // namespace
 
 std::vector<gpu::Material> readMaterials(const tinygltf::Model& model, const std::string& file,
@@ -285,9 +338,10 @@ void resolveTextures(const tinygltf::Model& model, const std::string& file, cons
     for (size_t i = 0; i < textures.size(); ++i) {
         if (!used[i]) continue;
         gpu::Material& g = scene.materials[i];
-        gpu::TextureRef* refs[3] = {&g.baseColorTexture, &g.metallicRoughnessTexture, &g.emissiveTexture};
-        for (int slot = 0; slot < 3; ++slot)
-            if (textures[i].index[slot] >= 0) refs[slot]->texture = resolver.texture(textures[i].index[slot], slot != 1);
+        gpu::TextureRef* refs[kMaterialTextureSlots] = {&g.baseColorTexture, &g.metallicRoughnessTexture, &g.emissiveTexture,
+                                                        &g.normalTexture, &g.occlusionTexture};
+        for (int slot = 0; slot < kMaterialTextureSlots; ++slot)
+            if (textures[i].index[slot] >= 0) refs[slot]->texture = resolver.texture(textures[i].index[slot], kSlotSrgb[slot]);
         if (g.alphaMode == gpu::kAlphaBlend) blend.push_back(i);
         if (textures[i].transmissionTexture) transmissionTexture.push_back(i);
     }
@@ -296,6 +350,7 @@ void resolveTextures(const tinygltf::Model& model, const std::string& file, cons
     if (!transmissionTexture.empty())
         scene.warnings.push_back(file + ": " + firstOf(model, transmissionTexture) +
                                  ": transmissionTexture ignored (transmissionFactor alone is used)");
+    warnUnmodelledExtensions(model, file, used, scene.warnings);
 }
 
 } // namespace canopy::gltf

@@ -1,5 +1,5 @@
-// glTF materials -> gpu::Material (metallic-roughness, KHR_materials_emissive_strength,
-// _transmission, _ior, alpha modes, KHR_texture_transform), and the textures the used
+// glTF materials -> gpu::Material (metallic-roughness, normal and occlusion textures,
+// KHR_materials_emissive_strength, _transmission, _ior, alpha modes, KHR_texture_transform), and the textures the used
 // materials read -> Scene::textures / texels. Internal to engine/scene.
 #pragma once
 #include <string>
@@ -13,10 +13,12 @@ class Model;
 
 namespace canopy::gltf {
 
+constexpr int kMaterialTextureSlots = 5;
+
 /// The glTF texture index of each TextureRef of a material (-1: none), in the order
-/// baseColor, metallicRoughness, emissive.
+/// baseColor, metallicRoughness, emissive, normal, occlusion.
 struct MaterialTextures {
-    int index[3] = {-1, -1, -1};
+    int index[kMaterialTextureSlots] = {-1, -1, -1, -1, -1};
     bool transmissionTexture = false; // KHR_materials_transmission has one (ignored, with a warning)
 };
 
@@ -28,10 +30,11 @@ std::vector<gpu::Material> readMaterials(const tinygltf::Model& model, const std
 
 /// For the materials that some triangle uses (`used`, one flag per scene.materials entry):
 /// decodes the images their textures read, once per (image, colour space) with the full mip
-/// chain (baseColor and emissive sRGB, metallicRoughness linear), one gpu::Texture per (image,
-/// colour space, sampler state), and points their TextureRefs at scene.textures. Also adds the
-/// warnings about what those materials ask for and Canopy ignores (alphaMode BLEND,
-/// transmissionTexture).
+/// chain (baseColor and emissive sRGB, metallicRoughness, normal and occlusion linear), one
+/// gpu::Texture per (image, colour space, sampler state), and points their TextureRefs at
+/// scene.textures. Also adds the warnings about what those materials ask for and Canopy ignores
+/// (alphaMode BLEND, transmissionTexture, one line per material extension it does not model,
+/// naming the materials: "FILE: KHR_materials_clearcoat ignored (materials: Coat, Car paint)").
 void resolveTextures(const tinygltf::Model& model, const std::string& file, const ImageProblems& problems,
                      const std::vector<MaterialTextures>& textures, const std::vector<bool>& used, Scene& scene);
 

@@ -29,6 +29,8 @@ struct SceneFeatures {
     bool transmission = false;  ///< "transmission": a used material has transmission > 0 (refraction rays)
     bool alphaMask = false;     ///< "alpha_mask": a used material has alphaMode MASK
     bool emissive = false;      ///< "emissive": a used material emits
+    bool normalTextures = false; ///< "normal_textures": a used material has a normal texture (Scene::tangents filled)
+    bool occlusion = false;     ///< "occlusion_textures": a used material has an occlusion texture
     bool cullBack = false;      ///< "single_sided": some triangle has kTriangleCullBack
     /// Every triangle is single-sided and none alpha-masked (kTriangleCullBack alone): the driver's
     /// ray tracing culls them by a ray flag, with no any-hit stage (not a feature of the summary).
@@ -43,6 +45,7 @@ struct Scene {
     std::vector<gpu::TriangleNormals> normals;  // empty unless features.normals
     std::vector<gpu::TriangleUvs> uv0, uv1;      // empty unless a used texture reads that set
     std::vector<gpu::TriangleColors> colors;     // empty unless features.vertexColors
+    std::vector<gpu::TriangleTangents> tangents; // empty unless a used material has a normal texture
     std::vector<gpu::Texture> textures;          // decoded textures with their mip chains
     std::vector<uint32_t> texels;                // every texture's RGBA8 texels (Texture.texelOffset)
     SceneFeatures features;                      // computed from the used materials and primitives

@@ -8,7 +8,8 @@ namespace canopy {
 namespace {
 
 bool hasTexture(const gpu::Material& m) {
-    return m.baseColorTexture.texture >= 0 || m.metallicRoughnessTexture.texture >= 0 || m.emissiveTexture.texture >= 0;
+    return m.baseColorTexture.texture >= 0 || m.metallicRoughnessTexture.texture >= 0 || m.emissiveTexture.texture >= 0 ||
+           m.normalTexture.texture >= 0 || m.occlusionTexture.texture >= 0;
 }
 
 uint32_t flagsOf(const gpu::Material& m) {
@@ -47,7 +48,12 @@ void computeFeatures(Scene& scene) {
         f.transmission |= m.transmission > 0.0f && (m.metallic < 1.0f || mr);
         f.alphaMask |= m.alphaMode == gpu::kAlphaMask;
         f.emissive |= m.emissive.x > 0.0f || m.emissive.y > 0.0f || m.emissive.z > 0.0f;
+        f.normalTextures |= m.normalTexture.texture >= 0;
+        f.occlusion |= m.occlusionTexture.texture >= 0;
     }
+    // A normal texture needs the tangents (the importer fills them; a scene made in code without
+    // them shades with its vertex normals, as the CPU reference does).
+    f.normalTextures &= scene.tangents.size() == scene.triangles.size() && !scene.triangles.empty();
     f.vertexColors = !scene.colors.empty();
     f.normals = !scene.normals.empty();
     scene.features = f;

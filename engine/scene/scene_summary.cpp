@@ -113,7 +113,8 @@ std::vector<std::string> featureNames(const SceneFeatures& f) {
     const std::pair<bool, const char*> all[] = {
         {f.textures, "textures"},         {f.vertexColors, "vertex_colors"}, {f.normals, "normals"},
         {f.reflection, "reflection"},     {f.transmission, "transmission"},  {f.alphaMask, "alpha_mask"},
-        {f.emissive, "emissive"},         {f.cullBack, "single_sided"}};
+        {f.emissive, "emissive"},         {f.normalTextures, "normal_textures"}, {f.occlusion, "occlusion_textures"},
+        {f.cullBack, "single_sided"}};
     std::vector<std::string> names;
     for (const auto& [on, name] : all)
         if (on) names.push_back(name);

@@ -19,6 +19,7 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Vec3Buffer {
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleNormalsBuffer { TriangleNormals v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleUvsBuffer { TriangleUvs v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleColorsBuffer { TriangleColors v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleTangentsBuffer { TriangleTangents v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TextureBuffer { Texture v[]; };
 layout(buffer_reference) buffer CounterBuffer; // defined below, after FrameCounters
 layout(buffer_reference) buffer SceneRefsBuffer;

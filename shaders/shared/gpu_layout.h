@@ -74,6 +74,12 @@ struct TriangleUvs {       // one TEXCOORD_n set (zero where a primitive lacks i
 struct TriangleColors {    // COLOR_0 as linear RGBA (white where a primitive lacks it). 48 bytes
     vec4 a; vec4 b; vec4 c;
 };
+// World-space unit vertex tangents (xyz) with the bitangent's sign (w = +1 or -1: bitangent =
+// cross(normal, tangent) * w, glTF's TANGENT), present when a used material has a normal
+// texture: TANGENT where a primitive has it, else generated (engine/scene/tangents.cpp). 48 bytes
+struct TriangleTangents {
+    vec4 a; vec4 b; vec4 c;
+};
 
 // A ray in flight. dir need not be normalised for queries; eye rays are normalised so that
 // t is the distance from the eye. tmin = -0.0 (the sign bit alone) marks a ray that leaves a
@@ -118,18 +124,22 @@ CANOPY_CONST uint kAlphaOpaque = 0u;
 CANOPY_CONST uint kAlphaMask = 1u;
 CANOPY_CONST uint kAlphaBlend = 2u;   // shaded as opaque (no blending in this tracer)
 
-// Material: glTF metallic-roughness with KHR_materials_transmission, _ior, _emissive_strength.
-// C++ defaults are glTF's (a default-constructed Material is glTF's default material).
-// total: 160 bytes
+// Material: glTF metallic-roughness with KHR_materials_transmission, _ior, _emissive_strength,
+// normal and occlusion textures. C++ defaults are glTF's (a default-constructed Material is glTF's
+// default material). total: 224 bytes
 struct Material {
     vec4 baseColor CANOPY_INIT(vec4(1.0f));
     vec3 emissive CANOPY_INIT(vec3(0.0f)); float metallic CANOPY_INIT(1.0f); // emissive: factor x strength
     float roughness CANOPY_INIT(1.0f); float transmission CANOPY_INIT(0.0f);
     float ior CANOPY_INIT(1.5f); float alphaCutoff CANOPY_INIT(0.5f);
-    uint alphaMode CANOPY_INIT(0u); uint doubleSided CANOPY_INIT(0u); uint pad0 CANOPY_INIT(0u); uint pad1 CANOPY_INIT(0u);
+    uint alphaMode CANOPY_INIT(0u); uint doubleSided CANOPY_INIT(0u);
+    float normalScale CANOPY_INIT(1.0f);        // normalTexture.scale: the texel's x and y times it
+    float occlusionStrength CANOPY_INIT(1.0f);  // occlusionTexture.strength: 1 + strength * (texel.r - 1)
     TextureRef baseColorTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));
     TextureRef metallicRoughnessTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));
     TextureRef emissiveTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));
+    TextureRef normalTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));     // linear
+    TextureRef occlusionTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));  // linear, red
 };
 
 CANOPY_CONST uint kLightDirectional = 0u;
@@ -208,12 +218,13 @@ static_assert(sizeof(BvhLeaf) == 32, "BvhLeaf layout");
 static_assert(sizeof(Triangle) == 48, "Triangle layout");
 static_assert(sizeof(Ray) == 32, "Ray layout");
 static_assert(sizeof(Hit) == 16, "Hit layout");
-static_assert(sizeof(Material) == 160, "Material layout");
+static_assert(sizeof(Material) == 224, "Material layout");
 static_assert(sizeof(TextureRef) == 32, "TextureRef layout");
 static_assert(sizeof(Texture) == 32, "Texture layout");
 static_assert(sizeof(TriangleNormals) == 36, "TriangleNormals layout");
 static_assert(sizeof(TriangleUvs) == 24, "TriangleUvs layout");
 static_assert(sizeof(TriangleColors) == 48, "TriangleColors layout");
+static_assert(sizeof(TriangleTangents) == 48, "TriangleTangents layout");
 static_assert(sizeof(Light) == 64, "Light layout");
 static_assert(sizeof(CameraGpu) == 64, "CameraGpu layout");
 } // namespace canopy::gpu

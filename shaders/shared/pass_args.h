@@ -40,6 +40,7 @@ struct SceneRefs {
     CANOPY_REF(TriangleColorsBuffer) colors;
     CANOPY_REF(TextureBuffer) textures;
     CANOPY_REF(UintBuffer) texels;
+    CANOPY_REF(TriangleTangentsBuffer) tangents;
     uint triangleCount;
     uint lightCount;
 };
@@ -136,7 +137,7 @@ struct ResolveArgs {              // resolve: the last shadows folded in, exposu
 
 #ifdef __cplusplus
 static_assert(sizeof(FrameCounters) == 32, "FrameCounters layout");
-static_assert(sizeof(SceneRefs) == 80, "SceneRefs layout");
+static_assert(sizeof(SceneRefs) == 88, "SceneRefs layout");
 static_assert(sizeof(PathState) == 48, "PathState layout");
 static_assert(sizeof(PendingRay) == 48, "PendingRay layout");
 static_assert(sizeof(RaygenArgs) == 80, "RaygenArgs layout");

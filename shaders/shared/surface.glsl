@@ -62,6 +62,20 @@ vec4 materialTexture(SceneRefs refs, TextureRef ref, uint prim, float u, float v
     return sampleTextureLod(refs.textures, refs.texels, ref.texture, uv, lod);
 }
 
+// glTF's normal texture (3.9.3): the texel's rgb * 2 - 1, x and y times the scale, in the frame of
+// the interpolated tangent (w: the bitangent's sign) made orthonormal to ns (Gram-Schmidt, so that
+// an animated normal or a tangent that was not quite perpendicular still gives a frame). ns as it
+// is where the tangent has no part off ns, or the result is zero.
+vec3 normalFromTexture(vec3 ns, vec4 tangent, vec3 texel, float scale) {
+    vec3 t = tangent.xyz - ns * dot(ns, tangent.xyz);
+    if (!(dot(t, t) > 0.0)) return ns;
+    t = normalize(t);
+    vec3 b = cross(ns, t) * (tangent.w < 0.0 ? -1.0 : 1.0);
+    vec3 c = texel * 2.0 - 1.0;
+    vec3 n = t * (c.x * scale) + b * (c.y * scale) + ns * c.z;
+    return dot(n, n) > 0.0 ? normalize(n) : ns;
+}
+
 // Alpha of a MASK material at the hit (texture level 0 and vertex alpha).
 float maskAlpha(SceneRefs refs, Material m, uint prim, float u, float v) {
     float a = m.baseColor.a;
