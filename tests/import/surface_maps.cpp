@@ -165,6 +165,19 @@ TEST_F(Import, DegenerateUvsGiveAPerpendicularTangentAndNoNan) {
     }
 }
 
+TEST_F(Import, AnimatedNormalMappedMeshesSayTheirTangentsStayAtRest) {
+    // A moving node: its TANGENT is set aside for tangents generated at rest, and one warning says so.
+    GltfBuilder g = mappedQuad(kUpright, std::vector<glm::vec4>(4, glm::vec4(0, 1, 0, 1)));
+    g.animation("Slide", {{0, "translation", {0, 1}, {0, 0, 0, 1, 0, 0}}});
+    const std::string path = g.write(dir, "animated");
+    Scene s = loadScene(path);
+    ASSERT_TRUE(s.animated);
+    ASSERT_EQ(s.tangents.size(), 2u);
+    expectNear(glm::vec3(s.tangents[0].a), {1, 0, 0}, 1e-6f, "generated at rest");
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_EQ(s.warnings[0], path + ": mesh 0 'Quad': normal texture on an animated mesh: its tangents stay those of the rest pose");
+}
+
 TEST_F(Import, IgnoredMaterialExtensionsAreOneWarningEach) {
     GltfBuilder g;
     g.doc["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_materials_sheen",      "KHR_materials_specular",
