@@ -100,7 +100,7 @@ namespace {
 TEST(Cli, BenchWritesJsonAndCsvWithMediansAndSpread) {
     std::string dir = tempDir("cli-bench");
     CommandResult r = runCanopy("bench " + cornell() + " --device lavapipe --validate --width 32 --height 32 --frames 3" +
-                                " --warmup 1 --json " + dir + "/b.json --csv " + dir + "/b.csv");
+                                " --warmup 1 --bvh lbvh --json " + dir + "/b.json --csv " + dir + "/b.csv");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     std::ifstream f(dir + "/b.json");
     nlohmann::json j = nlohmann::json::parse(f);
@@ -315,7 +315,7 @@ TEST(Cli, BenchSweepRunsEveryCombination) {
 TEST(Cli, BenchSweepRebuildsTheTreeAndTheTargets) {
     std::string dir = tempDir("cli-sweep-rebuild");
     CommandResult r = runCanopy("bench " + cornell() + " --device lavapipe --validate --frames 1 --warmup 0" +
-                                " --sweep morton-bits=30,63 --sweep width=8,16 --height 8 --json " + dir + "/s.json");
+                                " --bvh lbvh --sweep morton-bits=30,63 --sweep width=8,16 --height 8 --json " + dir + "/s.json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     nlohmann::json j = readJson(dir + "/s.json");
     ASSERT_EQ(j.size(), 4u);

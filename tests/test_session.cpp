@@ -108,6 +108,7 @@ TEST(SahTree, RendersTheImageOfTheLbvhWithACheaperTree) {
     const gpu::CameraGpu cam = sceneCamera(scene, w, h);
     FrameSession session(lavapipeSession(scene, w, h), scene);
     FrameSettings lbvh;
+    lbvh.tree = TreeKind::Lbvh;
     const FrameStats a = session.render(cam, lbvh);
     const Image8 lbvhImage = readFrameImage(session.ctx, session.targets);
     const double lbvhSah = session.treeJson(lbvh, 0)["sah_cost"].get<double>();

@@ -108,6 +108,7 @@ private:
 
     ViewControls controls_;
     ViewReadout readout_;
+    const Tracer* bvhFrom_ = nullptr; ///< the tracer whose tree readout_.bvh describes
     StatsHistory history_;
     FrameSettings lastGood_;
     FrameStats lastStats_;  ///< the newest collected frame's (frames in flight: one or two frames late)
@@ -471,10 +472,11 @@ int Viewer::run() {
         history_.push(stats, wallMs);
         if (controls_.settings.traversal == Traversal::Driver) {
             readout_.driverBytes = session_->tracer() ? session_->tracer()->driverBytes() : 0;
-        } else if (!readout_.bvhKnown || (session_->animated && frame_ % 30 == 0)) {
-            session_->drain(); // the tree of the frame just submitted
-            readout_.bvh = reference::bvhStats(readbackBuiltBvh(ctx, session_->lbvh.builder, session_->scene.triangleCount));
+        } else if (!readout_.bvhKnown || session_->tracer() != bvhFrom_ || (session_->animated && frame_ % 30 == 0)) {
+            session_->drain(); // the tree of the frame just submitted (the LBVH, or the SAH tree of --bvh)
+            readout_.bvh = session_->tracer()->treeStats();
             readout_.bvhKnown = true;
+            bvhFrom_ = session_->tracer();
         }
         // Screenshots of the window need readable swapchain images; without them, of the frame.
         bool readable = presenter_.swapchain.readable;

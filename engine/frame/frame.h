@@ -140,7 +140,7 @@ struct FrameSettings {
     /// resolve also writes each pixel's linear radiance, before exposure (FrameTargets::linear; render -o X.hdr).
     bool linearImage = false;
     Traversal traversal = Traversal::Stack;
-    TreeKind tree = TreeKind::Lbvh; ///< --bvh (tracers.h: treeFor resolves Auto)
+    TreeKind tree = TreeKind::Auto; ///< --bvh (tracers.h: treeFor resolves Auto; docs/benchmarks.md measures it)
     TreeletSettings treelet;
     bool driverFastBuild = false; ///< --driver-build fast-build (else fast-trace): the driver's build flag
     bool zorder = true;    ///< eye rays in Z-order (Morton) pixel order

@@ -68,8 +68,9 @@ public:
         in_.lbvh->built = true;
         ++in_.lbvh->builds;
     }
-    nlohmann::json treeJson(uint32_t treelets) const override {
-        return bvhJson(reference::bvhStats(readbackBuiltBvh(*in_.ctx, in_.lbvh->builder, in_.scene->triangleCount)), treelets);
+    nlohmann::json treeJson(uint32_t treelets) const override { return bvhJson(treeStats(), treelets); }
+    reference::BvhStats treeStats() const override {
+        return reference::bvhStats(readbackBuiltBvh(*in_.ctx, in_.lbvh->builder, in_.scene->triangleCount));
     }
 
 protected:
@@ -146,10 +147,11 @@ public:
     }
     void readResults(const void* results, FrameStats& stats) override { stack_.readResults(results, stats); }
     nlohmann::json treeJson(uint32_t treelets) const override {
-        nlohmann::json j = bvhJson(reference::bvhStats(tree_), treelets);
+        nlohmann::json j = bvhJson(treeStats(), treelets);
         j["structure"] = "sah";
         return j;
     }
+    reference::BvhStats treeStats() const override { return reference::bvhStats(tree_); }
 
 private:
     TracerInputs in_;

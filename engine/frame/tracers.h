@@ -61,6 +61,8 @@ public:
     virtual void readResults(const void* /*results*/, FrameStats&) {}
     /// The stats' "bvh" object of the structure; `treelets` as the frame counted them.
     virtual nlohmann::json treeJson(uint32_t treelets) const = 0;
+    /// The tree's shape and SAH cost (the LBVH read back; empty for the driver's structure).
+    virtual reference::BvhStats treeStats() const { return {}; }
     /// Treelets of the current cut (0: no treelets).
     virtual uint32_t treelets() const { return 0; }
     /// Bytes of a structure the driver made (0: Canopy's LBVH, whose size the overlay reads back).

@@ -179,7 +179,11 @@ void fitSession(std::unique_ptr<FrameSession>& session, const FrameOptions* curr
 BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, uint32_t frames, uint32_t warmup,
                      bool buildOnly, const std::string& raySet, const std::string& label, ReferenceCache* references) {
     VulkanContext& ctx = session.ctx;
-    const FrameOptions& options = run.options;
+    FrameOptions options = run.options;
+    // --build-only times the GPU's build: the LBVH (--bvh auto's SAH tree is built once on the CPU).
+    if (buildOnly && options.settings.tree == TreeKind::Sah)
+        throw Error("bench: --build-only times the GPU's build; --bvh sah is built once on the CPU");
+    if (buildOnly && options.settings.tree == TreeKind::Auto) options.settings.tree = TreeKind::Lbvh;
     if (session.animated) { // each run starts at its own --time and --animation (both may be swept)
         session.time = options.time;
         session.animationIndex = resolveAnimation(options.animation, scene);
