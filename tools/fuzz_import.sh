@@ -17,8 +17,9 @@ FLAGS=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,addre
        -fno-sanitize-recover=undefined -I"$ROOT" -I"$ROOT/engine" -isystem /usr/include/stb)
 # Only what loadScene needs: the glTF importer and its helpers (materials, textures, attributes).
 SOURCES=(engine/scene/gltf_import.cpp engine/scene/gltf_source.cpp engine/scene/gltf_accessors.cpp
-         engine/scene/gltf_materials.cpp engine/scene/gltf_attributes.cpp engine/scene/textures.cpp
-         engine/scene/scene_features.cpp engine/scene/gltf_animation.cpp engine/scene/animation.cpp
+         engine/scene/gltf_materials.cpp engine/scene/gltf_attributes.cpp engine/scene/tangents.cpp
+         engine/scene/textures.cpp engine/scene/scene_features.cpp engine/scene/gltf_animation.cpp
+         engine/scene/animation.cpp
          tests/fuzz/fuzz_import.cpp)
 OBJS=()
 for src in "${SOURCES[@]}"; do
