@@ -194,20 +194,6 @@ TEST(DriverTraversal, EveryLaunchWidthTracesEveryRay) {
 
 // ---- whole frames ------------------------------------------------------------------------------
 
-struct Frame {
-    Image8 image;
-    FrameStats stats;
-};
-
-Frame render(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings& settings) {
-    FrameTargets t = createFrameTargets(*b.ctx, cam.width, cam.height, b.scene.lightCount);
-    ScopeExit release([&] { destroyFrameTargets(*b.ctx, t); });
-    Frame f;
-    f.stats = b.render(t, cam, settings);
-    f.image = readFrameImage(*b.ctx, t);
-    return f;
-}
-
 void expectShadedFramesOfTheStack(const std::vector<std::string>& paths) {
     for (const std::string& name : paths) {
         Scene scene = loadScene(name);
@@ -215,9 +201,9 @@ void expectShadedFramesOfTheStack(const std::vector<std::string>& paths) {
         const gpu::CameraGpu cam = sceneCamera(scene, 96, 72);
         FrameSettings settings;
         settings.depth = 6;
-        Frame stack = render(*b, cam, settings);
+        BuiltScene::Rendered stack = b->renderFresh(cam, settings);
         b->useDriver();
-        Frame driver = render(*b, cam, settings);
+        BuiltScene::Rendered driver = b->renderFresh(cam, settings);
         const ImageMetrics m = compareImages(stack.image, driver.image, 8.0 / 255.0);
         EXPECT_LT(m.fractionOver, 0.005) << name << ": max diff " << m.maxDiff * 255.0 << "/255";
         EXPECT_LT(m.rmse, 1.0 / 255.0) << name;

@@ -15,15 +15,6 @@ using namespace canopy::test;
 
 namespace {
 
-SessionOptions lavapipeSession(const Scene& scene, uint32_t width, uint32_t height) {
-    SessionOptions o;
-    o.context = testContextOptions();
-    o.width = width;
-    o.height = height;
-    o.animation = scene.animated ? 0 : -1;
-    return o;
-}
-
 // Frames at times 0, 1/30, 2/30 s submitted back to back, against each rendered alone.
 void expectPipelinedEqualsAlone(const Scene& scene, const FrameSettings& settings) {
     const uint32_t w = 40, h = 32;

@@ -50,12 +50,10 @@ struct GpuFrame {
 };
 
 GpuFrame renderGpu(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings& settings = {}) {
-    FrameTargets t = createFrameTargets(*b.ctx, cam.width, cam.height, b.scene.lightCount);
-    ScopeExit release([&] { destroyFrameTargets(*b.ctx, t); });
     GpuFrame f;
-    f.stats = b.render(t, cam, settings);
-    f.image = readFrameImage(*b.ctx, t);
-    f.hits = readPrimaryHits(*b.ctx, t);
+    BuiltScene::Rendered r = b.renderFresh(cam, settings, [&](const FrameTargets& t) { f.hits = readPrimaryHits(*b.ctx, t); });
+    f.image = std::move(r.image);
+    f.stats = r.stats;
     return f;
 }
 

@@ -39,34 +39,12 @@ constexpr double kMaxRmse = 2.0 / 255.0;
 
 std::string cornell() { return sourcePath("assets/cornell_box.gltf"); }
 
-struct GpuFrame {
-    Image8 image;
-    FrameStats stats;
-};
-
-GpuFrame renderGpu(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings& settings) {
-    FrameTargets t = createFrameTargets(*b.ctx, cam.width, cam.height, b.scene.lightCount);
-    ScopeExit release([&] { destroyFrameTargets(*b.ctx, t); });
-    GpuFrame f;
-    f.stats = b.render(t, cam, settings);
-    f.image = readFrameImage(*b.ctx, t);
-    return f;
-}
-
 FrameSettings withSpp(uint32_t spp) {
     FrameSettings s;
     s.spp = spp;
     return s;
 }
 
-SessionOptions sessionOf(const Scene& scene, uint32_t width, uint32_t height) {
-    SessionOptions o;
-    o.context = testContextOptions();
-    o.width = width;
-    o.height = height;
-    o.animation = scene.animated ? 0 : -1;
-    return o;
-}
 
 int channelDiff(const Image8& a, const Image8& b, size_t pixel) {
     int d = 0;
@@ -162,7 +140,7 @@ TEST(SamplesPerPixel, FourSamplesMatchTheReference) {
     cpuSettings.spp = 4;
     const ref::CpuRender cpu = ref::renderReference(scene, cam, cpuSettings);
     auto b = buildOnGpu(scene);
-    const GpuFrame g = renderGpu(*b, cam, withSpp(4));
+    const BuiltScene::Rendered g = b->renderFresh(cam, withSpp(4));
     const ImageMetrics m = compareImages(g.image, cpu.image, kPixelThreshold);
     std::printf("cornell_box --spp 4: %s\n", metricsText(m).c_str());
     const bool ok = m.fractionOver < kMaxFractionOver && m.rmse < kMaxRmse;
@@ -189,8 +167,8 @@ TEST(SamplesPerPixel, FourSamplesSmoothEdgesAndLeaveFlatWalls) {
     const uint32_t w = 64, h = 64;
     const gpu::CameraGpu cam = sceneCamera(scene, w, h);
     auto b = buildOnGpu(scene);
-    const GpuFrame one = renderGpu(*b, cam, withSpp(1));
-    const GpuFrame four = renderGpu(*b, cam, withSpp(4));
+    const BuiltScene::Rendered one = b->renderFresh(cam, withSpp(1));
+    const BuiltScene::Rendered four = b->renderFresh(cam, withSpp(4));
     uint32_t edges = 0, edgesChanged = 0, between = 0, flat = 0, flatChanged = 0;
     for (uint32_t y = 0; y < h; ++y)
         for (uint32_t x = 0; x < w; ++x) {
@@ -229,10 +207,10 @@ TEST(SamplesPerPixel, TreeletRoundsTraceEverySampleAsTheStackDoes) {
     const Scene scene = loadScene(sourcePath("assets/cornell_box_glass.gltf"));
     const gpu::CameraGpu cam = sceneCamera(scene, 24, 24);
     auto b = buildOnGpu(scene);
-    const GpuFrame stack = renderGpu(*b, cam, withSpp(3));
+    const BuiltScene::Rendered stack = b->renderFresh(cam, withSpp(3));
     b->useTreelets(TreeletSettings{}, cam.width * cam.height * std::max(b->scene.lightCount, 1u));
     for (int frame = 0; frame < 2; ++frame) { // the second learns from the first
-        const GpuFrame treelet = renderGpu(*b, cam, withSpp(3));
+        const BuiltScene::Rendered treelet = b->renderFresh(cam, withSpp(3));
         EXPECT_TRUE(treelet.image.rgba == stack.image.rgba) << "frame " << frame;
         EXPECT_EQ(treelet.stats.refractionRays, stack.stats.refractionRays) << "frame " << frame;
     }
@@ -248,7 +226,7 @@ TEST(Accumulation, FramesOfFewSamplesAreOneFrameOfTheirSum) {
     const Scene scene = loadScene(cornell());
     const uint32_t w = 40, h = 32;
     const gpu::CameraGpu cam = sceneCamera(scene, w, h);
-    FrameSession session(sessionOf(scene, w, h), scene);
+    FrameSession session(lavapipeSession(scene, w, h), scene);
     std::vector<Image8> alone;
     for (uint32_t spp : {1u, 2u, 3u, 4u, 6u}) {
         session.render(cam, withSpp(spp));
@@ -256,7 +234,7 @@ TEST(Accumulation, FramesOfFewSamplesAreOneFrameOfTheirSum) {
     }
     EXPECT_FALSE(alone[0].rgba == alone[3].rgba);
 
-    FrameSession acc(sessionOf(scene, w, h), scene);
+    FrameSession acc(lavapipeSession(scene, w, h), scene);
     acc.accumulate = true;
     for (int k = 0; k < 4; ++k) acc.submit(cam, withSpp(1), true); // frames in flight, no wait between
     acc.drain();
@@ -269,7 +247,7 @@ TEST(Accumulation, FramesOfFewSamplesAreOneFrameOfTheirSum) {
         EXPECT_TRUE(frames[k].image->rgba == alone[k].rgba) << "frame " << k << " of --spp 1 vs one frame of --spp " << k + 1;
     }
     // Frames of two samples, rendered one at a time: three of them are six.
-    FrameSession pairs(sessionOf(scene, w, h), scene);
+    FrameSession pairs(lavapipeSession(scene, w, h), scene);
     pairs.accumulate = true;
     for (uint32_t k = 1; k <= 3; ++k) EXPECT_EQ(pairs.render(cam, withSpp(2)).samples, 2 * k);
     EXPECT_TRUE(readFrameImage(pairs.ctx, pairs.targets).rgba == alone[4].rgba) << "3 x 2 samples vs one frame of 6";
@@ -280,7 +258,7 @@ TEST(Accumulation, AnyChangeRestartsTheSum) {
     const Scene scene = loadScene(cornell());
     const uint32_t w = 16, h = 12;
     const gpu::CameraGpu cam = sceneCamera(scene, w, h);
-    FrameSession session(sessionOf(scene, w, h), scene);
+    FrameSession session(lavapipeSession(scene, w, h), scene);
     session.accumulate = true;
     FrameSettings s = withSpp(2);
     EXPECT_EQ(session.render(cam, s).samples, 2u);
@@ -309,7 +287,7 @@ TEST(Accumulation, AnimatedSceneRestartsWhenTimeMoves) {
     const Scene scene = loadScene(fixturePath("trs_animation"));
     ASSERT_TRUE(scene.animated);
     const gpu::CameraGpu cam = sceneCamera(scene, 16, 12);
-    FrameSession session(sessionOf(scene, 16, 12), scene);
+    FrameSession session(lavapipeSession(scene, 16, 12), scene);
     session.accumulate = true;
     EXPECT_EQ(session.render(cam, FrameSettings{}).samples, 1u);
     EXPECT_EQ(session.render(cam, FrameSettings{}).samples, 2u) << "paused: the same pose";
@@ -323,7 +301,7 @@ TEST(Accumulation, AnimatedSceneRestartsWhenTimeMoves) {
 TEST(Accumulation, StopsAtItsCap) {
     const Scene scene = loadScene(cornell());
     const gpu::CameraGpu cam = sceneCamera(scene, 2, 2);
-    FrameSession session(sessionOf(scene, 2, 2), scene);
+    FrameSession session(lavapipeSession(scene, 2, 2), scene);
     session.accumulate = true;
     const uint32_t spp = kMaxAccumulatedSamples / 2 - 1; // two frames leave 2 samples to the cap
     EXPECT_EQ(session.render(cam, withSpp(spp)).samples, spp);

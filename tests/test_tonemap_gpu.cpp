@@ -42,13 +42,13 @@ struct GpuFrame {
 };
 
 GpuFrame renderGpu(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings& settings) {
-    FrameTargets t = createFrameTargets(*b.ctx, cam.width, cam.height, b.scene.lightCount);
-    ScopeExit release([&] { destroyFrameTargets(*b.ctx, t); });
     GpuFrame f;
-    f.stats = b.render(t, cam, settings);
-    f.image = readFrameImage(*b.ctx, t);
-    if (settings.linearImage) f.linear = readFrameLinear(*b.ctx, t);
-    else EXPECT_EQ(t.linear.buffer, VkBuffer(VK_NULL_HANDLE)) << "no linear image unless asked";
+    BuiltScene::Rendered r = b.renderFresh(cam, settings, [&](const FrameTargets& t) {
+        if (settings.linearImage) f.linear = readFrameLinear(*b.ctx, t);
+        else EXPECT_EQ(t.linear.buffer, VkBuffer(VK_NULL_HANDLE)) << "no linear image unless asked";
+    });
+    f.image = std::move(r.image);
+    f.stats = r.stats;
     return f;
 }
 

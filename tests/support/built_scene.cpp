@@ -1,5 +1,6 @@
 #include "built_scene.h"
 #include "test_support.h"
+#include "engine/core/scope_exit.h"
 
 namespace canopy::test {
 
@@ -43,6 +44,26 @@ Tracer& BuiltScene::prepared(uint32_t maxRays, bool stats) {
     FrameStats ignored;
     tracer->prepare(s, maxRays, ignored);
     return *tracer;
+}
+
+BuiltScene::Rendered BuiltScene::renderFresh(const gpu::CameraGpu& camera, const FrameSettings& frame,
+                                             const std::function<void(const FrameTargets&)>& alsoRead) {
+    FrameTargets t = createFrameTargets(*ctx, camera.width, camera.height, scene.lightCount);
+    ScopeExit release([&] { destroyFrameTargets(*ctx, t); });
+    Rendered r;
+    r.stats = render(t, camera, frame);
+    r.image = readFrameImage(*ctx, t);
+    if (alsoRead) alsoRead(t);
+    return r;
+}
+
+SessionOptions lavapipeSession(const Scene& scene, uint32_t width, uint32_t height) {
+    SessionOptions o;
+    o.context = testContextOptions();
+    o.width = width;
+    o.height = height;
+    o.animation = scene.animated ? 0 : -1;
+    return o;
 }
 
 gpu::CameraGpu sceneCamera(const Scene& scene, uint32_t width, uint32_t height) {

@@ -1,10 +1,12 @@
 // A scene on the GPU with its LBVH built there, traced through the session's own tracers
 // (engine/frame/tracers.h: makeTracer over the scene's LbvhState), for tests.
 #pragma once
+#include <functional>
 #include <memory>
 #include "engine/frame/bvh_builder.h"
 #include "engine/frame/camera.h"
 #include "engine/frame/driver_tracer.h"
+#include "engine/frame/session.h"
 #include "engine/frame/tracers.h"
 #include "engine/frame/treelet_tracer.h"
 
@@ -38,6 +40,14 @@ struct BuiltScene {
         Tracer& t = prepared(uint32_t(rays.size()), countVisits || settings.stats);
         return traceRays(*ctx, renderer, t, rays, anyHit, stats);
     }
+    /// One frame (render) into targets of its own, made and released here: its image and stats;
+    /// `alsoRead`, when given, reads more from the targets before they go (eye hits, linear image).
+    struct Rendered {
+        Image8 image;
+        FrameStats stats;
+    };
+    Rendered renderFresh(const gpu::CameraGpu& camera, const FrameSettings& frame,
+                         const std::function<void(const FrameTargets&)>& alsoRead = {});
     /// One frame as the session renders it, through the tracer of the last use*().
     FrameStats render(FrameTargets& targets, const gpu::CameraGpu& camera, FrameSettings frame) {
         frame.traversal = settings.traversal;
@@ -50,6 +60,10 @@ struct BuiltScene {
 private:
     void use(Traversal traversal);
 };
+
+/// A session on the tests' lavapipe context of width x height, playing animation 0 where the scene
+/// has one.
+SessionOptions lavapipeSession(const Scene& scene, uint32_t width, uint32_t height);
 
 /// The scene's first perspective camera (as `canopy render` picks it), else the default framing.
 gpu::CameraGpu sceneCamera(const Scene& scene, uint32_t width, uint32_t height);
