@@ -1,7 +1,9 @@
 // canopy bench's records and rows: every field of DESIGN.md's stats schema filled, and the error
-// against the most exact render of the same view (tools/canopy/bench_error.h): zero for the
-// reference configuration itself, falling with --depth on a scene with a mirror and glass, at
-// the image's own animation time, skipped with --error off.
+// against the most exact render of the same view (tools/canopy/bench_error.h): converged over
+// samples by default and falling as --spp rises; with the reference's samples fixed
+// (--reference-spp 1: the tests of one setting at a time), zero for the reference configuration
+// itself, falling with --depth on a scene with a mirror and glass, at the image's own animation
+// time; skipped with --error off.
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cfloat>
@@ -20,6 +22,8 @@ using namespace canopy::test;
 namespace {
 
 const std::string kLavapipe = " --device lavapipe --validate --width 32 --height 32 --frames 2 --warmup 1";
+// A reference of one sample, as the runs take: the error is that of --depth and --min-weight alone.
+const std::string kOneSampleReference = " --reference-spp 1";
 const double kPsnrCapDb = 150.0; // tools/canopy/bench_error.h: PSNR of identical images
 const char* kSmallestMinWeight = "1.17549435e-38"; // FLT_MIN: the reference's --min-weight
 
@@ -66,7 +70,7 @@ std::string glassBox() { return sourcePath("assets/cornell_box_glass.gltf"); }
 TEST(Bench, EveryFieldOfTheStatsSchemaIsFilled) {
     std::string dir = tempDir("bench-schema");
     CommandResult r = runCanopy("bench " + sourcePath("assets/cornell_box.gltf") + kLavapipe +
-                                " --sweep traversal=stack,treelet --json " + dir + "/b.json --csv " + dir + "/b.csv");
+                                kOneSampleReference + " --sweep traversal=stack,treelet --json " + dir + "/b.json --csv " + dir + "/b.csv");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     nlohmann::json records = readJson(dir + "/b.json");
     ASSERT_EQ(records.size(), 2u);
@@ -138,7 +142,7 @@ TEST(Bench, EveryFieldOfTheStatsSchemaIsFilled) {
 
 TEST(Bench, TheReferenceConfigurationHasNoErrorAgainstItself) {
     std::string dir = tempDir("bench-reference");
-    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + " --traversal stack --depth 8 --min-weight " +
+    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + kOneSampleReference + " --traversal stack --depth 8 --min-weight " +
                                 kSmallestMinWeight + " --json " + dir + "/b.json --csv " + dir + "/b.csv");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     nlohmann::json rec = readJson(dir + "/b.json")[0];
@@ -159,7 +163,7 @@ TEST(Bench, TheReferenceConfigurationHasNoErrorAgainstItself) {
 
 TEST(Bench, ErrorFallsAsDepthRisesOnAMirrorScene) {
     std::string dir = tempDir("bench-depth");
-    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + " --sweep depth=0,1,2,4 --json " + dir +
+    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + kOneSampleReference + " --sweep depth=0,1,2,4 --json " + dir +
                                 "/b.json --csv " + dir + "/b.csv");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     nlohmann::json records = readJson(dir + "/b.json");
@@ -188,12 +192,46 @@ TEST(Bench, ErrorFallsAsDepthRisesOnAMirrorScene) {
     }
 }
 
+TEST(Bench, TheDefaultReferenceIsConvergedAndErrorFallsWithSamples) {
+    // The box's edges alias at one sample: the converged reference keeps doubling its samples
+    // until a doubling changes FLIP by under the bound (0.001 by default; 0.02 here, which this
+    // 32x32 box reaches at about 128 samples on lavapipe), and the runs' error falls as --spp rises.
+    std::string dir = tempDir("bench-converged");
+    const std::string box = sourcePath("assets/cornell_box.gltf");
+    CommandResult r = runCanopy("bench " + box + kLavapipe + " --reference-flip 0.02 --sweep spp=1,4,16 --json " + dir + "/b.json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err.find("did not converge"), std::string::npos) << r.err;
+    nlohmann::json records = readJson(dir + "/b.json");
+    ASSERT_EQ(records.size(), 3u);
+    const nlohmann::json& ref = records[0]["error"]["reference"];
+    int refSpp = ref["spp"].get<int>();
+    EXPECT_GT(refSpp, 16) << "more samples than any run";
+    EXPECT_EQ(refSpp & (refSpp - 1), 0) << "a rung of the doubling ladder";
+    EXPECT_LT(ref["converged_flip"].get<double>(), 0.02);
+    std::vector<double> flip;
+    for (const nlohmann::json& rec : records) {
+        EXPECT_EQ(rec["error"]["reference"], ref) << "one reference for every --spp";
+        flip.push_back(rec["error"]["flip"]);
+    }
+    EXPECT_GT(flip[0], 0.01) << "one sample a pixel aliases the edges";
+    EXPECT_LT(flip[1], flip[0]);
+    EXPECT_LT(flip[2], flip[1]);
+    // The reference's own settings at its samples in one frame: the same image (the sample
+    // sequence of one frame of N samples is that of N accumulated frames of one).
+    CommandResult self = runCanopy("bench " + box + kLavapipe + " --reference-flip 0.02 --traversal stack --depth 8 --min-weight " +
+                                   kSmallestMinWeight + " --spp " + std::to_string(refSpp) + " --json " + dir + "/s.json");
+    ASSERT_EQ(self.exitCode, 0) << self.err;
+    nlohmann::json s = readJson(dir + "/s.json")[0];
+    EXPECT_EQ(s["error"]["reference"]["spp"], refSpp);
+    EXPECT_EQ(s["error"]["rmse"].get<double>(), 0.0) << "the converged reference is the reference settings' image";
+}
+
 TEST(Bench, AnAnimatedSceneIsComparedAtItsImagesTime) {
     // Frames of an animated scene advance 1/60 s each; the image of the last timed frame (frame 2
     // of 3 here) is compared with a reference at that same time, so a scene without mirrors has
     // no error. A reference at the run's --time instead would differ (the cubes move).
     std::string dir = tempDir("bench-animated");
-    CommandResult r = runCanopy("bench " + fixturePath("trs_animation") + kLavapipe + " --sweep time=0,0.5 --json " + dir +
+    CommandResult r = runCanopy("bench " + fixturePath("trs_animation") + kLavapipe + kOneSampleReference + " --sweep time=0,0.5 --json " + dir +
                                 "/b.json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     nlohmann::json records = readJson(dir + "/b.json");
@@ -235,7 +273,7 @@ TEST(Bench, PlotsAndTablesFromTheRecords) {
     if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0)
         GTEST_SKIP() << "no python3-matplotlib for /usr/bin/python3";
     std::string dir = tempDir("bench-plots");
-    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + " --sweep depth=0,2,4 --sweep min-weight=0.01,0.0001" +
+    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + kOneSampleReference + " --sweep depth=0,2,4 --sweep min-weight=0.01,0.0001" +
                                 " --json " + dir + "/p.json --csv " + dir + "/p.csv");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     std::string plots = sourcePath("tools/bench_plots.py");

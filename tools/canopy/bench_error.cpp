@@ -1,5 +1,7 @@
 #include "bench_error.h"
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include "engine/frame/camera.h"
 #include "engine/image/flip.h"
@@ -38,15 +40,50 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
     nlohmann::json key = config;
     for (const char* k : {"morton_bits", "leaf_bits", "max_leaf_size"}) key.erase(k);
     if (!session.animated) key.erase("time");
+    key.erase("spp"); // the reference's samples are its own, whatever the run's
     std::string id = key.dump();
     auto found = entries_.find(id);
     if (found != entries_.end()) return found->second;
     const double savedTime = session.time;
+    const bool savedAccumulate = session.accumulate;
     session.time = time;
-    session.render(cameraToGpu(pose, run.width, run.height), ref.settings);
-    session.time = savedTime;
+    const gpu::CameraGpu camera = cameraToGpu(pose, run.width, run.height);
     Entry& e = entries_[id];
-    e.image = readFrameImage(session.ctx, session.targets);
+    if (fixedSpp_) {
+        ref.settings.spp = fixedSpp_;
+        session.accumulate = false;
+        session.render(camera, ref.settings);
+        e.image = readFrameImage(session.ctx, session.targets);
+        config["spp"] = fixedSpp_;
+        config["converged_flip"] = nullptr;
+    } else {
+        // The rungs 1, 2, 4, ... each a frame of its own up to kChunk samples; past it, frames of
+        // kChunk samples accumulate onto the rung before (the sample sequence goes on), so the
+        // ladder costs about its last rung plus 2 kChunk samples and no frame is long.
+        constexpr uint32_t kChunk = 64;
+        Image8 previous;
+        uint32_t samples = 0;
+        double change = 1.0;
+        for (uint32_t rung = 1; rung <= kReferenceMaxSpp; rung *= 2) {
+            ref.settings.spp = std::min(rung, kChunk);
+            session.accumulate = rung > kChunk;
+            for (uint32_t done = rung > kChunk ? samples : 0; done < rung; done += ref.settings.spp)
+                session.render(camera, ref.settings);
+            samples = rung;
+            Image8 next = readFrameImage(session.ctx, session.targets);
+            if (rung > 1) change = flip(previous, next);
+            previous = std::move(next);
+            if (rung > 1 && change < convergedFlip_) break;
+        }
+        if (change >= convergedFlip_)
+            std::fprintf(stderr, "canopy bench: warning: the reference did not converge by %u samples (its last doubling changed FLIP by %.4f, not under %g)\n",
+                         samples, change, convergedFlip_);
+        e.image = std::move(previous);
+        config["spp"] = samples;
+        config["converged_flip"] = change;
+    }
+    session.accumulate = savedAccumulate;
+    session.time = savedTime;
     e.config = std::move(config);
     return e;
 }

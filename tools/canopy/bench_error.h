@@ -1,8 +1,12 @@
 // The error of a benchmarked frame: its image against a reference rendered by the same engine at
 // its most exact settings (the stack traversal, --depth 8, --min-weight at its smallest value),
-// of the same view (size, camera, animation time, ambient, exposure and tone mapping) on the same device. The engine takes
-// one sample per pixel (there is no --spp yet), so "most exact" means the deepest ray trees and
-// no ray cut for its weight; a reference is rendered once per view and kept for the whole bench.
+// of the same view (size, camera, animation time, ambient, exposure and tone mapping) on the same
+// device, converged over samples per pixel: the reference accumulates 1, 2, 4, ... samples until
+// one more doubling changes its FLIP by under kConvergedFlip (`bench --reference-flip F` sets
+// another bound; at most kReferenceMaxSpp samples, and a warning says when that is not enough). So the error of a run measures what its --spp,
+// --depth and --min-weight lose together. `bench --reference-spp N` fixes the reference's samples
+// instead (N = the run's --spp compares a run with its own exact settings). A reference is
+// rendered once per view and kept for the whole bench.
 #pragma once
 #include <map>
 #include <string>
@@ -32,12 +36,22 @@ BenchError imageError(const Image8& reference, const Image8& image);
 /// The reference's options for a run: the run's view, the most exact settings.
 FrameOptions referenceOptions(const FrameOptions& run);
 
+/// A doubling of the reference's samples that changes its FLIP by less than this ends the ladder.
+inline constexpr double kConvergedFlip = 0.001;
+/// The most samples a converging reference accumulates (the ladder's last rung).
+inline constexpr uint32_t kReferenceMaxSpp = 4096;
+
 /// References rendered so far in one bench, by view.
 class ReferenceCache {
 public:
+    /// fixedSpp 0: converge each reference (the ladder above, until a doubling changes FLIP by
+    /// under convergedFlip); else render it at fixedSpp samples.
+    explicit ReferenceCache(uint32_t fixedSpp = 0, double convergedFlip = kConvergedFlip)
+        : fixedSpp_(fixedSpp), convergedFlip_(convergedFlip) {}
     struct Entry {
         Image8 image;
-        nlohmann::json config; ///< configJson of the options that rendered it
+        nlohmann::json config; ///< configJson of the options that rendered it; "spp" its samples,
+                               ///< "converged_flip" the FLIP of its last doubling (null: fixed spp)
     };
     /// The reference of `run`'s view at animation time `time` (that of the image it is compared
     /// with), rendered in `session` (whose targets have the run's size) the first time.
@@ -46,6 +60,8 @@ public:
 
 private:
     std::map<std::string, Entry> entries_;
+    uint32_t fixedSpp_ = 0;
+    double convergedFlip_ = kConvergedFlip;
 };
 
 } // namespace canopy::cli

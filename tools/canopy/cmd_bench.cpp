@@ -427,7 +427,7 @@ void printSweepTable(const std::vector<Sweep>& sweeps, const std::vector<Run>& r
 
 int runBench(int argc, char** argv) {
     auto valueOptions = frameValueOptions();
-    valueOptions.insert({"json", "csv", "frames", "warmup", "rays", "error"});
+    valueOptions.insert({"json", "csv", "frames", "warmup", "rays", "error", "reference-spp", "reference-flip"});
     auto flags = frameFlags();
     flags.insert("build-only");
     std::vector<Sweep> sweeps;
@@ -474,7 +474,12 @@ int runBench(int argc, char** argv) {
     for (Run& r : runs) r.options.rayTracing = anyDriver;
     std::unique_ptr<FrameSession> session;
     std::vector<BenchResult> results;
-    ReferenceCache references; // one per view for the whole bench (a new device: a new reference)
+    // One reference per view for the whole bench (a new device: a new reference); converged unless
+    // --reference-spp fixes its samples.
+    const double referenceFlip = args.getDouble("reference-flip", kConvergedFlip);
+    if (!(referenceFlip > 0.0 && referenceFlip < 1.0))
+        throw Error("option --reference-flip: " + std::to_string(referenceFlip) + " is not in (0, 1)");
+    ReferenceCache references(uint32_t(args.getInt("reference-spp", 0, 0, 4096)), referenceFlip);
     for (size_t i = 0; i < runs.size(); ++i) {
         fitSession(session, i ? &runs[i - 1].options : nullptr, runs[i].options, scene);
         if (anyDriver) session->requireDriver(); // before any run, not after the first few
