@@ -3,11 +3,12 @@
 # tools/bench_report_lavapipe.sh (lavapipe, small), which set:
 #   CANOPY DEVICE WIDTH HEIGHT FRAMES WARMUP TIMEOUT OUT
 #   SCENES PARETO_SCENES BATCH_SCENES COHERENCE_SCENES (arrays of scene files; missing ones are
-#   skipped with a line on stderr), PARETO_DEPTHS PARETO_MIN_WEIGHTS BATCHES (sweep value lists)
+#   skipped with a line on stderr), PARETO_DEPTHS PARETO_MIN_WEIGHTS PARETO_SPPS BATCHES (sweep
+#   value lists), REFERENCE_FLIP (the converged reference's bound, bench --reference-flip)
 # Experiments (each record of $OUT/report.jsonl carries its name as "experiment"):
 #   scenes     every scene, default settings, stack and treelet traversal (per-pass bars, Fig. 8)
-#   pareto     scenes with mirrors or glass, every --depth x --min-weight (ms against error, the
-#              Pareto front; ms against depth, Fig. 9)
+#   pareto     scenes with mirrors or glass, every --spp x --depth x --min-weight against the
+#              converged reference (ms against error, the Pareto front; ms against depth, Fig. 9)
 #   batch      the treelet traversal at several --batch sizes (Fig. 10)
 #   coherence  warp occupancy with Z-order and ray hashing on and off (Fig. 11)
 # Writes $OUT/report.jsonl (one bench record per line), $OUT/csv/EXPERIMENT-SCENE-N.csv (the
@@ -43,7 +44,8 @@ run() { # experiment, scene, bench options...
 
 for s in "${SCENES[@]}"; do run scenes "$s" --sweep traversal=stack,treelet; done
 for s in "${PARETO_SCENES[@]}"; do
-  run pareto "$s" --sweep depth="$PARETO_DEPTHS" --sweep min-weight="$PARETO_MIN_WEIGHTS"
+  run pareto "$s" --sweep spp="${PARETO_SPPS:-1}" --sweep depth="$PARETO_DEPTHS" --sweep min-weight="$PARETO_MIN_WEIGHTS" \
+    --reference-flip "${REFERENCE_FLIP:-0.001}"
 done
 for s in "${BATCH_SCENES[@]}"; do run batch "$s" --traversal treelet --sweep batch="$BATCHES"; done
 for s in "${COHERENCE_SCENES[@]}"; do

@@ -20,8 +20,12 @@ SCENES=(assets/cornell_box.gltf assets/cornell_box_glass.gltf assets/glass_prism
         "$SHARED/MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb")
 PARETO_SCENES=(assets/cornell_box_glass.gltf assets/glass_prism.gltf "$SHARED/TransmissionTest/TransmissionTest.glb"
                "$SHARED/MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb")
-PARETO_DEPTHS=0,1,2,3,4,6,8
+PARETO_DEPTHS=0,1,2,4,8
 PARETO_MIN_WEIGHTS=0.1,0.01,0.0001
+PARETO_SPPS=1,4
+# The references converge to a looser bound here: each sample of a depth-8 frame costs lavapipe
+# about 0.5 s of dispatches on 2 cores, so the GPU report's 0.001 would take hours.
+REFERENCE_FLIP=0.01
 BATCH_SCENES=("$SHARED/StanfordBunny/StanfordBunny.glb")
 BATCHES=512,2048,8192,16384
 COHERENCE_SCENES=("$SHARED/StanfordBunny/StanfordBunny.glb" "$SHARED/2CylinderEngine/2CylinderEngine.glb")

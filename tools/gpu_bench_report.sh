@@ -18,7 +18,7 @@ G=${G:-$PWD/.gpu}
 OUT=${OUT:-/tmp/canopy-bench}
 CANOPY=$G/canopy
 S=$G/shared/scenes
-DEVICE=gpu WIDTH=${WIDTH:-1920} HEIGHT=${HEIGHT:-1080} FRAMES=5 WARMUP=2 TIMEOUT=150
+DEVICE=gpu WIDTH=${WIDTH:-1920} HEIGHT=${HEIGHT:-1080} FRAMES=5 WARMUP=2 TIMEOUT=${TIMEOUT:-300}
 # A dry run elsewhere: CANOPY_REPORT_DRY="lavapipe 16 16" (device, width, height; 1 frame, no warm-up).
 if [ -n "${CANOPY_REPORT_DRY:-}" ]; then read -r DEVICE WIDTH HEIGHT <<< "$CANOPY_REPORT_DRY"; FRAMES=1 WARMUP=0; fi
 SCENES=("$G"/assets/*.gltf "$S/Duck/Duck.glb" "$S/StanfordBunny/StanfordBunny.glb"
@@ -28,8 +28,9 @@ SCENES=("$G"/assets/*.gltf "$S/Duck/Duck.glb" "$S/StanfordBunny/StanfordBunny.gl
 PARETO_SCENES=("$G/assets/cornell_box_glass.gltf" "$G/assets/glass_prism.gltf" "$S/TransmissionTest/TransmissionTest.glb"
                "$S/TransmissionRoughnessTest/TransmissionRoughnessTest.glb"
                "$S/MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb")
-PARETO_DEPTHS=0,1,2,3,4,5,6,8
-PARETO_MIN_WEIGHTS=0.1,0.03,0.01,0.001,0.0001
+PARETO_DEPTHS=0,1,2,4,8
+PARETO_MIN_WEIGHTS=0.1,0.01,0.0001
+PARETO_SPPS=1,2,4,8
 BATCH_SCENES=("$S/2CylinderEngine/2CylinderEngine.glb" "$S/StanfordBunny/StanfordBunny.glb")
 BATCHES=65536,262144,1048576,2073600
 COHERENCE_SCENES=("$S/2CylinderEngine/2CylinderEngine.glb" "$S/MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb"
