@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -332,4 +334,26 @@ TEST(SamplesPerPixel, CliTakesSppAndRefusesZero) {
                                  dir + "/four.json", 60);
     EXPECT_EQ(ok.exitCode, 0) << ok.err;
     EXPECT_TRUE(std::filesystem::exists(dir + "/four.png"));
+}
+
+TEST(SamplesPerPixel, AovsComeFromThePixelCentresSample) {
+    // DESIGN.md's AOVs are those of the eye ray through the pixel centre (sample 0): with more
+    // samples they stay those of one sample, not of the last (jittered) sample.
+    const std::string dir = tempDir("spp-aov");
+    auto readAll = [](const std::string& path) {
+        std::ifstream f(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(f), {});
+    };
+    for (const char* spp : {"1", "4"}) {
+        CommandResult r = runCanopy("render " + cornell() + " --width 24 --height 16 --spp " + std::string(spp) + " -o " + dir +
+                                        "/s" + spp + ".png --aov depth,normal,prim --aov-prefix " + dir + "/s" + spp,
+                                    60);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+    }
+    EXPECT_NE(readAll(dir + "/s1.png"), readAll(dir + "/s4.png")) << "four samples smooth the edges";
+    for (const char* aov : {".depth.pfm", ".normal.pfm", ".prim.bin"}) {
+        std::string one = readAll(dir + "/s1" + aov), four = readAll(dir + "/s4" + aov);
+        ASSERT_FALSE(one.empty()) << aov;
+        EXPECT_EQ(one, four) << aov << " of four samples is not that of the pixel centre";
+    }
 }

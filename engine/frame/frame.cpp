@@ -255,10 +255,11 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
     const ShadeVariant variant = shadeVariant(s);
     const uint32_t levels = pendingLevelsFor(variant, settings.depth);
     const bool bounces = variant.reflection || variant.transmission;
-    if (bounces && !t.bounceRays.buffer) {
-        t.bounceRays = createBuffer(ctx, uint64_t(pixels) * sizeof(gpu::Ray), "bounce rays");
+    if (bounces && !t.bounceRays.buffer) t.bounceRays = createBuffer(ctx, uint64_t(pixels) * sizeof(gpu::Ray), "bounce rays");
+    // Bounce hits; also the eye hits of samples after the first, so that t.hits keeps the first
+    // sample's (the pixel centres' when the frame starts the sum: what the AOVs write).
+    if ((bounces || settings.spp > 1) && !t.bounceHits.buffer)
         t.bounceHits = createBuffer(ctx, uint64_t(pixels) * sizeof(gpu::Hit), "bounce hits");
-    }
     if (levels > t.pendingLevels) {
         destroyBuffer(ctx, t.pending);
         t.pending = createBuffer(ctx, uint64_t(levels) * pixels * sizeof(gpu::PendingRay), "ray stack");
@@ -344,7 +345,7 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
         recordRaygen(ctx, cmd, r.timer, r.programs, raygen);
         for (uint32_t iteration = 0; iteration < bound; ++iteration) {
             TraceRays rays{iteration == 0 ? t.rays.address : t.bounceRays.address,
-                           iteration == 0 ? t.hits.address : t.bounceHits.address, pixels};
+                           iteration == 0 && sample == 0 ? t.hits.address : t.bounceHits.address, pixels};
             rays.counters = t.counters.address;
             rays.trace = 2 * iteration;
             if (iteration > 0) { // the slots iteration - 1 listed

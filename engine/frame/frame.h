@@ -80,7 +80,8 @@ struct FrameTargets {
     uint32_t width = 0, height = 0, lightCount = 0;
     GpuBuffer rays, hits, shadowRays, shadowHits, shadowContribution, image, counters;
     GpuBuffer states;                      ///< gpu::PathState per slot
-    GpuBuffer bounceRays, bounceHits;      ///< the slots' rays after the eye rays (rays/hits keep those)
+    GpuBuffer bounceRays, bounceHits;      ///< the slots' rays after the eye rays (rays/hits keep those;
+                                           ///< hits those of the frame's first sample, the AOVs')
     GpuBuffer pending;                     ///< gpu::PendingRay per slot and level
     uint32_t pendingLevels = 0;
     GpuBuffer live;                        ///< slots with a next ray, per iteration
