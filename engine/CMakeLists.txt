@@ -3,7 +3,8 @@
 # library alone with the CPU tests.
 file(GLOB_RECURSE CANOPY_CPU_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp)
-list(APPEND CANOPY_CPU_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/frame/treelets.cpp ${CMAKE_CURRENT_SOURCE_DIR}/frame/camera.cpp)
+list(APPEND CANOPY_CPU_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/frame/treelets.cpp ${CMAKE_CURRENT_SOURCE_DIR}/frame/camera.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/frame/camera_fit.cpp)
 add_library(canopy_cpu STATIC ${CANOPY_CPU_SOURCES})
 target_include_directories(canopy_cpu PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/engine>

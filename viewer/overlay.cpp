@@ -1,4 +1,5 @@
 #include "overlay.h"
+#include <filesystem>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
@@ -6,6 +7,7 @@
 
 namespace canopy::viewer {
 
+static const char* kOverlayFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 static bool gShuttingDown = false; // no exceptions out of the teardown (a lost device says so once, earlier)
 
 static void checkImGuiVk(VkResult r) {
@@ -29,7 +31,15 @@ Overlay createOverlay(const VulkanContext& ctx, const Window& window, VkRenderPa
         ImGuiIO& io = ImGui::GetIO();
         io.IniFilename = nullptr; // no imgui.ini in the working folder: every run starts the same
         ImGui::StyleColorsDark();
-        ImGui::GetStyle().WindowRounding = 0.0f;
+        ImGuiStyle& style = ImGui::GetStyle();
+        style.WindowRounding = 0.0f;
+        style.FrameRounding = 3.0f;
+        style.GrabRounding = 3.0f;
+        style.WindowBorderSize = 0.0f;
+        style.Colors[ImGuiCol_WindowBg] = ImVec4(0.10f, 0.10f, 0.12f, 1.0f);
+        // DejaVu Sans (fonts-dejavu-core, on every Debian desktop) reads better than ImGui's
+        // built-in bitmap font; without it the built-in one stays.
+        if (std::filesystem::exists(kOverlayFont)) io.Fonts->AddFontFromFileTTF(kOverlayFont, 15.0f);
         if (!ImGui_ImplGlfw_InitForVulkan(window.handle, true)) throw Error("Dear ImGui: the GLFW backend failed");
         o.glfw = true;
 

@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cinttypes>
 #include <cmath>
+#include <filesystem>
+#include <string>
 #include <string_view>
 #include <vector>
 #include <imgui.h>
@@ -25,14 +27,13 @@ static void plot(const char* id, const std::vector<float>& v, float height) {
 static void frameSection(const ViewReadout& r, const StatsHistory& h) {
     const FrameStats& s = r.stats;
     double wall = h.meanWallMs();
-    ImGui::Text("frame %.1f ms  %.1f fps  (GPU %.2f ms)", wall, wall > 0.0 ? 1000.0 / wall : 0.0, s.gpuMs);
-    plot("##gpu", h.gpuMs(), 36.0f);
+    ImGui::Text("GPU %.2f ms, frame %.1f ms", s.gpuMs, wall);
+    plot("##gpu", h.gpuMs(), 32.0f);
     uint64_t total = s.primaryRays + s.shadowRays + s.reflectionRays + s.refractionRays;
-    ImGui::Text("%.2f Mrays/s  %" PRIu64 " rays  %u iterations", s.gpuMs > 0.0 ? double(total) / (s.gpuMs * 1e3) : 0.0, total,
-                s.shadeIterations);
-    ImGui::Text("samples %u per pixel", s.samples); // the image's: accumulated while the view is still
-    ImGui::Text("primary %" PRIu64 "  shadow %" PRIu64, s.primaryRays, s.shadowRays);
-    ImGui::Text("reflection %" PRIu64 "  refraction %" PRIu64, s.reflectionRays, s.refractionRays);
+    ImGui::Text("%" PRIu64 " rays in %u iterations: primary %" PRIu64 ", shadow %" PRIu64, total, s.shadeIterations, s.primaryRays,
+                s.shadowRays);
+    if (s.reflectionRays || s.refractionRays)
+        ImGui::Text("reflection %" PRIu64 ", refraction %" PRIu64, s.reflectionRays, s.refractionRays);
 }
 
 static void passesSection(const StatsHistory& h) {
@@ -165,13 +166,17 @@ static void animationSection(ViewControls& c, const ViewReadout& r) {
     if (!r.animated) ImGui::TextDisabled("static scene: every time looks the same");
 }
 
+static const char* kModeNames[] = {"orbit", "fly"};
+
 static void cameraSection(ViewControls& c, const ViewReadout& r) {
-    ImGui::SliderFloat("speed", &c.cameraSpeed, 1e-4f, 1e4f, "%.3g u/s", ImGuiSliderFlags_Logarithmic);
-    if (ImGui::Button("frame scene (F)")) c.frameScene = true;
+    int mode = int(c.cameraMode);
+    if (ImGui::Combo("mode (M)", &mode, kModeNames, 2)) c.cameraMode = CameraMode(mode);
+    ImGui::SliderFloat("fly speed", &c.cameraSpeed, 1e-4f, 1e4f, "%.3g u/s", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::Button("fit scene (F)")) c.frameScene = true;
     ImGui::SameLine();
     if (ImGui::Button("next camera (C)")) c.nextCamera = true;
     ImGui::SameLine();
-    if (ImGui::Button("copy (P)")) c.copyCamera = true;
+    if (ImGui::Button("copy pose (P)")) c.copyCamera = true;
     if (r.camera >= 0) ImGui::Text("glTF camera %d of %u", r.camera, r.sceneCameras);
     ImGui::PushTextWrapPos(0.0f);
     ImGui::TextDisabled("%s", r.cameraArgs.c_str());
@@ -193,42 +198,117 @@ static void outputSection(ViewControls& c, const ViewReadout& r) {
     if (!r.recordPath.empty()) ImGui::Text("%s: %u frames", r.recordPath.c_str(), r.recordedFrames);
 }
 
-PanelRect drawOverlayPanel(ViewControls& c, const ViewReadout& r, const StatsHistory& h) {
-    const ImGuiIO& io = ImGui::GetIO();
-    float height = std::max(120.0f, io.DisplaySize.y - 20.0f);
-    ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(340.0f, std::min(height, 620.0f)), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowBgAlpha(0.85f);
-    PanelRect rect;
-    if (ImGui::Begin("canopy", nullptr, ImGuiWindowFlags_NoFocusOnAppearing)) {
-        ImGui::TextUnformatted(r.scene.c_str());
-        ImGui::TextDisabled("%s", r.device.c_str());
-        ImGui::Text("%ux%u  %" PRIu64 " triangles", r.width, r.height, r.triangles);
+static void fileSection(ViewControls& c, const ViewReadout& r) {
+    static char path[1024] = "";
+    ImGui::SetNextItemWidth(-64.0f);
+    bool enter = ImGui::InputTextWithHint("##open", ".gltf / .glb path", path, sizeof path, ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SameLine();
+    if ((ImGui::Button("open") || enter) && path[0]) c.open = path;
+    ImGui::TextDisabled("or drop a .gltf/.glb file on the window");
+    if (r.recent.empty()) return;
+    ImGui::TextUnformatted("recent");
+    for (size_t i = 0; i < r.recent.size(); ++i) {
+        ImGui::PushID(int(i));
+        std::string name = std::filesystem::path(r.recent[i]).filename().string();
+        if (ImGui::Selectable(name.c_str(), r.recent[i] == r.scenePath)) c.open = r.recent[i];
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", r.recent[i].c_str());
+        ImGui::PopID();
+    }
+}
+
+static void helpSection() {
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextUnformatted("orbit (default): left drag orbits the pivot, double-click sets it on the point under the cursor; "
+                           "middle or Shift+left drag pans; the wheel dollies toward the cursor.");
+    ImGui::TextUnformatted("fly: WASD move, Q/E down/up, right drag looks, the wheel sets the speed, Shift runs x5.");
+    ImGui::TextUnformatted("M mode  F fit scene  C next glTF camera  P copy pose  Space play/pause  "
+                           "F12 screenshot  Tab panels  F1 overlay  Esc quit");
+    ImGui::PopTextWrapPos();
+}
+
+static float toUi(int pixels, float scale) { return float(pixels) / (scale > 0.0f ? scale : 1.0f); }
+
+static constexpr ImGuiWindowFlags kDocked = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                            ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
+                                            ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+int overlayStripHeight() {
+    const ImGuiStyle& s = ImGui::GetStyle();
+    return int(std::ceil((ImGui::GetFrameHeight() + 2.0f * s.WindowPadding.y) * ImGui::GetIO().DisplayFramebufferScale.y));
+}
+
+int overlayPanelWidth() { return int(std::ceil(ImGui::GetFontSize() * 27.0f * ImGui::GetIO().DisplayFramebufferScale.x)); }
+
+static void dock(const Rect& rect) {
+    const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+    ImGui::SetNextWindowPos(ImVec2(toUi(rect.x, scale.x), toUi(rect.y, scale.y)));
+    ImGui::SetNextWindowSize(ImVec2(toUi(rect.width, scale.x), toUi(rect.height, scale.y)));
+}
+
+static void drawStrip(ViewControls& c, const ViewReadout& r, const StatsHistory& h, const Rect& strip) {
+    dock(strip);
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 0.0f);
+    if (ImGui::Begin("##strip", nullptr, kDocked | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar)) {
+        const FrameStats& s = r.stats;
+        double wall = h.meanWallMs();
+        uint64_t rays = s.primaryRays + s.shadowRays + s.reflectionRays + s.refractionRays;
+        ImGui::SetNextItemWidth(ImGui::GetFontSize() * 5.0f);
+        int mode = int(c.cameraMode);
+        if (ImGui::Combo("##mode", &mode, kModeNames, 2)) c.cameraMode = CameraMode(mode);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("camera mode (M)");
+        ImGui::SameLine();
+        ImGui::Text("%5.1f fps   GPU %6.2f ms   %7.2f Mrays/s   %4u spp   %ux%u", wall > 0.0 ? 1000.0 / wall : 0.0, s.gpuMs,
+                    s.gpuMs > 0.0 ? double(rays) / (s.gpuMs * 1e3) : 0.0, s.samples, r.width, r.height);
+        const char* label = c.panels ? "hide panels (Tab)" : "panels (Tab)";
+        float button = ImGui::CalcTextSize(label).x + 2.0f * ImGui::GetStyle().FramePadding.x;
+        float right = ImGui::GetWindowContentRegionMax().x - button;
+        if (!r.message.empty()) {
+            ImGui::SameLine();
+            float room = right - ImGui::GetCursorPosX() - ImGui::GetStyle().ItemSpacing.x;
+            if (room > ImGui::GetFontSize() * 4.0f) {
+                ImVec4 colour = r.messageIsError ? ImVec4(1.0f, 0.45f, 0.4f, 1.0f) : ImVec4(1.0f, 0.8f, 0.3f, 1.0f);
+                ImGui::PushClipRect(ImGui::GetCursorScreenPos(), ImVec2(ImGui::GetCursorScreenPos().x + room, ImGui::GetCursorScreenPos().y + ImGui::GetFrameHeight()), true);
+                ImGui::TextColored(colour, "%s", r.message.c_str());
+                ImGui::PopClipRect();
+                if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", r.message.c_str());
+            }
+        }
+        ImGui::SameLine(std::max(right, ImGui::GetCursorPosX()));
+        if (ImGui::Button(label)) c.panels = !c.panels;
+    }
+    ImGui::End();
+    ImGui::PopStyleVar();
+}
+
+static void drawPanels(ViewControls& c, const ViewReadout& r, const StatsHistory& h, const Rect& panel) {
+    dock(panel);
+    if (ImGui::Begin("canopy", nullptr, kDocked | ImGuiWindowFlags_NoTitleBar)) {
+        ImGui::TextUnformatted(std::filesystem::path(r.scene).filename().string().c_str());
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", r.scene.c_str());
+        ImGui::TextDisabled("%ux%u  %" PRIu64 " triangles  %s", r.width, r.height, r.triangles, r.device.c_str());
         if (!r.message.empty()) {
             ImGui::PushTextWrapPos(0.0f);
-            ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "%s", r.message.c_str());
+            ImGui::TextColored(r.messageIsError ? ImVec4(1.0f, 0.45f, 0.4f, 1.0f) : ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "%s",
+                               r.message.c_str());
             ImGui::PopTextWrapPos();
         }
-        ImGui::Separator();
-        frameSection(r, h);
+        if (ImGui::CollapsingHeader("file")) fileSection(c, r);
+        if (ImGui::CollapsingHeader("frame", ImGuiTreeNodeFlags_DefaultOpen)) frameSection(r, h);
         if (ImGui::CollapsingHeader("passes", ImGuiTreeNodeFlags_DefaultOpen)) passesSection(h);
-        if (ImGui::CollapsingHeader("traversal", ImGuiTreeNodeFlags_DefaultOpen)) traversalSection(c, r);
-        if (ImGui::CollapsingHeader("BVH", ImGuiTreeNodeFlags_DefaultOpen)) bvhSection(c, r);
+        if (ImGui::CollapsingHeader("camera", ImGuiTreeNodeFlags_DefaultOpen)) cameraSection(c, r);
+        if (ImGui::CollapsingHeader("keys", ImGuiTreeNodeFlags_DefaultOpen)) helpSection();
         if (ImGui::CollapsingHeader("tunables")) tunablesSection(c, r);
-        if (ImGui::CollapsingHeader("animation")) animationSection(c, r);
-        if (ImGui::CollapsingHeader("camera")) cameraSection(c, r);
+        if (ImGui::CollapsingHeader("animation", r.animated ? ImGuiTreeNodeFlags_DefaultOpen : 0)) animationSection(c, r);
+        if (ImGui::CollapsingHeader("traversal")) traversalSection(c, r);
+        if (ImGui::CollapsingHeader("BVH")) bvhSection(c, r);
         if (ImGui::CollapsingHeader("output")) outputSection(c, r);
-        ImGui::Separator();
-        ImGui::TextDisabled("WASD QE fly, right mouse look, wheel speed, Shift run");
-        ImGui::TextDisabled("F frame  C camera  P copy  F12 shot  Space play  F1/Tab hide");
     }
-    ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
     ImGui::End();
-    rect.x = int(pos.x * io.DisplayFramebufferScale.x);
-    rect.y = int(pos.y * io.DisplayFramebufferScale.y);
-    rect.width = int(size.x * io.DisplayFramebufferScale.x);
-    rect.height = int(size.y * io.DisplayFramebufferScale.y);
-    return rect;
+}
+
+void drawOverlay(ViewControls& c, const ViewReadout& r, const StatsHistory& h, const ViewLayout& layout) {
+    if (!layout.strip.empty()) drawStrip(c, r, h, layout.strip);
+    if (!layout.panel.empty()) drawPanels(c, r, h, layout.panel);
 }
 
 } // namespace canopy::viewer

@@ -1,4 +1,5 @@
 #include "presenter.h"
+#include <algorithm>
 #include <cstring>
 #include "engine/core/error.h"
 
@@ -130,7 +131,7 @@ static void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags srcStage, Vk
     vkCmdPipelineBarrier(cmd, srcStage, dstStage, 0, 1, &b, 0, nullptr, 0, nullptr);
 }
 
-static void recordFrame(Presenter& p, uint32_t index, const GpuBuffer& pixels, VkExtent2D size,
+static void recordFrame(Presenter& p, uint32_t index, const GpuBuffer& pixels, VkExtent2D size, VkRect2D area,
                         const std::function<void(VkCommandBuffer)>& overlay, bool capture) {
     VkCommandBuffer cmd = p.cmd;
     VkImage target = p.swapchain.images[index];
@@ -151,12 +152,26 @@ static void recordFrame(Presenter& p, uint32_t index, const GpuBuffer& pixels, V
     // The acquire semaphore is waited at the transfer stage: the layout change comes after it.
     imageBarrier(cmd, target, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
                  VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+    // The render area within the window (clamped to it); beside it the overlay's background.
+    if (area.extent.width == 0 || area.extent.height == 0) area = {{0, 0}, extent};
+    area.offset.x = std::clamp(area.offset.x, 0, int32_t(extent.width) - 1);
+    area.offset.y = std::clamp(area.offset.y, 0, int32_t(extent.height) - 1);
+    area.extent.width = std::min(area.extent.width, extent.width - uint32_t(area.offset.x));
+    area.extent.height = std::min(area.extent.height, extent.height - uint32_t(area.offset.y));
+    if (area.extent.width != extent.width || area.extent.height != extent.height) {
+        VkClearColorValue background{{0.06f, 0.06f, 0.07f, 1.0f}};
+        VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        vkCmdClearColorImage(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &background, 1, &range);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                      VK_ACCESS_TRANSFER_WRITE_BIT);
+    }
     VkImageBlit blit{};
     blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     blit.srcOffsets[1] = {int32_t(size.width), int32_t(size.height), 1};
     blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    blit.dstOffsets[1] = {int32_t(extent.width), int32_t(extent.height), 1};
-    bool same = size.width == extent.width && size.height == extent.height;
+    blit.dstOffsets[0] = {area.offset.x, area.offset.y, 0};
+    blit.dstOffsets[1] = {area.offset.x + int32_t(area.extent.width), area.offset.y + int32_t(area.extent.height), 1};
+    bool same = size.width == area.extent.width && size.height == area.extent.height;
     vkCmdBlitImage(cmd, p.frame, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit,
                    same ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
     imageBarrier(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
@@ -234,7 +249,7 @@ PresentResult presentFrame(const VulkanContext& ctx, Presenter& p, const FrameSo
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     vkCheck(vkBeginCommandBuffer(p.cmd, &begin), "vkBeginCommandBuffer");
-    recordFrame(p, index, *pixels, size, overlay, capture != nullptr);
+    recordFrame(p, index, *pixels, size, source.area, overlay, capture != nullptr);
     vkCheck(vkEndCommandBuffer(p.cmd), "vkEndCommandBuffer");
 
     VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;

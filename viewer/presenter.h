@@ -34,11 +34,13 @@ struct Presenter {
     GpuBuffer upload;                       ///< host pixels on their way to `frame`
 };
 
-/// The frame to show: RGBA8, row-major, size.width x size.height.
+/// The frame to show: RGBA8, row-major, size.width x size.height, blitted into `area` of the
+/// window (an empty area: the whole window); the rest of the window is cleared for the overlay.
 struct FrameSource {
     const GpuBuffer* buffer = nullptr; ///< on the presenter's device, written by its compute passes
     const Image8* image = nullptr;     ///< on the host (rendered on another device)
     VkExtent2D size{};
+    VkRect2D area{};
 };
 
 Presenter createPresenter(const VulkanContext& ctx, VkSurfaceKHR surface, VkExtent2D framebuffer, bool vsync);

@@ -1,5 +1,6 @@
 #include "view_options.h"
 #include <cstdio>
+#include <cstdlib>
 #include "engine/core/error.h"
 
 namespace canopy::viewer {
@@ -22,9 +23,41 @@ static ViewOptions::Fly parseFly(const std::string& v) {
     return f;
 }
 
+static ViewOptions::Pointer parsePointer(const std::string& option, const std::string& v) {
+    ViewOptions::Pointer p;
+    char tail = 0;
+    bool ok = false;
+    if (option == "drag-at") {
+        char button[16] = "";
+        ok = std::sscanf(v.c_str(), "%u:%15[a-z-],%f,%f,%f,%f%c", &p.frame, button, &p.at.x, &p.at.y, &p.move.x, &p.move.y, &tail) == 6;
+        p.button = button;
+        ok = ok && (p.button == "left" || p.button == "middle" || p.button == "shift-left" || p.button == "right");
+        if (!ok) throw Error("option --drag-at: '" + v + "' is not FRAME:BUTTON,X,Y,DX,DY (BUTTON left, middle, shift-left or right)");
+    } else if (option == "wheel-at") {
+        ok = std::sscanf(v.c_str(), "%u:%f,%f,%f%c", &p.frame, &p.at.x, &p.at.y, &p.steps, &tail) == 4;
+        if (!ok) throw Error("option --wheel-at: '" + v + "' is not FRAME:X,Y,STEPS");
+    } else {
+        ok = std::sscanf(v.c_str(), "%u:%f,%f%c", &p.frame, &p.at.x, &p.at.y, &tail) == 3;
+        if (!ok) throw Error("option --" + option + ": '" + v + "' is not FRAME:X,Y");
+    }
+    return p;
+}
+
+static ViewOptions::Drop parseDrop(const std::string& v) {
+    ViewOptions::Drop d;
+    size_t colon = v.find(':');
+    char* end = nullptr;
+    unsigned long frame = colon == std::string::npos ? 0 : std::strtoul(v.substr(0, colon).c_str(), &end, 10);
+    if (colon == std::string::npos || colon == 0 || *end != '\0' || colon + 1 >= v.size() || frame > (1u << 30))
+        throw Error("option --drop-at: '" + v + "' is not FRAME:PATH");
+    d.frame = uint32_t(frame);
+    d.path = v.substr(colon + 1);
+    return d;
+}
+
 ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultScene) {
     auto valueOptions = cli::frameValueOptions();
-    valueOptions.insert({"frames", "screenshot", "overlay", "play", "counters", "vsync", "present-device", "render-scale", "record", "fps", "accumulate", "resize-at", "fly-at", "lose-device-at"});
+    valueOptions.insert({"frames", "screenshot", "overlay", "play", "counters", "vsync", "present-device", "render-scale", "record", "fps", "accumulate", "resize-at", "fly-at", "lose-device-at", "panels", "camera-mode", "drag-at", "wheel-at", "double-click-at", "drop-at"});
     cli::Args args(argc, argv, 2, valueOptions, cli::frameFlags());
     ViewOptions o;
     if (args.positional().size() > 1)
@@ -37,6 +70,10 @@ ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultSc
     o.screenshot = args.get("screenshot");
     if (o.screenshot && o.screenshot->empty()) throw Error("option --screenshot: empty path");
     o.overlay = args.getOnOff("overlay", true);
+    o.panels = args.getOnOff("panels", false);
+    std::string mode = args.getOr("camera-mode", "orbit");
+    if (mode != "orbit" && mode != "fly") throw Error("option --camera-mode: '" + mode + "' is not orbit or fly");
+    o.fly = mode == "fly";
     o.play = args.getOnOff("play", true);
     o.frame.settings.stats = args.getOnOff("counters", false); // the traversal counters (warp occupancy)
     o.vsync = args.getOnOff("vsync", true);
@@ -55,6 +92,10 @@ ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultSc
     o.recordFps = float(fps);
     if (auto v = args.get("resize-at")) o.resizeAt = parseResize(*v);
     if (auto v = args.get("fly-at")) o.flyAt = parseFly(*v);
+    if (auto v = args.get("drag-at")) o.dragAt = parsePointer("drag-at", *v);
+    if (auto v = args.get("wheel-at")) o.wheelAt = parsePointer("wheel-at", *v);
+    if (auto v = args.get("double-click-at")) o.doubleClickAt = parsePointer("double-click-at", *v);
+    if (auto v = args.get("drop-at")) o.dropAt = parseDrop(*v);
     if (args.has("lose-device-at")) o.loseDeviceAt = uint32_t(args.getInt("lose-device-at", 0, 0, 1 << 30));
     return o;
 }

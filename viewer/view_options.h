@@ -13,7 +13,9 @@ struct ViewOptions {
     cli::FrameOptions frame;               ///< --width/--height: the window's size
     uint32_t frames = 0;                   ///< --frames N: quit after N frames (0: when closed)
     std::optional<std::string> screenshot; ///< --screenshot OUT.png: the window at the last frame
-    bool overlay = true;                   ///< --overlay on|off
+    bool overlay = true;                   ///< --overlay on|off: the stats strip (and panels)
+    bool panels = false;                   ///< --panels on|off: the full panels at start
+    bool fly = false;                      ///< --camera-mode orbit|fly
     bool play = true;                      ///< --play on|off: the animation runs from --time
     bool vsync = true;                     ///< --vsync on|off
     /// --present-device same|separate|auto: the window on the engine's own VkDevice, or on a device
@@ -38,6 +40,24 @@ struct ViewOptions {
         float yawDegrees = 0.0f, pitchDegrees = 0.0f;
     };
     std::optional<Fly> flyAt;
+    /// Scripted mouse input (tests), given to the camera exactly as the mouse's would be, in
+    /// window pixels. --drag-at K:BUTTON,X,Y,DX,DY: in frame K a drag of (DX, DY) starting at
+    /// (X, Y) with BUTTON left, middle, shift-left or right. --wheel-at K:X,Y,STEPS: wheel steps
+    /// with the cursor at (X, Y). --double-click-at K:X,Y.
+    struct Pointer {
+        uint32_t frame = 0;
+        std::string button;
+        glm::vec2 at{0.0f}, move{0.0f};
+        float steps = 0.0f;
+    };
+    std::optional<Pointer> dragAt, wheelAt, doubleClickAt;
+    /// --drop-at K:PATH (tests): before frame K, PATH is dropped on the window (through the code of
+    /// GLFW's drop callback).
+    struct Drop {
+        uint32_t frame = 0;
+        std::string path;
+    };
+    std::optional<Drop> dropAt;
     /// --lose-device-at K (tests): before frame K a Vulkan call "returns" VK_ERROR_DEVICE_LOST, to
     /// check the one-line message and the clean teardown that follow a real loss.
     std::optional<uint32_t> loseDeviceAt;

@@ -10,8 +10,13 @@
 
 namespace canopy::viewer {
 
+/// The mouse camera: orbit about a pivot (the default, as glTF viewers do) or fly (WASD, look).
+enum class CameraMode { Orbit, Fly };
+
 struct ViewControls {
-    bool overlay = true;            ///< F1 / Tab
+    bool overlay = true;            ///< F1: the stats strip (and the panels when on)
+    bool panels = false;            ///< Tab or the strip's button: the full panels, docked at the right
+    CameraMode cameraMode = CameraMode::Orbit; ///< M or the camera combo
     FrameSettings settings;         ///< the tunables (settings.stats: the traversal counters)
     bool playing = true;            ///< animation (Space)
     float speed = 1.0f;             ///< animation time per second
@@ -25,6 +30,7 @@ struct ViewControls {
     bool accumulate = true;         ///< a still view adds each frame's samples to the image's mean
     // One-shot requests from buttons and keys, taken by the viewer each frame.
     bool screenshot = false, copyCamera = false, frameScene = false, nextCamera = false;
+    std::string open;               ///< a file to open (recent files, the path field), "" for none
 };
 
 struct ViewReadout {
@@ -45,6 +51,9 @@ struct ViewReadout {
     uint32_t sceneCameras = 0;
     std::string recordPath;
     uint32_t recordedFrames = 0;
+    bool messageIsError = false;      ///< `message` says what failed (drawn in the error colour)
+    std::vector<std::string> recent;  ///< recent files, newest first
+    std::string scenePath;            ///< the scene shown, as the recent files name it (absolute)
 };
 
 /// The last frames' times, oldest first, for the overlay's plots.

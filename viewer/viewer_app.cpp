@@ -1,5 +1,7 @@
 #include "viewer_app.h"
+#include <algorithm>
 #include <cctype>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,8 +14,12 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include "engine/frame/bvh_builder.h"
+#include "engine/frame/camera_fit.h"
 #include "engine/scene/generated_scene.h"
 #include "fly_camera.h"
+#include "orbit_camera.h"
+#include "recent_files.h"
+#include "view_layout.h"
 #include "engine/frame/session.h"
 #include "frame_sink.h"
 #include "overlay.h"
@@ -68,6 +74,37 @@ std::vector<int> perspectiveCameras(const Scene& scene) {
     return v;
 }
 
+bool inside(const Rect& r, glm::vec2 p) {
+    return p.x >= float(r.x) && p.y >= float(r.y) && p.x < float(r.x + r.width) && p.y < float(r.y + r.height);
+}
+
+/// What a drag does: orbit about the pivot, pan in the view plane, or look around (turn in place).
+enum class Drag { None, Orbit, Pan, Look };
+
+/// The mouse's input for one frame, in framebuffer pixels, from GLFW or from a test hook.
+struct PointerInput {
+    glm::vec2 cursor{0.0f};
+    Drag drag = Drag::None;
+    glm::vec2 motion{0.0f}; ///< cursor motion during the drag
+    float wheel = 0.0f;     ///< over the render area
+    bool doubleClick = false;
+};
+
+/// The key map of a drag: orbit mode left orbits, middle or Shift+left pans, right looks; fly
+/// mode left and right look, middle or Shift+left pans.
+Drag dragOf(int button, bool shift, CameraMode mode) {
+    if (button == GLFW_MOUSE_BUTTON_MIDDLE || (button == GLFW_MOUSE_BUTTON_LEFT && shift)) return Drag::Pan;
+    if (button == GLFW_MOUSE_BUTTON_LEFT) return mode == CameraMode::Orbit ? Drag::Orbit : Drag::Look;
+    if (button == GLFW_MOUSE_BUTTON_RIGHT) return Drag::Look;
+    return Drag::None;
+}
+
+std::string vec3Text(glm::vec3 v) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g", v.x, v.y, v.z);
+    return buf;
+}
+
 } // namespace
 
 class Viewer {
@@ -84,7 +121,18 @@ private:
     void release();
     const VulkanContext& presentContext() const { return separate_ ? display_ : session_->ctx; }
     void handleKeys(const WindowEvents& events);
-    void flyCamera(const WindowEvents& events, float dt);
+    void flyCamera(float dt);
+    PointerInput pointerFromMouse(const WindowEvents& events);
+    std::optional<PointerInput> pointerFromHooks() const;
+    void applyPointer(const PointerInput& in);
+    std::optional<glm::vec3> pickPoint(glm::vec2 cursor);
+    void adoptScene(const cli::FrameOptions& frame);
+    void openFile(const std::string& path);
+    void openEnvironment(const std::string& path);
+    void replaceScene(Scene next, const std::string& path);
+    void fail(const std::string& message);
+    void note(const std::string& message);
+    void fitScene();
     void setPose(const CameraPose& pose, int camera);
     void applyTestHooks();
     FrameStats renderFrameNow();
@@ -116,43 +164,35 @@ private:
     FlyCamera fly_;
     std::vector<int> cameras_;
     int cameraSlot_ = -1;         ///< index into cameras_ of the glTF camera shown, -1: free pose
-    bool looking_ = false;
-    double lastCursorX_ = 0.0, lastCursorY_ = 0.0;
+    glm::vec3 pivot_{0.0f};       ///< what orbit turns about: the scene centre, or the point double-clicked
+    Drag drag_ = Drag::None;      ///< the drag in progress (begun over the render area)
+    glm::vec2 lastCursor_{0.0f};
+    ViewLayout layout_;
+    std::string scenePath_;       ///< the scene shown (the command line's, then what was opened)
+    cli::FrameOptions sceneFrame_; ///< the frame options of the scene shown (camera options: the first scene's only)
+    RecentFiles recent_;
     uint32_t frame_ = 0;          ///< frames presented
-    PanelRect panel_;
-    bool panelDrawn_ = false;
 
     cli::FrameSink sink_;
     bool sinkOpen_ = false;
     std::ofstream cameraPath_;
 };
 
-Viewer::Viewer(const ViewOptions& options) : options_(options) {
+Viewer::Viewer(const ViewOptions& options) : options_(options), scenePath_(options.scene), sceneFrame_(options.frame) {
+    if (fileKindOf(options.scene) != FileKind::Scene) throw Error(notAScene(options.scene));
     scene_ = loadAnyScene(options.scene);
     for (auto& w : scene_.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    pose_ = cli::resolveCamera(options.frame, scene_);
-    cameras_ = perspectiveCameras(scene_);
-    if (options.frame.camera)
-        for (size_t i = 0; i < cameras_.size(); ++i)
-            if (cameras_[i] == *options.frame.camera) cameraSlot_ = int(i);
-    if (!options.frame.camera && !options.frame.eye && !options.frame.target && !options.frame.up && !cameras_.empty())
-        cameraSlot_ = 0; // resolveCamera took the first perspective camera
-    fly_ = flyFromPose(pose_, defaultFlySpeed(scene_));
     controls_.settings = options.frame.settings;
     controls_.overlay = options.overlay;
+    controls_.panels = options.panels;
+    controls_.cameraMode = options.fly ? CameraMode::Fly : CameraMode::Orbit;
     controls_.playing = options.play;
     controls_.renderScale = options.renderScale;
-    controls_.cameraSpeed = fly_.speed;
     controls_.recordFps = options.recordFps;
     controls_.recording = options.record.has_value();
     controls_.accumulate = options.accumulate;
     lastGood_ = controls_.settings;
-    readout_.scene = options.scene;
-    readout_.triangles = scene_.triangles.size();
-    readout_.animated = scene_.animated;
-    readout_.animations = animationNames(scene_);
-    controls_.time = options.frame.time;
-    readout_.sceneCameras = uint32_t(scene_.cameras.size());
+    adoptScene(options.frame);
     createWindow(window_, options.frame.width, options.frame.height, "canopy: " + fs::path(options.scene).filename().string());
     try {
         startGpu();
@@ -160,6 +200,36 @@ Viewer::Viewer(const ViewOptions& options) : options_(options) {
         release(); // what was made so far, in reverse
         throw;
     }
+}
+
+// What follows from the scene: its camera (the frame options', else its first glTF camera, else
+// the whole scene), the pivot at the scene's centre, the readout, the recent files.
+void Viewer::adoptScene(const cli::FrameOptions& frame) {
+    pose_ = cli::resolveCamera(frame, scene_);
+    cameras_ = perspectiveCameras(scene_);
+    cameraSlot_ = -1;
+    if (frame.camera)
+        for (size_t i = 0; i < cameras_.size(); ++i)
+            if (cameras_[i] == *frame.camera) cameraSlot_ = int(i);
+    if (!frame.camera && !frame.cameraFit && !frame.eye && !frame.target && !frame.up && !cameras_.empty())
+        cameraSlot_ = 0; // resolveCamera took the first perspective camera
+    pivot_ = frame.cameraFit ? pose_.target : (scene_.boundsMin + scene_.boundsMax) * 0.5f;
+    fly_ = flyFromPose(pose_, defaultFlySpeed(scene_));
+    controls_.cameraSpeed = fly_.speed;
+    controls_.time = frame.time;
+    readout_.scene = scenePath_;
+    readout_.triangles = scene_.triangles.size();
+    readout_.animated = scene_.animated;
+    readout_.animations = animationNames(scene_);
+    readout_.sceneCameras = uint32_t(scene_.cameras.size());
+    readout_.bvhKnown = false;
+    bvhFrom_ = nullptr;
+    if (fileKindOf(scenePath_) == FileKind::Scene && fs::exists(scenePath_)) {
+        std::string problem = recent_.add(scenePath_);
+        if (!problem.empty()) std::fprintf(stderr, "warning: %s\n", problem.c_str());
+        readout_.scenePath = recent_.files().front();
+    }
+    readout_.recent = recent_.files();
 }
 
 ContextOptions Viewer::windowContext() {
@@ -206,7 +276,7 @@ void Viewer::startGpu() {
     }
     uint32_t width = 0, height = 0;
     framebufferSize(window_, width, height);
-    cli::FrameOptions frame = options_.frame;
+    cli::FrameOptions frame = sceneFrame_;
     frame.width = std::max(1u, uint32_t(float(width) * controls_.renderScale));
     frame.height = std::max(1u, uint32_t(float(height) * controls_.renderScale));
     frame.rayTracing = true; // where the device has it: the overlay may switch to --traversal driver
@@ -258,7 +328,7 @@ std::string Viewer::renderCommand(const std::string& out) const {
     if (session_->animated) std::snprintf(time, sizeof time, " --time %.17g", controls_.time);
     if (session_->animated && session_->animationIndex > 0)
         std::snprintf(time + std::strlen(time), sizeof time - std::strlen(time), " --animation %d", session_->animationIndex);
-    return "canopy render " + options_.scene + " -o " + out + " --width " + std::to_string(session_->targets.width) +
+    return "canopy render " + scenePath_ + " -o " + out + " --width " + std::to_string(session_->targets.width) +
            " --height " + std::to_string(session_->targets.height) + " " + cli::cameraArguments(pose_) +
            (tunables.empty() ? "" : " " + tunables) + time;
 }
@@ -268,55 +338,259 @@ void Viewer::copyCamera() {
     glfwSetClipboardString(window_.handle, args.c_str());
     std::printf("camera: %s\n", args.c_str());
     std::fflush(stdout);
-    readout_.message = "camera copied to the clipboard";
+    note("camera copied to the clipboard");
 }
 
 void Viewer::handleKeys(const WindowEvents& events) {
     bool typing = ImGui::GetIO().WantCaptureKeyboard;
     for (int key : events.keysPressed) {
-        if (key == GLFW_KEY_F1 || (key == GLFW_KEY_TAB && !typing)) controls_.overlay = !controls_.overlay;
+        if (key == GLFW_KEY_F1) controls_.overlay = !controls_.overlay;
         if (key == GLFW_KEY_F12) controls_.screenshot = true;
         if (typing) continue;
+        if (key == GLFW_KEY_TAB) {
+            controls_.panels = !controls_.panels || !controls_.overlay;
+            controls_.overlay = true;
+        }
         if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window_.handle, GLFW_TRUE);
         if (key == GLFW_KEY_F) controls_.frameScene = true;
         if (key == GLFW_KEY_C) controls_.nextCamera = true;
         if (key == GLFW_KEY_P) controls_.copyCamera = true;
         if (key == GLFW_KEY_SPACE) controls_.playing = !controls_.playing;
+        if (key == GLFW_KEY_M)
+            controls_.cameraMode = controls_.cameraMode == CameraMode::Orbit ? CameraMode::Fly : CameraMode::Orbit;
     }
 }
 
-void Viewer::flyCamera(const WindowEvents& events, float dt) {
-    const ImGuiIO& io = ImGui::GetIO();
+// WASD QE in either mode (in orbit mode the pivot goes along, so that orbiting stays about the
+// same point of the picture).
+void Viewer::flyCamera(float dt) {
+    if (ImGui::GetIO().WantCaptureKeyboard) return;
     GLFWwindow* w = window_.handle;
+    auto down = [&](int key) { return glfwGetKey(w, key) == GLFW_PRESS; };
     FlyInput in;
-    if (!io.WantCaptureKeyboard) {
-        auto down = [&](int key) { return glfwGetKey(w, key) == GLFW_PRESS; };
-        in.forward = down(GLFW_KEY_W);
-        in.back = down(GLFW_KEY_S);
-        in.left = down(GLFW_KEY_A);
-        in.right = down(GLFW_KEY_D);
-        in.down = down(GLFW_KEY_Q);
-        in.up = down(GLFW_KEY_E);
-        in.run = down(GLFW_KEY_LEFT_SHIFT) || down(GLFW_KEY_RIGHT_SHIFT);
-    }
-    double x = 0.0, y = 0.0;
-    glfwGetCursorPos(w, &x, &y);
-    bool right = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
-    if (right && (looking_ || !io.WantCaptureMouse)) {
-        if (looking_) in.look = glm::vec2(float(x - lastCursorX_), float(y - lastCursorY_));
-        looking_ = true;
-    } else {
-        looking_ = false;
-    }
-    lastCursorX_ = x;
-    lastCursorY_ = y;
-    if (!io.WantCaptureMouse) in.wheel = events.scroll;
+    in.forward = down(GLFW_KEY_W);
+    in.back = down(GLFW_KEY_S);
+    in.left = down(GLFW_KEY_A);
+    in.right = down(GLFW_KEY_D);
+    in.down = down(GLFW_KEY_Q);
+    in.up = down(GLFW_KEY_E);
+    in.run = down(GLFW_KEY_LEFT_SHIFT) || down(GLFW_KEY_RIGHT_SHIFT);
     fly_.speed = controls_.cameraSpeed;
+    glm::vec3 before = fly_.eye;
     if (updateFly(fly_, in, dt)) {
         pose_ = poseOf(fly_);
+        pivot_ += fly_.eye - before;
         cameraSlot_ = -1;
     }
-    controls_.cameraSpeed = fly_.speed;
+}
+
+// The mouse as GLFW reports it. A drag belongs to the render area where it began (not to the
+// overlay) and to the button that began it, until that button is released.
+PointerInput Viewer::pointerFromMouse(const WindowEvents& events) {
+    const ImGuiIO& io = ImGui::GetIO();
+    GLFWwindow* w = window_.handle;
+    double x = 0.0, y = 0.0;
+    glfwGetCursorPos(w, &x, &y);
+    int ww = 0, wh = 0;
+    glfwGetWindowSize(w, &ww, &wh);
+    uint32_t fw = 0, fh = 0;
+    framebufferSize(window_, fw, fh);
+    PointerInput in;
+    in.cursor = glm::vec2(float(x) * (ww > 0 ? float(fw) / float(ww) : 1.0f), float(y) * (wh > 0 ? float(fh) / float(wh) : 1.0f));
+    bool overArea = inside(layout_.render, in.cursor) && !io.WantCaptureMouse;
+    bool shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+    int held = -1;
+    for (int b : {GLFW_MOUSE_BUTTON_LEFT, GLFW_MOUSE_BUTTON_MIDDLE, GLFW_MOUSE_BUTTON_RIGHT})
+        if (glfwGetMouseButton(w, b) == GLFW_PRESS && held < 0) held = b;
+    if (held < 0) drag_ = Drag::None;
+    else if (drag_ == Drag::None && overArea) drag_ = dragOf(held, shift, controls_.cameraMode);
+    else if (drag_ != Drag::None) in.motion = in.cursor - lastCursor_;
+    in.drag = drag_;
+    lastCursor_ = in.cursor;
+    if (overArea) {
+        in.wheel = events.scroll;
+        in.doubleClick = ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left);
+    }
+    return in;
+}
+
+// The test hooks' mouse for this frame (--drag-at, --wheel-at, --double-click-at), else none.
+std::optional<PointerInput> Viewer::pointerFromHooks() const {
+    std::optional<PointerInput> in;
+    auto at = [&](const std::optional<ViewOptions::Pointer>& p) { return p && p->frame == frame_; };
+    if (at(options_.dragAt)) {
+        const auto& d = *options_.dragAt;
+        in = PointerInput{};
+        int button = d.button == "middle" ? GLFW_MOUSE_BUTTON_MIDDLE : d.button == "right" ? GLFW_MOUSE_BUTTON_RIGHT : GLFW_MOUSE_BUTTON_LEFT;
+        in->drag = dragOf(button, d.button == "shift-left", controls_.cameraMode);
+        in->cursor = d.at + d.move;
+        in->motion = d.move;
+    }
+    if (at(options_.wheelAt)) {
+        if (!in) in = PointerInput{};
+        in->cursor = options_.wheelAt->at;
+        in->wheel = options_.wheelAt->steps;
+    }
+    if (at(options_.doubleClickAt)) {
+        if (!in) in = PointerInput{};
+        in->cursor = options_.doubleClickAt->at;
+        in->doubleClick = true;
+    }
+    return in;
+}
+
+// The surface point under `cursor` (framebuffer pixels): the last frame's eye ray through that
+// pixel of the render area and its hit; none where it missed or the cursor is not over the picture.
+std::optional<glm::vec3> Viewer::pickPoint(glm::vec2 cursor) {
+    const Rect& area = layout_.render;
+    const FrameTargets& t = session_->targets;
+    if (frame_ == 0 || !inside(area, cursor) || t.width == 0 || t.height == 0) return std::nullopt;
+    uint32_t px = std::min(uint32_t((cursor.x - float(area.x)) * float(t.width) / float(area.width)), t.width - 1);
+    uint32_t py = std::min(uint32_t((cursor.y - float(area.y)) * float(t.height) / float(area.height)), t.height - 1);
+    session_->drain(); // the last frame's hits
+    std::vector<gpu::Hit> hits = readPrimaryHits(session_->ctx, t);
+    std::vector<gpu::Ray> rays = readPrimaryRays(session_->ctx, t);
+    size_t i = size_t(py) * t.width + px;
+    if (i >= hits.size() || i >= rays.size() || hits[i].prim == gpu::kInvalid) return std::nullopt;
+    return rays[i].origin + rays[i].dir * hits[i].t; // eye rays are unit length: t is the distance
+}
+
+void Viewer::applyPointer(const PointerInput& in) {
+    bool moved = false;
+    std::optional<glm::vec3> picked;
+    if (in.doubleClick || (in.wheel != 0.0f && controls_.cameraMode == CameraMode::Orbit)) picked = pickPoint(in.cursor);
+    if (in.doubleClick && picked) {
+        // Re-centre: the point becomes the pivot and the camera turns to look at it.
+        pivot_ = *picked;
+        if (glm::length(*picked - pose_.eye) > 0.0f) pose_.target = *picked;
+        moved = true;
+        note("pivot " + vec3Text(pivot_));
+    }
+    if (in.motion != glm::vec2(0.0f)) {
+        if (in.drag == Drag::Orbit) {
+            pose_ = orbitDrag(pose_, pivot_, in.motion);
+            moved = true;
+        } else if (in.drag == Drag::Pan) {
+            float depth = depthAlongView(pose_, pivot_);
+            if (!(depth > 1e-6f)) depth = glm::length(pose_.target - pose_.eye);
+            glm::vec3 shift{0.0f};
+            pose_ = pan(pose_, in.motion, uint32_t(layout_.render.height), depth, &shift);
+            pivot_ += shift;
+            moved = true;
+        } else if (in.drag == Drag::Look) {
+            moveFly(fly_, glm::vec3(0.0f), in.motion.x * kLookRadiansPerPixel, -in.motion.y * kLookRadiansPerPixel);
+            pose_ = poseOf(fly_);
+            moved = true;
+        }
+    }
+    if (in.wheel != 0.0f) {
+        if (controls_.cameraMode == CameraMode::Fly) {
+            controls_.cameraSpeed = std::clamp(controls_.cameraSpeed * std::pow(kWheelFactor, in.wheel), 1e-6f, 1e9f);
+        } else {
+            // Toward the surface under the cursor; over the sky, toward the pivot's depth along the cursor's ray.
+            glm::vec3 point;
+            if (picked) point = *picked;
+            else {
+                const Rect& a = layout_.render;
+                glm::vec3 ray = pixelRay(pose_, in.cursor.x - float(a.x) - 0.5f, in.cursor.y - float(a.y) - 0.5f, uint32_t(a.width),
+                                         uint32_t(a.height));
+                float depth = depthAlongView(pose_, pivot_);
+                if (!(depth > 1e-6f)) depth = glm::length(pose_.target - pose_.eye);
+                float along = glm::dot(ray, glm::normalize(pose_.target - pose_.eye));
+                point = pose_.eye + ray * (depth / std::max(along, 1e-3f));
+            }
+            pose_ = dollyToward(pose_, point, in.wheel);
+            moved = true;
+        }
+    }
+    if (moved) {
+        cameraSlot_ = -1;
+        fly_ = flyFromPose(pose_, controls_.cameraSpeed);
+    }
+}
+
+void Viewer::fitScene() {
+    int animation = session_ && session_->animated ? session_->animationIndex : -1;
+    setPose(fitFraming(scene_, animation), -1);
+    pivot_ = pose_.target;
+}
+
+void Viewer::note(const std::string& message) {
+    readout_.message = message;
+    readout_.messageIsError = false;
+}
+
+void Viewer::fail(const std::string& message) {
+    readout_.message = message;
+    readout_.messageIsError = true;
+    std::fprintf(stderr, "canopy view: %s\n", message.c_str());
+}
+
+// A file dropped on the window or picked in the overlay, by its extension.
+void Viewer::openFile(const std::string& path) {
+    switch (fileKindOf(path)) {
+    case FileKind::Environment: openEnvironment(path); return;
+    case FileKind::Other: fail(notAScene(path)); return;
+    case FileKind::Scene: break;
+    }
+    Scene next;
+    try {
+        next = loadAnyScene(path);
+    } catch (const Error& e) {
+        fail(e.what()); // the scene shown stays
+        return;
+    }
+    for (auto& w : next.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    replaceScene(std::move(next), path);
+    note("opened " + path);
+}
+
+// The place where .hdr environments plug in, once the engine takes one (`--environment FILE.hdr`).
+void Viewer::openEnvironment(const std::string& path) { fail(path + ": environment maps are not supported yet"); }
+
+// The new scene gets a session of its own. On a window with its own device (lavapipe) only the
+// engine's session is made again; where the window shares the engine's device, the window's
+// Vulkan objects (surface, swapchain, overlay) go with it and are made again on the new one.
+void Viewer::replaceScene(Scene next, const std::string& path) {
+    session_->drain();
+    stopRecording();
+    controls_.recording = false;
+    vkDeviceWaitIdle(presentContext().device);
+    if (separate_) {
+        session_.reset();
+    } else {
+        destroyOverlay(presentContext(), overlay_);
+        destroyPresenter(presentContext(), presenter_);
+        if (surface_) vkDestroySurfaceKHR(surfaceInstance_, surface_, nullptr);
+        surface_ = VK_NULL_HANDLE;
+        session_.reset();
+    }
+    scene_ = std::move(next);
+    scenePath_ = path;
+    // The command line's camera options were for the first scene; --camera fit holds for every scene.
+    cli::FrameOptions frame = options_.frame;
+    frame.camera.reset();
+    frame.eye.reset();
+    frame.target.reset();
+    frame.up.reset();
+    frame.fov.reset();
+    frame.animation.clear();
+    frame.time = 0.0;
+    frame.settings = controls_.settings;
+    sceneFrame_ = frame;
+    adoptScene(frame);
+    history_ = StatsHistory{};
+    lastStats_ = FrameStats{};
+    glfwSetWindowTitle(window_.handle, ("canopy: " + fs::path(path).filename().string()).c_str());
+    if (separate_) {
+        frame.width = std::max(1u, uint32_t(float(layout_.render.width) * controls_.renderScale));
+        frame.height = std::max(1u, uint32_t(float(layout_.render.height) * controls_.renderScale));
+        frame.rayTracing = true;
+        session_ = std::make_unique<FrameSession>(cli::sessionOptions(frame, scene_), scene_);
+        controls_.animation = std::max(session_->animationIndex, 0);
+    } else {
+        startGpu();
+    }
 }
 
 void Viewer::applyTestHooks() {
@@ -332,6 +606,10 @@ void Viewer::applyTestHooks() {
         } while ((w != r.width || h != r.height) && Clock::now() - start < std::chrono::seconds(5));
     }
     if (options_.loseDeviceAt && *options_.loseDeviceAt == frame_) vkCheck(VK_ERROR_DEVICE_LOST, "vkQueueSubmit (--lose-device-at)");
+    if (options_.dropAt && options_.dropAt->frame == frame_) {
+        const char* paths[] = {options_.dropAt->path.c_str()};
+        deliverDrop(window_, 1, paths); // as GLFW's drop callback does
+    }
     if (options_.flyAt && options_.flyAt->frame == frame_) {
         const auto& f = *options_.flyAt;
         moveFly(fly_, f.move, glm::radians(f.yawDegrees), glm::radians(f.pitchDegrees));
@@ -355,6 +633,7 @@ FrameStats Viewer::renderFrameNow() {
     } catch (const Error& e) {
         if (sameSettings(controls_.settings, lastGood_)) throw;
         readout_.message = std::string("not applied: ") + e.what();
+        readout_.messageIsError = true;
         std::fprintf(stderr, "canopy view: %s (settings restored)\n", e.what());
         controls_.settings = lastGood_;
         session_->drain();
@@ -370,7 +649,7 @@ void Viewer::stopRecording() {
     sinkOpen_ = false;
     cameraPath_.close();
     std::printf("recorded %u frames to %s\n", sink_.written, sink_.path.c_str());
-    readout_.message = "recorded " + std::to_string(sink_.written) + " frames to " + sink_.path;
+    note("recorded " + std::to_string(sink_.written) + " frames to " + sink_.path);
     cli::closeFrameSink(sink_);
 }
 
@@ -380,7 +659,7 @@ void Viewer::updateRecording(const Image8& frame) {
         return;
     }
     if (!sinkOpen_) {
-        std::string dir = options_.record && frame_ == 0 ? *options_.record : sceneStem(options_.scene) + "_rec_" + wallClockStamp() + "/";
+        std::string dir = options_.record && frame_ == 0 ? *options_.record : sceneStem(scenePath_) + "_rec_" + wallClockStamp() + "/";
         sink_ = cli::openFrameSink(dir, session_->targets.width, session_->targets.height, controls_.recordFps);
         sinkOpen_ = true;
         cameraPath_.open(sink_.path + "camera_path.txt");
@@ -425,20 +704,31 @@ int Viewer::run() {
         double wallMs = std::chrono::duration<double, std::milli>(now - last).count();
         last = now;
         WindowEvents events = takeEvents(window_);
+        // Files dropped on the window (the last one wins), or picked in the overlay last frame.
+        if (!events.dropped.empty()) controls_.open = events.dropped.back();
+        if (!controls_.open.empty()) {
+            std::string path = std::move(controls_.open);
+            controls_.open.clear();
+            openFile(path);
+        }
 
         // Overlay first: it decides where the mouse and keys go, and edits the controls.
         beginOverlayFrame();
+        layout_ = layoutWindow(presenter_.swapchain.extent.width, presenter_.swapchain.extent.height, controls_.overlay,
+                               controls_.panels, overlayStripHeight(), overlayPanelWidth());
         handleKeys(events);
-        flyCamera(events, dt);
+        flyCamera(dt);
+        PointerInput pointer = pointerFromMouse(events);
+        if (std::optional<PointerInput> scripted = pointerFromHooks()) pointer = *scripted;
+        applyPointer(pointer);
         readout_.cameraArgs = cli::cameraArguments(pose_);
         readout_.camera = cameraSlot_ >= 0 ? cameras_[size_t(cameraSlot_)] : -1;
-        panelDrawn_ = controls_.overlay;
-        if (controls_.overlay) panel_ = drawOverlayPanel(controls_, readout_, history_);
+        drawOverlay(controls_, readout_, history_, layout_);
         endOverlayFrame();
 
-        if (controls_.frameScene) setPose(defaultFraming(scene_), -1);
+        if (controls_.frameScene) fitScene();
         if (controls_.nextCamera) {
-            if (cameras_.empty()) readout_.message = "the scene has no perspective camera";
+            if (cameras_.empty()) note("the scene has no perspective camera");
             else {
                 int slot = (cameraSlot_ + 1) % int(cameras_.size());
                 setPose(poseFromSceneCamera(scene_.cameras[size_t(cameras_[size_t(slot)])]), slot);
@@ -462,7 +752,8 @@ int Viewer::run() {
                 controls_.time = std::fmod(controls_.time, readout_.duration);
         }
 
-        uint32_t w = presenter_.swapchain.extent.width, h = presenter_.swapchain.extent.height;
+        // The frame targets are the render area's size (the overlay beside it, never over it).
+        uint32_t w = uint32_t(layout_.render.width), h = uint32_t(layout_.render.height);
         session_->resize(std::max(1u, uint32_t(float(w) * controls_.renderScale)),
                          std::max(1u, uint32_t(float(h) * controls_.renderScale)));
         FrameStats stats = renderFrameNow();
@@ -495,10 +786,10 @@ int Viewer::run() {
         }
         updateRecording(frameImage);
         if (frameShot) {
-            std::string name = screenshotName(options_.scene, controls_.time);
+            std::string name = screenshotName(scenePath_, controls_.time);
             writePng(name, frameImage);
             std::printf("screenshot: %s (the same image: %s)\n", name.c_str(), renderCommand(name).c_str());
-            readout_.message = "wrote " + name;
+            note("wrote " + name);
         }
 
         Image8 shot;
@@ -507,13 +798,14 @@ int Viewer::run() {
         source.size = {session_->targets.width, session_->targets.height};
         if (separate_) source.image = &frameImage;
         else source.buffer = &session_->targets.image;
+        source.area = {{layout_.render.x, layout_.render.y}, {uint32_t(layout_.render.width), uint32_t(layout_.render.height)}};
         PresentResult result = presentFrame(presentContext(), presenter_, source, recordOverlay, capture ? &shot : nullptr);
         if (result == PresentResult::Skipped) continue; // out of date: made again next iteration
         if (windowShot) {
-            std::string name = screenshotName(options_.scene, controls_.time);
+            std::string name = screenshotName(scenePath_, controls_.time);
             writePng(name, shot);
             std::printf("screenshot: %s (window, overlay included)\n", name.c_str());
-            readout_.message = "wrote " + name;
+            note("wrote " + name);
         }
         if (scriptedShot) {
             writePng(*options_.screenshot, readable ? shot : frameImage);
@@ -530,8 +822,17 @@ int Viewer::run() {
     vkDeviceWaitIdle(presentContext().device);
     stopRecording();
     std::printf("camera: %s\n", cli::cameraArguments(pose_).c_str());
-    if (panelDrawn_) std::printf("overlay: %d %d %d %d\n", panel_.x, panel_.y, panel_.width, panel_.height);
-    else std::printf("overlay: hidden\n");
+    std::printf("pivot: %s\n", vec3Text(pivot_).c_str());
+    std::printf("camera mode: %s\n", controls_.cameraMode == CameraMode::Orbit ? "orbit" : "fly");
+    std::printf("scene: %s\n", scenePath_.c_str());
+    if (!readout_.message.empty()) std::printf("message: %s\n", readout_.message.c_str());
+    auto rect = [](const char* name, const Rect& r) {
+        if (!r.empty()) std::printf("%s: %d %d %d %d\n", name, r.x, r.y, r.width, r.height);
+    };
+    std::printf("overlay: %s\n", layout_.strip.empty() ? "hidden" : layout_.panel.empty() ? "strip" : "strip and panels");
+    rect("strip", layout_.strip);
+    rect("panels", layout_.panel);
+    rect("render area", layout_.render);
     std::printf("frames: %u, last %ux%u\n", frame_, session_->targets.width, session_->targets.height);
     std::printf("samples: %u per pixel in the last frame\n", session_->targets.samplesInSum);
     std::printf("gpu: %.3f ms, the last frame's passes\n", readout_.stats.gpuMs);

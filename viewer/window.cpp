@@ -19,6 +19,16 @@ static void onScroll(GLFWwindow* w, double, double dy) {
     if (window) window->events.scroll += float(dy);
 }
 
+void deliverDrop(Window& window, int count, const char** paths) {
+    for (int i = 0; i < count; ++i)
+        if (paths[i]) window.events.dropped.emplace_back(paths[i]);
+}
+
+static void onDrop(GLFWwindow* w, int count, const char** paths) {
+    auto* window = static_cast<Window*>(glfwGetWindowUserPointer(w));
+    if (window) deliverDrop(*window, count, paths);
+}
+
 void createWindow(Window& window, uint32_t width, uint32_t height, const std::string& title) {
     glfwSetErrorCallback(onGlfwError);
     if (!glfwInit()) throw NoDisplayError("no display: " + gLastGlfwError);
@@ -37,6 +47,7 @@ void createWindow(Window& window, uint32_t width, uint32_t height, const std::st
     glfwSetWindowUserPointer(window.handle, &window);
     glfwSetKeyCallback(window.handle, onKey);
     glfwSetScrollCallback(window.handle, onScroll);
+    glfwSetDropCallback(window.handle, onDrop);
 }
 
 void destroyWindow(Window& window) {

@@ -15,10 +15,12 @@ struct NoDisplayError : Error {
     using Error::Error;
 };
 
-/// Input since the last takeInput(): key presses (GLFW key codes, in order) and scroll steps.
+/// Input since the last takeInput(): key presses (GLFW key codes, in order), scroll steps and
+/// the files dropped on the window (in order).
 struct WindowEvents {
     std::vector<int> keysPressed;
     float scroll = 0.0f;
+    std::vector<std::string> dropped;
 };
 
 struct Window {
@@ -35,6 +37,10 @@ void destroyWindow(Window& window);
 /// The instance extensions the window system needs for a surface (VK_KHR_surface and its own).
 std::vector<std::string> windowInstanceExtensions();
 VkSurfaceKHR createWindowSurface(VkInstance instance, const Window& window);
+
+/// What GLFW's drop callback does with the paths it is given (they go to events.dropped); the
+/// viewer's --drop-at test hook calls it the same way.
+void deliverDrop(Window& window, int count, const char** paths);
 
 /// Events since the last call (and clears them).
 WindowEvents takeEvents(Window& window);

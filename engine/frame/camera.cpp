@@ -1,4 +1,5 @@
 #include "camera.h"
+#include "camera_fit.h"
 #include <cmath>
 #include "core/error.h"
 
@@ -24,17 +25,7 @@ gpu::CameraGpu cameraToGpu(const CameraPose& pose, uint32_t width, uint32_t heig
     return c;
 }
 
-CameraPose defaultFraming(const Scene& scene) {
-    glm::vec3 c = (scene.boundsMin + scene.boundsMax) * 0.5f;
-    float r = glm::length(scene.boundsMax - scene.boundsMin) * 0.5f;
-    if (!(r > 0.0f)) r = 1.0f; // empty or single-point scene
-    CameraPose pose;
-    pose.target = c;
-    pose.eye = c + glm::normalize(glm::vec3(0.6f, 0.45f, 1.0f)) * r * 2.6f;
-    pose.up = glm::vec3(0.0f, 1.0f, 0.0f);
-    pose.fovDegrees = 45.0f;
-    return pose;
-}
+CameraPose defaultFraming(const Scene& scene) { return framingOfBounds({scene.boundsMin, scene.boundsMax}); }
 
 CameraPose poseFromSceneCamera(const SceneCamera& camera) {
     CameraPose pose;

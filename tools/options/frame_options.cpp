@@ -1,6 +1,7 @@
 #include "frame_options.h"
 #include <algorithm>
 #include "engine/core/error.h"
+#include "engine/frame/camera_fit.h"
 #include "engine/frame/tunables.h"
 #include "engine/scene/scene_summary.h"
 
@@ -68,7 +69,12 @@ FrameOptions parseFrameOptions(const Args& a) {
     if (a.has("animation") && o.animation.empty()) throw Error("option --animation: empty value (a number or a name)");
     o.width = uint32_t(a.getInt("width", 512, 1, 16384));
     o.height = uint32_t(a.getInt("height", 512, 1, 16384));
-    if (a.has("camera")) o.camera = a.getInt("camera", 0, 0, 1 << 20);
+    if (std::optional<std::string> c = a.get("camera")) {
+        if (*c == "fit") o.cameraFit = true;
+        else if (c->empty() || c->find_first_not_of("0123456789") != std::string::npos)
+            throw Error("option --camera: '" + *c + "' is neither a glTF camera's number nor fit");
+        else o.camera = a.getInt("camera", 0, 0, 1 << 20);
+    }
     o.eye = a.getVec3("eye");
     o.target = a.getVec3("target");
     o.up = a.getVec3("up");
@@ -76,7 +82,7 @@ FrameOptions parseFrameOptions(const Args& a) {
         o.fov = a.getDouble("fov", 45.0);
         if (!(*o.fov > 0.0 && *o.fov < 180.0)) throw Error("option --fov: " + *a.get("fov") + " is not in (0, 180) degrees");
     }
-    if (o.camera && (o.eye || o.target || o.up))
+    if ((o.camera || o.cameraFit) && (o.eye || o.target || o.up))
         throw Error("option --camera: cannot be combined with --eye/--target/--up");
     parseTunables(a, o);
     return o;
@@ -84,7 +90,9 @@ FrameOptions parseFrameOptions(const Args& a) {
 
 CameraPose resolveCamera(const FrameOptions& o, const Scene& scene) {
     CameraPose pose = defaultFraming(scene);
-    if (o.camera) {
+    if (o.cameraFit) {
+        pose = fitFraming(scene, scene.animated ? resolveAnimation(o.animation, scene) : -1);
+    } else if (o.camera) {
         if (size_t(*o.camera) >= scene.cameras.size())
             throw Error("option --camera: " + scene.path + " has " + std::to_string(scene.cameras.size()) +
                         " cameras, no camera " + std::to_string(*o.camera));

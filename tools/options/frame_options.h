@@ -21,6 +21,7 @@ struct FrameOptions {
     bool rayTracing = false;  ///< enable the driver's ray tracing even where this run's traversal is not driver (bench sweeps)
     uint32_t width = 512, height = 512;
     std::optional<int> camera;                        ///< --camera N
+    bool cameraFit = false;                           ///< --camera fit: the whole scene over the clip (camera_fit.h)
     std::optional<glm::vec3> eye, target, up;
     std::optional<double> fov;
     double time = 0.0;                                ///< --time SECONDS: the animation's time (finite, >= 0)
@@ -51,8 +52,9 @@ int resolveAnimation(const std::string& spec, const Scene& scene);
 /// `context` carries what a window needs, its device and validation come from `options`.
 SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, ContextOptions context = {});
 
-/// The camera of a frame: --camera N, else --eye/--target (missing parts from the default),
-/// else the scene's first perspective camera, else the framing that shows the whole scene.
+/// The camera of a frame: --camera N, --camera fit (the whole scene over the playing animation's
+/// clip: fitFraming), else --eye/--target (missing parts from the default), else the scene's
+/// first perspective camera, else the framing that shows the whole scene.
 CameraPose resolveCamera(const FrameOptions& options, const Scene& scene);
 
 /// Every option that shaped the frame, for the stats' "config".
