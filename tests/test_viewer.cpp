@@ -15,7 +15,11 @@
 #include <unistd.h>
 #include <glm/gtc/constants.hpp>
 #include "engine/image/image.h"
+#include "engine/frame/camera_fit.h"
 #include "fly_camera.h"
+#include "orbit_camera.h"
+#include "recent_files.h"
+#include "view_layout.h"
 #include "support/test_support.h"
 #include "view_state.h"
 
@@ -102,6 +106,9 @@ bool useDisplay() {
         return false;
     }
     setenv("DISPLAY", x.display().c_str(), 1);
+    // The recent files list of these runs goes under the build folder, never the user's.
+    static const std::string state = tempDir("viewer-state");
+    setenv("XDG_STATE_HOME", state.c_str(), 1);
     return true;
 }
 
@@ -143,12 +150,62 @@ void expectSameImage(const Image8& a, const Image8& b, const std::string& what) 
 
 std::string cornell() { return sourcePath("assets/cornell_box.gltf"); }
 
-bool pixelDiffers(const Image8& a, const Image8& b, uint32_t x, uint32_t y) {
-    size_t i = (size_t(y) * a.width + x) * 4;
-    for (int c = 0; c < 3; ++c)
-        if (std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])) > 8) return true;
-    return false;
+using viewer::Rect;
+
+/// "X Y W H" after "KEY: " (an empty rectangle where absent).
+Rect rectField(const std::string& out, const std::string& key) {
+    Rect r;
+    if (std::sscanf(field(out, key).c_str(), "%d %d %d %d", &r.x, &r.y, &r.width, &r.height) != 4) return Rect{};
+    return r;
 }
+
+Image8 crop(const Image8& image, const Rect& r) {
+    Image8 out;
+    out.width = uint32_t(r.width);
+    out.height = uint32_t(r.height);
+    out.rgba.resize(size_t(r.width) * r.height * 4);
+    for (int y = 0; y < r.height; ++y)
+        std::copy_n(&image.rgba[(size_t(y + r.y) * image.width + r.x) * 4], size_t(r.width) * 4, &out.rgba[size_t(y) * r.width * 4]);
+    return out;
+}
+
+/// "--eye X,Y,Z --target ..." as a pose.
+CameraPose poseOfArgs(const std::string& args) {
+    CameraPose p;
+    EXPECT_EQ(std::sscanf(args.c_str(), "--eye %f,%f,%f --target %f,%f,%f --up %f,%f,%f --fov %f", &p.eye.x, &p.eye.y, &p.eye.z,
+                          &p.target.x, &p.target.y, &p.target.z, &p.up.x, &p.up.y, &p.up.z, &p.fovDegrees),
+              10)
+        << args;
+    return p;
+}
+
+glm::vec3 vec3Of(const std::string& text) {
+    glm::vec3 v(0.0f);
+    EXPECT_EQ(std::sscanf(text.c_str(), "%f,%f,%f", &v.x, &v.y, &v.z), 3) << text;
+    return v;
+}
+
+/// The viewer after scripted input (`hooks`): its render area (from the window screenshot) is the
+/// headless render of the printed pose, with the samples it accumulated. Returns its output.
+CommandResult viewThenRenderThePrintedPose(const std::string& dir, const std::string& scene, const std::string& args) {
+    CommandResult r = view(scene + " " + args + " --screenshot " + dir + "/view.png");
+    std::string camera = field(r.out, "camera");
+    Rect area = rectField(r.out, "render area");
+    unsigned spp = 0;
+    EXPECT_EQ(std::sscanf(field(r.out, "samples").c_str(), "%u", &spp), 1) << r.out;
+    if (camera.empty() || area.empty() || spp == 0) {
+        ADD_FAILURE() << r.out;
+        return r;
+    }
+    Image8 headless = render(scene + " --width " + std::to_string(area.width) + " --height " + std::to_string(area.height) +
+                                 " --spp " + std::to_string(spp) + " " + camera,
+                             dir + "/render.png");
+    expectSameImage(crop(readPng(dir + "/view.png"), area), headless, args + ": the render area vs canopy render " + camera);
+    return r;
+}
+
+// Cornell box's camera (its glTF camera, the viewer's start) and the centre of its bounds (the pivot).
+const glm::vec3 kCornellEye{278.0f, 273.0f, -800.0f};
 
 } // namespace
 
@@ -190,34 +247,39 @@ TEST(ViewerWindow, DriverTraversalShowsTheSameFrame) {
     expectSameImage(readPng(dir + "/view.png"), headless, "viewer screenshot through the driver vs canopy render");
 }
 
-TEST(ViewerWindow, OverlayIsDrawnWhereItSays) {
+// The overlay beside the picture: the strip across the top, the panels at the right, and the
+// render area (the frame targets' size) in the rest, showing exactly the headless render of that
+// size; the overlay's own rectangles are drawn (most of their pixels differ from the scene's).
+TEST(ViewerWindow, OverlayLeavesThePictureFree) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-overlay");
-    CommandResult r = view(cornell() + " --width 420 --height 240 --frames 2 --screenshot " + dir + "/view.png");
-    int x = 0, y = 0, w = 0, h = 0;
-    ASSERT_EQ(std::sscanf(field(r.out, "overlay").c_str(), "%d %d %d %d", &x, &y, &w, &h), 4) << r.out;
+    CommandResult r = view(cornell() + " --width 640 --height 300 --frames 2 --panels on --screenshot " + dir + "/view.png");
+    EXPECT_EQ(field(r.out, "overlay"), "strip and panels") << r.out;
+    Rect strip = rectField(r.out, "strip"), panels = rectField(r.out, "panels"), area = rectField(r.out, "render area");
+    ASSERT_FALSE(strip.empty() || panels.empty() || area.empty()) << r.out;
+    EXPECT_EQ(field(r.out, "frames"), "2, last " + std::to_string(area.width) + "x" + std::to_string(area.height))
+        << "the frame targets are not the render area's size";
+    EXPECT_EQ(strip.x, 0);
+    EXPECT_EQ(strip.y, 0);
+    EXPECT_EQ(strip.width, 640);
+    EXPECT_EQ(area.y, strip.height);
+    EXPECT_EQ(panels.x, area.x + area.width) << "the panels are not beside the picture";
+    EXPECT_EQ(panels.x + panels.width, 640);
+    EXPECT_EQ(area.y + area.height, 300);
+    EXPECT_GT(area.width, 300);
     Image8 shot = readPng(dir + "/view.png");
-    Image8 headless = render(cornell() + " --width 420 --height 240 --spp 2", dir + "/render.png"); // two frames accumulated
-    ASSERT_EQ(shot.width, headless.width);
-    ASSERT_EQ(shot.height, headless.height);
-    ASSERT_GT(w, 100);
-    ASSERT_GT(h, 100);
-    ASSERT_LT(x + w + 40, int(shot.width)) << "the panel leaves no room to compare beside it";
-    // Inside the panel most pixels differ from the scene; beyond it (2 pixels of anti-aliasing
-    // aside) the window is the scene.
-    uint64_t inside = 0, insideDiffer = 0, outside = 0, outsideDiffer = 0;
-    for (uint32_t py = 0; py < shot.height; ++py)
-        for (uint32_t px = 0; px < shot.width; ++px) {
-            bool in = int(px) >= x && int(px) < x + w && int(py) >= y && int(py) < y + h;
-            bool near = int(px) >= x - 2 && int(px) < x + w + 2 && int(py) >= y - 2 && int(py) < y + h + 2;
-            bool differs = pixelDiffers(shot, headless, px, py);
-            if (in) inside++, insideDiffer += differs;
-            else if (!near) outside++, outsideDiffer += differs;
-        }
-    ASSERT_GT(inside, 0u);
-    ASSERT_GT(outside, 0u);
-    EXPECT_GT(double(insideDiffer) / double(inside), 0.5) << "the overlay is not drawn in its rectangle";
-    EXPECT_LE(double(outsideDiffer) / double(outside), kMaxFractionOver) << "the window differs from the scene beyond the overlay";
+    ASSERT_EQ(shot.width, 640u);
+    ASSERT_EQ(shot.height, 300u);
+    Image8 headless = render(cornell() + " --width " + std::to_string(area.width) + " --height " + std::to_string(area.height) +
+                                 " --spp 2", dir + "/render.png"); // two frames accumulated
+    expectSameImage(crop(shot, area), headless, "the render area vs canopy render of its size");
+    // The overlay is drawn in its rectangles: they are not the scene (a uniform background at the least).
+    for (const Rect& part : {strip, panels}) {
+        Image8 o = crop(shot, part);
+        uint64_t dark = 0;
+        for (size_t i = 0; i < o.rgba.size(); i += 4) dark += o.rgba[i] < 60 && o.rgba[i + 1] < 60 && o.rgba[i + 2] < 70;
+        EXPECT_GT(double(dark) / double(o.width * o.height), 0.5) << "the overlay's background is not drawn";
+    }
 }
 
 TEST(ViewerWindow, ResizeAndFlightThenTheRenderOfThePrintedCamera) {
@@ -355,6 +417,267 @@ TEST(ViewerCli, BadOptionsAreOneLineErrors) {
     CommandResult help = runCanopy("view --help");
     EXPECT_EQ(help.exitCode, 0);
     EXPECT_NE(help.out.find("--screenshot"), std::string::npos);
+}
+
+// The mouse camera, scripted (--drag-at, --wheel-at, --double-click-at give the camera the input
+// the mouse would): each ends on the image `canopy render` draws from the printed pose.
+TEST(ViewerMouse, OrbitDragTurnsAboutTheSceneCentre) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-orbit");
+    // The strip is on: the render area is below it, and the drag starts over the picture.
+    CommandResult r = viewThenRenderThePrintedPose(dir, cornell(), "--width 240 --height 180 --frames 3 --drag-at 1:left,100,100,60,-25");
+    EXPECT_EQ(field(r.out, "camera mode"), "orbit") << "orbit is the default";
+    CameraPose pose = poseOfArgs(field(r.out, "camera"));
+    glm::vec3 pivot = vec3Of(field(r.out, "pivot"));
+    EXPECT_NEAR(pivot.x, 278.0f, 1e-3f) << "the pivot is not the scene's centre";
+    EXPECT_GT(glm::length(pose.eye - kCornellEye), 50.0f) << "the drag did not move the camera";
+    EXPECT_NEAR(glm::length(pose.eye - pivot), glm::length(kCornellEye - pivot), 1e-2f) << "orbit changed the distance to the pivot";
+    EXPECT_LT(pose.eye.x, kCornellEye.x) << "a drag to the right turns the scene right: the camera goes left about it";
+    EXPECT_LT(pose.eye.y, kCornellEye.y) << "a drag up tilts the scene up: the camera goes down";
+}
+
+TEST(ViewerMouse, MiddleAndShiftDragPanWithThePivot) {
+    if (!useDisplay()) return;
+    for (std::string button : {"middle", "shift-left"}) {
+        std::string dir = tempDir("viewer-pan-" + button);
+        // With the panels on: the render area is beside them.
+        CommandResult r = viewThenRenderThePrintedPose(
+            dir, cornell(), "--width 420 --height 200 --frames 2 --panels on --drag-at 1:" + button + ",60,100,30,12");
+        CameraPose pose = poseOfArgs(field(r.out, "camera"));
+        glm::vec3 pivot = vec3Of(field(r.out, "pivot"));
+        glm::vec3 moved = pose.eye - kCornellEye;
+        EXPECT_GT(glm::length(moved), 1.0f) << button;
+        EXPECT_NEAR(moved.z, 0.0f, 1e-3f) << button << ": a pan stays in the view plane";
+        EXPECT_LT(moved.x, 0.0f) << button << ": dragging right moves the scene right (the camera looking +z has right = -x)";
+        EXPECT_GT(moved.x, -1e9f);
+        EXPECT_GT(moved.y, 0.0f) << button << ": dragging down moves the camera up";
+        glm::vec3 centre(278.0f, 274.4f, 279.6f);
+        EXPECT_NEAR(glm::length(pivot - centre - moved), 0.0f, 1e-2f) << button << ": the pivot goes along";
+        // The pivot's depth moves by exactly the drag: 2 * depth * tan(fov/2) / height per pixel.
+        Rect area = rectField(r.out, "render area");
+        float perPixel = 2.0f * (centre.z - kCornellEye.z) * std::tan(glm::radians(pose.fovDegrees) * 0.5f) / float(area.height);
+        EXPECT_NEAR(glm::length(moved), perPixel * std::sqrt(30.0f * 30.0f + 12.0f * 12.0f), 1e-2f) << button;
+    }
+}
+
+TEST(ViewerMouse, WheelDolliesTowardThePointUnderTheCursor) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-dolly");
+    CommandResult r = viewThenRenderThePrintedPose(dir, cornell(), "--width 200 --height 150 --overlay off --frames 3 --wheel-at 1:150,110,2");
+    CameraPose pose = poseOfArgs(field(r.out, "camera"));
+    // The eye moved along the eye ray through the cursor's pixel of the first frame.
+    CameraPose start = pose;
+    start.eye = kCornellEye;
+    start.target = kCornellEye + glm::vec3(0, 0, 1);
+    glm::vec3 ray = viewer::pixelRay(start, 150.0f, 110.0f, 200, 150);
+    glm::vec3 moved = pose.eye - kCornellEye;
+    ASSERT_GT(glm::length(moved), 10.0f) << "the wheel did not dolly";
+    EXPECT_GT(glm::dot(glm::normalize(moved), ray), 0.9999f) << "not toward the cursor";
+    // Two steps: the eye is kDollyPerStep^2 of its distance from the surface point, i.e. it moved
+    // (1 - 0.64) of it; the point is on the box (z between 0 and 559.2 here).
+    float distance = glm::length(moved) / (1.0f - viewer::kDollyPerStep * viewer::kDollyPerStep);
+    float z = kCornellEye.z + ray.z * distance;
+    EXPECT_GT(z, -1.0f);
+    EXPECT_LT(z, 560.0f);
+    EXPECT_NEAR(glm::length(pose.target - pose.eye), 1.0f, 1e-3f) << "the view direction changed";
+}
+
+TEST(ViewerMouse, DoubleClickPutsThePivotOnTheSurface) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-pick");
+    CommandResult r = viewThenRenderThePrintedPose(dir, cornell(), "--width 200 --height 150 --overlay off --frames 3 --double-click-at 1:40,75");
+    glm::vec3 pivot = vec3Of(field(r.out, "pivot"));
+    CameraPose pose = poseOfArgs(field(r.out, "camera"));
+    EXPECT_NEAR(glm::length(pose.target - pivot), 0.0f, 1e-2f) << "the camera does not look at the pivot";
+    EXPECT_NEAR(glm::length(pose.eye - kCornellEye), 0.0f, 1e-3f) << "the eye stays";
+    // Pixel (40, 75) sees the red wall at x = 556 (the box is 0..556 wide, seen from -z).
+    EXPECT_NEAR(pivot.x, 556.0f, 3.0f) << field(r.out, "pivot");
+}
+
+// A file dropped on the window (through the code of GLFW's drop callback) opens; the recent
+// files list it first, then the scene before it.
+TEST(ViewerFiles, DroppedSceneOpens) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-drop");
+    std::string state = dir + "/state";
+    setenv("XDG_STATE_HOME", state.c_str(), 1);
+    std::string scene = fixturePath("textured");
+    CommandResult r = view(cornell() + " --width 160 --height 120 --overlay off --frames 3 --drop-at 1:" + scene + " --screenshot " +
+                           dir + "/view.png");
+    useDisplay(); // XDG_STATE_HOME back to the shared one
+    EXPECT_EQ(field(r.out, "scene"), scene) << r.out;
+    EXPECT_EQ(field(r.out, "message"), "opened " + scene) << r.out;
+    std::string camera = field(r.out, "camera");
+    EXPECT_EQ(camera.find("--eye 278,273,-800"), std::string::npos) << "the pose is still the Cornell box's";
+    unsigned spp = 0;
+    EXPECT_EQ(std::sscanf(field(r.out, "samples").c_str(), "%u", &spp), 1);
+    expectSameImage(readPng(dir + "/view.png"), render(scene + " --width 160 --height 120 --spp " + std::to_string(spp), dir + "/render.png"),
+                    "after the drop vs canopy render of the dropped scene");
+    std::ifstream recent(state + "/canopy/recent.txt");
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(recent, line);) lines.push_back(line);
+    ASSERT_EQ(lines.size(), 2u) << "recent files: " << state;
+    EXPECT_EQ(lines[0], fs::absolute(scene).lexically_normal().string());
+    EXPECT_EQ(lines[1], fs::absolute(cornell()).lexically_normal().string());
+}
+
+// A file that does not open leaves the scene shown as it was and says why, in the overlay (the
+// message the viewer prints on exit is the one it draws) and on stderr.
+TEST(ViewerFiles, BadDropKeepsTheSceneAndSaysWhy) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-bad-drop");
+    { std::ofstream(dir + "/broken.gltf") << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [ {"; }
+    { std::ofstream(dir + "/model.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"; }
+    { std::ofstream(dir + "/sky.hdr") << "#?RADIANCE\n"; }
+    Image8 headless = render(cornell() + " --width 96 --height 72 --spp 3", dir + "/render.png");
+    struct Case {
+        std::string file, says;
+    };
+    for (const Case& c : {Case{dir + "/broken.gltf", dir + "/broken.gltf"}, Case{dir + "/model.obj", "not a glTF file"},
+                          Case{dir + "/sky.hdr", "environment maps are not supported yet"}}) {
+        CommandResult r = view(cornell() + " --width 96 --height 72 --overlay off --frames 3 --drop-at 1:" + c.file + " --screenshot " +
+                               dir + "/view.png");
+        EXPECT_EQ(field(r.out, "scene"), cornell()) << c.file;
+        std::string message = field(r.out, "message");
+        EXPECT_NE(message.find(c.says), std::string::npos) << c.file << ": " << message;
+        EXPECT_NE(message.find(c.file), std::string::npos) << "the message does not name the file: " << message;
+        EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+        EXPECT_EQ(field(r.out, "samples"), "3 per pixel in the last frame") << "the scene was disturbed";
+        expectSameImage(readPng(dir + "/view.png"), headless, c.file + ": the old scene stays");
+    }
+}
+
+// --camera fit (every rendering command): DESIGN.md's whole-scene framing, of the bounds over the
+// whole clip. trs_animation's cube travels: the fit sees more than the time-0 framing.
+TEST(CameraFit, RenderFramesTheBoundsOverTheClip) {
+    std::string dir = tempDir("camera-fit");
+    std::string scene = fixturePath("trs_animation");
+    Scene s = loadScene(scene);
+    ASSERT_TRUE(s.animated);
+    Bounds clip = animatedBounds(s, 0);
+    // Every posed vertex at many times lies inside (the bounds are those of the same CPU pose).
+    for (int i = 0; i <= 40; ++i) {
+        AnimationPose pose = evaluatePose(s.animation, 0, s.animation.animations[0].duration * i / 40.0);
+        for (const glm::dvec3& p : animatedPositionsReference(s.animation, pose))
+            for (int k = 0; k < 3; ++k) {
+                EXPECT_GE(float(p[k]), clip.min[k] - 1e-4f) << i;
+                EXPECT_LE(float(p[k]), clip.max[k] + 1e-4f) << i;
+            }
+    }
+    EXPECT_GT(glm::length(clip.max - clip.min), glm::length(s.boundsMax - s.boundsMin) * 1.05f) << "the clip moves nothing?";
+    CameraPose fit = fitFraming(s, 0);
+    CommandResult r = runCanopy("render " + scene + " --width 64 --height 48 --camera fit --time 0.5 -o " + dir + "/fit.png", 120);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    char args[512];
+    std::snprintf(args, sizeof args, " --eye %.9g,%.9g,%.9g --target %.9g,%.9g,%.9g --up 0,1,0 --fov 45", fit.eye.x, fit.eye.y, fit.eye.z,
+                  fit.target.x, fit.target.y, fit.target.z);
+    expectSameImage(readPng(dir + "/fit.png"), render(scene + " --width 64 --height 48 --time 0.5" + std::string(args), dir + "/pose.png"),
+                    "--camera fit vs its pose");
+    // A static scene: the default framing, even where the scene has a glTF camera (the Cornell box).
+    Scene box = loadScene(cornell());
+    CameraPose whole = defaultFraming(box), fitBox = fitFraming(box, -1);
+    EXPECT_EQ(whole.eye, fitBox.eye);
+    EXPECT_EQ(whole.target, fitBox.target);
+    CommandResult bad = runCanopy("render " + cornell() + " --camera middle -o " + dir + "/x.png");
+    EXPECT_EQ(bad.exitCode == 0, false);
+    EXPECT_EQ(lineCount(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("--camera"), std::string::npos) << bad.err;
+    EXPECT_NE(bad.err.find("fit"), std::string::npos) << bad.err;
+}
+
+// The mouse camera's math, without a window.
+TEST(OrbitCamera, OrbitKeepsTheDistanceAndStopsShortOfUp) {
+    CameraPose pose;
+    pose.eye = {0, 0, 5};
+    pose.target = {0, 0, 4};
+    glm::vec3 pivot(0, 0, 0);
+    CameraPose q = viewer::orbit(pose, pivot, glm::half_pi<float>(), 0.0f);
+    EXPECT_NEAR(glm::length(q.eye - glm::vec3(-5, 0, 0)), 0.0f, 1e-4f) << "a quarter turn of yaw";
+    EXPECT_NEAR(glm::length(q.target - glm::vec3(-4, 0, 0)), 0.0f, 1e-4f);
+    CameraPose up = viewer::orbit(pose, pivot, 0.0f, glm::radians(30.0f)); // drag down: the camera rises
+    EXPECT_NEAR(glm::length(up.eye), 5.0f, 1e-4f);
+    EXPECT_NEAR(up.eye.y, 5.0f * std::sin(glm::radians(30.0f)), 1e-4f);
+    CameraPose top = viewer::orbit(pose, pivot, 0.0f, glm::radians(95.0f)); // past straight down: clamped
+    EXPECT_NEAR(glm::dot(glm::normalize(top.target - top.eye), glm::vec3(0, 1, 0)),
+                -std::cos(glm::radians(viewer::kMinViewAngleDegrees)), 1e-4f);
+    EXPECT_NEAR(glm::length(top.eye), 5.0f, 1e-4f);
+    EXPECT_NO_THROW(cameraToGpu(viewer::orbit(pose, pivot, 0.0f, glm::radians(88.5f)), 8, 8));
+}
+
+TEST(OrbitCamera, PanFollowsTheCursorAndDollyKeepsThePointOnItsPixel) {
+    CameraPose pose;
+    pose.eye = {1, 2, 10};
+    pose.target = {1, 2, 0};
+    pose.fovDegrees = 60.0f;
+    const uint32_t w = 200, h = 100;
+    // A point at depth 10 under pixel (120, 40) is under pixel (150, 60) after a pan of (30, 20).
+    glm::vec3 ray = viewer::pixelRay(pose, 120, 40, w, h);
+    glm::vec3 point = pose.eye + ray * (10.0f / glm::dot(ray, glm::vec3(0, 0, -1)));
+    glm::vec3 moved;
+    CameraPose p = viewer::pan(pose, {30, 20}, h, 10.0f, &moved);
+    EXPECT_EQ(p.target - p.eye, pose.target - pose.eye);
+    glm::vec3 now = viewer::pixelRay(p, 150, 60, w, h);
+    EXPECT_GT(glm::dot(glm::normalize(point - p.eye), now), 0.999999f);
+    EXPECT_NEAR(glm::length(moved - (p.eye - pose.eye)), 0.0f, 1e-5f);
+    // Dolly: the point stays on its ray from the eye (its pixel), the eye at 0.8^k of its distance.
+    CameraPose d = viewer::dollyToward(pose, point, 3.0f);
+    EXPECT_GT(glm::dot(glm::normalize(point - d.eye), ray), 0.999999f);
+    EXPECT_NEAR(glm::length(point - d.eye), glm::length(point - pose.eye) * std::pow(viewer::kDollyPerStep, 3.0f), 1e-4f);
+    CameraPose back = viewer::dollyToward(d, point, -3.0f);
+    EXPECT_NEAR(glm::length(back.eye - pose.eye), 0.0f, 1e-4f);
+    // The pixel ray is DESIGN.md's: the centre pixel of an odd image looks straight ahead.
+    EXPECT_NEAR(glm::length(viewer::pixelRay(pose, 100, 50, 201, 101) - glm::vec3(0, 0, -1)), 0.0f, 1e-6f);
+}
+
+TEST(ViewLayout, ThePictureAndTheOverlayNeverOverlap) {
+    viewer::ViewLayout none = viewer::layoutWindow(1280, 720, false, true, 37, 405);
+    EXPECT_TRUE(none.strip.empty() && none.panel.empty());
+    EXPECT_EQ(none.render.width, 1280);
+    EXPECT_EQ(none.render.height, 720);
+    viewer::ViewLayout strip = viewer::layoutWindow(1280, 720, true, false, 37, 405);
+    EXPECT_EQ(strip.render.y, 37);
+    EXPECT_EQ(strip.render.height, 683);
+    EXPECT_TRUE(strip.panel.empty());
+    viewer::ViewLayout full = viewer::layoutWindow(1280, 720, true, true, 37, 405);
+    EXPECT_EQ(full.render.width + full.panel.width, 1280);
+    EXPECT_EQ(full.panel.x, full.render.width);
+    EXPECT_EQ(full.panel.y, 37);
+    viewer::ViewLayout narrow = viewer::layoutWindow(300, 40, true, true, 37, 405);
+    EXPECT_LE(narrow.panel.width, 150) << "the panels take at most half the window";
+    EXPECT_GE(narrow.render.width, 1);
+    EXPECT_GE(narrow.render.height, 1);
+}
+
+TEST(ViewerFiles, KindByExtensionAndTheRecentFilesList) {
+    EXPECT_EQ(viewer::fileKindOf("a/b.GLTF"), viewer::FileKind::Scene);
+    EXPECT_EQ(viewer::fileKindOf("b.glb"), viewer::FileKind::Scene);
+    EXPECT_EQ(viewer::fileKindOf("soup:100"), viewer::FileKind::Scene);
+    EXPECT_EQ(viewer::fileKindOf("sky.hdr"), viewer::FileKind::Environment);
+    EXPECT_EQ(viewer::fileKindOf("m.obj"), viewer::FileKind::Other);
+    EXPECT_NE(viewer::notAScene("m.obj").find("m.obj: not a glTF file"), std::string::npos);
+    std::string dir = tempDir("recent-files");
+    std::string list = dir + "/canopy/recent.txt";
+    {
+        viewer::RecentFiles r(list);
+        EXPECT_TRUE(r.files().empty());
+        for (size_t i = 0; i < viewer::kRecentCap + 3; ++i) EXPECT_EQ(r.add("/s/" + std::to_string(i) + ".gltf"), "");
+        EXPECT_EQ(r.add("/s/5.gltf"), ""); // again: to the front, once
+        ASSERT_EQ(r.files().size(), viewer::kRecentCap);
+        EXPECT_EQ(r.files()[0], "/s/5.gltf");
+        EXPECT_EQ(r.files()[1], "/s/12.gltf");
+        EXPECT_EQ(std::count(r.files().begin(), r.files().end(), "/s/5.gltf"), 1);
+    }
+    viewer::RecentFiles again(list);
+    ASSERT_EQ(again.files().size(), viewer::kRecentCap) << "not kept in " << list;
+    EXPECT_EQ(again.files()[0], "/s/5.gltf");
+    setenv("XDG_STATE_HOME", "/x/state", 1);
+    EXPECT_EQ(viewer::recentFilesPath(), "/x/state/canopy/recent.txt");
+    std::string home = std::getenv("HOME") ? std::getenv("HOME") : "";
+    setenv("XDG_STATE_HOME", "relative", 1); // the spec: ignored
+    setenv("HOME", "/home/u", 1);
+    EXPECT_EQ(viewer::recentFilesPath(), "/home/u/.local/state/canopy/recent.txt");
+    setenv("HOME", home.c_str(), 1);
+    unsetenv("XDG_STATE_HOME");
 }
 
 // The fly camera and the overlay's history, without a window.

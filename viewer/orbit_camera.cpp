@@ -29,14 +29,16 @@ CameraPose orbit(const CameraPose& pose, glm::vec3 pivot, float yaw, float pitch
     // Yaw about the up axis through the pivot.
     p.eye = pivot + rotateAbout(pose.eye - pivot, worldUp, -yaw);
     p.target = pivot + rotateAbout(pose.target - pivot, worldUp, -yaw);
-    // Pitch about the camera's right axis through the pivot, unless it looks (almost) along up.
-    glm::vec3 right = frameOf(p).right;
+    // Pitch about the camera's right axis through the pivot: a positive pitch lowers the view's
+    // elevation by that much, clamped to kMinViewAngleDegrees short of straight up or down.
+    Frame f = frameOf(p);
+    float limit = glm::radians(90.0f - kMinViewAngleDegrees);
+    float elevation = std::asin(std::clamp(glm::dot(f.forward, worldUp), -1.0f, 1.0f));
+    pitch = elevation - std::clamp(elevation - pitch, -limit, limit);
     CameraPose q = p;
-    q.eye = pivot + rotateAbout(p.eye - pivot, right, -pitch);
-    q.target = pivot + rotateAbout(p.target - pivot, right, -pitch);
-    float limit = std::cos(glm::radians(kMinViewAngleDegrees));
-    if (std::fabs(glm::dot(glm::normalize(q.target - q.eye), worldUp)) < limit) return q;
-    return p;
+    q.eye = pivot + rotateAbout(p.eye - pivot, f.right, -pitch);
+    q.target = pivot + rotateAbout(p.target - pivot, f.right, -pitch);
+    return q;
 }
 
 CameraPose orbitDrag(const CameraPose& pose, glm::vec3 pivot, glm::vec2 pixels) {

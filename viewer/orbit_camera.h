@@ -14,8 +14,8 @@ inline constexpr float kDollyPerStep = 0.8f;       ///< one wheel step toward th
 inline constexpr float kMinViewAngleDegrees = 1.0f; ///< orbiting stops this short of looking along up
 
 /// Turns the whole camera (eye and target) about `pivot`: by `yaw` about the pose's up, then by
-/// `pitch` about the camera's right axis, the pitch refused where the view would come within
-/// kMinViewAngleDegrees of up. A positive yaw (cursor moving right) turns the scene to the right
+/// `pitch` about the camera's right axis (lowering the view's elevation), clamped to keep the view
+/// kMinViewAngleDegrees away from straight up or down. A positive yaw (cursor moving right) turns the scene to the right
 /// under a fixed camera, i.e. the camera to the left about the pivot.
 CameraPose orbit(const CameraPose& pose, glm::vec3 pivot, float yaw, float pitch);
 /// orbit for a drag of `pixels` (x right, y down).
