@@ -30,8 +30,8 @@ static void frameSection(const ViewReadout& r, const StatsHistory& h) {
     ImGui::Text("GPU %.2f ms, frame %.1f ms", s.gpuMs, wall);
     plot("##gpu", h.gpuMs(), 32.0f);
     uint64_t total = s.primaryRays + s.shadowRays + s.reflectionRays + s.refractionRays;
-    ImGui::Text("%" PRIu64 " rays in %u iterations: primary %" PRIu64 ", shadow %" PRIu64, total, s.shadeIterations, s.primaryRays,
-                s.shadowRays);
+    ImGui::Text("%" PRIu64 " rays in %u iterations", total, s.shadeIterations);
+    ImGui::Text("primary %" PRIu64 ", shadow %" PRIu64, s.primaryRays, s.shadowRays);
     if (s.reflectionRays || s.refractionRays)
         ImGui::Text("reflection %" PRIu64 ", refraction %" PRIu64, s.reflectionRays, s.refractionRays);
 }
@@ -216,14 +216,29 @@ static void fileSection(ViewControls& c, const ViewReadout& r) {
     }
 }
 
+// The key map (README.md's "Keys"), one row per control.
 static void helpSection() {
-    ImGui::PushTextWrapPos(0.0f);
-    ImGui::TextUnformatted("orbit (default): left drag orbits the pivot, double-click sets it on the point under the cursor; "
-                           "middle or Shift+left drag pans; the wheel dollies toward the cursor.");
-    ImGui::TextUnformatted("fly: WASD move, Q/E down/up, right drag looks, the wheel sets the speed, Shift runs x5.");
-    ImGui::TextUnformatted("M mode  F fit scene  C next glTF camera  P copy pose  Space play/pause  "
-                           "F12 screenshot  Tab panels  F1 overlay  Esc quit");
-    ImGui::PopTextWrapPos();
+    static const char* rows[][2] = {
+        {"left drag", "orbit about the pivot (fly: look)"},
+        {"double-click", "pivot on the point clicked"},
+        {"middle, Shift+left", "pan"},
+        {"wheel", "dolly to the cursor (fly: speed)"},
+        {"right drag", "look around"},
+        {"W A S D, Q E", "move, down / up (Shift: x5)"},
+        {"M   F   C", "orbit/fly, fit scene, next camera"},
+        {"P   F12", "copy pose, screenshot"},
+        {"Space", "play / pause"},
+        {"Tab   F1   Esc", "panels, overlay, quit"},
+    };
+    if (!ImGui::BeginTable("keys", 2, ImGuiTableFlags_SizingFixedFit)) return;
+    for (const auto& row : rows) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextDisabled("%s", row[0]);
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(row[1]);
+    }
+    ImGui::EndTable();
 }
 
 static float toUi(int pixels, float scale) { return float(pixels) / (scale > 0.0f ? scale : 1.0f); }
@@ -258,7 +273,7 @@ static void drawStrip(ViewControls& c, const ViewReadout& r, const StatsHistory&
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("camera mode (M)");
         ImGui::SameLine();
         ImGui::Text("%5.1f fps   GPU %6.2f ms   %7.2f Mrays/s   %4u spp   %ux%u", wall > 0.0 ? 1000.0 / wall : 0.0, s.gpuMs,
-                    s.gpuMs > 0.0 ? double(rays) / (s.gpuMs * 1e3) : 0.0, s.samples, r.width, r.height);
+                    s.gpuMs > 0.0 ? double(rays) / (s.gpuMs * 1e3) : 0.0, std::max(r.samplesShown, 1u), r.width, r.height);
         const char* label = c.panels ? "hide panels (Tab)" : "panels (Tab)";
         float button = ImGui::CalcTextSize(label).x + 2.0f * ImGui::GetStyle().FramePadding.x;
         float right = ImGui::GetWindowContentRegionMax().x - button;

@@ -12,7 +12,7 @@ namespace fs = std::filesystem;
 static const char* kViewUsage =
     "  view    [SCENE] [options] [--frames N] [--screenshot OUT.png]   the realtime viewer\n"
     "          [--overlay on|off] [--counters on|off] [--play on|off] [--vsync on|off] [--render-scale 1|0.5|0.25] [--record DIR/ [--fps F]]\n"
-    "          [--accumulate on|off]\n";
+    "          [--accumulate on|off] [--panels on|off] [--camera-mode orbit|fly]\n";
 
 /// assets/cornell_box.gltf of the working folder, else of the repository the binary was built in
 /// (build/canopy -> ../assets).

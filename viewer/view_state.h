@@ -36,6 +36,7 @@ struct ViewControls {
 struct ViewReadout {
     std::string scene, device, message;
     uint32_t width = 0, height = 0;   ///< render size
+    uint32_t samplesShown = 0;        ///< samples per pixel of the image shown (accumulated while still)
     uint32_t windowWidth = 0, windowHeight = 0;
     uint64_t triangles = 0;
     bool animated = false;

@@ -759,6 +759,7 @@ int Viewer::run() {
         FrameStats stats = renderFrameNow();
         readout_.stats = stats;
         readout_.width = session_->targets.width;
+        readout_.samplesShown = session_->targets.samplesInSum;
         readout_.height = session_->targets.height;
         history_.push(stats, wallMs);
         if (controls_.settings.traversal == Traversal::Driver) {
