@@ -24,36 +24,34 @@ static void plot(const char* id, const std::vector<float>& v, float height) {
     ImGui::PlotLines(id, v.data(), int(v.size()), 0, nullptr, 0.0f, maxOf(v) * 1.1f + 1e-3f, ImVec2(width, height));
 }
 
-static void frameSection(const ViewReadout& r, const StatsHistory& h) {
+// Each pass's GPU time with its history, the whole frame's below them, then the rays by kind.
+static void passesSection(const ViewReadout& r, const StatsHistory& h) {
     const FrameStats& s = r.stats;
-    double wall = h.meanWallMs();
-    ImGui::Text("GPU %.2f ms, frame %.1f ms", s.gpuMs, wall);
-    plot("##gpu", h.gpuMs(), 32.0f);
-    uint64_t total = s.primaryRays + s.shadowRays + s.reflectionRays + s.refractionRays;
-    ImGui::Text("%" PRIu64 " rays in %u iterations", total, s.shadeIterations);
-    ImGui::Text("primary %" PRIu64 ", shadow %" PRIu64, s.primaryRays, s.shadowRays);
-    if (s.reflectionRays || s.refractionRays)
-        ImGui::Text("reflection %" PRIu64 ", refraction %" PRIu64, s.reflectionRays, s.refractionRays);
-}
-
-static void passesSection(const StatsHistory& h) {
-    if (!ImGui::BeginTable("passes", 3, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) return;
-    ImGui::TableSetupColumn("pass", ImGuiTableColumnFlags_WidthFixed, 110.0f);
-    ImGui::TableSetupColumn("ms", ImGuiTableColumnFlags_WidthFixed, 56.0f);
-    ImGui::TableSetupColumn("history");
-    for (const auto& p : h.passes()) {
-        if (!p.live) continue; // a pass of earlier frames only (the build of a static scene)
-        ImGui::TableNextRow();
-        ImGui::TableNextColumn();
-        ImGui::TextUnformatted(p.name.c_str());
-        ImGui::TableNextColumn();
-        ImGui::Text("%.3f", p.ms.empty() ? 0.0f : p.ms.back());
-        ImGui::TableNextColumn();
-        ImGui::PushID(p.name.c_str());
-        plot("##h", p.ms, 16.0f);
-        ImGui::PopID();
+    if (ImGui::BeginTable("passes", 3, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) {
+        ImGui::TableSetupColumn("pass", ImGuiTableColumnFlags_WidthFixed, ImGui::GetFontSize() * 8.0f);
+        ImGui::TableSetupColumn("ms", ImGuiTableColumnFlags_WidthFixed, ImGui::GetFontSize() * 4.5f);
+        ImGui::TableSetupColumn("history");
+        auto row = [](const char* name, float ms, const std::vector<float>& history, float height) {
+            ImGui::TableNextRow();
+            ImGui::TableNextColumn();
+            ImGui::TextUnformatted(name);
+            ImGui::TableNextColumn();
+            ImGui::Text("%.3f", ms);
+            ImGui::TableNextColumn();
+            ImGui::PushID(name);
+            plot("##h", history, height);
+            ImGui::PopID();
+        };
+        for (const auto& p : h.passes())
+            if (p.live) row(p.name.c_str(), p.ms.empty() ? 0.0f : p.ms.back(), p.ms, 16.0f); // not: a pass of earlier frames only
+        row("GPU frame", float(s.gpuMs), h.gpuMs(), 24.0f);
+        ImGui::EndTable();
     }
-    ImGui::EndTable();
+    uint64_t total = s.primaryRays + s.shadowRays + s.reflectionRays + s.refractionRays;
+    ImGui::TextDisabled("rays %" PRIu64 ": primary %" PRIu64 ", shadow %" PRIu64, total, s.primaryRays, s.shadowRays);
+    if (s.reflectionRays || s.refractionRays)
+        ImGui::TextDisabled("reflection %" PRIu64 ", refraction %" PRIu64 ", %u iterations", s.reflectionRays, s.refractionRays,
+                            s.shadeIterations);
 }
 
 static void traversalSection(ViewControls& c, const ViewReadout& r) {
@@ -308,8 +306,7 @@ static void drawPanels(ViewControls& c, const ViewReadout& r, const StatsHistory
             ImGui::PopTextWrapPos();
         }
         if (ImGui::CollapsingHeader("file")) fileSection(c, r);
-        if (ImGui::CollapsingHeader("frame", ImGuiTreeNodeFlags_DefaultOpen)) frameSection(r, h);
-        if (ImGui::CollapsingHeader("passes", ImGuiTreeNodeFlags_DefaultOpen)) passesSection(h);
+        if (ImGui::CollapsingHeader("passes", ImGuiTreeNodeFlags_DefaultOpen)) passesSection(r, h);
         if (ImGui::CollapsingHeader("camera", ImGuiTreeNodeFlags_DefaultOpen)) cameraSection(c, r);
         if (ImGui::CollapsingHeader("keys", ImGuiTreeNodeFlags_DefaultOpen)) helpSection();
         if (ImGui::CollapsingHeader("tunables")) tunablesSection(c, r);
