@@ -107,7 +107,8 @@ bool useDisplay() {
     }
     setenv("DISPLAY", x.display().c_str(), 1);
     // The recent files list of these runs goes under the build folder, never the user's.
-    static const std::string state = tempDir("viewer-state");
+    // One folder per test (ctest runs tests in parallel, each in its own process).
+    static const std::string state = tempDir(std::string("viewer-state-") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     setenv("XDG_STATE_HOME", state.c_str(), 1);
     return true;
 }
@@ -583,6 +584,18 @@ TEST(CameraFit, RenderFramesTheBoundsOverTheClip) {
     EXPECT_EQ(lineCount(bad.err), 1) << bad.err;
     EXPECT_NE(bad.err.find("--camera"), std::string::npos) << bad.err;
     EXPECT_NE(bad.err.find("fit"), std::string::npos) << bad.err;
+}
+
+// Not a glTF file, on the command line as in the window: named as such in one line.
+TEST(ViewerCli, NonGltfFilesAreNamedAsSuch) {
+    std::string dir = tempDir("not-gltf");
+    { std::ofstream(dir + "/model.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"; }
+    for (std::string command : {"render " + dir + "/model.obj -o " + dir + "/x.png", "view " + dir + "/model.obj", "info " + dir + "/model.obj"}) {
+        CommandResult r = runCanopy(command);
+        EXPECT_NE(r.exitCode, 0) << command;
+        EXPECT_EQ(lineCount(r.err), 1) << command << "\n" << r.err;
+        EXPECT_NE(r.err.find(dir + "/model.obj: not a glTF file"), std::string::npos) << command << ": " << r.err;
+    }
 }
 
 // The mouse camera's math, without a window.

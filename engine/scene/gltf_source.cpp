@@ -1,5 +1,6 @@
 #include "gltf_source.h"
 #include <algorithm>
+#include <cctype>
 #include <array>
 #include <bit>
 #include <cstdio>
@@ -345,6 +346,12 @@ SourceFile readSource(const std::string& path) {
         std::string ext = fs::path(path).extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
         if (ext == ".glb") fail(path, "not a GLB file (no 'glTF' magic)");
+        // Neither GLB nor JSON (an OBJ, an image): named as such, not as a JSON parse error.
+        size_t first = 0;
+        if (s.bytes.size() >= 3 && std::memcmp(s.bytes.data(), "\xEF\xBB\xBF", 3) == 0) first = 3; // a UTF-8 BOM
+        while (first < s.bytes.size() && std::isspace(s.bytes[first])) ++first;
+        if (ext != ".gltf" && (first == s.bytes.size() || s.bytes[first] != '{'))
+            fail(path, "not a glTF file (Canopy reads .gltf and .glb scenes)");
         s.json = std::string_view(reinterpret_cast<const char*>(s.bytes.data()), s.bytes.size());
     }
     return s;
