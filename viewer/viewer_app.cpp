@@ -166,6 +166,7 @@ private:
     int cameraSlot_ = -1;         ///< index into cameras_ of the glTF camera shown, -1: free pose
     glm::vec3 pivot_{0.0f};       ///< what orbit turns about: the scene centre, or the point double-clicked
     Drag drag_ = Drag::None;      ///< the drag in progress (begun over the render area)
+    bool pressedElsewhere_ = false; ///< the buttons held were pressed over the overlay
     glm::vec2 lastCursor_{0.0f};
     ViewLayout layout_;
     std::string scenePath_;       ///< the scene shown (the command line's, then what was opened)
@@ -402,9 +403,16 @@ PointerInput Viewer::pointerFromMouse(const WindowEvents& events) {
     int held = -1;
     for (int b : {GLFW_MOUSE_BUTTON_LEFT, GLFW_MOUSE_BUTTON_MIDDLE, GLFW_MOUSE_BUTTON_RIGHT})
         if (glfwGetMouseButton(w, b) == GLFW_PRESS && held < 0) held = b;
-    if (held < 0) drag_ = Drag::None;
-    else if (drag_ == Drag::None && overArea) drag_ = dragOf(held, shift, controls_.cameraMode);
-    else if (drag_ != Drag::None) in.motion = in.cursor - lastCursor_;
+    if (held < 0) {
+        drag_ = Drag::None;
+        pressedElsewhere_ = false;
+    } else if (drag_ != Drag::None) {
+        in.motion = in.cursor - lastCursor_;
+    } else if (!pressedElsewhere_) {
+        // A press over the overlay (a slider dragged out of it, say) never becomes a camera drag.
+        if (overArea) drag_ = dragOf(held, shift, controls_.cameraMode);
+        else pressedElsewhere_ = true;
+    }
     in.drag = drag_;
     lastCursor_ = in.cursor;
     if (overArea) {
