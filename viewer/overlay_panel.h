@@ -9,11 +9,6 @@
 
 namespace canopy::viewer {
 
-/// The panel's rectangle in framebuffer pixels (for tests: where the overlay is drawn).
-struct PanelRect {
-    int x = 0, y = 0, width = 0, height = 0;
-};
-
 /// The strip's height and the panels' width in framebuffer pixels for the overlay's font.
 int overlayStripHeight();
 int overlayPanelWidth();
