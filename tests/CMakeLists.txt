@@ -62,6 +62,14 @@ foreach(src ${CANOPY_TEST_SOURCES})
     PROPERTIES ENVIRONMENT "CANOPY_VALIDATION=1" TIMEOUT 600)
 endforeach()
 
+# test_cli_help compares the help with the option tables themselves (tools/options, and the
+# viewer's rows where it is built).
+target_link_libraries(test_cli_help PRIVATE canopy_options)
+if(CANOPY_BUILD_VIEWER)
+  target_link_libraries(test_cli_help PRIVATE canopy_viewer)
+  target_compile_definitions(test_cli_help PRIVATE CANOPY_TEST_VIEWER=1)
+endif()
+
 # test_viewer drives the viewer's window-free parts (fly camera, stats history) directly too.
 if(TARGET test_viewer)
   target_link_libraries(test_viewer PRIVATE canopy_viewer)

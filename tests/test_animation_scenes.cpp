@@ -206,9 +206,10 @@ int lineCount(const std::string& s) {
     return n + (!s.empty() && s.back() != '\n');
 }
 
-void expectCliError(const std::string& args, const std::string& mustMention) {
+// exitCode: 2 for a mistake of the command line itself, 1 where the scene cannot honour it.
+void expectCliError(const std::string& args, const std::string& mustMention, int exitCode = 1) {
     test::CommandResult r = test::runCanopy(args);
-    EXPECT_EQ(r.exitCode, 1) << args << "\n" << r.err;
+    EXPECT_EQ(r.exitCode, exitCode) << args << "\n" << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(mustMention), std::string::npos) << args << ": '" << r.err << "' should name " << mustMention;
 }
@@ -248,17 +249,17 @@ TEST(AnimationCli, InfoPosesAtATime) {
 
 TEST(AnimationCli, BadTimesAndAnimations) {
     const std::string truck = "info '" + test::fixturePath("trs_animation") + "'";
-    expectCliError(truck + " --time -1", "option --time: -1 is negative");
-    expectCliError(truck + " --time nan", "option --time: 'nan' is not a finite number");
-    expectCliError(truck + " --time inf", "option --time");
+    expectCliError(truck + " --time -1", "option --time: -1 is negative", 2);
+    expectCliError(truck + " --time nan", "option --time: 'nan' is not a finite number", 2);
+    expectCliError(truck + " --time inf", "option --time", 2);
     expectCliError(truck + " --animation Drive", "option --animation Drive: no animation of that number or name (the scene has 2: 0 'Move', 1 'Spin')");
     expectCliError(truck + " --animation 2", "--animation 2: ");
-    expectCliError(truck + " --animation=", "option --animation: empty value");
+    expectCliError(truck + " --animation=", "option --animation: empty value", 2);
     expectCliError("info '" + test::fixturePath("box") + "' --animation 0", "option --animation 0: ");
     expectCliError("info '" + test::fixturePath("box") + "' --animation 0", "is static");
     // bench takes both as frame options (and so as sweeps); values are checked before any GPU work.
-    expectCliError("bench soup:10 --sweep time=0,-2", "option --sweep time=-2: option --time: -2 is negative");
-    expectCliError("bench soup:10 --time x", "option --time: 'x' is not a finite number");
+    expectCliError("bench soup:10 --sweep time=0,-2", "option --sweep time=-2: option --time: -2 is negative", 2);
+    expectCliError("bench soup:10 --time x", "option --time: 'x' is not a finite number", 2);
 }
 
 } // namespace

@@ -226,7 +226,7 @@ TEST(Bench, ErrorOffSkipsIt) {
     for (const char* k : {"psnr", "rmse", "flip"}) EXPECT_TRUE(rows[0][k].empty()) << k;
     EXPECT_EQ(r.out.find("psnr"), std::string::npos) << r.out;
     CommandResult bad = runCanopy("bench " + glassBox() + " --device lavapipe --error maybe");
-    EXPECT_EQ(bad.exitCode, 1);
+    EXPECT_EQ(bad.exitCode, 2) << "a usage error";
     EXPECT_NE(bad.err.find("--error"), std::string::npos) << bad.err;
 }
 

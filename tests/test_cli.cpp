@@ -1,5 +1,5 @@
-// The canopy command line: every error is one line naming the option or file, exit code 1;
-// render writes what it says it writes.
+// The canopy command line: every error is one line naming the option or file, exit code 2 for a
+// usage error and 1 for any other; render writes what it says it writes.
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <filesystem>
@@ -24,12 +24,15 @@ int lineCount(const std::string& s) {
     return n + (!s.empty() && s.back() != '\n');
 }
 
-void expectOneLineError(const std::string& args, const std::string& mustMention) {
+void expectOneLineError(const std::string& args, const std::string& mustMention, int exitCode = 1) {
     CommandResult r = runCanopy(args);
-    EXPECT_EQ(r.exitCode, 1) << args << "\n" << r.err;
+    EXPECT_EQ(r.exitCode, exitCode) << args << "\n" << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(mustMention), std::string::npos) << args << ": '" << r.err << "' should name " << mustMention;
 }
+
+// A mistake in the command line itself: exit 2.
+void expectUsageError(const std::string& args, const std::string& mustMention) { expectOneLineError(args, mustMention, 2); }
 
 std::string cornell() { return sourcePath("assets/cornell_box.gltf"); }
 
@@ -44,19 +47,19 @@ TEST(Cli, UsageAndUnknownCommand) {
 
 TEST(Cli, RenderOptionErrorsNameTheOption) {
     std::string out = tempDir("cli-errors") + "/x.png";
-    expectOneLineError("render " + cornell(), "-o");
-    expectOneLineError("render " + cornell() + " -o " + out + " --width abc", "--width");
-    expectOneLineError("render " + cornell() + " -o " + out + " --width 0", "--width");
+    expectUsageError("render " + cornell(), "-o");
+    expectUsageError("render " + cornell() + " -o " + out + " --width abc", "--width");
+    expectUsageError("render " + cornell() + " -o " + out + " --width 0", "--width");
     expectOneLineError("render " + cornell() + " -o " + out + " --device 7", "--device");
     expectOneLineError("render " + cornell() + " -o " + out + " --device quantum", "--device");
-    expectOneLineError("render " + cornell() + " -o " + out + " --traversal bogus", "--traversal");
-    expectOneLineError("render " + cornell() + " -o " + out + " --morton-bits 12", "--morton-bits");
-    expectOneLineError("render " + cornell() + " -o " + out + " --camera 5", "--camera");
-    expectOneLineError("render " + cornell() + " -o " + out + " --eye 1,2", "--eye");
-    expectOneLineError("render " + cornell() + " -o " + out + " --fov 200", "--fov");
-    expectOneLineError("render " + cornell() + " -o " + out + " --frobnicate 3", "--frobnicate");
-    expectOneLineError("render " + cornell() + " -o " + out + " --aov depth", "--aov-prefix");
-    expectOneLineError("render " + cornell() + " -o " + out + " --aov colour --aov-prefix p", "colour");
+    expectUsageError("render " + cornell() + " -o " + out + " --traversal bogus", "--traversal");
+    expectUsageError("render " + cornell() + " -o " + out + " --morton-bits 12", "--morton-bits");
+    expectOneLineError("render " + cornell() + " -o " + out + " --camera 5", "--camera"); // the scene has one camera
+    expectUsageError("render " + cornell() + " -o " + out + " --eye 1,2", "--eye");
+    expectUsageError("render " + cornell() + " -o " + out + " --fov 200", "--fov");
+    expectUsageError("render " + cornell() + " -o " + out + " --frobnicate 3", "--frobnicate");
+    expectUsageError("render " + cornell() + " -o " + out + " --aov depth", "--aov-prefix");
+    expectUsageError("render " + cornell() + " -o " + out + " --aov colour --aov-prefix p", "colour");
     expectOneLineError("render /nonexistent/scene.gltf -o " + out, "/nonexistent/scene.gltf");
     expectOneLineError("render " + cornell() + " -o /nonexistent-dir/x.png", "/nonexistent-dir/x.png");
     EXPECT_FALSE(fs::exists(out));
@@ -178,9 +181,9 @@ TEST(Cli, TunableErrorsNameTheOptionAndTheValue) {
              {"--traversal bogus", "--traversal", "bogus"},
              {"--driver-build slow", "--driver-build", "slow"},
              {"--ambient 2", "--ambient", "2"}}) {
-        expectOneLineError(render + " " + args, option);
-        expectOneLineError(render + " " + args, value);
-        expectOneLineError("bench soup:64 --device lavapipe " + args, option);
+        expectUsageError(render + " " + args, option);
+        expectUsageError(render + " " + args, value);
+        expectUsageError("bench soup:64 --device lavapipe " + args, option);
     }
     EXPECT_FALSE(fs::exists(out));
 }
@@ -346,19 +349,19 @@ TEST(Cli, BenchSweepErrorsNameTheSweep) {
     std::string dir = tempDir("cli-sweep-errors");
     std::string bench = "bench soup:64 --device lavapipe --width 8 --height 8 --frames 1 --warmup 0 --json " + dir +
                         "/never.json ";
-    expectOneLineError(bench + "--sweep bogus=1", "--sweep");
-    expectOneLineError(bench + "--sweep bogus=1", "bogus");
-    expectOneLineError(bench + "--sweep treelet-depth=", "--sweep");
-    expectOneLineError(bench + "--sweep treelet-depth=", "treelet-depth=");
-    expectOneLineError(bench + "--sweep treelet-depth=1,,2", "treelet-depth=1,,2");
-    expectOneLineError(bench + "--sweep treelet-depth", "--sweep");
-    expectOneLineError(bench + "--sweep zorder=on --sweep treelet-depth=2,9", "treelet-depth=9");
-    expectOneLineError(bench + "--sweep zorder=on --sweep treelet-depth=2,9", "--treelet-depth");
-    expectOneLineError(bench + "--sweep batch=abc", "batch=abc");
-    expectOneLineError(bench + "--sweep width=8 --sweep width=16", "width");
-    expectOneLineError(bench + "--sweep eye=1,2,3", "eye");
-    expectOneLineError(bench + "--sweep frames=1,2", "frames");
-    expectOneLineError(bench + "--sweep", "--sweep");
+    expectUsageError(bench + "--sweep bogus=1", "--sweep");
+    expectUsageError(bench + "--sweep bogus=1", "bogus");
+    expectUsageError(bench + "--sweep treelet-depth=", "--sweep");
+    expectUsageError(bench + "--sweep treelet-depth=", "treelet-depth=");
+    expectUsageError(bench + "--sweep treelet-depth=1,,2", "treelet-depth=1,,2");
+    expectUsageError(bench + "--sweep treelet-depth", "--sweep");
+    expectUsageError(bench + "--sweep zorder=on --sweep treelet-depth=2,9", "treelet-depth=9");
+    expectUsageError(bench + "--sweep zorder=on --sweep treelet-depth=2,9", "--treelet-depth");
+    expectUsageError(bench + "--sweep batch=abc", "batch=abc");
+    expectUsageError(bench + "--sweep width=8 --sweep width=16", "width");
+    expectUsageError(bench + "--sweep eye=1,2,3", "eye");
+    expectUsageError(bench + "--sweep frames=1,2", "frames");
+    expectUsageError(bench + "--sweep", "--sweep");
     EXPECT_FALSE(fs::exists(dir + "/never.json")) << "errors come before any run";
 }
 

@@ -286,8 +286,8 @@ TEST_F(CompareCli, MissingFileAndSizeMismatchAreOneLineErrors) {
     EXPECT_EQ(lines(s.err), 1) << s.err;
     EXPECT_NE(s.err.find(path("small.png")), std::string::npos) << s.err;
 
-    EXPECT_EQ(run(path("a.png")).exitCode, 1);                                          // one image only
-    EXPECT_EQ(run(path("a.png") + " " + path("b.png") + " --tolerance -1").exitCode, 1); // bad option
+    EXPECT_EQ(run(path("a.png")).exitCode, 2);                                          // one image only: usage
+    EXPECT_EQ(run(path("a.png") + " " + path("b.png") + " --tolerance -1").exitCode, 2); // bad option: usage
 }
 
 // --------------------------------------------------------------------------------------------

@@ -705,7 +705,7 @@ TEST_F(Import, CliInfoOnMalformedScenes) {
 
 TEST_F(Import, CliInfoWithoutAScene) {
     auto r = test::runCanopy("info");
-    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(r.exitCode, 2) << "a usage error";
     EXPECT_EQ(lineCount(r.err), 1u) << r.err;
 }
 

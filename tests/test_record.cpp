@@ -156,6 +156,7 @@ TEST(Record, BadOptionsAreOneLineErrors) {
     std::string dir = tempDir("record-errors");
     struct Case {
         std::string args, mention;
+        int exitCode = 2; // a usage error; 1 where a file or folder is at fault
     };
     std::vector<Case> cases = {
         {cornell() + " -o " + dir + "/a/", "--frames"},
@@ -164,17 +165,17 @@ TEST(Record, BadOptionsAreOneLineErrors) {
         {cornell() + " --frames 2 --fps 0 -o " + dir + "/a/", "--fps"},
         {cornell() + " --frames 2 --fps x -o " + dir + "/a/", "--fps"},
         {cornell() + " --frames 2 -o " + dir + "/a.png", "a.png"},
-        {cornell() + " --frames 2 -o /proc/no/such/dir/", "/proc/no/such/dir/"},
+        {cornell() + " --frames 2 -o /proc/no/such/dir/", "/proc/no/such/dir/", 1},
         {cornell() + " --frames 2 -o " + dir + "/a/ --time -1", "--time"},
         {cornell() + " --frames 2 -o " + dir + "/a/ --frobnicate 1", "--frobnicate"},
         {cornell() + " --frames 2 -o " + dir + "/a/ --accumulate maybe", "--accumulate"},
         {cornell() + " --frames 2 -o " + dir + "/a/ --spp 0", "--spp"},
         {"--frames 2 -o " + dir + "/a/", "SCENE"},
-        {"/nonexistent/scene.gltf --frames 2 -o " + dir + "/a/", "/nonexistent/scene.gltf"},
+        {"/nonexistent/scene.gltf --frames 2 -o " + dir + "/a/", "/nonexistent/scene.gltf", 1},
     };
     for (const Case& c : cases) {
         CommandResult r = runCanopy("record " + c.args);
-        EXPECT_EQ(r.exitCode, 1) << c.args << "\n" << r.err;
+        EXPECT_EQ(r.exitCode, c.exitCode) << c.args << "\n" << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << c.args << "\n" << r.err;
         EXPECT_NE(r.err.find(c.mention), std::string::npos) << c.args << ": " << r.err;
     }

@@ -545,7 +545,7 @@ TEST(ShadingGpuCli, DepthAndMinWeight) {
                                        {" --min-weight 0", "--min-weight"}}) {
         SCOPED_TRACE(args);
         const CommandResult r = runCanopy(base + args);
-        EXPECT_EQ(r.exitCode, 1) << r.err;
+        EXPECT_EQ(r.exitCode, 2) << "a usage error: " << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << r.err;
         EXPECT_NE(r.err.find(option), std::string::npos) << "'" << r.err << "' should name " << option;
     }

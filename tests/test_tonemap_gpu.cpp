@@ -186,9 +186,10 @@ int lineCount(const std::string& s) {
     return n + (!s.empty() && s.back() != '\n');
 }
 
-void expectOneLineError(const std::string& args, const std::string& mustMention) {
+// exitCode 2: a usage error (a bad value, an output format Canopy cannot write).
+void expectOneLineError(const std::string& args, const std::string& mustMention, int exitCode = 2) {
     const CommandResult r = runCanopy(args);
-    EXPECT_EQ(r.exitCode, 1) << args << "\n" << r.err;
+    EXPECT_EQ(r.exitCode, exitCode) << args << "\n" << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(mustMention), std::string::npos) << args << ": '" << r.err << "' should name " << mustMention;
 }
@@ -202,7 +203,7 @@ TEST(ToneMapCli, ErrorsAreOneLine) {
     expectOneLineError(render + "/x.png --exposure one", "--exposure");
     expectOneLineError(render + "/x.exr", ".hdr");
     expectOneLineError("compare " + dir + "/a.hdr " + dir + "/b.png", "one kind");
-    expectOneLineError("compare " + dir + "/a.hdr " + dir + "/b.hdr", dir + "/a.hdr");
+    expectOneLineError("compare " + dir + "/a.hdr " + dir + "/b.hdr", dir + "/a.hdr", 1); // no such file
     EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
     EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
 }

@@ -327,6 +327,7 @@ TEST(ViewerCli, BadOptionsAreOneLineErrors) {
     unsetenv("DISPLAY"); // options and the scene are checked before any window
     struct Case {
         std::string args, mention;
+        int exitCode = 2; // a usage error; 1 where the scene file is at fault
     };
     std::vector<Case> cases = {
         {cornell() + " --frames 0", "--frames"},
@@ -344,11 +345,11 @@ TEST(ViewerCli, BadOptionsAreOneLineErrors) {
         {cornell() + " --width 0", "--width"},
         {cornell() + " -o x.png", "-o"},
         {cornell() + " " + cornell(), "unexpected argument"},
-        {"/nonexistent/scene.gltf", "/nonexistent/scene.gltf"},
+        {"/nonexistent/scene.gltf", "/nonexistent/scene.gltf", 1},
     };
     for (const Case& c : cases) {
         CommandResult r = runCanopy("view " + c.args);
-        EXPECT_EQ(r.exitCode, 1) << c.args << "\n" << r.err;
+        EXPECT_EQ(r.exitCode, c.exitCode) << c.args << "\n" << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << c.args << "\n" << r.err;
         EXPECT_NE(r.err.find(c.mention), std::string::npos) << c.args << ": " << r.err;
     }

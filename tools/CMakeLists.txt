@@ -12,6 +12,20 @@ file(GLOB CANOPY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/canop
 list(REMOVE_ITEM CANOPY_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/canopy/main.cpp)
 add_library(canopy_cli STATIC ${CANOPY_CLI_SOURCES})
 target_include_directories(canopy_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/canopy)
+# `canopy --version`: the project's version and, where git can say at configure time, the commit
+# (as of the last configure; tools/canopy/version.cpp alone includes it).
+find_package(Git QUIET)
+set(CANOPY_GIT_COMMIT "")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE CANOPY_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_rc)
+  if(NOT git_rc EQUAL 0)
+    set(CANOPY_GIT_COMMIT "")
+  endif()
+endif()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/canopy_version.h CONTENT
+  "#define CANOPY_VERSION \"@PROJECT_VERSION@\"\n#define CANOPY_GIT_COMMIT \"@CANOPY_GIT_COMMIT@\"\n" @ONLY)
+target_include_directories(canopy_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(canopy_cli PUBLIC canopy_options canopy_engine PRIVATE canopy_warnings)
 if(NOT CANOPY_BUILD_VIEWER)
   add_executable(canopy canopy/main.cpp)

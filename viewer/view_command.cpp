@@ -3,16 +3,15 @@
 #include <cstring>
 #include <filesystem>
 #include <unistd.h>
+#include "args.h"
+#include "view_option_table.h"
 #include "viewer_app.h"
 #include "window.h"
 
 namespace canopy::viewer {
 namespace fs = std::filesystem;
 
-static const char* kViewUsage =
-    "  view    [SCENE] [options] [--frames N] [--screenshot OUT.png]   the realtime viewer\n"
-    "          [--overlay on|off] [--counters on|off] [--play on|off] [--vsync on|off] [--render-scale 1|0.5|0.25] [--record DIR/ [--fps F]]\n"
-    "          [--accumulate on|off]\n";
+static const char* kViewUsage = "  view    [SCENE] [options]                the realtime viewer\n";
 
 /// assets/cornell_box.gltf of the working folder, else of the repository the binary was built in
 /// (build/canopy -> ../assets).
@@ -27,13 +26,14 @@ static std::string defaultScene() {
 }
 
 static int runView(int argc, char** argv) {
-    for (int i = 2; i < argc; ++i)
-        if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
-            std::printf("usage: canopy view [SCENE] [options]\n%sthe render options of `canopy render` apply; see README.md\n",
-                        kViewUsage);
-            return 0;
-        }
-    ViewOptions options = parseViewOptions(argc, argv, defaultScene());
+    ViewOptions options;
+    try {
+        options = parseViewOptions(argc, argv, defaultScene());
+    } catch (const cli::UsageError&) {
+        throw;
+    } catch (const Error& e) { // every check of parseViewOptions is one of the command line
+        throw cli::UsageError(e.what());
+    }
     try {
         return runViewer(options);
     } catch (const NoDisplayError& e) {
@@ -43,6 +43,11 @@ static int runView(int argc, char** argv) {
     }
 }
 
-cli::Command viewCommand() { return {"view", kViewUsage, runView}; }
+// `canopy view --help` (tools/options/help.h) lists the rows of view_option_table.cpp.
+cli::Command viewCommand() {
+    return {"view", kViewUsage, runView, &viewOptionSections, "view [SCENE] [options]",
+            "The realtime viewer (default scene assets/cornell_box.gltf): the engine's frame in a GLFW window with the\n"
+            "Dear ImGui overlay. Keys: README.md, The viewer. Without a display: one line and exit status 3.\n"};
+}
 
 } // namespace canopy::viewer

@@ -1,6 +1,7 @@
 #include "view_options.h"
 #include <cstdio>
 #include "engine/core/error.h"
+#include "view_option_table.h"
 
 namespace canopy::viewer {
 
@@ -23,15 +24,12 @@ static ViewOptions::Fly parseFly(const std::string& v) {
 }
 
 ViewOptions parseViewOptions(int argc, char** argv, const std::string& defaultScene) {
-    auto valueOptions = cli::frameValueOptions();
-    valueOptions.insert({"frames", "screenshot", "overlay", "play", "counters", "vsync", "present-device", "render-scale", "record", "fps", "accumulate", "resize-at", "fly-at", "lose-device-at"});
-    cli::Args args(argc, argv, 2, valueOptions, cli::frameFlags());
+    cli::Args args(argc, argv, 2, viewOptionSections()); // the rows of view_option_table.cpp
     ViewOptions o;
     if (args.positional().size() > 1)
-        throw Error("view: unexpected argument '" + args.positional()[1] + "' (canopy view [SCENE] [options])");
+        throw cli::UsageError("unexpected argument '" + args.positional()[1] + "' (canopy view [SCENE] [options])");
     o.scene = args.positional().empty() ? defaultScene : args.positional()[0];
-    if (o.scene.empty()) throw Error("view: no SCENE given and no assets/cornell_box.gltf found");
-    if (args.has("o")) throw Error("view: -o is not a view option (screenshots: --screenshot OUT.png, frames: --record DIR/)");
+    if (o.scene.empty()) throw Error("no SCENE given and no assets/cornell_box.gltf found");
     o.frame = cli::parseFrameOptions(args);
     if (args.has("frames")) o.frames = uint32_t(args.getInt("frames", 1, 1, 1 << 30));
     o.screenshot = args.get("screenshot");

@@ -26,7 +26,9 @@ void requireSameSize(const ImageF& a, const ImageF& b) {
                     std::to_string(b.width) + "x" + std::to_string(b.height));
 }
 
-/// The pixel's relative difference per channel and its denominator; NaN anywhere is 1.
+/// The pixel's relative difference per channel and its denominator; NaN anywhere is 1. Infinities
+/// (a depth AOV's misses are +inf) are equal to themselves, and 1 from anything else; the
+/// denominator is the pixel's largest finite magnitude (normals are signed).
 struct PixelError {
     float channel[3];
     float worst;
@@ -38,10 +40,14 @@ PixelError pixelError(const float* a, const float* b) {
     bool nan = false;
     for (int c = 0; c < 3; ++c) {
         nan = nan || std::isnan(a[c]) || std::isnan(b[c]);
-        peak = std::max(peak, std::max(std::abs(a[c]), std::abs(b[c])));
+        for (float v : {a[c], b[c]})
+            if (std::isfinite(v)) peak = std::max(peak, std::abs(v));
     }
     for (int c = 0; c < 3; ++c) {
-        e.channel[c] = nan ? 1.0f : float(std::abs(double(a[c]) - double(b[c])) / (double(peak) + kRelativeFloor));
+        if (nan) e.channel[c] = 1.0f;
+        else if (a[c] == b[c]) e.channel[c] = 0.0f;
+        else if (!std::isfinite(a[c]) || !std::isfinite(b[c])) e.channel[c] = 1.0f;
+        else e.channel[c] = float(std::abs(double(a[c]) - double(b[c])) / (double(peak) + kRelativeFloor));
         e.worst = std::max(e.worst, e.channel[c]);
     }
     return e;

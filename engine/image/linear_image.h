@@ -15,7 +15,7 @@ ImageF readLinearImage(const std::string& path);
 void writeLinearImage(const std::string& path, const ImageF& image);
 
 /// Relative error of two linear RGB images of one size, per pixel: the largest channel difference
-/// over the pixel's largest channel in either image, plus kRelativeFloor (so that black against
+/// over the pixel's largest channel magnitude in either image, plus kRelativeFloor (so that black against
 /// near-black is no large error): e = max_c |a_c - b_c| / (max_c max(a_c, b_c) + kRelativeFloor).
 /// That denominator is RGBE's own precision (one step is 1/128 of the pixel's largest channel).
 inline constexpr double kRelativeFloor = 0.01;
@@ -24,7 +24,8 @@ struct LinearMetrics {
     double maxRelative = 0.0;   ///< the largest e
     double fractionOver = 0.0;  ///< pixels whose e exceeds the threshold
 };
-/// Throws canopy::Error on sizes that differ; NaN in either image counts as an error of 1.
+/// Throws canopy::Error on sizes that differ; NaN in either image counts as an error of 1, an
+/// infinity (a depth AOV's miss) is 0 against the same infinity and 1 against anything else.
 LinearMetrics compareLinear(const ImageF& a, const ImageF& b, double threshold);
 /// Per channel |a - b| / (the pixel's largest channel + kRelativeFloor), times `gain`, as 8 bits.
 Image8 linearDifferenceImage(const ImageF& a, const ImageF& b, double gain);

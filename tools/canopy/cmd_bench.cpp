@@ -26,6 +26,7 @@
 #include "engine/frame/zorder.h"
 #include "engine/scene/generated_scene.h"
 #include "frame_options.h"
+#include "output_paths.h"
 #include "engine/frame/session.h"
 
 namespace canopy::cli {
@@ -73,23 +74,26 @@ struct Run {
 
 Sweep parseSweep(const std::string& spec) {
     auto eq = spec.find('=');
-    if (eq == std::string::npos || eq == 0) throw Error("option --sweep: '" + spec + "' is not NAME=v1,v2,...");
+    if (eq == std::string::npos || eq == 0) throw UsageError("option --sweep: '" + spec + "' is not NAME=v1,v2,...");
     Sweep s{spec.substr(0, eq), {}};
     auto names = frameValueOptions();
     if (!names.count(s.name)) {
         std::string known;
         for (auto& n : names) known += (known.empty() ? "" : ", ") + n;
-        throw Error("option --sweep: '" + s.name + "' is not a frame option (" + known + ")");
+        std::string hint;
+        if (auto near = nearestName(s.name, std::vector<std::string>(names.begin(), names.end())))
+            hint = "did you mean " + *near + "? ";
+        throw UsageError("option --sweep: '" + s.name + "' is not a frame option (" + hint + "frame options: " + known + ")");
     }
     if (s.name == "eye" || s.name == "target" || s.name == "up")
-        throw Error("option --sweep: '" + s.name + "' takes X,Y,Z, which a comma-separated list cannot hold");
+        throw UsageError("option --sweep: '" + s.name + "' takes X,Y,Z, which a comma-separated list cannot hold");
     std::string list = spec.substr(eq + 1) + ",", value;
     for (char c : list) {
         if (c != ',') {
             value += c;
             continue;
         }
-        if (value.empty()) throw Error("option --sweep: '" + spec + "' has an empty value");
+        if (value.empty()) throw UsageError("option --sweep: '" + spec + "' has an empty value");
         s.values.push_back(value);
         value.clear();
     }
@@ -103,7 +107,7 @@ std::vector<std::string> takeSweeps(int argc, char** argv, std::vector<Sweep>& s
         std::string a = argv[i];
         std::string spec;
         if (a == "--sweep") {
-            if (i + 1 >= argc) throw Error("option --sweep: missing value");
+            if (i + 1 >= argc) throw UsageError("option --sweep: missing value (NAME=v1,v2,...)");
             spec = argv[++i];
         } else if (a.rfind("--sweep=", 0) == 0) {
             spec = a.substr(8);
@@ -114,7 +118,7 @@ std::vector<std::string> takeSweeps(int argc, char** argv, std::vector<Sweep>& s
         sweeps.push_back(parseSweep(spec));
         for (size_t k = 0; k + 1 < sweeps.size(); ++k)
             if (sweeps[k].name == sweeps.back().name)
-                throw Error("option --sweep: '" + sweeps.back().name + "' is swept twice");
+                throw UsageError("option --sweep: '" + sweeps.back().name + "' is swept twice");
     }
     return rest;
 }
@@ -142,12 +146,17 @@ std::string describe(const Overrides& overrides) {
 }
 
 /// Reads the command line again with `overrides` after it (a later value of an option wins).
-Args argsWith(std::vector<std::string> argv, const Overrides& overrides, const std::set<std::string>& values,
-              const std::set<std::string>& flags) {
+Args argsWith(std::vector<std::string> argv, const Overrides& overrides) {
     for (auto& [name, value] : overrides) argv.push_back("--" + name + "=" + value);
     std::vector<char*> pointers;
     for (std::string& a : argv) pointers.push_back(a.data());
-    return Args(int(pointers.size()), pointers.data(), 2, values, flags);
+    return Args(int(pointers.size()), pointers.data(), 2, *toolOptions("bench"));
+}
+
+/// `e` again with `message`, of its own kind (a usage error stays one).
+[[noreturn]] void rethrowAs(const Error& e, const std::string& message) {
+    if (dynamic_cast<const UsageError*>(&e)) throw UsageError(message);
+    throw Error(message);
 }
 
 // ---- One run -----------------------------------------------------------------------------------
@@ -182,7 +191,7 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     FrameOptions options = run.options;
     // --build-only times the GPU's build: the LBVH (--bvh auto's SAH tree is built once on the CPU).
     if (buildOnly && options.settings.tree == TreeKind::Sah)
-        throw Error("bench: --build-only times the GPU's build; --bvh sah is built once on the CPU");
+        throw UsageError("--build-only times the GPU's build; --bvh sah is built once on the CPU");
     if (buildOnly && options.settings.tree == TreeKind::Auto) options.settings.tree = TreeKind::Lbvh;
     if (session.animated) { // each run starts at its own --time and --animation (both may be swept)
         session.time = options.time;
@@ -426,28 +435,25 @@ void printSweepTable(const std::vector<Sweep>& sweeps, const std::vector<Run>& r
 } // namespace
 
 int runBench(int argc, char** argv) {
-    auto valueOptions = frameValueOptions();
-    valueOptions.insert({"json", "csv", "frames", "warmup", "rays", "error"});
-    auto flags = frameFlags();
-    flags.insert("build-only");
     std::vector<Sweep> sweeps;
     std::vector<std::string> argvRest = takeSweeps(argc, argv, sweeps);
-    Args args = argsWith(argvRest, {}, valueOptions, flags);
-    if (args.positional().size() != 1) throw Error("bench: expected one SCENE (a file or soup:N)");
+    Args args = argsWith(argvRest, {});
+    if (args.positional().size() != 1) throw UsageError("expected one SCENE (a file, soup:N or skinned:N)");
     parseFrameOptions(args); // the options' own errors first, before those of a combination
-    uint32_t frames = uint32_t(args.getInt("frames", 20, 1, 100000));
-    uint32_t warmup = uint32_t(args.getInt("warmup", 3, 0, 100000));
-    bool buildOnly = args.has("build-only");
-    bool measureError = args.getOnOff("error", true);
-    std::string raySet = args.get("rays").value_or("frame");
-    if (raySet != "frame" && raySet != "eye" && raySet != "incoherent")
-        throw Error("option --rays: '" + raySet + "' is not frame, eye or incoherent");
+    const uint32_t frames = uint32_t(args.integer("frames"));
+    const uint32_t warmup = uint32_t(args.integer("warmup"));
+    const bool buildOnly = args.has("build-only");
+    const bool measureError = args.on("error");
+    const std::string raySet = args.getOr("rays", "frame");
+    // The files it writes can be written, before the first run.
+    for (const char* option : {"json", "jsonl", "csv"})
+        if (auto path = args.get(option)) checkWritable(*path, std::string("--") + option);
 
     Scene scene = loadAnyScene(args.positional()[0]);
     // Every combination's options and camera are checked before any GPU work. A failing
     // combination is blamed on the first swept value that fails on its own, else on all of it.
     auto prepare = [&](const Overrides& overrides) {
-        Run run{overrides, parseFrameOptions(argsWith(argvRest, overrides, valueOptions, flags)), {}};
+        Run run{overrides, parseFrameOptions(argsWith(argvRest, overrides)), {}};
         run.pose = resolveCamera(run.options, scene);
         return run;
     };
@@ -461,10 +467,10 @@ int runBench(int argc, char** argv) {
                 try {
                     prepare(Overrides{one});
                 } catch (const Error& alone) {
-                    throw Error("option --sweep " + one.first + "=" + one.second + ": " + alone.what());
+                    rethrowAs(alone, "option --sweep " + one.first + "=" + one.second + ": " + alone.what());
                 }
             }
-            throw Error("option --sweep " + describe(overrides) + ": " + e.what());
+            rethrowAs(e, "option --sweep " + describe(overrides) + ": " + e.what());
         }
     }
 
@@ -485,11 +491,16 @@ int runBench(int argc, char** argv) {
     }
     std::string device = session->ctx.deviceName;
 
-    if (auto path = args.get("json")) {
+    if (auto path = args.get("json")) { // one JSON document: the array of records
         nlohmann::json records = nlohmann::json::array();
         for (auto& r : results) records.push_back(r.record);
         std::ofstream f(*path);
         if (!(f << records.dump(2) << "\n")) throw Error(*path + ": cannot write");
+    }
+    if (auto path = args.get("jsonl")) { // JSON lines: one record per line
+        std::ofstream f(*path);
+        for (auto& r : results) f << r.record.dump() << "\n";
+        if (!f) throw Error(*path + ": cannot write");
     }
     if (auto path = args.get("csv")) writeCsv(*path, sweeps, runs, results, scene);
     std::printf("%s: %zu triangles on %s, median of %u frames\n", scene.path.c_str(), scene.triangles.size(),

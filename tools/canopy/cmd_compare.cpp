@@ -2,10 +2,12 @@
 // Image error metrics over RGB in [0,1] (alpha ignored). With --tolerance it is a regression
 // check: exit 1 when rmse > tolerance. --diff writes |A-B| scaled by kDiffGain. FLIP is LDR-FLIP
 // (engine/image/flip.h) of B against A as the reference, at the paper's 67 pixels per degree.
-// Linear images (A.hdr B.hdr, or .pfm: `canopy render -o X.hdr`) are compared by their relative
-// error (engine/image/linear_image.h): rmse is the relative RMSE, the threshold a relative one,
-// and there is no FLIP (it needs a displayed image).
+// Linear images (A.hdr B.hdr, or .pfm: `canopy render -o X.hdr`, and the depth and normal AOVs)
+// are compared by their relative error (engine/image/linear_image.h): rmse is the relative RMSE,
+// the threshold a relative one, and there is no FLIP (it needs a displayed image).
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include "args.h"
@@ -14,6 +16,7 @@
 #include "engine/image/flip.h"
 #include "engine/image/image.h"
 #include "engine/image/linear_image.h"
+#include "output_paths.h"
 
 namespace canopy::cli {
 
@@ -28,10 +31,13 @@ static constexpr double kDefaultLinearThreshold = 0.01;
 // A relative difference of 1/10 shows white.
 static constexpr double kLinearDiffGain = 10.0;
 
-static double nonNegative(const Args& args, const std::string& name, double fallback) {
-    double v = args.getDouble(name, fallback);
-    if (v < 0.0) throw Error("option --" + name + ": must be >= 0, got " + *args.get(name));
-    return v;
+// The kind of image `path` is by its extension: linear (.hdr, .pfm) or displayed (.png).
+static bool linearByExtension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext == ".png") return false;
+    if (ext == ".hdr" || ext == ".pfm") return true;
+    throw UsageError(path + ": canopy compare reads .png (displayed), .hdr and .pfm (linear) images");
 }
 
 static int verdict(bool pass, double rmse, double tolerance) {
@@ -75,18 +81,22 @@ static int compareLinearFiles(const Args& args, const std::string& pathA, const 
 }
 
 int runCompare(int argc, char** argv) {
-    Args args(argc, argv, 2, {"diff", "tolerance", "threshold"}, {"json"});
+    Args args(argc, argv, 2, *toolOptions("compare"));
     if (args.positional().size() != 2)
-        throw Error("expected two images: canopy compare A.png B.png [--json] [--diff OUT.png] "
-                    "[--tolerance RMSE] [--threshold T]");
+        throw UsageError("expected two images (canopy compare A B: two .png, or two .hdr/.pfm)");
     const std::string& pathA = args.positional()[0];
     const std::string& pathB = args.positional()[1];
-    const bool linear = isLinearImagePath(pathA);
-    if (linear != isLinearImagePath(pathB))
-        throw Error(pathA + " and " + pathB + ": one is a linear image (.hdr, .pfm) and one is not; compare two of one kind");
-    double threshold = nonNegative(args, "threshold", linear ? kDefaultLinearThreshold : kDefaultThreshold);
-    bool hasTolerance = args.get("tolerance").has_value();
-    double tolerance = nonNegative(args, "tolerance", 0.0);
+    const bool linear = linearByExtension(pathA);
+    if (linear != linearByExtension(pathB))
+        throw UsageError(pathA + " and " + pathB + ": one is a linear image (.hdr, .pfm) and one is not; compare two of one kind");
+    if (auto diffPath = args.get("diff")) {
+        if (imageFormatFor(*diffPath, "--diff") != ImageFormat::Png)
+            throw UsageError("--diff " + *diffPath + ": the difference image is a .png");
+        checkWritable(*diffPath, "--diff");
+    }
+    const double threshold = args.has("threshold") ? args.number("threshold") : linear ? kDefaultLinearThreshold : kDefaultThreshold;
+    const bool hasTolerance = args.has("tolerance");
+    const double tolerance = args.number("tolerance");
     if (linear) return compareLinearFiles(args, pathA, pathB, threshold, hasTolerance, tolerance);
 
     Image8 a = readPng(pathA);

@@ -12,14 +12,13 @@
 namespace canopy::cli {
 
 int runInfo(int argc, char** argv) {
-    Args args(argc, argv, 2, {"time", "animation"}, {});
+    Args args(argc, argv, 2, *toolOptions("info"));
     const auto& pos = args.positional();
-    const char* usage = " (usage: canopy info SCENE [--animation N|NAME] [--time SECONDS])";
-    if (pos.empty()) throw Error(std::string("missing scene argument") + usage);
-    if (pos.size() > 1) throw Error("unexpected argument '" + pos[1] + "'" + usage);
+    if (pos.empty()) throw UsageError("missing SCENE (canopy info SCENE [--animation N|NAME] [--time T])");
+    if (pos.size() > 1) throw UsageError("unexpected argument '" + pos[1] + "' (canopy info SCENE)");
     const double time = parseTime(args);
     const std::string animation = args.getOr("animation", "");
-    if (args.has("animation") && animation.empty()) throw Error("option --animation: empty value (a number or a name)");
+    if (args.has("animation") && animation.empty()) throw UsageError("option --animation: empty value (a number or a name)");
     Scene scene = loadScene(pos[0]);
     for (const auto& w : scene.warnings) std::fprintf(stderr, "%s\n", w.c_str());
     // With --time or --animation, also the bounds of that pose (the CPU reference of the animate pass).

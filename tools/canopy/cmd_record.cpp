@@ -20,19 +20,16 @@
 namespace canopy::cli {
 
 int runRecord(int argc, char** argv) {
-    auto valueOptions = frameValueOptions();
-    valueOptions.insert({"frames", "fps", "accumulate"});
-    Args args(argc, argv, 2, valueOptions, frameFlags());
+    Args args(argc, argv, 2, *toolOptions("record"));
     if (args.positional().size() != 1)
-        throw Error("record: expected one SCENE (canopy record SCENE --frames N [--fps F] -o DIR/|OUT.mp4)");
+        throw UsageError("expected one SCENE (canopy record SCENE --frames N [--fps F] -o DIR/|OUT.mp4)");
     auto out = args.get("o");
-    if (!out) throw Error("record: missing -o DIR/ or -o OUT.mp4");
-    if (!args.has("frames")) throw Error("record: missing --frames N");
-    uint32_t frames = uint32_t(args.getInt("frames", 1, 1, 1000000));
-    double fps = args.getDouble("fps", 30.0);
-    if (!(fps > 0.0 && fps <= 1000.0)) throw Error("option --fps: " + *args.get("fps") + " is not in (0, 1000]");
+    if (!out) throw UsageError("missing -o DIR/ or -o OUT.mp4");
+    if (!args.has("frames")) throw UsageError("missing --frames N");
+    const uint32_t frames = uint32_t(args.integer("frames"));
+    const double fps = args.number("fps");
     FrameOptions options = parseFrameOptions(args);
-    const bool accumulate = args.getOnOff("accumulate", true);
+    const bool accumulate = args.on("accumulate");
 
     Scene scene = loadAnyScene(args.positional()[0]);
     for (auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());

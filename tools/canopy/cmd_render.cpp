@@ -15,27 +15,33 @@
 #include "engine/image/linear_image.h"
 #include "engine/scene/generated_scene.h"
 #include "frame_options.h"
+#include "output_paths.h"
 #include "engine/frame/session.h"
 
 namespace canopy::cli {
 
 int runRender(int argc, char** argv) {
-    auto valueOptions = frameValueOptions();
-    valueOptions.insert({"stats", "aov", "aov-prefix"});
-    Args args(argc, argv, 2, valueOptions, frameFlags());
-    if (args.positional().size() != 1) throw Error("render: expected one SCENE (canopy render SCENE -o OUT.png)");
+    Args args(argc, argv, 2, *toolOptions("render"));
+    if (args.positional().size() != 1) throw UsageError("expected one SCENE (canopy render SCENE -o OUT.png)");
     auto out = args.get("o");
-    if (!out) throw Error("render: missing -o OUT.png");
-    const bool linear = isLinearImagePath(*out);
-    if (std::filesystem::path(*out).extension() == ".exr")
-        throw Error("-o " + *out +
-                    ": OpenEXR is not supported; the linear image is .hdr (Radiance RGBE) or .pfm, the displayed one .png");
+    if (!out) throw UsageError("missing -o OUT.png|OUT.hdr|OUT.pfm");
+    const bool linear = imageFormatFor(*out, "-o") != ImageFormat::Png;
     FrameOptions options = parseFrameOptions(args);
     std::vector<Aov> aovs;
     if (args.has("aov")) {
-        aovs = parseAovList(*args.get("aov"));
-        if (!args.has("aov-prefix")) throw Error("option --aov: needs --aov-prefix PREFIX");
+        try {
+            aovs = parseAovList(*args.get("aov"));
+        } catch (const Error& e) {
+            throw UsageError(e.what());
+        }
+        if (!args.has("aov-prefix")) throw UsageError("option --aov: needs --aov-prefix PREFIX");
     }
+    // Every file this render writes can be written, before the scene is read and the frame made.
+    checkWritable(*out, "-o");
+    if (auto stats = args.get("stats")) checkWritable(*stats, "--stats");
+    for (Aov a : aovs)
+        checkWritable(*args.get("aov-prefix") + (a == Aov::Depth ? ".depth.pfm" : a == Aov::Normal ? ".normal.pfm" : ".prim.bin"),
+                      "--aov-prefix");
 
     Scene scene = loadAnyScene(args.positional()[0]);
     for (auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());

@@ -1,5 +1,6 @@
 #include "frame_options.h"
 #include <algorithm>
+#include <cstdlib>
 #include "engine/core/error.h"
 #include "engine/frame/tunables.h"
 #include "engine/scene/scene_summary.h"
@@ -7,20 +8,31 @@
 namespace canopy::cli {
 
 std::set<std::string> frameValueOptions() {
-    std::set<std::string> names = {"device", "width", "height", "camera", "eye", "target", "up", "fov", "time", "animation"};
-    for (const Tunable& t : tunableTable()) names.insert(t.name);
+    std::set<std::string> names;
+    for (const OptionRow* r : allRows(frameSections()))
+        if (r->kind != OptionKind::Flag) names.insert(r->name);
     return names;
 }
 
-std::set<std::string> frameFlags() { return {"validate"}; }
+std::set<std::string> frameFlags() {
+    std::set<std::string> names;
+    for (const OptionRow* r : allRows(frameSections()))
+        if (r->kind == OptionKind::Flag) names.insert(r->name);
+    return names;
+}
+
+// A number of a frame option by its row of frameSections(): checked, else the row's default.
+static double frameNumber(const Args& a, const char* name) {
+    const OptionRow& row = *findRow(frameSections(), name);
+    auto v = a.get(name);
+    if (!v) return row.defaultValue.value_or(0.0);
+    checkOptionValue(row, *v);
+    return std::strtod(v->c_str(), nullptr);
+}
 
 const char* traversalName(Traversal t) { return findTunable("traversal")->choices.at(size_t(t)).c_str(); }
 
-double parseTime(const Args& a) {
-    double t = a.getDouble("time", 0.0);
-    if (t < 0.0) throw Error("option --time: " + *a.get("time") + " is negative (seconds from the animation's start)");
-    return t;
-}
+double parseTime(const Args& a) { return frameNumber(a, "time"); }
 
 int resolveAnimation(const std::string& spec, const Scene& scene) {
     if (!spec.empty() && !scene.animated)
@@ -59,27 +71,35 @@ SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, C
     return o;
 }
 
-FrameOptions parseFrameOptions(const Args& a) {
+// Everything here judges the command line alone (the scene is not loaded yet): a UsageError.
+static FrameOptions parseFrameOptionsOnly(const Args& a) {
     FrameOptions o;
     o.device = a.getOr("device", "auto");
     o.validate = a.has("validate");
     o.time = parseTime(a);
     o.animation = a.getOr("animation", "");
-    if (a.has("animation") && o.animation.empty()) throw Error("option --animation: empty value (a number or a name)");
-    o.width = uint32_t(a.getInt("width", 512, 1, 16384));
-    o.height = uint32_t(a.getInt("height", 512, 1, 16384));
-    if (a.has("camera")) o.camera = a.getInt("camera", 0, 0, 1 << 20);
+    if (a.has("animation") && o.animation.empty()) throw UsageError("option --animation: empty value (a number or a name)");
+    o.width = uint32_t(frameNumber(a, "width"));
+    o.height = uint32_t(frameNumber(a, "height"));
+    if (a.has("camera")) o.camera = int(frameNumber(a, "camera"));
     o.eye = a.getVec3("eye");
     o.target = a.getVec3("target");
     o.up = a.getVec3("up");
-    if (a.has("fov")) {
-        o.fov = a.getDouble("fov", 45.0);
-        if (!(*o.fov > 0.0 && *o.fov < 180.0)) throw Error("option --fov: " + *a.get("fov") + " is not in (0, 180) degrees");
-    }
+    if (a.has("fov")) o.fov = frameNumber(a, "fov");
     if (o.camera && (o.eye || o.target || o.up))
-        throw Error("option --camera: cannot be combined with --eye/--target/--up");
+        throw UsageError("option --camera: cannot be combined with --eye/--target/--up");
     parseTunables(a, o);
     return o;
+}
+
+FrameOptions parseFrameOptions(const Args& a) {
+    try {
+        return parseFrameOptionsOnly(a);
+    } catch (const UsageError&) {
+        throw;
+    } catch (const Error& e) { // the tunables' own checks (engine/frame/tunables.cpp)
+        throw UsageError(e.what());
+    }
 }
 
 CameraPose resolveCamera(const FrameOptions& o, const Scene& scene) {
