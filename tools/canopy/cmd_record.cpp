@@ -7,6 +7,7 @@
 // whenever the time moves).
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include "render_args.h"
 #include "commands.h"
 #include "engine/core/error.h"
@@ -26,6 +27,9 @@ int runRecord(int argc, char** argv) {
     auto out = args.get("o");
     if (!out) throw UsageError("missing -o DIR/ or -o OUT.mp4");
     if (!args.has("frames")) throw UsageError("missing --frames N");
+    if (!isVideoPath(*out) && out->back() != '/' && !std::filesystem::path(*out).extension().empty() &&
+        !std::filesystem::is_directory(*out)) // what openFrameSink refuses, as a usage error
+        throw UsageError("-o " + *out + ": neither a folder (DIR/) nor a video (.mp4, .mkv, .webm, .mov, .avi, .gif)");
     const uint32_t frames = uint32_t(args.integer("frames"));
     const double fps = args.number("fps");
     FrameOptions options = parseFrameOptions(args);
