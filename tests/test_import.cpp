@@ -642,7 +642,7 @@ TEST_F(Import, MoreMalformedVariants) {
                                                 {"values", {{"bufferView", vv}}}};
          }},
         {"hugecount", "exceeds", [](GltfBuilder& g) { g.doc["accessors"][0]["count"] = 4000000000ull; }},
-        {"matrix", "matrix has 3 values", [](GltfBuilder& g) { g.doc["nodes"][0]["matrix"] = {1, 0, 0}; }},
+        {"matrix", "/nodes/0/matrix: expected an array of 16 numbers, got 3", [](GltfBuilder& g) { g.doc["nodes"][0]["matrix"] = {1, 0, 0}; }},
         {"imageview", "image 0: bufferView 2 byte range 1000..1004 exceeds buffer 0 length 60",
          [](GltfBuilder& g) {
              g.doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 1000}, {"byteLength", 4}});

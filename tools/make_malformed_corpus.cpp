@@ -382,8 +382,39 @@ int main(int argc, char** argv) {
     {
         json doc = triangle();
         doc["meshes"][0]["primitives"][0]["mode"] = 0;
+        doc["meshes"][0]["primitives"].push_back({{"attributes", {{"POSITION", 0}}}}); // and a triangle to draw
         writeJson("valid_points_warning.gltf", doc);
     }
+
+    // ---- properties of the wrong JSON type (tinygltf drops them silently) ----------------------
+    auto typeCase = [](const char* name, auto edit) {
+        json doc = triangle();
+        edit(doc);
+        writeJson(name, doc);
+    };
+    typeCase("type_indices_string.gltf", [](json& d) { d["meshes"][0]["primitives"][0]["indices"] = "0"; });
+    typeCase("type_accessors_object.gltf", [](json& d) { d["accessors"] = d["accessors"][0]; });
+    typeCase("type_translation_short.gltf", [](json& d) { d["nodes"][0]["translation"] = {1, 2}; });
+    typeCase("type_base_color_string.gltf", [](json& d) {
+        d["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorFactor", "red"}}}}});
+        d["meshes"][0]["primitives"][0]["material"] = 0;
+    });
+    typeCase("type_attribute_negative.gltf", [](json& d) { d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = -1; });
+    typeCase("type_double_sided_string.gltf", [](json& d) { d["materials"] = json::array({{{"doubleSided", "yes"}}}); });
+    typeCase("type_scene_float.gltf", [](json& d) { d["scene"] = 0.5; });
+    typeCase("type_light_intensity_string.gltf", [](json& d) {
+        d["extensionsUsed"] = {"KHR_lights_punctual"};
+        d["extensions"] = {{"KHR_lights_punctual", {{"lights", json::array({{{"type", "point"}, {"intensity", "bright"}}})}}}};
+    });
+    // Not glTF at all: an OBJ file under a .gltf name.
+    writeText("not_gltf_obj.gltf", "# an OBJ file\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    // Valid files with nothing to draw: one warning line each.
+    writeJson("valid_no_meshes.gltf", json{{"asset", {{"version", "2.0"}}}});
+    typeCase("valid_no_nodes.gltf", [](json& d) {
+        d.erase("nodes");
+        d.erase("scenes");
+        d.erase("scene");
+    });
 
     std::printf("make_malformed_corpus: wrote %d files to %s\n", g_written, g_out.string().c_str());
     return 0;

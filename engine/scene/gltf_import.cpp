@@ -26,6 +26,7 @@
 #include "gltf_animation.h"
 #include "gltf_attributes.h"
 #include "gltf_materials.h"
+#include "gltf_schema.h"
 #include "gltf_source.h"
 #include "scene.h"
 
@@ -577,6 +578,7 @@ Scene loadScene(const std::string& path) {
         gltf::parseModel(src, model, scene.warnings);
         gltf::checkBufferViews(model, path);
         Importer(model, path, problems, scene).run();
+        if (std::string empty = gltf::nothingToDrawWarning(path, model, scene); !empty.empty()) scene.warnings.push_back(empty);
         return scene;
     } catch (const std::bad_alloc&) {
         throw Error(gltf::firstLine(path) + ": out of memory while importing (scene too large)");

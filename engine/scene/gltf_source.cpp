@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 #include "engine/core/error.h"
+#include "gltf_schema.h"
 
 namespace fs = std::filesystem;
 
@@ -387,6 +388,11 @@ ImageProblems precheckJson(const SourceFile& src) {
     try {
         doc = nlohmann::json::parse(src.json.begin(), src.json.end());
     } catch (const nlohmann::json::exception& e) {
+        // A file that does not even start as a JSON object (an OBJ, a PNG renamed) is no glTF at
+        // all; one that does (or starts with a comment, as JSON-with-comments) is broken JSON.
+        size_t first = src.json.find_first_not_of(" \t\r\n");
+        if (first != std::string_view::npos && src.json[first] != '{' && src.json[first] != '/' && src.json[first] != '[')
+            fail(src.path, "not a glTF file (neither glTF JSON nor GLB)");
         std::string msg = e.what();
         if (auto close = msg.find("] "); msg.rfind("[json.exception", 0) == 0 && close != std::string::npos)
             msg = msg.substr(close + 2); // drop nlohmann's "[json.exception.parse_error.101] "
@@ -394,6 +400,7 @@ ImageProblems precheckJson(const SourceFile& src) {
     }
     if (!doc.is_object()) fail(src.path, "invalid glTF: the JSON root is not an object");
     checkVersionAndCounts(src, doc);
+    checkSchemaTypes(src.path, doc); // tinygltf drops a property of the wrong type silently
 
     if (auto req = doc.find("extensionsRequired"); req != doc.end() && req->is_array()) {
         for (const auto& e : *req) {
