@@ -70,6 +70,13 @@ if(CANOPY_BUILD_VIEWER)
   target_compile_definitions(test_cli_help PRIVATE CANOPY_TEST_VIEWER=1)
 endif()
 
+# tools/bench_plots.py plots every swept option of real bench records (a Python test; exit 77,
+# shown by ctest as skipped, where /usr/bin/python3 has no matplotlib).
+add_test(NAME BenchPlots.EverySweptOptionIsPlottedOrNamed
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_plots.py $<TARGET_FILE:canopy>)
+set_tests_properties(BenchPlots.EverySweptOptionIsPlottedOrNamed PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                     ENVIRONMENT "CANOPY_VALIDATION=1")
+
 # test_viewer drives the viewer's window-free parts (fly camera, stats history) directly too.
 if(TARGET test_viewer)
   target_link_libraries(test_viewer PRIVATE canopy_viewer)

@@ -12,7 +12,11 @@ Records without an "experiment" are sorted by what they sweep: batch -> batch, z
   depth-NAME.png      ms and FLIP against --depth (Fig. 9)
   batch-NAME.png      ms against --batch (Fig. 10)
   occupancy-NAME.png  warp occupancy, Z-order and ray hashing on and off (Fig. 11)
-each only where the records hold that experiment; --tables prints the same data as Markdown
+each only where the records hold that experiment, and for every option the records sweep
+(config.sweep, or a CSV's leading columns: --sweep traversal=stack,treelet, treelet-depth, spp, ...)
+  sweep-NAME-OPTION.png  ms against the option's values per scene, one line per combination of the
+                         other swept options
+or one stderr line naming the swept option and why it has no plot (one value only, no times); --tables prints the same data as Markdown
 tables (to FILE.md, or stdout). Times are the GPU timestamps of the median timed frame
 (frame.gpu_ms), or with --stat min of the fastest (frame.gpu_ms_spread.min; CSV min_ms): the
 steadier figure on a machine shared with other work. On lavapipe those are CPU times, and the
@@ -405,6 +409,71 @@ def plot_occupancy(plt, rows, path):
     return True
 
 
+def sweep_names(rows):
+    names = []
+    for r in rows:
+        for k in r["sweep"]:
+            if k not in names:
+                names.append(k)
+    return names
+
+
+def as_number(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return None
+
+
+def plot_sweeps(plt, rows, out, name):
+    """One plot per swept option: ms against its values. Returns (made, skipped): made holds
+    (path, option, values, runs), skipped one line per option without a plot, saying why."""
+    made, skipped = [], []
+    for opt in sweep_names(rows):
+        rs = [r for r in rows if opt in r["sweep"] and r["ms"] is not None]
+        values = []
+        for r in rs:
+            if str(r["sweep"][opt]) not in values:
+                values.append(str(r["sweep"][opt]))
+        if len(values) < 2:
+            why = f"one value only ({values[0]})" if values else "no run with a time"
+            skipped.append(f"--sweep {opt}: {why}")
+            continue
+        numeric = all(as_number(v) is not None for v in values)
+        if numeric:
+            values.sort(key=as_number)
+        scenes = by_scene(rs)
+        fig, axes = subplots(plt, len(scenes), width=6.4, height=4.0)
+        times = [r["ms"] for r in rs if r["ms"] > 0]
+        for ax, (scene, srs) in zip(axes, sorted(scenes.items())):
+            series = {}
+            for r in srs:
+                others = tuple(sorted((k, str(v)) for k, v in r["sweep"].items() if k != opt))
+                series.setdefault(others, []).append(r)
+            for others, points in sorted(series.items()):
+                points = sorted(points, key=lambda r: values.index(str(r["sweep"][opt])))
+                xs = [as_number(r["sweep"][opt]) if numeric else values.index(str(r["sweep"][opt])) for r in points]
+                label = ", ".join(f"{k}={v}" for k, v in others) or scene
+                ax.plot(xs, [r["ms"] for r in points], marker="o", label=label)
+            if not numeric:
+                ax.set_xticks(range(len(values)), values, fontsize=8)
+            ax.set_xlabel("--" + opt)
+            if times and max(times) > 20 * min(times):
+                ax.set_yscale("log")
+            ax.set_ylabel(ms_label(srs), fontsize=7)
+            ax.set_title(f"{scene} ({srs[0]['triangles']} tris)", fontsize=9)
+            ax.grid(alpha=0.3)
+            if len(series) > 1:
+                ax.legend(fontsize=6)
+        fig.suptitle(title_of(rs, f"Time against --{opt}"), fontsize=8)
+        fig.tight_layout(rect=(0, 0, 1, 0.9))
+        path = os.path.join(out, f"sweep-{name}-{opt}.png")
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        made.append((path, opt, values, len(rs)))
+    return made, skipped
+
+
 # ---- Tables -------------------------------------------------------------------------------------
 
 def table(header, lines):
@@ -495,7 +564,13 @@ def main():
         path = os.path.join(args.out, f"{kind}-{args.name}.png")
         if fn(plt, rows, path):
             made.append(path)
+    swept, skipped = plot_sweeps(plt, rows, args.out, args.name)
+    made += [path for path, _, _, _ in swept]
     print("wrote " + (", ".join(made) if made else "no plot (no experiment found)"), file=sys.stderr)
+    for path, opt, values, runs in swept:
+        print(f"bench_plots: {path}: --sweep {opt} = {', '.join(values)} ({runs} runs)", file=sys.stderr)
+    for line in skipped:
+        print(f"bench_plots: no plot of {line}", file=sys.stderr)
     if args.tables is not None:
         text = tables(rows)
         if args.tables == "-":
