@@ -71,23 +71,24 @@ SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, C
     return o;
 }
 
-// Everything here judges the command line alone (the scene is not loaded yet): a UsageError.
+// Everything here judges the command line alone (the scene is not loaded yet): each Error it
+// throws is a UsageError (parseFrameOptions).
 static FrameOptions parseFrameOptionsOnly(const Args& a) {
     FrameOptions o;
     o.device = a.getOr("device", "auto");
     o.validate = a.has("validate");
     o.time = parseTime(a);
     o.animation = a.getOr("animation", "");
-    if (a.has("animation") && o.animation.empty()) throw UsageError("option --animation: empty value (a number or a name)");
+    if (a.has("animation") && o.animation.empty()) throw Error("option --animation: empty value (a number or a name)");
     o.width = uint32_t(frameNumber(a, "width"));
     o.height = uint32_t(frameNumber(a, "height"));
-    if (a.has("camera")) o.camera = int(frameNumber(a, "camera"));
+    if (a.has("camera")) o.camera = a.getInt("camera", 0, 0, 1 << 20);
     o.eye = a.getVec3("eye");
     o.target = a.getVec3("target");
     o.up = a.getVec3("up");
     if (a.has("fov")) o.fov = frameNumber(a, "fov");
     if (o.camera && (o.eye || o.target || o.up))
-        throw UsageError("option --camera: cannot be combined with --eye/--target/--up");
+        throw Error("option --camera: cannot be combined with --eye/--target/--up");
     parseTunables(a, o);
     return o;
 }

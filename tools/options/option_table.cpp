@@ -77,7 +77,11 @@ OptionSections makeFrameSections() {
                   intOption("height", "H", "image height in pixels (view: the window's)", 1, 16384, 512),
                   flagOption("validate", "the Vulkan validation layer (also CANOPY_VALIDATION=1); any message is an error")}});
     s.push_back({"camera (without these: the scene's first perspective camera, else the framing of the whole scene)",
-                 {intOption("camera", "N", "the scene's glTF camera N", 0, double(1 << 20), std::nullopt),
+                 {[] { // text: parseFrameOptions reads it (a camera may be named by more than its number)
+                      OptionRow r = textOption("camera", "N", "the scene's glTF camera N");
+                      r.range = "[0, 1048576]";
+                      return r;
+                  }(),
                   textOption("eye", "X,Y,Z", "the eye, in scene units (DESIGN.md's camera model)"),
                   textOption("target", "X,Y,Z", "the point the camera looks at"),
                   textOption("up", "X,Y,Z", "the up direction (re-orthogonalised)", "0,1,0"),
