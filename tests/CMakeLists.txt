@@ -73,7 +73,8 @@ endif()
 # tools/bench_plots.py plots every swept option of real bench records (a Python test; exit 77,
 # shown by ctest as skipped, where /usr/bin/python3 has no matplotlib).
 add_test(NAME BenchPlots.EverySweptOptionIsPlottedOrNamed
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_plots.py $<TARGET_FILE:canopy>)
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_plots.py
+                 $<IF:$<BOOL:${CANOPY_TEST_EXE}>,${CANOPY_TEST_EXE},$<TARGET_FILE:canopy>>)
 set_tests_properties(BenchPlots.EverySweptOptionIsPlottedOrNamed PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                      ENVIRONMENT "CANOPY_VALIDATION=1")
 
