@@ -51,7 +51,7 @@ TEST(Cli, RenderOptionErrorsNameTheOption) {
     expectUsageError("render " + cornell() + " -o " + out + " --width abc", "--width");
     expectUsageError("render " + cornell() + " -o " + out + " --width 0", "--width");
     expectOneLineError("render " + cornell() + " -o " + out + " --device 7", "--device");
-    expectOneLineError("render " + cornell() + " -o " + out + " --device quantum", "--device");
+    expectUsageError("render " + cornell() + " -o " + out + " --device quantum", "--device");
     expectUsageError("render " + cornell() + " -o " + out + " --traversal bogus", "--traversal");
     expectUsageError("render " + cornell() + " -o " + out + " --morton-bits 12", "--morton-bits");
     expectOneLineError("render " + cornell() + " -o " + out + " --camera 5", "--camera"); // the scene has one camera

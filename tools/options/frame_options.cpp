@@ -76,6 +76,9 @@ SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, C
 static FrameOptions parseFrameOptionsOnly(const Args& a) {
     FrameOptions o;
     o.device = a.getOr("device", "auto");
+    if (o.device != "auto" && o.device != "gpu" && o.device != "lavapipe" && o.device != "cpu" &&
+        (o.device.empty() || o.device.find_first_not_of("0123456789") != std::string::npos))
+        throw Error("option --device: '" + o.device + "' is not auto, gpu, lavapipe or a device index");
     o.validate = a.has("validate");
     o.time = parseTime(a);
     o.animation = a.getOr("animation", "");

@@ -72,7 +72,9 @@ OptionSections makeFrameSections() {
     OptionSections s;
     s.push_back({"device and image",
                  {textOption("device", "auto|gpu|lavapipe|N",
-                             "auto: a discrete GPU if there is one, else lavapipe; gpu: the first GPU; N: device N", "auto"),
+                             "auto: a GPU (discrete first) if there is one, else lavapipe; gpu: a GPU or an error; "
+                             "lavapipe (or cpu): the CPU device; N: Vulkan device N",
+                             "auto"),
                   intOption("width", "W", "image width in pixels (view: the window's)", 1, 16384, 512),
                   intOption("height", "H", "image height in pixels (view: the window's)", 1, 16384, 512),
                   flagOption("validate", "the Vulkan validation layer (also CANOPY_VALIDATION=1); any message is an error")}});
