@@ -41,6 +41,13 @@
 //                    TANGENT (the importer generates it), quad 1 'Given' mirrored uvs (u runs
 //                    right to left), TANGENT (-1, 0, 0, -1) and normal scale 0.7, occlusion
 //                    strength 0.5; a camera
+//   moving_camera    a floor and a cube (static) lit by one spot light (cones 0.3 and 0.5, pointing
+//                    down from 3 up) on node 'Spot' under 'SpotRig'; camera 0 perspective (yfov 0.8)
+//                    on node 'Camera' (at (0, 2, 6), pitched -15 degrees) under 'CameraRig';
+//                    camera 1 orthographic (xmag 4, ymag 3, znear 0.5) at (4, 4, 4) looking at
+//                    the origin; animation 'Fly' (2 s, LINEAR) turns CameraRig 0 -> 60 degrees about
+//                    +Y, moves Camera to (0, 2.5, 5) and SpotRig from x = -2 to x = 2: only the
+//                    camera and the light move
 //
 // The output is a pure function of this code.
 #include <cmath>
@@ -353,6 +360,38 @@ GltfBuilder lights() {
     return g;
 }
 
+GltfBuilder movingCamera() {
+    GltfBuilder g;
+    int floorMat = g.material({{"name", "Floor"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.8, 0.8, 1}}, {"metallicFactor", 0.0}}}});
+    int cubeMat = g.material({{"name", "Cube"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.5, 0.9, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}}});
+    int fl = g.mesh({{"attributes", {{"POSITION", g.positions({{-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}})},
+                                     {"NORMAL", g.attribute(std::vector<glm::vec3>(4, {0, 1, 0}), kFloat, 4, "VEC3")}}},
+                     {"indices", g.indices({0, 1, 2, 0, 2, 3})}, {"material", floorMat}},
+                    "Floor");
+    json c = cube(g);
+    c["material"] = cubeMat;
+    int cm = g.mesh(c, "Cube");
+    g.doc["extensionsUsed"] = {"KHR_lights_punctual"};
+    g.doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array(
+        {{{"name", "Spot"}, {"type", "spot"}, {"intensity", 40.0}, {"spot", {{"innerConeAngle", 0.3}, {"outerConeAngle", 0.5}}}}});
+    g.doc["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"aspectRatio", 1.0}, {"yfov", 0.8}, {"znear", 0.01}}}},
+                                    {{"type", "orthographic"}, {"orthographic", {{"xmag", 4.0}, {"ymag", 3.0}, {"znear", 0.5}, {"zfar", 50}}}}});
+    const glm::quat look = glm::quatLookAtRH(glm::normalize(glm::vec3(-1, -1, -1)), glm::vec3(0, 1, 0));
+    int spot = g.node({{"name", "Spot"}, {"translation", {0, 3, 0}}, {"rotation", quat({1, 0, 0}, -90)},
+                       {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    int spotRig = g.node({{"name", "SpotRig"}, {"translation", {-2, 0, 0}}, {"children", {spot}}});
+    int camera = g.node({{"name", "Camera"}, {"camera", 0}, {"translation", {0, 2, 6}}, {"rotation", quat({1, 0, 0}, -15)}});
+    int cameraRig = g.node({{"name", "CameraRig"}, {"children", {camera}}});
+    int ortho = g.node({{"name", "Ortho"}, {"camera", 1}, {"translation", {4, 4, 4}}, {"rotation", {look.x, look.y, look.z, look.w}}});
+    g.scene({g.node({{"name", "Floor"}, {"mesh", fl}}), g.node({{"name", "Cube"}, {"mesh", cm}, {"translation", {0, 0.5, 0}}}),
+             spotRig, cameraRig, ortho});
+    const std::vector<float> t2 = {0, 2};
+    g.animation("Fly", {{cameraRig, "rotation", t2, join(std::vector<float>{0, 0, 0, 1}, quat({0, 1, 0}, 60))},
+                        {camera, "translation", t2, {0, 2, 6, 0, 2.5f, 5}},
+                        {spotRig, "translation", t2, {-2, 0, 0, 2, 0, 0}}});
+    return g;
+}
+
 GltfBuilder box() {
     GltfBuilder g;
     const std::vector<unsigned char> png = checkerPng(8, 8, {200, 40, 40, 255}, {240, 240, 240, 255});
@@ -540,6 +579,7 @@ int main(int argc, char** argv) {
     negativeScale().write(folder("negative_scale"), "negative_scale");
     cameras().write(folder("cameras"), "cameras");
     lights().write(folder("lights"), "lights");
+    movingCamera().write(folder("moving_camera"), "moving_camera");
     box().writeGlb(folder("box"), "box");
     triangle().write(folder("triangle"), "triangle");
     const fs::path tex = folder("textured");

@@ -15,7 +15,7 @@ FlyCamera flyFromPose(const CameraPose& pose, float speed) {
     c.eye = pose.eye;
     c.fovDegrees = pose.fovDegrees;
     c.speed = speed;
-    glm::vec3 view = pose.target - pose.eye;
+    glm::vec3 view = glm::vec3(pose.target - pose.eye); // the difference in double: a pose far from the world origin
     c.focus = glm::length(view) > 0.0f ? glm::length(view) : 1.0f;
     glm::vec3 f = glm::length(view) > 0.0f ? view / glm::length(view) : glm::vec3(0, 0, -1);
     c.up = glm::length(pose.up) > 0.0f ? glm::normalize(pose.up) : glm::vec3(0, 1, 0);
@@ -35,7 +35,7 @@ glm::vec3 forwardOf(const FlyCamera& c) {
 CameraPose poseOf(const FlyCamera& c) {
     CameraPose p;
     p.eye = c.eye;
-    p.target = c.eye + forwardOf(c) * c.focus;
+    p.target = c.eye + glm::dvec3(forwardOf(c) * c.focus);
     p.up = c.up;
     p.fovDegrees = c.fovDegrees;
     return p;
@@ -47,7 +47,7 @@ void moveFly(FlyCamera& c, glm::vec3 local, float yaw, float pitch) {
     c.pitch = std::clamp(c.pitch + pitch, -limit, limit);
     glm::vec3 f = forwardOf(c);
     glm::vec3 r = glm::normalize(glm::cross(f, c.up));
-    c.eye += local.x * r + local.y * c.up + local.z * f;
+    c.eye += glm::dvec3(local.x * r + local.y * c.up + local.z * f);
 }
 
 bool updateFly(FlyCamera& c, const FlyInput& in, float dt) {

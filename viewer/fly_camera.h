@@ -16,7 +16,7 @@ struct FlyInput {
 };
 
 struct FlyCamera {
-    glm::vec3 eye{0.0f};
+    glm::dvec3 eye{0.0};                ///< world units, in double (a scene far from the world origin)
     glm::vec3 up{0.0f, 1.0f, 0.0f};     ///< the pose's up (the axis of yaw), unit length
     glm::vec3 ahead{0.0f, 0.0f, -1.0f}; ///< yaw 0: the pose's view direction without its pitch
     glm::vec3 side{1.0f, 0.0f, 0.0f};   ///< yaw +90 degrees

@@ -256,7 +256,7 @@ std::string Viewer::renderCommand(const std::string& out) const {
     std::string tunables = cli::tunableArguments(settings, options_.frame);
     char time[64] = "";
     if (session_->animated) std::snprintf(time, sizeof time, " --time %.17g", controls_.time);
-    if (session_->animated && session_->animationIndex > 0)
+    if (session_->moving && session_->animationIndex > 0)
         std::snprintf(time + std::strlen(time), sizeof time - std::strlen(time), " --animation %d", session_->animationIndex);
     return "canopy render " + options_.scene + " -o " + out + " --width " + std::to_string(session_->targets.width) +
            " --height " + std::to_string(session_->targets.height) + " " + cli::cameraArguments(pose_) +
@@ -346,7 +346,12 @@ void Viewer::applyTestHooks() {
 // device refuses (a treelet depth beyond its shared memory, say) is reported in the overlay and
 // the last settings that rendered come back; an error with those is the viewer's end.
 FrameStats Viewer::renderFrameNow() {
-    gpu::CameraGpu camera = cameraToGpu(pose_, session_->targets.width, session_->targets.height);
+    // A glTF camera the user picked follows its animated node (the fly input detaches it).
+    if (cameraSlot_ >= 0 && scene_.cameras[size_t(cameras_[size_t(cameraSlot_)])].animated) {
+        pose_ = cli::sceneCameraAt(scene_, cameras_[size_t(cameraSlot_)], session_->animationIndex, controls_.time);
+        fly_ = flyFromPose(pose_, fly_.speed);
+    }
+    gpu::CameraGpu camera = cameraToGpu(pose_, session_->targets.width, session_->targets.height, scene_.origin);
     session_->time = controls_.time; // a static scene is the same at every time
     session_->accumulate = controls_.accumulate;
     try {
@@ -446,12 +451,12 @@ int Viewer::run() {
         }
         controls_.frameScene = controls_.nextCamera = false;
 
-        if (session_->animated && controls_.animation != session_->animationIndex &&
+        if (session_->moving && controls_.animation != session_->animationIndex &&
             size_t(controls_.animation) < scene_.animation.animations.size()) {
             session_->animationIndex = controls_.animation;
             controls_.time = 0.0;
         }
-        readout_.duration = session_->animated && session_->animationIndex >= 0
+        readout_.duration = session_->moving && session_->animationIndex >= 0
                                 ? scene_.animation.animations[size_t(session_->animationIndex)].duration
                                 : 0.0;
         // Animation time: real time while playing, exact steps of 1/fps while recording.

@@ -83,16 +83,22 @@ static void updateBuffer(VkCommandBuffer cmd, const GpuBuffer& b, const void* da
 }
 
 void recordAnimate(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& programs,
-                   const GpuAnimation& g, const GpuScene& scene, const SceneAnimation& anim, const AnimationPose& pose) {
+                   const GpuAnimation& g, const GpuScene& scene, const SceneAnimation& anim, const AnimationPose& pose,
+                   const glm::dvec3& origin) {
     if (!g.active()) return;
     const AnimatedGeometry& geo = anim.geometry;
     std::vector<glm::mat4>& matrices = g.hostMatrices;
     std::vector<float>& weights = g.hostWeights;
     matrices.assign(std::max<uint32_t>(g.matrixCount, 1), glm::mat4(1.0f));
     weights.assign(std::max<uint32_t>(g.weightCount, 1), 0.0f);
+    // Translate(-origin) * M in double: only the translation column changes.
+    auto relative = [&](glm::dmat4 m) {
+        m[3] -= glm::dvec4(origin * m[3].w, 0.0);
+        return glm::mat4(m);
+    };
     for (size_t i = 0; i < geo.instances.size(); ++i) {
         const DynamicInstance& in = geo.instances[i];
-        if (in.skin < 0) matrices[g.matrixBase[i]] = glm::mat4(pose.world[in.node]);
+        if (in.skin < 0) matrices[g.matrixBase[i]] = relative(pose.world[in.node]);
         const std::vector<double>& w = pose.weights[in.node];
         for (uint32_t t = 0; t < in.targetCount; ++t) weights[g.weightBase[i] + t] = t < w.size() ? float(w[t]) : 0.0f;
     }
@@ -102,7 +108,7 @@ void recordAnimate(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& tim
         if (in.skin < 0) ++base;
     for (size_t s = 0; s < anim.skins.size(); ++s) {
         for (size_t j = 0; j < anim.skins[s].joints.size(); ++j)
-            matrices[base + j] = glm::mat4(pose.jointMatrices[pose.skinJointOffset[s] + j]);
+            matrices[base + j] = relative(pose.jointMatrices[pose.skinJointOffset[s] + j]);
         base += uint32_t(anim.skins[s].joints.size());
     }
     updateBuffer(cmd, g.matrices, matrices.data(), matrices.size() * sizeof(glm::mat4));

@@ -27,9 +27,11 @@ GpuAnimation createGpuAnimation(const VulkanContext& ctx, const Scene& scene);
 void destroyGpuAnimation(const VulkanContext& ctx, GpuAnimation& animation);
 
 /// Records the pose upload and the animate pass (two kernels: vertices, then triangles) into
-/// `cmd`; the scene's triangle buffer (and its normals) then holds the frame's triangles.
+/// `cmd`; the scene's triangle buffer (and its normals) then holds the frame's triangles. The
+/// node and joint matrices are moved to the scene's `origin` in double before they become float,
+/// so the triangles come out relative to it, as the importer stores them.
 void recordAnimate(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, FramePrograms& programs,
                    const GpuAnimation& animation, const GpuScene& scene, const SceneAnimation& anim,
-                   const AnimationPose& pose);
+                   const AnimationPose& pose, const glm::dvec3& origin = glm::dvec3(0.0));
 
 } // namespace canopy

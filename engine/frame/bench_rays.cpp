@@ -1,18 +1,14 @@
 #include "bench_rays.h"
 #include <cmath>
 #include <random>
+#include "shaders/shared/camera_ray.h"
 
 namespace canopy {
 
 std::vector<gpu::Ray> eyeRays(const gpu::CameraGpu& c) {
     std::vector<gpu::Ray> rays(size_t(c.width) * c.height);
     for (uint32_t y = 0; y < c.height; ++y)
-        for (uint32_t x = 0; x < c.width; ++x) {
-            float sx = ((float(x) + 0.5f) / float(c.width) * 2.0f - 1.0f) * c.tanHalfFov * c.aspect;
-            float sy = (1.0f - (float(y) + 0.5f) / float(c.height) * 2.0f) * c.tanHalfFov;
-            glm::vec3 d = glm::normalize(c.forward + sx * c.right + sy * c.up);
-            rays[size_t(y) * c.width + x] = gpu::Ray{c.eye, 0.0f, d, 3.0e38f};
-        }
+        for (uint32_t x = 0; x < c.width; ++x) rays[size_t(y) * c.width + x] = gpu::cameraRay(c, x, y, glm::vec2(0.5f));
     return rays;
 }
 

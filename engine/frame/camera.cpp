@@ -4,20 +4,32 @@
 
 namespace canopy {
 
-gpu::CameraGpu cameraToGpu(const CameraPose& pose, uint32_t width, uint32_t height) {
-    glm::vec3 view = pose.target - pose.eye;
+gpu::CameraGpu cameraToGpu(const CameraPose& pose, uint32_t width, uint32_t height, const glm::dvec3& origin) {
+    // Relative to the origin first (in double), then in float as the scene's coordinates are.
+    const glm::vec3 eye = glm::vec3(pose.eye - origin), target = glm::vec3(pose.target - origin);
+    const glm::vec3 view = target - eye;
     if (!(glm::length(view) > 0.0f)) throw Error("camera: eye and target are the same point");
     glm::vec3 forward = glm::normalize(view);
     glm::vec3 side = glm::cross(forward, pose.up);
     if (!(glm::length(side) > 1e-6f * glm::length(pose.up))) throw Error("camera: up is parallel to the view direction");
-    if (!(pose.fovDegrees > 0.0f && pose.fovDegrees < 180.0f))
-        throw Error("camera: field of view " + std::to_string(pose.fovDegrees) + " is not in (0, 180) degrees");
     gpu::CameraGpu c{};
-    c.eye = pose.eye;
+    if (pose.orthographic) {
+        if (!(std::isfinite(pose.xmag) && std::isfinite(pose.ymag) && pose.xmag != 0.0f && pose.ymag != 0.0f))
+            throw Error("camera: orthographic xmag and ymag must be finite and not zero");
+        if (!(std::isfinite(pose.znear) && pose.znear >= 0.0f)) throw Error("camera: orthographic znear must be >= 0");
+        c.orthographic = 1;
+        c.xmag = pose.xmag;
+        c.ymag = pose.ymag;
+        c.znear = pose.znear;
+    } else {
+        if (!(pose.fovDegrees > 0.0f && pose.fovDegrees < 180.0f))
+            throw Error("camera: field of view " + std::to_string(pose.fovDegrees) + " is not in (0, 180) degrees");
+        c.tanHalfFov = std::tan(glm::radians(pose.fovDegrees) * 0.5f);
+    }
+    c.eye = eye;
     c.forward = forward;
     c.right = glm::normalize(side);
     c.up = glm::normalize(glm::cross(c.right, forward));
-    c.tanHalfFov = std::tan(glm::radians(pose.fovDegrees) * 0.5f);
     c.aspect = float(width) / float(height);
     c.width = width;
     c.height = height;
@@ -29,8 +41,9 @@ CameraPose defaultFraming(const Scene& scene) {
     float r = glm::length(scene.boundsMax - scene.boundsMin) * 0.5f;
     if (!(r > 0.0f)) r = 1.0f; // empty or single-point scene
     CameraPose pose;
-    pose.target = c;
-    pose.eye = c + glm::normalize(glm::vec3(0.6f, 0.45f, 1.0f)) * r * 2.6f;
+    // The framing in the scene's own coordinates, then placed in the world in double.
+    pose.target = scene.origin + glm::dvec3(c);
+    pose.eye = scene.origin + glm::dvec3(c + glm::normalize(glm::vec3(0.6f, 0.45f, 1.0f)) * r * 2.6f);
     pose.up = glm::vec3(0.0f, 1.0f, 0.0f);
     pose.fovDegrees = 45.0f;
     return pose;
@@ -39,9 +52,13 @@ CameraPose defaultFraming(const Scene& scene) {
 CameraPose poseFromSceneCamera(const SceneCamera& camera) {
     CameraPose pose;
     pose.eye = camera.eye;
-    pose.target = camera.eye + camera.forward;
+    pose.target = camera.eye + glm::dvec3(camera.forward);
     pose.up = camera.up;
-    pose.fovDegrees = glm::degrees(camera.yfov);
+    pose.fovDegrees = camera.orthographic ? 45.0f : glm::degrees(camera.yfov);
+    pose.orthographic = camera.orthographic;
+    pose.xmag = camera.xmag;
+    pose.ymag = camera.ymag;
+    pose.znear = camera.znear;
     return pose;
 }
 

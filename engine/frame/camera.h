@@ -1,5 +1,7 @@
-// DESIGN.md's camera model: eye, target, up, vertical field of view; converted to the GPU
-// form with forward, right and re-orthogonalised up.
+// The frame's camera: DESIGN.md's model (eye, target, up, vertical field of view) or a glTF
+// orthographic camera (xmag, ymag, znear), in world units and double precision; converted to the
+// GPU form (forward, right, re-orthogonalised up) relative to the scene's origin
+// (Scene::origin), in float. The rays of both: shaders/shared/camera_ray.h.
 #pragma once
 #include <glm/glm.hpp>
 #include "scene/scene.h"
@@ -8,20 +10,25 @@
 namespace canopy {
 
 struct CameraPose {
-    glm::vec3 eye{0.0f, 0.0f, 1.0f};
-    glm::vec3 target{0.0f};
+    glm::dvec3 eye{0.0, 0.0, 1.0};   ///< world units
+    glm::dvec3 target{0.0};          ///< world units
     glm::vec3 up{0.0f, 1.0f, 0.0f};
-    float fovDegrees = 45.0f; ///< vertical
+    float fovDegrees = 45.0f;        ///< vertical (perspective)
+    bool orthographic = false;       ///< parallel rays along the view direction
+    float xmag = 1.0f, ymag = 1.0f;  ///< orthographic: the view's half-width and half-height
+    float znear = 0.0f;              ///< orthographic: the rays start this far ahead of the eye
 };
 
-/// Throws canopy::Error when eye == target or up is parallel to the view direction.
-gpu::CameraGpu cameraToGpu(const CameraPose& pose, uint32_t width, uint32_t height);
+/// Throws canopy::Error when eye == target, up is parallel to the view direction, the field of
+/// view is outside (0, 180) degrees or an orthographic xmag/ymag is zero or not finite. `origin`:
+/// the scene's (the GPU form's positions are relative to it).
+gpu::CameraGpu cameraToGpu(const CameraPose& pose, uint32_t width, uint32_t height, const glm::dvec3& origin = glm::dvec3(0.0));
 
 /// The framing that shows the whole scene: eye = c + normalize(0.6, 0.45, 1.0) * r * 2.6 looking
 /// at c with a 45 degree field of view (c, r: centre and half diagonal of the scene bounds).
 CameraPose defaultFraming(const Scene& scene);
 
-/// A glTF perspective camera as a pose (target one unit ahead).
+/// A glTF camera as a pose (target one unit ahead), perspective or orthographic.
 CameraPose poseFromSceneCamera(const SceneCamera& camera);
 
 } // namespace canopy

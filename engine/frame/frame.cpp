@@ -309,8 +309,9 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
     shade.minWeight = settings.minWeight;
     shade.ambient = settings.ambient;
     shade.slotLists = t.liveSlots.address;
-    // Ray cones: the angle one pixel subtends at the eye (Akenine-Moller et al. 2019, eq. 30).
-    shade.coneSpread = std::atan(2.0f * camera.tanHalfFov / float(t.height));
+    // Ray cones: the angle one pixel subtends at the eye (Akenine-Moller et al. 2019, eq. 30);
+    // none for the parallel rays of an orthographic camera.
+    shade.coneSpread = camera.orthographic ? 0.0f : std::atan(2.0f * camera.tanHalfFov / float(t.height));
 
     gpu::AccumulateArgs accumulate{};
     accumulate.states = t.states.address;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstring>
 #include "core/error.h"
+#include "scene/scene_pose.h"
 
 namespace canopy {
 
@@ -17,8 +18,12 @@ FrameSession::FrameSession(const SessionOptions& options, const Scene& s) {
         lbvh.builder = createBvhBuilder(ctx, scene.triangleCount, options.lbvh);
         targets = createFrameTargets(ctx, options.width, options.height, scene.lightCount);
         animated = s.animated;
-        if (animated) {
-            animation = createGpuAnimation(ctx, s);
+        animatedLights = s.animatedLights;
+        source_ = &s;
+        if (animated) animation = createGpuAnimation(ctx, s);
+        moving = sceneMoves(s);
+        origin = s.origin;
+        if (moving) {
             sceneAnimation = &s.animation;
             animationIndex = options.animation;
             time = options.time;
@@ -84,9 +89,21 @@ nlohmann::json FrameSession::treeJson(const FrameSettings& settings, uint32_t tr
 void FrameSession::recordAnimateAndBuild(VkCommandBuffer cmd, Tracer& t) {
     if (animation.active()) {
         evaluatePoseInto(*sceneAnimation, animationIndex, time, pose_);
-        recordAnimate(ctx, cmd, renderer.timer, renderer.programs, animation, scene, *sceneAnimation, pose_);
+        recordAnimate(ctx, cmd, renderer.timer, renderer.programs, animation, scene, *sceneAnimation, pose_, source_->origin);
     }
     t.recordBuild(cmd);
+}
+
+void FrameSession::recordLights(VkCommandBuffer cmd) {
+    // The lights at the frame's pose (in double from their nodes, relative to the origin), written
+    // before raygen: no shade of this frame reads the buffer earlier.
+    evaluatePoseInto(*sceneAnimation, animationIndex, time, pose_);
+    posedLights(*source_, pose_, posedLights_);
+    const size_t bytes = posedLights_.size() * sizeof(gpu::Light);
+    const auto* data = reinterpret_cast<const uint8_t*>(posedLights_.data());
+    for (size_t at = 0; at < bytes; at += 65536) // vkCmdUpdateBuffer's limit per call
+        vkCmdUpdateBuffer(cmd, scene.lights.buffer, at, std::min<size_t>(65536, bytes - at), data + at);
+    computeBarrier(cmd);
 }
 
 void FrameSession::recordBuild(VkCommandBuffer cmd, const FrameSettings& settings) {
@@ -111,7 +128,7 @@ static double msSince(std::chrono::steady_clock::time_point start) {
 bool FrameSession::sameAsLastFrame(const gpu::CameraGpu& camera, const FrameSettings& settings) const {
     if (!last_) return false;
     // A static scene looks the same at every time; an animated one only at the same time.
-    const bool samePose = !animated || (last_->animationIndex == animationIndex && last_->time == time);
+    const bool samePose = !(animated || animatedLights) || (last_->animationIndex == animationIndex && last_->time == time);
     return samePose && std::memcmp(&last_->camera, &camera, sizeof(camera)) == 0 && last_->settings == settings;
 }
 
@@ -133,9 +150,11 @@ void FrameSession::record(const gpu::CameraGpu& camera, const FrameSettings& set
     build.treelets = t.treelets();
     slot.prefix = build;
     // Otherwise the build, when needed, goes into the frame's own command buffer.
-    if (rebuild)
-        submitFrame(ctx, renderer, scene, t, targets, camera, settings, slot,
-                    [&](VkCommandBuffer cmd) { recordAnimateAndBuild(cmd, t); });
+    if (rebuild || animatedLights)
+        submitFrame(ctx, renderer, scene, t, targets, camera, settings, slot, [&](VkCommandBuffer cmd) {
+            if (rebuild) recordAnimateAndBuild(cmd, t);
+            if (animatedLights) recordLights(cmd);
+        });
     else
         submitFrame(ctx, renderer, scene, t, targets, camera, settings, slot);
     last_ = LastFrame{camera, settings, animationIndex, time};

@@ -74,6 +74,9 @@ public:
     LbvhState lbvh;                           ///< the GPU-built LBVH (the stack and treelet tracers trace it)
     FrameTargets targets;
     bool animated = false;
+    bool animatedLights = false;              ///< lights move with their nodes: the light buffer is written every frame
+    glm::dvec3 origin{0.0};                   ///< the scene's (Scene::origin): cameras are made relative to it
+    bool moving = false;                      ///< anything moves with the animation (triangles, lights, cameras): time matters
     GpuAnimation animation;                   ///< the dynamic instances on the GPU (animated scenes)
     const SceneAnimation* sceneAnimation = nullptr;
     int animationIndex = -1;                  ///< which of the scene's animations plays (-1: rest pose)
@@ -100,6 +103,10 @@ private:
     std::deque<size_t> inFlight_;             ///< slots with a frame in flight, oldest first
     std::vector<FrameStats> finished_;
     AnimationPose pose_;                      ///< the frame's pose, its storage kept between frames
+    const Scene* source_ = nullptr;           ///< the scene's lights and origin (animated lights)
+    std::vector<gpu::Light> posedLights_;     ///< the frame's lights (animated lights)
+    /// Poses the frame (when animated or with moving lights) and records the light buffer's update.
+    void recordLights(VkCommandBuffer cmd);
     RayQuery query;
     const std::vector<gpu::Ray>* queryRays = nullptr;
     struct LastFrame {                        ///< what the last frame recorded was made of

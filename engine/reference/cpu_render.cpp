@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "reference/hit_shading.h"
 #include "reference/texture_sampling.h"
+#include "shaders/shared/camera_ray.h"
 #include "shaders/shared/sample_sequence.h"
 
 namespace canopy::reference {
@@ -66,14 +67,18 @@ bool popPending(RaySlot& slot, const std::array<PendingRay, kMaxDepth>& stack) {
     return true;
 }
 
+// The eye rays' ray-cone spread: the angle a pixel subtends at the eye; 0 for the parallel rays of
+// an orthographic camera (their cones start at width 0: texture level 0, docs/shading.md).
+float coneSpread(const gpu::CameraGpu& camera) {
+    return camera.orthographic ? 0.0f : reference::coneSpread(camera.tanHalfFov, camera.height);
+}
+
 } // namespace
 
 gpu::Ray eyeRay(const gpu::CameraGpu& cam, uint32_t x, uint32_t y, uint32_t sample) {
-    const glm::vec2 jitter = gpu::samplePixelOffset(sample);
-    const float sx = ((float(x) + jitter.x) / float(cam.width) * 2.0f - 1.0f) * cam.tanHalfFov * cam.aspect;
-    const float sy = (1.0f - (float(y) + jitter.y) / float(cam.height) * 2.0f) * cam.tanHalfFov;
-    const glm::vec3 dir = glm::normalize(cam.forward + sx * cam.right + sy * cam.up);
-    return gpu::Ray{cam.eye, 0.0f, dir, kBigDistance};
+    gpu::Ray r = gpu::cameraRay(cam, x, y, gpu::samplePixelOffset(sample));
+    r.tmax = kBigDistance;
+    return r;
 }
 
 CpuPath tracePath(const CpuScene& cpuScene, const gpu::Ray& ray, float coneSpread, const CpuRenderSettings& settings) {
@@ -128,7 +133,7 @@ CpuPath tracePath(const CpuScene& cpuScene, const gpu::Ray& ray, float coneSprea
 
 CpuPath shadePixel(const CpuScene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings, uint32_t x,
                    uint32_t y, uint32_t sample) {
-    return tracePath(scene, eyeRay(camera, x, y, sample), coneSpread(camera.tanHalfFov, camera.height), settings);
+    return tracePath(scene, eyeRay(camera, x, y, sample), coneSpread(camera), settings);
 }
 
 CpuRender renderReference(const Scene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings) {

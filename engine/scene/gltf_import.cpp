@@ -28,6 +28,7 @@
 #include "gltf_materials.h"
 #include "gltf_source.h"
 #include "scene.h"
+#include "scene_pose.h"
 
 namespace canopy {
 
@@ -53,7 +54,7 @@ public:
         traverse();
         readAnimationData();
         for (int node : order_) visitNode(node, rest_.world[size_t(node)]);
-        placeDynamicTriangles();
+        placeRelativeToOrigin();
         std::vector<bool> used(scene_.materials.size(), false);
         for (const auto& t : scene_.triangles) used[t.material] = true;
         gltf::resolveTextures(m_, file_, problems_, materialTextures_, used, scene_);
@@ -97,6 +98,10 @@ private:
     std::vector<char> moving_, weightsAnimated_;
     std::vector<size_t> dynamicSource_;
     bool anyNormals_ = false, anyNormalDeltas_ = false, anyJoints0_ = false, anyJoints1_ = false;
+    // The vertices' world bounds in double (static instances as emitted; dynamic ones at rest,
+    // placeRelativeToOrigin), from which Scene::origin is chosen.
+    glm::dvec3 worldLo_{INFINITY}, worldHi_{-INFINITY};
+    std::vector<int> lightNodes_;  // per light as added: its node
 
     std::string nodeName(int i) const { return named("node", size_t(i), m_.nodes[size_t(i)].name); }
     std::string meshName(int i) const { return named("mesh", size_t(i), m_.meshes[size_t(i)].name); }
@@ -296,13 +301,22 @@ private:
                 continue;
             }
 
+            // World positions in double; stored as floats relative to the origin (0 until
+            // placeRelativeToOrigin knows it, which places them again where it is not).
             std::vector<glm::vec3> wp(local.size());
             for (size_t v = 0; v < local.size(); ++v) {
-                glm::dvec4 p = world * glm::dvec4(glm::dvec3(local[v]), 1.0);
+                glm::dvec3 p = glm::dvec3(world * glm::dvec4(glm::dvec3(local[v]), 1.0));
                 wp[v] = glm::vec3(p);
                 if (!std::isfinite(wp[v].x) || !std::isfinite(wp[v].y) || !std::isfinite(wp[v].z))
                     fail(file_, nodeName(nodeIndex) + ", " + where + ": world-space vertex " + std::to_string(v) +
                                     " is not finite (transform overflow)");
+            }
+            for (uint64_t t = 0; t < tris; ++t) { // the bounds of the corners used, as the triangles' bounds
+                const auto [a, b, c] = gltf::triangleCorners(prim.mode, t, flip);
+                for (size_t k : {a, b, c}) {
+                    glm::dvec3 p = glm::dvec3(world * glm::dvec4(glm::dvec3(local[corner(k)]), 1.0));
+                    worldLo_ = glm::min(worldLo_, p), worldHi_ = glm::max(worldHi_, p);
+                }
             }
             instances_.push_back({meshIndex, pi, world, flip, idx, local.size(), scene_.triangles.size(), tris});
             for (uint64_t t = 0; t < tris; ++t) {
@@ -408,11 +422,50 @@ private:
         dynamicSource_.push_back(instances_.size()); // the PrimitiveInstance pushed next
     }
 
+    // Scene::origin from the world bounds of every triangle (the dynamic instances' at rest), then
+    // every triangle relative to it: the static ones placed again from their world matrices (in
+    // double) where the origin is not 0, the dynamic ones at rest by the animate pass's formula.
+    void placeRelativeToOrigin() {
+        const AnimatedGeometry& g = scene_.animation.geometry;
+        std::vector<glm::dvec3> world;
+        if (!g.instances.empty()) world = animatedPositionsReference(scene_.animation, rest_);
+        for (const DynamicInstance& inst : g.instances)
+            for (uint32_t c = 0; c < 3 * inst.triangleCount; ++c) {
+                const glm::dvec3& p = world[inst.firstVertex + g.corners[inst.firstCorner + c]];
+                if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
+                    worldLo_ = glm::min(worldLo_, p), worldHi_ = glm::max(worldHi_, p);
+            }
+        scene_.origin = chooseOrigin(worldLo_, worldHi_);
+        if (scene_.origin != glm::dvec3(0.0)) placeStaticTriangles();
+        placeDynamicTriangles(world);
+    }
+
+    void placeStaticTriangles() {
+        std::vector<char> dynamic(instances_.size(), 0);
+        for (size_t source : dynamicSource_) dynamic[source] = 1;
+        for (size_t i = 0; i < instances_.size(); ++i) {
+            if (dynamic[i]) continue;
+            const gltf::PrimitiveInstance& in = instances_[i];
+            const auto& prim = m_.meshes[size_t(in.mesh)].primitives[in.primitive];
+            const std::vector<glm::vec3>& local = positions_.at(prim.attributes.at("POSITION"));
+            auto at = [&](size_t k) {
+                const uint32_t v = in.indices ? (*in.indices)[k] : uint32_t(k);
+                return glm::vec3(glm::dvec3(in.world * glm::dvec4(glm::dvec3(local[v]), 1.0)) - scene_.origin);
+            };
+            for (uint64_t t = 0; t < in.triangles; ++t) {
+                const auto [a, b, c] = gltf::triangleCorners(prim.mode, t, in.flip);
+                gpu::Triangle& tri = scene_.triangles[in.firstTriangle + t];
+                tri.v0 = at(a);
+                tri.v1 = at(b);
+                tri.v2 = at(c);
+            }
+        }
+    }
+
     // The dynamic instances' triangles at rest: the animate pass's formula on the CPU.
-    void placeDynamicTriangles() {
+    void placeDynamicTriangles(const std::vector<glm::dvec3>& world) {
         const AnimatedGeometry& g = scene_.animation.geometry;
         if (g.instances.empty()) return;
-        const std::vector<glm::dvec3> world = animatedPositionsReference(scene_.animation, rest_);
         for (size_t i = 0; i < g.instances.size(); ++i) {
             const DynamicInstance& inst = g.instances[i];
             for (uint32_t v = 0; v < inst.vertexCount; ++v) {
@@ -427,9 +480,9 @@ private:
             for (uint32_t t = 0; t < inst.triangleCount; ++t) {
                 gpu::Triangle& tri = scene_.triangles[inst.firstTriangle + t];
                 const uint32_t* c = &g.corners[inst.firstCorner + 3 * size_t(t)];
-                tri.v0 = glm::vec3(world[inst.firstVertex + c[0]]);
-                tri.v1 = glm::vec3(world[inst.firstVertex + c[1]]);
-                tri.v2 = glm::vec3(world[inst.firstVertex + c[2]]);
+                tri.v0 = glm::vec3(world[inst.firstVertex + c[0]] - scene_.origin);
+                tri.v1 = glm::vec3(world[inst.firstVertex + c[1]] - scene_.origin);
+                tri.v2 = glm::vec3(world[inst.firstVertex + c[2]] - scene_.origin);
             }
         }
     }
@@ -470,22 +523,24 @@ private:
         if (!anyJoints1_) drop(g.joints1), drop(g.weights1);
     }
 
-    // World direction of the node's local axis, normalised; false when the transform kills it.
-    static bool axis(const glm::dmat4& world, glm::dvec3 localAxis, glm::vec3& out) {
-        glm::dvec3 d = glm::dvec3(world * glm::dvec4(localAxis, 0.0));
-        double len = glm::length(d);
-        if (!(len > 1e-300)) return false;
-        out = glm::vec3(d / len);
-        return true;
-    }
-
     void addCamera(int ci, int node, const glm::dmat4& world) {
         const auto& c = m_.cameras[size_t(ci)];
         const std::string who = named("camera", size_t(ci), c.name);
         SceneCamera sc;
         sc.name = c.name.empty() ? m_.nodes[size_t(node)].name : c.name;
+        sc.node = node;
+        sc.animated = moving_[size_t(node)] != 0;
         if (c.type == "orthographic") {
+            const auto& o = c.orthographic;
+            if (!(std::isfinite(o.xmag) && std::isfinite(o.ymag) && o.xmag != 0.0 && o.ymag != 0.0 &&
+                  std::abs(o.xmag) <= FLT_MAX && std::abs(o.ymag) <= FLT_MAX))
+                fail(file_, who + ": orthographic xmag " + number(o.xmag) + " and ymag " + number(o.ymag) +
+                                " must be finite and not zero");
+            if (!(o.znear >= 0.0 && o.znear <= FLT_MAX)) fail(file_, who + ": orthographic znear " + number(o.znear) + " must be >= 0");
             sc.orthographic = true;
+            sc.xmag = float(o.xmag);
+            sc.ymag = float(o.ymag);
+            sc.znear = float(o.znear);
         } else if (c.type == "perspective") {
             if (!(c.perspective.yfov > 0.0 && c.perspective.yfov < kPi))
                 fail(file_, who + ": yfov " + number(c.perspective.yfov) + " is not in (0, pi)");
@@ -493,8 +548,7 @@ private:
         } else {
             fail(file_, who + ": type '" + c.type + "' is neither perspective nor orthographic");
         }
-        sc.eye = glm::vec3(world[3]);
-        if (!axis(world, {0, 0, -1}, sc.forward) || !axis(world, {0, 1, 0}, sc.up))
+        if (!placeCamera(sc, world))
             fail(file_, nodeName(node) + ": camera transform is degenerate (zero scale)");
         scene_.cameras.push_back(sc);
     }
@@ -523,12 +577,14 @@ private:
             g.innerCos = float(std::cos(inner));
             g.outerCos = float(std::cos(outer));
         }
-        g.position = glm::vec3(world[3]);
-        if (!axis(world, {0, 0, -1}, g.direction)) {
+        // At the world origin for now: finish() subtracts Scene::origin once it is known.
+        if (!placeLight(g, world, glm::dvec3(0.0))) {
             if (g.type != gpu::kLightPoint) fail(file_, nodeName(node) + ": light transform is degenerate (zero scale)");
             g.direction = glm::vec3(0, 0, -1); // a point light has no direction
         }
         scene_.lights.push_back(g);
+        scene_.lightNodes.push_back(node);
+        if (moving_[size_t(node)]) scene_.animatedLights = true, ++scene_.animatedLightCount;
     }
 
     void finish() {
@@ -537,8 +593,13 @@ private:
             if (skippedModes_[mode])
                 scene_.warnings.push_back(file_ + ": skipped " + std::to_string(skippedModes_[mode]) + " " +
                                           kModeNames[mode] + " primitive(s) (only triangles are rendered)");
+        for (size_t i = 0; i < scene_.lights.size(); ++i) // relative to the origin (in double: from the world matrix)
+            if (scene_.lights[i].type != gpu::kLightDirectional)
+                scene_.lights[i].position =
+                    glm::vec3(glm::dvec3(rest_.world[size_t(scene_.lightNodes[i])][3]) - scene_.origin);
         if (scene_.lights.empty()) {
             scene_.lights.push_back(defaultSunLight());
+            scene_.lightNodes.push_back(-1);
             scene_.defaultLight = true;
         }
         for (bool used : meshUsed_) scene_.meshCount += used ? 1u : 0u;

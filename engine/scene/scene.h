@@ -12,11 +12,15 @@ namespace canopy {
 
 struct SceneCamera {
     std::string name;
+    int node = -1;                        // the glTF node that holds it
+    bool animated = false;                // an animation moves the node or an ancestor (posedCamera, scene_pose.h)
     bool orthographic = false;
-    glm::vec3 eye{0.0f};
+    glm::dvec3 eye{0.0};                  // world space (the node's origin at rest), not relative to Scene::origin
     glm::vec3 forward{0.0f, 0.0f, -1.0f}; // world-space view direction (node's -Z)
     glm::vec3 up{0.0f, 1.0f, 0.0f};       // world-space up (node's +Y)
     float yfov = 0.0f;                    // radians, perspective only
+    float xmag = 1.0f, ymag = 1.0f;       // orthographic: the view's half-width and half-height (glTF)
+    float znear = 0.0f;                   // orthographic: where its rays start along forward
 };
 
 /// What a scene's triangles can need from the frame (engine/frame picks shader variants and ray
@@ -39,7 +43,11 @@ struct SceneFeatures {
 
 struct Scene {
     std::string path;                       // the file it came from
-    std::vector<gpu::Triangle> triangles;   // world space, flattened order
+    /// Where the coordinates of triangles, lights and bounds start: they are stored in float as
+    /// (world position - origin), composed in double before the subtraction. Import picks it from
+    /// the scene's bounds (chooseOrigin, engine/scene/scene_pose.h): 0 for a scene near the world origin.
+    glm::dvec3 origin{0.0};
+    std::vector<gpu::Triangle> triangles;   // world space relative to origin, flattened order
     std::vector<gpu::Material> materials;   // index = glTF material index; last = default material
     // Per-triangle attributes, each empty or one entry per triangle (see gpu_layout.h).
     std::vector<gpu::TriangleNormals> normals;  // empty unless features.normals
@@ -49,7 +57,10 @@ struct Scene {
     std::vector<gpu::Texture> textures;          // decoded textures with their mip chains
     std::vector<uint32_t> texels;                // every texture's RGBA8 texels (Texture.texelOffset)
     SceneFeatures features;                      // computed from the used materials and primitives
-    std::vector<gpu::Light> lights;         // world space; never empty after import
+    std::vector<gpu::Light> lights;         // world space relative to origin, at rest; never empty after import
+    std::vector<int> lightNodes;            // per light, the glTF node that holds it (-1: the default light)
+    bool animatedLights = false;            // an animation moves some light's node (posedLights, scene_pose.h)
+    uint32_t animatedLightCount = 0;        // how many lights such nodes hold
     bool defaultLight = false;              // true when the scene had no KHR_lights_punctual light
     std::vector<SceneCamera> cameras;       // in node order (nodes that reference a camera)
     uint32_t meshCount = 0;                 // glTF meshes referenced by the scene's nodes
@@ -57,7 +68,7 @@ struct Scene {
     bool animated = false;                  // animation.dynamic(): an animation and a dynamic instance (animate + rebuild per frame)
     SceneAnimation animation;               // nodes, skins, animations, dynamic instances (animation.h)
     std::vector<std::string> warnings;      // one line each, already naming the file
-    glm::vec3 boundsMin{0.0f}, boundsMax{0.0f}; // of all triangle vertices (zero when empty)
+    glm::vec3 boundsMin{0.0f}, boundsMax{0.0f}; // of all triangle vertices, relative to origin (zero when empty)
 };
 
 /// Recomputes scene.features (and Triangle.flags) from materials and attribute arrays: for scenes

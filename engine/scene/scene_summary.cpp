@@ -1,4 +1,5 @@
 #include "scene_summary.h"
+#include "scene_pose.h"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,7 +9,7 @@ namespace canopy {
 
 namespace {
 
-std::string vec(const glm::vec3& v) {
+std::string vec(const glm::dvec3& v) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "(%g, %g, %g)", v.x, v.y, v.z);
     return buf;
@@ -52,6 +53,19 @@ std::string cameraSummary(const Scene& s) {
     return out;
 }
 
+// " (triangles, 1 camera, 2 lights)": what the animations move, where anything moves.
+std::string movingSummary(const Scene& s) {
+    std::vector<std::string> parts;
+    if (s.animated) parts.push_back("triangles");
+    const size_t cameras = size_t(std::count_if(s.cameras.begin(), s.cameras.end(), [](const SceneCamera& c) { return c.animated; }));
+    const size_t lights = s.animatedLightCount;
+    if (cameras) parts.push_back(std::to_string(cameras) + (cameras == 1 ? " camera" : " cameras"));
+    if (lights) parts.push_back(std::to_string(lights) + (lights == 1 ? " light" : " lights"));
+    std::string out;
+    for (const auto& p : parts) out += (out.empty() ? " (" : ", ") + p;
+    return out.empty() ? out : out + ")";
+}
+
 std::string joined(const std::vector<std::string>& names) {
     std::string out;
     for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -92,8 +106,8 @@ std::string describePose(const Scene& s, int animation, double time) {
     }
     for (size_t t = 0; t < s.triangles.size(); ++t)
         if (!dynamic[t])
-            for (const glm::vec3& v : {s.triangles[t].v0, s.triangles[t].v1, s.triangles[t].v2})
-                lo = glm::min(lo, glm::dvec3(v)), hi = glm::max(hi, glm::dvec3(v));
+            for (const glm::vec3& v : {s.triangles[t].v0, s.triangles[t].v1, s.triangles[t].v2}) // relative: back to the world
+                lo = glm::min(lo, s.origin + glm::dvec3(v)), hi = glm::max(hi, s.origin + glm::dvec3(v));
     std::ostringstream o;
     o << "pose: ";
     if (animation < 0) {
@@ -105,7 +119,7 @@ std::string describePose(const Scene& s, int animation, double time) {
     if (s.triangles.empty())
         o << ": bounds empty\n";
     else
-        o << ": bounds min " << vec(glm::vec3(lo)) << " max " << vec(glm::vec3(hi)) << "\n";
+        o << ": bounds min " << vec(lo) << " max " << vec(hi) << "\n";
     return o.str();
 }
 
@@ -133,7 +147,7 @@ std::string describeScene(const Scene& s) {
     o << "features: " << joined(featureNames(s.features)) << "\n";
     o << "lights: " << lightSummary(s) << "\n";
     o << "cameras: " << cameraSummary(s) << "\n";
-    o << "animated: " << (s.animated ? "yes" : "no") << "\n";
+    o << "animated: " << (sceneMoves(s) ? "yes" : "no") << movingSummary(s) << "\n";
     o << "animations: " << animationSummary(s.animation) << "\n";
     const AnimatedGeometry& g = s.animation.geometry;
     uint64_t dynamicTriangles = 0;
@@ -143,8 +157,9 @@ std::string describeScene(const Scene& s) {
     if (s.triangles.empty())
         o << "bounds: empty\n";
     else
-        o << "bounds: min " << vec(s.boundsMin) << " max " << vec(s.boundsMax) << " size "
-          << vec(s.boundsMax - s.boundsMin) << "\n";
+        o << "bounds: min " << vec(s.origin + glm::dvec3(s.boundsMin)) << " max " << vec(s.origin + glm::dvec3(s.boundsMax))
+          << " size " << vec(s.boundsMax - s.boundsMin) << "\n";
+    if (s.origin != glm::dvec3(0.0)) o << "origin: " << vec(s.origin) << " (coordinates stored relative to it)\n";
     o << "warnings: " << s.warnings.size() << "\n";
     return o.str();
 }

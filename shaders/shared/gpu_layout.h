@@ -154,12 +154,14 @@ struct Light {
     float innerCos; float outerCos; float pad0; float pad1;
 };
 
-// Pinhole camera of DESIGN.md's camera model. total: 64 bytes
+// The frame's camera (shared/camera_ray.h makes its rays): DESIGN.md's pinhole, or a glTF
+// orthographic camera. Positions are relative to the scene's origin (Scene::origin). total: 80 bytes
 struct CameraGpu {
-    vec3 eye;     float tanHalfFov;
-    vec3 forward; float aspect;
+    vec3 eye;     float tanHalfFov;   // perspective: tan(vertical fov / 2)
+    vec3 forward; float aspect;       // width / height
     vec3 right;   uint width;
     vec3 up;      uint height;
+    float xmag; float ymag; float znear; uint orthographic; // orthographic (1): half-width, half-height, ray start
 };
 
 
@@ -226,7 +228,7 @@ static_assert(sizeof(TriangleUvs) == 24, "TriangleUvs layout");
 static_assert(sizeof(TriangleColors) == 48, "TriangleColors layout");
 static_assert(sizeof(TriangleTangents) == 48, "TriangleTangents layout");
 static_assert(sizeof(Light) == 64, "Light layout");
-static_assert(sizeof(CameraGpu) == 64, "CameraGpu layout");
+static_assert(sizeof(CameraGpu) == 80, "CameraGpu layout");
 } // namespace canopy::gpu
 #endif
 

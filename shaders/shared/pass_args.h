@@ -151,7 +151,7 @@ static_assert(sizeof(FrameCounters) == 32, "FrameCounters layout");
 static_assert(sizeof(SceneRefs) == 88, "SceneRefs layout");
 static_assert(sizeof(PathState) == 48, "PathState layout");
 static_assert(sizeof(PendingRay) == 48, "PendingRay layout");
-static_assert(sizeof(RaygenArgs) == 88, "RaygenArgs layout");
+static_assert(sizeof(RaygenArgs) == 104, "RaygenArgs layout");
 static_assert(sizeof(TraverseArgs) == 112, "TraverseArgs layout");
 static_assert(sizeof(ShadeArgs) == 128, "ShadeArgs layout");
 static_assert(sizeof(LiveDispatchArgs) == 32, "LiveDispatchArgs layout");

@@ -37,13 +37,13 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
     // the config records the tree that rendered it.
     nlohmann::json key = config;
     for (const char* k : {"morton_bits", "leaf_bits", "max_leaf_size"}) key.erase(k);
-    if (!session.animated) key.erase("time");
+    if (!session.moving) key.erase("time");
     std::string id = key.dump();
     auto found = entries_.find(id);
     if (found != entries_.end()) return found->second;
     const double savedTime = session.time;
     session.time = time;
-    session.render(cameraToGpu(pose, run.width, run.height), ref.settings);
+    session.render(cameraToGpu(pose, run.width, run.height, session.origin), ref.settings);
     session.time = savedTime;
     Entry& e = entries_[id];
     e.image = readFrameImage(session.ctx, session.targets);

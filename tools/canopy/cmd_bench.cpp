@@ -184,11 +184,11 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     if (buildOnly && options.settings.tree == TreeKind::Sah)
         throw Error("bench: --build-only times the GPU's build; --bvh sah is built once on the CPU");
     if (buildOnly && options.settings.tree == TreeKind::Auto) options.settings.tree = TreeKind::Lbvh;
-    if (session.animated) { // each run starts at its own --time and --animation (both may be swept)
+    if (session.moving) { // each run starts at its own --time and --animation (both may be swept)
         session.time = options.time;
         session.animationIndex = resolveAnimation(options.animation, scene);
     }
-    gpu::CameraGpu camera = cameraToGpu(run.pose, options.width, options.height);
+    gpu::CameraGpu camera = cameraToGpu(run.pose, options.width, options.height, scene.origin);
     // --rays eye|incoherent: width x height rays traced without shading (the driver baseline's sets).
     std::vector<gpu::Ray> rays;
     if (raySet == "eye") {

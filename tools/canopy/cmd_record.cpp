@@ -37,7 +37,10 @@ int runRecord(int argc, char** argv) {
     Scene scene = loadAnyScene(args.positional()[0]);
     for (auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     CameraPose pose = resolveCamera(options, scene);
-    gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);
+    gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height, scene.origin);
+    // A glTF camera on an animated node is followed: each frame's camera at its own time.
+    const int sceneCamera = sceneCameraOf(options, scene);
+    const bool follow = sceneCamera >= 0 && scene.cameras[size_t(sceneCamera)].animated;
     FrameSink sink = openFrameSink(*out, options.width, options.height, fps); // before the GPU work: fail early
 
     auto start = std::chrono::steady_clock::now();
@@ -60,6 +63,7 @@ int runRecord(int argc, char** argv) {
             // Frame k at animation time k / fps (after --time T where given: T + k / fps); a
             // static scene is the same at every time.
             session.time = options.time + double(k) / fps;
+            if (follow) camera = cameraToGpu(resolveCamera(options, scene, session.time), options.width, options.height, scene.origin);
             session.submit(camera, options.settings, true);
             write();
         }

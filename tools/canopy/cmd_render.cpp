@@ -40,7 +40,7 @@ int runRender(int argc, char** argv) {
     Scene scene = loadAnyScene(args.positional()[0]);
     for (auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     CameraPose pose = resolveCamera(options, scene);
-    gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);
+    gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height, scene.origin);
 
     FrameSession session(sessionOptions(options, scene), scene);
     VulkanContext& ctx = session.ctx;

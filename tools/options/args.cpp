@@ -81,10 +81,10 @@ double Args::getDouble(const std::string& name, double fallback) const {
     return x;
 }
 
-std::optional<glm::vec3> Args::getVec3(const std::string& name) const {
+std::optional<glm::dvec3> Args::getVec3(const std::string& name) const {
     auto v = get(name);
     if (!v) return std::nullopt;
-    glm::vec3 r;
+    glm::dvec3 r;
     std::stringstream ss(*v);
     std::string part;
     int n = 0;
@@ -93,7 +93,7 @@ std::optional<glm::vec3> Args::getVec3(const std::string& name) const {
         double x = std::strtod(part.c_str(), &end);
         if (n >= 3 || part.empty() || *end != '\0' || !std::isfinite(x))
             throw Error("option " + optName(name) + ": '" + *v + "' is not X,Y,Z");
-        r[n++] = float(x);
+        r[n++] = x;
     }
     if (n != 3) throw Error("option " + optName(name) + ": '" + *v + "' is not X,Y,Z");
     return r;

@@ -22,7 +22,7 @@ public:
     std::string getOr(const std::string& name, const std::string& fallback) const;
     int getInt(const std::string& name, int fallback, int minValue, int maxValue) const;
     double getDouble(const std::string& name, double fallback) const;
-    std::optional<glm::vec3> getVec3(const std::string& name) const; ///< "X,Y,Z"
+    std::optional<glm::dvec3> getVec3(const std::string& name) const; ///< "X,Y,Z", in double (world positions far from the origin)
     bool getOnOff(const std::string& name, bool fallback) const;      ///< "on" | "off"
 
 private:

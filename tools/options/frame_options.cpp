@@ -2,6 +2,7 @@
 #include <algorithm>
 #include "engine/core/error.h"
 #include "engine/frame/tunables.h"
+#include "engine/scene/scene_pose.h"
 #include "engine/scene/scene_summary.h"
 
 namespace canopy::cli {
@@ -23,8 +24,8 @@ double parseTime(const Args& a) {
 }
 
 int resolveAnimation(const std::string& spec, const Scene& scene) {
-    if (!spec.empty() && !scene.animated)
-        throw Error("option --animation " + spec + ": " + scene.path + " is static: no animation moves its triangles (animations: " +
+    if (!spec.empty() && !sceneMoves(scene))
+        throw Error("option --animation " + spec + ": " + scene.path + " is static: no animation moves its triangles, lights or cameras (animations: " +
                     animationSummary(scene.animation) + ")");
     return findAnimation(scene.animation, spec);
 }
@@ -52,7 +53,7 @@ SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, C
     o.height = options.height;
     o.lbvh = options.lbvh;
     o.traversal = options.settings.traversal;
-    if (scene.animated) {
+    if (sceneMoves(scene)) {
         o.animation = resolveAnimation(options.animation, scene);
         o.time = options.time;
     }
@@ -82,38 +83,47 @@ FrameOptions parseFrameOptions(const Args& a) {
     return o;
 }
 
-CameraPose resolveCamera(const FrameOptions& o, const Scene& scene) {
-    CameraPose pose = defaultFraming(scene);
+int sceneCameraOf(const FrameOptions& o, const Scene& scene) {
     if (o.camera) {
         if (size_t(*o.camera) >= scene.cameras.size())
             throw Error("option --camera: " + scene.path + " has " + std::to_string(scene.cameras.size()) +
                         " cameras, no camera " + std::to_string(*o.camera));
-        const SceneCamera& c = scene.cameras[*o.camera];
-        if (c.orthographic)
-            throw Error("option --camera: camera " + std::to_string(*o.camera) + " of " + scene.path +
-                        " is orthographic; Canopy renders perspective cameras");
-        pose = poseFromSceneCamera(c);
+        return *o.camera;
+    }
+    if (o.eye || o.target || o.up) return -1;
+    for (size_t i = 0; i < scene.cameras.size(); ++i)
+        if (!scene.cameras[i].orthographic) return int(i);
+    return -1;
+}
+
+CameraPose sceneCameraAt(const Scene& scene, int camera, int animation, double time) {
+    const SceneCamera& c = scene.cameras.at(size_t(camera));
+    if (!c.animated) return poseFromSceneCamera(c);
+    return poseFromSceneCamera(posedCamera(scene, size_t(camera), evaluatePose(scene.animation, animation, time)));
+}
+
+CameraPose resolveCamera(const FrameOptions& o, const Scene& scene, std::optional<double> time) {
+    CameraPose pose = defaultFraming(scene);
+    if (int c = sceneCameraOf(o, scene); c >= 0) {
+        if (o.fov && scene.cameras[size_t(c)].orthographic)
+            throw Error("option --fov: camera " + std::to_string(c) + " of " + scene.path + " is orthographic (no field of view)");
+        pose = sceneCameraAt(scene, c, findAnimation(scene.animation, o.animation), time.value_or(o.time));
     } else if (o.eye || o.target || o.up) {
         if (o.eye) pose.eye = *o.eye;
         if (o.target) pose.target = *o.target;
         if (o.up) pose.up = *o.up;
-    } else {
-        for (const SceneCamera& c : scene.cameras)
-            if (!c.orthographic) {
-                pose = poseFromSceneCamera(c);
-                break;
-            }
     }
     if (o.fov) pose.fovDegrees = float(*o.fov);
     return pose;
 }
 
 nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
-    auto v3 = [](glm::vec3 v) { return nlohmann::json::array({v.x, v.y, v.z}); };
+    auto v3 = [](glm::dvec3 v) { return nlohmann::json::array({v.x, v.y, v.z}); };
     nlohmann::json config = {{"device", o.device},
             {"width", o.width},
             {"height", o.height},
-            {"camera", {{"eye", v3(pose.eye)}, {"target", v3(pose.target)}, {"up", v3(pose.up)}, {"fov", pose.fovDegrees}}},
+            {"camera", {{"eye", v3(pose.eye)}, {"target", v3(pose.target)}, {"up", v3(pose.up)}, {"fov", pose.fovDegrees},
+                        {"projection", pose.orthographic ? "orthographic" : "perspective"}}},
             {"stats", o.settings.stats},
             {"spp", 1},
             {"time", o.time},

@@ -21,7 +21,7 @@ struct FrameOptions {
     bool rayTracing = false;  ///< enable the driver's ray tracing even where this run's traversal is not driver (bench sweeps)
     uint32_t width = 512, height = 512;
     std::optional<int> camera;                        ///< --camera N
-    std::optional<glm::vec3> eye, target, up;
+    std::optional<glm::dvec3> eye, target, up;        ///< world units, in double
     std::optional<double> fov;
     double time = 0.0;                                ///< --time SECONDS: the animation's time (finite, >= 0)
     std::string animation;                            ///< --animation N|NAME as given ("": the first); resolveAnimation
@@ -51,9 +51,17 @@ int resolveAnimation(const std::string& spec, const Scene& scene);
 /// `context` carries what a window needs, its device and validation come from `options`.
 SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, ContextOptions context = {});
 
-/// The camera of a frame: --camera N, else --eye/--target (missing parts from the default),
-/// else the scene's first perspective camera, else the framing that shows the whole scene.
-CameraPose resolveCamera(const FrameOptions& options, const Scene& scene);
+/// The glTF camera a frame looks through: --camera N, else (without --eye/--target/--up) the
+/// scene's first perspective camera; -1: none (the pose comes from the options or the framing).
+int sceneCameraOf(const FrameOptions& options, const Scene& scene);
+
+/// Scene camera `camera` at `time` of animation `animation` (its node's pose, composed in double).
+CameraPose sceneCameraAt(const Scene& scene, int camera, int animation, double time);
+
+/// The camera of a frame: the glTF camera sceneCameraOf picks at `time` (default --time: an
+/// animated camera follows its node), else --eye/--target (missing parts from the default), else
+/// the framing that shows the whole scene. World units.
+CameraPose resolveCamera(const FrameOptions& options, const Scene& scene, std::optional<double> time = {});
 
 /// Every option that shaped the frame, for the stats' "config".
 nlohmann::json configJson(const FrameOptions& options, const CameraPose& pose);
