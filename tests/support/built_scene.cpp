@@ -1,4 +1,5 @@
 #include "built_scene.h"
+#include "engine/scene/scene_pose.h"
 #include "test_support.h"
 #include "engine/core/scope_exit.h"
 
@@ -62,14 +63,14 @@ SessionOptions lavapipeSession(const Scene& scene, uint32_t width, uint32_t heig
     o.context = testContextOptions();
     o.width = width;
     o.height = height;
-    o.animation = scene.animated ? 0 : -1;
+    o.animation = sceneMoves(scene) ? 0 : -1;
     return o;
 }
 
 gpu::CameraGpu sceneCamera(const Scene& scene, uint32_t width, uint32_t height) {
     for (const SceneCamera& c : scene.cameras)
-        if (!c.orthographic) return cameraToGpu(poseFromSceneCamera(c), width, height);
-    return cameraToGpu(defaultFraming(scene), width, height);
+        if (!c.orthographic) return cameraToGpu(poseFromSceneCamera(c), width, height, scene.origin);
+    return cameraToGpu(defaultFraming(scene), width, height, scene.origin);
 }
 
 std::unique_ptr<BuiltScene> buildOnGpu(const Scene& scene, const reference::LbvhOptions& options) {
