@@ -147,6 +147,16 @@ TEST(AnimatedLight, MovesTheLitSpotWithItsNode) {
     EXPECT_GT(brightness(late, right.x, right.y), brightness(late, left.x, left.y) + 0.3);
 }
 
+TEST(AnimatedCamera, RecordFollowsTheCameraFrameByFrame) {
+    const std::string path = fixturePath("moving_camera"), dir = tempDir("camera_record");
+    CommandResult r = runCanopy("record " + path + " --frames 2 --fps 1 --time 0.5 -o " + dir + "/rec/" + kCommon);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const Image8 frame1 = readPng(dir + "/rec/frame_00001.png");
+    const Image8 render = renderCli(path, " --time 1.5", dir + "/t15.png");
+    EXPECT_EQ(compareImages(frame1, render, 0.0).maxDiff, 0.0) << "frame 1 is canopy render --time 1.5, camera included";
+    EXPECT_GT(compareImages(readPng(dir + "/rec/frame_00000.png"), frame1, kPixelThreshold).fractionOver, 0.2);
+}
+
 TEST(AnimatedCamera, InfoCountsCameraAndLightAnimations) {
     CommandResult moving = runCanopy("info " + fixturePath("moving_camera"));
     ASSERT_EQ(moving.exitCode, 0) << moving.err;
@@ -200,6 +210,43 @@ TEST(OrthographicCamera, ImageAndDepthMatchTheCpuReferenceAndTheParallelRayRule)
         }
     EXPECT_GT(floorPixels, kW * kH / 4);
     EXPECT_GT(misses, 0u) << "the view is wider than the floor at its corners";
+}
+
+// The corpus' Cameras.gltf (a unit square tilted 45 degrees about X; both cameras at
+// (0.5, 0.5, 3)): its orthographic camera (xmag = ymag = 1) draws the square as a rectangle, every
+// row of it the same pixels wide (parallel rays), 1 wide and cos 45 high in view units; the
+// perspective camera draws a trapezoid. Both against the CPU reference.
+TEST(OrthographicCamera, CorpusCamerasDrawsTheTiltedSquareAsARectangle) {
+    CANOPY_SCENE(path, "Cameras");
+    const std::string dir = tempDir("camera_corpus");
+    const Scene scene = loadScene(path);
+    ASSERT_EQ(scene.cameras.size(), 2u);
+    const uint32_t n = 64;
+    std::vector<std::vector<int>> spans(2);
+    for (int c = 0; c < 2; ++c) {
+        const std::string out = dir + "/camera" + std::to_string(c);
+        CommandResult r = runCanopy("render " + path + " -o " + out + ".png --camera " + std::to_string(c) +
+                                    " --aov prim --aov-prefix " + out + " --device lavapipe --validate --width 64 --height 64");
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const gpu::CameraGpu cam = cameraToGpu(poseFromSceneCamera(scene.cameras[size_t(c)]), n, n, scene.origin);
+        expectMatches(readPng(out + ".png"), ref::renderReference(scene, cam).image, "camera" + std::to_string(c), dir);
+        std::ifstream in(out + ".prim.bin", std::ios::binary);
+        std::vector<uint32_t> prim(n * n);
+        in.read(reinterpret_cast<char*>(prim.data()), std::streamsize(prim.size() * 4));
+        ASSERT_TRUE(in.good());
+        for (uint32_t y = 0; y < n; ++y) {
+            int width = 0;
+            for (uint32_t x = 0; x < n; ++x) width += prim[y * n + x] != gpu::kInvalid ? 1 : 0;
+            if (width) spans[size_t(c)].push_back(width);
+        }
+    }
+    // Orthographic: the view is 2 x 2 units over 64 pixels, so 32 pixels wide, 32 cos 45 = 22.6 rows.
+    ASSERT_FALSE(spans[1].empty());
+    for (int w : spans[1]) EXPECT_EQ(w, 32);
+    EXPECT_NEAR(double(spans[1].size()), 32.0 * std::cos(glm::radians(45.0)), 1.0);
+    // Perspective: the far (upper) edge narrower than the near one.
+    ASSERT_GT(spans[0].size(), 2u);
+    EXPECT_LT(spans[0].front() + 2, spans[0].back());
 }
 
 // The moving_camera scene under a parent translated by `offset` (on no axis), rendered from the

@@ -217,7 +217,11 @@ void expectTwoCameras(const std::string& path) {
     EXPECT_FALSE(s.cameras[0].orthographic);
     EXPECT_FLOAT_EQ(s.cameras[0].yfov, 0.7f);
     EXPECT_TRUE(s.cameras[1].orthographic);
+    EXPECT_FLOAT_EQ(s.cameras[1].xmag, 1.0f); // the view's half-extents and where its rays start
+    EXPECT_FLOAT_EQ(s.cameras[1].ymag, 1.0f);
+    EXPECT_FLOAT_EQ(s.cameras[1].znear, 0.01f);
     for (const auto& c : s.cameras) {
+        EXPECT_FALSE(c.animated);
         expectNear(c.eye, {0.5f, 0.5f, 3.0f}, 1e-6f, "eye");
         expectNear(c.forward, {0, 0, -1}, 1e-6f, "forward");
         expectNear(c.up, {0, 1, 0}, 1e-6f, "up");

@@ -374,7 +374,7 @@ TEST(FlyCamera, StartsAtThePoseAndMovesAsTheKeysSay) {
     viewer::FlyInput forward;
     forward.forward = true;
     EXPECT_TRUE(viewer::updateFly(c, forward, 0.5f)); // 2 units/s for 0.5 s along -z
-    EXPECT_NEAR(glm::length(c.eye - glm::vec3(1, 2, 2)), 0.0f, 1e-5f);
+    EXPECT_NEAR(glm::length(c.eye - glm::dvec3(1, 2, 2)), 0.0, 1e-5);
     viewer::FlyInput run = forward;
     run.run = true;
     viewer::updateFly(c, run, 0.1f);
@@ -385,7 +385,7 @@ TEST(FlyCamera, StartsAtThePoseAndMovesAsTheKeysSay) {
     EXPECT_NEAR(c.eye.y, 4.0f, 1e-5f);
     viewer::FlyInput right;
     right.right = true;
-    glm::vec3 before = c.eye;
+    glm::dvec3 before = c.eye;
     viewer::updateFly(c, right, 1.0f); // DESIGN.md: right = cross(forward, up) = +x looking along -z
     EXPECT_NEAR(c.eye.x - before.x, 2.0f, 1e-5f);
     EXPECT_FALSE(viewer::updateFly(c, viewer::FlyInput{}, 1.0f));
