@@ -218,7 +218,7 @@ void expectCliError(const std::string& args, const std::string& mustMention) {
 TEST(AnimationCli, InfoListsAnimationsAndDynamicInstances) {
     auto r = test::runCanopy("info '" + test::fixturePath("trs_animation") + "'");
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(r.out.find("animated: yes\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("animated: yes (triangles)\n"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("animations: 2 (0 'Move' 2 s, 1 'Spin' 1 s)\n"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("dynamic instances: 4 (96 vertices, 48 triangles, 0 skins)\n"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("pose:"), std::string::npos) << "no pose without --time or --animation";

@@ -272,6 +272,29 @@ TEST(ViewerWindow, RecordToggleWritesFramesThatRenderAgain) {
     }
 }
 
+// The glTF camera the viewer starts with follows its animated node while the animation plays
+// (recording: exact steps of 1/fps), and a fly input leaves it where it was.
+TEST(ViewerWindow, PlayingFollowsTheAnimatedCameraUntilTheFlyInput) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-follow");
+    std::string scene = fixturePath("moving_camera");
+    view(scene + " --camera 0 --width 96 --height 72 --frames 4 --overlay off --record " + dir + "/rec/ --fps 4 --fly-at 2:0,0,0,0,0");
+    std::ifstream path(dir + "/rec/camera_path.txt");
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(path, line);) lines.push_back(line);
+    ASSERT_EQ(lines.size(), 4u);
+    auto eyeOf = [](const std::string& line) {
+        size_t at = line.find("--eye ");
+        return at == std::string::npos ? std::string() : line.substr(at, line.find(" --target") - at);
+    };
+    EXPECT_NE(eyeOf(lines[0]), eyeOf(lines[1])) << "the camera did not follow its node: " << lines[1];
+    EXPECT_EQ(eyeOf(lines[2]), eyeOf(lines[3])) << "the fly input did not detach the camera: " << lines[3];
+    // Frame 1 (t = 0.25) is the render of the glTF camera at that time.
+    Image8 followed = render(scene + " --width 96 --height 72 --camera 0 --time 0.25", dir + "/t025.png");
+    ImageMetrics m = compareImages(readPng(dir + "/rec/frame_00001.png"), followed, kPixelThreshold);
+    EXPECT_LE(m.fractionOver, 0.001) << "frame 1 against canopy render --camera 0 --time 0.25";
+}
+
 TEST(ViewerWindow, PausedAnimationAtTimeIsTheRenderAtThatTime) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-time");

@@ -101,7 +101,6 @@ private:
     // The vertices' world bounds in double (static instances as emitted; dynamic ones at rest,
     // placeRelativeToOrigin), from which Scene::origin is chosen.
     glm::dvec3 worldLo_{INFINITY}, worldHi_{-INFINITY};
-    std::vector<int> lightNodes_;  // per light as added: its node
 
     std::string nodeName(int i) const { return named("node", size_t(i), m_.nodes[size_t(i)].name); }
     std::string meshName(int i) const { return named("mesh", size_t(i), m_.meshes[size_t(i)].name); }
@@ -307,16 +306,10 @@ private:
             for (size_t v = 0; v < local.size(); ++v) {
                 glm::dvec3 p = glm::dvec3(world * glm::dvec4(glm::dvec3(local[v]), 1.0));
                 wp[v] = glm::vec3(p);
+                worldLo_ = glm::min(worldLo_, p), worldHi_ = glm::max(worldHi_, p); // every vertex of the accessor
                 if (!std::isfinite(wp[v].x) || !std::isfinite(wp[v].y) || !std::isfinite(wp[v].z))
                     fail(file_, nodeName(nodeIndex) + ", " + where + ": world-space vertex " + std::to_string(v) +
                                     " is not finite (transform overflow)");
-            }
-            for (uint64_t t = 0; t < tris; ++t) { // the bounds of the corners used, as the triangles' bounds
-                const auto [a, b, c] = gltf::triangleCorners(prim.mode, t, flip);
-                for (size_t k : {a, b, c}) {
-                    glm::dvec3 p = glm::dvec3(world * glm::dvec4(glm::dvec3(local[corner(k)]), 1.0));
-                    worldLo_ = glm::min(worldLo_, p), worldHi_ = glm::max(worldHi_, p);
-                }
             }
             instances_.push_back({meshIndex, pi, world, flip, idx, local.size(), scene_.triangles.size(), tris});
             for (uint64_t t = 0; t < tris; ++t) {

@@ -9,7 +9,8 @@ glm::dvec3 chooseOrigin(const glm::dvec3& lo, const glm::dvec3& hi) {
     const glm::dvec3 size = hi - lo, centre = (lo + hi) * 0.5;
     const double extent = std::max(size.x, std::max(size.y, size.z));
     const double g = extent > 0.0 ? std::exp2(std::ceil(std::log2(extent))) : 1.0;
-    if (std::abs(centre.x) <= 4.0 * g && std::abs(centre.y) <= 4.0 * g && std::abs(centre.z) <= 4.0 * g)
+    const double near = kOriginKeptWithin * g;
+    if (std::abs(centre.x) <= near && std::abs(centre.y) <= near && std::abs(centre.z) <= near)
         return glm::dvec3(0.0);
     return glm::round(centre / g) * g;
 }

@@ -9,12 +9,17 @@
 
 namespace canopy {
 
+/// A scene whose centre lies within this many times its size g of the world origin keeps origin
+/// 0: its float coordinates lose at most 10 bits against the scene at the origin (errors below
+/// 2^-14 of its size, under a pixel of a 16384-pixel image), and its files render bit for bit as
+/// they always did.
+inline constexpr double kOriginKeptWithin = 1024.0;
+
 /// The origin for a scene whose vertices span [lo, hi] in world units (double): 0 when the bounds'
-/// centre c lies within 4 g of the world origin in every axis (g: the smallest power of two at
-/// least the bounds' largest extent, 1 for a point), else c rounded to a multiple of g in each axis.
-/// So the stored coordinates never exceed a few times the scene's size, a scene near the origin
-/// keeps its coordinates bit for bit, and a scene moved by a multiple of g stores the same floats.
-/// Empty bounds (lo > hi): 0.
+/// centre c lies within kOriginKeptWithin * g of the world origin in every axis (g: the smallest
+/// power of two at least the bounds' largest extent, 1 for a point), else c rounded to a multiple
+/// of g in each axis. So stored coordinates stay within about 1024 times the scene's size, and a
+/// scene moved by a multiple of g stores the same floats. Empty bounds (lo > hi): 0.
 glm::dvec3 chooseOrigin(const glm::dvec3& lo, const glm::dvec3& hi);
 
 /// A camera's eye, forward (-Z) and up (+Y) from its node's world matrix; false where the matrix
