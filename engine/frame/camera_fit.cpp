@@ -55,6 +55,12 @@ CameraPose framingOfBounds(const Bounds& bounds) {
     return pose;
 }
 
-CameraPose fitFraming(const Scene& scene, int animation) { return framingOfBounds(animatedBounds(scene, animation)); }
+CameraPose fitFraming(const Scene& scene, int animation) {
+    // The bounds are in the scene's own coordinates (Scene::origin): the pose is placed in the world.
+    CameraPose pose = framingOfBounds(animatedBounds(scene, animation));
+    pose.target += scene.origin;
+    pose.eye += scene.origin;
+    return pose;
+}
 
 } // namespace canopy

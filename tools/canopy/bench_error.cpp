@@ -39,7 +39,7 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
     // the config records the tree that rendered it.
     nlohmann::json key = config;
     for (const char* k : {"morton_bits", "leaf_bits", "max_leaf_size"}) key.erase(k);
-    if (!session.animated) key.erase("time");
+    if (!session.moving) key.erase("time");
     key.erase("spp"); // the reference's samples are its own, whatever the run's
     std::string id = key.dump();
     auto found = entries_.find(id);
@@ -47,7 +47,7 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
     const double savedTime = session.time;
     const bool savedAccumulate = session.accumulate;
     session.time = time;
-    const gpu::CameraGpu camera = cameraToGpu(pose, run.width, run.height);
+    const gpu::CameraGpu camera = cameraToGpu(pose, run.width, run.height, session.origin);
     Entry& e = entries_[id];
     if (fixedSpp_) {
         ref.settings.spp = fixedSpp_;

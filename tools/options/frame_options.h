@@ -22,7 +22,7 @@ struct FrameOptions {
     uint32_t width = 512, height = 512;
     std::optional<int> camera;                        ///< --camera N
     bool cameraFit = false;                           ///< --camera fit: the whole scene over the clip (camera_fit.h)
-    std::optional<glm::vec3> eye, target, up;
+    std::optional<glm::dvec3> eye, target, up;        ///< world units, in double
     std::optional<double> fov;
     double time = 0.0;                                ///< --time SECONDS: the animation's time (finite, >= 0)
     std::string animation;                            ///< --animation N|NAME as given ("": the first); resolveAnimation
@@ -52,10 +52,8 @@ int resolveAnimation(const std::string& spec, const Scene& scene);
 /// `context` carries what a window needs, its device and validation come from `options`.
 SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, ContextOptions context = {});
 
-/// The camera of a frame: --camera N, --camera fit (the whole scene over the playing animation's
-/// clip: fitFraming), else --eye/--target (missing parts from the default), else the scene's
-/// first perspective camera, else the framing that shows the whole scene.
-CameraPose resolveCamera(const FrameOptions& options, const Scene& scene);
+    bool cameraFit = false;                           ///< --camera fit: the whole scene over the clip (camera_fit.h)
+    std::optional<glm::dvec3> eye, target, up;        ///< world units, in double
 
 /// Every option that shaped the frame, for the stats' "config".
 nlohmann::json configJson(const FrameOptions& options, const CameraPose& pose);
