@@ -13,7 +13,7 @@ struct Frame {
 
 Frame frameOf(const CameraPose& p) {
     Frame f;
-    f.forward = glm::normalize(p.target - p.eye);
+    f.forward = glm::normalize(glm::vec3(p.target - p.eye));
     f.right = glm::normalize(glm::cross(f.forward, p.up));
     f.up = glm::cross(f.right, f.forward);
     return f;
@@ -27,8 +27,10 @@ CameraPose orbit(const CameraPose& pose, glm::vec3 pivot, float yaw, float pitch
     CameraPose p = pose;
     glm::vec3 worldUp = glm::normalize(pose.up);
     // Yaw about the up axis through the pivot.
-    p.eye = pivot + rotateAbout(pose.eye - pivot, worldUp, -yaw);
-    p.target = pivot + rotateAbout(pose.target - pivot, worldUp, -yaw);
+    // Offsets from the pivot in float (small), positions in double (world units).
+    const glm::dvec3 pv(pivot);
+    p.eye = pv + glm::dvec3(rotateAbout(glm::vec3(pose.eye - pv), worldUp, -yaw));
+    p.target = pv + glm::dvec3(rotateAbout(glm::vec3(pose.target - pv), worldUp, -yaw));
     // Pitch about the camera's right axis through the pivot: a positive pitch lowers the view's
     // elevation by that much, clamped to kMinViewAngleDegrees short of straight up or down.
     Frame f = frameOf(p);
@@ -36,8 +38,8 @@ CameraPose orbit(const CameraPose& pose, glm::vec3 pivot, float yaw, float pitch
     float elevation = std::asin(std::clamp(glm::dot(f.forward, worldUp), -1.0f, 1.0f));
     pitch = elevation - std::clamp(elevation - pitch, -limit, limit);
     CameraPose q = p;
-    q.eye = pivot + rotateAbout(p.eye - pivot, f.right, -pitch);
-    q.target = pivot + rotateAbout(p.target - pivot, f.right, -pitch);
+    q.eye = pv + glm::dvec3(rotateAbout(glm::vec3(p.eye - pv), f.right, -pitch));
+    q.target = pv + glm::dvec3(rotateAbout(glm::vec3(p.target - pv), f.right, -pitch));
     return q;
 }
 
@@ -51,15 +53,16 @@ CameraPose pan(const CameraPose& pose, glm::vec2 pixels, uint32_t height, float 
     // Dragging right moves the scene right: the camera goes left.
     glm::vec3 d = (-pixels.x * f.right + pixels.y * f.up) * unitsPerPixel;
     CameraPose p = pose;
-    p.eye += d;
-    p.target += d;
+    p.eye += glm::dvec3(d);
+    p.target += glm::dvec3(d);
     if (moved) *moved = d;
     return p;
 }
 
 CameraPose dollyToward(const CameraPose& pose, glm::vec3 point, float steps) {
     float keep = std::pow(kDollyPerStep, steps); // of the eye's distance to the point
-    glm::vec3 eye = point + (pose.eye - point) * keep;
+    const glm::dvec3 pt(point);
+    glm::dvec3 eye = pt + (pose.eye - pt) * double(keep);
     CameraPose p = pose;
     p.target += eye - pose.eye;
     p.eye = eye;
@@ -75,6 +78,8 @@ glm::vec3 pixelRay(const CameraPose& pose, float x, float y, uint32_t width, uin
     return glm::normalize(f.forward + sx * f.right + sy * f.up);
 }
 
-float depthAlongView(const CameraPose& pose, glm::vec3 point) { return glm::dot(point - pose.eye, frameOf(pose).forward); }
+float depthAlongView(const CameraPose& pose, glm::vec3 point) {
+    return glm::dot(glm::vec3(glm::dvec3(point) - pose.eye), frameOf(pose).forward);
+}
 
 } // namespace canopy::viewer

@@ -214,7 +214,8 @@ void Viewer::adoptScene(const cli::FrameOptions& frame) {
             if (cameras_[i] == *frame.camera) cameraSlot_ = int(i);
     if (!frame.camera && !frame.cameraFit && !frame.eye && !frame.target && !frame.up && !cameras_.empty())
         cameraSlot_ = 0; // resolveCamera took the first perspective camera
-    pivot_ = frame.cameraFit ? pose_.target : (scene_.boundsMin + scene_.boundsMax) * 0.5f;
+    pivot_ = frame.cameraFit ? glm::vec3(pose_.target)
+                             : glm::vec3(scene_.origin + glm::dvec3((scene_.boundsMin + scene_.boundsMax) * 0.5f)); // world units
     fly_ = flyFromPose(pose_, defaultFlySpeed(scene_));
     controls_.cameraSpeed = fly_.speed;
     controls_.time = frame.time;
@@ -380,7 +381,7 @@ void Viewer::flyCamera(float dt) {
     glm::vec3 before = fly_.eye;
     if (updateFly(fly_, in, dt)) {
         pose_ = poseOf(fly_);
-        pivot_ += fly_.eye - before;
+        pivot_ += glm::vec3(glm::dvec3(fly_.eye) - glm::dvec3(before));
         cameraSlot_ = -1;
     }
 }
@@ -470,7 +471,7 @@ void Viewer::applyPointer(const PointerInput& in) {
     if (in.doubleClick && picked) {
         // Re-centre: the point becomes the pivot and the camera turns to look at it.
         pivot_ = *picked;
-        if (glm::length(*picked - pose_.eye) > 0.0f) pose_.target = *picked;
+        if (glm::length(glm::dvec3(*picked) - pose_.eye) > 0.0) pose_.target = glm::dvec3(*picked);
         moved = true;
         note("pivot " + vec3Text(pivot_));
     }
@@ -504,8 +505,8 @@ void Viewer::applyPointer(const PointerInput& in) {
                                          uint32_t(a.height));
                 float depth = depthAlongView(pose_, pivot_);
                 if (!(depth > 1e-6f)) depth = glm::length(pose_.target - pose_.eye);
-                float along = glm::dot(ray, glm::normalize(pose_.target - pose_.eye));
-                point = pose_.eye + ray * (depth / std::max(along, 1e-3f));
+                float along = glm::dot(ray, glm::normalize(glm::vec3(pose_.target - pose_.eye)));
+                point = glm::vec3(pose_.eye + glm::dvec3(ray * (depth / std::max(along, 1e-3f))));
             }
             pose_ = dollyToward(pose_, point, in.wheel);
             moved = true;

@@ -52,8 +52,19 @@ int resolveAnimation(const std::string& spec, const Scene& scene);
 /// `context` carries what a window needs, its device and validation come from `options`.
 SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, ContextOptions context = {});
 
-    bool cameraFit = false;                           ///< --camera fit: the whole scene over the clip (camera_fit.h)
-    std::optional<glm::dvec3> eye, target, up;        ///< world units, in double
+/// The glTF camera a frame looks through: --camera N, else (without --camera fit or
+/// --eye/--target/--up) the scene's first perspective camera; -1: none (the pose comes from the
+/// options or the framing).
+int sceneCameraOf(const FrameOptions& options, const Scene& scene);
+
+/// Scene camera `camera` at `time` of animation `animation` (its node's pose, composed in double).
+CameraPose sceneCameraAt(const Scene& scene, int camera, int animation, double time);
+
+/// The camera of a frame: --camera fit (the whole scene over the playing animation's clip:
+/// fitFraming), the glTF camera sceneCameraOf picks at `time` (default --time: an animated camera
+/// follows its node), else --eye/--target (missing parts from the default), else the framing that
+/// shows the whole scene. World units.
+CameraPose resolveCamera(const FrameOptions& options, const Scene& scene, std::optional<double> time = {});
 
 /// Every option that shaped the frame, for the stats' "config".
 nlohmann::json configJson(const FrameOptions& options, const CameraPose& pose);
