@@ -22,4 +22,8 @@ void main() {
     float sy = (1.0 - (float(y) + jitter.y) / float(cam.height) * 2.0) * cam.tanHalfFov;
     vec3 dir = normalize(cam.forward + sx * cam.right + sy * cam.up);
     storeRay(args.rays, index, Ray(cam.eye, 0.0, dir, kBig));
+    if (uint64_t(args.states) != 0ul) { // the slot's random numbers key on them (shade.comp)
+        args.states.v[index].pixel = pixel;
+        args.states.v[index].sampleIndex = args.sampleIndex;
+    }
 }

@@ -2,7 +2,8 @@
 // shade: one thread per ray slot (the report's III.E ray stack, docs/shading.md). Folds in the
 // previous iteration's unblocked shadow rays, then at the slot's hit: the normal texture,
 // emission, ambient (times the occlusion texture), one shadow ray per light (KHR_lights_punctual
-// falloff), and the reflection and refraction candidates with their weights. Depth first: the reflection goes next and the refraction waits on
+// falloff), one toward a sampled direction of the environment and one toward a sampled point of an
+// emissive triangle (each where the scene has it), and the reflection and refraction candidates with their weights. Depth first: the reflection goes next and the refraction waits on
 // the stack; with neither (or a miss, which adds the sky) the deepest waiting ray comes back.
 // The pixel's sum lives in its slot, so no atomics blend pixels. Specialization constants leave
 // out what the scene cannot use. With slotLists, only live slots are shaded: iteration 0 every
@@ -16,6 +17,9 @@
 #include "shared/intersect.glsl"
 #include "shared/texture_sample.glsl"
 #include "shared/surface.glsl"
+#include "shared/light_sampling.h"
+#include "shared/environment.glsl"
+#include "shared/emissive_lights.glsl"
 
 layout(constant_id = 1) const uint TEXTURES = 0;
 layout(constant_id = 2) const uint VERTEX_COLORS = 0;
@@ -26,16 +30,14 @@ layout(constant_id = 6) const uint EMISSIVE = 0;
 layout(constant_id = 7) const uint LIGHT_COUNT = 1;
 layout(constant_id = 8) const uint NORMAL_TEXTURES = 0;
 layout(constant_id = 9) const uint OCCLUSION = 0;
+layout(constant_id = 10) const uint ENVIRONMENT = 1;     // 0 none, 1 the sky, 2 the map (environment.glsl)
+layout(constant_id = 11) const uint EMISSIVE_LIGHTS = 0; // sample the emissive triangles (emissive_lights.glsl)
+layout(constant_id = 12) const uint SHADOWS = 1;         // shadow entries per slot: the lights, then the sampled rays
 
 layout(push_constant, scalar) uniform Push { ShadeArgs args; };
 
 const float kPi = 3.14159265358979;
 const Ray kInactive = Ray(vec3(0.0), 0.0, vec3(0.0, 0.0, 1.0), -1.0);
-
-vec3 sky(vec3 dir) {
-    float up = clamp(dir.y * 0.5 + 0.5, 0.0, 1.0);
-    return mix(vec3(0.28, 0.30, 0.34), vec3(0.52, 0.62, 0.78), up);
-}
 
 float maxOf(vec3 c) { return max(c.r, max(c.g, c.b)); }
 
@@ -66,9 +68,9 @@ vec3 lightIrradiance(Light light, vec3 p, out vec3 toLight, out float dist) {
 }
 
 void noShadows(uint slot) {
-    for (uint l = 0u; l < LIGHT_COUNT; ++l) {
-        storeRay(args.shadowRays, slot * LIGHT_COUNT + l, kInactive);
-        args.shadowContribution.v[slot * LIGHT_COUNT + l] = vec3(0.0);
+    for (uint l = 0u; l < SHADOWS; ++l) {
+        storeRay(args.shadowRays, slot * SHADOWS + l, kInactive);
+        args.shadowContribution.v[slot * SHADOWS + l] = vec3(0.0);
     }
 }
 
@@ -116,11 +118,13 @@ void main() {
     if (i >= count) return;
     uint slot = listed ? args.slotLists.v[((args.iteration - 1u) & 1u) * args.slotCount + i] : i;
     // Iteration 0 starts the slot: weight 1, depth 0, nothing summed, nothing waiting.
-    PathState st = args.iteration == 0u ? PathState(vec3(1.0), 0u, vec3(0.0), 0u, 0.0, 0u, 0u, 0u)
-                                        : loadState(args.states, slot);
+    // (raygen wrote the slot's pixel and sample.)
+    PathState st = args.iteration == 0u
+        ? PathState(vec3(1.0), 0u, vec3(0.0), 0u, 0.0, args.states.v[slot].pixel, args.states.v[slot].sampleIndex, 0u)
+        : loadState(args.states, slot);
     if (args.foldShadows != 0u)
-        for (uint l = 0u; l < LIGHT_COUNT; ++l) {
-            uint s = slot * LIGHT_COUNT + l;
+        for (uint l = 0u; l < SHADOWS; ++l) {
+            uint s = slot * SHADOWS + l;
             if (args.shadowHits.v[s].prim == kInvalid) st.radiance += args.shadowContribution.v[s];
         }
     Ray ray = loadRay(args.rays, slot);
@@ -137,7 +141,7 @@ void main() {
     bool haveNext = false;
     Ray next = kInactive;
     if (hit.prim == kInvalid) {
-        st.radiance += st.weight * sky(ray.dir);
+        if (ENVIRONMENT != 0u) st.radiance += st.weight * environmentRadiance(refs, ENVIRONMENT, ray.dir);
         noShadows(slot);
     } else {
         Triangle tri = refs.triangles.v[hit.prim];
@@ -204,16 +208,18 @@ void main() {
         }
         vec3 kd = (1.0 - t) * (1.0 - g * Fs) * (1.0 - metallic * g) * base.rgb;
         if (EMISSIVE != 0u) st.radiance += st.weight * emissive;
+        float occ = 1.0; // the occlusion texture darkens the ambient and environment terms
         if (OCCLUSION != 0u && m.occlusionTexture.texture >= 0) {
             float ao = materialTexture(refs, m.occlusionTexture, hit.prim, u, v, coneWidth, cosGeo, worldArea, false).r;
-            st.radiance += st.weight * kd * args.ambient * (1.0 + m.occlusionStrength * (ao - 1.0));
+            occ = 1.0 + m.occlusionStrength * (ao - 1.0);
+            st.radiance += st.weight * kd * args.ambient * occ;
         } else {
             st.radiance += st.weight * kd * args.ambient;
         }
 
         vec3 up = offsetOrigin(tri, u, v, p, ng, 1.0);
         for (uint l = 0u; l < LIGHT_COUNT; ++l) {
-            uint s = slot * LIGHT_COUNT + l;
+            uint s = slot * SHADOWS + l;
             vec3 toLight;
             float dist;
             vec3 irradiance = lightIrradiance(refs.lights.v[l], p, toLight, dist);
@@ -227,6 +233,32 @@ void main() {
                 storeRay(args.shadowRays, s, kInactive);
                 args.shadowContribution.v[s] = vec3(0.0);
             }
+        }
+        // The sampled lights' rays follow the lights' (docs/shading.md, "Sampled lights").
+        uint entry = slot * SHADOWS + LIGHT_COUNT;
+        if (ENVIRONMENT != 0u) {
+            vec4 r = lightRandoms(st.pixel, st.sampleIndex, args.iteration, kStreamEnvironment);
+            vec3 dir, f;
+            vec3 c = vec3(0.0);
+            bool facing = sampleEnvironment(refs, ENVIRONMENT, r, ns, ng, dir, f);
+            if (facing) c = st.weight * kd * occ * f;
+            bool traced = facing && maxOf(c) >= args.minWeight;
+            storeRay(args.shadowRays, entry, traced ? Ray(up, -0.0, dir, kBig) : kInactive);
+            args.shadowContribution.v[entry] = traced ? c : vec3(0.0);
+            shadowsMade += traced ? 1u : 0u;
+            ++entry;
+        }
+        if (EMISSIVE_LIGHTS != 0u) {
+            vec4 r = lightRandoms(st.pixel, st.sampleIndex, args.iteration, kStreamEmissive);
+            Ray toLight;
+            vec3 f;
+            vec3 c = vec3(0.0);
+            bool facing = sampleEmissive(refs, r, p, ns, ng, up, TEXTURES != 0u, toLight, f);
+            if (facing) c = st.weight * kd * f;
+            bool traced = facing && maxOf(c) >= args.minWeight;
+            storeRay(args.shadowRays, entry, traced ? toLight : kInactive);
+            args.shadowContribution.v[entry] = traced ? c : vec3(0.0);
+            shadowsMade += traced ? 1u : 0u;
         }
 
         bool spawn = st.depth < args.maxDepth;

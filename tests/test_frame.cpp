@@ -31,7 +31,7 @@ Rendered render(const Scene& scene, uint32_t w, uint32_t h, const CameraPose& po
     Renderer renderer = createRenderer(ctx);
     GpuScene gs = createGpuScene(ctx, scene);
     BvhBuilder builder = createBvhBuilder(ctx, gs.triangleCount, reference::LbvhOptions{});
-    FrameTargets t = createFrameTargets(ctx, w, h, gs.lightCount);
+    FrameTargets t = createFrameTargets(ctx, w, h, gs.shadowsPerSlot);
     Rendered r;
     FrameSettings settings;
     settings.zorder = false; // the raw shadow hits below pair with pixel-ordered eye hits
@@ -44,7 +44,7 @@ Rendered render(const Scene& scene, uint32_t w, uint32_t h, const CameraPose& po
     r.image = readFrameImage(ctx, t);
     r.hits = readPrimaryHits(ctx, t);
     r.rays = readPrimaryRays(ctx, t);
-    r.shadowHits = readbackVector<gpu::Hit>(ctx, t.shadowHits, size_t(w) * h * gs.lightCount);
+    r.shadowHits = readbackVector<gpu::Hit>(ctx, t.shadowHits, size_t(w) * h * gs.shadowsPerSlot);
     destroyFrameTargets(ctx, t);
     tracer.reset();
     destroyBvhBuilder(ctx, builder);
@@ -131,7 +131,7 @@ TEST(Frame, TheGlassFrameIsOneSubmission) {
     const Scene scene = loadScene(sourcePath("assets/cornell_box_glass.gltf"));
     auto b = buildOnGpu(scene);
     const gpu::CameraGpu cam = canopy::test::sceneCamera(scene, 48, 48);
-    FrameTargets t = createFrameTargets(*b->ctx, cam.width, cam.height, b->scene.lightCount);
+    FrameTargets t = createFrameTargets(*b->ctx, cam.width, cam.height, b->scene.shadowsPerSlot);
     ScopeExit release([&] { destroyFrameTargets(*b->ctx, t); });
     FrameSettings settings;
     settings.depth = 4;

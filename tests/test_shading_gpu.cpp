@@ -59,7 +59,7 @@ GpuFrame renderGpu(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings
 
 /// The treelet traversal with batches that hold every ray of a pass (the shadow pass: pixels x lights).
 void useTreelets(BuiltScene& b, const gpu::CameraGpu& cam) {
-    b.useTreelets(TreeletSettings{}, cam.width * cam.height * std::max(b.scene.lightCount, 1u));
+    b.useTreelets(TreeletSettings{}, cam.width * cam.height * std::max(b.scene.shadowsPerSlot, 1u));
 }
 
 ref::CpuRenderSettings cpuSettings(const FrameSettings& s) {

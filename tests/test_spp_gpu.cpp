@@ -208,7 +208,7 @@ TEST(SamplesPerPixel, TreeletRoundsTraceEverySampleAsTheStackDoes) {
     const gpu::CameraGpu cam = sceneCamera(scene, 24, 24);
     auto b = buildOnGpu(scene);
     const BuiltScene::Rendered stack = b->renderFresh(cam, withSpp(3));
-    b->useTreelets(TreeletSettings{}, cam.width * cam.height * std::max(b->scene.lightCount, 1u));
+    b->useTreelets(TreeletSettings{}, cam.width * cam.height * std::max(b->scene.shadowsPerSlot, 1u));
     for (int frame = 0; frame < 2; ++frame) { // the second learns from the first
         const BuiltScene::Rendered treelet = b->renderFresh(cam, withSpp(3));
         EXPECT_TRUE(treelet.image.rgba == stack.image.rgba) << "frame " << frame;

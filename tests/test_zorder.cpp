@@ -108,7 +108,7 @@ TEST_F(ZorderFrames, ImageHitsAndRaysIdenticalWithZorderOnAndOff) {
     VulkanContext& ctx = *built->ctx;
     built->useTreelets(TreeletSettings{}, 1024);
     const uint32_t w = 64, h = 48;
-    FrameTargets t = createFrameTargets(ctx, w, h, built->scene.lightCount);
+    FrameTargets t = createFrameTargets(ctx, w, h, built->scene.shadowsPerSlot);
     for (bool treelets : {false, true}) {
         SCOPED_TRACE(treelets ? "treelet traversal" : "stack traversal");
         render(t, false, treelets);
@@ -143,7 +143,7 @@ TEST_F(ZorderFrames, ImageHitsAndRaysIdenticalWithZorderOnAndOff) {
 TEST_F(ZorderFrames, GpuRayBufferIsInZorder) {
     VulkanContext& ctx = *built->ctx;
     const uint32_t w = 64, h = 64;
-    FrameTargets t = createFrameTargets(ctx, w, h, built->scene.lightCount);
+    FrameTargets t = createFrameTargets(ctx, w, h, built->scene.shadowsPerSlot);
     render(t, false, false);
     std::vector<gpu::Ray> rowMajor = readbackVector<gpu::Ray>(ctx, t.rays, size_t(w) * h);
     std::vector<gpu::Hit> rowMajorHits = readbackVector<gpu::Hit>(ctx, t.hits, size_t(w) * h);

@@ -129,6 +129,7 @@ private:
 
 Viewer::Viewer(const ViewOptions& options) : options_(options) {
     scene_ = loadAnyScene(options.scene);
+    cli::applyEnvironment(options.frame, scene_);
     for (auto& w : scene_.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     pose_ = cli::resolveCamera(options.frame, scene_);
     cameras_ = perspectiveCameras(scene_);

@@ -4,6 +4,7 @@
 #include <cstring>
 #include "core/error.h"
 #include "core/scope_exit.h"
+#include "scene/emissive_lights.h"
 #include "shaders/shared/lbvh_args.h"
 #include "tracers.h"
 #include "zorder.h"
@@ -18,10 +19,9 @@ GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
         g.features = scene.features;
         g.triangles = createBuffer(ctx, scene.triangles.size() * sizeof(gpu::Triangle), "triangles");
         g.materials = createBuffer(ctx, scene.materials.size() * sizeof(gpu::Material), "materials");
-        g.lights = createBuffer(ctx, scene.lights.size() * sizeof(gpu::Light), "lights");
         uploadVector(ctx, g.triangles, scene.triangles);
         uploadVector(ctx, g.materials, scene.materials);
-        uploadVector(ctx, g.lights, scene.lights);
+        uploadIfAny(ctx, g.lights, scene.lights, "lights"); // none with --environment none or a map, where the scene has none
         uploadIfAny(ctx, g.normals, scene.normals, "vertex normals");
         uploadIfAny(ctx, g.uv0, scene.uv0, "texcoords 0");
         uploadIfAny(ctx, g.uv1, scene.uv1, "texcoords 1");
@@ -29,6 +29,16 @@ GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
         if (scene.features.normalTextures) uploadIfAny(ctx, g.tangents, scene.tangents, "vertex tangents");
         uploadIfAny(ctx, g.textures, scene.textures, "textures");
         uploadIfAny(ctx, g.texels, scene.texels, "texels");
+        g.environmentKind = scene.environment.kind;
+        if (scene.environment.kind == EnvironmentKind::Map) {
+            uploadIfAny(ctx, g.environment, scene.environment.radiance, "environment map");
+            uploadIfAny(ctx, g.environmentRows, scene.environment.rowCdf, "environment row CDF");
+            uploadIfAny(ctx, g.environmentTexels, scene.environment.texelCdf, "environment texel CDF");
+        }
+        const std::vector<gpu::EmissiveTriangle> emissive = emissiveLightTable(scene);
+        g.emissiveCount = uint32_t(emissive.size());
+        uploadIfAny(ctx, g.emissiveTriangles, emissive, "emissive triangles");
+        g.shadowsPerSlot = g.lightCount + (g.environmentKind != EnvironmentKind::None ? 1u : 0u) + (g.emissiveCount ? 1u : 0u);
         gpu::SceneRefs refs{};
         refs.triangles = g.triangles.address;
         refs.materials = g.materials.address;
@@ -42,6 +52,13 @@ GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
         refs.tangents = g.tangents.address;
         refs.triangleCount = g.triangleCount;
         refs.lightCount = g.lightCount;
+        refs.environment = g.environment.address;
+        refs.environmentRows = g.environmentRows.address;
+        refs.environmentTexels = g.environmentTexels.address;
+        refs.emissiveTriangles = g.emissiveTriangles.address;
+        refs.environmentWidth = scene.environment.kind == EnvironmentKind::Map ? scene.environment.width : 0;
+        refs.environmentHeight = scene.environment.kind == EnvironmentKind::Map ? scene.environment.height : 0;
+        refs.emissiveCount = g.emissiveCount;
         g.refs = createBuffer(ctx, sizeof(refs), "scene refs");
         uploadBuffer(ctx, g.refs, &refs, sizeof(refs));
     } catch (...) {
@@ -53,7 +70,8 @@ GpuScene createGpuScene(const VulkanContext& ctx, const Scene& scene) {
 
 void destroyGpuScene(const VulkanContext& ctx, GpuScene& g) {
     for (GpuBuffer* b : {&g.triangles, &g.materials, &g.lights, &g.normals, &g.uv0, &g.uv1, &g.colors, &g.textures,
-                         &g.texels, &g.tangents, &g.refs})
+                         &g.texels, &g.tangents, &g.environment, &g.environmentRows, &g.environmentTexels,
+                         &g.emissiveTriangles, &g.refs})
         destroyBuffer(ctx, *b);
     g = GpuScene{};
 }
@@ -69,6 +87,9 @@ ShadeVariant shadeVariant(const GpuScene& s) {
     v.normalTextures = s.features.normalTextures;
     v.occlusion = s.features.occlusion;
     v.lightCount = s.lightCount;
+    v.environment = s.environmentKind;
+    v.emissiveLights = s.emissiveCount > 0;
+    v.shadowsPerSlot = s.shadowsPerSlot;
     return v;
 }
 
@@ -112,7 +133,8 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
     t.width = width;
     t.height = height;
     t.lightCount = lightCount;
-    uint64_t pixels = uint64_t(width) * height, shadows = pixels * lightCount;
+    // At least one entry, so that a scene with no light still has its (always inactive) shadow buffers.
+    uint64_t pixels = uint64_t(width) * height, shadows = pixels * std::max(lightCount, 1u);
     if (shadows > 0xFFFFFFFFull) throw Error("image of " + std::to_string(width) + "x" + std::to_string(height) +
                                              " with " + std::to_string(lightCount) + " lights: too many shadow rays for one frame");
     t.rays = createBuffer(ctx, pixels * sizeof(gpu::Ray), "eye rays");
@@ -247,7 +269,7 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
                  const std::function<void(VkCommandBuffer)>& build) {
     if (slot.submission) throw Error("submitFrame: the frame slot still has a frame in flight");
     if (camera.width != t.width || camera.height != t.height) throw Error("renderFrame: camera and targets differ in size");
-    if (s.lightCount != t.lightCount) throw Error("renderFrame: targets sized for another light count");
+    if (s.shadowsPerSlot != t.lightCount) throw Error("renderFrame: targets sized for another light count");
     if (settings.depth > kMaxDepth) throw Error("--depth " + std::to_string(settings.depth) + ": at most " + std::to_string(kMaxDepth));
     if (settings.spp < 1 || settings.spp > kMaxSamplesPerPixel)
         throw Error("--spp " + std::to_string(settings.spp) + ": outside [1, " + std::to_string(kMaxSamplesPerPixel) + "]");
@@ -292,6 +314,7 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
     raygen.camera = camera;
     raygen.rays = t.rays.address;
     raygen.pixelOfRay = settings.zorder ? t.pixelOfRay.address : 0;
+    raygen.states = t.states.address;
     t.zorder = settings.zorder;
 
     gpu::ShadeArgs shade{};
@@ -319,7 +342,7 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
     accumulate.pixelOfRay = raygen.pixelOfRay;
     accumulate.sum = t.sum.address;
     accumulate.slotCount = pixels;
-    accumulate.lightCount = s.lightCount;
+    accumulate.lightCount = s.shadowsPerSlot;
 
     // The sum goes on from the samples of the frames before (recorded before this one, so run
     // before it) or restarts; a sum of kMaxAccumulatedSamples takes no more.
@@ -356,8 +379,8 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
             TraceRays shadows = rays;
             shadows.rays = t.shadowRays.address;
             shadows.hits = t.shadowHits.address;
-            shadows.count = pixels * s.lightCount;
-            shadows.raysPerId = s.lightCount;
+            shadows.count = pixels * s.shadowsPerSlot;
+            shadows.raysPerId = s.shadowsPerSlot;
             shadows.anyHit = true;
             shadows.trace = 2 * iteration + 1;
             if (iteration > 0) {
@@ -371,11 +394,11 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
             shade.foldShadows = iteration > 0 ? 1u : 0u;
             recordShade(ctx, cmd, r.timer, r.programs, variant, shade, rays.grid);
             if (iteration + 1 < bound) {
-                gpu::LiveDispatchArgs next{t.live.address, t.liveGrids.address, iteration, s.lightCount, gpu::kWorkgroupSize,
+                gpu::LiveDispatchArgs next{t.live.address, t.liveGrids.address, iteration, s.shadowsPerSlot, gpu::kWorkgroupSize,
                                            uint32_t(std::min<uint64_t>(ctx.limits.maxLaunchWidth, UINT32_MAX))};
                 recordLiveDispatch(ctx, cmd, r.timer, r.programs, next);
             }
-            tracer.recordTrace(cmd, shadows);
+            if (s.shadowsPerSlot > 0) tracer.recordTrace(cmd, shadows); // no light at all: no shadow ray
         }
         accumulate.restart = firstSample + sample == 0 ? 1u : 0u;
         recordAccumulate(ctx, cmd, r.timer, r.programs, accumulate);

@@ -23,8 +23,14 @@ namespace canopy {
 struct GpuScene {
     GpuBuffer triangles, materials, lights;
     GpuBuffer normals, uv0, uv1, colors, textures, texels, tangents;
+    GpuBuffer environment, environmentRows, environmentTexels, emissiveTriangles; ///< the sampled lights (where used)
     GpuBuffer refs;
     uint32_t triangleCount = 0, lightCount = 0;
+    EnvironmentKind environmentKind = EnvironmentKind::Sky; ///< Scene::environment's kind
+    uint32_t emissiveCount = 0;   ///< emissive triangles sampled as lights (emissiveLightTable)
+    /// Shadow entries per ray slot: one per light, then one for the environment and one for the
+    /// emissive triangles where the scene has them (FrameTargets are sized by it).
+    uint32_t shadowsPerSlot = 0;
     SceneFeatures features;
 };
 
@@ -71,13 +77,13 @@ UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh);
 void destroyUploadedBvh(const VulkanContext& ctx, UploadedBvh& bvh);
 BvhView viewOf(const UploadedBvh& bvh);
 
-/// Per-resolution buffers, sized once per (width, height, light count). Each pixel owns a ray slot
+/// Per-resolution buffers, sized once per (width, height, shadow entries per slot: GpuScene::shadowsPerSlot). Each pixel owns a ray slot
 /// (docs/shading.md): its current ray, hit, path state, shadow rays and, with transmission, its
 /// ray stack (pendingLevels levels, made on the first frame that needs them); the image is per
 /// pixel (row-major). With FrameSettings::zorder slot i is pixel pixelOfRay[i]
 /// (engine/frame/zorder.h), else pixel i.
 struct FrameTargets {
-    uint32_t width = 0, height = 0, lightCount = 0;
+    uint32_t width = 0, height = 0, lightCount = 0; ///< lightCount: shadow entries per slot (GpuScene::shadowsPerSlot)
     GpuBuffer rays, hits, shadowRays, shadowHits, shadowContribution, image, counters;
     GpuBuffer states;                      ///< gpu::PathState per slot
     GpuBuffer bounceRays, bounceHits;      ///< the slots' rays after the eye rays (rays/hits keep those)

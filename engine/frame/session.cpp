@@ -15,7 +15,7 @@ FrameSession::FrameSession(const SessionOptions& options, const Scene& s) {
         renderer = createRenderer(ctx);
         scene = createGpuScene(ctx, s);
         lbvh.builder = createBvhBuilder(ctx, scene.triangleCount, options.lbvh);
-        targets = createFrameTargets(ctx, options.width, options.height, scene.lightCount);
+        targets = createFrameTargets(ctx, options.width, options.height, scene.shadowsPerSlot);
         animated = s.animated;
         if (animated) {
             animation = createGpuAnimation(ctx, s);
@@ -129,7 +129,7 @@ void FrameSession::record(const gpu::CameraGpu& camera, const FrameSettings& set
         rebuild = false;
     }
     const uint32_t pixels = targets.width * targets.height;
-    t.prepare(settings, std::max(pixels, pixels * scene.lightCount), build);
+    t.prepare(settings, std::max(pixels, pixels * scene.shadowsPerSlot), build);
     build.treelets = t.treelets();
     slot.prefix = build;
     // Otherwise the build, when needed, goes into the frame's own command buffer.

@@ -8,6 +8,7 @@
 #include "core/gpu_buffer.h"
 #include "core/pass_timer.h"
 #include "image/tonemap.h"
+#include "scene/environment_map.h"
 #include "shaders/shared/animate_args.h"
 #include "shaders/shared/pass_args.h"
 
@@ -23,12 +24,15 @@ struct ProgramVariants {
 const ComputeProgram& programVariant(const VulkanContext& ctx, ProgramVariants& variants,
                                      const std::vector<uint32_t>& specConstants);
 
-/// What a scene's shade pass compiles in (shade.comp's specialization constants 1..9).
+/// What a scene's shade pass compiles in (shade.comp's specialization constants 1..12).
 struct ShadeVariant {
     bool textures = false, vertexColors = false, normals = false, reflection = false, transmission = false,
          emissive = false;
     uint32_t lightCount = 1;
     bool normalTextures = false, occlusion = false; ///< constants 8 and 9 (after lightCount: older indices stay)
+    EnvironmentKind environment = EnvironmentKind::Sky; ///< constant 10: the sampled environment (none: no ray, black misses)
+    bool emissiveLights = false;  ///< constant 11: sample the emissive triangles
+    uint32_t shadowsPerSlot = 1;  ///< constant 12: lights + the sampled rays (GpuScene::shadowsPerSlot)
     std::vector<uint32_t> constants() const;
 };
 

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "reference/hit_shading.h"
+#include "reference/sampled_lights.h"
 #include "reference/texture_sampling.h"
 #include "shaders/shared/sample_sequence.h"
 
@@ -76,7 +77,8 @@ gpu::Ray eyeRay(const gpu::CameraGpu& cam, uint32_t x, uint32_t y, uint32_t samp
     return gpu::Ray{cam.eye, 0.0f, dir, kBigDistance};
 }
 
-CpuPath tracePath(const CpuScene& cpuScene, const gpu::Ray& ray, float coneSpread, const CpuRenderSettings& settings) {
+CpuPath tracePath(const CpuScene& cpuScene, const gpu::Ray& ray, float coneSpread, const CpuRenderSettings& settings,
+                  uint32_t pixel, uint32_t sample) {
     checkSettings(settings);
     const Scene& scene = *cpuScene.scene;
     const Variants variants = variantsOf(scene, settings);
@@ -85,18 +87,27 @@ CpuPath tracePath(const CpuScene& cpuScene, const gpu::Ray& ray, float coneSprea
     RaySlot slot;
     slot.ray = ray;
     std::array<PendingRay, kMaxDepth> stack{};
-    for (;;) {
+    // The slot's rays in the order the GPU's iterations shade them: the sampled lights' key.
+    for (uint32_t rayIndex = 0;; ++rayIndex) {
         path.maxDepth = std::max(path.maxDepth, slot.depth);
         const gpu::Hit hit = closestHitScene(cpuScene, slot.ray);
         bool haveNext = false;
         if (hit.prim == gpu::kInvalid) {
-            path.radiance += slot.weight * skyColor(slot.ray.dir);
+            if (scene.environment.kind != EnvironmentKind::None)
+                path.radiance += slot.weight * environmentRadiance(scene, slot.ray.dir);
         } else {
             const HitShading h = shadeHit(scene, slot.ray, hit, RayContext{slot.weight, slot.coneWidth, coneSpread, settings.ambient});
             path.radiance += h.emitted;
             path.radiance += h.ambient;
             for (const gpu::Light& light : scene.lights) {
                 const ShadowCandidate s = shadowCandidate(h, light, slot.weight);
+                if (!s.facing || !(maxOf(s.contribution) >= settings.minWeight)) continue;
+                ++path.rays.shadow;
+                if (!anyHitScene(cpuScene, s.ray)) path.radiance += s.contribution;
+            }
+            // The sampled lights after the lights, in shade.comp's order (environment, emissive).
+            const SampleKey key{pixel, sample, rayIndex};
+            for (const SampledShadow& s : {environmentShadow(scene, h, slot.weight, key), emissiveShadow(cpuScene, h, slot.weight, key)}) {
                 if (!s.facing || !(maxOf(s.contribution) >= settings.minWeight)) continue;
                 ++path.rays.shadow;
                 if (!anyHitScene(cpuScene, s.ray)) path.radiance += s.contribution;
@@ -128,7 +139,8 @@ CpuPath tracePath(const CpuScene& cpuScene, const gpu::Ray& ray, float coneSprea
 
 CpuPath shadePixel(const CpuScene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings, uint32_t x,
                    uint32_t y, uint32_t sample) {
-    return tracePath(scene, eyeRay(camera, x, y, sample), coneSpread(camera.tanHalfFov, camera.height), settings);
+    return tracePath(scene, eyeRay(camera, x, y, sample), coneSpread(camera.tanHalfFov, camera.height), settings,
+                     y * camera.width + x, sample);
 }
 
 CpuRender renderReference(const Scene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings) {

@@ -56,8 +56,10 @@ struct CpuPath {
     uint32_t maxDepth = 0;     ///< deepest ray traced (0: only the first)
 };
 
-/// The ray stack from `ray` (depth 0, weight 1, cone width 0; coneSpread: the camera's).
-CpuPath tracePath(const CpuScene& scene, const gpu::Ray& ray, float coneSpread, const CpuRenderSettings& settings);
+/// The ray stack from `ray` (depth 0, weight 1, cone width 0; coneSpread: the camera's); the
+/// sampled lights draw the random numbers of (pixel, sample) (docs/shading.md, "Sampled lights").
+CpuPath tracePath(const CpuScene& scene, const gpu::Ray& ray, float coneSpread, const CpuRenderSettings& settings,
+                  uint32_t pixel = 0, uint32_t sample = 0);
 
 /// tracePath of pixel (x, y)'s eye ray of sample `sample`.
 CpuPath shadePixel(const CpuScene& scene, const gpu::CameraGpu& camera, const CpuRenderSettings& settings, uint32_t x,

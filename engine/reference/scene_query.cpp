@@ -2,6 +2,7 @@
 // Karras 2012 LBVH, brute_force.cpp) with the flag checks of docs/shading.md "Alpha mask and
 // single-sided triangles" applied to every candidate, in single precision as the GPU applies them.
 #include "scene_query.h"
+#include "scene/emissive_lights.h"
 
 #include "reference/texture_sampling.h"
 
@@ -11,6 +12,7 @@ CpuScene prepareCpuScene(const Scene& scene) {
     CpuScene s;
     s.scene = &scene;
     s.bvh = buildLbvh(scene.triangles, LbvhOptions{});
+    s.emissive = emissiveLightTable(scene);
     return s;
 }
 

@@ -16,6 +16,7 @@ namespace canopy::reference {
 struct CpuScene {
     const Scene* scene = nullptr;
     Bvh bvh;
+    std::vector<gpu::EmissiveTriangle> emissive; ///< emissiveLightTable(scene): the sampled emissive triangles
 };
 CpuScene prepareCpuScene(const Scene& scene);
 

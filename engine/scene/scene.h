@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 #include "../../shaders/shared/gpu_layout.h"
 #include "animation.h"
+#include "environment_map.h"
 
 namespace canopy {
 
@@ -58,6 +59,9 @@ struct Scene {
     SceneAnimation animation;               // nodes, skins, animations, dynamic instances (animation.h)
     std::vector<std::string> warnings;      // one line each, already naming the file
     glm::vec3 boundsMin{0.0f}, boundsMax{0.0f}; // of all triangle vertices (zero when empty)
+    /// The light from outside the scene (--environment): the default sky, none, or an HDR map
+    /// (environment_map.h: setEnvironment also drops the default sun for none and a map).
+    EnvironmentMap environment;
 };
 
 /// Recomputes scene.features (and Triangle.flags) from materials and attribute arrays: for scenes

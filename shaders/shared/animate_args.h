@@ -24,7 +24,6 @@ struct AnimInstance {
 #ifndef __cplusplus
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer AnimInstanceBuffer { AnimInstance v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Mat4Buffer { mat4 v[]; };
-layout(buffer_reference, scalar, buffer_reference_align = 4) buffer FloatBuffer { float v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer UVec4Buffer { uvec4 v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer Vec4Buffer { vec4 v[]; };
 #endif

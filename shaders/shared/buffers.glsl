@@ -21,6 +21,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleUvsB
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleColorsBuffer { TriangleColors v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TriangleTangentsBuffer { TriangleTangents v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer TextureBuffer { Texture v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer FloatBuffer { float v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer EmissiveTriangleBuffer { EmissiveTriangle v[]; };
 layout(buffer_reference) buffer CounterBuffer; // defined below, after FrameCounters
 layout(buffer_reference) buffer SceneRefsBuffer;
 layout(buffer_reference) buffer PathStateBuffer;
@@ -62,7 +64,7 @@ void storeState(PathStateBuffer b, uint i, PathState s) {
     Words16 w = Words16(uint64_t(b));
     w.v[3u * i] = uvec4(floatBitsToUint(s.weight), s.depth);
     w.v[3u * i + 1u] = uvec4(floatBitsToUint(s.radiance), s.pending);
-    w.v[3u * i + 2u] = uvec4(floatBitsToUint(s.coneWidth), s.pad0, s.pad1, s.pad2);
+    w.v[3u * i + 2u] = uvec4(floatBitsToUint(s.coneWidth), s.pixel, s.sampleIndex, s.pad2);
 }
 PathState loadState(PathStateBuffer b, uint i) {
     Words16 w = Words16(uint64_t(b));

@@ -154,6 +154,13 @@ struct Light {
     float innerCos; float outerCos; float pad0; float pad1;
 };
 
+// One emissive triangle as a light (docs/shading.md, "Sampled lights"; engine/scene/emissive_lights.h):
+// chosen with probability `probability` (its power, emissive luminance x area, over the scene's),
+// by the first entry whose `cdf` exceeds a number in [0, 1). total: 16 bytes
+struct EmissiveTriangle {
+    uint prim; float cdf; float probability; uint pad;
+};
+
 // Pinhole camera of DESIGN.md's camera model. total: 64 bytes
 struct CameraGpu {
     vec3 eye;     float tanHalfFov;
@@ -226,6 +233,7 @@ static_assert(sizeof(TriangleUvs) == 24, "TriangleUvs layout");
 static_assert(sizeof(TriangleColors) == 48, "TriangleColors layout");
 static_assert(sizeof(TriangleTangents) == 48, "TriangleTangents layout");
 static_assert(sizeof(Light) == 64, "Light layout");
+static_assert(sizeof(EmissiveTriangle) == 16, "EmissiveTriangle layout");
 static_assert(sizeof(CameraGpu) == 64, "CameraGpu layout");
 } // namespace canopy::gpu
 #endif

@@ -43,6 +43,16 @@ struct SceneRefs {
     CANOPY_REF(TriangleTangentsBuffer) tangents;
     uint triangleCount;
     uint lightCount;
+    // The environment map (engine/scene/environment_map.h; 0 without --environment FILE): radiance
+    // per texel (row-major, row 0 at +Y), the rows' CDF, each row's CDF over its texels.
+    CANOPY_REF(Vec3Buffer) environment;
+    CANOPY_REF(FloatBuffer) environmentRows;
+    CANOPY_REF(FloatBuffer) environmentTexels;
+    CANOPY_REF(EmissiveTriangleBuffer) emissiveTriangles; // the sampled emissive triangles (0: none)
+    uint environmentWidth;
+    uint environmentHeight;
+    uint emissiveCount;
+    uint pad;
 };
 
 // A pixel's ray slot between passes (docs/shading.md, the report's III.E ray stack). 48 bytes
@@ -50,7 +60,9 @@ struct PathState {
     vec3 weight;   uint depth;     // of the slot's current ray: bounces behind it (eye ray 0)
     vec3 radiance; uint pending;   // the pixel's sum so far; bit k: a ray of depth k+1 is stored at level k
     float coneWidth;               // ray-cone width at the current ray's origin
-    uint pad0, pad1, pad2;
+    uint pixel;                    // row-major pixel of the slot and the sample it traces (raygen
+    uint sampleIndex;              // writes both): the sampled lights' random numbers key on them
+    uint pad2;
 };
 
 // A secondary ray stored on the ray stack until its sibling's subtree is done. 48 bytes
@@ -63,6 +75,7 @@ struct RaygenArgs {               // raygen: one eye ray per pixel at sample `sa
     CameraGpu camera;
     CANOPY_REF(RayBuffer) rays;
     CANOPY_REF(UintBuffer) pixelOfRay;   // Z-order: row-major pixel of ray i; 0 (null): ray i is pixel i
+    CANOPY_REF(PathStateBuffer) states;  // slot i's pixel and sample go to states[i] (PathState.pixel, .sample)
     uint sampleIndex;                    // the sample's index in the pixel's sequence (sample_sequence.h; 0: the centre)
     uint pad;
 };
@@ -82,7 +95,7 @@ struct TraverseArgs {             // traverse_stack: closest hit or any hit per 
     CANOPY_REF(UintBuffer) liveCount;    // with rayIds: the list's length, on the GPU (0: rayCount)
     uint rayCount;
     uint stepCap;
-    uint raysPerId;                      // rays per list entry: 1, or a slot's shadow rays (one per light)
+    uint raysPerId;                      // rays per list entry: 1, or a slot's shadow rays (one per light, sampled light)
     uint pad;
 };
 
@@ -93,7 +106,7 @@ struct ShadeArgs {                // shade: one hit per ray slot -> light, shado
     CANOPY_REF(RayBuffer) nextRays;      // where the next ray of each slot goes (0: no variant spawns rays)
     CANOPY_REF(PathStateBuffer) states;
     CANOPY_REF(PendingRayBuffer) pending;  // level k of slot i at k * slotCount + i (0 without transmission)
-    CANOPY_REF(RayBuffer) shadowRays;    // slot i, light l at i * lightCount + l
+    CANOPY_REF(RayBuffer) shadowRays;    // slot i, entry l at i * shadows + l (the lights, then the sampled environment and emissive rays)
     CANOPY_REF(HitBuffer) shadowHits;    // the previous iteration's, folded in first when foldShadows
     CANOPY_REF(Vec3Buffer) shadowContribution;
     CANOPY_REF(CounterBuffer) counters;
@@ -130,7 +143,7 @@ struct AccumulateArgs {           // accumulate: one sample's slots, their last 
     CANOPY_REF(UintBuffer) pixelOfRay;   // raygen's table (0: ray i is pixel i); slots and shadows per ray
     CANOPY_REF(Vec3Buffer) sum;          // row-major: the radiance summed over the samples since the sum restarted
     uint slotCount;
-    uint lightCount;
+    uint lightCount;                     // shadow entries per slot (ShadeVariant::shadowsPerSlot)
     uint restart;                        // 1: this sample starts the sum (written, not added)
     uint pad;
 };
@@ -148,10 +161,10 @@ struct ResolveArgs {              // resolve: the pixels' mean radiance, exposur
 
 #ifdef __cplusplus
 static_assert(sizeof(FrameCounters) == 32, "FrameCounters layout");
-static_assert(sizeof(SceneRefs) == 88, "SceneRefs layout");
+static_assert(sizeof(SceneRefs) == 136, "SceneRefs layout");
 static_assert(sizeof(PathState) == 48, "PathState layout");
 static_assert(sizeof(PendingRay) == 48, "PendingRay layout");
-static_assert(sizeof(RaygenArgs) == 88, "RaygenArgs layout");
+static_assert(sizeof(RaygenArgs) == 96, "RaygenArgs layout");
 static_assert(sizeof(TraverseArgs) == 112, "TraverseArgs layout");
 static_assert(sizeof(ShadeArgs) == 128, "ShadeArgs layout");
 static_assert(sizeof(LiveDispatchArgs) == 32, "LiveDispatchArgs layout");

@@ -48,7 +48,7 @@ Tracer& BuiltScene::prepared(uint32_t maxRays, bool stats) {
 
 BuiltScene::Rendered BuiltScene::renderFresh(const gpu::CameraGpu& camera, const FrameSettings& frame,
                                              const std::function<void(const FrameTargets&)>& alsoRead) {
-    FrameTargets t = createFrameTargets(*ctx, camera.width, camera.height, scene.lightCount);
+    FrameTargets t = createFrameTargets(*ctx, camera.width, camera.height, scene.shadowsPerSlot);
     ScopeExit release([&] { destroyFrameTargets(*ctx, t); });
     Rendered r;
     r.stats = render(t, camera, frame);

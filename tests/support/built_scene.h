@@ -52,7 +52,7 @@ struct BuiltScene {
     FrameStats render(FrameTargets& targets, const gpu::CameraGpu& camera, FrameSettings frame) {
         frame.traversal = settings.traversal;
         frame.treelet = settings.treelet;
-        Tracer& t = prepared(std::max(targets.width * targets.height, targets.width * targets.height * scene.lightCount),
+        Tracer& t = prepared(std::max(targets.width * targets.height, targets.width * targets.height * scene.shadowsPerSlot),
                              frame.stats);
         return renderFrame(*ctx, renderer, scene, t, targets, camera, frame);
     }

@@ -444,6 +444,7 @@ int runBench(int argc, char** argv) {
         throw Error("option --rays: '" + raySet + "' is not frame, eye or incoherent");
 
     Scene scene = loadAnyScene(args.positional()[0]);
+    applyEnvironment(parseFrameOptions(args), scene); // the scene's, not swept
     // Every combination's options and camera are checked before any GPU work. A failing
     // combination is blamed on the first swept value that fails on its own, else on all of it.
     auto prepare = [&](const Overrides& overrides) {

@@ -35,6 +35,7 @@ int runRecord(int argc, char** argv) {
     const bool accumulate = args.getOnOff("accumulate", true);
 
     Scene scene = loadAnyScene(args.positional()[0]);
+    applyEnvironment(options, scene);
     for (auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     CameraPose pose = resolveCamera(options, scene);
     gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);

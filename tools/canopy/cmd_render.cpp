@@ -38,6 +38,7 @@ int runRender(int argc, char** argv) {
     }
 
     Scene scene = loadAnyScene(args.positional()[0]);
+    applyEnvironment(options, scene);
     for (auto& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     CameraPose pose = resolveCamera(options, scene);
     gpu::CameraGpu camera = cameraToGpu(pose, options.width, options.height);

@@ -7,7 +7,7 @@
 namespace canopy::cli {
 
 std::set<std::string> frameValueOptions() {
-    std::set<std::string> names = {"device", "width", "height", "camera", "eye", "target", "up", "fov", "time", "animation"};
+    std::set<std::string> names = {"device", "width", "height", "camera", "eye", "target", "up", "fov", "time", "animation", "environment"};
     for (const Tunable& t : tunableTable()) names.insert(t.name);
     return names;
 }
@@ -42,6 +42,14 @@ static void parseTunables(const Args& a, FrameOptions& o) {
     o.settings.stats = a.has("stats");
 }
 
+void applyEnvironment(const FrameOptions& options, Scene& scene) {
+    try {
+        setEnvironment(scene, options.environment);
+    } catch (const Error& e) {
+        throw Error(std::string("option --environment: ") + e.what());
+    }
+}
+
 SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, ContextOptions context) {
     SessionOptions o;
     o.context = std::move(context);
@@ -65,6 +73,8 @@ FrameOptions parseFrameOptions(const Args& a) {
     o.validate = a.has("validate");
     o.time = parseTime(a);
     o.animation = a.getOr("animation", "");
+    o.environment = a.getOr("environment", "sky");
+    if (o.environment.empty()) throw Error("option --environment: empty value (sky, none or an equirectangular .hdr file)");
     if (a.has("animation") && o.animation.empty()) throw Error("option --animation: empty value (a number or a name)");
     o.width = uint32_t(a.getInt("width", 512, 1, 16384));
     o.height = uint32_t(a.getInt("height", 512, 1, 16384));
@@ -118,6 +128,7 @@ nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
             {"spp", 1},
             {"time", o.time},
             {"animation", o.animation},
+            {"environment", o.environment},
             {"bvh_build", o.settings.traversal == Traversal::Driver ? "driver" : o.settings.tree == TreeKind::Sah ? "cpu"
                               : o.settings.tree == TreeKind::Auto ? "auto" : "gpu"}};
     const Tunables values{o.settings, o.lbvh};

@@ -26,6 +26,9 @@ struct FrameOptions {
     double time = 0.0;                                ///< --time SECONDS: the animation's time (finite, >= 0)
     std::string animation;                            ///< --animation N|NAME as given ("": the first); resolveAnimation
     reference::LbvhOptions lbvh;                      ///< --morton-bits, --leaf-bits, --max-leaf-size
+    /// --environment sky|none|FILE.hdr (engine/scene/environment_map.h: setEnvironment), applied to
+    /// the scene by applyEnvironment after it is loaded.
+    std::string environment = "sky";
     FrameSettings settings;                           ///< what renderFrame takes: --traversal, --treelet-*,
                                                       ///< --batch, --ray-hash, --zorder, --ambient, --stats
 };
@@ -46,6 +49,10 @@ double parseTime(const Args& args);
 /// an error naming the option and listing the scene's animations, and --animation on a scene whose
 /// triangles never move (Scene::animated false) is an error too.
 int resolveAnimation(const std::string& spec, const Scene& scene);
+
+/// The scene lit as --environment says (the map read here: a missing or unreadable file is an
+/// error naming it).
+void applyEnvironment(const FrameOptions& options, Scene& scene);
 
 /// The engine session's options for these frame options and `scene` (its animation resolved);
 /// `context` carries what a window needs, its device and validation come from `options`.

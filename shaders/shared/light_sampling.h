@@ -1,0 +1,100 @@
+// The sampled lights' arithmetic (docs/shading.md, "Sampled lights"), one definition for
+// shaders/shade.comp and the CPU reference: their random numbers, the environment's
+// equirectangular mapping, the cosine-weighted hemisphere and the uniform point on a triangle.
+// Random numbers: Jarzynski & Olano 2020, "Hash Functions for GPU Rendering" (JCGT 9(3)), pcg4d,
+// hashing (pixel, sample, the slot's ray index, stream) into four 32-bit words; each becomes a
+// float in [0, 1) from its top 24 bits, exactly, so every device and the CPU draw the same numbers.
+// Uniform triangle point: Shirley & Chiu / Arvo (PBRT v3, 13.6.5); basis about a normal: Duff et
+// al. 2017, "Building an Orthonormal Basis, Revisited" (JCGT 6(1)).
+#ifndef CANOPY_LIGHT_SAMPLING_H
+#define CANOPY_LIGHT_SAMPLING_H
+#include "gpu_layout.h"
+
+#ifdef __cplusplus
+#include <cmath>
+namespace canopy::gpu {
+#define CANOPY_FN inline
+using glm::abs;
+using glm::acos;
+using glm::atan;
+using glm::clamp;
+using glm::cos;
+using glm::cross;
+using glm::dot;
+using glm::max;
+using glm::min;
+using glm::sin;
+using glm::sqrt;
+#else
+#define CANOPY_FN
+#endif
+
+CANOPY_CONST float kSamplingPi = 3.14159265358979f;
+CANOPY_CONST uint kStreamEnvironment = 0u;  // the environment ray's numbers
+CANOPY_CONST uint kStreamEmissive = 1u;     // the emissive-triangle ray's numbers
+
+/// pcg4d (Jarzynski & Olano 2020): four well-mixed words from four.
+CANOPY_FN uvec4 pcg4d(uvec4 v) {
+    v = v * 1664525u + uvec4(1013904223u);
+    v.x += v.y * v.w;
+    v.y += v.z * v.x;
+    v.z += v.x * v.y;
+    v.w += v.y * v.z;
+    v.x ^= v.x >> 16u;
+    v.y ^= v.y >> 16u;
+    v.z ^= v.z >> 16u;
+    v.w ^= v.w >> 16u;
+    v.x += v.y * v.w;
+    v.y += v.z * v.x;
+    v.z += v.x * v.y;
+    v.w += v.y * v.z;
+    return v;
+}
+
+/// Four numbers in [0, 1) of pixel (row-major index), sample s, the slot's ray `ray` (0 the eye
+/// ray, then one per iteration of the ray stack) and a stream (kStream*).
+CANOPY_FN vec4 lightRandoms(uint pixel, uint s, uint ray, uint stream) {
+    uvec4 h = pcg4d(uvec4(pixel, s, ray, stream));
+    return vec4(float(h.x >> 8u), float(h.y >> 8u), float(h.z >> 8u), float(h.w >> 8u)) * 5.9604645e-8f; // 2^-24
+}
+
+/// The equirectangular image's (u, v) of direction d (unit): u = 0.5 + atan(d.x, -d.z) / 2pi
+/// (u = 0.5 looks down -Z, u = 0.75 down +X), v = acos(d.y) / pi (row 0 is +Y).
+CANOPY_FN vec2 equirectUv(vec3 d) {
+    float u = 0.5f + atan(d.x, -d.z) * (0.5f / kSamplingPi);
+    float v = acos(clamp(d.y, -1.0f, 1.0f)) * (1.0f / kSamplingPi);
+    return vec2(u, v);
+}
+
+/// The direction of image point (u, v) and sin(theta) in w (the inverse of equirectUv).
+CANOPY_FN vec4 equirectDirection(vec2 uv) {
+    float phi = (uv.x - 0.5f) * (2.0f * kSamplingPi);
+    float theta = uv.y * kSamplingPi;
+    float st = sin(theta);
+    return vec4(st * sin(phi), cos(theta), -st * cos(phi), st);
+}
+
+/// A direction about the unit normal n, cosine weighted (pdf cos / pi), from r in [0, 1)^2.
+CANOPY_FN vec3 cosineHemisphere(vec2 r, vec3 n) {
+    float sgn = n.z >= 0.0f ? 1.0f : -1.0f;
+    float a = -1.0f / (sgn + n.z);
+    float b = n.x * n.y * a;
+    vec3 t = vec3(1.0f + sgn * n.x * n.x * a, sgn * b, -sgn * n.x);
+    vec3 bt = vec3(b, sgn + n.y * n.y * a, -n.y);
+    float radius = sqrt(r.y);
+    float phi = 2.0f * kSamplingPi * r.x;
+    float z = sqrt(max(0.0f, 1.0f - r.y));
+    return t * (radius * cos(phi)) + bt * (radius * sin(phi)) + n * z;
+}
+
+/// Barycentrics (u, v) of v1 and v2 of a point uniform on a triangle, from r in [0, 1)^2.
+CANOPY_FN vec2 uniformTriangleUv(vec2 r) {
+    float su = sqrt(r.x);
+    return vec2(su * (1.0f - r.y), su * r.y);
+}
+
+#undef CANOPY_FN
+#ifdef __cplusplus
+} // namespace canopy::gpu
+#endif
+#endif
