@@ -416,6 +416,7 @@ TEST(CpuRenderHit, ShadowRaysBlockedByGeometry) {
     addQuad(s, vec3(-7, 3, 6), vec3(0, 3, 6), vec3(0, 3, -8), vec3(-7, 3, -8), roof);     // x < 0 only
     s.lights.push_back(directional(vec3(0, -1, 0), kPiF));
     finish(s);
+    s = withoutEnvironment(s); // the light's shadow ray alone
     const ref::CpuScene cs = ref::prepareCpuScene(s);
     ref::CpuRenderSettings settings;
     for (float x : {-2.0f, 2.0f}) {
@@ -437,7 +438,8 @@ TEST(CpuRender, MirrorShowsWhatItMirrors) {
     // directly (pixel for pixel), in a scene without the mirror. Lambert shading does not depend
     // on the view, so each mirror pixel must equal that direct render's pixel.
     const MirrorScenes scenes = mirrorScenes();
-    const Scene &withMirror = scenes.withMirror, &direct = scenes.direct;
+    // No sampled sky: its random numbers differ between the mirrored ray and the direct one.
+    const Scene withMirror = withoutEnvironment(scenes.withMirror), direct = withoutEnvironment(scenes.direct);
     const uint32_t mm = scenes.mirrorMaterial;
     const vec3 wallColour = scenes.wallColour;
     ASSERT_TRUE(withMirror.features.reflection);
@@ -559,7 +561,7 @@ TEST(CpuRender, RayCountsOfGlassBeforeAMirror) {
     //            T2 -> metal: one shadow ray, R3' (tau^2 / 2) back to the glass
     //   depth 3  glass hits only: nothing (kd 0)
     // D = 1: R1, T1.  D = 2: + R2, T2, shadow.  D = 3: + R3, R3', T3.
-    const Scene s = glassBeforeMetalScene();
+    const Scene s = withoutEnvironment(glassBeforeMetalScene()); // the metal's light's shadow ray alone
     const gpu::CameraGpu cam = glassBeforeMetalCamera(4, 4);
     struct Expected {
         uint32_t depth;

@@ -150,7 +150,7 @@ TEST(ShadingGpu, RayCountsByKindEqualTheReference) {
         EXPECT_EQ(treelet.image.rgba, stack.image.rgba) << "the two traversals find the same hits";
     }
     // The glass-before-metal counts per pixel worked out by hand (test_cpu_render) hold on the GPU.
-    auto b = buildOnGpu(glassBeforeMetalScene());
+    auto b = buildOnGpu(withoutEnvironment(glassBeforeMetalScene())); // the light's shadow ray alone
     const uint64_t n = uint64_t(w) * h;
     const FrameStats d3 = renderGpu(*b, glassBeforeMetalCamera(w, h), depthSettings(3)).stats;
     EXPECT_EQ(d3.shadowRays, n);
@@ -239,7 +239,10 @@ TEST(ShadingGpu, MirrorShowsTheMirroredColour) {
     // point, so that only the right wall point gives a mirror pixel its colour.
     const uint32_t w = 32, h = 32;
     MirrorScenes scenes = mirrorScenes();
-    for (Scene* s : {&scenes.withMirror, &scenes.direct}) s->lights.push_back(pointLight(vec3(3.5f, 1.0f, -4.0f), vec3(1.0f), 3.0f));
+    for (Scene* s : {&scenes.withMirror, &scenes.direct}) {
+        s->lights.push_back(pointLight(vec3(3.5f, 1.0f, -4.0f), vec3(1.0f), 3.0f));
+        *s = withoutEnvironment(*s); // the sampled sky's numbers differ between mirrored and direct rays
+    }
     auto withMirror = buildOnGpu(scenes.withMirror);
     auto direct = buildOnGpu(scenes.direct);
     const GpuFrame a = renderGpu(*withMirror, scenes.camera(w, h));
@@ -438,7 +441,7 @@ TEST(ShadingGpu, NormalTextureBendsTheShadingAsTheReferenceDoes) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-TEST(ShadingGpu, OcclusionDarkensTheAmbientTermAlone) {
+TEST(ShadingGpu, OcclusionDarkensTheAmbientAndEnvironmentTermsAlone) {
     const Scene scene = loadScene(fixturePath("normal_map"));
     ASSERT_TRUE(scene.features.occlusion);
     const Scene open = without(scene, false, true);
@@ -457,13 +460,20 @@ TEST(ShadingGpu, OcclusionDarkensTheAmbientTermAlone) {
     }
     EXPECT_EQ(lighter, 0u) << "occlusion never brightens";
     EXPECT_GT(darker, uint64_t(w * h / 8)) << "the bars of occlusion 64/255 darken the ambient part";
-    // Without the ambient term the occlusion texture changes nothing: lights and shadows keep it.
+    // Without the ambient term and the environment the occlusion texture changes nothing: lights
+    // and shadows keep it.
     FrameSettings none;
     none.ambient = 0.0f;
-    auto b = buildOnGpu(scene);
-    auto c = buildOnGpu(open);
+    auto b = buildOnGpu(withoutEnvironment(scene));
+    auto c = buildOnGpu(withoutEnvironment(open));
     const ImageMetrics m = compareImages(renderGpu(*b, cam, none).image, renderGpu(*c, cam, none).image, kOneLevel);
-    EXPECT_LE(m.maxDiff, kOneLevel + 1e-9) << "ambient 0: " << metricsText(m);
+    EXPECT_LE(m.maxDiff, kOneLevel + 1e-9) << "ambient 0, no environment: " << metricsText(m);
+    // With the default sky (ambient still 0) it darkens the environment's light.
+    const GpuFrame skyOccluded = expectMatchesTheReference(scene, cam, none, "occlusion, sky, ambient 0");
+    const GpuFrame skyPlain = expectMatchesTheReference(open, cam, none, "no occlusion, sky, ambient 0");
+    uint64_t skyDarker = 0;
+    for (size_t i = 0; i < skyOccluded.image.rgba.size(); i += 4) skyDarker += skyOccluded.image.rgba[i] + 4 < skyPlain.image.rgba[i];
+    EXPECT_GT(skyDarker, uint64_t(w * h / 8)) << "the occlusion texture darkens the environment term";
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 

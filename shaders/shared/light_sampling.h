@@ -18,12 +18,10 @@ using glm::abs;
 using glm::acos;
 using glm::atan;
 using glm::clamp;
-using glm::cos;
 using glm::cross;
 using glm::dot;
 using glm::max;
 using glm::min;
-using glm::sin;
 using glm::sqrt;
 #else
 #define CANOPY_FN
@@ -58,6 +56,22 @@ CANOPY_FN vec4 lightRandoms(uint pixel, uint s, uint ray, uint stream) {
     return vec4(float(h.x >> 8u), float(h.y >> 8u), float(h.z >> 8u), float(h.w >> 8u)) * 5.9604645e-8f; // 2^-24
 }
 
+/// (cos, sin) of the angle 2 pi x, x in [0, 1], by polynomials of the same float operations on
+/// every device (the shaders' sin and cos may be approximations: Vulkan allows an absolute error of
+/// 2^-11, which moves sampled directions off the CPU's): the quadrant, then Taylor series of
+/// a in [0, pi/2) to a^11 and a^12 (error under 4e-8).
+CANOPY_FN vec2 cosSinTurn(float x) {
+    float q = min(float(int(x * 4.0f)), 3.0f);
+    float a = (x * 4.0f - q) * (0.5f * kSamplingPi);
+    float a2 = a * a;
+    float sn = a * (1.0f + a2 * (-1.0f / 6.0f + a2 * (1.0f / 120.0f + a2 * (-1.0f / 5040.0f + a2 * (1.0f / 362880.0f + a2 * (-1.0f / 39916800.0f))))));
+    float cs = 1.0f + a2 * (-0.5f + a2 * (1.0f / 24.0f + a2 * (-1.0f / 720.0f + a2 * (1.0f / 40320.0f + a2 * (-1.0f / 3628800.0f + a2 * (1.0f / 479001600.0f))))));
+    if (q == 1.0f) return vec2(-sn, cs);
+    if (q == 2.0f) return vec2(-cs, -sn);
+    if (q == 3.0f) return vec2(sn, -cs);
+    return vec2(cs, sn);
+}
+
 /// The equirectangular image's (u, v) of direction d (unit): u = 0.5 + atan(d.x, -d.z) / 2pi
 /// (u = 0.5 looks down -Z, u = 0.75 down +X), v = acos(d.y) / pi (row 0 is +Y).
 CANOPY_FN vec2 equirectUv(vec3 d) {
@@ -68,10 +82,10 @@ CANOPY_FN vec2 equirectUv(vec3 d) {
 
 /// The direction of image point (u, v) and sin(theta) in w (the inverse of equirectUv).
 CANOPY_FN vec4 equirectDirection(vec2 uv) {
-    float phi = (uv.x - 0.5f) * (2.0f * kSamplingPi);
-    float theta = uv.y * kSamplingPi;
-    float st = sin(theta);
-    return vec4(st * sin(phi), cos(theta), -st * cos(phi), st);
+    float turn = uv.x - 0.5f; // phi = 2 pi turn; cosSinTurn wants [0, 1)
+    vec2 phi = cosSinTurn(turn < 0.0f ? turn + 1.0f : turn);
+    vec2 theta = cosSinTurn(uv.y * 0.5f); // theta = pi v
+    return vec4(theta.y * phi.y, theta.x, -theta.y * phi.x, theta.y);
 }
 
 /// A direction about the unit normal n, cosine weighted (pdf cos / pi), from r in [0, 1)^2.
@@ -82,9 +96,9 @@ CANOPY_FN vec3 cosineHemisphere(vec2 r, vec3 n) {
     vec3 t = vec3(1.0f + sgn * n.x * n.x * a, sgn * b, -sgn * n.x);
     vec3 bt = vec3(b, sgn + n.y * n.y * a, -n.y);
     float radius = sqrt(r.y);
-    float phi = 2.0f * kSamplingPi * r.x;
+    vec2 phi = cosSinTurn(r.x);
     float z = sqrt(max(0.0f, 1.0f - r.y));
-    return t * (radius * cos(phi)) + bt * (radius * sin(phi)) + n * z;
+    return t * (radius * phi.x) + bt * (radius * phi.y) + n * z;
 }
 
 /// Barycentrics (u, v) of v1 and v2 of a point uniform on a triangle, from r in [0, 1)^2.

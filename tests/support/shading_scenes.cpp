@@ -222,6 +222,11 @@ gpu::CameraGpu glassPanesCamera(uint32_t w, uint32_t h) {
 
 // ---- two lights --------------------------------------------------------------------------
 
+Scene withoutEnvironment(Scene s) {
+    s.environment = EnvironmentMap{EnvironmentKind::None, "", 0, 0, {}, {}, {}};
+    return s;
+}
+
 Scene twoLightsScene() {
     Scene s;
     const uint32_t floor = addMaterial(s, diffuse(vec3(0.7f, 0.68f, 0.6f)));

@@ -29,6 +29,9 @@ gpu::Light directional(glm::vec3 direction, float intensity);
 gpu::Light pointLight(glm::vec3 position, glm::vec3 colour, float intensity);
 /// Bounds, flags and features, as the importer leaves a scene.
 void finish(Scene& s);
+/// The scene under --environment none, its own lights kept: no sampled sky (the tests of the
+/// punctual lights' and the ray stack's arithmetic, whose answers are worked out without it).
+Scene withoutEnvironment(Scene s);
 
 /// A camera given by its vectors (they need not come from a look-at: a mirrored camera is
 /// left-handed), square pixels.
