@@ -97,11 +97,10 @@ SampledShadow emissiveShadow(const CpuScene& cpuScene, const HitShading& h, glm:
     glm::vec3 le = m.emissive;
     if (m.emissiveTexture.texture >= 0)
         le *= glm::vec3(sampleTexture(scene, m.emissiveTexture, hitUv(scene, m.emissiveTexture.texCoord, e.prim, b.x, b.y), 0.0f));
-    const glm::vec3 end = offsetOrigin(lt, b.x, b.y, q, glm::dot(nl, l) < 0.0f ? nl : -nl, 1.0f);
-    const glm::vec3 toEnd = end - h.originAbove;
-    const float tEnd = glm::length(toEnd);
+    const glm::vec3 toQ = q - h.originAbove;
+    const float tq = glm::length(toQ);
     s.facing = true;
-    s.ray = gpu::Ray{h.originAbove, 0.0f, toEnd / tEnd, tEnd};
+    s.ray = gpu::Ray{h.originAbove, 0.0f, toQ / tq, tq * gpu::kLightRayEnd};
     const glm::vec3 f = le * (cosS * cosL * (0.5f * len) / (gpu::kSamplingPi * d2 * e.probability));
     s.contribution = weight * h.kd * f;
     return s;

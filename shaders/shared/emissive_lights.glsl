@@ -38,11 +38,11 @@ bool sampleEmissive(SceneRefs refs, vec4 r, vec3 p, vec3 ns, vec3 ng, vec3 up, b
     vec3 le = m.emissive;
     if (textures && m.emissiveTexture.texture >= 0)
         le *= materialTexture(refs, m.emissiveTexture, e.prim, b.x, b.y, 0.0, 1.0, 0.0, true).rgb;
-    // The ray ends at q moved off the light toward p (the origin offset of "Ray origins").
-    vec3 end = offsetOrigin(lt, b.x, b.y, q, dot(nl, l) < 0.0 ? nl : -nl, 1.0);
-    vec3 toEnd = end - up;
-    float tEnd = length(toEnd);
-    ray = Ray(up, -0.0, toEnd / tEnd, tEnd);
+    // The ray ends just short of q (kLightRayEnd of its length): a traversal's float hit on the
+    // light itself, an error relative to the distance that grows at grazing angles, must not block it.
+    vec3 toQ = q - up;
+    float tq = length(toQ);
+    ray = Ray(up, -0.0, toQ / tq, tq * kLightRayEnd);
     f = le * (cosS * cosL * (0.5 * len) / (kSamplingPi * d2 * e.probability));
     return true;
 }

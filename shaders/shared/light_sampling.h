@@ -30,6 +30,7 @@ using glm::sqrt;
 CANOPY_CONST float kSamplingPi = 3.14159265358979f;
 CANOPY_CONST uint kStreamEnvironment = 0u;  // the environment ray's numbers
 CANOPY_CONST uint kStreamEmissive = 1u;     // the emissive-triangle ray's numbers
+CANOPY_CONST float kLightRayEnd = 0.999f;   // an emissive triangle's shadow ray ends at this fraction of the way
 
 /// pcg4d (Jarzynski & Olano 2020): four well-mixed words from four.
 CANOPY_FN uvec4 pcg4d(uvec4 v) {
