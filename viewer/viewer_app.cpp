@@ -261,7 +261,8 @@ std::string Viewer::renderCommand(const std::string& out) const {
         std::snprintf(time + std::strlen(time), sizeof time - std::strlen(time), " --animation %d", session_->animationIndex);
     return "canopy render " + options_.scene + " -o " + out + " --width " + std::to_string(session_->targets.width) +
            " --height " + std::to_string(session_->targets.height) + " " + cli::cameraArguments(pose_) +
-           (tunables.empty() ? "" : " " + tunables) + time;
+           (tunables.empty() ? "" : " " + tunables) + time +
+           (options_.frame.environment == "sky" ? "" : " --environment " + options_.frame.environment);
 }
 
 void Viewer::copyCamera() {
