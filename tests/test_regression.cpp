@@ -161,7 +161,9 @@ TEST_P(FarFromTheOrigin, RendersLikeTheBoxAtTheOrigin) {
     // clamped image. PBR Neutral's offset darkens the shadows, where the sRGB encode is steepest,
     // so the few pixels whose wall edge moves with the float grid at 10^6 differ more (rmse 0.0035
     // clamped, 0.0043 with khr-neutral, against the bound of 1/255).
-    const std::string common = " --device lavapipe --validate --width 128 --height 128 --tonemap clamp";
+    // Without the sampled sky (the box's own light alone): one sky sample per pixel near a shadow's
+    // edge flips with the float grid's hit points far out, noise that is no geometry error.
+    const std::string common = " --device lavapipe --validate --width 128 --height 128 --tonemap clamp --environment none";
     CommandResult a = runCanopy("render " + originGltf + " -o " + dir + "/origin.png" + common + camera(0.0));
     ASSERT_EQ(a.exitCode, 0) << a.err;
     CommandResult b = runCanopy("render " + moved + " -o " + dir + "/moved.png" + common + camera(offset));

@@ -163,7 +163,9 @@ TEST(SamplesPerPixel, FourSamplesMatchTheReference) {
 // Anti-aliasing where it should be and nowhere else: against one sample, four change the pixels
 // on the box's silhouettes (and take values between the two sides), and not its flat walls.
 TEST(SamplesPerPixel, FourSamplesSmoothEdgesAndLeaveFlatWalls) {
-    const Scene scene = loadScene(cornell());
+    Scene scene = loadScene(cornell());
+    setEnvironment(scene, "none"); // the box's light alone: the sampled sky's noise is no edge
+
     const uint32_t w = 64, h = 64;
     const gpu::CameraGpu cam = sceneCamera(scene, w, h);
     auto b = buildOnGpu(scene);

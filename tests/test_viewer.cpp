@@ -181,9 +181,11 @@ TEST(ViewerWindow, ScreenshotIsTheHeadlessRender) {
 TEST(ViewerWindow, DriverTraversalShowsTheSameFrame) {
     if (!useDisplay()) return;
     std::string dir = tempDir("viewer-driver");
-    Image8 headless = render(cornell() + " --width 160 --height 120 --spp 2", dir + "/render.png"); // two frames accumulated
+    // The box's own light alone: the sampled sky's rays from the driver's hit points (as exact, not
+    // bit for bit the same) would flip near shadow edges.
+    Image8 headless = render(cornell() + " --width 160 --height 120 --spp 2 --environment none", dir + "/render.png"); // two frames accumulated
     if (!useMesa25()) return;
-    CommandResult r = view(cornell() + " --width 160 --height 120 --frames 2 --overlay off --traversal driver --screenshot " +
+    CommandResult r = view(cornell() + " --width 160 --height 120 --frames 2 --overlay off --traversal driver --environment none --screenshot " +
                            dir + "/view.png");
     unsetMesa25();
     EXPECT_EQ(field(r.out, "frames"), "2, last 160x120") << r.out;

@@ -21,7 +21,8 @@ std::vector<gpu::EmissiveTriangle> emissiveLightTable(const Scene& scene) {
     std::vector<double> power;
     for (size_t i = 0; i < scene.triangles.size(); ++i) {
         const gpu::Triangle& tri = scene.triangles[i];
-        const gpu::Material& m = scene.materials.at(tri.material);
+        if (tri.material >= scene.materials.size()) continue; // geometry alone (tree and traversal tests)
+        const gpu::Material& m = scene.materials[tri.material];
         if (!(glm::dot(m.emissive, m.emissive) > 0.0f)) continue;
         const glm::vec3 le = m.emissive * textureMean(scene, m.emissiveTexture);
         const glm::dvec3 e1 = glm::dvec3(tri.v1) - glm::dvec3(tri.v0), e2 = glm::dvec3(tri.v2) - glm::dvec3(tri.v0);
