@@ -20,4 +20,8 @@ void main() {
     uint pixel = uint64_t(args.pixelOfRay) != 0ul ? args.pixelOfRay.v[index] : index;
     uint x = pixel % cam.width, y = pixel / cam.width;
     storeRay(args.rays, index, cameraRay(cam, x, y, samplePixelOffset(args.sampleIndex)));
+    if (uint64_t(args.states) != 0ul) { // the slot's random numbers key on them (shade.comp)
+        args.states.v[index].pixel = pixel;
+        args.states.v[index].sampleIndex = args.sampleIndex;
+    }
 }

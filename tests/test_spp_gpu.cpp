@@ -165,7 +165,9 @@ TEST(SamplesPerPixel, FourSamplesMatchTheReference) {
 // Anti-aliasing where it should be and nowhere else: against one sample, four change the pixels
 // on the box's silhouettes (and take values between the two sides), and not its flat walls.
 TEST(SamplesPerPixel, FourSamplesSmoothEdgesAndLeaveFlatWalls) {
-    const Scene scene = loadScene(cornell());
+    Scene scene = loadScene(cornell());
+    setEnvironment(scene, "none"); // the box's light alone: the sampled sky's noise is no edge
+
     const uint32_t w = 64, h = 64;
     const gpu::CameraGpu cam = sceneCamera(scene, w, h);
     auto b = buildOnGpu(scene);
@@ -210,7 +212,7 @@ TEST(SamplesPerPixel, TreeletRoundsTraceEverySampleAsTheStackDoes) {
     const gpu::CameraGpu cam = sceneCamera(scene, 24, 24);
     auto b = buildOnGpu(scene);
     const BuiltScene::Rendered stack = b->renderFresh(cam, withSpp(3));
-    b->useTreelets(TreeletSettings{}, cam.width * cam.height * std::max(b->scene.lightCount, 1u));
+    b->useTreelets(TreeletSettings{}, cam.width * cam.height * std::max(b->scene.shadowsPerSlot, 1u));
     for (int frame = 0; frame < 2; ++frame) { // the second learns from the first
         const BuiltScene::Rendered treelet = b->renderFresh(cam, withSpp(3));
         EXPECT_TRUE(treelet.image.rgba == stack.image.rgba) << "frame " << frame;

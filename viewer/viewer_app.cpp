@@ -182,6 +182,7 @@ private:
 Viewer::Viewer(const ViewOptions& options) : options_(options), scenePath_(options.scene), sceneFrame_(options.frame) {
     if (fileKindOf(options.scene) != FileKind::Scene) throw Error(notAScene(options.scene));
     scene_ = loadAnyScene(options.scene);
+    cli::applyEnvironment(options.frame, scene_);
     for (auto& w : scene_.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     controls_.settings = options.frame.settings;
     controls_.overlay = options.overlay;
@@ -332,7 +333,8 @@ std::string Viewer::renderCommand(const std::string& out) const {
         std::snprintf(time + std::strlen(time), sizeof time - std::strlen(time), " --animation %d", session_->animationIndex);
     return "canopy render " + scenePath_ + " -o " + out + " --width " + std::to_string(session_->targets.width) +
            " --height " + std::to_string(session_->targets.height) + " " + cli::cameraArguments(pose_) +
-           (tunables.empty() ? "" : " " + tunables) + time;
+           (tunables.empty() ? "" : " " + tunables) + time +
+           (options_.frame.environment == "sky" ? "" : " --environment " + options_.frame.environment);
 }
 
 void Viewer::copyCamera() {

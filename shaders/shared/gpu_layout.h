@@ -154,6 +154,13 @@ struct Light {
     float innerCos; float outerCos; float pad0; float pad1;
 };
 
+// One emissive triangle as a light (docs/shading.md, "Sampled lights"; engine/scene/emissive_lights.h):
+// chosen with probability `probability` (its power, emissive luminance x area, over the scene's),
+// by the first entry whose `cdf` exceeds a number in [0, 1). total: 16 bytes
+struct EmissiveTriangle {
+    uint prim; float cdf; float probability; uint pad;
+};
+
 // The frame's camera (shared/camera_ray.h makes its rays): DESIGN.md's pinhole, or a glTF
 // orthographic camera. Positions are relative to the scene's origin (Scene::origin). total: 80 bytes
 struct CameraGpu {
@@ -228,6 +235,7 @@ static_assert(sizeof(TriangleUvs) == 24, "TriangleUvs layout");
 static_assert(sizeof(TriangleColors) == 48, "TriangleColors layout");
 static_assert(sizeof(TriangleTangents) == 48, "TriangleTangents layout");
 static_assert(sizeof(Light) == 64, "Light layout");
+static_assert(sizeof(EmissiveTriangle) == 16, "EmissiveTriangle layout");
 static_assert(sizeof(CameraGpu) == 80, "CameraGpu layout");
 } // namespace canopy::gpu
 #endif

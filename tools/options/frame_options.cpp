@@ -56,6 +56,14 @@ static void parseTunables(const Args& a, FrameOptions& o) {
     o.settings.stats = a.has("stats");
 }
 
+void applyEnvironment(const FrameOptions& options, Scene& scene) {
+    try {
+        setEnvironment(scene, options.environment);
+    } catch (const Error& e) {
+        throw Error(std::string("option --environment: ") + e.what());
+    }
+}
+
 SessionOptions sessionOptions(const FrameOptions& options, const Scene& scene, ContextOptions context) {
     SessionOptions o;
     o.context = std::move(context);
@@ -84,6 +92,8 @@ static FrameOptions parseFrameOptionsOnly(const Args& a) {
     o.validate = a.has("validate");
     o.time = parseTime(a);
     o.animation = a.getOr("animation", "");
+    o.environment = a.getOr("environment", "sky");
+    if (o.environment.empty()) throw Error("option --environment: empty value (sky, none or an equirectangular .hdr file)");
     if (a.has("animation") && o.animation.empty()) throw Error("option --animation: empty value (a number or a name)");
     o.width = uint32_t(frameNumber(a, "width"));
     o.height = uint32_t(frameNumber(a, "height"));
@@ -160,6 +170,7 @@ nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
             {"spp", 1},
             {"time", o.time},
             {"animation", o.animation},
+            {"environment", o.environment},
             {"bvh_build", o.settings.traversal == Traversal::Driver ? "driver" : o.settings.tree == TreeKind::Sah ? "cpu"
                               : o.settings.tree == TreeKind::Auto ? "auto" : "gpu"}};
     const Tunables values{o.settings, o.lbvh};

@@ -91,6 +91,14 @@ OptionSections makeFrameSections() {
                   realOption("fov", "DEG", "vertical field of view in degrees", 0.0, 180.0, std::nullopt, true, true)}});
     s.back().rows.back().defaultText = "the camera's, else 45";
     s.push_back({"animation", animationRows()});
+    s.push_back({"light",
+                 {textOption("environment", "sky|none|FILE.hdr",
+                             "the light from outside the scene, also seen in the background, reflections and "
+                             "refractions: sky an analytic gradient (with the default sun where the scene has no "
+                             "light); none the scene's own lights alone (black background, no environment ray); "
+                             "FILE.hdr an equirectangular Radiance HDR, importance sampled (docs/shading.md, "
+                             "\"Sampled lights\")",
+                             "sky")}});
     OptionSection tunables{"tunables (engine/frame/tunables.h; the viewer's overlay sets them too)", {}};
     for (const Tunable& t : tunableTable()) tunables.rows.push_back(tunableRow(t));
     s.push_back(std::move(tunables));
