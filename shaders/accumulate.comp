@@ -7,6 +7,8 @@
 // Z-order, else the slot's index. Each pixel has one slot, so no atomics.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/compute.glsl"
+#include "shared/texture_sample.glsl"
+#include "shared/surface.glsl"
 
 layout(push_constant, scalar) uniform Push { AccumulateArgs args; };
 
@@ -16,7 +18,8 @@ void main() {
     vec3 color = args.states.v[slot].radiance;
     for (uint l = 0u; l < args.lightCount; ++l) {
         uint s = slot * args.lightCount + l;
-        if (args.shadowHits.v[s].prim == kInvalid) color += args.shadowContribution.v[s];
+        Hit sh = args.shadowHits.v[s];
+        if (sh.prim == kInvalid) color += unblockedShadow(sh, args.shadowContribution.v[s], args.shadows);
     }
     uint pixel = uint64_t(args.pixelOfRay) != 0ul ? args.pixelOfRay.v[slot] : slot;
     args.sum.v[pixel] = args.restart != 0u ? color : args.sum.v[pixel] + color;

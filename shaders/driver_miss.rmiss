@@ -6,4 +6,8 @@
 
 layout(location = 0) rayPayloadInEXT Hit payload;
 
-void main() { payload = Hit(kBig, kInvalid, 0.0, 0.0); }
+// u and v stay: a shadow ray's transmittance (surface.glsl's acceptShadowHit) is kept there.
+void main() {
+    payload.t = kBig;
+    payload.prim = kInvalid;
+}

@@ -16,6 +16,7 @@
 #include "shared/intersect.glsl"
 #include "shared/texture_sample.glsl"
 #include "shared/surface.glsl"
+#include "shared/material_layers.glsl"
 
 layout(constant_id = 1) const uint TEXTURES = 0;
 layout(constant_id = 2) const uint VERTEX_COLORS = 0;
@@ -26,6 +27,11 @@ layout(constant_id = 6) const uint EMISSIVE = 0;
 layout(constant_id = 7) const uint LIGHT_COUNT = 1;
 layout(constant_id = 8) const uint NORMAL_TEXTURES = 0;
 layout(constant_id = 9) const uint OCCLUSION = 0;
+layout(constant_id = 10) const uint SPECULAR = 0;   // KHR_materials_specular (material_layers.glsl)
+layout(constant_id = 11) const uint CLEARCOAT = 0;  // KHR_materials_clearcoat
+layout(constant_id = 12) const uint VOLUME = 0;     // KHR_materials_volume
+layout(constant_id = 13) const uint BLEND = 0;      // alphaMode BLEND: continuation rays
+layout(constant_id = 14) const uint SHADOWS = 0;    // shadow folds: 0 plain, 1 transmittance, 2 opaque (surface.glsl's unblockedShadow)
 
 layout(push_constant, scalar) uniform Push { ShadeArgs args; };
 
@@ -74,7 +80,7 @@ void noShadows(uint slot) {
 
 // The next ray of the slot from the stack: the deepest waiting one, or none.
 bool popPending(uint slot, inout PathState st, out Ray next) {
-    if (TRANSMISSION == 0u || st.pending == 0u) return false;
+    if ((TRANSMISSION == 0u && BLEND == 0u) || st.pending == 0u) return false;
     uint level = findMSB(st.pending);
     st.pending &= ~(1u << level);
     PendingRay pr = args.pending.v[level * args.slotCount + slot];
@@ -121,7 +127,8 @@ void main() {
     if (args.foldShadows != 0u)
         for (uint l = 0u; l < LIGHT_COUNT; ++l) {
             uint s = slot * LIGHT_COUNT + l;
-            if (args.shadowHits.v[s].prim == kInvalid) st.radiance += args.shadowContribution.v[s];
+            Hit sh = args.shadowHits.v[s];
+            if (sh.prim == kInvalid) st.radiance += unblockedShadow(sh, args.shadowContribution.v[s], SHADOWS);
         }
     Ray ray = loadRay(args.rays, slot);
     if (!(ray.tmax >= ray.tmin)) { // done on an earlier iteration (never so for a listed slot)
@@ -165,6 +172,8 @@ void main() {
         if (!front) { ng = -ng; ns = -ns; }
         if (dot(ns, -d) <= 0.0) ns = ng;
         float cosi = clamp(dot(-d, ns), 0.0, 1.0);
+        // A ray that leaves a volume through its surface lost what it travelled inside.
+        if (VOLUME != 0u && !front && hasVolume(m)) st.weight *= volumeTransmittance(m, hit.t);
 
         float cosGeo = dot(ng, d);
         vec4 base = m.baseColor;
@@ -179,6 +188,14 @@ void main() {
                 emissive *= materialTexture(refs, m.emissiveTexture, hit.prim, u, v, coneWidth, cosGeo, worldArea, false).rgb;
         }
         if (VERTEX_COLORS != 0u) base *= interpolateColor(refs.colors.v[hit.prim], u, v);
+        // BLEND: the surface shades with weight alpha; the rest goes straight on (wc).
+        bool blended = BLEND != 0u && m.alphaMode == kAlphaBlend && base.a < 1.0;
+        vec3 wc = vec3(0.0);
+        if (blended) {
+            float alpha = max(base.a, 0.0);
+            wc = st.weight * (1.0 - alpha);
+            st.weight *= alpha;
+        }
 
         float g = (1.0 - roughness) * (1.0 - roughness);
         float t = TRANSMISSION != 0u ? m.transmission * (1.0 - metallic) : 0.0;
@@ -187,6 +204,20 @@ void main() {
         vec3 F0 = mix(vec3(f0d), base.rgb, metallic);
         float c5 = pow(1.0 - cosi, 5.0);
         vec3 Fs = F0 + (1.0 - F0) * c5;
+        vec4 specular = vec4(1.0);
+        bool specularLayered = SPECULAR != 0u && (m.layers & kLayerSpecular) != 0u;
+        if (specularLayered) {
+            specular = specularLayer(refs, m, hit.prim, u, v, coneWidth, cosGeo, worldArea);
+            Fs = specularFresnel(specular, f0d, base.rgb, metallic, c5);
+        }
+        // The coat: its mirror ray (wcoat), the layers below it times 1 - its Fresnel.
+        vec3 wcoat = vec3(0.0);
+        if (CLEARCOAT != 0u && (m.layers & kLayerClearcoat) != 0u) {
+            vec2 coat = clearcoatLayer(refs, m, hit.prim, u, v, coneWidth, cosGeo, worldArea);
+            float fc = coat.x * (0.04 + 0.96 * c5);
+            wcoat = st.weight * (fc * (1.0 - coat.y) * (1.0 - coat.y));
+            st.weight *= 1.0 - fc;
+        }
         float Fd = 0.0, eta = 1.0, cost = 1.0;
         bool tir = false;
         if (TRANSMISSION != 0u && t > 0.0) {
@@ -202,6 +233,8 @@ void main() {
                 Fd = 0.5 * (rs * rs + rp * rp);
             }
         }
+        vec3 Fdv = vec3(Fd); // with the specular layer: its weight and colour on the dielectric's reflection
+        if (specularLayered && !tir) Fdv = specular.a * min(Fd * specular.rgb, vec3(1.0));
         vec3 kd = (1.0 - t) * (1.0 - g * Fs) * (1.0 - metallic * g) * base.rgb;
         if (EMISSIVE != 0u) st.radiance += st.weight * emissive;
         if (OCCLUSION != 0u && m.occlusionTexture.texture >= 0) {
@@ -233,12 +266,16 @@ void main() {
         bool keepR = false, keepT = false;
         vec3 wr = vec3(0.0), wt = vec3(0.0);
         if (REFLECTION != 0u || TRANSMISSION != 0u) {
-            wr = st.weight * ((1.0 - t) * g * Fs + t * Fd);
+            wr = st.weight * ((1.0 - t) * g * Fs + t * Fdv) + wcoat;
             keepR = spawn && maxOf(wr) >= args.minWeight;
         }
         if (TRANSMISSION != 0u) {
-            wt = st.weight * t * (1.0 - Fd) * base.rgb;
+            wt = st.weight * t * (1.0 - Fdv) * base.rgb;
             keepT = spawn && !tir && maxOf(wt) >= args.minWeight;
+        }
+        if (blended) { // the continuation, carrying the refraction's weight with it (straight on)
+            wt += wc;
+            keepT = spawn && maxOf(wt) >= args.minWeight;
         }
         Ray rRay = kInactive, tRay = kInactive;
         if (keepR) {
@@ -248,8 +285,8 @@ void main() {
             ++reflectionsMade;
         }
         if (keepT) {
-            vec3 tr = normalize(eta * d + (eta * cosi - cost) * ns);
-            if (dot(tr, ng) >= 0.0) {
+            vec3 tr = blended ? d : normalize(eta * d + (eta * cosi - cost) * ns);
+            if (!blended && dot(tr, ng) >= 0.0) {
                 float cg = clamp(dot(-d, ng), 0.0, 1.0);
                 float s2g = eta * eta * (1.0 - cg * cg);
                 tr = normalize(eta * d + (eta * cg - sqrt(max(1.0 - s2g, 0.0))) * ng);

@@ -3,7 +3,8 @@
 // BVH (the reference the treelet traversal is checked and timed against). Closest hit, or with
 // ANY_HIT the first hit found (shadow rays). Rays with tmax < tmin are inactive and miss. Over
 // all rays of a buffer, or over the ray stack's list of live slots (its length read on the GPU).
-// TRIANGLE_FLAGS: triangles with flags pass the alpha test and back-face culling (surface.glsl).
+// TRIANGLE_FLAGS: triangles with flags pass the alpha test and back-face culling (surface.glsl);
+// shadow rays (ANY_HIT) cross transmissive ones, attenuated (acceptShadowHit).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -27,7 +28,9 @@ void intersectLeaf(RaySetup rs, vec3 dir, uint leafIndex, float tmin, inout Hit 
         Triangle tri = args.triangles.v[prim];
         float t, u, v;
         if (intersectTriangle(rs, tri.v0, tri.v1, tri.v2, tmin, best.t, t, u, v)) {
-            if (TRIANGLE_FLAGS != 0u && tri.flags != 0u && !acceptFlaggedHit(args.scene, tri, prim, dir, u, v)) continue;
+            if (TRIANGLE_FLAGS != 0u && tri.flags != 0u &&
+                !(ANY_HIT != 0 ? acceptShadowHit(args.scene, tri, prim, dir, u, v, best) : acceptFlaggedHit(args.scene, tri, prim, dir, u, v)))
+                continue;
             best = Hit(t, prim, u, v);
             if (ANY_HIT != 0) return;
         }

@@ -230,7 +230,9 @@ void main() {
                 Triangle tri = args.triangles.v[prim];
                 float t, u, v;
                 if (intersectTriangle(rs, tri.v0, tri.v1, tri.v2, ray.tmin, best.t, t, u, v)) {
-                    if (TRIANGLE_FLAGS != 0u && tri.flags != 0u && !acceptFlaggedHit(args.scene, tri, prim, ray.dir, u, v))
+                    if (TRIANGLE_FLAGS != 0u && tri.flags != 0u &&
+                        !(ANY_HIT != 0u ? acceptShadowHit(args.scene, tri, prim, ray.dir, u, v, best)
+                                        : acceptFlaggedHit(args.scene, tri, prim, ray.dir, u, v)))
                         continue;
                     best = Hit(t, prim, u, v);
                     found = true;

@@ -176,7 +176,7 @@ DriverTracer createDriverTracer(const VulkanContext& ctx, const GpuScene& scene,
     DriverTracer d;
     d.fastBuild = fastBuild;
     d.cullByRayFlag = scene.features.everyTriangleCullsBack;
-    d.flagged = !d.cullByRayFlag && (scene.features.alphaMask || scene.features.cullBack);
+    d.flagged = !d.cullByRayFlag && (scene.features.alphaMask || scene.features.cullBack || scene.features.shadowTransmit);
     d.triangleCount = scene.triangleCount;
     if (const char* env = std::getenv("CANOPY_DRIVER_LAUNCH_WIDTH")) {
         std::optional<uint64_t> width = parseUnsigned(env, 0xffffffffu);

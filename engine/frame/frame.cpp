@@ -68,11 +68,16 @@ ShadeVariant shadeVariant(const GpuScene& s) {
     v.emissive = s.features.emissive;
     v.normalTextures = s.features.normalTextures;
     v.occlusion = s.features.occlusion;
+    v.specular = s.features.specular;
+    v.clearcoat = s.features.clearcoat;
+    v.volume = s.features.volume;
+    v.blend = s.features.alphaBlend;
+    v.shadows = s.features.shadowTransmit ? 1u : 0u;
     v.lightCount = s.lightCount;
     return v;
 }
 
-bool triangleFlags(const GpuScene& s) { return s.features.alphaMask || s.features.cullBack; }
+bool triangleFlags(const GpuScene& s) { return s.features.alphaMask || s.features.cullBack || s.features.shadowTransmit; }
 
 UploadedBvh uploadBvh(const VulkanContext& ctx, const reference::Bvh& bvh) {
     UploadedBvh u;
@@ -230,15 +235,15 @@ static void checkErrorFlags(const VulkanContext& ctx, const GpuBuffer& counters,
     throwOnErrorFlags(ctx, out);
 }
 
-/// The ray stack's levels a frame needs: only transmission stores a ray (the refraction waits
-/// while the reflection goes first), at most one per depth below the maximum.
-static uint32_t pendingLevelsFor(const ShadeVariant& v, uint32_t depth) { return v.transmission ? depth : 0u; }
+/// The ray stack's levels a frame needs: only transmission and BLEND store a ray (the refraction or
+/// continuation waits while the reflection goes first), at most one per depth below the maximum.
+static uint32_t pendingLevelsFor(const ShadeVariant& v, uint32_t depth) { return v.stack() ? depth : 0u; }
 
 /// Iterations that no slot can outlast: one per ray of the slot's tree (a chain without
 /// transmission, a binary tree with it).
 static uint32_t iterationBound(const ShadeVariant& v, uint32_t depth) {
-    if (!v.reflection && !v.transmission) return 1;
-    if (!v.transmission) return depth + 1;
+    if (!v.reflection && !v.stack()) return 1;
+    if (!v.stack()) return depth + 1;
     return std::min<uint32_t>((2u << depth) - 1u, kMaxShadeIterations);
 }
 
@@ -252,9 +257,10 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
     if (settings.spp < 1 || settings.spp > kMaxSamplesPerPixel)
         throw Error("--spp " + std::to_string(settings.spp) + ": outside [1, " + std::to_string(kMaxSamplesPerPixel) + "]");
     const uint32_t pixels = t.width * t.height;
-    const ShadeVariant variant = shadeVariant(s);
+    ShadeVariant variant = shadeVariant(s);
+    if (variant.shadows != 0 && settings.opaqueShadows) variant.shadows = 2;
     const uint32_t levels = pendingLevelsFor(variant, settings.depth);
-    const bool bounces = variant.reflection || variant.transmission;
+    const bool bounces = variant.reflection || variant.stack();
     if (bounces && !t.bounceRays.buffer) {
         t.bounceRays = createBuffer(ctx, uint64_t(pixels) * sizeof(gpu::Ray), "bounce rays");
         t.bounceHits = createBuffer(ctx, uint64_t(pixels) * sizeof(gpu::Hit), "bounce hits");
@@ -320,6 +326,7 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
     accumulate.sum = t.sum.address;
     accumulate.slotCount = pixels;
     accumulate.lightCount = s.lightCount;
+    accumulate.shadows = variant.shadows;
 
     // The sum goes on from the samples of the frames before (recorded before this one, so run
     // before it) or restarts; a sum of kMaxAccumulatedSamples takes no more.

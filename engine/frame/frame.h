@@ -137,6 +137,9 @@ struct FrameSettings {
     float minWeight = 1e-4f; ///< rays and shadow contributions below this are never traced
     float exposure = 0.0f; ///< --exposure EV: the radiance times 2^EV before the tone mapping
     ToneMap toneMap = ToneMap::KhrNeutral; ///< --tonemap: the operator before the sRGB encode (engine/image/tonemap.h)
+    /// --shadows opaque: shadow rays stop at transmissive and BLEND surfaces (else they cross them,
+    /// attenuated by their transmittance: docs/shading.md "Shadow rays").
+    bool opaqueShadows = false;
     /// resolve also writes each pixel's linear radiance, before exposure (FrameTargets::linear; render -o X.hdr).
     bool linearImage = false;
     Traversal traversal = Traversal::Stack;

@@ -81,6 +81,10 @@ std::vector<Tunable> makeTable() {
                           CANOPY_FIELD(settings.toneMap));
     tonemap.choices = {"clamp", "aces", "khr-neutral"}; // the order of enum class ToneMap
     t.push_back(tonemap);
+    Tunable shadows = row("shadows", "shadow rays through transmissive and BLEND surfaces, attenuated by their colour, or stopped there",
+                          K::Choice, CANOPY_FIELD(settings.opaqueShadows));
+    shadows.choices = {"transmissive", "opaque"};
+    t.push_back(shadows);
     t.push_back(ranged(row("frames-in-flight", "frames the host records ahead of the GPU (viewer, record, bench's host_ms)",
                            K::Int, CANOPY_FIELD(settings.framesInFlight)),
                        1, kMaxFramesInFlight));

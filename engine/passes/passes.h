@@ -29,6 +29,10 @@ struct ShadeVariant {
          emissive = false;
     uint32_t lightCount = 1;
     bool normalTextures = false, occlusion = false; ///< constants 8 and 9 (after lightCount: older indices stay)
+    bool specular = false, clearcoat = false, volume = false, blend = false; ///< constants 10..13 (material layers, BLEND)
+    uint32_t shadows = 0; ///< constant 14: the shadow fold (0 plain, 1 transmittance, 2 opaque: surface.glsl's unblockedShadow)
+    /// The ray stack stores rays (the refraction or BLEND continuation waits while the reflection goes first).
+    bool stack() const { return transmission || blend; }
     std::vector<uint32_t> constants() const;
 };
 

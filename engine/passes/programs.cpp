@@ -12,7 +12,7 @@ const ComputeProgram& programVariant(const VulkanContext& ctx, ProgramVariants& 
 std::vector<uint32_t> ShadeVariant::constants() const {
     auto b = [](bool x) { return x ? 1u : 0u; };
     return {b(textures), b(vertexColors), b(normals), b(reflection), b(transmission), b(emissive), lightCount,
-            b(normalTextures), b(occlusion)};
+            b(normalTextures), b(occlusion), b(specular), b(clearcoat), b(volume), b(blend), shadows};
 }
 
 std::vector<uint32_t> ResolveVariant::constants() const { return {uint32_t(toneMap), linearImage ? 1u : 0u}; }

@@ -61,7 +61,8 @@ public:
         for (size_t i = 0; i < scene_.materials.size(); ++i) {
             const gpu::Material& g = scene_.materials[i];
             for (const gpu::TextureRef& r : {g.baseColorTexture, g.metallicRoughnessTexture, g.emissiveTexture,
-                                             g.normalTexture, g.occlusionTexture})
+                                             g.normalTexture, g.occlusionTexture, g.specularTexture,
+                                             g.specularColorTexture, g.clearcoatTexture, g.clearcoatRoughnessTexture})
                 if (r.texture >= 0) setsRead[i] |= 1u << r.texCoord;
         }
         gltf::readAttributes(m_, file_, instances_, setsRead, scene_);

@@ -1,9 +1,11 @@
 // glTF 2.0 materials (spec 3.9, metallic-roughness, normal and occlusion textures) with
-// KHR_materials_emissive_strength, KHR_materials_transmission, KHR_materials_ior and
+// KHR_materials_emissive_strength, KHR_materials_transmission, KHR_materials_ior,
+// KHR_materials_specular, KHR_materials_clearcoat, KHR_materials_volume and
 // KHR_texture_transform, each value checked against the schema's range; then the textures of the
 // used materials (spec 3.8: textures, images, samplers) decoded and mipmapped (textures.cpp), and
 // one warning line per material feature that the used materials ask for and Canopy ignores.
 #include "gltf_materials.h"
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -20,15 +22,21 @@ namespace {
 // single precision: f0 = ((ior - 1) / (ior + 1))^2 rounds to 1, 1/ior^2 stays a normal float.
 constexpr float kInfiniteIor = 1e18f;
 
-constexpr const char* kSlotNames[kMaterialTextureSlots] = {"baseColorTexture", "metallicRoughnessTexture", "emissiveTexture",
-                                                           "normalTexture", "occlusionTexture"};
-// Colour (sRGB) or data (linear) per slot: glTF 3.9.2-3.9.5.
-constexpr bool kSlotSrgb[kMaterialTextureSlots] = {true, false, true, false, false};
+constexpr const char* kSlotNames[kMaterialTextureSlots] = {
+    "baseColorTexture", "metallicRoughnessTexture", "emissiveTexture", "normalTexture", "occlusionTexture",
+    "specularTexture", "specularColorTexture", "clearcoatTexture", "clearcoatRoughnessTexture"};
+// Colour (sRGB) or data (linear) per slot: glTF 3.9.2-3.9.5, the extensions' own text.
+constexpr bool kSlotSrgb[kMaterialTextureSlots] = {true, false, true, false, false, false, true, false, false};
 
 // The material extensions Canopy models (docs/shading.md); any other a used material has is one
 // warning line naming the materials.
 constexpr const char* kModelledExtensions[] = {"KHR_materials_emissive_strength", "KHR_materials_transmission",
-                                               "KHR_materials_ior"};
+                                               "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat",
+                                               "KHR_materials_volume"};
+
+// attenuationColor 0 has no logarithm: the darkest colour absorbs as this one (e^-13.8 per
+// attenuationDistance).
+constexpr double kDarkestAttenuation = 1e-6;
 
 class MaterialReader {
 public:
@@ -78,6 +86,7 @@ public:
             g.normalScale = float(mat_.normalTexture.scale);
         }
         if (textures.index[4] >= 0) g.occlusionStrength = unit("occlusionTexture strength", mat_.occlusionTexture.strength);
+        layers(g, textures);
         return g;
     }
 
@@ -86,6 +95,70 @@ private:
     const std::string& file_;
     const tinygltf::Material& mat_;
     std::string who_;
+
+    // KHR_materials_specular, _clearcoat and _volume (docs/shading.md "Material layers").
+    void layers(gpu::Material& g, MaterialTextures& textures) const {
+        if (const tinygltf::Value* ext = extension(mat_.extensions, "KHR_materials_specular")) {
+            g.layers |= gpu::kLayerSpecular;
+            g.specular = unit("specularFactor", numberIn(*ext, "KHR_materials_specular", "specularFactor", 1.0));
+            const glm::dvec3 c = triple(*ext, "KHR_materials_specular", "specularColorFactor", glm::dvec3(1.0));
+            for (int k = 0; k < 3; ++k) {
+                if (c[k] < 0.0) bad("specularColorFactor " + number(c[k]) + " is negative");
+                g.specularColor[k] = float(c[k]);
+            }
+            g.specularTexture = extensionTexture(*ext, "specularTexture", 5, textures);
+            g.specularColorTexture = extensionTexture(*ext, "specularColorTexture", 6, textures);
+        }
+        if (const tinygltf::Value* ext = extension(mat_.extensions, "KHR_materials_clearcoat")) {
+            g.clearcoat = unit("clearcoatFactor", numberIn(*ext, "KHR_materials_clearcoat", "clearcoatFactor", 0.0));
+            g.clearcoatRoughness =
+                unit("clearcoatRoughnessFactor", numberIn(*ext, "KHR_materials_clearcoat", "clearcoatRoughnessFactor", 0.0));
+            g.clearcoatTexture = extensionTexture(*ext, "clearcoatTexture", 7, textures);
+            g.clearcoatRoughnessTexture = extensionTexture(*ext, "clearcoatRoughnessTexture", 8, textures);
+            textures.clearcoatNormalTexture = ext->Has("clearcoatNormalTexture");
+            if (g.clearcoat > 0.0f) g.layers |= gpu::kLayerClearcoat;
+        }
+        if (const tinygltf::Value* ext = extension(mat_.extensions, "KHR_materials_volume")) {
+            // thicknessFactor (and its texture) stands in for geometry a rasteriser lacks: a ray
+            // tracer measures the distance inside, so it is read for its range alone.
+            if (numberIn(*ext, "KHR_materials_volume", "thicknessFactor", 0.0) < 0.0) bad("thicknessFactor is negative");
+            const double distance = numberIn(*ext, "KHR_materials_volume", "attenuationDistance", HUGE_VAL);
+            if (!(distance > 0.0)) bad("attenuationDistance " + number(distance) + " must be > 0");
+            const glm::dvec3 c = triple(*ext, "KHR_materials_volume", "attenuationColor", glm::dvec3(1.0));
+            for (int k = 0; k < 3; ++k) {
+                const double ck = unit("attenuationColor", c[k]);
+                g.attenuation[k] = std::isinf(distance) ? 0.0f : float(-std::log(std::max(ck, kDarkestAttenuation)) / distance);
+            }
+            if (g.transmission > 0.0f && (g.attenuation.x > 0.0f || g.attenuation.y > 0.0f || g.attenuation.z > 0.0f))
+                g.layers |= gpu::kLayerVolume;
+        }
+    }
+
+    glm::dvec3 triple(const tinygltf::Value& ext, const char* extName, const char* key, glm::dvec3 absent) const {
+        if (!ext.Has(key)) return absent;
+        const tinygltf::Value& v = ext.Get(key);
+        if (!v.IsArray() || v.ArrayLen() != 3 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber() || !v.Get(2).IsNumber())
+            bad(std::string(extName) + " " + key + " is not an array of 3 numbers");
+        glm::dvec3 d(v.Get(0).GetNumberAsDouble(), v.Get(1).GetNumberAsDouble(), v.Get(2).GetNumberAsDouble());
+        if (!std::isfinite(d.x + d.y + d.z)) bad(std::string(key) + " is not finite");
+        return d;
+    }
+
+    // A textureInfo inside an extension (tinygltf leaves those as JSON values).
+    gpu::TextureRef extensionTexture(const tinygltf::Value& ext, const char* key, int slotIndex, MaterialTextures& textures) const {
+        tinygltf::TextureInfo info;
+        if (!ext.Has(key)) return textureRef(info, slotIndex, textures);
+        const tinygltf::Value& v = ext.Get(key);
+        if (!v.IsObject() || !v.Has("index") || !v.Get("index").IsInt()) bad(std::string(key) + " has no integer index");
+        info.index = v.Get("index").Get<int>();
+        if (v.Has("texCoord")) {
+            if (!v.Get("texCoord").IsInt()) bad(std::string(key) + " texCoord is not an integer");
+            info.texCoord = v.Get("texCoord").Get<int>();
+        }
+        if (v.Has("extensions") && v.Get("extensions").Has("KHR_texture_transform"))
+            info.extensions["KHR_texture_transform"] = v.Get("extensions").Get("KHR_texture_transform");
+        return textureRef(info, slotIndex, textures);
+    }
 
     [[noreturn]] void bad(const std::string& what) const { fail(file_, who_ + ": " + what); }
 
@@ -334,19 +407,23 @@ std::vector<gpu::Material> readMaterials(const tinygltf::Model& model, const std
 void resolveTextures(const tinygltf::Model& model, const std::string& file, const ImageProblems& problems,
                      const std::vector<MaterialTextures>& textures, const std::vector<bool>& used, Scene& scene) {
     TextureResolver resolver(model, file, problems, scene);
-    std::vector<size_t> blend, transmissionTexture;
+    std::vector<size_t> clearcoatNormal, transmissionTexture;
     for (size_t i = 0; i < textures.size(); ++i) {
         if (!used[i]) continue;
         gpu::Material& g = scene.materials[i];
-        gpu::TextureRef* refs[kMaterialTextureSlots] = {&g.baseColorTexture, &g.metallicRoughnessTexture, &g.emissiveTexture,
-                                                        &g.normalTexture, &g.occlusionTexture};
+        gpu::TextureRef* refs[kMaterialTextureSlots] = {&g.baseColorTexture,     &g.metallicRoughnessTexture,
+                                                        &g.emissiveTexture,      &g.normalTexture,
+                                                        &g.occlusionTexture,     &g.specularTexture,
+                                                        &g.specularColorTexture, &g.clearcoatTexture,
+                                                        &g.clearcoatRoughnessTexture};
         for (int slot = 0; slot < kMaterialTextureSlots; ++slot)
             if (textures[i].index[slot] >= 0) refs[slot]->texture = resolver.texture(textures[i].index[slot], kSlotSrgb[slot]);
-        if (g.alphaMode == gpu::kAlphaBlend) blend.push_back(i);
+        if (textures[i].clearcoatNormalTexture && (g.layers & gpu::kLayerClearcoat) != 0) clearcoatNormal.push_back(i);
         if (textures[i].transmissionTexture) transmissionTexture.push_back(i);
     }
-    if (!blend.empty())
-        scene.warnings.push_back(file + ": " + firstOf(model, blend) + ": alphaMode BLEND is shaded as opaque (no blending)");
+    if (!clearcoatNormal.empty())
+        scene.warnings.push_back(file + ": KHR_materials_clearcoat clearcoatNormalTexture ignored (materials: " +
+                                 materialNames(model, clearcoatNormal) + "; the coat reflects about the base normal)");
     if (!transmissionTexture.empty())
         scene.warnings.push_back(file + ": " + firstOf(model, transmissionTexture) +
                                  ": transmissionTexture ignored (transmissionFactor alone is used)");

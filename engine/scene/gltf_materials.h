@@ -1,5 +1,5 @@
 // glTF materials -> gpu::Material (metallic-roughness, normal and occlusion textures,
-// KHR_materials_emissive_strength, _transmission, _ior, alpha modes, KHR_texture_transform), and the textures the used
+// KHR_materials_emissive_strength, _transmission, _ior, _specular, _clearcoat, _volume, alpha modes, KHR_texture_transform), and the textures the used
 // materials read -> Scene::textures / texels. Internal to engine/scene.
 #pragma once
 #include <string>
@@ -13,13 +13,15 @@ class Model;
 
 namespace canopy::gltf {
 
-constexpr int kMaterialTextureSlots = 5;
+constexpr int kMaterialTextureSlots = 9;
 
 /// The glTF texture index of each TextureRef of a material (-1: none), in the order
-/// baseColor, metallicRoughness, emissive, normal, occlusion.
+/// baseColor, metallicRoughness, emissive, normal, occlusion, specular, specularColor, clearcoat,
+/// clearcoatRoughness.
 struct MaterialTextures {
-    int index[kMaterialTextureSlots] = {-1, -1, -1, -1, -1};
-    bool transmissionTexture = false; // KHR_materials_transmission has one (ignored, with a warning)
+    int index[kMaterialTextureSlots] = {-1, -1, -1, -1, -1, -1, -1, -1, -1};
+    bool transmissionTexture = false;    // KHR_materials_transmission has one (ignored, with a warning)
+    bool clearcoatNormalTexture = false; // KHR_materials_clearcoat has one (ignored, with a warning)
 };
 
 /// Every material of the file, checked (one-line errors "material N 'name': ..."), then glTF's
@@ -33,7 +35,7 @@ std::vector<gpu::Material> readMaterials(const tinygltf::Model& model, const std
 /// chain (baseColor and emissive sRGB, metallicRoughness, normal and occlusion linear), one
 /// gpu::Texture per (image, colour space, sampler state), and points their TextureRefs at
 /// scene.textures. Also adds the warnings about what those materials ask for and Canopy ignores
-/// (alphaMode BLEND, transmissionTexture, one line per material extension it does not model,
+/// (transmissionTexture, clearcoatNormalTexture, one line per material extension it does not model,
 /// naming the materials: "FILE: KHR_materials_clearcoat ignored (materials: Coat, Car paint)").
 void resolveTextures(const tinygltf::Model& model, const std::string& file, const ImageProblems& problems,
                      const std::vector<MaterialTextures>& textures, const std::vector<bool>& used, Scene& scene);

@@ -32,6 +32,11 @@ struct SceneFeatures {
     bool normalTextures = false; ///< "normal_textures": a used material has a normal texture (Scene::tangents filled)
     bool occlusion = false;     ///< "occlusion_textures": a used material has an occlusion texture
     bool cullBack = false;      ///< "single_sided": some triangle has kTriangleCullBack
+    bool specular = false;      ///< "specular": a used material has KHR_materials_specular (kLayerSpecular)
+    bool clearcoat = false;     ///< "clearcoat": a used material has clearcoat > 0 (kLayerClearcoat; reflection rays)
+    bool volume = false;        ///< "volume": a used transmissive material absorbs (KHR_materials_volume, kLayerVolume)
+    bool alphaBlend = false;    ///< "alpha_blend": a used material has alphaMode BLEND (continuation rays)
+    bool shadowTransmit = false; ///< "shadow_transmit": some triangle has kTriangleShadowTransmit (transmissive or BLEND)
     /// Every triangle is single-sided and none alpha-masked (kTriangleCullBack alone): the driver's
     /// ray tracing culls them by a ray flag, with no any-hit stage (not a feature of the summary).
     bool everyTriangleCullsBack = false;

@@ -9,7 +9,9 @@ namespace {
 
 bool hasTexture(const gpu::Material& m) {
     return m.baseColorTexture.texture >= 0 || m.metallicRoughnessTexture.texture >= 0 || m.emissiveTexture.texture >= 0 ||
-           m.normalTexture.texture >= 0 || m.occlusionTexture.texture >= 0;
+           m.normalTexture.texture >= 0 || m.occlusionTexture.texture >= 0 || m.specularTexture.texture >= 0 ||
+           m.specularColorTexture.texture >= 0 || m.clearcoatTexture.texture >= 0 ||
+           m.clearcoatRoughnessTexture.texture >= 0;
 }
 
 uint32_t flagsOf(const gpu::Material& m) {
@@ -17,6 +19,7 @@ uint32_t flagsOf(const gpu::Material& m) {
     if (m.alphaMode == gpu::kAlphaMask) flags |= gpu::kTriangleAlphaMask;
     // A transmissive surface is entered from the back: never culled.
     if (m.doubleSided == 0 && m.transmission == 0.0f) flags |= gpu::kTriangleCullBack;
+    if (m.transmission > 0.0f || m.alphaMode == gpu::kAlphaBlend) flags |= gpu::kTriangleShadowTransmit;
     return flags;
 }
 
@@ -35,6 +38,7 @@ void computeFeatures(Scene& scene) {
         t.flags = flagsOf(scene.materials[t.material]);
         used[t.material] = true;
         f.cullBack |= (t.flags & gpu::kTriangleCullBack) != 0;
+        f.shadowTransmit |= (t.flags & gpu::kTriangleShadowTransmit) != 0;
         f.everyTriangleCullsBack &= t.flags == gpu::kTriangleCullBack;
     }
     for (size_t i = 0; i < scene.materials.size(); ++i) {
@@ -50,9 +54,14 @@ void computeFeatures(Scene& scene) {
         f.emissive |= m.emissive.x > 0.0f || m.emissive.y > 0.0f || m.emissive.z > 0.0f;
         f.normalTextures |= m.normalTexture.texture >= 0;
         f.occlusion |= m.occlusionTexture.texture >= 0;
+        f.specular |= (m.layers & gpu::kLayerSpecular) != 0;
+        f.clearcoat |= (m.layers & gpu::kLayerClearcoat) != 0;
+        f.volume |= (m.layers & gpu::kLayerVolume) != 0 && m.transmission > 0.0f;
+        f.alphaBlend |= m.alphaMode == gpu::kAlphaBlend;
     }
     // A normal texture needs the tangents (the importer fills them; a scene made in code without
     // them shades with its vertex normals, as the CPU reference does).
+    f.reflection |= f.clearcoat; // the coat's mirror ray
     f.normalTextures &= scene.tangents.size() == scene.triangles.size() && !scene.triangles.empty();
     f.vertexColors = !scene.colors.empty();
     f.normals = !scene.normals.empty();

@@ -114,7 +114,8 @@ std::vector<std::string> featureNames(const SceneFeatures& f) {
         {f.textures, "textures"},         {f.vertexColors, "vertex_colors"}, {f.normals, "normals"},
         {f.reflection, "reflection"},     {f.transmission, "transmission"},  {f.alphaMask, "alpha_mask"},
         {f.emissive, "emissive"},         {f.normalTextures, "normal_textures"}, {f.occlusion, "occlusion_textures"},
-        {f.cullBack, "single_sided"}};
+        {f.cullBack, "single_sided"},     {f.specular, "specular"},          {f.clearcoat, "clearcoat"},
+        {f.volume, "volume"},             {f.alphaBlend, "alpha_blend"},     {f.shadowTransmit, "shadow_transmit"}};
     std::vector<std::string> names;
     for (const auto& [on, name] : all)
         if (on) names.push_back(name);

@@ -20,7 +20,8 @@ std::string describePose(const Scene& scene, int animation, double time);
 
 /// The names of the true features, in SceneFeatures' order, as scene.h's comments spell them
 /// ("textures", "vertex_colors", "normals", "reflection", "transmission", "alpha_mask",
-/// "emissive", "normal_textures", "occlusion_textures", "single_sided"): `canopy info` and stats.scene.features list these.
+/// "emissive", "normal_textures", "occlusion_textures", "single_sided", "specular", "clearcoat",
+/// "volume", "alpha_blend", "shadow_transmit"): `canopy info` and stats.scene.features list these.
 std::vector<std::string> featureNames(const SceneFeatures& features);
 
 } // namespace canopy

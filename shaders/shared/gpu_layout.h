@@ -55,6 +55,9 @@ struct BvhLeaf {
 // import from the material; 0 for most triangles, so the check costs one compare).
 CANOPY_CONST uint kTriangleAlphaMask = 1u; // material alphaMode MASK: alpha below the cutoff is no hit
 CANOPY_CONST uint kTriangleCullBack = 2u;  // single-sided, not transmissive: its back face is no hit
+// Transmissive (transmission > 0) or alphaMode BLEND: a shadow ray crosses it, attenuated by its
+// transmittance (surface.glsl's acceptShadowHit, docs/shading.md "Shadow rays"); other rays hit it.
+CANOPY_CONST uint kTriangleShadowTransmit = 4u;
 
 // World-space triangle, flattened scene order. total: 48 bytes
 struct Triangle {
@@ -122,11 +125,17 @@ struct TextureRef {
 
 CANOPY_CONST uint kAlphaOpaque = 0u;
 CANOPY_CONST uint kAlphaMask = 1u;
-CANOPY_CONST uint kAlphaBlend = 2u;   // shaded as opaque (no blending in this tracer)
+CANOPY_CONST uint kAlphaBlend = 2u;   // shaded with weight alpha, a continuation ray straight on with 1 - alpha
+
+// Material.layers: which of KHR_materials_specular, _clearcoat, _volume a material has (the shade
+// pass runs a layer's code only where its variant is compiled in and the bit is set).
+CANOPY_CONST uint kLayerSpecular = 1u;
+CANOPY_CONST uint kLayerClearcoat = 2u;
+CANOPY_CONST uint kLayerVolume = 4u;
 
 // Material: glTF metallic-roughness with KHR_materials_transmission, _ior, _emissive_strength,
-// normal and occlusion textures. C++ defaults are glTF's (a default-constructed Material is glTF's
-// default material). total: 224 bytes
+// _specular, _clearcoat, _volume, normal and occlusion textures. C++ defaults are glTF's (a
+// default-constructed Material is glTF's default material). total: 400 bytes
 struct Material {
     vec4 baseColor CANOPY_INIT(vec4(1.0f));
     vec3 emissive CANOPY_INIT(vec3(0.0f)); float metallic CANOPY_INIT(1.0f); // emissive: factor x strength
@@ -140,6 +149,16 @@ struct Material {
     TextureRef emissiveTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));
     TextureRef normalTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));     // linear
     TextureRef occlusionTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));  // linear, red
+    vec3 specularColor CANOPY_INIT(vec3(1.0f)); float specular CANOPY_INIT(1.0f); // KHR_materials_specular factors
+    // KHR_materials_volume: the absorption coefficient per unit distance, -ln(attenuationColor) /
+    // attenuationDistance (computed at import; 0: none).
+    vec3 attenuation CANOPY_INIT(vec3(0.0f)); uint layers CANOPY_INIT(0u); // kLayerSpecular | kLayerClearcoat | kLayerVolume
+    float clearcoat CANOPY_INIT(0.0f); float clearcoatRoughness CANOPY_INIT(0.0f); // KHR_materials_clearcoat factors
+    float layerPad0 CANOPY_INIT(0.0f); float layerPad1 CANOPY_INIT(0.0f);
+    TextureRef specularTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));       // linear, alpha
+    TextureRef specularColorTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));  // sRGB, rgb
+    TextureRef clearcoatTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)}));      // linear, red
+    TextureRef clearcoatRoughnessTexture CANOPY_INIT((TextureRef{-1, 0u, 0.0f, 0.0f, vec2(0.0f), vec2(1.0f)})); // linear, green
 };
 
 CANOPY_CONST uint kLightDirectional = 0u;
@@ -218,7 +237,7 @@ static_assert(sizeof(BvhLeaf) == 32, "BvhLeaf layout");
 static_assert(sizeof(Triangle) == 48, "Triangle layout");
 static_assert(sizeof(Ray) == 32, "Ray layout");
 static_assert(sizeof(Hit) == 16, "Hit layout");
-static_assert(sizeof(Material) == 224, "Material layout");
+static_assert(sizeof(Material) == 400 && sizeof(Material) % 16 == 0, "Material layout");
 static_assert(sizeof(TextureRef) == 32, "TextureRef layout");
 static_assert(sizeof(Texture) == 32, "Texture layout");
 static_assert(sizeof(TriangleNormals) == 36, "TriangleNormals layout");

@@ -132,7 +132,7 @@ struct AccumulateArgs {           // accumulate: one sample's slots, their last 
     uint slotCount;
     uint lightCount;
     uint restart;                        // 1: this sample starts the sum (written, not added)
-    uint pad;
+    uint shadows;                        // the shadow fold (surface.glsl's unblockedShadow): 0 plain, 1 transmittance, 2 opaque
 };
 
 struct ResolveArgs {              // resolve: the pixels' mean radiance, exposure, tone map, sRGB to RGBA8

@@ -94,3 +94,81 @@ bool acceptFlaggedHit(SceneRefsBuffer scene, Triangle tri, uint prim, vec3 dir, 
     }
     return true;
 }
+
+// Shadow rays through kTriangleShadowTransmit triangles (docs/shading.md "Shadow rays"). Such a
+// surface is no hit for a shadow ray: the ray goes on, its transmittance times the surface's, and
+// a blocked ray (any other accepted hit) adds nothing whatever it crossed. The product lives in
+// the ray's own hit record while no hit is accepted (u and v are free then): per channel the
+// opacity 1 - T in 21-bit fixed point (bits 0-20 red, 21-41 green, 42-62 blue) and bit 63 set once
+// the ray crossed such a surface, so that the record every traversal starts from (u = v = 0) is
+// T = 1, and one thread owns the record at a time. Every traversal calls acceptShadowHit for its
+// shadow rays; the product is order-independent up to the fixed point's rounding.
+const float kOpacityScale = 2097151.0; // 2^21 - 1
+
+uint64_t shadowBits(Hit h) { return uint64_t(floatBitsToUint(h.u)) | (uint64_t(floatBitsToUint(h.v)) << 32); }
+
+// The transmittance folded into an unblocked shadow ray's hit record.
+vec3 shadowTransmittance(Hit h) {
+    uint64_t b = shadowBits(h);
+    uvec3 q = uvec3(uint(b & 0x1FFFFFul), uint((b >> 21) & 0x1FFFFFul), uint((b >> 42) & 0x1FFFFFul));
+    return 1.0 - vec3(q) / kOpacityScale;
+}
+bool crossedTransmissive(Hit h) { return (shadowBits(h) >> 63) != 0ul; }
+
+void attenuateShadow(inout Hit h, vec3 tau) {
+    vec3 q = floor((1.0 - clamp(shadowTransmittance(h) * tau, 0.0, 1.0)) * kOpacityScale + 0.5);
+    uint64_t b = uint64_t(q.r) | (uint64_t(q.g) << 21) | (uint64_t(q.b) << 42) | (1ul << 63);
+    h.u = uintBitsToFloat(uint(b & 0xFFFFFFFFul));
+    h.v = uintBitsToFloat(uint(b >> 32));
+}
+
+// What an unblocked shadow ray adds: its contribution c times its transmittance (shadows 1,
+// --shadows transmissive), or nothing where it crossed a transmissive surface (2, opaque).
+vec3 unblockedShadow(Hit h, vec3 c, uint shadows) {
+    if (shadows == 1u) return c * shadowTransmittance(h);
+    if (shadows == 2u && crossedTransmissive(h)) return vec3(0.0);
+    return c;
+}
+
+// The exact dielectric Fresnel reflectance (docs/shading.md "At a hit"), 1 under total internal reflection.
+float dielectricFresnel(float cosi, float eta) {
+    float s2 = eta * eta * (1.0 - cosi * cosi);
+    if (s2 >= 1.0) return 1.0;
+    float cost = sqrt(1.0 - s2);
+    float rs = (eta * cosi - cost) / (eta * cosi + cost);
+    float rp = (eta * cost - cosi) / (eta * cost + cosi);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+// A kTriangleShadowTransmit surface's transmittance for a shadow ray of direction dir:
+// (1 - a) + a * t * (1 - Fd) * base.rgb, a the alpha of a BLEND material (else 1), t =
+// transmission * (1 - metallic), Fd entering at the geometric normal's cosine (both faces: the
+// straight shadow ray is not the refracted path), base and metallic with textures at level 0.
+vec3 surfaceTransmittance(SceneRefs refs, Material m, Triangle tri, uint prim, vec3 dir, float u, float v) {
+    vec4 base = m.baseColor;
+    float metallic = m.metallic;
+    if (m.baseColorTexture.texture >= 0) base *= materialTexture(refs, m.baseColorTexture, prim, u, v, 0.0, 1.0, 0.0, true);
+    if (m.metallicRoughnessTexture.texture >= 0)
+        metallic *= materialTexture(refs, m.metallicRoughnessTexture, prim, u, v, 0.0, 1.0, 0.0, true).b;
+    if (uint64_t(refs.colors) != 0ul) base *= interpolateColor(refs.colors.v[prim], u, v);
+    float a = m.alphaMode == kAlphaBlend ? clamp(base.a, 0.0, 1.0) : 1.0;
+    vec3 through = vec3(0.0);
+    float t = m.transmission * (1.0 - metallic);
+    if (t > 0.0) {
+        float cosi = abs(dot(normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0)), normalize(dir)));
+        through = t * (1.0 - dielectricFresnel(cosi, 1.0 / m.ior)) * base.rgb;
+    }
+    return (1.0 - a) + a * through;
+}
+
+// The filter of a shadow ray (any hit): acceptFlaggedHit, then a kTriangleShadowTransmit surface
+// attenuates the ray's record and is no hit (unless it lets nothing through: then it blocks).
+bool acceptShadowHit(SceneRefsBuffer scene, Triangle tri, uint prim, vec3 dir, float u, float v, inout Hit record) {
+    if (!acceptFlaggedHit(scene, tri, prim, dir, u, v)) return false;
+    if ((tri.flags & kTriangleShadowTransmit) == 0u) return true;
+    SceneRefs refs = scene.s;
+    vec3 tau = surfaceTransmittance(refs, refs.materials.v[tri.material], tri, prim, dir, u, v);
+    if (!(max(tau.r, max(tau.g, tau.b)) > 0.0)) return true;
+    attenuateShadow(record, tau);
+    return false;
+}
