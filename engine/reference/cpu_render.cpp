@@ -40,11 +40,19 @@ struct PendingRay {
 
 struct Variants {
     bool reflection = false, transmission = false;
+    uint32_t shadows = 0; // the shadow fold: 0 plain, 1 transmittance, 2 opaque (surface.glsl's unblockedShadow)
 };
 
 Variants variantsOf(const Scene& scene, const CpuRenderSettings& settings) {
     return {settings.reflection.value_or(scene.features.reflection),
-            settings.transmission.value_or(scene.features.transmission)};
+            settings.transmission.value_or(scene.features.transmission),
+            scene.features.shadowTransmit ? (settings.opaqueShadows ? 2u : 1u) : 0u};
+}
+
+glm::vec3 unblockedShadow(const ShadowTrace& s, glm::vec3 c, uint32_t shadows) {
+    if (shadows == 1) return c * s.transmittance;
+    if (shadows == 2 && s.crossed) return glm::vec3(0.0f);
+    return c;
 }
 
 void checkSettings(const CpuRenderSettings& settings) {
@@ -96,26 +104,32 @@ CpuPath tracePath(const CpuScene& cpuScene, const gpu::Ray& ray, float coneSprea
             path.radiance += h.emitted;
             path.radiance += h.ambient;
             for (const gpu::Light& light : scene.lights) {
-                const ShadowCandidate s = shadowCandidate(h, light, slot.weight);
+                const ShadowCandidate s = shadowCandidate(h, light, h.weight);
                 if (!s.facing || !(maxOf(s.contribution) >= settings.minWeight)) continue;
                 ++path.rays.shadow;
-                if (!anyHitScene(cpuScene, s.ray)) path.radiance += s.contribution;
+                const ShadowTrace shadow = traceShadow(cpuScene, s.ray);
+                if (!shadow.blocked) path.radiance += unblockedShadow(shadow, s.contribution, variants.shadows);
             }
             const bool spawn = slot.depth < settings.depth;
             const bool keepR = (variants.reflection || variants.transmission) && spawn && maxOf(h.wr) >= settings.minWeight;
-            const bool keepT = variants.transmission && spawn && h.transmission > 0.0f && !h.tir &&
-                               maxOf(h.wt) >= settings.minWeight;
+            bool keepT = variants.transmission && spawn && h.transmission > 0.0f && !h.tir &&
+                         maxOf(h.wt) >= settings.minWeight;
+            glm::vec3 wt = variants.transmission ? h.wt : glm::vec3(0.0f);
+            if (h.blended) { // the BLEND continuation carries the refraction's weight, straight on
+                wt += h.wc;
+                keepT = spawn && maxOf(wt) >= settings.minWeight;
+            }
             const gpu::Ray r{h.originAbove, 0.0f, h.reflectDir, kBigDistance};
             const gpu::Ray t{h.originBelow, 0.0f, h.refractDir, kBigDistance};
             path.rays.reflection += keepR ? 1 : 0;
             path.rays.refraction += keepT ? 1 : 0;
             if (keepR && keepT) {
-                stack[slot.depth] = PendingRay{t, h.wt, h.coneWidth};
+                stack[slot.depth] = PendingRay{t, wt, h.coneWidth};
                 slot.pending |= 1u << slot.depth;
             }
             if (keepR || keepT) {
                 slot.ray = keepR ? r : t;
-                slot.weight = keepR ? h.wr : h.wt;
+                slot.weight = keepR ? h.wr : wt;
                 slot.depth += 1;
                 slot.coneWidth = h.coneWidth;
                 haveNext = true;

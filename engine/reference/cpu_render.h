@@ -21,6 +21,7 @@ struct CpuRenderSettings {
     float ambient = 0.05f;    ///< FrameSettings::ambient: fraction of kd added everywhere
     float exposure = 0.0f;    ///< FrameSettings::exposure: the image's radiance times 2^exposure
     ToneMap toneMap = ToneMap::KhrNeutral; ///< FrameSettings::toneMap: the operator before the sRGB encode
+    bool opaqueShadows = false; ///< FrameSettings::opaqueShadows: shadow rays stop at transmissive and BLEND surfaces
     /// Samples per pixel: samples 0..spp-1 of the sequence (shaders/shared/sample_sequence.h), summed
     /// in that order, times sampleScale(spp). One GPU frame of --spp N, and N frames of --spp 1
     /// accumulated, are both this with spp = N.

@@ -133,12 +133,23 @@ HitShading shadeHit(const Scene& scene, const gpu::Ray& ray, const gpu::Hit& hit
     }
     if (glm::dot(h.ns, -d) <= 0.0f) h.ns = h.ng;
     h.cosi = std::clamp(glm::dot(-d, h.ns), 0.0f, 1.0f);
+    // A ray that leaves a volume through its surface lost what it travelled inside (Beer-Lambert).
+    h.weight = context.weight;
+    if (!h.front && (m.layers & gpu::kLayerVolume) != 0 && m.transmission > 0.0f)
+        h.weight *= glm::exp(-m.attenuation * hit.t);
 
     // Material values, textures at the ray cone's level of detail.
     const float cosGeo = glm::dot(h.ng, d);
     h.base = m.baseColor;
     h.base *= tex(m.baseColorTexture, cosGeo);
     h.base *= hitColor(scene, prim, u, v);
+    // BLEND: the surface shades with weight alpha, the rest goes straight on.
+    h.blended = scene.features.alphaBlend && m.alphaMode == gpu::kAlphaBlend && h.base.a < 1.0f;
+    if (h.blended) {
+        const float alpha = std::max(h.base.a, 0.0f);
+        h.wc = h.weight * (1.0f - alpha);
+        h.weight *= alpha;
+    }
     const glm::vec4 mr = tex(m.metallicRoughnessTexture, cosGeo);
     h.metallic = m.metallic * mr.b;
     h.roughness = m.roughness * mr.g;
@@ -153,25 +164,49 @@ HitShading shadeHit(const Scene& scene, const gpu::Ray& ray, const gpu::Hit& hit
     float f0d = (m.ior - 1.0f) / (m.ior + 1.0f);
     f0d *= f0d;
     const glm::vec3 f0 = glm::mix(glm::vec3(f0d), glm::vec3(h.base), h.metallic);
-    const glm::vec3 fs = schlickFresnel(f0, h.cosi);
+    glm::vec3 fs = schlickFresnel(f0, h.cosi);
+    const float c5 = std::pow(1.0f - h.cosi, 5.0f);
+    // KHR_materials_specular: the dielectric F0 times its colour (at most 1), its lobe times the weight.
+    const bool specularLayered = (m.layers & gpu::kLayerSpecular) != 0;
+    glm::vec4 specular(1.0f);
+    if (specularLayered) {
+        specular = glm::vec4(m.specularColor * glm::vec3(tex(m.specularColorTexture, cosGeo)),
+                             m.specular * tex(m.specularTexture, cosGeo).a);
+        const glm::vec3 f0s = glm::min(glm::vec3(f0d) * glm::vec3(specular), glm::vec3(1.0f));
+        const glm::vec3 b = glm::vec3(h.base);
+        fs = glm::mix(specular.a * (f0s + (1.0f - f0s) * c5), b + (1.0f - b) * c5, h.metallic);
+    }
+    // KHR_materials_clearcoat: a mirror coat of ior 1.5 (F0 0.04) over the rest.
+    glm::vec3 wcoat(0.0f);
+    if ((m.layers & gpu::kLayerClearcoat) != 0) {
+        const float coat = m.clearcoat * tex(m.clearcoatTexture, cosGeo).r;
+        const float rough = m.clearcoatRoughness * tex(m.clearcoatRoughnessTexture, cosGeo).g;
+        const float fc = coat * (0.04f + 0.96f * c5);
+        wcoat = h.weight * (fc * (1.0f - rough) * (1.0f - rough));
+        h.weight *= 1.0f - fc;
+    }
     float fd = 0.0f, eta = 1.0f, cost = 1.0f;
     if (t > 0.0f) {
         eta = h.front ? 1.0f / m.ior : m.ior;
         fd = dielectricFresnel(h.cosi, eta, cost, h.tir);
     }
     const glm::vec3 base = glm::vec3(h.base);
+    glm::vec3 fdv(fd);
+    if (specularLayered && !h.tir) fdv = specular.a * glm::min(fd * glm::vec3(specular), glm::vec3(1.0f));
     h.kd = (1.0f - t) * (1.0f - g * fs) * (1.0f - h.metallic * g) * base;
-    h.emitted = context.weight * h.emissive;
-    h.ambient = context.weight * h.kd * context.ambient;
+    h.emitted = h.weight * h.emissive;
+    h.ambient = h.weight * h.kd * context.ambient;
     if (m.occlusionTexture.texture >= 0) h.ambient = h.ambient * h.occlusion; // as shade.comp: one more product
-    h.wr = context.weight * ((1.0f - t) * g * fs + t * fd);
-    h.wt = context.weight * t * (1.0f - fd) * base;
+    h.wr = h.weight * ((1.0f - t) * g * fs + t * fdv) + wcoat;
+    h.wt = h.weight * t * (1.0f - fdv) * base;
 
     // Directions and origins.
     glm::vec3 r = d + 2.0f * h.cosi * h.ns;
     if (glm::dot(r, h.ng) <= 0.0f) r = d - 2.0f * glm::dot(d, h.ng) * h.ng;
     h.reflectDir = glm::normalize(r);
-    if (t > 0.0f && !h.tir) {
+    if (h.blended) {
+        h.refractDir = d; // straight on
+    } else if (t > 0.0f && !h.tir) {
         glm::vec3 tr = glm::normalize(eta * d + (eta * h.cosi - cost) * h.ns);
         if (glm::dot(tr, h.ng) >= 0.0f) {
             const float cg = std::clamp(glm::dot(-d, h.ng), 0.0f, 1.0f);

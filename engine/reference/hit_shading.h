@@ -61,9 +61,14 @@ struct HitShading {
     glm::vec3 emissive{0.0f};
     float occlusion = 1.0f;       ///< 1 + strength * (occlusion texel.r - 1); 1 without an occlusion texture
     glm::vec3 kd{0.0f};           ///< Lambertian albedo
+    /// The weight the surface shades with: the ray's, times the volume's absorption where it
+    /// leaves one, times alpha at a BLEND surface, times 1 - the coat's Fresnel (material layers).
+    glm::vec3 weight{1.0f};
+    bool blended = false;         ///< a BLEND surface with alpha < 1: wc goes straight on
+    glm::vec3 wc{0.0f};           ///< the BLEND continuation's weight (direction d, from originBelow)
     glm::vec3 emitted{0.0f};      ///< weight * emissive (the pixel gains it first)
     glm::vec3 ambient{0.0f};      ///< weight * kd * ambient * occlusion (then this)
-    glm::vec3 wr{0.0f}, wt{0.0f}; ///< candidate weights (weight included)
+    glm::vec3 wr{0.0f}, wt{0.0f}; ///< candidate weights (weight included; wr the coat's mirror too; wt without wc)
     bool tir = false;             ///< total internal reflection (T impossible)
     glm::vec3 reflectDir{0.0f};   ///< R, normalised
     glm::vec3 refractDir{0.0f};   ///< T, normalised (zero where t = 0 or tir)

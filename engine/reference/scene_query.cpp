@@ -3,6 +3,9 @@
 // single-sided triangles" applied to every candidate, in single precision as the GPU applies them.
 #include "scene_query.h"
 
+#include <algorithm>
+#include <cmath>
+#include "reference/hit_shading.h"
 #include "reference/texture_sampling.h"
 
 namespace canopy::reference {
@@ -62,8 +65,58 @@ gpu::Hit closestHitScene(const CpuScene& s, const gpu::Ray& ray) {
     return gpu::Hit{float(h.t), h.prim, float(h.u), float(h.v)};
 }
 
-bool anyHitScene(const CpuScene& s, const gpu::Ray& ray) {
-    return anyHitBvh(s.bvh, s.scene->triangles, ray, filterFor(*s.scene, ray));
+glm::vec3 surfaceTransmittance(const Scene& scene, uint32_t prim, glm::vec3 dir, float u, float v) {
+    const gpu::Triangle& tri = scene.triangles[prim];
+    const gpu::Material& m = scene.materials.at(tri.material);
+    glm::vec4 base = m.baseColor;
+    float metallic = m.metallic;
+    if (m.baseColorTexture.texture >= 0)
+        base *= sampleTexture(scene, m.baseColorTexture, hitUv(scene, m.baseColorTexture.texCoord, prim, u, v), 0.0f);
+    if (m.metallicRoughnessTexture.texture >= 0)
+        metallic *= sampleTexture(scene, m.metallicRoughnessTexture, hitUv(scene, m.metallicRoughnessTexture.texCoord, prim, u, v), 0.0f).b;
+    base *= hitColor(scene, prim, u, v);
+    const float a = m.alphaMode == gpu::kAlphaBlend ? std::clamp(base.a, 0.0f, 1.0f) : 1.0f;
+    glm::vec3 through(0.0f);
+    const float t = m.transmission * (1.0f - metallic);
+    if (t > 0.0f) {
+        const float cosi = std::abs(glm::dot(glm::normalize(glm::cross(tri.v1 - tri.v0, tri.v2 - tri.v0)), glm::normalize(dir)));
+        float cost = 0.0f;
+        bool tir = false;
+        through = t * (1.0f - dielectricFresnel(cosi, 1.0f / m.ior, cost, tir)) * glm::vec3(base);
+    }
+    return (1.0f - a) + a * through;
 }
+
+namespace {
+
+constexpr float kOpacityScale = 2097151.0f; // 2^21 - 1, as surface.glsl
+
+// surface.glsl's attenuateShadow: the product, its opacity rounded to 21 bits per channel.
+glm::vec3 attenuated(glm::vec3 transmittance, glm::vec3 tau) {
+    const glm::vec3 q = glm::floor((1.0f - glm::clamp(transmittance * tau, 0.0f, 1.0f)) * kOpacityScale + 0.5f);
+    return 1.0f - q / kOpacityScale;
+}
+
+} // namespace
+
+ShadowTrace traceShadow(const CpuScene& s, const gpu::Ray& ray) {
+    const Scene& scene = *s.scene;
+    ShadowTrace out;
+    const HitFilter filter = [&](uint32_t prim, const RefHit& h) {
+        const gpu::Triangle& tri = scene.triangles[prim];
+        if (tri.flags == 0) return true;
+        if (!acceptsHit(scene, prim, ray.dir, float(h.u), float(h.v))) return false;
+        if ((tri.flags & gpu::kTriangleShadowTransmit) == 0) return true;
+        const glm::vec3 tau = surfaceTransmittance(scene, prim, ray.dir, float(h.u), float(h.v));
+        if (!(std::max(tau.r, std::max(tau.g, tau.b)) > 0.0f)) return true;
+        out.transmittance = attenuated(out.transmittance, tau);
+        out.crossed = true;
+        return false;
+    };
+    out.blocked = anyHitBvh(s.bvh, scene.triangles, ray, filter);
+    return out;
+}
+
+bool anyHitScene(const CpuScene& s, const gpu::Ray& ray) { return traceShadow(s, ray).blocked; }
 
 } // namespace canopy::reference

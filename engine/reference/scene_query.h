@@ -34,7 +34,21 @@ bool acceptsHit(const Scene& scene, uint32_t prim, glm::vec3 dir, float u, float
 
 /// The closest accepted hit in (tmin, tmax], t, u, v cast to float; prim = kInvalid on a miss.
 gpu::Hit closestHitScene(const CpuScene& scene, const gpu::Ray& ray);
-/// Whether any accepted hit lies in (tmin, tmax] (a shadow ray is blocked).
+
+/// A kTriangleShadowTransmit surface's transmittance for a shadow ray of direction `dir` at u, v
+/// (docs/shading.md "Shadow rays"; surface.glsl's surfaceTransmittance, operation for operation).
+glm::vec3 surfaceTransmittance(const Scene& scene, uint32_t prim, glm::vec3 dir, float u, float v);
+
+/// A shadow ray: blocked by an accepted hit that is not a kTriangleShadowTransmit surface letting
+/// something through; else the product of the transmittances of those it crossed, kept as the GPU
+/// keeps it (1 - T per channel in 21-bit fixed point, rounded after each product).
+struct ShadowTrace {
+    bool blocked = false;
+    bool crossed = false;           ///< it crossed a kTriangleShadowTransmit surface
+    glm::vec3 transmittance{1.0f};
+};
+ShadowTrace traceShadow(const CpuScene& scene, const gpu::Ray& ray);
+/// traceShadow(...).blocked: whether a shadow ray is blocked.
 bool anyHitScene(const CpuScene& scene, const gpu::Ray& ray);
 
 } // namespace canopy::reference
