@@ -832,8 +832,8 @@ json glassLantern() {
     addBox(lantern, {0.2f, 0.3f, 0.2f}, {0, 0.3f, 0});
     g.object("floor", floor, white);
     g.object("back_wall", wall, white);
-    g.object("glass_lantern", lantern, amber, false, Colours::None, {{"translation", {0.0, 0.0, -0.3}}});
-    g.light(pointLight("candle", {1.0, 0.9, 0.7}, 3.0), {{"translation", {0.0, 0.35, -0.3}}});
+    g.object("glass_lantern", lantern, amber, false, Colours::None, {{"translation", {0.0, 0.02, -0.3}}}); // off the floor
+    g.light(pointLight("candle", {1.0, 0.9, 0.7}, 3.0), {{"translation", {0.0, 0.37, -0.3}}});
     g.camera("camera", {0.0, 1.6, 3.4}, {0.0, 0.4, -0.6}, 45.0);
     return g.finish();
 }
