@@ -482,9 +482,11 @@ TEST_F(Import, SummaryNamesTheCountsOfTheLamp) {
     EXPECT_NE(text.find(s.path), std::string::npos);
     EXPECT_NE(text.find("triangles: 6,000"), std::string::npos) << text; // README
     EXPECT_NE(text.find("5 point"), std::string::npos) << text;
-    // Its two warnings: material 1 is alphaMode BLEND, material 2 has a transmissionTexture.
-    EXPECT_NE(text.find("warnings: 2"), std::string::npos) << text;
-    EXPECT_NE(text.find("features: textures, normals, reflection, transmission, emissive, normal_textures\n"), std::string::npos)
+    // Its one warning: material 2 has a transmissionTexture (material 1's alphaMode BLEND is modelled).
+    EXPECT_NE(text.find("warnings: 1"), std::string::npos) << text;
+    EXPECT_NE(text.find("features: textures, normals, reflection, transmission, emissive, normal_textures, alpha_blend, "
+                        "shadow_transmit\n"),
+              std::string::npos)
         << text;
     EXPECT_NE(text.find("texture memory: "), std::string::npos) << text;
 }

@@ -96,9 +96,8 @@ TEST_F(Import, TriangleFlagsFromTheirMaterials) {
     EXPECT_FALSE(f.textures);
     EXPECT_FALSE(f.normals);
     EXPECT_FALSE(f.vertexColors);
-    ASSERT_EQ(s.warnings.size(), 1u);
-    EXPECT_NE(s.warnings[0].find("material 3 'Glass': alphaMode BLEND is shaded as opaque"), std::string::npos)
-        << s.warnings[0];
+    EXPECT_TRUE(f.alphaBlend);
+    EXPECT_TRUE(s.warnings.empty()) << "BLEND is modelled (continuation rays): " << s.warnings.size();
 }
 
 TEST_F(Import, FeaturesCountOnlyUsedMaterials) {

@@ -195,19 +195,55 @@ TEST_F(Import, IgnoredMaterialExtensionsAreOneWarningEach) {
     quadScene(g, used);
     const std::string path = g.write(dir, "ignored");
     Scene s = loadScene(path);
+    // _clearcoat, _specular and _volume are modelled (docs/shading.md "Material layers").
     const std::vector<std::string> want = {
         path + ": KHR_materials_anisotropy ignored (materials: material 2)",
-        path + ": KHR_materials_clearcoat ignored (materials: Coat, Car paint)",
         path + ": KHR_materials_iridescence ignored (materials: material 2)",
-        path + ": KHR_materials_sheen ignored (materials: Car paint)",
-        path + ": KHR_materials_specular ignored (materials: material 2)",
-        path + ": KHR_materials_volume ignored (materials: material 2)"};
+        path + ": KHR_materials_sheen ignored (materials: Car paint)"};
     EXPECT_EQ(s.warnings, want);
-    EXPECT_NE(describeScene(s).find("warnings: 6\n"), std::string::npos) << describeScene(s);
+    EXPECT_NE(describeScene(s).find("warnings: 3\n"), std::string::npos) << describeScene(s);
     const CommandResult r = runCanopy("info '" + path + "'");
     EXPECT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(r.out.find("warnings: 6"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("warnings: 3"), std::string::npos) << r.out;
     for (const std::string& line : want) EXPECT_NE(r.err.find(line), std::string::npos) << r.err;
+}
+
+// KHR_materials_specular, _clearcoat and _volume: their factors, the layer bits, the absorption
+// coefficient, and a bad value as one line naming the material.
+TEST_F(Import, MaterialLayersAreRead) {
+    GltfBuilder g;
+    const int specular = g.material({{"name", "Spec"},
+                                     {"extensions",
+                                      {{"KHR_materials_specular", {{"specularFactor", 0.5}, {"specularColorFactor", {2, 1, 0.5}}}}}}});
+    const int coat = g.material(
+        {{"name", "Coat"}, {"extensions", {{"KHR_materials_clearcoat", {{"clearcoatFactor", 0.8}, {"clearcoatRoughnessFactor", 0.25}}}}}});
+    const int volume = g.material({{"name", "Amber"},
+                                   {"extensions",
+                                    {{"KHR_materials_transmission", {{"transmissionFactor", 1}}},
+                                     {"KHR_materials_volume", {{"attenuationDistance", 2}, {"attenuationColor", {0.5, 1, 0.25}}}}}}});
+    const int thin = g.material({{"name", "NoCoat"}, {"extensions", {{"KHR_materials_clearcoat", json::object()}}}});
+    quadScene(g, {specular, coat, volume, thin});
+    Scene s = loadScene(g.write(dir, "layers"));
+    EXPECT_TRUE(s.warnings.empty());
+    const gpu::Material& sp = s.materials[size_t(specular)];
+    EXPECT_EQ(sp.layers, gpu::kLayerSpecular);
+    EXPECT_EQ(sp.specular, 0.5f);
+    EXPECT_EQ(sp.specularColor, glm::vec3(2, 1, 0.5f));
+    const gpu::Material& c = s.materials[size_t(coat)];
+    EXPECT_EQ(c.layers, gpu::kLayerClearcoat);
+    EXPECT_EQ(c.clearcoat, 0.8f);
+    EXPECT_EQ(c.clearcoatRoughness, 0.25f);
+    const gpu::Material& v = s.materials[size_t(volume)];
+    EXPECT_EQ(v.layers, gpu::kLayerVolume);
+    EXPECT_NEAR(v.attenuation.x, std::log(2.0) / 2.0, 1e-6);
+    EXPECT_EQ(v.attenuation.y, 0.0f);
+    EXPECT_NEAR(v.attenuation.z, std::log(4.0) / 2.0, 1e-6);
+    EXPECT_EQ(s.materials[size_t(thin)].layers, 0u) << "clearcoatFactor 0: no coat";
+    EXPECT_TRUE(s.features.specular && s.features.clearcoat && s.features.volume && s.features.reflection);
+    GltfBuilder bad;
+    bad.material({{"name", "M"}, {"extensions", {{"KHR_materials_volume", {{"attenuationDistance", 0}}}}}});
+    quadScene(bad, {0});
+    expectError(bad.write(dir, "distance"), "material 0 'M': attenuationDistance 0 must be > 0");
 }
 
 } // namespace canopy::test::import
