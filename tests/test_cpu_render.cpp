@@ -477,7 +477,7 @@ TEST(CpuRender, GlassOfIorOneIsInvisible) {
     const GlassSlabScenes scenes = glassSlabScenes();
     const Scene &slab = scenes.slab, &sky = scenes.sky;
     ASSERT_TRUE(slab.features.transmission);
-    ASSERT_EQ(slab.triangles[0].flags, 0u); // transmissive: never culled
+    ASSERT_EQ(slab.triangles[0].flags, gpu::kTriangleShadowTransmit); // transmissive: never culled, crossed by shadow rays
     const gpu::CameraGpu cam = scenes.camera(24, 24);
     const ref::CpuRender withSlab = ref::renderReference(slab, cam, defaults());
     const ref::CpuRender without = ref::renderReference(sky, cam, defaults());

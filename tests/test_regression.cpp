@@ -91,6 +91,13 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"alpha_mask", "asset:alpha_mask", "--width 160 --height 160"},
                       Case{"glass_slab", "asset:glass_slab", "--width 160 --height 160"},
                       Case{"glass_prism", "asset:glass_prism", "--width 160 --height 160"},
+                      // Material layers and transparency (docs/shading.md "Material layers", "Shadow rays").
+                      Case{"specular_layer", "asset:specular_layer", "--width 128 --height 128"},
+                      Case{"volume_glass", "asset:volume_glass", "--width 128 --height 128"},
+                      Case{"clearcoat_layer", "asset:clearcoat_layer", "--width 128 --height 128"},
+                      Case{"blend_pane", "asset:blend_pane", "--width 128 --height 128"},
+                      Case{"glass_lantern", "asset:glass_lantern", "--width 128 --height 128"},
+                      Case{"glass_lantern_opaque", "asset:glass_lantern", "--width 128 --height 128 --shadows opaque"},
                       // Shading (docs/shading.md): mirror and glass through the ray stack at every depth.
                       Case{"cornell_glass_depth1", "asset:cornell_box_glass", "--width 128 --height 128 --depth 1"},
                       Case{"cornell_glass_depth2", "asset:cornell_box_glass", "--width 128 --height 128 --depth 2"},

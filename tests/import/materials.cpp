@@ -80,8 +80,9 @@ TEST_F(Import, TriangleFlagsFromTheirMaterials) {
                                       {{"alphaMode", "MASK"}}});                                            // 4
     Scene s = loadScene(path);
     ASSERT_EQ(s.triangles.size(), 10u); // two per material, in primitive order
-    const uint32_t want[5] = {gpu::kTriangleAlphaMask, gpu::kTriangleCullBack, 0u, 0u,
-                              gpu::kTriangleAlphaMask | gpu::kTriangleCullBack};
+    // Transmissive and BLEND: shadow rays cross them (docs/shading.md "Shadow rays").
+    const uint32_t want[5] = {gpu::kTriangleAlphaMask, gpu::kTriangleCullBack, gpu::kTriangleShadowTransmit,
+                              gpu::kTriangleShadowTransmit, gpu::kTriangleAlphaMask | gpu::kTriangleCullBack};
     for (size_t t = 0; t < s.triangles.size(); ++t) {
         EXPECT_EQ(s.triangles[t].material, t / 2) << t;
         EXPECT_EQ(s.triangles[t].flags, want[t / 2]) << t;

@@ -169,8 +169,14 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
     for (const gpu::Triangle& t : scene.triangles) flagged = flagged || t.flags != 0;
     for (size_t i = 0; i < rays.size(); ++i) {
         const gpu::Hit& g = gpuHits[i];
+        // Any-hit (shadow) rays cross transmissive and BLEND triangles that let light through
+        // (docs/shading.md "Shadow rays"): no hit for them.
         HitFilter accept = [&, dir = rays[i].dir](uint32_t prim, const RefHit& h) {
-            return !flagged || acceptsHit(scene, prim, dir, float(h.u), float(h.v));
+            if (!flagged) return true;
+            if (!acceptsHit(scene, prim, dir, float(h.u), float(h.v))) return false;
+            if (closest || (scene.triangles[prim].flags & gpu::kTriangleShadowTransmit) == 0) return true;
+            const glm::vec3 tau = surfaceTransmittance(scene, prim, dir, float(h.u), float(h.v));
+            return !(std::max(tau.r, std::max(tau.g, tau.b)) > 0.0f);
         };
         if (closest) {
             RefHit ref = closestHitBvh(bvh, scene.triangles, rays[i], accept);
