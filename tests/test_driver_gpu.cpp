@@ -224,8 +224,10 @@ void expectShadedFramesOfTheStack(const std::vector<std::string>& paths) {
 
 TEST(DriverTraversal, ShadedFramesEqualTheStackTraversals) {
     REQUIRE_RAY_TRACING();
-    // Reflection, refraction through the ray stack, alpha mask, textures of every wrap mode, several lights.
+    // Reflection, refraction through the ray stack, alpha mask, textures of every wrap mode, several
+    // lights, BLEND continuation and shadow rays through glass and BLEND (the any-hit stage's payload).
     expectShadedFramesOfTheStack({scenePathOf("asset:cornell_box_glass"), scenePathOf("asset:alpha_mask"),
+                                  scenePathOf("asset:glass_lantern"), scenePathOf("asset:blend_pane"),
                                   scenePathOf("asset:lights_three"), scenePathOf("fixture:textured"), scenePathOf("fixture:box")});
 }
 
