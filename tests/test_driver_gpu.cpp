@@ -118,7 +118,8 @@ INSTANTIATE_TEST_SUITE_P(
     Project, DriverScenes,
     ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"asset:alpha_mask"}, SceneCase{"asset:cornell_box_glass"},
                       SceneCase{"asset:glass_prism"}, SceneCase{"asset:glass_slab"}, SceneCase{"asset:lights_three"},
-                      SceneCase{"asset:vertex_colors"}, SceneCase{"fixture:trs_animation"}, SceneCase{"fixture:skinned"},
+                      SceneCase{"asset:vertex_colors"}, SceneCase{"asset:glass_lantern"}, SceneCase{"asset:blend_pane"},
+                      SceneCase{"asset:volume_glass"}, SceneCase{"fixture:trs_animation"}, SceneCase{"fixture:skinned"},
                       SceneCase{"fixture:morph"}, SceneCase{"fixture:sparse"},
                       SceneCase{"fixture:negative_scale"}, SceneCase{"fixture:cameras"}, SceneCase{"fixture:lights"},
                       SceneCase{"fixture:box"}, SceneCase{"fixture:triangle"}, SceneCase{"fixture:textured"}),
@@ -223,8 +224,10 @@ void expectShadedFramesOfTheStack(const std::vector<std::string>& paths) {
 
 TEST(DriverTraversal, ShadedFramesEqualTheStackTraversals) {
     REQUIRE_RAY_TRACING();
-    // Reflection, refraction through the ray stack, alpha mask, textures of every wrap mode, several lights.
+    // Reflection, refraction through the ray stack, alpha mask, textures of every wrap mode, several
+    // lights, BLEND continuation and shadow rays through glass and BLEND (the any-hit stage's payload).
     expectShadedFramesOfTheStack({scenePathOf("asset:cornell_box_glass"), scenePathOf("asset:alpha_mask"),
+                                  scenePathOf("asset:glass_lantern"), scenePathOf("asset:blend_pane"),
                                   scenePathOf("asset:lights_three"), scenePathOf("fixture:textured"), scenePathOf("fixture:box")});
 }
 

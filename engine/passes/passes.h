@@ -33,6 +33,10 @@ struct ShadeVariant {
     EnvironmentKind environment = EnvironmentKind::Sky; ///< constant 10: the sampled environment (none: no ray, black misses)
     bool emissiveLights = false;  ///< constant 11: sample the emissive triangles
     uint32_t shadowsPerSlot = 1;  ///< constant 12: lights + the sampled rays (GpuScene::shadowsPerSlot)
+    bool specular = false, clearcoat = false, volume = false, blend = false; ///< constants 13..16 (material layers, BLEND)
+    uint32_t shadows = 0; ///< constant 17: the shadow fold (0 plain, 1 transmittance, 2 opaque: surface.glsl's unblockedShadow)
+    /// The ray stack stores rays (the refraction or BLEND continuation waits while the reflection goes first).
+    bool stack() const { return transmission || blend; }
     std::vector<uint32_t> constants() const;
 };
 

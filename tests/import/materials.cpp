@@ -80,8 +80,9 @@ TEST_F(Import, TriangleFlagsFromTheirMaterials) {
                                       {{"alphaMode", "MASK"}}});                                            // 4
     Scene s = loadScene(path);
     ASSERT_EQ(s.triangles.size(), 10u); // two per material, in primitive order
-    const uint32_t want[5] = {gpu::kTriangleAlphaMask, gpu::kTriangleCullBack, 0u, 0u,
-                              gpu::kTriangleAlphaMask | gpu::kTriangleCullBack};
+    // Transmissive and BLEND: shadow rays cross them (docs/shading.md "Shadow rays").
+    const uint32_t want[5] = {gpu::kTriangleAlphaMask, gpu::kTriangleCullBack, gpu::kTriangleShadowTransmit,
+                              gpu::kTriangleShadowTransmit, gpu::kTriangleAlphaMask | gpu::kTriangleCullBack};
     for (size_t t = 0; t < s.triangles.size(); ++t) {
         EXPECT_EQ(s.triangles[t].material, t / 2) << t;
         EXPECT_EQ(s.triangles[t].flags, want[t / 2]) << t;
@@ -96,9 +97,8 @@ TEST_F(Import, TriangleFlagsFromTheirMaterials) {
     EXPECT_FALSE(f.textures);
     EXPECT_FALSE(f.normals);
     EXPECT_FALSE(f.vertexColors);
-    ASSERT_EQ(s.warnings.size(), 1u);
-    EXPECT_NE(s.warnings[0].find("material 3 'Glass': alphaMode BLEND is shaded as opaque"), std::string::npos)
-        << s.warnings[0];
+    EXPECT_TRUE(f.alphaBlend);
+    EXPECT_TRUE(s.warnings.empty()) << "BLEND is modelled (continuation rays): " << s.warnings.size();
 }
 
 TEST_F(Import, FeaturesCountOnlyUsedMaterials) {
