@@ -283,7 +283,7 @@ TEST(Tunables, EveryRowRoundTripsAndReachesTheConfig) {
     EXPECT_EQ(readJson(dir + "/s.json")["config"]["bvh"], "sah");
     r = runCanopy("render " + cornell() + " -o " + dir + "/s.png --width 8 --height 8 --bvh sah --traversal treelet");
     EXPECT_NE(r.exitCode, 0);
-    EXPECT_NE(r.err.find("--bvh: sah is traced by --traversal stack only"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--bvh: sah is traced by --traversal stack or wide only"), std::string::npos) << r.err;
 }
 
 TEST(Cli, BenchSweepRunsEveryCombination) {

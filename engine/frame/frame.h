@@ -99,9 +99,10 @@ struct FrameTargets {
 FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32_t height, uint32_t lightCount);
 void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& targets);
 
-/// Canopy's stack or treelet traversal of its LBVH, or the driver's ray tracing pipeline over its
-/// own acceleration structure (the baseline).
-enum class Traversal { Stack, Treelet, Driver };
+/// Canopy's stack or treelet traversal of its LBVH, the wide traversal of the 8-wide BVH collapsed
+/// from its tree (engine/frame/wide_tracer.h), or the driver's ray tracing pipeline over its own
+/// acceleration structure (the baseline). Driver stays last (the viewer hides it without ray tracing).
+enum class Traversal { Stack, Treelet, Wide, Driver };
 
 /// The tree the stack traversal walks: the LBVH the GPU builds (every frame of an animated scene),
 /// or a binned SAH tree built once on the CPU for a static scene (engine/reference/cpu_sah.h);

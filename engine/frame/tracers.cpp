@@ -8,6 +8,7 @@
 #include "stats_json.h"
 #include "treelet_tracer.h"
 #include "treelets.h"
+#include "wide_tracer.h"
 
 namespace canopy {
 namespace {
@@ -272,18 +273,21 @@ private:
 
 TreeKind treeFor(const FrameSettings& settings, bool animated) {
     if (settings.tree != TreeKind::Auto) return settings.tree;
-    return animated || settings.traversal != Traversal::Stack ? TreeKind::Lbvh : TreeKind::Sah;
+    const bool sahTraced = settings.traversal == Traversal::Stack || settings.traversal == Traversal::Wide;
+    return animated || !sahTraced ? TreeKind::Lbvh : TreeKind::Sah;
 }
 
 std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal, TreeKind tree) {
+    if (traversal == Traversal::Wide) return makeWideTracer(inputs, tree == TreeKind::Sah ? TreeKind::Sah : TreeKind::Lbvh);
     if (tree == TreeKind::Sah) {
         if (traversal != Traversal::Stack)
-            throw Error("--bvh sah: traced by --traversal stack only (the treelets are cut from the LBVH, the driver builds its own)");
+            throw Error("--bvh sah: traced by --traversal stack or wide only (the treelets are cut from the LBVH, the driver builds its own)");
         return std::make_unique<SahTracer>(inputs);
     }
     switch (traversal) {
     case Traversal::Stack: return std::make_unique<StackTracer>(inputs);
     case Traversal::Treelet: return std::make_unique<TreeletTracing>(inputs);
+    case Traversal::Wide: break; // above
     case Traversal::Driver: return std::make_unique<DriverTracing>(inputs);
     }
     throw Error("makeTracer: unknown traversal");

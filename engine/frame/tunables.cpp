@@ -39,9 +39,9 @@ Tunable ranged(Tunable t, double min, double max, bool minOpen = false) {
 std::vector<Tunable> makeTable() {
     using K = TunableKind;
     std::vector<Tunable> t;
-    Tunable traversal = row("traversal", "how rays find triangles: the stack traversal, the treelet rounds, the driver's ray tracing",
-                            K::Choice, CANOPY_FIELD(settings.traversal));
-    traversal.choices = {"stack", "treelet", "driver"}; // the order of enum class Traversal
+    Tunable traversal = row("traversal", "how rays find triangles: the stack traversal, the treelet rounds, the 8-wide BVH "
+                            "collapsed from --bvh's tree, the driver's ray tracing", K::Choice, CANOPY_FIELD(settings.traversal));
+    traversal.choices = {"stack", "treelet", "wide", "driver"}; // the order of enum class Traversal
     t.push_back(traversal);
     Tunable tree = row("bvh", "the stack traversal's tree: the LBVH built on the GPU, a binned SAH tree built once on the CPU "
                               "(static scenes), or auto: sah where it can be used, else lbvh", K::Choice, CANOPY_FIELD(settings.tree));
@@ -199,8 +199,8 @@ void checkTunables(const Tunables& v) {
     if (v.lbvh.leafBits > v.lbvh.mortonBits)
         throw Error("option --leaf-bits: " + std::to_string(v.lbvh.leafBits) + " is outside [1, " +
                     std::to_string(v.lbvh.mortonBits) + "] (at most --morton-bits)");
-    if (v.settings.tree == TreeKind::Sah && v.settings.traversal != Traversal::Stack)
-        throw Error("option --bvh: sah is traced by --traversal stack only (the treelets are cut from the LBVH, the "
+    if (v.settings.tree == TreeKind::Sah && v.settings.traversal != Traversal::Stack && v.settings.traversal != Traversal::Wide)
+        throw Error("option --bvh: sah is traced by --traversal stack or wide only (the treelets are cut from the LBVH, the "
                     "driver builds its own)");
 }
 
