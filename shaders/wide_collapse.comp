@@ -280,6 +280,9 @@ void main() {
         // One workgroup: every level from args.level on, a level per round.
         uint level = args.level;
         uint begin = args.levels.v[level].begin, end = args.levels.v[level].end;
+        // Nothing left: the levels before ran out (a level of no workgroup writes no next level,
+        // whose range stays the cleared [0, 0)).
+        if (begin >= end) return;
         for (;;) {
             for (uint i = begin + lid; i < end; i += gl_WorkGroupSize.x) collapseNode(args.tasks.v[i], i, level);
             memoryBarrierBuffer();
