@@ -265,6 +265,7 @@ void expectFramesEqualStack(const std::string& sceneName, uint32_t width, uint32
     for (TreeKind tree : {TreeKind::Lbvh, TreeKind::Sah}) {
         gpu->tracer = wideTracer(*gpu, tree);
         gpu->settings.traversal = Traversal::Wide;
+        ASSERT_EQ(gpu->tracer->traversal(), Traversal::Wide);
         const BuiltScene::Rendered wide = gpu->renderFresh(camera, frame);
         ASSERT_EQ(wide.image.rgba.size(), stack.rgba.size());
         size_t differing = 0;

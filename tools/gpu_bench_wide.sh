@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# The wide BVH (issue 19, point 3) in one device call: the stack traversal (over the SAH tree and
+# over the LBVH), the wide traversal (the 8-wide BVH collapsed on the GPU from the SAH tree and from
+# the LBVH) and the driver's ray tracing; eye and incoherent rays (M rays/s, closest hit) and whole
+# frames at depth 4 (GPU ms), 1920x1080, on StanfordBunny, 2CylinderEngine, TransmissionTest,
+# MetalRoughSpheresNoTextures (from ${SCENES:-$G/shared/scenes}) and a static soup of 10^6
+# triangles; then the build alone (bench --build-only): the LBVH, the LBVH + its collapse, the
+# collapse of the SAH tree, and the same on skinned:1000000 (rebuilt every frame). Writes
+# $OUT/wide.jsonl (one bench record per line, with "tag") and prints a table.
+# Usage on the device: bash tools/gpu_bench_wide.sh   (after the loader lines of the GPU README);
+# a dry run on lavapipe: DEVICE=lavapipe WIDTH=64 HEIGHT=48 SOUP=20000 SKINNED=20000 bash tools/gpu_bench_wide.sh
+set -uo pipefail
+G=${G:-$PWD/.gpu}
+OUT=${OUT:-/tmp/canopy-bench}
+mkdir -p "$OUT/tmp"
+jsonl=$OUT/wide.jsonl
+: > "$jsonl"
+failures=0
+run() { # tag, scene, extra args
+  timeout ${RUN_TIMEOUT:-150} "$G/canopy" bench "$2" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} \
+      --frames ${FRAMES:-10} --warmup 3 --error off --json "$OUT/tmp/r.json" "${@:3}" > "$OUT/tmp/log" 2>&1 \
+    && python3 -c "import json; [print(json.dumps({**r, 'tag': '$1'})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
+    || { echo "failed: $1 $2 ${*:3} :: $(tail -1 "$OUT/tmp/log")" >&2; failures=$((failures + 1)); }
+}
+scenes=()
+for n in StanfordBunny 2CylinderEngine TransmissionTest MetalRoughSpheresNoTextures; do
+  for f in "${SCENES:-$G/shared/scenes}"/$n/$n.gl*; do [ -f "$f" ] && scenes+=("$f"); done
+done
+scenes+=(soup:${SOUP:-1000000})
+for s in "${scenes[@]}"; do
+  for rays in eye incoherent frame; do
+    run stack-sah "$s" --rays $rays --depth 4 --traversal stack --bvh sah
+    run stack-lbvh "$s" --rays $rays --depth 4 --traversal stack --bvh lbvh
+    run wide-sah "$s" --rays $rays --depth 4 --traversal wide --bvh sah
+    run wide-lbvh "$s" --rays $rays --depth 4 --traversal wide --bvh lbvh
+    [ "${DEVICE:-gpu}" = gpu ] && run driver "$s" --rays $rays --depth 4 --traversal driver
+  done
+  # The build alone: the LBVH; the LBVH and its collapse (an animated scene's every frame); the
+  # collapse of the SAH tree (built once on the CPU, before the timed builds).
+  run build-lbvh "$s" --build-only --traversal stack --bvh lbvh
+  run build-wide-lbvh "$s" --build-only --traversal wide --bvh lbvh
+  run build-wide-sah "$s" --build-only --traversal wide --bvh sah
+done
+# An animated scene: rebuild (+ collapse) and trace every frame.
+sk=skinned:${SKINNED:-1000000}
+run build-lbvh $sk --build-only --traversal stack --bvh lbvh
+run build-wide-lbvh $sk --build-only --traversal wide --bvh lbvh
+for rays in frame; do
+  run stack-lbvh $sk --rays $rays --depth 4 --traversal stack --bvh lbvh
+  run wide-lbvh $sk --rays $rays --depth 4 --traversal wide --bvh lbvh
+  [ "${DEVICE:-gpu}" = gpu ] && run driver $sk --rays $rays --depth 4 --traversal driver --driver-build fast-build
+done
+python3 - "$jsonl" <<'PY'
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+print("%-30s %-11s %-15s %10s %10s %12s %9s %9s" % ("scene", "rays", "tag", "Mrays/s", "gpu ms", "collapse ms", "wide nodes", "children"))
+for r in rows:
+    sc = r.get("scene")
+    name = (sc.get("path") or sc.get("name") or "?") if isinstance(sc, dict) else str(sc)
+    name = name.split("/")[-1]
+    f = r.get("frame", {}); ray = r.get("rays") or {}
+    collapse = next((p["ms"] for p in f.get("passes", []) if p.get("name") == "wide_collapse"), None)
+    wide = (r.get("bvh") or {}).get("wide") or {}
+    print("%-30s %-11s %-15s %10.1f %10.3f %12s %9s %9s" % (name[-30:], "build" if r["config"].get("build_only") or r["tag"].startswith("build") else r["config"].get("rays"),
+          r["tag"], ray.get("mrays_per_s") or 0.0, f.get("gpu_ms") or 0.0, "%.3f" % collapse if collapse is not None else "-",
+          wide.get("nodes", "-"), "%.2f" % wide["children_per_node"] if "children_per_node" in wide else "-"))
+PY
+rm -rf "$OUT/tmp"
+echo "records: $(wc -l < "$jsonl") in $jsonl; failed runs: $failures"
+[ "$failures" -eq 0 ]
