@@ -134,7 +134,7 @@ void expectGpuCollapseMatches(const Scene& scene, const std::string& name, const
             auto t = wideTracer(*gpu, tree, levels);
             const WideBvh g = readbackWide(*gpu->ctx, *wideCollapseOf(*t));
             const reference::Bvh binary =
-                tree == TreeKind::Sah ? reference::buildBinnedSah(scene.triangles)
+                tree == TreeKind::Sah ? reference::buildBinnedSah(scene.triangles, wideSahOptions())
                                       : readbackBuiltBvh(*gpu->ctx, gpu->builder, gpu->scene.triangleCount);
             const WideBvh c = reference::collapseWide(binary, scene.triangles);
             EXPECT_EQ(reference::validateWideBvh(g, scene.triangles), "") << name << " " << treeName(tree) << " levels " << levels;
@@ -284,5 +284,64 @@ TEST(WideFrames, ImagesEqualTheStackTraversals) {
     for (const char* name : {"cornell_box", "asset:alpha_mask", "asset:cornell_box_glass", "asset:lights_three"})
         expectFramesEqualStack(name, 96, 72);
 }
+
+// --- Every scene the driver's sweep covers (test_driver_gpu.cpp): the wide traversal over both
+// trees against the oracle, its ties bounded by the stack traversal's on the same rays -----------
+
+class WideSweep : public ::testing::TestWithParam<SceneCase> {};
+
+TEST_P(WideSweep, HitsMatchTheOracle) {
+    CANOPY_SCENE(path, GetParam().name);
+    const Scene scene = loadScene(path);
+    auto gpu = buildOnGpu(scene);
+    std::vector<gpu::Ray> rays;
+    uint32_t seed = 31;
+    for (RayKind kind : {RayKind::Eye, RayKind::Random, RayKind::Inside, RayKind::AxisParallel}) {
+        std::vector<gpu::Ray> r = makeRays(scene, kind, 2000, seed++);
+        rays.insert(rays.end(), r.begin(), r.end());
+    }
+    std::vector<gpu::Ray> segments = makeRays(scene, RayKind::Random, 2000, 77);
+    const float diag = glm::length(scene.boundsMax - scene.boundsMin);
+    for (size_t i = 0; i < segments.size(); ++i) segments[i].tmax = diag * (0.05f + 0.5f * float(i % 7) / 7.0f);
+    const HitComparison stack = compareWithOracle(scene, rays, gpu->trace(rays, false), true);
+    for (TreeKind tree : {TreeKind::Lbvh, TreeKind::Sah}) {
+        auto t = wideTracer(*gpu, tree);
+        FrameSettings s;
+        FrameStats ignored;
+        t->prepare(s, uint32_t(rays.size()), ignored);
+        const HitComparison c = compareWithOracle(scene, rays, traceRays(*gpu->ctx, gpu->renderer, *t, rays, false), true);
+        EXPECT_EQ(c.mismatches, 0u) << treeName(tree) << ": " << c.firstMismatch;
+        EXPECT_LE(c.ties, 2 * stack.ties + c.rays / 100) << treeName(tree) << ": ties beyond the stack traversal's";
+        if (!scene.triangles.empty()) EXPECT_GT(c.hits, c.rays / 50) << "too few rays hit anything";
+        const HitComparison a = compareWithOracle(scene, segments, traceRays(*gpu->ctx, gpu->renderer, *t, segments, true), false);
+        EXPECT_EQ(a.mismatches, 0u) << treeName(tree) << " any hit: " << a.firstMismatch;
+        EXPECT_EQ(reference::validateWideBvh(readbackWide(*gpu->ctx, *wideCollapseOf(*t)), scene.triangles), "") << treeName(tree);
+    }
+    gpu.reset();
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Project, WideSweep,
+    ::testing::Values(SceneCase{"cornell_box"}, SceneCase{"asset:alpha_mask"}, SceneCase{"asset:cornell_box_glass"},
+                      SceneCase{"asset:glass_prism"}, SceneCase{"asset:glass_slab"}, SceneCase{"asset:lights_three"},
+                      SceneCase{"asset:vertex_colors"}, SceneCase{"fixture:trs_animation"}, SceneCase{"fixture:skinned"},
+                      SceneCase{"fixture:morph"}, SceneCase{"fixture:sparse"}, SceneCase{"fixture:negative_scale"},
+                      SceneCase{"fixture:cameras"}, SceneCase{"fixture:lights"}, SceneCase{"fixture:box"},
+                      SceneCase{"fixture:triangle"}, SceneCase{"fixture:textured"}, SceneCase{"fixture:spheres"}),
+    sceneCaseName);
+
+INSTANTIATE_TEST_SUITE_P(
+    Corpus, WideSweep,
+    ::testing::Values(SceneCase{"2CylinderEngine"}, SceneCase{"AnimatedMorphCube"}, SceneCase{"AnimatedTriangle"},
+                      SceneCase{"Avocado"}, SceneCase{"Box"}, SceneCase{"BoxAnimated"}, SceneCase{"BoxInterleaved"},
+                      SceneCase{"BoxTextured"}, SceneCase{"Cameras"}, SceneCase{"CesiumMan"}, SceneCase{"CesiumMilkTruck"},
+                      SceneCase{"CornellBox"}, SceneCase{"Duck"}, SceneCase{"LightsPunctualLamp"},
+                      SceneCase{"MeshPrimitiveModes"}, SceneCase{"MetalRoughSpheresNoTextures"},
+                      SceneCase{"NegativeScaleTest"}, SceneCase{"OrientationTest"}, SceneCase{"RiggedSimple"},
+                      SceneCase{"SimpleMorph"}, SceneCase{"SimpleSparseAccessor"}, SceneCase{"StanfordBunny"},
+                      SceneCase{"TextureCoordinateTest"}, SceneCase{"TransmissionRoughnessTest"},
+                      SceneCase{"TransmissionTest"}, SceneCase{"Triangle"}, SceneCase{"WaterBottle"}),
+    sceneCaseName);
 
 } // namespace

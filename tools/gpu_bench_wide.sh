@@ -35,13 +35,14 @@ for s in "${scenes[@]}"; do
     run wide-lbvh "$s" --rays $rays --depth 4 --traversal wide --bvh lbvh
     [ "${DEVICE:-gpu}" = gpu ] && run driver "$s" --rays $rays --depth 4 --traversal driver
   done
-  # The build alone: the LBVH; the LBVH and its collapse (an animated scene's every frame); the
-  # collapse of the SAH tree (built once on the CPU, before the timed builds).
+  # The build alone: the LBVH; with the wide traversal the collapse of the LBVH (a static scene
+  # builds its LBVH once, in the warm-up: the timed builds are the collapse alone) and of the SAH
+  # tree (built once on the CPU, before the timed builds).
   run build-lbvh "$s" --build-only --traversal stack --bvh lbvh
   run build-wide-lbvh "$s" --build-only --traversal wide --bvh lbvh
   run build-wide-sah "$s" --build-only --traversal wide --bvh sah
 done
-# An animated scene: rebuild (+ collapse) and trace every frame.
+# An animated scene: the LBVH rebuilt (and collapsed) every frame, alone and with the frame's trace.
 sk=skinned:${SKINNED:-1000000}
 run build-lbvh $sk --build-only --traversal stack --bvh lbvh
 run build-wide-lbvh $sk --build-only --traversal wide --bvh lbvh

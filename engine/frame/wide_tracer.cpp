@@ -34,7 +34,7 @@ public:
         if (tree_ != TreeKind::Sah || sahBuilt_) return;
         const auto start = std::chrono::steady_clock::now();
         const auto triangles = readbackVector<gpu::Triangle>(*in_.ctx, in_.scene->triangles, in_.scene->triangleCount);
-        sah_ = reference::buildBinnedSah(triangles);
+        sah_ = reference::buildBinnedSah(triangles, wideSahOptions());
         uploaded_ = uploadBvh(*in_.ctx, sah_);
         sahBuilt_ = true;
         sahLevels_ = reference::bvhStats(sah_).depth + 2; // a wide level takes at least one binary level (+1: leaves cut)
@@ -153,6 +153,8 @@ const WideCollapse* wideCollapseOf(Tracer& tracer) {
 void setWideCollapseLevels(Tracer& tracer, uint32_t levels) {
     if (auto* t = dynamic_cast<WideTracing*>(&tracer)) t->setLevels(levels);
 }
+
+reference::SahOptions wideSahOptions() { return {16, gpu::kWideLeafMax, 1.0f}; }
 
 uint32_t wideStepCap(const VulkanContext& ctx, uint32_t maxTriangles) {
     const uint64_t everything = 2ull * maxTriangles + 64;

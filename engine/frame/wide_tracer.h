@@ -5,6 +5,7 @@
 // it is collapsed from (auto: sah for a static scene, lbvh for an animated one).
 #pragma once
 #include <memory>
+#include "reference/cpu_sah.h"
 #include "tracers.h"
 
 namespace canopy {
@@ -19,6 +20,10 @@ const WideCollapse* wideCollapseOf(Tracer& tracer);
 /// Level dispatches the collapse records before its one-workgroup tail (tests: 1 leaves every
 /// level below the root to the tail); 0 restores the tracer's own choice. Marks the tree stale.
 void setWideCollapseLevels(Tracer& tracer, uint32_t levels);
+
+/// The binned SAH tree the wide tracer collapses (--bvh sah): leaves of at most 3 triangles, the
+/// wide layout's own limit, so that the SAH decides them rather than the collapse cutting larger ones.
+reference::SahOptions wideSahOptions();
 
 /// The wide traversal's step cap (a step: one node visit or one triangle test): every node and
 /// triangle once, and below a driver's shader loop limit (each step up to 10 loop iterations).

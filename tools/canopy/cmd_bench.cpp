@@ -180,8 +180,9 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
                      bool buildOnly, const std::string& raySet, const std::string& label, ReferenceCache* references) {
     VulkanContext& ctx = session.ctx;
     FrameOptions options = run.options;
-    // --build-only times the GPU's build: the LBVH (--bvh auto's SAH tree is built once on the CPU).
-    if (buildOnly && options.settings.tree == TreeKind::Sah)
+    // --build-only times the GPU's build: the LBVH (--bvh auto's SAH tree is built once on the CPU),
+    // and with --traversal wide the collapse (of the SAH tree too: the build then records it alone).
+    if (buildOnly && options.settings.tree == TreeKind::Sah && options.settings.traversal != Traversal::Wide)
         throw Error("bench: --build-only times the GPU's build; --bvh sah is built once on the CPU");
     if (buildOnly && options.settings.tree == TreeKind::Auto) options.settings.tree = TreeKind::Lbvh;
     if (session.animated) { // each run starts at its own --time and --animation (both may be swept)
