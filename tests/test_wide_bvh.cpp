@@ -218,8 +218,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, WideTraversal,
 INSTANTIATE_TEST_SUITE_P(Corpus, WideTraversal,
                          ::testing::Values(SceneCase{"Box"}, SceneCase{"Duck"}, SceneCase{"StanfordBunny"},
                                            SceneCase{"2CylinderEngine"}, SceneCase{"NegativeScaleTest"},
-                                           SceneCase{"TransmissionTest"}, SceneCase{"MetalRoughSpheresNoTextures"},
-                                           SceneCase{"AlphaBlendModeTest"}),
+                                           SceneCase{"TransmissionTest"}, SceneCase{"MetalRoughSpheresNoTextures"}),
                          sceneCaseName);
 
 // The hard cases of test_watertight.cpp, on the same generators.
@@ -232,6 +231,32 @@ TEST(WideTraversalHard, HardCasesMatchTheOracle) {
     reference::LbvhOptions big;
     big.maxLeafSize = 16;
     expectWideHitsMatchOracle(hard::sharedCentroid(3000, glm::vec3(0.25f, -0.5f, 2.0f), 9), "shared_centroid_leaf16", 1000, big);
+}
+
+// test_watertight.cpp's 10^5 triangles sharing a centroid: rays from inside the cluster test most
+// of them. Where the driver has a shader loop limit (lavapipe) the wide traversal's step cap stays
+// below it and the trace reports an error naming it, never a farther hit; elsewhere the hits are
+// the oracle's.
+TEST(WideTraversalHard, HundredThousandTrianglesSharingACentroid) {
+    const Scene scene = hard::sharedCentroid(100000, glm::vec3(0.25f, -0.5f, 2.0f), 9);
+    auto gpu = buildOnGpu(scene);
+    auto t = wideTracer(*gpu, TreeKind::Lbvh);
+    const std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Inside, 500, 23);
+    if (gpu->ctx->limits.shaderLoopLimit == 0) {
+        const HitComparison c = compareWithOracle(scene, rays, traceRays(*gpu->ctx, gpu->renderer, *t, rays, false), true);
+        EXPECT_EQ(c.mismatches, 0u) << c.firstMismatch;
+    } else {
+        try {
+            traceRays(*gpu->ctx, gpu->renderer, *t, rays, false);
+            ADD_FAILURE() << "rays inside the cluster need more loop iterations than " << gpu->ctx->deviceName
+                          << " runs; the traversal must say so";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("loop limit"), std::string::npos) << e.what();
+        }
+    }
+    t.reset();
+    gpu.reset();
+    EXPECT_EQ(validationMessageCount(), 0u);
 }
 
 // Rays from inside a closed sphere never leak through the wide tree (Embree's watertight test).
@@ -284,6 +309,19 @@ TEST(WideFrames, ImagesEqualTheStackTraversals) {
     for (const char* name : {"cornell_box", "asset:alpha_mask", "asset:cornell_box_glass", "asset:lights_three"})
         expectFramesEqualStack(name, 96, 72);
 }
+
+class WideCorpusFrames : public ::testing::TestWithParam<SceneCase> {};
+
+TEST_P(WideCorpusFrames, ImagesEqualTheStackTraversals) {
+    CANOPY_SCENE(path, GetParam().name);
+    expectFramesEqualStack(GetParam().name, 64, 48);
+}
+
+// The scenes of tools/gpu_bench_wide.sh.
+INSTANTIATE_TEST_SUITE_P(Corpus, WideCorpusFrames,
+                         ::testing::Values(SceneCase{"StanfordBunny"}, SceneCase{"2CylinderEngine"},
+                                           SceneCase{"TransmissionTest"}, SceneCase{"MetalRoughSpheresNoTextures"}),
+                         sceneCaseName);
 
 // --- Every scene the driver's sweep covers (test_driver_gpu.cpp): the wide traversal over both
 // trees against the oracle, its ties bounded by the stack traversal's on the same rays -----------

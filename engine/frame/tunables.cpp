@@ -43,7 +43,7 @@ std::vector<Tunable> makeTable() {
                             "collapsed from --bvh's tree, the driver's ray tracing", K::Choice, CANOPY_FIELD(settings.traversal));
     traversal.choices = {"stack", "treelet", "wide", "driver"}; // the order of enum class Traversal
     t.push_back(traversal);
-    Tunable tree = row("bvh", "the stack traversal's tree: the LBVH built on the GPU, a binned SAH tree built once on the CPU "
+    Tunable tree = row("bvh", "the stack and wide traversals' tree: the LBVH built on the GPU, a binned SAH tree built once on the CPU "
                               "(static scenes), or auto: sah where it can be used, else lbvh", K::Choice, CANOPY_FIELD(settings.tree));
     tree.choices = {"auto", "lbvh", "sah"}; // the order of enum class TreeKind
     t.push_back(tree);
