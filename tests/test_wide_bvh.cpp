@@ -350,7 +350,9 @@ TEST_P(WideSweep, HitsMatchTheOracle) {
         const HitComparison c = compareWithOracle(scene, rays, traceRays(*gpu->ctx, gpu->renderer, *t, rays, false), true);
         EXPECT_EQ(c.mismatches, 0u) << treeName(tree) << ": " << c.firstMismatch;
         EXPECT_LE(c.ties, 2 * stack.ties + c.rays / 100) << treeName(tree) << ": ties beyond the stack traversal's";
-        if (!scene.triangles.empty()) EXPECT_GT(c.hits, c.rays / 50) << "too few rays hit anything";
+        if (!scene.triangles.empty()) {
+            EXPECT_GT(c.hits, c.rays / 50) << "too few rays hit anything";
+        }
         const HitComparison a = compareWithOracle(scene, segments, traceRays(*gpu->ctx, gpu->renderer, *t, segments, true), false);
         EXPECT_EQ(a.mismatches, 0u) << treeName(tree) << " any hit: " << a.firstMismatch;
         EXPECT_EQ(reference::validateWideBvh(readbackWide(*gpu->ctx, *wideCollapseOf(*t)), scene.triangles), "") << treeName(tree);
