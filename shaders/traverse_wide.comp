@@ -62,7 +62,9 @@ void trace(uint index) {
     uvec2 nodeGroup = uvec2(0u, 0x80000000u); // the root: node 0, one hit bit
     uvec2 triGroup = uvec2(0u);
     uint steps = 0u;
+    // Nodes (80 bytes) and triangles (48) in 16-byte words: whole-word loads (buffers.glsl).
     Words16 words = Words16(uint64_t(args.nodes));
+    Words16 triangleWords = Words16(uint64_t(args.triangles));
     for (;;) {
         if (++steps > args.stepCap) {
             atomicOr(args.counters.c.errorFlags, kErrorStepCap);
@@ -73,7 +75,9 @@ void trace(uint index) {
             triGroup.y &= ~(1u << bit);
             uint at = triGroup.x + bit;
             ++triangleTests;
-            WideTriangle tri = args.triangles.v[at];
+            uvec4 t0 = triangleWords.v[3u * at], t1 = triangleWords.v[3u * at + 1u], t2 = triangleWords.v[3u * at + 2u];
+            WideTriangle tri = WideTriangle(uintBitsToFloat(t0.xyz), t0.w, uintBitsToFloat(t1.xyz), t1.w,
+                                            uintBitsToFloat(t2.xyz), t2.w);
             float t, u, v;
             if (intersectTriangle(rs, tri.v0, tri.v1, tri.v2, ray.tmin, best.t, t, u, v)) {
                 if (TRIANGLE_FLAGS != 0u && tri.flags != 0u &&

@@ -310,6 +310,37 @@ TEST(WideFrames, ImagesEqualTheStackTraversals) {
         expectFramesEqualStack(name, 96, 72);
 }
 
+// An animated scene through the session: the LBVH is rebuilt and collapsed again every frame, so
+// every time's image is the stack traversal's at that time (a wide tree left from the first frame
+// would show the pose of t = 0).
+TEST(WideFrames, AnimatedSceneCollapsesEveryFrame) {
+    const Scene scene = loadScene(fixturePath("skinned"));
+    ASSERT_TRUE(scene.animated);
+    const gpu::CameraGpu camera = sceneCamera(scene, 64, 48);
+    auto images = [&](Traversal traversal) {
+        FrameSettings settings;
+        settings.traversal = traversal;
+        FrameSession session(lavapipeSession(scene, 64, 48), scene);
+        std::vector<Image8> out;
+        for (double t : {0.0, 0.4, 0.8, 1.2}) {
+            session.time = t;
+            const FrameStats stats = session.render(camera, settings);
+            if (traversal == Traversal::Wide) {
+                bool collapsed = false;
+                for (const PassTime& p : stats.passes) collapsed = collapsed || p.name == "wide_collapse";
+                EXPECT_TRUE(collapsed) << "time " << t << ": no collapse in the frame";
+            }
+            out.push_back(readFrameImage(session.ctx, session.targets));
+        }
+        return out;
+    };
+    const std::vector<Image8> stack = images(Traversal::Stack), wide = images(Traversal::Wide);
+    ASSERT_EQ(stack.size(), wide.size());
+    for (size_t i = 0; i < stack.size(); ++i) EXPECT_EQ(stack[i].rgba, wide[i].rgba) << "frame " << i;
+    EXPECT_NE(stack.front().rgba, stack.back().rgba) << "the scene should move between the frames";
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
 class WideCorpusFrames : public ::testing::TestWithParam<SceneCase> {};
 
 TEST_P(WideCorpusFrames, ImagesEqualTheStackTraversals) {

@@ -16,10 +16,10 @@ mkdir -p "$OUT/tmp"
 jsonl=$OUT/wide.jsonl
 : > "$jsonl"
 failures=0
-run() { # tag, scene, extra args
-  timeout ${RUN_TIMEOUT:-150} "$G/canopy" bench "$2" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} \
+run() { # tag (a prefix: the record's traversal-bvh follows), scene, extra args; one process, --sweep inside
+  timeout ${RUN_TIMEOUT:-240} "$G/canopy" bench "$2" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} \
       --frames ${FRAMES:-10} --warmup 3 --error off --json "$OUT/tmp/r.json" "${@:3}" > "$OUT/tmp/log" 2>&1 \
-    && python3 -c "import json; [print(json.dumps({**r, 'tag': '$1'})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
+    && python3 -c "import json; [print(json.dumps({**r, 'tag': '$1' + r['config']['traversal'] + ('' if r['config']['traversal'] == 'driver' else '-' + r['config']['bvh'])})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
     || { echo "failed: $1 $2 ${*:3} :: $(tail -1 "$OUT/tmp/log")" >&2; failures=$((failures + 1)); }
 }
 scenes=()
@@ -29,28 +29,21 @@ done
 scenes+=(soup:${SOUP:-1000000})
 for s in "${scenes[@]}"; do
   for rays in eye incoherent frame; do
-    run stack-sah "$s" --rays $rays --depth 4 --traversal stack --bvh sah
-    run stack-lbvh "$s" --rays $rays --depth 4 --traversal stack --bvh lbvh
-    run wide-sah "$s" --rays $rays --depth 4 --traversal wide --bvh sah
-    run wide-lbvh "$s" --rays $rays --depth 4 --traversal wide --bvh lbvh
-    [ "${DEVICE:-gpu}" = gpu ] && run driver "$s" --rays $rays --depth 4 --traversal driver
+    # stack-sah, stack-lbvh, wide-sah, wide-lbvh in one process (the sweep varies the first slowest)
+    run "" "$s" --rays $rays --depth 4 --sweep traversal=stack,wide --sweep bvh=sah,lbvh
+    [ "${DEVICE:-gpu}" = gpu ] && run "" "$s" --rays $rays --depth 4 --traversal driver
   done
-  # The build alone: the LBVH; with the wide traversal the collapse of the LBVH (a static scene
-  # builds its LBVH once, in the warm-up: the timed builds are the collapse alone) and of the SAH
-  # tree (built once on the CPU, before the timed builds).
-  run build-lbvh "$s" --build-only --traversal stack --bvh lbvh
-  run build-wide-lbvh "$s" --build-only --traversal wide --bvh lbvh
-  run build-wide-sah "$s" --build-only --traversal wide --bvh sah
+  # The build alone: the LBVH (stack), then with the wide traversal the collapse of the LBVH (a
+  # static scene builds its LBVH once, in the warm-up: the timed builds are the collapse alone),
+  # and the collapse of the SAH tree (built once on the CPU, before the timed builds).
+  run build- "$s" --build-only --bvh lbvh --sweep traversal=stack,wide
+  run build- "$s" --build-only --traversal wide --bvh sah
 done
 # An animated scene: the LBVH rebuilt (and collapsed) every frame, alone and with the frame's trace.
 sk=skinned:${SKINNED:-1000000}
-run build-lbvh $sk --build-only --traversal stack --bvh lbvh
-run build-wide-lbvh $sk --build-only --traversal wide --bvh lbvh
-for rays in frame; do
-  run stack-lbvh $sk --rays $rays --depth 4 --traversal stack --bvh lbvh
-  run wide-lbvh $sk --rays $rays --depth 4 --traversal wide --bvh lbvh
-  [ "${DEVICE:-gpu}" = gpu ] && run driver $sk --rays $rays --depth 4 --traversal driver --driver-build fast-build
-done
+run build- $sk --build-only --bvh lbvh --sweep traversal=stack,wide
+run "" $sk --rays frame --depth 4 --bvh lbvh --sweep traversal=stack,wide
+[ "${DEVICE:-gpu}" = gpu ] && run "" $sk --rays frame --depth 4 --traversal driver --driver-build fast-build
 python3 - "$jsonl" <<'PY'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
@@ -62,7 +55,7 @@ for r in rows:
     f = r.get("frame", {}); ray = r.get("rays") or {}
     collapse = next((p["ms"] for p in f.get("passes", []) if p.get("name") == "wide_collapse"), None)
     wide = (r.get("bvh") or {}).get("wide") or {}
-    print("%-30s %-11s %-15s %10.1f %10.3f %12s %9s %9s" % (name[-30:], "build" if r["config"].get("build_only") or r["tag"].startswith("build") else r["config"].get("rays"),
+    print("%-30s %-11s %-15s %10.1f %10.3f %12s %9s %9s" % (name[-30:], "build" if r["tag"].startswith("build") else r["config"].get("rays"),
           r["tag"], ray.get("mrays_per_s") or 0.0, f.get("gpu_ms") or 0.0, "%.3f" % collapse if collapse is not None else "-",
           wide.get("nodes", "-"), "%.2f" % wide["children_per_node"] if "children_per_node" in wide else "-"))
 PY
