@@ -80,8 +80,10 @@ void trace(uint index) {
                                             uintBitsToFloat(t2.xyz), t2.w);
             float t, u, v;
             if (intersectTriangle(rs, tri.v0, tri.v1, tri.v2, ray.tmin, best.t, t, u, v)) {
+                // Shadow rays (any hit) cross transmissive surfaces, attenuated (surface.glsl).
                 if (TRIANGLE_FLAGS != 0u && tri.flags != 0u &&
-                    !acceptFlaggedHit(args.scene, args.scene.s.triangles.v[tri.prim], tri.prim, ray.dir, u, v))
+                    !(ANY_HIT != 0u ? acceptShadowHit(args.scene, args.scene.s.triangles.v[tri.prim], tri.prim, ray.dir, u, v, best)
+                                    : acceptFlaggedHit(args.scene, args.scene.s.triangles.v[tri.prim], tri.prim, ray.dir, u, v)))
                     continue;
                 best = Hit(t, tri.prim, u, v);
                 if (ANY_HIT != 0u) break;
