@@ -21,6 +21,7 @@
 #include "engine/image/image.h"
 #include "engine/reference/cpu_render.h"
 #include "engine/scene/scene.h"
+#include "support/shading_scenes.h"
 #include "support/test_support.h"
 
 using namespace canopy;
@@ -136,11 +137,12 @@ TEST(AnimatedLight, MovesTheLitSpotWithItsNode) {
     pose.eye = {0.0, 6.0, 7.0};
     pose.target = {0.0, 0.0, 0.0};
     pose.fovDegrees = 50.0f;
-    const std::string view = " --eye 0,6,7 --target 0,0,0 --fov 50";
+    // The spot alone (no sky light), so that its pool of light stands out.
+    const std::string view = " --eye 0,6,7 --target 0,0,0 --fov 50 --environment none";
     const Image8 early = renderCli(path, view + " --time 0", dir + "/t0.png");
     const Image8 late = renderCli(path, view + " --time 2", dir + "/t2.png");
-    expectMatches(early, ref::renderReference(withSpotAt(scene, 0.0), cameraToGpu(pose, kW, kH, scene.origin)).image, "t0", dir);
-    expectMatches(late, ref::renderReference(withSpotAt(scene, 2.0), cameraToGpu(pose, kW, kH, scene.origin)).image, "t2", dir);
+    expectMatches(early, ref::renderReference(withoutEnvironment(withSpotAt(scene, 0.0)), cameraToGpu(pose, kW, kH, scene.origin)).image, "t0", dir);
+    expectMatches(late, ref::renderReference(withoutEnvironment(withSpotAt(scene, 2.0)), cameraToGpu(pose, kW, kH, scene.origin)).image, "t2", dir);
     // The pool of light under the spot: at x = -2 at 0 s, at x = 2 at 2 s (the floor at y = 0).
     const glm::ivec2 left = project(pose, {-2, 0, 0}), right = project(pose, {2, 0, 0});
     EXPECT_GT(brightness(early, left.x, left.y), brightness(early, right.x, right.y) + 0.3);

@@ -21,6 +21,7 @@
 #include "engine/reference/cpu_render.h"
 #include "engine/scene/scene.h"
 #include "support/built_scene.h"
+#include "support/shading_scenes.h"
 #include "support/test_support.h"
 
 using namespace canopy;
@@ -36,8 +37,9 @@ constexpr double kMaxRmse = 2.0 / 255.0;
 constexpr uint32_t kSize = 64;
 
 // Shade specialization constants (shaders/shade.comp), as indices into ShadeVariant::constants().
-constexpr size_t kSpecularConstant = 9, kClearcoatConstant = 10, kVolumeConstant = 11, kBlendConstant = 12,
-                 kShadowsConstant = 13;
+// Indices in ShadeVariant::constants() (constant_id - 1): after the sampled lights' 10-12.
+constexpr size_t kSpecularConstant = 12, kClearcoatConstant = 13, kVolumeConstant = 14, kBlendConstant = 15,
+                 kShadowsConstant = 16;
 
 std::string metricsText(const ImageMetrics& m) {
     char buf[160];
@@ -218,7 +220,8 @@ TEST(MaterialsGpu, BlendPaneShowsTheWallBehind) {
     EXPECT_GT(compareImages(blended, shallow, kPixelThreshold).fractionOver, 0.05);
     // alpha 0.3 in linear radiance: the pane's pixel is 0.3 x the opaque pane plus 0.7 x the wall
     // behind it (lights off, so no shadow differs; the CPU reference's linear image).
-    Scene dark = scene, darkSolid = opaque, darkClear = scene;
+    // (The environment's sampled rays go too: their random directions see different things.)
+    Scene dark = withoutEnvironment(scene), darkSolid = withoutEnvironment(opaque), darkClear = withoutEnvironment(scene);
     for (Scene* s : {&dark, &darkSolid, &darkClear})
         for (gpu::Light& l : s->lights) l.intensity = 0.0f;
     for (gpu::Material& m : darkClear.materials)
@@ -240,7 +243,8 @@ TEST(MaterialsGpu, BlendPaneShowsTheWallBehind) {
 }
 
 TEST(MaterialsGpu, ShadowRaysCrossTransmissiveSurfaces) {
-    const Scene scene = asset("glass_lantern");
+    // The lantern's light alone: the sky's light through the room's openings is not under test.
+    const Scene scene = withoutEnvironment(asset("glass_lantern"));
     ASSERT_TRUE(scene.features.shadowTransmit);
     FrameSettings opaque;
     opaque.opaqueShadows = true;

@@ -121,10 +121,13 @@ CpuPath tracePath(const CpuScene& cpuScene, const gpu::Ray& ray, float coneSprea
             }
             // The sampled lights after the lights, in shade.comp's order (environment, emissive).
             const SampleKey key{pixel, sample, rayIndex};
-            for (const SampledShadow& s : {environmentShadow(scene, h, slot.weight, key), emissiveShadow(cpuScene, h, slot.weight, key)}) {
+            // Their weight is the surface's (h.weight: after BLEND's alpha and the coat), their rays
+            // cross transmissive surfaces as the lights' do.
+            for (const SampledShadow& s : {environmentShadow(scene, h, h.weight, key), emissiveShadow(cpuScene, h, h.weight, key)}) {
                 if (!s.facing || !(maxOf(s.contribution) >= settings.minWeight)) continue;
                 ++path.rays.shadow;
-                if (!anyHitScene(cpuScene, s.ray)) path.radiance += s.contribution;
+                const ShadowTrace shadow = traceShadow(cpuScene, s.ray);
+                if (!shadow.blocked) path.radiance += unblockedShadow(shadow, s.contribution, variants.shadows);
             }
             const bool spawn = slot.depth < settings.depth;
             const bool keepR = (variants.reflection || variants.transmission) && spawn && maxOf(h.wr) >= settings.minWeight;
