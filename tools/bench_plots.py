@@ -30,7 +30,7 @@ import math
 import os
 import sys
 
-DEFAULT = {"traversal": "stack", "depth": 4, "min_weight": 1e-4}  # the engine's defaults (README)
+DEFAULT = {"traversal": "stack", "depth": 4, "min_weight": 1e-4, "spp": 1}  # the engine's defaults (README)
 PASS_GROUPS = [  # (label, test on a pass name), first match wins; in stacking order
     ("build", lambda n: n.split(".")[0] in ("animate", "morton", "sort", "leaves", "hierarchy", "bounds")),
     ("raygen", lambda n: n == "raygen"),
@@ -84,7 +84,7 @@ def from_record(r):
         "device": r["device"]["name"],
         "width": r["frame"]["width"], "height": r["frame"]["height"],
         "traversal": c.get("traversal"), "depth": c.get("depth"), "min_weight": c.get("min_weight"),
-        "batch": c.get("batch"), "zorder": c.get("zorder"), "ray_hash": c.get("ray_hash"),
+        "spp": c.get("spp"), "batch": c.get("batch"), "zorder": c.get("zorder"), "ray_hash": c.get("ray_hash"),
         "sweep": c.get("sweep", {}),
         "ms": spread.get(STAT, r["frame"]["gpu_ms"]), "wall_ms": r["frame"].get("wall_ms"),
         "passes": {p["name"]: p["ms"] for p in r["frame"]["passes"]},
@@ -116,6 +116,7 @@ def from_csv(path):
                 "width": cfg("width", "width", int), "height": cfg("height", "height", int),
                 "traversal": sweep.get("traversal"), "depth": cfg("depth", "depth", int),
                 "min_weight": cfg("min_weight", "min-weight", float), "batch": cfg("batch", "batch", int),
+                "spp": cfg("spp", "spp", int),
                 "zorder": on_off(sweep.get("zorder")), "ray_hash": on_off(sweep.get("ray-hash")), "sweep": sweep,
                 "ms": num(d[STAT + "_ms"]), "wall_ms": num(d.get("wall_ms")),
                 "passes": {k[:-3]: float(v) for k, v in d.items()
@@ -151,12 +152,13 @@ def read(paths):
 def is_default(r):
     """The engine's default configuration; an option the records do not hold (CSV) counts as it."""
     return (r["traversal"] in (None, DEFAULT["traversal"]) and r["depth"] in (None, DEFAULT["depth"])
-            and (r["min_weight"] is None or math.isclose(r["min_weight"], DEFAULT["min_weight"], rel_tol=1e-3)))
+            and (r["min_weight"] is None or math.isclose(r["min_weight"], DEFAULT["min_weight"], rel_tol=1e-3))
+            and r.get("spp") in (None, DEFAULT["spp"]))
 
 
 def config_key(r):
     return (r["scene"], r["width"], r["height"], r["device"], r["traversal"], r["depth"], r["min_weight"],
-            r["batch"], r["zorder"], r["ray_hash"])
+            r.get("spp"), r["batch"], r["zorder"], r["ray_hash"])
 
 
 def distinct(points):
@@ -185,6 +187,8 @@ def describe(r):
         parts.append(f"depth {r['depth']}")
     if r["min_weight"] is not None:
         parts.append(f"min-weight {r['min_weight']:g}")
+    if r.get("spp") is not None:
+        parts.append(f"spp {r['spp']}")
     return ", ".join(parts)
 
 
@@ -317,7 +321,8 @@ def depth_rows(rows):
     """Pareto records of the stack traversal at the default --min-weight, by scene, by depth."""
     out = {}
     for s, rs in by_scene([r for r in rows if r["experiment"] == "pareto" and r["traversal"] in (None, "stack")]).items():
-        rs = [r for r in rs if r["min_weight"] is None or math.isclose(r["min_weight"], DEFAULT["min_weight"], rel_tol=1e-3)]
+        rs = [r for r in rs if (r["min_weight"] is None or math.isclose(r["min_weight"], DEFAULT["min_weight"], rel_tol=1e-3))
+              and r.get("spp") in (None, DEFAULT["spp"])]
         if rs:
             out[s] = sorted(rs, key=lambda r: r["depth"])
     return out

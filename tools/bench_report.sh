@@ -42,13 +42,15 @@ run() { # experiment, scene, bench options...
   echo "done ($((SECONDS - t0)) s): $experiment $name $*" >&2
 }
 
-for s in "${SCENES[@]}"; do run scenes "$s" --sweep traversal=stack,treelet; done
-for s in "${PARETO_SCENES[@]}"; do
+# EXPERIMENTS: which of them run (default all four), e.g. EXPERIMENTS=pareto.
+want() { [[ " ${EXPERIMENTS:-scenes pareto batch coherence} " == *" $1 "* ]]; }
+want scenes && for s in "${SCENES[@]}"; do run scenes "$s" --sweep traversal=stack,treelet; done
+want pareto && for s in "${PARETO_SCENES[@]}"; do
   run pareto "$s" --sweep spp="${PARETO_SPPS:-1}" --sweep depth="$PARETO_DEPTHS" --sweep min-weight="$PARETO_MIN_WEIGHTS" \
     --reference-flip "${REFERENCE_FLIP:-0.001}"
 done
-for s in "${BATCH_SCENES[@]}"; do run batch "$s" --traversal treelet --sweep batch="$BATCHES"; done
-for s in "${COHERENCE_SCENES[@]}"; do
+want batch && for s in "${BATCH_SCENES[@]}"; do run batch "$s" --traversal treelet --sweep batch="$BATCHES"; done
+want coherence && for s in "${COHERENCE_SCENES[@]}"; do
   run coherence "$s" --traversal treelet --sweep zorder=off,on --sweep ray-hash=off,on
   run coherence "$s" --traversal stack --sweep zorder=off,on
 done

@@ -28,9 +28,9 @@ SCENES=("$G"/assets/*.gltf "$S/Duck/Duck.glb" "$S/StanfordBunny/StanfordBunny.gl
 PARETO_SCENES=("$G/assets/cornell_box_glass.gltf" "$G/assets/glass_prism.gltf" "$S/TransmissionTest/TransmissionTest.glb"
                "$S/TransmissionRoughnessTest/TransmissionRoughnessTest.glb"
                "$S/MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb")
-PARETO_DEPTHS=0,1,2,4,8
-PARETO_MIN_WEIGHTS=0.1,0.01,0.0001
-PARETO_SPPS=1,2,4,8
+PARETO_DEPTHS=${PARETO_DEPTHS:-0,1,2,4,8}
+PARETO_MIN_WEIGHTS=${PARETO_MIN_WEIGHTS:-0.1,0.01,0.0001}
+PARETO_SPPS=${PARETO_SPPS:-1,2,4,8}
 BATCH_SCENES=("$S/2CylinderEngine/2CylinderEngine.glb" "$S/StanfordBunny/StanfordBunny.glb")
 BATCHES=65536,262144,1048576,2073600
 COHERENCE_SCENES=("$S/2CylinderEngine/2CylinderEngine.glb" "$S/MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb"
