@@ -548,6 +548,31 @@ TEST(ViewerFiles, DroppedSceneOpens) {
     EXPECT_EQ(lines[1], fs::absolute(cornell()).lexically_normal().string());
 }
 
+// A dropped .hdr is the light from outside (--environment FILE.hdr): the scene and the camera stay.
+TEST(ViewerFiles, DroppedEnvironmentLightsTheScene) {
+    if (!useDisplay()) return;
+    std::string dir = tempDir("viewer-drop-hdr");
+    ImageF sky;
+    sky.width = 16;
+    sky.height = 8;
+    sky.channels = 3;
+    sky.data.assign(size_t(sky.width) * sky.height * 3, 0.0f);
+    for (size_t i = 0; i < sky.data.size(); i += 3) sky.data[i] = 2.0f, sky.data[i + 1] = 0.5f, sky.data[i + 2] = 0.1f; // orange
+    const std::string hdr = dir + "/orange.hdr";
+    writeHdr(hdr, sky);
+    CommandResult r = view(cornell() + " --width 160 --height 120 --overlay off --frames 3 --drop-at 1:" + hdr + " --screenshot " +
+                           dir + "/view.png");
+    EXPECT_EQ(field(r.out, "scene"), cornell()) << r.out;
+    EXPECT_EQ(field(r.out, "message"), "environment " + hdr) << r.out;
+    unsigned spp = 0;
+    ASSERT_EQ(std::sscanf(field(r.out, "samples").c_str(), "%u", &spp), 1) << r.out;
+    const std::string size = " --width 160 --height 120 --spp " + std::to_string(spp);
+    const Image8 lit = render(cornell() + size + " --environment " + hdr, dir + "/lit.png");
+    expectSameImage(readPng(dir + "/view.png"), lit, "after the drop vs canopy render --environment of the map");
+    const Image8 sky0 = render(cornell() + size, dir + "/sky.png");
+    EXPECT_GT(compareImages(lit, sky0, 8.0 / 255.0).fractionOver, 0.01) << "the map changed nothing";
+}
+
 // A file that does not open leaves the scene shown as it was and says why, in the overlay (the
 // message the viewer prints on exit is the one it draws) and on stderr.
 TEST(ViewerFiles, BadDropKeepsTheSceneAndSaysWhy) {
@@ -561,7 +586,7 @@ TEST(ViewerFiles, BadDropKeepsTheSceneAndSaysWhy) {
         std::string file, says;
     };
     for (const Case& c : {Case{dir + "/broken.gltf", dir + "/broken.gltf"}, Case{dir + "/model.obj", "not a glTF file"},
-                          Case{dir + "/sky.hdr", "environment maps are not supported yet"}}) {
+                          Case{dir + "/sky.hdr", "cannot read HDR"}}) {
         CommandResult r = view(cornell() + " --width 96 --height 72 --overlay off --frames 3 --drop-at 1:" + c.file + " --screenshot " +
                                dir + "/view.png");
         EXPECT_EQ(field(r.out, "scene"), cornell()) << c.file;

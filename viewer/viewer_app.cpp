@@ -547,6 +547,7 @@ void Viewer::openFile(const std::string& path) {
     Scene next;
     try {
         next = loadAnyScene(path);
+        cli::applyEnvironment(options_.frame, next); // the light from outside stays the one chosen
     } catch (const Error& e) {
         fail(e.what()); // the scene shown stays
         return;
@@ -557,7 +558,27 @@ void Viewer::openFile(const std::string& path) {
 }
 
 // The place where .hdr environments plug in, once the engine takes one (`--environment FILE.hdr`).
-void Viewer::openEnvironment(const std::string& path) { fail(path + ": environment maps are not supported yet"); }
+// A dropped .hdr becomes the light from outside the scene (--environment FILE.hdr); the scene,
+// the camera and the pivot stay. A file that does not load leaves everything as it was.
+void Viewer::openEnvironment(const std::string& path) {
+    Scene next = scene_;
+    cli::FrameOptions frame = options_.frame;
+    frame.environment = path;
+    try {
+        cli::applyEnvironment(frame, next);
+    } catch (const Error& e) {
+        fail(e.what());
+        return;
+    }
+    const CameraPose pose = pose_;
+    const int slot = cameraSlot_;
+    const glm::vec3 pivot = pivot_;
+    options_.frame.environment = path; // a scene dropped later keeps this light
+    replaceScene(std::move(next), scenePath_);
+    setPose(pose, slot);
+    pivot_ = pivot;
+    note("environment " + path);
+}
 
 // The new scene gets a session of its own. On a window with its own device (lavapipe) only the
 // engine's session is made again; where the window shares the engine's device, the window's
