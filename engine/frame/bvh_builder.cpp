@@ -1,4 +1,5 @@
 #include "bvh_builder.h"
+#include "core/error.h"
 #include "core/scope_exit.h"
 
 namespace canopy {
@@ -18,16 +19,31 @@ void destroyBvhBuilder(const VulkanContext& ctx, BvhBuilder& b) {
     destroyMortonPass(ctx, b.morton);
     destroyRadixSort(ctx, b.sort);
     destroyGpuLbvh(ctx, b.lbvh);
+    destroyGpuPloc(ctx, b.ploc);
     b = BvhBuilder{};
 }
 
 void recordBvhBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, BvhBuilder& b,
-                    VkDeviceAddress triangles, uint32_t count) {
+                    VkDeviceAddress triangles, uint32_t count, TreeKind tree) {
     recordMorton(ctx, cmd, timer, b.morton, triangles, count, b.options.mortonBits, b.sort.keys[0].address,
                  b.sort.values[0].address);
     uint32_t r = recordRadixSort(ctx, cmd, timer, b.sort, count, b.options.mortonBits);
-    recordLbvhTopology(ctx, cmd, timer, b.lbvh, b.sort.keys[r].address, b.sort.values[r].address, triangles, count,
-                       b.options);
+    if (tree != TreeKind::Ploc) {
+        recordLbvhTopology(ctx, cmd, timer, b.lbvh, b.sort.keys[r].address, b.sort.values[r].address, triangles, count,
+                           b.options);
+        b.built = TreeKind::Lbvh;
+        return;
+    }
+    if (count > b.lbvh.maxTriangles)
+        throw Error("PLOC build of " + std::to_string(count) + " triangles: buffers sized for " +
+                    std::to_string(b.lbvh.maxTriangles));
+    if (b.ploc.init.pipeline == VK_NULL_HANDLE) {
+        destroyGpuPloc(ctx, b.ploc);
+        b.ploc = createGpuPloc(ctx, b.maxTriangles);
+    }
+    recordLeaves(ctx, cmd, timer, b.lbvh, b.sort.keys[r].address, b.sort.values[r].address, triangles, count, b.options);
+    recordPloc(ctx, cmd, timer, b.ploc, b.lbvh, count);
+    b.built = TreeKind::Ploc;
 }
 
 BvhView viewOf(const BvhBuilder& b) {

@@ -112,9 +112,10 @@ void destroyFrameTargets(const VulkanContext& ctx, FrameTargets& targets);
 enum class Traversal { Stack, Treelet, Wide, Driver };
 
 /// The tree the stack traversal walks: the LBVH the GPU builds (every frame of an animated scene),
-/// or a binned SAH tree built once on the CPU for a static scene (engine/reference/cpu_sah.h);
+/// a binned SAH tree built once on the CPU for a static scene (engine/reference/cpu_sah.h), or the
+/// PLOC tree the GPU builds over the LBVH's leaves (engine/passes/ploc_build.h, as often as the LBVH);
 /// Auto: the SAH tree where it can be used (a static scene, the stack traversal), else the LBVH.
-enum class TreeKind { Auto, Lbvh, Sah };
+enum class TreeKind { Auto, Lbvh, Sah, Ploc };
 
 /// Tunables of the treelet traversal (DESIGN.md: --treelet-depth, --treelet-min, --batch, --ray-hash).
 struct TreeletSettings {

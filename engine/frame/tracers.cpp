@@ -58,18 +58,25 @@ private:
     bool countVisits_ = false;
 };
 
-/// The stack and treelet tracers: the session's LBVH, built here.
+/// The stack and treelet tracers: the session's GPU tree (the LBVH, or for the stack traversal
+/// with --bvh ploc the PLOC tree in the same buffers), built here.
 class LbvhTracer : public Tracer {
 public:
-    explicit LbvhTracer(const TracerInputs& in) : in_(in), stack_(*in.ctx, *in.renderer, *in.scene) {}
-    bool stale() const override { return !in_.lbvh->built || in_.animated; }
+    explicit LbvhTracer(const TracerInputs& in, TreeKind tree = TreeKind::Lbvh)
+        : in_(in), stack_(*in.ctx, *in.renderer, *in.scene), tree_(tree) {}
+    TreeKind tree() const override { return tree_; }
+    bool stale() const override { return !in_.lbvh->built || in_.lbvh->builder.built != tree_ || in_.animated; }
     void recordBuild(VkCommandBuffer cmd) override {
         recordBvhBuild(*in_.ctx, cmd, in_.renderer->timer, in_.lbvh->builder, in_.scene->triangles.address,
-                       in_.scene->triangleCount);
+                       in_.scene->triangleCount, tree_);
         in_.lbvh->built = true;
         ++in_.lbvh->builds;
     }
-    nlohmann::json treeJson(uint32_t treelets) const override { return bvhJson(treeStats(), treelets); }
+    nlohmann::json treeJson(uint32_t treelets) const override {
+        nlohmann::json j = bvhJson(treeStats(), treelets);
+        if (tree_ == TreeKind::Ploc) j["structure"] = "ploc";
+        return j;
+    }
     reference::BvhStats treeStats() const override {
         return reference::bvhStats(readbackBuiltBvh(*in_.ctx, in_.lbvh->builder, in_.scene->triangleCount));
     }
@@ -77,6 +84,7 @@ public:
 protected:
     TracerInputs in_;
     StackTraversal stack_;
+    TreeKind tree_;
 };
 
 class StackTracer final : public LbvhTracer {
@@ -278,7 +286,13 @@ TreeKind treeFor(const FrameSettings& settings, bool animated) {
 }
 
 std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal, TreeKind tree) {
-    if (traversal == Traversal::Wide) return makeWideTracer(inputs, tree == TreeKind::Sah ? TreeKind::Sah : TreeKind::Lbvh);
+    if (traversal == Traversal::Wide)
+        return makeWideTracer(inputs, tree == TreeKind::Sah || tree == TreeKind::Ploc ? tree : TreeKind::Lbvh);
+    if (tree == TreeKind::Ploc) {
+        if (traversal != Traversal::Stack)
+            throw Error("--bvh ploc: traced by --traversal stack or wide only (the treelets are cut from the LBVH, the driver builds its own)");
+        return std::make_unique<StackTracer>(inputs, TreeKind::Ploc);
+    }
     if (tree == TreeKind::Sah) {
         if (traversal != Traversal::Stack)
             throw Error("--bvh sah: traced by --traversal stack or wide only (the treelets are cut from the LBVH, the driver builds its own)");

@@ -43,15 +43,15 @@ public:
     bool stale() const override {
         if (!collapsed_) return true;
         if (tree_ == TreeKind::Sah) return false;
-        return !in_.lbvh->built || in_.animated || collapsedOf_ != in_.lbvh->builds;
+        return !gpuTreeBuilt() || in_.animated || collapsedOf_ != in_.lbvh->builds;
     }
     void recordBuild(VkCommandBuffer cmd) override {
         BinaryTreeRefs refs;
         uint32_t levels = levels_;
-        if (tree_ == TreeKind::Lbvh) {
-            if (!in_.lbvh->built || in_.animated) {
+        if (tree_ != TreeKind::Sah) { // the GPU's tree: the LBVH or PLOC
+            if (!gpuTreeBuilt() || in_.animated) {
                 recordBvhBuild(*in_.ctx, cmd, in_.renderer->timer, in_.lbvh->builder, in_.scene->triangles.address,
-                               in_.scene->triangleCount);
+                               in_.scene->triangleCount, tree_);
                 in_.lbvh->built = true;
                 ++in_.lbvh->builds;
             }
@@ -106,7 +106,7 @@ public:
     nlohmann::json treeJson(uint32_t treelets) const override {
         nlohmann::json j = bvhJson(treeStats(), treelets);
         j["structure"] = "wide";
-        j["binary"] = tree_ == TreeKind::Sah ? "sah" : "lbvh";
+        j["binary"] = tree_ == TreeKind::Sah ? "sah" : tree_ == TreeKind::Ploc ? "ploc" : "lbvh";
         const reference::WideStats w = reference::wideStats(readbackWide(*in_.ctx, collapse_));
         j["wide"] = {{"nodes", w.nodes}, {"leaves", w.leaves}, {"depth", w.depth},
                      {"children_per_node", w.childrenPerNode}, {"triangles_per_leaf", w.trianglesPerLeaf},
@@ -124,6 +124,8 @@ public:
     }
 
 private:
+    /// The session's GPU tree is built, as this tracer's kind (the LBVH or PLOC share its buffers).
+    bool gpuTreeBuilt() const { return in_.lbvh->built && in_.lbvh->builder.built == tree_; }
     TracerInputs in_;
     TreeKind tree_;
     WideCollapse collapse_;

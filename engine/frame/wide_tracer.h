@@ -1,8 +1,9 @@
 // The wide tracer (issue 19, point 3): the 8-wide compressed BVH of Ylitie, Karras & Laine 2017,
 // collapsed on the GPU from the binary tree (the session's LBVH, collapsed after every build, or
 // the binned SAH tree of a static scene, built once on the CPU, uploaded and collapsed once) and
-// traced by traverse_wide.comp. `--traversal wide`, with `--bvh lbvh|sah|auto` choosing the tree
-// it is collapsed from (auto: sah for a static scene, lbvh for an animated one).
+// traced by traverse_wide.comp. `--traversal wide`, with `--bvh lbvh|sah|ploc|auto` choosing the
+// tree it is collapsed from (auto: sah for a static scene, lbvh for an animated one; ploc: the GPU's
+// PLOC tree, rebuilt and collapsed as often as the LBVH).
 #pragma once
 #include <memory>
 #include "reference/cpu_sah.h"
@@ -12,7 +13,7 @@ namespace canopy {
 
 struct WideCollapse;
 
-/// The wide tracer over `tree` (Lbvh or Sah). Throws canopy::Error for Sah on an animated scene.
+/// The wide tracer over `tree` (Lbvh, Ploc or Sah). Throws canopy::Error for Sah on an animated scene.
 std::unique_ptr<Tracer> makeWideTracer(const TracerInputs& inputs, TreeKind tree);
 
 /// The wide tracer's collapse (its GPU buffers, which tests read back) or nullptr: another tracer.
