@@ -59,6 +59,71 @@ void swapRootToZero(uint r) {
     }
 }
 
+// Chunked iterations over global memory, for more clusters than invocations (only when the
+// recorded grid iterations ran out first).
+void globalIteration(inout uint n, inout uint src, uint rank, uint size) {
+    CoherentPlocClusterBuffer cin = clustersOf(src);
+    CoherentPlocClusterBuffer cout = clustersOf(src ^ 1u);
+    for (uint base = 0u; base < n; base += size) { // rule 3a
+        uint i = base + rank;
+        if (i < n) {
+            PlocCluster a = cin.v[i];
+            uint lo = i >= kPlocRadius ? i - kPlocRadius : 0u;
+            uint hi = min(n - 1u, i + kPlocRadius);
+            uint best = kInvalid;
+            float bestArea = 0.0;
+            for (uint j = lo; j <= hi; ++j) {
+                if (j == i) continue;
+                PlocCluster b = cin.v[j];
+                float d = mergedArea(a.bmin, a.bmax, b.bmin, b.bmax);
+                if (best == kInvalid || d < bestArea) { best = j; bestArea = d; }
+            }
+            args.nearest.v[i] = best;
+        }
+    }
+    memoryBarrierBuffer();
+    barrier();
+    uint carry = 0u;
+    for (uint base = 0u; base < n; base += size) { // rule 3b, chunk by chunk
+        uint i = base + rank;
+        uint keep = 0u;
+        if (i < n) {
+            uint j = args.nearest.v[i];
+            keep = survives(i, j, args.nearest.v[j]);
+        }
+        uint total;
+        uint before = workgroupExclusiveAdd(keep, total);
+        if (i < n) args.offsets.v[i] = carry + before;
+        carry += total;
+    }
+    memoryBarrierBuffer();
+    barrier();
+    for (uint base = 0u; base < n; base += size) { // rule 3c
+        uint i = base + rank;
+        if (i < n) {
+            uint j = args.nearest.v[i];
+            if (survives(i, j, args.nearest.v[j]) != 0u) {
+                PlocCluster a = cin.v[i];
+                PlocCluster next = a;
+                if (args.nearest.v[j] == i) {
+                    PlocCluster b = cin.v[j];
+                    PLOC_MERGE(a, b, next, args.nodes, args.leafParent)
+                }
+                cout.v[args.offsets.v[i]] = next;
+            }
+        }
+    }
+    memoryBarrierBuffer();
+    barrier();
+    n = carry;
+    src ^= 1u;
+}
+
+// At most one cluster per invocation: the clusters and their neighbours stay in shared memory;
+// only the nodes and parent links go out.
+shared PlocCluster local[gl_WorkGroupSize.x];
+shared uint localNearest[gl_WorkGroupSize.x];
+
 void main() {
     uint rank = workgroupRank(); // the element order of workgroupExclusiveAdd
     uint size = gl_WorkGroupSize.x;
@@ -70,69 +135,48 @@ void main() {
     uint n = liveCount;
     uint src = liveBuffer;
     if (n < 2u) return; // uniform: a one-leaf tree has its root from ploc_init
+    while (n > size) globalIteration(n, src, rank, size);
+    if (rank < n) local[rank] = clustersOf(src).v[rank];
+    barrier();
     while (n > 1u) {
-        CoherentPlocClusterBuffer cin = clustersOf(src);
-        CoherentPlocClusterBuffer cout = clustersOf(src ^ 1u);
-        // Rule 3a.
-        for (uint base = 0u; base < n; base += size) {
-            uint i = base + rank;
-            if (i < n) {
-                PlocCluster a = cin.v[i];
-                uint lo = i >= kPlocRadius ? i - kPlocRadius : 0u;
-                uint hi = min(n - 1u, i + kPlocRadius);
-                uint best = kInvalid;
-                float bestArea = 0.0;
-                for (uint j = lo; j <= hi; ++j) {
-                    if (j == i) continue;
-                    PlocCluster b = cin.v[j];
-                    float d = mergedArea(a.bmin, a.bmax, b.bmin, b.bmax);
-                    if (best == kInvalid || d < bestArea) { best = j; bestArea = d; }
-                }
-                args.nearest.v[i] = best;
+        PlocCluster a;
+        if (rank < n) { // rule 3a
+            a = local[rank];
+            uint lo = rank >= kPlocRadius ? rank - kPlocRadius : 0u;
+            uint hi = min(n - 1u, rank + kPlocRadius);
+            uint best = kInvalid;
+            float bestArea = 0.0;
+            for (uint j = lo; j <= hi; ++j) {
+                if (j == rank) continue;
+                float d = mergedArea(a.bmin, a.bmax, local[j].bmin, local[j].bmax);
+                if (best == kInvalid || d < bestArea) { best = j; bestArea = d; }
             }
+            localNearest[rank] = best;
         }
-        memoryBarrierBuffer();
         barrier();
-        // Rule 3b: survivors and their exclusive scan, chunk by chunk.
-        uint carry = 0u;
-        for (uint base = 0u; base < n; base += size) {
-            uint i = base + rank;
-            uint keep = 0u;
-            if (i < n) {
-                uint j = args.nearest.v[i];
-                keep = survives(i, j, args.nearest.v[j]);
-            }
-            uint total;
-            uint before = workgroupExclusiveAdd(keep, total);
-            if (i < n) args.offsets.v[i] = carry + before;
-            carry += total;
+        uint keep = 0u, j = 0u;
+        bool mutual = false;
+        PlocCluster b;
+        if (rank < n) { // rule 3b
+            j = localNearest[rank];
+            mutual = localNearest[j] == rank;
+            keep = survives(rank, j, localNearest[j]);
+            b = local[j];
         }
-        memoryBarrierBuffer();
-        barrier();
-        // Rule 3c.
-        for (uint base = 0u; base < n; base += size) {
-            uint i = base + rank;
-            if (i < n) {
-                uint j = args.nearest.v[i];
-                bool mutual = args.nearest.v[j] == i;
-                if (survives(i, j, args.nearest.v[j]) != 0u) {
-                    PlocCluster a = cin.v[i];
-                    PlocCluster next = a;
-                    if (mutual) {
-                        PlocCluster b = cin.v[j];
-                        PLOC_MERGE(a, b, next, args.nodes, args.leafParent)
-                    }
-                    cout.v[args.offsets.v[i]] = next;
-                }
-            }
+        uint total;
+        uint offset = workgroupExclusiveAdd(keep, total); // its barriers also end every read above
+        if (keep != 0u) { // rule 3c, compacted in place: every read of local[] came before the barrier
+            PlocCluster next = a;
+            if (mutual) PLOC_MERGE(a, b, next, args.nodes, args.leafParent)
+            local[offset] = next;
         }
-        memoryBarrierBuffer();
         barrier();
-        n = carry;
-        src ^= 1u;
+        n = total;
     }
+    memoryBarrierBuffer(); // every node and parent link written before the root moves
+    barrier();
     if (rank == 0u) {
-        PlocCluster root = clustersOf(src).v[0];
+        PlocCluster root = local[0];
         swapRootToZero(root.id);
         args.header.h.root = 0u;
         args.header.h.boundsMin = root.bmin;

@@ -5,12 +5,14 @@
 //
 // Why a fixed number of recorded iterations with indirect grids: an animated scene rebuilds its
 // tree inside the frame's command buffer, so the host never learns how many clusters an iteration
-// left. The build therefore records plocGridIterations(N) iterations, each led by a one-thread pass
-// (ploc_grid) that writes the iteration's workgroup grid from the live count on the GPU; once
-// kPlocTailClusters or fewer clusters live, the grids are empty (an empty indirect dispatch and
-// its barrier cost a few microseconds), and one workgroup (ploc_tail) finishes whatever is left in
-// a loop of its own, so the tree is complete even when a pathological scene needs more iterations
-// than were recorded (then the tail is slow, never wrong).
+// left. The build therefore records plocGridIterations(N) iterations whose workgroup grids are
+// indirect: the pass before each (ploc_init for the first, else the previous ploc_merge's last
+// thread, which knows the new count) writes its grid from the live count on the GPU. Once
+// kPlocTailClusters or fewer clusters live, nobody writes the grids after, so they keep the zeros
+// the build starts with (an empty indirect dispatch and its barrier cost a few microseconds), and
+// one workgroup (ploc_tail) finishes whatever is left in a loop of its own, so the tree is
+// complete even when a pathological scene needs more iterations than were recorded (then the tail
+// is slow, never wrong).
 #include "ploc_build.h"
 #include <algorithm>
 #include <cmath>
@@ -21,10 +23,11 @@ namespace canopy {
 
 uint32_t plocGridIterations(uint32_t maxTriangles) {
     if (maxTriangles <= gpu::kPlocTailClusters) return 0;
-    // An iteration with r = 16 leaves about 0.6-0.7 of the clusters on the corpus scenes and
-    // triangle soups (tests/test_ploc.cpp prints the counts); 0.8 with a margin of 4 covers them.
+    // An iteration with r = 16 leaves about 0.6-0.8 of the clusters on the corpus scenes and
+    // triangle soups, more as fewer remain (PlocCpu.IterationsShrinkTheClustersAsTheBuildAssumes
+    // prints the counts); 0.85 with a margin of 4 covers them.
     const double ratio = double(maxTriangles) / double(gpu::kPlocTailClusters);
-    return uint32_t(std::ceil(std::log(ratio) / std::log(1.0 / 0.8))) + 4u;
+    return uint32_t(std::ceil(std::log(ratio) / std::log(1.0 / 0.85))) + 4u;
 }
 
 GpuPloc createGpuPloc(const VulkanContext& ctx, uint32_t maxTriangles) {
@@ -34,7 +37,6 @@ GpuPloc createGpuPloc(const VulkanContext& ctx, uint32_t maxTriangles) {
     g.gridIterations = plocGridIterations(maxTriangles);
     try {
         g.init = createProgram(ctx, "ploc_init", sizeof(PlocInitArgs), kWorkgroupSize);
-        g.grid = createProgram(ctx, "ploc_grid", sizeof(PlocGridArgs), kWorkgroupSize);
         g.nearest = createProgram(ctx, "ploc_nearest", sizeof(PlocNearestArgs), kWorkgroupSize);
         g.flags = createProgram(ctx, "ploc_flags", sizeof(PlocFlagsArgs), kWorkgroupSize);
         g.merge = createProgram(ctx, "ploc_merge", sizeof(PlocMergeArgs), kWorkgroupSize);
@@ -55,7 +57,7 @@ GpuPloc createGpuPloc(const VulkanContext& ctx, uint32_t maxTriangles) {
 }
 
 void destroyGpuPloc(const VulkanContext& ctx, GpuPloc& g) {
-    for (ComputeProgram* p : {&g.init, &g.grid, &g.nearest, &g.flags, &g.merge, &g.tail}) destroyProgram(ctx, *p);
+    for (ComputeProgram* p : {&g.init, &g.nearest, &g.flags, &g.merge, &g.tail}) destroyProgram(ctx, *p);
     for (GpuBuffer* b : {&g.clusters[0], &g.clusters[1], &g.neighbours, &g.offsets, &g.state, &g.grids})
         destroyBuffer(ctx, *b);
     g = GpuPloc{};
@@ -69,6 +71,9 @@ void recordPloc(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer,
                     std::to_string(g.maxTriangles));
     if (count == 0) return; // the leaves pass left the empty tree's header
     const VkDeviceAddress stateAt = g.state.address;
+    vkCmdFillBuffer(cmd, g.state.buffer, 0, VK_WHOLE_SIZE, 0);
+    vkCmdFillBuffer(cmd, g.grids.buffer, 0, VK_WHOLE_SIZE, 0);
+    computeBarrier(cmd);
 
     PlocInitArgs init{};
     init.leaves = lbvh.leaves.address;
@@ -76,21 +81,15 @@ void recordPloc(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer,
     init.leafParent = lbvh.leafParent.address;
     init.header = lbvh.header.address;
     init.state = stateAt;
+    init.grids = g.grids.address;
     init.count = count;
+    init.gridIterations = g.gridIterations;
     recordPass(ctx, cmd, timer, "ploc", g.init, count, init);
 
     for (uint32_t k = 0; k < g.gridIterations; ++k) {
         const IndirectGrid grid{g.grids.buffer, VkDeviceSize(k) * 3 * sizeof(uint32_t)};
         const VkDeviceAddress in = g.clusters[k & 1u].address, out = g.clusters[(k + 1u) & 1u].address;
         uint32_t pair = beginPass(ctx, cmd, timer, "ploc");
-        PlocGridArgs ga{};
-        ga.state = stateAt;
-        ga.grids = g.grids.address;
-        ga.iteration = k;
-        ga.localSize = g.nearest.localSize;
-        dispatch(cmd, g.grid, 1, ga);
-        computeBarrier(cmd);
-
         PlocNearestArgs na{};
         na.clusters = in;
         na.nearest = g.neighbours.address;
@@ -105,7 +104,7 @@ void recordPloc(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer,
         fa.state = stateAt;
         fa.iteration = k;
         dispatchIndirect(cmd, g.flags, grid.buffer, grid.offset, &fa, sizeof(fa));
-        endPass(ctx, cmd, timer, pair, 3);
+        endPass(ctx, cmd, timer, pair, 2);
         computeBarrier(cmd);
 
         const VkDeviceAddress iterationCount = stateAt + (kPlocIterationBase + k) * sizeof(uint32_t);
@@ -120,7 +119,9 @@ void recordPloc(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer,
         ma.nodes = lbvh.nodes.address;
         ma.leafParent = lbvh.leafParent.address;
         ma.state = stateAt;
+        ma.grids = g.grids.address;
         ma.iteration = k;
+        ma.gridIterations = g.gridIterations;
         recordPass(ctx, cmd, timer, "ploc", g.merge, 0, ma, grid);
     }
 

@@ -15,7 +15,7 @@ namespace canopy {
 struct GpuPloc {
     uint32_t maxTriangles = 0;
     uint32_t gridIterations = 0;  ///< grid iterations recorded before the tail (plocGridIterations)
-    ComputeProgram init, grid, nearest, flags, merge, tail;
+    ComputeProgram init, nearest, flags, merge, tail;
     GpuBuffer clusters[2];        ///< gpu::PlocCluster, N each: an iteration reads one, writes the other
     GpuBuffer neighbours;         ///< uint32, N: each cluster's nearest
     GpuBuffer offsets;            ///< uint32, N: survivor flags, scanned in place

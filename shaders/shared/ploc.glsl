@@ -32,4 +32,17 @@ uint survives(uint i, uint j, uint nearestOfJ) { return nearestOfJ == i && j < i
         out = PlocCluster(minOf(a.bmin, b.bmin), k, maxOf(a.bmax, b.bmax), a.rep);        \
     }
 
+// Grid iteration `iteration` over n clusters, written by the pass before it (ploc_init, or the
+// previous iteration's ploc_merge): its count and its workgroup grid of `localSize` invocations
+// (folded into Y beyond 65535 groups, as dispatch() in engine/core/compute_program.h). An
+// iteration nobody writes keeps the zeros of the build's start: an empty grid and count 0.
+void writeGridIteration(UintBuffer state, UintBuffer grids, uint iteration, uint n, uint localSize) {
+    state.v[kPlocIterationBase + iteration] = n;
+    uint groups = (n + localSize - 1u) / localSize;
+    uint y = max((groups + 65534u) / 65535u, 1u);
+    grids.v[3u * iteration] = (groups + y - 1u) / y;
+    grids.v[3u * iteration + 1u] = y;
+    grids.v[3u * iteration + 2u] = 1u;
+}
+
 #endif

@@ -20,11 +20,13 @@ namespace canopy::gpu {
 // trade-off between tree quality and build time (their Fig. 6).
 CANOPY_CONST uint kPlocRadius = 16u;
 // Iterations over the whole grid run while more clusters than this remain; one workgroup of
-// kPlocTailWorkgroup invocations then finishes the tree (ploc_tail.comp), whatever is left.
-CANOPY_CONST uint kPlocTailClusters = 1024u;
+// kPlocTailWorkgroup invocations then finishes the tree (ploc_tail.comp), whatever is left: with
+// at most one cluster per invocation, all of it in shared memory.
+CANOPY_CONST uint kPlocTailClusters = 256u;
 CANOPY_CONST uint kPlocTailWorkgroup = 256u;
-// PlocState words (a uint array): the live cluster count, which cluster buffer holds the live
-// clusters (0 or 1), then one word per grid iteration: its cluster count, 0 when it does not run.
+// PlocState words (a uint array, zeroed when a build starts): the live cluster count, which
+// cluster buffer holds the live clusters (0 or 1), then one word per grid iteration: its cluster
+// count, 0 when it does not run.
 CANOPY_CONST uint kPlocCount = 0u;
 CANOPY_CONST uint kPlocLive = 1u;
 CANOPY_CONST uint kPlocIterationBase = 2u;
@@ -54,24 +56,16 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) coherent buffer Coh
 #endif
 
 // ploc_init: one thread per leaf: the leaves (written by the LBVH's leaves pass) as the first
-// clusters; the state; the root of a one-leaf tree.
+// clusters; the state and the first grid iteration's grid; the root of a one-leaf tree.
 struct PlocInitArgs {
     CANOPY_REF(LeafBuffer) leaves;
     CANOPY_REF(PlocClusterBuffer) clusters;   // out: clusters[0]
     CANOPY_REF(UintBuffer) leafParent;        // out: kInvalid (merges overwrite it)
     CANOPY_REF(LbvhHeaderBuffer) header;
     CANOPY_REF(UintBuffer) state;
+    CANOPY_REF(UintBuffer) grids;             // VkDispatchIndirectCommand per grid iteration (zeroed first)
     uint count;                               // N primitives: threads dispatched
-    uint pad;
-};
-
-// ploc_grid: one thread: whether grid iteration `iteration` runs (more than kPlocTailClusters
-// clusters live), its cluster count and its workgroup grid (zero groups when it does not run).
-struct PlocGridArgs {
-    CANOPY_REF(UintBuffer) state;
-    CANOPY_REF(UintBuffer) grids;             // VkDispatchIndirectCommand per iteration
-    uint iteration;
-    uint localSize;                           // the grid passes' workgroup size
+    uint gridIterations;                      // recorded grid iterations
 };
 
 // ploc_nearest: one thread per cluster: the index of its nearest neighbour within the radius.
@@ -95,7 +89,7 @@ struct PlocFlagsArgs {
 
 // ploc_merge: one thread per cluster: a mutual pair's left member makes their node; every
 // survivor goes to its scanned position in the other cluster buffer; the last thread writes the
-// live count.
+// live count and, while more than kPlocTailClusters live, the next iteration's count and grid.
 struct PlocMergeArgs {
     CANOPY_REF(PlocClusterBuffer) clustersIn;
     CANOPY_REF(PlocClusterBuffer) clustersOut;
@@ -104,8 +98,9 @@ struct PlocMergeArgs {
     CANOPY_REF(NodeBuffer) nodes;
     CANOPY_REF(UintBuffer) leafParent;
     CANOPY_REF(UintBuffer) state;
+    CANOPY_REF(UintBuffer) grids;
     uint iteration;
-    uint pad;
+    uint gridIterations;
 };
 
 // ploc_tail: one workgroup runs the iterations left until one cluster remains, then moves the
@@ -125,11 +120,10 @@ struct PlocTailArgs {
 #undef CANOPY_PRECISE
 #ifdef __cplusplus
 static_assert(sizeof(PlocCluster) == 32, "PlocCluster layout");
-static_assert(sizeof(PlocInitArgs) == 48, "PlocInitArgs layout");
-static_assert(sizeof(PlocGridArgs) == 24, "PlocGridArgs layout");
+static_assert(sizeof(PlocInitArgs) == 56, "PlocInitArgs layout");
 static_assert(sizeof(PlocNearestArgs) == 32, "PlocNearestArgs layout");
 static_assert(sizeof(PlocFlagsArgs) == 32, "PlocFlagsArgs layout");
-static_assert(sizeof(PlocMergeArgs) == 64, "PlocMergeArgs layout");
+static_assert(sizeof(PlocMergeArgs) == 72, "PlocMergeArgs layout");
 static_assert(sizeof(PlocTailArgs) == 64, "PlocTailArgs layout");
 } // namespace canopy::gpu
 #endif
