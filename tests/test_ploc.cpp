@@ -233,17 +233,21 @@ TEST(PlocTraversal, StackHitsMatchTheBruteForce) {
     expectHitsMatchOracle(loadScene(scenePathOf("asset:alpha_mask")), Traversal::Stack, "alpha_mask", 3000);
     expectHitsMatchOracle(hard::needlesAndDegenerates(20000, 5), Traversal::Stack, "needles_degenerate", 3000);
     expectHitsMatchOracle(hard::closedSphere({148376.0, 1234.0, -223423.0}, 2.0, 5), Traversal::Stack, "far_sphere", 3000);
-    expectHitsMatchOracle(sliverScene(30000, 6), Traversal::Stack, "slivers", 3000);
 }
 
 TEST(PlocTraversal, WideHitsMatchTheBruteForce) {
     expectHitsMatchOracle(loadScene(scenePathOf("asset:cornell_box_glass")), Traversal::Wide, "cornell_box_glass", 3000);
-    expectHitsMatchOracle(sliverScene(30000, 6), Traversal::Wide, "slivers", 3000);
+    expectHitsMatchOracle(hard::needlesAndDegenerates(20000, 5), Traversal::Wide, "needles_degenerate", 3000);
 }
 
-TEST(PlocTraversal, CorpusStackHitsMatchTheBruteForce) {
+// (Not the slivers of SliversCostLessThanTheLbvhBySah: a ray within float error of a sliver's edge,
+// relative to its width, hits it in float and misses it in double whatever the tree; there the
+// LBVH's stack traversal even runs past lavapipe's step cap.)
+TEST(PlocTraversal, CorpusHitsMatchTheBruteForce) {
     CANOPY_SCENE(path, "2CylinderEngine");
-    expectHitsMatchOracle(loadScene(path), Traversal::Stack, "2CylinderEngine", 2000);
+    const Scene scene = loadScene(path);
+    expectHitsMatchOracle(scene, Traversal::Stack, "2CylinderEngine stack", 2000);
+    expectHitsMatchOracle(scene, Traversal::Wide, "2CylinderEngine wide", 2000);
 }
 
 // --- The session: --bvh ploc on an animated scene, rebuilt every frame ------------------------------

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# The PLOC builder (issue 19, point 2) in one device call: per scene (StanfordBunny, 2CylinderEngine,
+# TransmissionTest, MetalRoughSpheresNoTextures from ${SCENES:-$G/shared/scenes}, and a static soup
+# of 10^6 triangles) the GPU build alone (bench --build-only, morton + sort + leaves + hierarchy +
+# bounds, or + ploc) of --bvh lbvh against --bvh ploc, and the stack traversal's M rays/s on eye
+# and incoherent rays (closest hit, 1920x1080) over the LBVH, the PLOC tree and the CPU's binned
+# SAH tree, with each tree's SAH cost; then skinned:1000000 (rebuilt every frame): the rebuild
+# alone and the whole frame (rebuild + trace + shade, depth 4) with lbvh against ploc.
+# Writes $OUT/ploc.jsonl (one bench record per line, with "tag") and prints a Markdown table.
+# Usage on the device: G=<bundle with canopy and shaders> SCENES=<corpus dir> OUT=<dir> bash tools/gpu_bench_ploc.sh
+# A dry run on lavapipe (what QUICK=1 sets): DEVICE=lavapipe WIDTH=64 HEIGHT=48 SOUP=20000 SKINNED=20000 FRAMES=2
+set -uo pipefail
+G=${G:-$PWD/.gpu}
+OUT=${OUT:-/tmp/canopy-bench}
+if [ "${QUICK:-0}" = 1 ]; then
+  DEVICE=${DEVICE:-lavapipe} WIDTH=${WIDTH:-64} HEIGHT=${HEIGHT:-48} SOUP=${SOUP:-20000} SKINNED=${SKINNED:-20000} FRAMES=${FRAMES:-2}
+fi
+mkdir -p "$OUT/tmp"
+jsonl=$OUT/ploc.jsonl
+: > "$jsonl"
+failures=0
+run() { # tag prefix (the record's bvh follows), scene, extra args; one process, --sweep inside
+  timeout ${RUN_TIMEOUT:-240} "$G/canopy" bench "$2" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} \
+      --frames ${FRAMES:-10} --warmup ${WARMUP:-3} --error off --json "$OUT/tmp/r.json" "${@:3}" > "$OUT/tmp/log" 2>&1 \
+    && python3 -c "import json; [print(json.dumps({**r, 'tag': '$1' + r['config']['bvh']})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
+    || { echo "failed: $1 $2 ${*:3} :: $(tail -1 "$OUT/tmp/log")" >&2; failures=$((failures + 1)); }
+}
+scenes=()
+for n in StanfordBunny 2CylinderEngine TransmissionTest MetalRoughSpheresNoTextures; do
+  for f in "${SCENES:-$G/shared/scenes}"/$n/$n.gl*; do [ -f "$f" ] && scenes+=("$f"); done
+done
+scenes+=(soup:${SOUP:-1000000})
+for s in "${scenes[@]}"; do
+  run build- "$s" --build-only --traversal stack --sweep bvh=lbvh,ploc
+  for rays in eye incoherent; do
+    run $rays- "$s" --rays $rays --traversal stack --sweep bvh=lbvh,ploc,sah
+  done
+done
+sk=skinned:${SKINNED:-1000000}
+run build- $sk --build-only --traversal stack --sweep bvh=lbvh,ploc
+run frame- $sk --rays frame --depth 4 --traversal stack --sweep bvh=lbvh,ploc
+python3 - "$jsonl" <<'PY'
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+def name(r):
+    sc = r.get("scene")
+    n = (sc.get("path") or sc.get("name") or "?") if isinstance(sc, dict) else str(sc)
+    return n.split("/")[-1]
+def passMs(r, p):
+    return sum(x["ms"] for x in r["frame"].get("passes", []) if x.get("name") == p)
+table, order = {}, []
+for r in rows:
+    n = name(r)
+    if n not in table: table[n] = {}; order.append(n)
+    table[n][r["tag"]] = r
+dev = rows[0]["device"]["name"] if rows else "?"
+def f(x, fmt="%.3f"): return fmt % x if x is not None else "-"
+print("\n### PLOC against the LBVH (%s, stack traversal)\n" % dev)
+print("| scene | build ms lbvh | build ms ploc | of it ploc ms | eye Mrays/s lbvh / ploc / sah | incoherent Mrays/s lbvh / ploc / sah | SAH cost lbvh / ploc / sah |")
+print("|---|---:|---:|---:|---:|---:|---:|")
+for n in order:
+    t = table[n]
+    if "frame-lbvh" in t: continue
+    g = lambda k, fn: fn(t[k]) if k in t else None
+    bl = g("build-lbvh", lambda r: r["frame"]["gpu_ms"]); bp = g("build-ploc", lambda r: r["frame"]["gpu_ms"])
+    pp = g("build-ploc", lambda r: passMs(r, "ploc"))
+    mr = lambda rays: " / ".join(f(g("%s-%s" % (rays, b), lambda r: r["rays"]["mrays_per_s"]), "%.0f") for b in ("lbvh", "ploc", "sah"))
+    sah = " / ".join(f(g("eye-%s" % b, lambda r: r["bvh"]["sah_cost"]), "%.1f") for b in ("lbvh", "ploc", "sah"))
+    print("| %s | %s | %s | %s | %s | %s | %s |" % (n, f(bl), f(bp), f(pp), mr("eye"), mr("incoherent"), sah))
+for n in order:
+    t = table[n]
+    if "frame-lbvh" not in t: continue
+    print("\n| %s (animated) | rebuild ms | of it ploc ms | frame ms (rebuild + trace + shade, depth 4) | SAH cost |" % n)
+    print("|---|---:|---:|---:|---:|")
+    for b in ("lbvh", "ploc"):
+        br = t.get("build-" + b); fr = t.get("frame-" + b)
+        print("| %s | %s | %s | %s | %s |" % (b, f(br["frame"]["gpu_ms"] if br else None), f(passMs(br, "ploc") if br else None),
+              f(fr["frame"]["gpu_ms"] if fr else None), f(fr["bvh"]["sah_cost"] if fr else None, "%.1f")))
+PY
+rm -rf "$OUT/tmp"
+echo "records: $(wc -l < "$jsonl") in $jsonl; failed runs: $failures"
+[ "$failures" -eq 0 ]
