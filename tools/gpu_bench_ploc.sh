@@ -55,6 +55,7 @@ for r in rows:
     table[n][r["tag"]] = r
 dev = rows[0]["device"]["name"] if rows else "?"
 def f(x, fmt="%.3f"): return fmt % x if x is not None else "-"
+def rate(x): return "-" if x is None else "%.0f" % x if x >= 100 else "%.3g" % x
 print("\n### PLOC against the LBVH (%s, stack traversal)\n" % dev)
 print("| scene | build ms lbvh | build ms ploc | of it ploc ms | eye Mrays/s lbvh / ploc / sah | incoherent Mrays/s lbvh / ploc / sah | SAH cost lbvh / ploc / sah |")
 print("|---|---:|---:|---:|---:|---:|---:|")
@@ -64,7 +65,7 @@ for n in order:
     g = lambda k, fn: fn(t[k]) if k in t else None
     bl = g("build-lbvh", lambda r: r["frame"]["gpu_ms"]); bp = g("build-ploc", lambda r: r["frame"]["gpu_ms"])
     pp = g("build-ploc", lambda r: passMs(r, "ploc"))
-    mr = lambda rays: " / ".join(f(g("%s-%s" % (rays, b), lambda r: r["rays"]["mrays_per_s"]), "%.0f") for b in ("lbvh", "ploc", "sah"))
+    mr = lambda rays: " / ".join(rate(g("%s-%s" % (rays, b), lambda r: r["rays"]["mrays_per_s"])) for b in ("lbvh", "ploc", "sah"))
     sah = " / ".join(f(g("eye-%s" % b, lambda r: r["bvh"]["sah_cost"]), "%.1f") for b in ("lbvh", "ploc", "sah"))
     print("| %s | %s | %s | %s | %s | %s | %s |" % (n, f(bl), f(bp), f(pp), mr("eye"), mr("incoherent"), sah))
 for n in order:
