@@ -170,6 +170,7 @@ void main() {
             if (mutual) PLOC_MERGE(a, b, next, args.nodes, args.leafParent)
             local[offset] = next;
         }
+        memoryBarrierBuffer(); // a node written whole here may have its parent link written next time by another invocation
         barrier();
         n = total;
     }
