@@ -5,7 +5,8 @@
 # bounds, or + ploc) of --bvh lbvh against --bvh ploc, and the stack traversal's M rays/s on eye
 # and incoherent rays (closest hit, 1920x1080) over the LBVH, the PLOC tree and the CPU's binned
 # SAH tree, with each tree's SAH cost; then skinned:1000000 (rebuilt every frame): the rebuild
-# alone and the whole frame (rebuild + trace + shade, depth 4) with lbvh against ploc.
+# alone and the whole frame (rebuild + trace + shade, depth 4) with lbvh against ploc, and the
+# driver's fast-build + trace of the same frames.
 # Writes $OUT/ploc.jsonl (one bench record per line, with "tag") and prints a Markdown table.
 # Usage on the device: G=<bundle with canopy and shaders> SCENES=<corpus dir> OUT=<dir> bash tools/gpu_bench_ploc.sh
 # A dry run on lavapipe (what QUICK=1 sets): DEVICE=lavapipe WIDTH=64 HEIGHT=48 SOUP=20000 SKINNED=20000 FRAMES=2
@@ -22,7 +23,7 @@ failures=0
 run() { # tag prefix (the record's bvh follows), scene, extra args; one process, --sweep inside
   timeout ${RUN_TIMEOUT:-240} "$G/canopy" bench "$2" --device ${DEVICE:-gpu} --width ${WIDTH:-1920} --height ${HEIGHT:-1080} \
       --frames ${FRAMES:-10} --warmup ${WARMUP:-3} --error off --json "$OUT/tmp/r.json" "${@:3}" > "$OUT/tmp/log" 2>&1 \
-    && python3 -c "import json; [print(json.dumps({**r, 'tag': '$1' + r['config']['bvh']})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
+    && python3 -c "import json; [print(json.dumps({**r, 'tag': '$1' + ('driver' if r['config']['traversal'] == 'driver' else r['config']['bvh'])})) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
     || { echo "failed: $1 $2 ${*:3} :: $(tail -1 "$OUT/tmp/log")" >&2; failures=$((failures + 1)); }
 }
 scenes=()
@@ -39,6 +40,8 @@ done
 sk=skinned:${SKINNED:-1000000}
 run build- $sk --build-only --traversal stack --sweep bvh=lbvh,ploc
 run frame- $sk --rays frame --depth 4 --traversal stack --sweep bvh=lbvh,ploc
+# The driver's fast-build + trace of the same frames (the issue's bar: Canopy at most 0.5x of it).
+[ "${DEVICE:-gpu}" = gpu ] && run frame- $sk --rays frame --depth 4 --traversal driver --driver-build fast-build
 python3 - "$jsonl" <<'PY'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
@@ -73,10 +76,11 @@ for n in order:
     if "frame-lbvh" not in t: continue
     print("\n| %s (animated) | rebuild ms | of it ploc ms | frame ms (rebuild + trace + shade, depth 4) | SAH cost |" % n)
     print("|---|---:|---:|---:|---:|")
-    for b in ("lbvh", "ploc"):
+    for b in ("lbvh", "ploc", "driver"):
         br = t.get("build-" + b); fr = t.get("frame-" + b)
+        if not br and not fr: continue
         print("| %s | %s | %s | %s | %s |" % (b, f(br["frame"]["gpu_ms"] if br else None), f(passMs(br, "ploc") if br else None),
-              f(fr["frame"]["gpu_ms"] if fr else None), f(fr["bvh"]["sah_cost"] if fr else None, "%.1f")))
+              f(fr["frame"]["gpu_ms"] if fr else None), f((fr.get("bvh") or {}).get("sah_cost") if fr else None, "%.1f")))
 PY
 rm -rf "$OUT/tmp"
 echo "records: $(wc -l < "$jsonl") in $jsonl; failed runs: $failures"
