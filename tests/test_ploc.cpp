@@ -171,6 +171,30 @@ TEST(PlocGpu, SizesEqualTheOracle) {
     expectGpuEqualsOracle(soupScene(20000, 12), "leaf bits 18, leaves up to 16", big);
 }
 
+// The tail finishes whatever the recorded grid iterations leave, also more clusters than its
+// workgroup (its chunked loop over global memory): the grid iterations cut to 1 and to 0.
+TEST(PlocGpu, TheTailFinishesWhenTheGridIterationsRunOut) {
+    const Scene scene = soupScene(5000, 21);
+    const reference::Bvh c = reference::buildPloc(scene.triangles, {}, gpu::kPlocRadius);
+    auto gpu = buildOnGpu(scene);
+    auto tracer = plocTracer(*gpu, Traversal::Stack);
+    ASSERT_GT(gpu->builder.ploc.gridIterations, 1u);
+    for (uint32_t iterations : {1u, 0u}) {
+        gpu->builder.ploc.gridIterations = iterations; // fewer than the buffers are sized for
+        VkCommandBuffer cmd = beginCommands(*gpu->ctx);
+        resetPassTimer(cmd, gpu->renderer.timer);
+        recordBvhBuild(*gpu->ctx, cmd, gpu->renderer.timer, gpu->builder, gpu->scene.triangles.address,
+                       gpu->scene.triangleCount, TreeKind::Ploc);
+        submitAndWait(*gpu->ctx, cmd);
+        const reference::Bvh g = readbackBuiltBvh(*gpu->ctx, gpu->builder, gpu->scene.triangleCount);
+        expectSameBvh(g, c, "grid iterations " + std::to_string(iterations));
+        EXPECT_EQ(reference::validateBvh(g, scene.triangles), "");
+    }
+    tracer.reset();
+    gpu.reset();
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
 TEST(PlocGpu, HardCasesEqualTheOracle) {
     expectGpuEqualsOracle(hard::closedSphere({148376.0, 1234.0, -223423.0}, 2.0, 5), "far_sphere");
     expectGpuEqualsOracle(hard::subdividedSquare(4096, 3), "subdivided_square");
