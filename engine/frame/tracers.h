@@ -1,6 +1,6 @@
 // The session's tracers (the GPU-driven frame issue's tracer interface): one implementation per
 // traversal, each owning its structure, when that structure is stale, its build and its stats:
-//   StackTracer    the stack traversal of the GPU-built LBVH
+//   StackTracer    the stack traversal of the GPU-built LBVH (or, --bvh ploc, of the GPU's PLOC tree)
 //   TreeletTracing the treelet rounds over treelets cut on the host from that LBVH
 //   DriverTracing  the driver's ray tracing over its own acceleration structure
 // The session holds one, made for the settings' traversal (makeTracer), and never asks which: the
@@ -15,7 +15,8 @@
 
 namespace canopy {
 
-/// The GPU-built LBVH and whether it matches the scene's triangles as they are now.
+/// The GPU-built tree (the LBVH, or the PLOC tree in the same buffers: builder.built says which)
+/// and whether it matches the scene's triangles as they are now.
 struct LbvhState {
     BvhBuilder builder;
     bool built = false;   ///< built for the scene as it is now
@@ -73,8 +74,9 @@ public:
 TreeKind treeFor(const FrameSettings& settings, bool animated);
 
 /// The tracer for `traversal` over `tree`. Throws canopy::Error naming the device where the
-/// driver's ray tracing is asked for and the context has none, and for --bvh sah with another
-/// traversal than the stack one or on an animated scene.
+/// driver's ray tracing is asked for and the context has none, for --bvh sah with another
+/// traversal than the stack one or on an animated scene, and for --bvh ploc with the treelet or
+/// driver traversal.
 std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal, TreeKind tree = TreeKind::Lbvh);
 
 struct TreeletTracer;
