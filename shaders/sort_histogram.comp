@@ -1,39 +1,53 @@
 #version 460
-// sort_histogram: the first step of one LSD radix sort pass (engine/passes/radix_sort.cpp): the
-// digit counts of each tile, written digit-major so that one exclusive scan of the whole table
-// gives every (digit, tile) its first output position (Satish, Harris & Garland 2009).
+// sort_histogram: the upfront histogram of the radix sort (engine/passes/radix_sort.cpp), as in
+// Adinets & Merrill, "Onesweep: A Faster Least Significant Digit Radix Sort for GPUs" (2022): one
+// read of the keys counts the digits of every pass at once, each workgroup in shared memory over
+// tilesPerGroup tiles, then added into the global histogram[pass][digit] (zeroed by a fill
+// before). It also readies the look-back state of the first
+// scatter pass: its tiles' status rows cleared, every pass's tile counter set to 0.
 #extension GL_GOOGLE_include_directive : require
-#extension GL_KHR_shader_subgroup_basic : require
 #include "shared/compute.glsl"
 #include "shared/sort_args.h"
 
 layout(constant_id = 1) const uint SORT_ITEMS = 8;
 layout(constant_id = 2) const uint SORT_DIGIT_BITS = 8;
+layout(constant_id = 6) const uint SORT_KEY64 = 1;
 
-layout(push_constant, scalar) uniform Push { SortPassArgs args; };
+layout(push_constant, scalar) uniform Push { SortHistogramArgs args; };
 
 const uint kRadix = 1u << SORT_DIGIT_BITS;
 const uint kTileSize = gl_WorkGroupSize.x * SORT_ITEMS;
-shared uint digitCounts[kRadix];
+const uint kPasses = (64u + SORT_DIGIT_BITS - 1u) / SORT_DIGIT_BITS;
+shared uint counts[kPasses * kRadix];
 
 void main() {
-    // The keys to sort: the push constant's count, or one the GPU wrote (the treelet rounds').
     uint count = uint64_t(args.countRef) != 0ul ? args.countRef.v[0] : args.count;
-    uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
     uint tiles = count == 0u ? 0u : (count - 1u) / kTileSize + 1u;
-    if (tile >= tiles) return; // the grid's fold into Y overshoots
-    uint radix = 1u << args.bits;
-    for (uint d = gl_LocalInvocationID.x; d < radix; d += gl_WorkGroupSize.x) digitCounts[d] = 0u;
+    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    uint firstTile = group * args.tilesPerGroup;
+    if (firstTile >= tiles) return; // the grid's fold into Y overshoots
+    uint passes = (args.keyBits + SORT_DIGIT_BITS - 1u) / SORT_DIGIT_BITS;
+    if (group == 0u)
+        for (uint p = gl_LocalInvocationID.x; p < passes; p += gl_WorkGroupSize.x) args.tileCounters.v[p] = 0u;
+    uint endTile = min(firstTile + args.tilesPerGroup, tiles);
+    for (uint i = firstTile * kSortRadixStride + gl_LocalInvocationID.x; i < endTile * kSortRadixStride; i += gl_WorkGroupSize.x)
+        args.status.v[i] = 0u;
+    for (uint i = gl_LocalInvocationID.x; i < passes * kRadix; i += gl_WorkGroupSize.x) counts[i] = 0u;
     barrier();
-    uint base = tile * kTileSize;
-    for (uint i = 0u; i < SORT_ITEMS; ++i) {
-        uint g = base + i * gl_WorkGroupSize.x + gl_LocalInvocationID.x;
-        if (g < count) {
-            uint digit = uint(args.keysIn.v[g] >> args.shift) & (radix - 1u);
-            atomicAdd(digitCounts[digit], 1u);
+
+    UintBuffer keys32 = UintBuffer(uint64_t(args.keys));
+    uint end = min(endTile * kTileSize, count);
+    for (uint g = firstTile * kTileSize + gl_LocalInvocationID.x; g < end; g += gl_WorkGroupSize.x) {
+        uint64_t key = SORT_KEY64 != 0u ? args.keys.v[g] : uint64_t(keys32.v[g]);
+        for (uint p = 0u; p < passes; ++p) {
+            uint shift = p * SORT_DIGIT_BITS;
+            uint bits = min(SORT_DIGIT_BITS, args.keyBits - shift);
+            atomicAdd(counts[p * kRadix + (uint(key >> shift) & ((1u << bits) - 1u))], 1u);
         }
     }
     barrier();
-    for (uint d = gl_LocalInvocationID.x; d < radix; d += gl_WorkGroupSize.x)
-        args.histogram.v[d * tiles + tile] = digitCounts[d];
+    for (uint i = gl_LocalInvocationID.x; i < passes * kRadix; i += gl_WorkGroupSize.x) {
+        uint c = counts[i];
+        if (c != 0u) atomicAdd(args.histogram.v[(i / kRadix) * kSortRadixStride + i % kRadix], c);
+    }
 }

@@ -1,11 +1,15 @@
 #version 460
-// sort_scatter: the last step of one LSD radix sort pass (engine/passes/radix_sort.cpp). Every key
-// of the tile goes to  scanned histogram[digit][tile] + its rank among the tile's keys of the same
-// digit, so the pass is stable. Ranks come from subgroup ballots that find the lanes holding the
-// same digit (warp-level multisplit, Ashkiani et al. 2016) plus per-subgroup digit counters in
-// shared memory; subgroup s owns keys [s * SORT_ITEMS * gl_SubgroupSize, ...) of the tile, taken
-// gl_SubgroupSize at a time, so tile order = (subgroup, round, lane) order. With SORT_REORDER the
-// tile is first sorted by digit in shared memory and written out in order, each digit's keys a
+// sort_scatter: one LSD radix sort pass in one read of the keys (engine/passes/radix_sort.cpp), as
+// in Adinets & Merrill, "Onesweep: A Faster Least Significant Digit Radix Sort for GPUs" (2022).
+// Each tile ranks its keys locally (shared/sort_rank.glsl), publishes its per-digit counts and
+// finds, per digit, the output position of its first key by decoupled look-back over the earlier
+// tiles' published counts (Merrill & Garland, "Single-pass Parallel Prefix Scan with Decoupled
+// Look-back", 2016); tile 0 starts every digit at its global start, the exclusive scan of this
+// pass's row of the upfront histogram (sort_histogram.comp). Tiles take their index from an
+// atomic counter in the order they start, so a tile only ever waits on tiles that have started:
+// the look-back cannot deadlock, whatever order the device runs workgroups in (and with the
+// fallback below it never waits unboundedly). With SORT_REORDER
+// the tile is first sorted by digit in shared memory and written out in order, each digit's keys a
 // run of consecutive addresses (the local shuffle of Satish et al. 2009 and Merrill & Grimshaw).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -19,123 +23,168 @@ layout(constant_id = 2) const uint SORT_DIGIT_BITS = 8;
 layout(constant_id = 3) const uint SORT_SUBGROUPS = 32;
 layout(constant_id = 4) const uint SORT_REORDER = 1;
 layout(constant_id = 5) const uint SORT_POOL_WORDS = 8192;
+layout(constant_id = 6) const uint SORT_KEY64 = 1;
+layout(constant_id = 7) const uint SORT_FALLBACK_POLLS = 64;
 
-layout(push_constant, scalar) uniform Push { SortPassArgs args; };
+#include "shared/sort_rank.glsl"
 
-const uint kRadix = 1u << SORT_DIGIT_BITS;
-const uint kTileSize = gl_WorkGroupSize.x * SORT_ITEMS;
-// Phase 1: [subgroup * radix + digit] counters: first the subgroup's count of each digit, then the
-// position of the subgroup's first key of that digit. Phase 2 (SORT_REORDER): the tile sorted by
-// digit, key low words, key high words, values, kTileSize words each.
-shared uint pool[SORT_POOL_WORDS];
+layout(push_constant, scalar) uniform Push { SortScatterArgs args; };
+
 shared uint digitDelta[kRadix]; // output address minus tile position of each digit's first key
+shared uint tileIndex;
+
+// Read-modify-write atomics, not atomicLoad/atomicStore: lavapipe (Mesa 22) returned stale
+// values for the latter across workgroups, and the look-back then summed too little.
+uint statusLoad(uint i) {
+    return atomicOr(args.status.v[i], 0u);
+}
+void statusStore(uint i, uint value) {
+    atomicExchange(args.status.v[i], value);
+}
+
+// The fallback of the look-back (as in Smith, Levien & Owens, "Decoupled Fallback: A Portable
+// Single-Pass GPU Scan", 2025): a tile that has not published after SORT_FALLBACK_POLLS polls has
+// its count of digit d computed from its keys by the waiting invocation, so no tile waits
+// unboundedly on another. lavapipe needs it: it caps every shader invocation's loop iterations
+// (65535, Mesa's gallivm), and a predecessor's thread may not run for that long on a busy CPU;
+// on a GPU, where started workgroups make progress, it is a safety net that rarely runs.
+uint tileDigitCount(uint t, uint d, uint count) {
+    uint base = t * kTileSize;
+    uint n = min(kTileSize, count - base);
+    uint radixMask = (1u << args.bits) - 1u;
+    UintBuffer keys32 = UintBuffer(uint64_t(args.keysIn));
+    uint c = 0u;
+    for (uint i = 0u; i < n; i += 16u)
+        for (uint k = 0u; k < 16u; ++k) { // 16 keys an iteration: lavapipe counts iterations
+            uint g = base + i + k;
+            if (i + k < n) {
+                uint64_t key = SORT_KEY64 != 0u ? args.keysIn.v[g] : uint64_t(keys32.v[g]);
+                c += (uint(key >> args.shift) & radixMask) == d ? 1u : 0u;
+            }
+        }
+    return c;
+}
+// The first output position of digit d: the pass's histogram row summed below d.
+uint globalStartOf(uint d) {
+    uint s = 0u;
+    for (uint i = 0u; i < d; i += 16u)
+        for (uint k = 0u; k < 16u; ++k) s += i + k < d ? args.histogram.v[i + k] : 0u;
+    return s;
+}
 
 void main() {
     // The keys to sort: the push constant's count, or one the GPU wrote (the treelet rounds').
     uint count = uint64_t(args.countRef) != 0ul ? args.countRef.v[0] : args.count;
-    uint tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
     uint tiles = count == 0u ? 0u : (count - 1u) / kTileSize + 1u;
-    if (tile >= tiles) return;
+    // The grid's fold into Y overshoots: those workgroups leave before taking a tile index.
+    if (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x >= tiles) return;
     uint radix = 1u << args.bits;
-    for (uint i = gl_LocalInvocationID.x; i < gl_NumSubgroups * radix; i += gl_WorkGroupSize.x) pool[i] = 0u;
+    if (gl_LocalInvocationIndex == 0u) tileIndex = atomicAdd(args.tileCounter.v[0], 1u);
+    rankClear(radix);
     barrier();
+    uint tile = tileIndex;
+    for (uint d = gl_LocalInvocationID.x; d < kSortRadixStride; d += gl_WorkGroupSize.x)
+        args.nextStatus.v[tile * kSortRadixStride + d] = 0u;
 
-    uint row = gl_SubgroupID * radix;
-    uint first = tile * kTileSize + gl_SubgroupID * SORT_ITEMS * gl_SubgroupSize + gl_SubgroupInvocationID;
     // All loads first: the ranking loop's subgroup barriers also order global memory, so loads
-    // inside it would wait one memory latency per round (H200: 12% faster at 2^22 keys).
-    uint64_t keys[SORT_ITEMS];
+    // inside it would wait one memory latency per round.
+    uint tileBase = tile * kTileSize;
+    uint tileCount = min(kTileSize, count - tileBase);
+    UintBuffer keys32 = UintBuffer(uint64_t(args.keysIn));
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
-        uint g = first + i * gl_SubgroupSize;
-        keys[i] = g < count ? args.keysIn.v[g] : 0ul;
+        uint p = rankPosition(i);
+        bool valid = p < tileCount;
+        rKeys[i] = !valid ? 0ul : SORT_KEY64 != 0u ? args.keysIn.v[tileBase + p] : uint64_t(keys32.v[tileBase + p]);
+        rValues[i] = valid ? args.valuesIn.v[tileBase + p] : 0u;
     }
-    uint digits[SORT_ITEMS];
-    uint ranks[SORT_ITEMS]; // among the subgroup's keys of the same digit
-    for (uint i = 0u; i < SORT_ITEMS; ++i) {
-        bool valid = first + i * gl_SubgroupSize < count;
-        uint digit = uint(keys[i] >> args.shift) & (radix - 1u);
-        digits[i] = digit;
-        // Lanes with the same digit: intersect the ballots of each digit bit (or their complement).
-        uvec4 peers = subgroupBallot(valid);
-        for (uint b = 0u; b < args.bits; ++b) {
-            bool set = ((digit >> b) & 1u) != 0u;
-            uvec4 ballot = subgroupBallot(set);
-            peers &= set ? ballot : ~ballot;
-        }
-        uint before = valid ? pool[row + digit] : 0u;
-        subgroupBarrier(); // every peer has read the counter before its leader bumps it
-        if (valid && subgroupBallotFindLSB(peers) == gl_SubgroupInvocationID)
-            pool[row + digit] = before + subgroupBallotBitCount(peers);
-        subgroupBarrier();
-        ranks[i] = before + subgroupBallotExclusiveBitCount(peers);
-    }
-    barrier();
+    rankKeys(tileCount, args.shift, args.bits);
 
-    // Per digit, an exclusive scan over subgroups: each subgroup's first key of the digit, counted
-    // from the digit's first key in the tile; the digit's tile total is left in digitDelta.
-    for (uint d = gl_LocalInvocationID.x; d < radix; d += gl_WorkGroupSize.x) {
-        uint running = 0u;
-        for (uint s = 0u; s < gl_NumSubgroups; ++s) {
-            uint c = pool[s * radix + d];
-            pool[s * radix + d] = running;
-            running += c;
-        }
-        digitDelta[d] = running;
-    }
-    barrier();
-
-    if (SORT_REORDER == 0u) {
+    // Publish the tile's counts at once, so that later tiles' look-backs can pass over this one.
+    if (tile != 0u)
         for (uint d = gl_LocalInvocationID.x; d < radix; d += gl_WorkGroupSize.x)
-            digitDelta[d] = args.histogram.v[d * tiles + tile];
+            statusStore(tile * kSortRadixStride + d, kSortStatusAggregate | digitCount[d]);
+    else {
+        // Tile 0: each digit's global start, the exclusive scan of the pass's histogram row.
+        uint perThread = (radix + gl_WorkGroupSize.x - 1u) / gl_WorkGroupSize.x;
+        uint d0 = workgroupRank() * perThread;
+        uint sum = 0u;
+        for (uint k = 0u; k < perThread; ++k)
+            if (d0 + k < radix) sum += args.histogram.v[d0 + k];
+        uint total;
+        uint start = workgroupExclusiveAdd(sum, total);
+        for (uint k = 0u; k < perThread; ++k) {
+            uint d = d0 + k;
+            if (d < radix) {
+                uint c = args.histogram.v[d];
+                digitDelta[d] = start;
+                start += c;
+            }
+        }
         barrier();
+    }
+    if (SORT_REORDER != 0u) rankLocalStarts(radix);
+
+    // The look-back, one digit per invocation: walk back over the earlier tiles, adding their
+    // counts, until one has published its inclusive position; then publish this tile's.
+    for (uint d = gl_LocalInvocationID.x; d < radix; d += gl_WorkGroupSize.x) {
+        uint prefix = tile == 0u ? digitDelta[d] : 0u;
+        uint j = tile; // the next tile to look at is j - 1
+        bool done = tile == 0u;
+        uint polls = 0u;
+        while (!done) {
+            uint s = statusLoad((j - 1u) * kSortRadixStride + d);
+            // Tile j - 1 has started but not published: wait, or after SORT_FALLBACK_POLLS polls
+            // count its keys of the digit here (tile 0: from the digit's global start).
+            if (s == kSortStatusNone && ++polls >= SORT_FALLBACK_POLLS)
+                s = j == 1u ? kSortStatusInclusive | (globalStartOf(d) + tileDigitCount(0u, d, count))
+                            : kSortStatusAggregate | tileDigitCount(j - 1u, d, count);
+            bool ready = s != kSortStatusNone;
+            prefix += ready ? s & kSortStatusValueMask : 0u;
+            done = ready && s >= kSortStatusInclusive;
+            j -= ready ? 1u : 0u;
+            polls = ready ? 0u : polls;
+        }
+        statusStore(tile * kSortRadixStride + d, kSortStatusInclusive | (prefix + digitCount[d]));
+        digitDelta[d] = SORT_REORDER != 0u ? prefix - digitStart[d] : prefix;
+    }
+    barrier();
+
+    UintBuffer keysOut32 = UintBuffer(uint64_t(args.keysOut));
+    if (SORT_REORDER == 0u) {
         for (uint i = 0u; i < SORT_ITEMS; ++i) {
-            uint g = first + i * gl_SubgroupSize;
-            if (g < count) {
-                uint dst = digitDelta[digits[i]] + pool[row + digits[i]] + ranks[i];
-                args.keysOut.v[dst] = keys[i];
-                args.valuesOut.v[dst] = args.valuesIn.v[g];
+            if (rankPosition(i) < tileCount) {
+                uint dst = digitDelta[rDigits[i]] + pool[gl_SubgroupID * radix + rDigits[i]] + rRanks[i];
+                if (SORT_KEY64 != 0u) args.keysOut.v[dst] = rKeys[i];
+                else keysOut32.v[dst] = uint(rKeys[i]);
+                args.valuesOut.v[dst] = rValues[i];
             }
         }
         return;
     }
 
-    // Each digit's start in the digit-sorted tile: an exclusive scan of the digit totals, each
-    // invocation taking a run of consecutive digits.
-    uint perThread = (radix + gl_WorkGroupSize.x - 1u) / gl_WorkGroupSize.x;
-    uint d0 = workgroupRank() * perThread;
-    uint sum = 0u;
-    for (uint k = 0u; k < perThread; ++k)
-        if (d0 + k < radix) sum += digitDelta[d0 + k];
-    uint total;
-    uint start = workgroupExclusiveAdd(sum, total); // ends with a barrier: digitDelta reads are done
-    for (uint k = 0u; k < perThread; ++k) {
-        uint d = d0 + k;
-        if (d < radix) {
-            uint c = digitDelta[d];
-            digitDelta[d] = args.histogram.v[d * tiles + tile] - start;
-            for (uint s = 0u; s < gl_NumSubgroups; ++s) pool[s * radix + d] += start;
-            start += c;
-        }
-    }
-    barrier();
-
     uint local[SORT_ITEMS];
-    for (uint i = 0u; i < SORT_ITEMS; ++i) local[i] = pool[row + digits[i]] + ranks[i];
+    for (uint i = 0u; i < SORT_ITEMS; ++i) local[i] = rankLocalPosition(i, radix);
     barrier(); // the counters are read: the pool becomes the tile
+    const uint valueWords = SORT_KEY64 != 0u ? 2u * kTileSize : kTileSize;
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
-        uint g = first + i * gl_SubgroupSize;
-        if (g < count) {
-            pool[local[i]] = uint(keys[i]);
-            pool[kTileSize + local[i]] = uint(keys[i] >> 32);
-            pool[2u * kTileSize + local[i]] = args.valuesIn.v[g];
+        if (rankPosition(i) < tileCount) {
+            pool[local[i]] = uint(rKeys[i]);
+            if (SORT_KEY64 != 0u) pool[kTileSize + local[i]] = uint(rKeys[i] >> 32);
+            pool[valueWords + local[i]] = rValues[i];
         }
     }
     barrier();
-    uint tileCount = min(kTileSize, count - tile * kTileSize);
     for (uint p = gl_LocalInvocationID.x; p < tileCount; p += gl_WorkGroupSize.x) {
-        uint64_t key = uint64_t(pool[p]) | (uint64_t(pool[kTileSize + p]) << 32);
-        uint dst = digitDelta[uint(key >> args.shift) & (radix - 1u)] + p;
-        args.keysOut.v[dst] = key;
-        args.valuesOut.v[dst] = pool[2u * kTileSize + p];
+        uint low = pool[p];
+        uint dst;
+        if (SORT_KEY64 != 0u) {
+            uint64_t key = uint64_t(low) | (uint64_t(pool[kTileSize + p]) << 32);
+            dst = digitDelta[uint(key >> args.shift) & (radix - 1u)] + p;
+            args.keysOut.v[dst] = key;
+        } else {
+            dst = digitDelta[(low >> args.shift) & (radix - 1u)] + p;
+            keysOut32.v[dst] = low;
+        }
+        args.valuesOut.v[dst] = pool[valueWords + p];
     }
 }

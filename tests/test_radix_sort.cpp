@@ -160,27 +160,46 @@ Pairs cpuSort(const std::vector<uint64_t>& keys, uint32_t keyBits) {
     return out;
 }
 
-Pairs gpuSort(VulkanContext& ctx, RadixSort& sort, const std::vector<uint64_t>& keys, uint32_t keyBits) {
+// keys[] as the sort takes them: uint64, or uint32 for a narrowKeys sort of at most 32 bits.
+void uploadKeys(VulkanContext& ctx, RadixSort& sort, const std::vector<uint64_t>& keys, uint32_t keyBits) {
+    if (radixSortKeyBytes(sort, keyBits) == 4) uploadVector(ctx, sort.keys[0], std::vector<uint32_t>(keys.begin(), keys.end()));
+    else uploadVector(ctx, sort.keys[0], keys);
+}
+
+std::vector<uint64_t> readbackKeys(VulkanContext& ctx, RadixSort& sort, uint32_t r, size_t n, uint32_t keyBits) {
+    if (radixSortKeyBytes(sort, keyBits) == 8) return readbackVector<uint64_t>(ctx, sort.keys[r], n);
+    std::vector<uint32_t> k = readbackVector<uint32_t>(ctx, sort.keys[r], n);
+    return std::vector<uint64_t>(k.begin(), k.end());
+}
+
+Pairs gpuSort(VulkanContext& ctx, RadixSort& sort, const std::vector<uint64_t>& keys, uint32_t keyBits,
+              std::vector<PassTime>* passes = nullptr) {
     std::vector<uint32_t> values(keys.size());
     std::iota(values.begin(), values.end(), 0u);
-    uploadVector(ctx, sort.keys[0], keys);
+    uploadKeys(ctx, sort, keys, keyBits);
     uploadVector(ctx, sort.values[0], values);
     PassTimer timer = createPassTimer(ctx, radixSortTimerPairs(sort, keyBits));
     VkCommandBuffer cmd = beginCommands(ctx);
     resetPassTimer(cmd, timer);
     uint32_t r = recordRadixSort(ctx, cmd, timer, sort, uint32_t(keys.size()), keyBits);
     submitAndWait(ctx, cmd);
+    if (passes) *passes = readPassTimes(ctx, timer);
     destroyPassTimer(ctx, timer);
     EXPECT_EQ(r, radixSortResult(sort, keyBits));
-    return {readbackVector<uint64_t>(ctx, sort.keys[r], keys.size()), readbackVector<uint32_t>(ctx, sort.values[r], keys.size())};
+    return {readbackKeys(ctx, sort, r, keys.size(), keyBits), readbackVector<uint32_t>(ctx, sort.values[r], keys.size())};
 }
 
 void expectSorted(VulkanContext& ctx, RadixSort& sort, Keys kind, uint32_t n, uint32_t keyBits, uint64_t seed) {
     std::vector<uint64_t> keys = makeKeys(kind, n, keyBits, seed);
+    // uint32 keys carry no bits above 32.
+    if (radixSortKeyBytes(sort, keyBits) == 4)
+        for (auto& k : keys) k &= 0xFFFFFFFFull;
     Pairs want = cpuSort(keys, keyBits);
     Pairs got = gpuSort(ctx, sort, keys, keyBits);
     std::string where = std::string(keysName(kind)) + " n " + std::to_string(n) + " keyBits " + std::to_string(keyBits) +
-                        " digitBits " + std::to_string(sort.digitBits);
+                        " digitBits " + std::to_string(sort.digitBits) + " key bytes " +
+                        std::to_string(radixSortKeyBytes(sort, keyBits)) + " tile " + std::to_string(sort.tileSize) +
+                        " local tile " + std::to_string(sort.localTileSize);
     EXPECT_EQ(firstDifference(got.values, want.values), "") << "values (the permutation), " << where;
     EXPECT_EQ(firstDifference(got.keys, want.keys), "") << "keys, " << where;
 }
@@ -207,6 +226,103 @@ TEST(RadixSort, AnyKeyWidthAndBitsAboveItIgnored) {
     for (uint32_t keyBits : {1u, 7u, 8u, 9u, 17u, 32u, 33u, 64u}) {
         expectSorted(ctx, sort, Keys::Random, 5000, keyBits, seed++);
         if (keyBits < 64) expectSorted(ctx, sort, Keys::HighBitsSet, 4999, keyBits, seed++);
+    }
+    destroyRadixSort(ctx, sort);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(RadixSort, EveryKeyWidthUint64AndUint32Keys) {
+    // Every keyBits 1..64, over several tiles (the look-back path) and within one (the local sort),
+    // with uint64 keys and with narrowKeys (uint32 keys up to 32 bits, uint64 above).
+    VulkanContext& ctx = lavapipe();
+    uint64_t seed = 400;
+    for (bool narrow : {false, true}) {
+        RadixSort sort = createRadixSort(ctx, 20000, RadixSortOptions{.narrowKeys = narrow});
+        ASSERT_GT(sort.localTileSize, 16u);
+        for (uint32_t keyBits = 1; keyBits <= 64; ++keyBits) {
+            expectSorted(ctx, sort, Keys::HighBitsSet, 3 * sort.tileSize + 17, keyBits, seed++);
+            expectSorted(ctx, sort, Keys::Random, sort.localTileSize - 3, keyBits, seed++);
+        }
+        destroyRadixSort(ctx, sort);
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(RadixSort, CountsAroundTheTilesAndEqualKeys) {
+    VulkanContext& ctx = lavapipe();
+    uint64_t seed = 500;
+    for (bool narrow : {false, true})
+        for (bool localSort : {true, false}) {
+            RadixSort sort = createRadixSort(ctx, 40 * 4096, RadixSortOptions{.narrowKeys = narrow, .localSort = localSort});
+            const uint32_t t = sort.tileSize, l = sort.localTileSize;
+            EXPECT_EQ(l == 0, !localSort);
+            std::vector<uint32_t> counts{0u, 1u, 2u, t - 1, t, t + 1, 2 * t - 1, 37 * t + 3};
+            if (l) counts.insert(counts.end(), {l - 1, l, l + 1});
+            for (uint32_t n : counts)
+                for (uint32_t keyBits : {30u, 32u, 33u, 64u})
+                    for (Keys kind : {Keys::Random, Keys::AllEqual}) expectSorted(ctx, sort, kind, n, keyBits, seed++);
+            destroyRadixSort(ctx, sort);
+        }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(RadixSort, CountOnTheGpu) {
+    // The indirect overload: the count and the tiles' grid written on the GPU side (here uploaded),
+    // the sort sized for more; never the local sort, whatever the count.
+    VulkanContext& ctx = lavapipe();
+    const uint32_t maxCount = 50000;
+    for (bool narrow : {false, true}) {
+        RadixSort sort = createRadixSort(ctx, maxCount, RadixSortOptions{.narrowKeys = narrow});
+        GpuBuffer control = createBuffer(ctx, 16, "test.sortControl");
+        uint64_t seed = 600;
+        for (uint32_t n : {0u, 1u, sort.tileSize + 1, 31111u})
+            for (uint32_t keyBits : {30u, 63u}) {
+                std::vector<uint64_t> keys = makeKeys(Keys::FewDistinct, n, keyBits, seed++);
+                if (radixSortKeyBytes(sort, keyBits) == 4)
+                    for (auto& k : keys) k &= 0xFFFFFFFFull;
+                std::vector<uint32_t> values(n);
+                std::iota(values.begin(), values.end(), 0u);
+                uploadKeys(ctx, sort, keys, keyBits);
+                uploadVector(ctx, sort.values[0], values);
+                // count, then VkDispatchIndirectCommand {tiles, 1, 1}
+                uploadVector(ctx, control, std::vector<uint32_t>{n, (n + sort.tileSize - 1) / sort.tileSize, 1u, 1u});
+                PassTimer timer = createPassTimer(ctx, radixSortTimerPairs(sort, keyBits));
+                VkCommandBuffer cmd = beginCommands(ctx);
+                resetPassTimer(cmd, timer);
+                uint32_t r = recordRadixSort(ctx, cmd, timer, sort, control.address, IndirectGrid{control.buffer, 4}, keyBits);
+                submitAndWait(ctx, cmd);
+                std::vector<PassTime> passes = readPassTimes(ctx, timer);
+                destroyPassTimer(ctx, timer);
+                ASSERT_EQ(passes.size(), 2u);
+                EXPECT_EQ(passes[0].name, "sort.histogram");
+                Pairs want = cpuSort(keys, keyBits);
+                std::string where = "n " + std::to_string(n) + " keyBits " + std::to_string(keyBits) + (narrow ? " narrow" : "");
+                EXPECT_EQ(firstDifference(readbackVector<uint32_t>(ctx, sort.values[r], n), want.values), "") << where;
+                EXPECT_EQ(firstDifference(readbackKeys(ctx, sort, r, n, keyBits), want.keys), "") << where;
+            }
+        destroyBuffer(ctx, control);
+        destroyRadixSort(ctx, sort);
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(RadixSort, DispatchesPerSort) {
+    // What a sort records: one dispatch for a count within the local tile, else the histogram
+    // and one scatter per pass.
+    VulkanContext& ctx = lavapipe();
+    RadixSort sort = createRadixSort(ctx, 100000, RadixSortOptions{.narrowKeys = true});
+    std::vector<PassTime> passes;
+    gpuSort(ctx, sort, makeKeys(Keys::Random, sort.localTileSize, 30, 700), 30, &passes);
+    ASSERT_EQ(passes.size(), 1u);
+    EXPECT_EQ(passes[0].name, "sort.local");
+    EXPECT_EQ(passes[0].dispatches, 1u);
+    for (uint32_t keyBits : {30u, 63u}) {
+        gpuSort(ctx, sort, makeKeys(Keys::Random, 100000, keyBits, 701), keyBits, &passes);
+        ASSERT_EQ(passes.size(), 2u);
+        EXPECT_EQ(passes[0].name, "sort.histogram");
+        EXPECT_EQ(passes[0].dispatches, 1u);
+        EXPECT_EQ(passes[1].name, "sort.scatter");
+        EXPECT_EQ(passes[1].dispatches, (keyBits + 7) / 8);
     }
     destroyRadixSort(ctx, sort);
     EXPECT_EQ(validationMessageCount(), 0u);
@@ -262,11 +378,11 @@ TEST(RadixSort, TimingHelperReportsEveryPass) {
     std::vector<PassTime> perPass;
     double ms = timeRadixSortMs(ctx, 100000, 30, RadixSortOptions{}, 3, &perPass);
     EXPECT_GT(ms, 0.0);
-    ASSERT_EQ(perPass.size(), 3u);
+    ASSERT_EQ(perPass.size(), 2u);
     EXPECT_EQ(perPass[0].name, "sort.histogram");
-    EXPECT_EQ(perPass[1].name, "sort.scan");
-    EXPECT_EQ(perPass[2].name, "sort.scatter");
-    EXPECT_EQ(perPass[0].dispatches, 4u); // 30 bits in 8-bit digits: 4 passes
+    EXPECT_EQ(perPass[1].name, "sort.scatter");
+    EXPECT_EQ(perPass[0].dispatches, 1u); // every pass's digits in one histogram pass
+    EXPECT_EQ(perPass[1].dispatches, 4u); // 30 bits in 8-bit digits: 4 passes
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
@@ -316,3 +432,4 @@ TEST(RadixSort, DISABLED_Timings) {
 }
 
 } // namespace
+

@@ -1,5 +1,6 @@
-// radix_sort: LSD radix sort passes (shaders/sort_histogram.comp, sort_scatter.comp) around the
-// prefix scan of the digit-major histogram table. See radix_sort.h.
+// radix_sort: the upfront histogram (shaders/sort_histogram.comp), one decoupled look-back
+// scatter per pass (sort_scatter.comp), or the one-workgroup sort of a small count
+// (sort_local.comp). See radix_sort.h.
 #include "radix_sort.h"
 #include <algorithm>
 #include <cstring>
@@ -13,21 +14,30 @@
 namespace canopy {
 namespace {
 
-// Defaults by measurement (the bench test RadixSort.DISABLED_Timings; median of 5 after a warm-up).
-// GPU, NVIDIA H200 (subgroup 32), 30-bit keys at 2^20 / 2^22 / 2^24, workgroup 256:
-//   4 keys per invocation, reorder   0.26 / 0.67 / 5.7 ms   <- default
+// Defaults. The per-pass sort before Onesweep, measured on an NVIDIA H200 (subgroup 32), 30-bit
+// keys at 2^20 / 2^22 / 2^24, workgroup 256 (the bench test RadixSort.DISABLED_Timings):
+//   4 keys per invocation, reorder   0.26 / 0.67 / 5.7 ms
 //   8 keys per invocation, reorder   0.28 / 0.82 / 8.1 ms
-//   16 keys (workgroup 128), reorder 0.32 / 0.95 / 12.2 ms
 //   8 keys per invocation, no reorder 0.33 / 1.12 / 17.4 ms
-//   6-bit digits, 8 keys, reorder    0.32 / 0.90 / 10.1 ms
-// lavapipe (2 shared CPU cores, noisy): 16 keys per invocation and no reorder ran fastest, about
-// 2x over 8 keys, 1.3x over the reorder (its shared memory is ordinary cache: reordering is only
-// extra work there).
+// The look-back scatter pays per tile (256 status words published and read), so it wants larger
+// tiles than that sort did: 8 keys per invocation until tools/gpu_bench_sort.sh's sweep says
+// otherwise. lavapipe (2 shared CPU cores, noisy): 16 keys per invocation and no reorder ran
+// fastest (its shared memory is ordinary cache: reordering is only extra work there).
 constexpr uint32_t kDefaultWorkgroupSize = 256;
 constexpr uint32_t kCpuItemsPerThread = 16;
 constexpr bool kCpuReorder = false;
-constexpr uint32_t kGpuItemsPerThread = 4;
+constexpr uint32_t kGpuItemsPerThread = 8;
 constexpr bool kGpuReorder = true;
+// The histogram pass: at most this many workgroups (each then counts several tiles), enough to
+// fill an H100 (132 SMs x 8 workgroups of 256), few enough that the global atomics stay cheap.
+constexpr uint32_t kHistogramGroups = 1024;
+// sort_local's most keys per invocation (its ranking loop runs them one after another).
+constexpr uint32_t kLocalMaxItems = 16;
+// Polls of an unpublished tile before the look-back counts its keys itself (sort_scatter.comp's
+// fallback). lavapipe caps a shader's loop iterations, and a busy CPU may not run the tile's
+// thread for long: few. A GPU runs started workgroups: the fallback is only a safety net there.
+constexpr uint32_t kCpuFallbackPolls = 64;
+constexpr uint32_t kGpuFallbackPolls = 1024;
 
 uint32_t tilesOf(uint32_t count, uint32_t tileSize) { return count == 0 ? 0 : (count - 1) / tileSize + 1; }
 
@@ -52,6 +62,12 @@ uint32_t minSubgroupSize(const VulkanContext& ctx) {
 
 uint32_t passesOf(uint32_t keyBits, uint32_t digitBits) { return (keyBits + digitBits - 1) / digitBits; }
 
+void destroyPrograms(const VulkanContext& ctx, RadixSortPrograms& p) {
+    destroyProgram(ctx, p.histogram);
+    destroyProgram(ctx, p.scatter);
+    destroyProgram(ctx, p.local);
+}
+
 } // namespace
 
 RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const RadixSortOptions& options) {
@@ -59,8 +75,9 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     if (options.digitBits < 1 || options.digitBits > gpu::kSortMaxDigitBits)
         throw Error("radix sort: digitBits " + std::to_string(options.digitBits) + " outside 1.." +
                     std::to_string(gpu::kSortMaxDigitBits));
-    if (maxCount > (1u << 31))
-        throw Error("radix sort: maxCount " + std::to_string(maxCount) + " beyond 2^31");
+    // The look-back's status words hold positions in 30 bits.
+    if (maxCount > gpu::kSortStatusValueMask)
+        throw Error("radix sort: maxCount " + std::to_string(maxCount) + " beyond 2^30 - 1");
     const uint32_t radix = 1u << options.digitBits;
     const uint32_t subgroup = std::max(ctx.limits.subgroupSize, 1u);
     const uint32_t minSubgroup = minSubgroupSize(ctx);
@@ -68,66 +85,83 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     const bool reorder = options.reorder.value_or(ctx.isCpu ? kCpuReorder : kGpuReorder);
     if (items > 64) throw Error("radix sort: itemsPerThread " + std::to_string(items) + " beyond 64");
     auto slotsOf = [&](uint32_t wg) { return std::max(1u, wg / minSubgroup); };
-    // The scatter's pool: its counters, aliased with the reordered tile (3 words a key).
-    auto poolWordsOf = [&](uint32_t wg) {
+    // The ranking's pool: its counters, aliased with the reordered tile (3 words a uint64 key and
+    // its value, sized for the wider keys).
+    auto poolWordsOf = [&](uint32_t wg, uint32_t keys, bool tile) {
         uint32_t counters = slotsOf(wg) * radix;
-        return reorder ? std::max(counters, 3 * wg * items) : counters;
+        return tile ? std::max(counters, 3 * wg * keys) : counters;
     };
-    // Pool, digitDelta and the workgroup scan's partials and total (shaders/sort_scatter.comp).
-    auto sharedBytesOf = [&](uint32_t wg) { return (uint64_t(poolWordsOf(wg)) + radix + wg + 1) * 4; };
+    // Pool, digitCount, digitStart, digitDelta, the workgroup scan's partials and total, the tile
+    // index (shaders/shared/sort_rank.glsl, sort_scatter.comp).
+    auto sharedBytesOf = [&](uint32_t wg, uint32_t keys, bool tile) {
+        return (uint64_t(poolWordsOf(wg, keys, tile)) + 3 * radix + wg + 2) * 4;
+    };
 
     uint32_t wg = options.workgroupSize;
     if (wg == 0) {
         wg = std::min(kDefaultWorkgroupSize, ctx.limits.maxWorkgroupSize);
-        while (wg > subgroup && sharedBytesOf(wg) > ctx.limits.maxSharedMemory) wg /= 2;
+        while (wg > subgroup && sharedBytesOf(wg, items, reorder) > ctx.limits.maxSharedMemory) wg /= 2;
     }
     if (wg % subgroup != 0 || wg > ctx.limits.maxWorkgroupSize)
         throw Error("radix sort: workgroup size " + std::to_string(wg) + " is not a multiple of the subgroup size " +
                     std::to_string(subgroup) + " within the device's " + std::to_string(ctx.limits.maxWorkgroupSize));
-    if (sharedBytesOf(wg) > ctx.limits.maxSharedMemory)
-        throw Error("radix sort: the scatter needs " + std::to_string(sharedBytesOf(wg)) + " bytes of shared memory (workgroup " +
-                    std::to_string(wg) + ", " + std::to_string(items) + " keys per invocation, " +
-                    std::to_string(options.digitBits) + "-bit digits), more than the device's " +
+    if (sharedBytesOf(wg, items, reorder) > ctx.limits.maxSharedMemory)
+        throw Error("radix sort: the scatter needs " + std::to_string(sharedBytesOf(wg, items, reorder)) +
+                    " bytes of shared memory (workgroup " + std::to_string(wg) + ", " + std::to_string(items) +
+                    " keys per invocation, " + std::to_string(options.digitBits) + "-bit digits), more than the device's " +
                     std::to_string(ctx.limits.maxSharedMemory));
+    // The local sort always reorders: as many keys per invocation as its shared memory holds.
+    uint32_t localItems = 0;
+    if (options.localSort)
+        for (uint32_t k = kLocalMaxItems; k >= 1 && !localItems; --k)
+            if (sharedBytesOf(wg, k, true) <= ctx.limits.maxSharedMemory) localItems = k;
 
     RadixSort sort;
+    OnFailure release([&] { destroyRadixSort(ctx, sort); });
     sort.maxCount = maxCount;
     sort.digitBits = options.digitBits;
     sort.tileSize = wg * items;
-    const uint64_t tableWords = uint64_t(tilesOf(maxCount, sort.tileSize)) * radix;
-    if (tableWords > UINT32_MAX) throw Error("radix sort: histogram table beyond 2^32 entries; use a larger tile");
-    try {
-        std::vector<uint32_t> spec{items, options.digitBits, slotsOf(wg), reorder ? 1u : 0u, poolWordsOf(wg)};
-        sort.histogram = createProgram(ctx, "sort_histogram", sizeof(gpu::SortPassArgs), wg, spec);
-        sort.scatter = createProgram(ctx, "sort_scatter", sizeof(gpu::SortPassArgs), wg, spec);
-        sort.scan = createPrefixScan(ctx, uint32_t(tableWords));
-        for (int i = 0; i < 2; ++i) {
-            sort.keys[i] = createBuffer(ctx, uint64_t(maxCount) * 8, "sort.keys" + std::to_string(i));
-            sort.values[i] = createBuffer(ctx, uint64_t(maxCount) * 4, "sort.values" + std::to_string(i));
+    sort.localTileSize = wg * localItems;
+    sort.narrowKeys = options.narrowKeys;
+    sort.maxTiles = tilesOf(maxCount, sort.tileSize);
+    const uint64_t statusWords = 2 * uint64_t(std::max(sort.maxTiles, 1u)) * gpu::kSortRadixStride;
+    for (uint32_t key64 = options.narrowKeys ? 0 : 1; key64 < 2; ++key64) {
+        RadixSortPrograms& p = sort.programs[key64];
+        std::vector<uint32_t> spec{items, options.digitBits, slotsOf(wg), reorder ? 1u : 0u, poolWordsOf(wg, items, reorder), key64,
+                                   ctx.isCpu ? kCpuFallbackPolls : kGpuFallbackPolls};
+        p.histogram = createProgram(ctx, "sort_histogram", sizeof(gpu::SortHistogramArgs), wg, spec);
+        p.scatter = createProgram(ctx, "sort_scatter", sizeof(gpu::SortScatterArgs), wg, spec);
+        if (localItems) {
+            std::vector<uint32_t> local{localItems, options.digitBits, slotsOf(wg), 1u, poolWordsOf(wg, localItems, true), key64};
+            p.local = createProgram(ctx, "sort_local", sizeof(gpu::SortLocalArgs), wg, local);
         }
-        sort.digitCounts = createBuffer(ctx, tableWords * 4, "sort.digitCounts");
-    } catch (...) {
-        destroyRadixSort(ctx, sort);
-        throw;
     }
+    for (int i = 0; i < 2; ++i) {
+        sort.keys[i] = createBuffer(ctx, uint64_t(std::max(maxCount, 1u)) * 8, "sort.keys" + std::to_string(i));
+        sort.values[i] = createBuffer(ctx, uint64_t(std::max(maxCount, 1u)) * 4, "sort.values" + std::to_string(i));
+    }
+    const VkDeviceSize histogramBytes = uint64_t(gpu::kSortMaxPasses) * gpu::kSortRadixStride * 4;
+    sort.digitCounts = createBuffer(ctx, histogramBytes, "sort.digitCounts");
+    sort.status = createBuffer(ctx, statusWords * 4, "sort.status");
+    sort.tileCounters = createBuffer(ctx, gpu::kSortMaxPasses * 4, "sort.tileCounters");
     return sort;
 }
 
 void destroyRadixSort(const VulkanContext& ctx, RadixSort& sort) {
-    destroyProgram(ctx, sort.histogram);
-    destroyProgram(ctx, sort.scatter);
-    destroyPrefixScan(ctx, sort.scan);
+    for (RadixSortPrograms& p : sort.programs) destroyPrograms(ctx, p);
     for (int i = 0; i < 2; ++i) {
         destroyBuffer(ctx, sort.keys[i]);
         destroyBuffer(ctx, sort.values[i]);
     }
-    destroyBuffer(ctx, sort.digitCounts);
+    for (GpuBuffer* b : {&sort.digitCounts, &sort.status, &sort.tileCounters}) destroyBuffer(ctx, *b);
     sort = RadixSort{};
 }
 
+uint32_t radixSortKeyBytes(const RadixSort& sort, uint32_t keyBits) { return sort.narrowKeys && keyBits <= 32 ? 4 : 8; }
+
 uint32_t radixSortResult(const RadixSort& sort, uint32_t keyBits) { return passesOf(keyBits, sort.digitBits) % 2; }
 
-uint32_t radixSortTimerPairs(const RadixSort& sort, uint32_t keyBits) { return 3 * passesOf(keyBits, sort.digitBits); }
+uint32_t radixSortTimerPairs(const RadixSort& sort, uint32_t keyBits) { return 1 + passesOf(keyBits, sort.digitBits); }
 
 namespace {
 /// The passes of one sort: `count` keys, or with gpuCount a count on the GPU and `grid` its tiles'.
@@ -138,30 +172,56 @@ uint32_t recordSortPasses(const VulkanContext& ctx, VkCommandBuffer cmd, PassTim
         throw Error("radix sort: " + std::to_string(count) + " pairs, more than the " + std::to_string(sort.maxCount) +
                     " it was created for");
     const uint32_t passes = passesOf(keyBits, sort.digitBits);
-    if (count == 0) return passes % 2;
-    const uint32_t tiles = tilesOf(count, sort.tileSize);
+    const uint32_t result = passes % 2;
+    if (count == 0) return result;
+    const RadixSortPrograms& p = sort.programs[radixSortKeyBytes(sort, keyBits) == 8 ? 1 : 0];
+    const bool local = !gpuCount && count <= sort.localTileSize;
+    // The histogram pass adds into zeroed rows (made visible by the barrier with the keys).
+    if (!local) vkCmdFillBuffer(cmd, sort.digitCounts.buffer, 0, VkDeviceSize(passes) * gpu::kSortRadixStride * 4, 0u);
     computeBarrier(cmd);
+    if (local) {
+        gpu::SortLocalArgs args{};
+        args.keysIn = sort.keys[0].address;
+        args.valuesIn = sort.values[0].address;
+        args.keysOut = sort.keys[result].address;
+        args.valuesOut = sort.values[result].address;
+        args.count = count;
+        args.keyBits = keyBits;
+        recordPass(ctx, cmd, timer, (sort.timerPrefix + ".local").c_str(), p.local, p.local.localSize, args);
+        return result;
+    }
+    const uint32_t tiles = tilesOf(count, sort.tileSize);
+    const VkDeviceSize statusBytes = VkDeviceSize(std::max(sort.maxTiles, 1u)) * gpu::kSortRadixStride * 4;
+    gpu::SortHistogramArgs h{};
+    h.keys = sort.keys[0].address;
+    h.histogram = sort.digitCounts.address;
+    h.status = sort.status.address;
+    h.tileCounters = sort.tileCounters.address;
+    h.countRef = gpuCount;
+    h.count = count;
+    h.keyBits = keyBits;
+    // A count on the GPU: one workgroup per tile of the grid it wrote.
+    h.tilesPerGroup = gpuCount ? 1 : (tiles + kHistogramGroups - 1) / kHistogramGroups;
+    const uint32_t groups = (tiles + h.tilesPerGroup - 1) / h.tilesPerGroup;
+    recordPass(ctx, cmd, timer, (sort.timerPrefix + ".histogram").c_str(), p.histogram, groups * p.histogram.localSize, h, grid);
     for (uint32_t pass = 0; pass < passes; ++pass) {
         uint32_t from = pass % 2, to = 1 - from;
-        gpu::SortPassArgs args{};
+        gpu::SortScatterArgs args{};
         args.keysIn = sort.keys[from].address;
         args.valuesIn = sort.values[from].address;
         args.keysOut = sort.keys[to].address;
         args.valuesOut = sort.values[to].address;
-        args.histogram = sort.digitCounts.address;
+        args.histogram = sort.digitCounts.address + VkDeviceSize(pass) * gpu::kSortRadixStride * 4;
+        args.status = sort.status.address + from * statusBytes;
+        args.nextStatus = sort.status.address + to * statusBytes;
+        args.tileCounter = sort.tileCounters.address + pass * 4;
         args.countRef = gpuCount;
         args.count = count;
         args.shift = pass * sort.digitBits;
         args.bits = std::min(sort.digitBits, keyBits - args.shift);
-        // Only the 2^bits digits of this pass are in the table: the last pass may be narrower.
-        uint32_t tableCount = (1u << args.bits) * tiles;
-        recordPass(ctx, cmd, timer, (sort.timerPrefix + ".histogram").c_str(), sort.histogram, tiles * sort.histogram.localSize, args, grid);
-        // A count on the GPU: its table is 2^bits digits per tile of its keys.
-        recordScan(ctx, cmd, timer, sort.scan, args.histogram, args.histogram, tableCount, false, (sort.timerPrefix + ".scan").c_str(),
-                   GpuScanCount{gpuCount, gpuCount ? sort.tileSize : 0u, 1u << args.bits});
-        recordPass(ctx, cmd, timer, (sort.timerPrefix + ".scatter").c_str(), sort.scatter, tiles * sort.scatter.localSize, args, grid);
+        recordPass(ctx, cmd, timer, (sort.timerPrefix + ".scatter").c_str(), p.scatter, tiles * p.scatter.localSize, args, grid);
     }
-    return passes % 2;
+    return result;
 }
 } // namespace
 
@@ -194,9 +254,11 @@ double timeRadixSortMs(const VulkanContext& ctx, uint32_t count, uint32_t keyBit
     for (auto& k : keys) k = rng() & mask;
     std::vector<uint32_t> values(count);
     std::iota(values.begin(), values.end(), 0u);
-    srcKeys = createBuffer(ctx, uint64_t(count) * 8, "bench.keys");
-    srcValues = createBuffer(ctx, uint64_t(count) * 4, "bench.values");
-    uploadVector(ctx, srcKeys, keys);
+    const uint32_t keyBytes = radixSortKeyBytes(sort, keyBits);
+    srcKeys = createBuffer(ctx, uint64_t(std::max(count, 1u)) * 8, "bench.keys");
+    srcValues = createBuffer(ctx, uint64_t(std::max(count, 1u)) * 4, "bench.values");
+    if (keyBytes == 4) uploadVector(ctx, srcKeys, std::vector<uint32_t>(keys.begin(), keys.end()));
+    else uploadVector(ctx, srcKeys, keys);
     uploadVector(ctx, srcValues, values);
     timer = createPassTimer(ctx, 1 + radixSortTimerPairs(sort, keyBits));
 
@@ -206,7 +268,7 @@ double timeRadixSortMs(const VulkanContext& ctx, uint32_t count, uint32_t keyBit
         VkCommandBuffer cmd = beginCommands(ctx);
         resetPassTimer(cmd, timer);
         if (count) {
-            VkBufferCopy k{0, 0, uint64_t(count) * 8}, v{0, 0, uint64_t(count) * 4};
+            VkBufferCopy k{0, 0, uint64_t(count) * keyBytes}, v{0, 0, uint64_t(count) * 4};
             vkCmdCopyBuffer(cmd, srcKeys.buffer, sort.keys[0].buffer, 1, &k);
             vkCmdCopyBuffer(cmd, srcValues.buffer, sort.values[0].buffer, 1, &v);
         }

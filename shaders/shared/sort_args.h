@@ -1,15 +1,22 @@
 // Push constants and buffer types of the radix sort (engine/passes/radix_sort.cpp,
-// shaders/sort_*.comp), shared by C++ and GLSL. Keys are uint64 (Uint64Buffer), values uint32.
+// shaders/sort_*.comp), shared by C++ and GLSL. Keys are uint64, or uint32 where the sort was
+// created with narrowKeys and sorts at most 32 bits (SORT_KEY64 0); values are uint32.
 //
-// Specialization constants of both sort programs (id 0 is the workgroup size):
+// Specialization constants of the sort programs (id 0 is the workgroup size):
 //   1 SORT_ITEMS       keys per invocation; a tile is workgroup size x SORT_ITEMS keys
 //   2 SORT_DIGIT_BITS  bits per pass (1..8); the radix is 2^SORT_DIGIT_BITS
 //   3 SORT_SUBGROUPS   most subgroups a workgroup can have (workgroup size / minSubgroupSize);
-//                      sizes the scatter's per-subgroup digit counters
+//                      sizes the per-subgroup digit counters of the ranking
 //   4 SORT_REORDER     1: the scatter reorders its tile in shared memory by digit first, so that
 //                      global writes are runs of consecutive addresses (0: writes go straight out)
-//   5 SORT_POOL_WORDS  uint words of the scatter's shared pool: the counters (SORT_SUBGROUPS x
-//                      radix), aliased with the reordered tile (3 words a key) when reordering
+//   5 SORT_POOL_WORDS  uint words of the shared pool: the counters (SORT_SUBGROUPS x radix),
+//                      aliased with the reordered tile (3 words a key, 2 for uint32 keys)
+//   6 SORT_KEY64       1: keys are uint64; 0: uint32
+//   7 SORT_FALLBACK_POLLS  sort_scatter: polls of an unpublished tile's status before the waiting
+//                      invocation counts that tile's digit itself (the look-back's fallback)
+//
+// Decoupled look-back (sort_scatter.comp): one status word per (tile, digit), the flag in the
+// top two bits and a count below them, so that a single 32-bit atomic carries both.
 #ifndef CANOPY_SORT_ARGS_H
 #define CANOPY_SORT_ARGS_H
 #include "pass_args.h"
@@ -19,22 +26,59 @@ namespace canopy::gpu {
 #endif
 
 CANOPY_CONST uint kSortMaxDigitBits = 8u;
+CANOPY_CONST uint kSortRadixStride = 256u;          // words per tile in the status arrays and per pass in the histogram
+CANOPY_CONST uint kSortMaxPasses = 64u;             // 64 key bits in 1-bit digits
+CANOPY_CONST uint kSortStatusNone = 0u;             // the tile has not published this digit yet
+CANOPY_CONST uint kSortStatusAggregate = 1u << 30;  // low bits: the tile's own count of the digit
+CANOPY_CONST uint kSortStatusInclusive = 2u << 30;  // low bits: output position past the tile's keys of the digit
+CANOPY_CONST uint kSortStatusValueMask = (1u << 30) - 1u;
 
-struct SortPassArgs {             // sort_histogram and sort_scatter: one digit of an LSD pass
+// sort_histogram: every pass's digit counts of the keys at once (Onesweep's upfront histogram),
+// added into histogram[pass * kSortRadixStride + digit]; also readies the look-back state.
+struct SortHistogramArgs {
+    CANOPY_REF(Uint64Buffer) keys;      // uint32 keys where SORT_KEY64 is 0
+    CANOPY_REF(UintBuffer) histogram;   // [pass][kSortRadixStride], zeroed by a fill before
+    CANOPY_REF(UintBuffer) status;      // pass 0's status array: cleared for every tile
+    CANOPY_REF(UintBuffer) tileCounters;// one per pass: set to 0
+    CANOPY_REF(UintBuffer) countRef;    // 0: count keys; else the count is countRef[0], on the GPU
+    uint count;
+    uint keyBits;                 // 1..64: passes = ceil(keyBits / SORT_DIGIT_BITS)
+    uint tilesPerGroup;           // each workgroup counts this many consecutive tiles
+    uint pad;
+};
+
+// sort_scatter: one LSD pass, each tile ranked locally and placed by decoupled look-back.
+struct SortScatterArgs {
     CANOPY_REF(Uint64Buffer) keysIn;
     CANOPY_REF(UintBuffer) valuesIn;
-    CANOPY_REF(Uint64Buffer) keysOut;   // scatter only
-    CANOPY_REF(UintBuffer) valuesOut;   // scatter only
-    CANOPY_REF(UintBuffer) histogram;   // digit-major: [digit * tiles + tile]; scanned before scatter
-    CANOPY_REF(UintBuffer) countRef;    // 0: count keys; else the count is countRef[0], on the GPU
+    CANOPY_REF(Uint64Buffer) keysOut;
+    CANOPY_REF(UintBuffer) valuesOut;
+    CANOPY_REF(UintBuffer) histogram;   // this pass's row of digit counts: tile 0 (and the fallback) scans it
+    CANOPY_REF(UintBuffer) status;      // this pass's status array, [tile * kSortRadixStride + digit]
+    CANOPY_REF(UintBuffer) nextStatus;  // the next pass's: each tile clears its own row
+    CANOPY_REF(UintBuffer) tileCounter; // tiles take their index from it, in the order they start
+    CANOPY_REF(UintBuffer) countRef;    // 0: count keys; else countRef[0]
     uint count;
     uint shift;                   // the digit is (key >> shift) & ((1 << bits) - 1)
     uint bits;                    // 1..SORT_DIGIT_BITS: the last pass may take fewer
     uint pad;
 };
 
+// sort_local: the whole sort of at most one tile of keys by one workgroup, every pass in shared
+// memory (small scenes: one dispatch instead of one per pass).
+struct SortLocalArgs {
+    CANOPY_REF(Uint64Buffer) keysIn;
+    CANOPY_REF(UintBuffer) valuesIn;
+    CANOPY_REF(Uint64Buffer) keysOut;
+    CANOPY_REF(UintBuffer) valuesOut;
+    uint count;                   // at most the program's tile
+    uint keyBits;
+};
+
 #ifdef __cplusplus
-static_assert(sizeof(SortPassArgs) == 64, "SortPassArgs layout");
+static_assert(sizeof(SortHistogramArgs) == 56, "SortHistogramArgs layout");
+static_assert(sizeof(SortScatterArgs) == 88, "SortScatterArgs layout");
+static_assert(sizeof(SortLocalArgs) == 40, "SortLocalArgs layout");
 } // namespace canopy::gpu
 #endif
 #endif
