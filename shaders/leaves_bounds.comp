@@ -32,5 +32,6 @@ void main() {
     args.leaves.v[leaf].bmin = bmin;
     args.leaves.v[leaf].bmax = bmax;
     args.leaves.v[leaf].count = end - first;
-    args.leafKeys.v[leaf] = args.codes.v[first] >> args.shift;
+    uint64_t code = args.narrowCodes != 0u ? uint64_t(UintBuffer(uint64_t(args.codes)).v[first]) : args.codes.v[first];
+    args.leafKeys.v[leaf] = code >> args.shift;
 }

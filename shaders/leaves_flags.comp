@@ -16,7 +16,10 @@
 
 layout(push_constant, scalar) uniform Push { LeavesFlagsArgs args; };
 
-uint64_t keyAt(int i) { return args.codes.v[i] >> args.shift; }
+uint64_t keyAt(int i) {
+    uint64_t code = args.narrowCodes != 0u ? uint64_t(UintBuffer(uint64_t(args.codes)).v[i]) : args.codes.v[i];
+    return code >> args.shift;
+}
 
 // First position of the run of keys equal to key, given key(i-1) == key(i) == key.
 int runStart(int i, uint64_t key) {

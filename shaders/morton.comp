@@ -17,6 +17,8 @@ void main() {
                      floatFromOrdered(args.bounds.v[5]));
     precise vec3 extent = cmax - cmin;
     vec3 c = centroidOf(args.triangles.v[index]);
-    args.codes.v[index] = mortonCode(c, cmin, extent, args.mortonBits);
+    uint64_t code = mortonCode(c, cmin, extent, args.mortonBits);
+    if (args.narrowCodes != 0u) UintBuffer(uint64_t(args.codes)).v[index] = uint(code);
+    else args.codes.v[index] = code;
     args.prims.v[index] = index;
 }

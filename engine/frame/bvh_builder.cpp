@@ -9,7 +9,8 @@ BvhBuilder createBvhBuilder(const VulkanContext& ctx, uint32_t maxTriangles, con
     b.maxTriangles = maxTriangles;
     b.options = normalisedLbvhOptions(options);
     b.morton = createMortonPass(ctx);
-    b.sort = createRadixSort(ctx, maxTriangles);
+    // 30-bit codes (the default) sort and travel as uint32: half the traffic of uint64.
+    b.sort = createRadixSort(ctx, maxTriangles, RadixSortOptions{.narrowKeys = true});
     b.lbvh = createGpuLbvh(ctx, maxTriangles);
     return b;
 }
@@ -23,11 +24,12 @@ void destroyBvhBuilder(const VulkanContext& ctx, BvhBuilder& b) {
 
 void recordBvhBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, BvhBuilder& b,
                     VkDeviceAddress triangles, uint32_t count) {
+    const uint32_t codeBytes = radixSortKeyBytes(b.sort, b.options.mortonBits);
     recordMorton(ctx, cmd, timer, b.morton, triangles, count, b.options.mortonBits, b.sort.keys[0].address,
-                 b.sort.values[0].address);
+                 b.sort.values[0].address, codeBytes);
     uint32_t r = recordRadixSort(ctx, cmd, timer, b.sort, count, b.options.mortonBits);
     recordLbvhTopology(ctx, cmd, timer, b.lbvh, b.sort.keys[r].address, b.sort.values[r].address, triangles, count,
-                       b.options);
+                       b.options, codeBytes);
 }
 
 BvhView viewOf(const BvhBuilder& b) {
@@ -38,7 +40,7 @@ BvhView viewOf(const BvhBuilder& b) {
 
 reference::Bvh readbackBuiltBvh(const VulkanContext& ctx, const BvhBuilder& b, uint32_t count) {
     uint32_t r = radixSortResult(b.sort, b.options.mortonBits);
-    return readbackLbvh(ctx, b.lbvh, b.sort.keys[r], b.sort.values[r], count);
+    return readbackLbvh(ctx, b.lbvh, b.sort.keys[r], b.sort.values[r], count, radixSortKeyBytes(b.sort, b.options.mortonBits));
 }
 
 } // namespace canopy

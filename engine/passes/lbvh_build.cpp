@@ -66,12 +66,12 @@ reference::LbvhOptions normalisedLbvhOptions(const reference::LbvhOptions& o) {
 
 void recordLbvhTopology(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, GpuLbvh& lbvh,
                         VkDeviceAddress codes, VkDeviceAddress prims, VkDeviceAddress triangles, uint32_t count,
-                        const reference::LbvhOptions& options) {
+                        const reference::LbvhOptions& options, uint32_t codeBytes) {
     if (count > lbvh.maxTriangles)
         throw Error("LBVH build of " + std::to_string(count) + " triangles: buffers sized for " +
                     std::to_string(lbvh.maxTriangles));
     const reference::LbvhOptions o = normalisedLbvhOptions(options);
-    recordLeaves(ctx, cmd, timer, lbvh, codes, prims, triangles, count, o);
+    recordLeaves(ctx, cmd, timer, lbvh, codes, prims, triangles, count, o, codeBytes);
     recordHierarchy(ctx, cmd, timer, lbvh, count, o);
     recordBounds(ctx, cmd, timer, lbvh, count);
 }
@@ -83,7 +83,7 @@ gpu::LbvhHeader readLbvhHeader(const VulkanContext& ctx, const GpuLbvh& lbvh) {
 }
 
 reference::Bvh readbackLbvh(const VulkanContext& ctx, const GpuLbvh& lbvh, const GpuBuffer& codes,
-                            const GpuBuffer& prims, uint32_t count) {
+                            const GpuBuffer& prims, uint32_t count, uint32_t codeBytes) {
     const gpu::LbvhHeader h = readLbvhHeader(ctx, lbvh);
     if (h.leafCount > count || h.primCount != count)
         throw Error("LBVH header reads " + std::to_string(h.leafCount) + " leaves of " + std::to_string(h.primCount) +
@@ -94,7 +94,12 @@ reference::Bvh readbackLbvh(const VulkanContext& ctx, const GpuLbvh& lbvh, const
     bvh.leaves = readbackVector<gpu::BvhLeaf>(ctx, lbvh.leaves, leaves);
     bvh.leafParent = readbackVector<uint32_t>(ctx, lbvh.leafParent, leaves);
     bvh.primIndices = readbackVector<uint32_t>(ctx, prims, count);
-    bvh.mortonCodes = readbackVector<uint64_t>(ctx, codes, count);
+    if (codeBytes == 4) {
+        std::vector<uint32_t> narrow = readbackVector<uint32_t>(ctx, codes, count);
+        bvh.mortonCodes.assign(narrow.begin(), narrow.end());
+    } else {
+        bvh.mortonCodes = readbackVector<uint64_t>(ctx, codes, count);
+    }
     bvh.root = h.root;
     bvh.boundsMin = h.boundsMin;
     bvh.boundsMax = h.boundsMax;

@@ -52,16 +52,17 @@ void destroyGpuLbvh(const VulkanContext& ctx, GpuLbvh& lbvh);
 reference::LbvhOptions normalisedLbvhOptions(const reference::LbvhOptions& options);
 
 /// Records leaves -> hierarchy -> bounds for count (<= maxTriangles) sorted primitives: codes
-/// (uint64, full-width Morton codes), prims (uint32 triangle indices), triangles (gpu::Triangle).
+/// (full-width Morton codes, uint64 or with codeBytes 4 uint32), prims (uint32 triangle indices),
+/// triangles (gpu::Triangle).
 /// Each pass is timed under its name; a barrier follows each, so the tree is ready after the call.
 void recordLbvhTopology(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, GpuLbvh& lbvh,
                         VkDeviceAddress codes, VkDeviceAddress prims, VkDeviceAddress triangles, uint32_t count,
-                        const reference::LbvhOptions& options);
+                        const reference::LbvhOptions& options, uint32_t codeBytes = 8);
 
 /// The passes one by one (recordLbvhTopology calls them in this order).
 void recordLeaves(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, GpuLbvh& lbvh,
                   VkDeviceAddress codes, VkDeviceAddress prims, VkDeviceAddress triangles, uint32_t count,
-                  const reference::LbvhOptions& normalised);
+                  const reference::LbvhOptions& normalised, uint32_t codeBytes = 8);
 void recordHierarchy(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, GpuLbvh& lbvh,
                      uint32_t count, const reference::LbvhOptions& normalised);
 void recordBounds(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, GpuLbvh& lbvh, uint32_t count);
@@ -71,8 +72,8 @@ gpu::LbvhHeader readLbvhHeader(const VulkanContext& ctx, const GpuLbvh& lbvh);
 
 /// Reads the built tree back as a reference::Bvh (for tests, stats and validateBvh): nodes,
 /// leaves, leafParent, root and bounds from lbvh; mortonCodes and primIndices from the build's
-/// input buffers (count entries each).
+/// input buffers (count entries each; codes of codeBytes each, widened to uint64).
 reference::Bvh readbackLbvh(const VulkanContext& ctx, const GpuLbvh& lbvh, const GpuBuffer& codes,
-                            const GpuBuffer& prims, uint32_t count);
+                            const GpuBuffer& prims, uint32_t count, uint32_t codeBytes = 8);
 
 } // namespace canopy

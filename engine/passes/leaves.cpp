@@ -12,7 +12,9 @@ namespace canopy {
 
 void recordLeaves(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, GpuLbvh& lbvh,
                   VkDeviceAddress codes, VkDeviceAddress prims, VkDeviceAddress triangles, uint32_t count,
-                  const reference::LbvhOptions& o) {
+                  const reference::LbvhOptions& o, uint32_t codeBytes) {
+    if (codeBytes != 8 && (codeBytes != 4 || o.mortonBits > 32))
+        throw Error("LBVH leaves: " + std::to_string(codeBytes) + "-byte codes of " + std::to_string(o.mortonBits) + " bits");
     const LbvhPrograms& p = lbvh.programs;
     const uint32_t shift = o.mortonBits - o.leafBits;
 
@@ -30,6 +32,7 @@ void recordLeaves(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& time
     f.count = count;
     f.shift = shift;
     f.maxLeafSize = o.maxLeafSize;
+    f.narrowCodes = codeBytes == 4 ? 1u : 0u;
     recordPass(ctx, cmd, timer, "leaves", p.flags, count, f);
 
     recordScan(ctx, cmd, timer, lbvh.scan, lbvh.leafIndex.address, lbvh.leafIndex.address, count, true, "leaves");
@@ -52,6 +55,7 @@ void recordLeaves(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& time
     b.header = lbvh.header.address;
     b.count = count;
     b.shift = shift;
+    b.narrowCodes = f.narrowCodes;
     dispatch(cmd, p.leafBounds, count, b);
     endPass(ctx, cmd, timer, pair, 2);
     computeBarrier(cmd);

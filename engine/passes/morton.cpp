@@ -24,7 +24,9 @@ void destroyMortonPass(const VulkanContext& ctx, MortonPass& p) {
 
 void recordMorton(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, MortonPass& p,
                   VkDeviceAddress triangles, uint32_t count, uint32_t mortonBits, VkDeviceAddress codes,
-                  VkDeviceAddress prims) {
+                  VkDeviceAddress prims, uint32_t codeBytes) {
+    if (codeBytes != 8 && (codeBytes != 4 || mortonBits > 32))
+        throw Error("morton: " + std::to_string(codeBytes) + "-byte codes of " + std::to_string(mortonBits) + " bits");
     // Identity of min is all ones, of max zero.
     vkCmdFillBuffer(cmd, p.centroidBounds.buffer, 0, 12, 0xFFFFFFFFu);
     vkCmdFillBuffer(cmd, p.centroidBounds.buffer, 12, 12, 0u);
@@ -44,6 +46,7 @@ void recordMorton(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& time
     m.prims = prims;
     m.count = count;
     m.mortonBits = mortonBits;
+    m.narrowCodes = codeBytes == 4 ? 1u : 0u;
     recordPass(ctx, cmd, timer, "morton.codes", p.codes, count, m);
 }
 

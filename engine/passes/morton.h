@@ -15,9 +15,10 @@ struct MortonPass {
 MortonPass createMortonPass(const VulkanContext& ctx);
 void destroyMortonPass(const VulkanContext& ctx, MortonPass& pass);
 
-/// Writes codes[i] (uint64) and prims[i] = i for i < count.
+/// Writes codes[i] (uint64, or uint32 with codeBytes 4 for mortonBits <= 32: the radix sort's
+/// narrow keys) and prims[i] = i for i < count.
 void recordMorton(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, MortonPass& pass,
                   VkDeviceAddress triangles, uint32_t count, uint32_t mortonBits, VkDeviceAddress codes,
-                  VkDeviceAddress prims);
+                  VkDeviceAddress prims, uint32_t codeBytes = 8);
 
 } // namespace canopy

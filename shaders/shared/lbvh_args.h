@@ -31,12 +31,12 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) coherent buffer Coh
 
 // leaves_flags: 1 where a sorted position starts a leaf, else 0 (then scanned inclusively).
 struct LeavesFlagsArgs {
-    CANOPY_REF(Uint64Buffer) codes;     // sorted full-width Morton codes
+    CANOPY_REF(Uint64Buffer) codes;     // sorted full-width Morton codes (uint32 where narrowCodes)
     CANOPY_REF(UintBuffer) flags;       // out
     uint count;
     uint shift;                         // mortonBits - leafBits: key = code >> shift
     uint maxLeafSize;                   // >= 1
-    uint pad;
+    uint narrowCodes;                   // 1: codes are uint32
 };
 
 // leaves_starts: leaf index per sorted position = inclusive scan - 1; each leaf's start position
@@ -59,6 +59,8 @@ struct LeavesBoundsArgs {
     CANOPY_REF(LbvhHeaderBuffer) header;
     uint count;
     uint shift;
+    uint narrowCodes;                   // 1: codes are uint32
+    uint pad;
 };
 
 // hierarchy: one thread per internal node (Karras 2012), children and parent links; clears the
@@ -89,7 +91,7 @@ struct BoundsArgs {
 static_assert(sizeof(LbvhHeader) == 48, "LbvhHeader layout");
 static_assert(sizeof(LeavesFlagsArgs) == 32, "LeavesFlagsArgs layout");
 static_assert(sizeof(LeavesStartsArgs) == 32, "LeavesStartsArgs layout");
-static_assert(sizeof(LeavesBoundsArgs) == 56, "LeavesBoundsArgs layout");
+static_assert(sizeof(LeavesBoundsArgs) == 64, "LeavesBoundsArgs layout");
 static_assert(sizeof(HierarchyArgs) == 48, "HierarchyArgs layout");
 static_assert(sizeof(BoundsArgs) == 48, "BoundsArgs layout");
 } // namespace canopy::gpu
