@@ -3,10 +3,12 @@
 // (sort_local.comp). See radix_sort.h.
 #include "radix_sort.h"
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <numeric>
 #include <random>
 #include "core/error.h"
+#include "core/parse_unsigned.h"
 #include "core/scope_exit.h"
 #include "passes/passes.h"
 #include "shaders/shared/sort_args.h"
@@ -81,7 +83,13 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     const uint32_t radix = 1u << options.digitBits;
     const uint32_t subgroup = std::max(ctx.limits.subgroupSize, 1u);
     const uint32_t minSubgroup = minSubgroupSize(ctx);
-    const uint32_t items = options.itemsPerThread ? options.itemsPerThread : ctx.isCpu ? kCpuItemsPerThread : kGpuItemsPerThread;
+    uint32_t items = options.itemsPerThread ? options.itemsPerThread : ctx.isCpu ? kCpuItemsPerThread : kGpuItemsPerThread;
+    // A measurement knob (tools/gpu_bench_sort.sh sweeps it): the default keys per invocation.
+    if (const char* env = std::getenv("CANOPY_SORT_ITEMS"); env && !options.itemsPerThread) {
+        std::optional<uint64_t> n = parseUnsigned(env, 64);
+        if (!n || *n == 0) throw Error(std::string("CANOPY_SORT_ITEMS: '") + env + "' is not a number of keys per invocation in 1..64");
+        items = uint32_t(*n);
+    }
     const bool reorder = options.reorder.value_or(ctx.isCpu ? kCpuReorder : kGpuReorder);
     if (items > 64) throw Error("radix sort: itemsPerThread " + std::to_string(items) + " beyond 64");
     auto slotsOf = [&](uint32_t wg) { return std::max(1u, wg / minSubgroup); };
