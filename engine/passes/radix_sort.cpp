@@ -36,10 +36,11 @@ constexpr uint32_t kHistogramGroups = 1024;
 // sort_local's most keys per invocation (its ranking loop runs them one after another).
 constexpr uint32_t kLocalMaxItems = 16;
 // Polls of an unpublished tile before the look-back counts its keys itself (sort_scatter.comp's
-// fallback). lavapipe caps a shader's loop iterations, and a busy CPU may not run the tile's
-// thread for long: few. A GPU runs started workgroups: the fallback is only a safety net there.
-constexpr uint32_t kCpuFallbackPolls = 64;
-constexpr uint32_t kGpuFallbackPolls = 1024;
+// fallback). A device that caps a shader's loop iterations (lavapipe: 65535 in all,
+// DeviceLimits::shaderLoopLimit) on a busy CPU may not run the tile's thread for that long: few.
+// A GPU runs started workgroups to completion: the fallback is only a safety net there.
+constexpr uint32_t kLoopLimitedFallbackPolls = 64;
+constexpr uint32_t kFallbackPolls = 1024;
 
 uint32_t tilesOf(uint32_t count, uint32_t tileSize) { return count == 0 ? 0 : (count - 1) / tileSize + 1; }
 
@@ -136,7 +137,7 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     for (uint32_t key64 = options.narrowKeys ? 0 : 1; key64 < 2; ++key64) {
         RadixSortPrograms& p = sort.programs[key64];
         std::vector<uint32_t> spec{items, options.digitBits, slotsOf(wg), reorder ? 1u : 0u, poolWordsOf(wg, items, reorder), key64,
-                                   ctx.isCpu ? kCpuFallbackPolls : kGpuFallbackPolls};
+                                   ctx.limits.shaderLoopLimit ? kLoopLimitedFallbackPolls : kFallbackPolls};
         p.histogram = createProgram(ctx, "sort_histogram", sizeof(gpu::SortHistogramArgs), wg, spec);
         p.scatter = createProgram(ctx, "sort_scatter", sizeof(gpu::SortScatterArgs), wg, spec);
         if (localItems) {

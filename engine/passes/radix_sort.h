@@ -17,7 +17,9 @@
 // Multisplit", 2016) and finds its digits' output positions by decoupled look-back over the
 // earlier tiles' counts (Merrill & Garland, "Single-pass Parallel Prefix Scan with Decoupled
 // Look-back", 2016), tiles numbered by an atomic counter in the order they start so that none
-// waits on a tile that has not started. A count of at most localTileSize keys is sorted whole by
+// waits on a tile that has not started, and with the counting fallback of Smith, Levien & Owens,
+// "Decoupled Fallback: A Portable Single-Pass GPU Scan" (2025), none waits unboundedly (lavapipe
+// caps a shader's loop iterations). A count of at most localTileSize keys is sorted whole by
 // one workgroup in shared memory, one dispatch ("sort.local"). Before them: Satish, Harris &
 // Garland, "Designing Efficient Sorting Algorithms for Manycore GPUs" (IPDPS 2009) and Merrill &
 // Grimshaw, "High Performance and Scalable Radix Sorting" (2011), whose per-pass histogram, scan
@@ -39,7 +41,8 @@ namespace canopy {
 struct RadixSortOptions {
     uint32_t digitBits = 8;       ///< 1..8 bits per pass: fewer passes vs a bigger histogram table
     uint32_t workgroupSize = 0;   ///< 0: 256, halved until the scatter's shared memory fits
-    uint32_t itemsPerThread = 0;  ///< keys per invocation (tile = workgroup x items); 0: by device
+    uint32_t itemsPerThread = 0;  ///< keys per invocation (tile = workgroup x items); 0: by device,
+                                  ///< or $CANOPY_SORT_ITEMS (a measurement knob)
     std::optional<bool> reorder;  ///< the scatter sorts its tile in shared memory first, so global
                                   ///< writes are coalesced runs; unset: by device
     bool narrowKeys = false;      ///< sorts of keyBits <= 32 take uint32 keys in keys[] (the caller
