@@ -266,6 +266,20 @@ TEST(RadixSort, CountsAroundTheTilesAndEqualKeys) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
+TEST(RadixSort, LookBackFallbackCountsTheWaitedTile) {
+    // One poll before the fallback: a tile whose predecessor has not published counts that tile's
+    // keys of the digit itself (tile 0: from the histogram row), as often as the timing allows.
+    VulkanContext& ctx = lavapipe();
+    uint64_t seed = 800;
+    for (bool narrow : {false, true}) {
+        RadixSort sort = createRadixSort(ctx, 200000, RadixSortOptions{.narrowKeys = narrow, .fallbackPolls = 1});
+        for (Keys kind : {Keys::Random, Keys::FewDistinct, Keys::AllEqual})
+            for (uint32_t keyBits : {30u, 64u}) expectSorted(ctx, sort, kind, 200000, keyBits, seed++);
+        destroyRadixSort(ctx, sort);
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
 TEST(RadixSort, CountOnTheGpu) {
     // The indirect overload: the count and the tiles' grid written on the GPU side (here uploaded),
     // the sort sized for more; never the local sort, whatever the count.

@@ -137,7 +137,9 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     for (uint32_t key64 = options.narrowKeys ? 0 : 1; key64 < 2; ++key64) {
         RadixSortPrograms& p = sort.programs[key64];
         std::vector<uint32_t> spec{items, options.digitBits, slotsOf(wg), reorder ? 1u : 0u, poolWordsOf(wg, items, reorder), key64,
-                                   ctx.limits.shaderLoopLimit ? kLoopLimitedFallbackPolls : kFallbackPolls};
+                                   options.fallbackPolls       ? options.fallbackPolls
+                                   : ctx.limits.shaderLoopLimit ? kLoopLimitedFallbackPolls
+                                                                : kFallbackPolls};
         p.histogram = createProgram(ctx, "sort_histogram", sizeof(gpu::SortHistogramArgs), wg, spec);
         p.scatter = createProgram(ctx, "sort_scatter", sizeof(gpu::SortScatterArgs), wg, spec);
         if (localItems) {

@@ -48,6 +48,8 @@ struct RadixSortOptions {
     bool narrowKeys = false;      ///< sorts of keyBits <= 32 take uint32 keys in keys[] (the caller
                                   ///< writes and reads them so); wider ones uint64 keys
     bool localSort = true;        ///< counts up to localTileSize: one workgroup, one dispatch
+    uint32_t fallbackPolls = 0;   ///< polls of an unpublished tile before the look-back counts its
+                                  ///< keys itself; 0: by device (tests force the fallback with 1)
 };
 
 /// One key width's programs (the uint64 ones always, the uint32 ones with narrowKeys).
