@@ -10,7 +10,8 @@ BvhBuilder createBvhBuilder(const VulkanContext& ctx, uint32_t maxTriangles, con
     b.maxTriangles = maxTriangles;
     b.options = normalisedLbvhOptions(options);
     b.morton = createMortonPass(ctx);
-    b.sort = createRadixSort(ctx, maxTriangles);
+    // 30-bit codes (the default) sort and travel as uint32: half the traffic of uint64.
+    b.sort = createRadixSort(ctx, maxTriangles, RadixSortOptions{.narrowKeys = true});
     b.lbvh = createGpuLbvh(ctx, maxTriangles);
     return b;
 }
@@ -25,12 +26,13 @@ void destroyBvhBuilder(const VulkanContext& ctx, BvhBuilder& b) {
 
 void recordBvhBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, BvhBuilder& b,
                     VkDeviceAddress triangles, uint32_t count, TreeKind tree) {
+    const uint32_t codeBytes = radixSortKeyBytes(b.sort, b.options.mortonBits);
     recordMorton(ctx, cmd, timer, b.morton, triangles, count, b.options.mortonBits, b.sort.keys[0].address,
-                 b.sort.values[0].address);
+                 b.sort.values[0].address, codeBytes);
     uint32_t r = recordRadixSort(ctx, cmd, timer, b.sort, count, b.options.mortonBits);
     if (tree != TreeKind::Ploc) {
         recordLbvhTopology(ctx, cmd, timer, b.lbvh, b.sort.keys[r].address, b.sort.values[r].address, triangles, count,
-                           b.options);
+                           b.options, codeBytes);
         b.built = TreeKind::Lbvh;
         return;
     }
@@ -41,7 +43,8 @@ void recordBvhBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& ti
         destroyGpuPloc(ctx, b.ploc);
         b.ploc = createGpuPloc(ctx, b.maxTriangles);
     }
-    recordLeaves(ctx, cmd, timer, b.lbvh, b.sort.keys[r].address, b.sort.values[r].address, triangles, count, b.options);
+    recordLeaves(ctx, cmd, timer, b.lbvh, b.sort.keys[r].address, b.sort.values[r].address, triangles, count, b.options,
+                 codeBytes);
     recordPloc(ctx, cmd, timer, b.ploc, b.lbvh, count);
     b.built = TreeKind::Ploc;
 }
@@ -54,7 +57,7 @@ BvhView viewOf(const BvhBuilder& b) {
 
 reference::Bvh readbackBuiltBvh(const VulkanContext& ctx, const BvhBuilder& b, uint32_t count) {
     uint32_t r = radixSortResult(b.sort, b.options.mortonBits);
-    return readbackLbvh(ctx, b.lbvh, b.sort.keys[r], b.sort.values[r], count);
+    return readbackLbvh(ctx, b.lbvh, b.sort.keys[r], b.sort.values[r], count, radixSortKeyBytes(b.sort, b.options.mortonBits));
 }
 
 } // namespace canopy
