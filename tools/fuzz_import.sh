@@ -19,7 +19,7 @@ FLAGS=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,addre
 SOURCES=(engine/scene/gltf_import.cpp engine/scene/gltf_source.cpp engine/scene/gltf_accessors.cpp
          engine/scene/gltf_materials.cpp engine/scene/gltf_attributes.cpp engine/scene/tangents.cpp
          engine/scene/textures.cpp engine/scene/scene_features.cpp engine/scene/gltf_animation.cpp
-         engine/scene/animation.cpp engine/scene/gltf_schema.cpp engine/scene/scene_pose.cpp
+         engine/scene/animation.cpp engine/scene/gltf_schema.cpp engine/scene/scene_pose.cpp engine/scene/scene_recentre.cpp
          tests/fuzz/fuzz_import.cpp)
 OBJS=()
 for src in "${SOURCES[@]}"; do

@@ -6,9 +6,12 @@
 namespace canopy {
 
 gpu::CameraGpu cameraToGpu(const CameraPose& pose, uint32_t width, uint32_t height, const glm::dvec3& origin) {
-    // Relative to the origin first (in double), then in float as the scene's coordinates are.
-    const glm::vec3 eye = glm::vec3(pose.eye - origin), target = glm::vec3(pose.target - origin);
-    const glm::vec3 view = target - eye;
+    // Relative to the origin first (in double), then in float as the scene's coordinates are; the
+    // eye's rounding residual kept beside it (eyeLow) and the view direction taken in double, so
+    // that a camera far from `origin` keeps its place and aim for the session to re-centre on.
+    const glm::dvec3 eyeRelative = pose.eye - origin;
+    const glm::vec3 eye = glm::vec3(eyeRelative);
+    const glm::vec3 view = glm::vec3(pose.target - pose.eye);
     if (!(glm::length(view) > 0.0f)) throw Error("camera: eye and target are the same point");
     glm::vec3 forward = glm::normalize(view);
     glm::vec3 side = glm::cross(forward, pose.up);
@@ -28,12 +31,26 @@ gpu::CameraGpu cameraToGpu(const CameraPose& pose, uint32_t width, uint32_t heig
         c.tanHalfFov = std::tan(glm::radians(pose.fovDegrees) * 0.5f);
     }
     c.eye = eye;
+    c.eyeLow = glm::vec3(eyeRelative - glm::dvec3(eye));
     c.forward = forward;
     c.right = glm::normalize(side);
     c.up = glm::normalize(glm::cross(c.right, forward));
     c.aspect = float(width) / float(height);
     c.width = width;
     c.height = height;
+    return c;
+}
+
+glm::dvec3 cameraEye(const gpu::CameraGpu& camera, const glm::dvec3& origin) {
+    return origin + (glm::dvec3(camera.eye) + glm::dvec3(camera.eyeLow));
+}
+
+gpu::CameraGpu cameraAbout(const gpu::CameraGpu& camera, const glm::dvec3& from, const glm::dvec3& to) {
+    if (from == to) return camera;
+    gpu::CameraGpu c = camera;
+    const glm::dvec3 eye = (from - to) + (glm::dvec3(camera.eye) + glm::dvec3(camera.eyeLow));
+    c.eye = glm::vec3(eye);
+    c.eyeLow = glm::vec3(eye - glm::dvec3(c.eye));
     return c;
 }
 

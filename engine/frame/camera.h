@@ -24,6 +24,13 @@ struct CameraPose {
 /// the scene's (the GPU form's positions are relative to it).
 gpu::CameraGpu cameraToGpu(const CameraPose& pose, uint32_t width, uint32_t height, const glm::dvec3& origin = glm::dvec3(0.0));
 
+/// The camera's eye in world units: `origin` (the one it was made for) + eye + eyeLow, in double.
+glm::dvec3 cameraEye(const gpu::CameraGpu& camera, const glm::dvec3& origin);
+
+/// The camera made for origin `from` re-expressed about origin `to` (its eye and eyeLow; the axes
+/// are directions and stay). The camera itself where the two are the same.
+gpu::CameraGpu cameraAbout(const gpu::CameraGpu& camera, const glm::dvec3& from, const glm::dvec3& to);
+
 /// The framing that shows the whole scene: eye = c + normalize(0.6, 0.45, 1.0) * r * 2.6 looking
 /// at c with a 45 degree field of view (c, r: centre and half diagonal of the scene bounds).
 CameraPose defaultFraming(const Scene& scene);

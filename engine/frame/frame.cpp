@@ -469,6 +469,7 @@ FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot) {
     stats.gpuMs = slot.prefix.gpuMs;
     stats.treeletCpuMs = slot.prefix.treeletCpuMs;
     stats.treelets = slot.prefix.treelets;
+    stats.recentres = slot.prefix.recentres;
     stats.recordMs = slot.prefix.recordMs;
     const double prefixMs = slot.prefix.gpuMs; // a build run before the frame, alone
     slot.prefix = FrameStats{};

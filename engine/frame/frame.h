@@ -185,6 +185,7 @@ struct FrameStats {
     gpu::TraversalCounters counters{}; ///< treelet traversal with FrameSettings::stats
     uint32_t treelets = 0;             ///< treelet traversal: treelets of the layout traced
     double treeletCpuMs = 0.0;         ///< host time to cut the treelets (or build the --bvh sah tree), when this frame did
+    uint32_t recentres = 0;            ///< the session's re-centrings up to this frame (FrameSession::centre)
 };
 
 /// The scene has alpha-masked or single-sided triangles: the traversals' variant that tests them.

@@ -3,7 +3,10 @@
 #include <chrono>
 #include <cstring>
 #include "core/error.h"
+#include "camera.h"
+#include "scene/emissive_lights.h"
 #include "scene/scene_pose.h"
+#include "scene/scene_recentre.h"
 
 namespace canopy {
 
@@ -23,6 +26,9 @@ FrameSession::FrameSession(const SessionOptions& options, const Scene& s) {
         if (animated) animation = createGpuAnimation(ctx, s);
         moving = sceneMoves(s);
         origin = s.origin;
+        centre_ = s.origin;
+        recentreOn_ = options.recentre;
+        centredLights_ = s.lights;
         if (moving) {
             sceneAnimation = &s.animation;
             animationIndex = options.animation;
@@ -89,7 +95,7 @@ nlohmann::json FrameSession::treeJson(const FrameSettings& settings, uint32_t tr
 void FrameSession::recordAnimateAndBuild(VkCommandBuffer cmd, Tracer& t) {
     if (animation.active()) {
         evaluatePoseInto(*sceneAnimation, animationIndex, time, pose_);
-        recordAnimate(ctx, cmd, renderer.timer, renderer.programs, animation, scene, *sceneAnimation, pose_, source_->origin);
+        recordAnimate(ctx, cmd, renderer.timer, renderer.programs, animation, scene, *sceneAnimation, pose_, centre_);
     }
     t.recordBuild(cmd);
 }
@@ -98,7 +104,7 @@ void FrameSession::recordLights(VkCommandBuffer cmd) {
     // The lights at the frame's pose (in double from their nodes, relative to the origin), written
     // before raygen: no shade of this frame reads the buffer earlier.
     evaluatePoseInto(*sceneAnimation, animationIndex, time, pose_);
-    posedLights(*source_, pose_, posedLights_);
+    posedLights(*source_, pose_, centredLights_, centre_, posedLights_);
     const size_t bytes = posedLights_.size() * sizeof(gpu::Light);
     const auto* data = reinterpret_cast<const uint8_t*>(posedLights_.data());
     for (size_t at = 0; at < bytes; at += 65536) // vkCmdUpdateBuffer's limit per call
@@ -132,8 +138,41 @@ bool FrameSession::sameAsLastFrame(const gpu::CameraGpu& camera, const FrameSett
     return samePose && std::memcmp(&last_->camera, &camera, sizeof(camera)) == 0 && last_->settings == settings;
 }
 
-void FrameSession::record(const gpu::CameraGpu& camera, const FrameSettings& settings, FrameSlot& slot) {
+gpu::CameraGpu FrameSession::centredCamera(const gpu::CameraGpu& camera) {
+    if (recentreOn_ && canRecentre(*source_)) {
+        const glm::dvec3 wanted = recentreFor(*source_, centre_, cameraEye(camera, origin));
+        if (wanted != centre_) recentreAt(wanted);
+    }
+    return cameraAbout(camera, origin, centre_);
+}
+
+void FrameSession::recentreAt(const glm::dvec3& centre) {
+    drain(); // the frames in flight read the buffers rewritten here, and their tracer
+    vkDeviceWaitIdle(ctx.device);
+    std::vector<gpu::Triangle> triangles;
+    reexpressTriangles(*source_, centre, triangles);
+    uploadVector(ctx, scene.triangles, triangles);
+    reexpressLights(*source_, centre, centredLights_);
+    if (scene.lightCount && centredLights_.size() == scene.lightCount) uploadVector(ctx, scene.lights, centredLights_);
+    if (scene.emissiveCount) {
+        // Powers by area: the same triangles emit wherever the origin is, but their float areas
+        // far from the old origin may have rounded differently. A table of another length (a
+        // triangle whose area rounded to zero before) keeps the old one: its sampling stays unbiased.
+        const std::vector<gpu::EmissiveTriangle> table = emissiveLightTable(*source_, triangles);
+        if (table.size() == scene.emissiveCount) uploadVector(ctx, scene.emissiveTriangles, table);
+    }
+    // Every tracer's structure (LBVH, treelet cut, SAH tree, wide collapse, driver AS) came from
+    // the old coordinates: the next frame makes the tracer again and builds from the new ones.
+    tracer_.reset();
+    lbvh.built = false;
+    last_.reset(); // another image: accumulation restarts
+    centre_ = centre;
+    ++recentres_;
+}
+
+void FrameSession::record(const gpu::CameraGpu& given, const FrameSettings& settings, FrameSlot& slot) {
     const auto start = std::chrono::steady_clock::now();
+    const gpu::CameraGpu camera = centredCamera(given);
     // Frames reach the GPU in the order they are recorded (each behind the one before), so the
     // frame recorded after this one sees the sum this one leaves.
     slot.accumulate = accumulate && sameAsLastFrame(camera, settings);
@@ -148,6 +187,7 @@ void FrameSession::record(const gpu::CameraGpu& camera, const FrameSettings& set
     const uint32_t pixels = targets.width * targets.height;
     t.prepare(settings, std::max(pixels, pixels * scene.shadowsPerSlot), build);
     build.treelets = t.treelets();
+    build.recentres = recentres_;
     slot.prefix = build;
     // Otherwise the build, when needed, goes into the frame's own command buffer.
     if (rebuild || animatedLights)
@@ -202,6 +242,7 @@ void FrameSession::drain() {
 
 FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings) {
     drain();
+    if (centre_ != origin) recentreAt(origin); // the rays are relative to the scene's origin
     Tracer& t = tracerFor(settings);
     FrameStats build;
     if (t.stale()) build = buildAlone(t);
@@ -217,6 +258,7 @@ FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSet
     traceQuery(ctx, renderer, t, query, false, &stats);
     stats.treelets = t.treelets();
     stats.treeletCpuMs = build.treeletCpuMs;
+    stats.recentres = recentres_;
     return stats;
 }
 

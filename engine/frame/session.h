@@ -25,6 +25,9 @@ struct SessionOptions {
     Traversal traversal = Traversal::Stack; ///< the first frame's: driver makes the context with ray tracing
     int animation = -1;                   ///< which of the scene's animations plays (-1: rest pose)
     double time = 0.0;                    ///< animation time of the first frame, seconds
+    /// Re-centre the scene about the camera when it moves far from the scene's current origin
+    /// (engine/scene/scene_recentre.h; the rule: scene_pose.h). Off: the import's origin throughout.
+    bool recentre = true;
 };
 
 class FrameSession {
@@ -39,6 +42,12 @@ public:
     /// --traversal driver the driver's acceleration structure), after the animate pass of an
     /// animated scene at `time` (bench times it alone).
     void recordBuild(VkCommandBuffer cmd, const FrameSettings& settings);
+    /// Cameras given to render and submit are relative to `origin` (Scene::origin: cameraToGpu(pose,
+    /// w, h, scene.origin)). A scene that can re-centre (canRecentre) whose camera's nearest scene
+    /// point is farther than the threshold from the session's current centre is re-expressed
+    /// about a new centre near the camera first: triangles, lights and emissive table uploaded
+    /// again and the tracer's structure dropped, so that the frame builds its tree anew (once per
+    /// re-centring for a static scene). FrameStats::recentres counts them.
     /// One frame. The structure is built in the first frame (after the LBVH builder changes) and
     /// in every frame of an animated scene (DESIGN.md: no animation, no rebuild); with the treelet
     /// traversal, the treelets are cut from the new tree before it is traced.
@@ -67,6 +76,11 @@ public:
     void requireDriver() const;
     /// The tracer of the last frame or trace (nullptr before the first).
     const Tracer* tracer() const { return tracer_.get(); }
+    /// The origin the scene's coordinates on the GPU are relative to now (`origin` until the
+    /// first re-centring).
+    const glm::dvec3& centre() const { return centre_; }
+    /// Re-centrings so far.
+    uint32_t recentres() const { return recentres_; }
 
     VulkanContext ctx;
     Renderer renderer;
@@ -75,7 +89,7 @@ public:
     FrameTargets targets;
     bool animated = false;
     bool animatedLights = false;              ///< lights move with their nodes: the light buffer is written every frame
-    glm::dvec3 origin{0.0};                   ///< the scene's (Scene::origin): cameras are made relative to it
+    glm::dvec3 origin{0.0};                   ///< the scene's (Scene::origin): cameras are given relative to it
     bool moving = false;                      ///< anything moves with the animation (triangles, lights, cameras): time matters
     GpuAnimation animation;                   ///< the dynamic instances on the GPU (animated scenes)
     const SceneAnimation* sceneAnimation = nullptr;
@@ -105,6 +119,14 @@ private:
     AnimationPose pose_;                      ///< the frame's pose, its storage kept between frames
     const Scene* source_ = nullptr;           ///< the scene's lights and origin (animated lights)
     std::vector<gpu::Light> posedLights_;     ///< the frame's lights (animated lights)
+    glm::dvec3 centre_{0.0};                  ///< what the GPU's coordinates are relative to (centre())
+    uint32_t recentres_ = 0;
+    bool recentreOn_ = true;                  ///< SessionOptions::recentre
+    std::vector<gpu::Light> centredLights_;   ///< the scene's rest lights about centre_ (posed from, animated lights)
+    /// `camera` (relative to `origin`) about centre_, re-centring the scene first where its rule says.
+    gpu::CameraGpu centredCamera(const gpu::CameraGpu& camera);
+    /// Re-expresses the scene about `centre` on the GPU; the tree is built again by the next frame.
+    void recentreAt(const glm::dvec3& centre);
     /// Poses the frame (when animated or with moving lights) and records the light buffer's update.
     void recordLights(VkCommandBuffer cmd);
     RayQuery query;

@@ -49,6 +49,7 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
     if (frame.treeletCpuMs > 0.0) j["frame"]["treelets_cpu_ms"] = frame.treeletCpuMs;
     j["frame"]["shade_iterations"] = frame.shadeIterations;
     j["frame"]["nan_pixels"] = frame.nanPixels;
+    j["frame"]["recentres"] = frame.recentres; // the session's re-centrings so far (engine/scene/scene_recentre.h)
     return j;
 }
 

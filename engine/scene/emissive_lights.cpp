@@ -16,11 +16,13 @@ glm::vec3 textureMean(const Scene& scene, const gpu::TextureRef& ref) {
 
 } // namespace
 
-std::vector<gpu::EmissiveTriangle> emissiveLightTable(const Scene& scene) {
+std::vector<gpu::EmissiveTriangle> emissiveLightTable(const Scene& scene) { return emissiveLightTable(scene, scene.triangles); }
+
+std::vector<gpu::EmissiveTriangle> emissiveLightTable(const Scene& scene, const std::vector<gpu::Triangle>& triangles) {
     std::vector<gpu::EmissiveTriangle> table;
     std::vector<double> power;
-    for (size_t i = 0; i < scene.triangles.size(); ++i) {
-        const gpu::Triangle& tri = scene.triangles[i];
+    for (size_t i = 0; i < triangles.size(); ++i) {
+        const gpu::Triangle& tri = triangles[i];
         if (tri.material >= scene.materials.size()) continue; // geometry alone (tree and traversal tests)
         const gpu::Material& m = scene.materials[tri.material];
         if (!(glm::dot(m.emissive, m.emissive) > 0.0f)) continue;

@@ -12,5 +12,7 @@ namespace canopy {
 /// and the CDF over them (float, the last 1 exactly; probability = cdf - the previous cdf, as the
 /// search picks). Triangles of zero power are left out; none emit: empty.
 std::vector<gpu::EmissiveTriangle> emissiveLightTable(const Scene& scene);
+/// The same with the scene's triangles placed elsewhere (`triangles`: the scene's, re-centred).
+std::vector<gpu::EmissiveTriangle> emissiveLightTable(const Scene& scene, const std::vector<gpu::Triangle>& triangles);
 
 } // namespace canopy

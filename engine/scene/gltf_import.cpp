@@ -30,6 +30,7 @@
 #include "gltf_source.h"
 #include "scene.h"
 #include "scene_pose.h"
+#include "scene_recentre.h"
 
 namespace canopy {
 
@@ -103,6 +104,9 @@ private:
     // The vertices' world bounds in double (static instances as emitted; dynamic ones at rest,
     // placeRelativeToOrigin), from which Scene::origin is chosen.
     glm::dvec3 worldLo_{INFINITY}, worldHi_{-INFINITY};
+    // Every triangle's extent (its corners' largest axis span, in double), for the detail scale
+    // that decides whether the scene keeps re-centring data (scene_recentre.h).
+    std::vector<float> extents_;
 
     std::string nodeName(int i) const { return named("node", size_t(i), m_.nodes[size_t(i)].name); }
     std::string meshName(int i) const { return named("mesh", size_t(i), m_.meshes[size_t(i)].name); }
@@ -305,9 +309,11 @@ private:
             // World positions in double; stored as floats relative to the origin (0 until
             // placeRelativeToOrigin knows it, which places them again where it is not).
             std::vector<glm::vec3> wp(local.size());
+            std::vector<glm::dvec3> wpd(local.size());
             for (size_t v = 0; v < local.size(); ++v) {
                 glm::dvec3 p = glm::dvec3(world * glm::dvec4(glm::dvec3(local[v]), 1.0));
                 wp[v] = glm::vec3(p);
+                wpd[v] = p;
                 worldLo_ = glm::min(worldLo_, p), worldHi_ = glm::max(worldHi_, p); // every vertex of the accessor
                 if (!std::isfinite(wp[v].x) || !std::isfinite(wp[v].y) || !std::isfinite(wp[v].z))
                     fail(file_, nodeName(nodeIndex) + ", " + where + ": world-space vertex " + std::to_string(v) +
@@ -323,6 +329,7 @@ private:
                 tri.material = material;
                 tri.mesh = uint32_t(meshIndex);
                 scene_.triangles.push_back(tri);
+                extents_.push_back(extentOf(wpd[corner(a)], wpd[corner(b)], wpd[corner(c)]));
             }
         }
     }
@@ -420,19 +427,47 @@ private:
     // Scene::origin from the world bounds of every triangle (the dynamic instances' at rest), then
     // every triangle relative to it: the static ones placed again from their world matrices (in
     // double) where the origin is not 0, the dynamic ones at rest by the animate pass's formula.
+    // Where the scene reaches farther than the re-centring threshold from its origin, each corner's
+    // rounding residual is kept too (SceneRecentring), the static triangles placed again for it.
     void placeRelativeToOrigin() {
         const AnimatedGeometry& g = scene_.animation.geometry;
         std::vector<glm::dvec3> world;
         if (!g.instances.empty()) world = animatedPositionsReference(scene_.animation, rest_);
-        for (const DynamicInstance& inst : g.instances)
+        for (const DynamicInstance& inst : g.instances) {
             for (uint32_t c = 0; c < 3 * inst.triangleCount; ++c) {
                 const glm::dvec3& p = world[inst.firstVertex + g.corners[inst.firstCorner + c]];
                 if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
                     worldLo_ = glm::min(worldLo_, p), worldHi_ = glm::max(worldHi_, p);
             }
+            for (uint32_t t = 0; t < inst.triangleCount; ++t) {
+                const uint32_t* c = &g.corners[inst.firstCorner + 3 * size_t(t)];
+                extents_.push_back(extentOf(world[inst.firstVertex + c[0]], world[inst.firstVertex + c[1]],
+                                            world[inst.firstVertex + c[2]]));
+            }
+        }
         scene_.origin = chooseOrigin(worldLo_, worldHi_);
-        if (scene_.origin != glm::dvec3(0.0)) placeStaticTriangles();
+        const double scale = detailScale(extents_);
+        std::vector<float>().swap(extents_);
+        if (reachesBeyondThreshold(worldLo_, worldHi_, scene_.origin, scale)) {
+            scene_.recentring.scale = scale;
+            scene_.recentring.triangles.resize(scene_.triangles.size());
+        }
+        if (scene_.origin != glm::dvec3(0.0) || keepsResiduals()) placeStaticTriangles();
         placeDynamicTriangles(world);
+    }
+
+    bool keepsResiduals() const { return scene_.recentring.scale > 0.0; }
+
+    static float extentOf(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+        const glm::dvec3 span = glm::max(a, glm::max(b, c)) - glm::min(a, glm::min(b, c));
+        return float(std::max(span.x, std::max(span.y, span.z)));
+    }
+
+    // A corner relative to the origin: its float, and its residual where the scene keeps them.
+    glm::vec3 place(const glm::dvec3& world, glm::vec3* residual) const {
+        const glm::dvec3 relative = world - scene_.origin;
+        if (residual) *residual = residualOf(relative);
+        return glm::vec3(relative);
     }
 
     void placeStaticTriangles() {
@@ -443,16 +478,17 @@ private:
             const gltf::PrimitiveInstance& in = instances_[i];
             const auto& prim = m_.meshes[size_t(in.mesh)].primitives[in.primitive];
             const std::vector<glm::vec3>& local = positions_.at(prim.attributes.at("POSITION"));
-            auto at = [&](size_t k) {
+            auto at = [&](size_t k, glm::vec3* residual) {
                 const uint32_t v = in.indices ? (*in.indices)[k] : uint32_t(k);
-                return glm::vec3(glm::dvec3(in.world * glm::dvec4(glm::dvec3(local[v]), 1.0)) - scene_.origin);
+                return place(glm::dvec3(in.world * glm::dvec4(glm::dvec3(local[v]), 1.0)), residual);
             };
             for (uint64_t t = 0; t < in.triangles; ++t) {
                 const auto [a, b, c] = gltf::triangleCorners(prim.mode, t, in.flip);
                 gpu::Triangle& tri = scene_.triangles[in.firstTriangle + t];
-                tri.v0 = at(a);
-                tri.v1 = at(b);
-                tri.v2 = at(c);
+                SceneRecentring::Residual* r = keepsResiduals() ? &scene_.recentring.triangles[in.firstTriangle + t] : nullptr;
+                tri.v0 = at(a, r ? &r->r0 : nullptr);
+                tri.v1 = at(b, r ? &r->r1 : nullptr);
+                tri.v2 = at(c, r ? &r->r2 : nullptr);
             }
         }
     }
@@ -475,9 +511,10 @@ private:
             for (uint32_t t = 0; t < inst.triangleCount; ++t) {
                 gpu::Triangle& tri = scene_.triangles[inst.firstTriangle + t];
                 const uint32_t* c = &g.corners[inst.firstCorner + 3 * size_t(t)];
-                tri.v0 = glm::vec3(world[inst.firstVertex + c[0]] - scene_.origin);
-                tri.v1 = glm::vec3(world[inst.firstVertex + c[1]] - scene_.origin);
-                tri.v2 = glm::vec3(world[inst.firstVertex + c[2]] - scene_.origin);
+                SceneRecentring::Residual* r = keepsResiduals() ? &scene_.recentring.triangles[inst.firstTriangle + t] : nullptr;
+                tri.v0 = place(world[inst.firstVertex + c[0]], r ? &r->r0 : nullptr);
+                tri.v1 = place(world[inst.firstVertex + c[1]], r ? &r->r1 : nullptr);
+                tri.v2 = place(world[inst.firstVertex + c[2]], r ? &r->r2 : nullptr);
             }
         }
     }
@@ -588,14 +625,16 @@ private:
             if (skippedModes_[mode])
                 scene_.warnings.push_back(file_ + ": skipped " + std::to_string(skippedModes_[mode]) + " " +
                                           kModeNames[mode] + " primitive(s) (only triangles are rendered)");
+        if (keepsResiduals()) scene_.recentring.lights.assign(scene_.lights.size(), glm::vec3(0.0f));
         for (size_t i = 0; i < scene_.lights.size(); ++i) // relative to the origin (in double: from the world matrix)
             if (scene_.lights[i].type != gpu::kLightDirectional)
-                scene_.lights[i].position =
-                    glm::vec3(glm::dvec3(rest_.world[size_t(scene_.lightNodes[i])][3]) - scene_.origin);
+                scene_.lights[i].position = place(glm::dvec3(rest_.world[size_t(scene_.lightNodes[i])][3]),
+                                                  keepsResiduals() ? &scene_.recentring.lights[i] : nullptr);
         if (scene_.lights.empty()) {
             scene_.lights.push_back(defaultSunLight());
             scene_.lightNodes.push_back(-1);
             scene_.defaultLight = true;
+            if (keepsResiduals()) scene_.recentring.lights.push_back(glm::vec3(0.0f)); // directional
         }
         for (bool used : meshUsed_) scene_.meshCount += used ? 1u : 0u;
         scene_.textureCount = uint32_t(m_.textures.size());

@@ -47,6 +47,18 @@ struct SceneFeatures {
     bool everyTriangleCullsBack = false;
 };
 
+/// What re-centring a scene about another origin needs (engine/scene/scene_recentre.h). Import
+/// fills it only for a scene that reaches farther from its origin than the re-centring threshold
+/// (kOriginKeptWithin x scale, scene_pose.h); elsewhere scale is 0 and the vectors are empty.
+struct SceneRecentring {
+    double scale = 0.0; ///< the scene's detail scale s (a power of two; 0: the scene never re-centres)
+    /// Per triangle, each corner's rounding residual: origin + v + r, summed in double, is the
+    /// corner's world position (to double precision). 36 bytes per triangle.
+    struct Residual { glm::vec3 r0, r1, r2; };
+    std::vector<Residual> triangles;
+    std::vector<glm::vec3> lights; ///< per light, its position's residual (0 for directional lights)
+};
+
 struct Scene {
     std::string path;                       // the file it came from
     /// Where the coordinates of triangles, lights and bounds start: they are stored in float as
@@ -78,6 +90,7 @@ struct Scene {
     /// The light from outside the scene (--environment): the default sky, none, or an HDR map
     /// (environment_map.h: setEnvironment also drops the default sun for none and a map).
     EnvironmentMap environment;
+    SceneRecentring recentring;             ///< empty unless the scene can re-centre (scene_recentre.h)
 };
 
 /// Recomputes scene.features (and Triangle.flags) from materials and attribute arrays: for scenes

@@ -44,13 +44,18 @@ SceneCamera posedCamera(const Scene& scene, size_t index, const AnimationPose& p
 }
 
 void posedLights(const Scene& scene, const AnimationPose& pose, std::vector<gpu::Light>& out) {
-    out = scene.lights;
+    posedLights(scene, pose, scene.lights, scene.origin, out);
+}
+
+void posedLights(const Scene& scene, const AnimationPose& pose, const std::vector<gpu::Light>& rest, const glm::dvec3& origin,
+                 std::vector<gpu::Light>& out) {
+    out = rest;
     if (!scene.animatedLights) return;
     for (size_t i = 0; i < out.size() && i < scene.lightNodes.size(); ++i) {
         const int node = scene.lightNodes[i];
         if (node < 0 || size_t(node) >= pose.world.size()) continue;
         gpu::Light l = out[i];
-        if (placeLight(l, pose.world[size_t(node)], scene.origin) || l.type == gpu::kLightPoint) out[i] = l;
+        if (placeLight(l, pose.world[size_t(node)], origin) || l.type == gpu::kLightPoint) out[i] = l;
     }
 }
 

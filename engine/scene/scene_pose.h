@@ -15,6 +15,25 @@ namespace canopy {
 /// they always did.
 inline constexpr double kOriginKeptWithin = 1024.0;
 
+/// Re-centring (engine/scene/scene_recentre.h; the frame session applies it). The same 10 bits,
+/// measured against the scene's detail scale s instead of its size: s is the smallest power of two
+/// at least the median triangle's extent (its corners' largest axis span, in double world units).
+/// A float coordinate x stored relative to the origin errs by up to |x| 2^-24, so geometry within
+/// T = kOriginKeptWithin x s of the origin (per axis) errs by at most 2^-14 s: 1/16384 of a
+/// typical triangle, below what a render shows (silhouettes, depth and shadow terminators move by
+/// far less than a pixel, as at the world origin). Geometry near the camera matters most, so the
+/// session keeps the camera's nearest scene point within T of the origin:
+/// - a scene keeps re-centring data (SceneRecentring, 36 bytes a triangle) only when some vertex
+///   lies farther than T from its import origin; any other scene is already precise everywhere;
+/// - when the point of the scene's world bounds nearest the eye lies farther than T from the
+///   current origin in some axis, the origin moves to that point rounded to a multiple of
+///   q = T / 16 (kRecentreGridFraction) in each axis: afterwards the eye's point is within q / 2 =
+///   T / 32 of it, so the camera must travel about T again before the next re-centring, and a
+///   model moved by a multiple of q stores the same floats about its new origin as at the world one.
+/// Bounds, not the eye itself: a camera in the empty space beyond the scene never re-centres again
+/// and again, since the point it would re-centre on stays put.
+inline constexpr double kRecentreGridFraction = 1.0 / 16.0;
+
 /// The origin for a scene whose vertices span [lo, hi] in world units (double): 0 when the bounds'
 /// centre c lies within kOriginKeptWithin * g of the world origin in every axis (g: the smallest
 /// power of two at least the bounds' largest extent, 1 for a point), else c rounded to a multiple
@@ -36,6 +55,10 @@ SceneCamera posedCamera(const Scene& scene, size_t index, const AnimationPose& p
 /// The scene's lights at `pose` into `out` (resized): those on moving nodes placed by their
 /// node's world matrix, the others as imported.
 void posedLights(const Scene& scene, const AnimationPose& pose, std::vector<gpu::Light>& out);
+/// The same about another origin: `rest` the scene's lights at rest relative to `origin`
+/// (reexpressLights, scene_recentre.h), those on moving nodes placed relative to `origin`.
+void posedLights(const Scene& scene, const AnimationPose& pose, const std::vector<gpu::Light>& rest, const glm::dvec3& origin,
+                 std::vector<gpu::Light>& out);
 
 /// Whether anything of the scene moves with its animations: triangles (Scene::animated), a
 /// light or a camera.

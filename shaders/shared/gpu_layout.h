@@ -181,13 +181,17 @@ struct EmissiveTriangle {
 };
 
 // The frame's camera (shared/camera_ray.h makes its rays): DESIGN.md's pinhole, or a glTF
-// orthographic camera. Positions are relative to the scene's origin (Scene::origin). total: 80 bytes
+// orthographic camera. Positions are relative to the scene's origin (Scene::origin). total: 96 bytes
 struct CameraGpu {
     vec3 eye;     float tanHalfFov;   // perspective: tan(vertical fov / 2)
     vec3 forward; float aspect;       // width / height
     vec3 right;   uint width;
     vec3 up;      uint height;
     float xmag; float ymag; float znear; uint orthographic; // orthographic (1): half-width, half-height, ray start
+    // The eye's rounding residual: eye + eyeLow, summed in double, is the eye relative to the origin
+    // to the precision of double. The shaders never read it: the frame session re-expresses the
+    // camera about the origin it re-centred the scene on (engine/scene/scene_recentre.h).
+    vec3 eyeLow;  uint pad;
 };
 
 
@@ -255,7 +259,7 @@ static_assert(sizeof(TriangleColors) == 48, "TriangleColors layout");
 static_assert(sizeof(TriangleTangents) == 48, "TriangleTangents layout");
 static_assert(sizeof(Light) == 64, "Light layout");
 static_assert(sizeof(EmissiveTriangle) == 16, "EmissiveTriangle layout");
-static_assert(sizeof(CameraGpu) == 80, "CameraGpu layout");
+static_assert(sizeof(CameraGpu) == 96, "CameraGpu layout");
 } // namespace canopy::gpu
 #endif
 

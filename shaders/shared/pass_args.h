@@ -164,7 +164,7 @@ static_assert(sizeof(FrameCounters) == 32, "FrameCounters layout");
 static_assert(sizeof(SceneRefs) == 136, "SceneRefs layout");
 static_assert(sizeof(PathState) == 48, "PathState layout");
 static_assert(sizeof(PendingRay) == 48, "PendingRay layout");
-static_assert(sizeof(RaygenArgs) == 112, "RaygenArgs layout");
+static_assert(sizeof(RaygenArgs) == 128, "RaygenArgs layout");
 static_assert(sizeof(TraverseArgs) == 112, "TraverseArgs layout");
 static_assert(sizeof(ShadeArgs) == 128, "ShadeArgs layout");
 static_assert(sizeof(LiveDispatchArgs) == 32, "LiveDispatchArgs layout");
