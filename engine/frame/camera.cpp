@@ -2,6 +2,7 @@
 #include "camera_fit.h"
 #include <cmath>
 #include "core/error.h"
+#include "scene/scene_recentre.h"
 
 namespace canopy {
 
@@ -31,7 +32,7 @@ gpu::CameraGpu cameraToGpu(const CameraPose& pose, uint32_t width, uint32_t heig
         c.tanHalfFov = std::tan(glm::radians(pose.fovDegrees) * 0.5f);
     }
     c.eye = eye;
-    c.eyeLow = glm::vec3(eyeRelative - glm::dvec3(eye));
+    c.eyeLow = residualOf(eyeRelative);
     c.forward = forward;
     c.right = glm::normalize(side);
     c.up = glm::normalize(glm::cross(c.right, forward));
@@ -50,7 +51,7 @@ gpu::CameraGpu cameraAbout(const gpu::CameraGpu& camera, const glm::dvec3& from,
     gpu::CameraGpu c = camera;
     const glm::dvec3 eye = (from - to) + (glm::dvec3(camera.eye) + glm::dvec3(camera.eyeLow));
     c.eye = glm::vec3(eye);
-    c.eyeLow = glm::vec3(eye - glm::dvec3(c.eye));
+    c.eyeLow = residualOf(eye);
     return c;
 }
 

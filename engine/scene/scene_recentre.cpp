@@ -14,6 +14,17 @@ double detailScale(std::vector<float>& extents) {
     return std::exp2(std::ceil(std::log2(double(*mid))));
 }
 
+glm::vec3 residualOf(const glm::dvec3& relative) {
+    // Each float through memory: GCC 12 at -O2 folded double(float(x)) back to x here when inlined
+    // into the importer (the residual came out 0), so the rounding is forced to happen.
+    glm::vec3 out;
+    for (int k = 0; k < 3; ++k) {
+        volatile float rounded = float(relative[k]);
+        out[k] = float(relative[k] - double(rounded));
+    }
+    return out;
+}
+
 double recentreThreshold(double scale) { return kOriginKeptWithin * scale; }
 double recentreGrid(double scale) { return recentreThreshold(scale) * kRecentreGridFraction; }
 

@@ -27,7 +27,7 @@ bool reachesBeyondThreshold(const glm::dvec3& lo, const glm::dvec3& hi, const gl
 
 /// A corner's rounding residual: `relative` (the world position less the origin, in double) less
 /// its float.
-inline glm::vec3 residualOf(const glm::dvec3& relative) { return glm::vec3(relative - glm::dvec3(glm::vec3(relative))); }
+glm::vec3 residualOf(const glm::dvec3& relative);
 
 /// The scene re-centres at all (import kept its data).
 bool canRecentre(const Scene& scene);
