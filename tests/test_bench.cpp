@@ -78,7 +78,7 @@ TEST(Bench, EveryFieldOfTheStatsSchemaIsFilled) {
         {"device", {"name", "driver", "subgroup_size"}},
         {"scene", {"path", "triangles", "meshes", "materials", "textures", "lights", "animated", "features"}},
         {"frame", {"width", "height", "gpu_ms", "gpu_span_ms", "record_ms", "passes", "spread", "gpu_ms_spread", "build_ms", "wall_ms", "host_ms", "shade_iterations",
-                   "nan_pixels"}},
+                   "nan_pixels", "recentres"}},
         {"rays", {"primary", "shadow", "reflection", "refraction", "total", "mrays_per_s"}},
         {"bvh", {"nodes", "leaves", "max_leaf_size", "depth", "sah_cost", "treelets"}},
         {"traversal", {"warp_occupancy", "nodes_per_ray", "leaves_per_ray", "treelets_per_ray", "queue_rounds"}},
