@@ -155,7 +155,7 @@ bool builtTree(const FrameStats& s) {
 class Recentre : public ::testing::Test {
 protected:
     void SetUp() override {
-        dir = tempDir("recentre");
+        dir = tempDir(std::string("recentre_") + ::testing::UnitTest::GetInstance()->current_test_info()->name()); // ctest runs tests side by side
         alone = loadScene(writeScene(dir, "alone", {glm::dvec3(0.0)}));
         pair = loadScene(writeScene(dir, "pair", {glm::dvec3(0.0), kFar}));
     }
@@ -306,18 +306,35 @@ TEST_F(Recentre, FramesInFlightRecentreOnce) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
-// `canopy render` gets it through the session, and its stats say so.
+// `canopy render` gets it through the session, and its stats say so; its depth and normal AOVs
+// (the normals of the triangles traced, about the new centre) are the model's at the origin.
 TEST_F(Recentre, RenderCommandRecentresAndCountsIt) {
-    char cam[256];
-    const glm::dvec3 eye = kFar + kEye, target = kFar + kTarget;
-    std::snprintf(cam, sizeof cam, " --eye %.17g,%.17g,%.17g --target %.17g,%.17g,%.17g --fov 50", eye.x, eye.y, eye.z, target.x,
-                  target.y, target.z);
-    CommandResult r = runCanopy("render " + dir + "/pair.gltf -o " + dir + "/cli.png --device lavapipe --validate --width 64 --height 48 --stats " +
-                                dir + "/cli.json" + cam);
-    ASSERT_EQ(r.exitCode, 0) << r.err;
-    std::ifstream in(dir + "/cli.json");
-    const nlohmann::json j = nlohmann::json::parse(in);
-    EXPECT_EQ(j["frame"]["recentres"], 1);
+    auto render = [&](const std::string& scene, const glm::dvec3& at, const std::string& name) {
+        char cam[256];
+        const glm::dvec3 eye = at + kEye, target = at + kTarget;
+        std::snprintf(cam, sizeof cam, " --eye %.17g,%.17g,%.17g --target %.17g,%.17g,%.17g --fov 50", eye.x, eye.y, eye.z,
+                      target.x, target.y, target.z);
+        CommandResult r = runCanopy("render " + dir + "/" + scene + ".gltf -o " + dir + "/" + name +
+                                    ".png --device lavapipe --validate --width 64 --height 48 --aov depth,normal --aov-prefix " + dir +
+                                    "/" + name + " --stats " + dir + "/" + name + ".json" + cam);
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        std::ifstream in(dir + "/" + name + ".json");
+        return nlohmann::json::parse(in);
+    };
+    EXPECT_EQ(render("alone", glm::dvec3(0.0), "cli_origin")["frame"]["recentres"], 0);
+    EXPECT_EQ(render("pair", kFar, "cli_far")["frame"]["recentres"], 1);
+    const ImageF na = readPfm(dir + "/cli_origin.normal.pfm"), nb = readPfm(dir + "/cli_far.normal.pfm");
+    const ImageF da = readPfm(dir + "/cli_origin.depth.pfm"), db = readPfm(dir + "/cli_far.depth.pfm");
+    ASSERT_EQ(na.data.size(), nb.data.size());
+    ASSERT_EQ(da.data.size(), db.data.size());
+    double normals = 0.0, depth = 0.0;
+    for (size_t i = 0; i < na.data.size(); ++i) normals = std::max(normals, double(std::abs(na.data[i] - nb.data[i])));
+    for (size_t i = 0; i < da.data.size(); ++i) {
+        if (std::isfinite(da.data[i]) != std::isfinite(db.data[i])) depth = 1.0; // a hit in one, a miss in the other
+        else if (std::isfinite(da.data[i])) depth = std::max(depth, double(std::abs(da.data[i] - db.data[i])) / double(da.data[i]));
+    }
+    EXPECT_LT(normals, 1e-5);
+    EXPECT_LT(depth, 1e-6);
 }
 
 // (3) Animated copies: the GPU poses the far copy's triangles about the new centre (node matrices

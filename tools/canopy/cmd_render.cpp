@@ -14,6 +14,7 @@
 #include "engine/image/image.h"
 #include "engine/image/linear_image.h"
 #include "engine/scene/generated_scene.h"
+#include "engine/scene/scene_recentre.h"
 #include "frame_options.h"
 #include "output_paths.h"
 #include "engine/frame/session.h"
@@ -56,8 +57,13 @@ int runRender(int argc, char** argv) {
     FrameStats stats = session.render(camera, settings);
     if (linear) writeLinearImage(*out, readFrameLinear(ctx, session.targets));
     else writePng(*out, readFrameImage(ctx, session.targets));
-    if (!aovs.empty())
-        writeAovs(*args.get("aov-prefix"), aovs, scene, readPrimaryHits(ctx, session.targets), options.width, options.height);
+    if (!aovs.empty()) {
+        // The normals of the triangles the frame traced: about the session's centre where it re-centred.
+        Scene traced;
+        if (session.centre() != scene.origin) reexpressTriangles(scene, session.centre(), traced.triangles);
+        writeAovs(*args.get("aov-prefix"), aovs, session.centre() != scene.origin ? traced : scene,
+                  readPrimaryHits(ctx, session.targets), options.width, options.height);
+    }
     if (auto statsPath = args.get("stats")) {
         auto j = statsJson(ctx, scene, configJson(options, pose), stats, session.treeJson(options.settings, stats.treelets),
                            options.width, options.height);
