@@ -13,12 +13,13 @@ gpu::CameraGpu cameraToGpu(const CameraPose& pose, uint32_t width, uint32_t heig
     // that a camera far from `origin` keeps its place and aim for the session to re-centre on.
     const glm::dvec3 eyeRelative = pose.eye - origin;
     const glm::vec3 eye = glm::vec3(eyeRelative), target = glm::vec3(pose.target - origin);
-    // The float difference (as ever, so that images keep their bits) where its rounding is at most
-    // 2^-20 of the view's length: eye and target within 8 view lengths of the origin. Else (a camera
-    // far from the origin the session re-centres about) the difference in double.
+    // The float difference (as ever, so that images keep their bits) where its rounding, up to
+    // reach x 2^-24, is at most 2^-12 of the view's length (a quarter pixel of a 1080p view at 50
+    // degrees). Else (a camera far from the origin, that the session re-centres about) the
+    // difference in double.
     glm::vec3 view = target - eye;
     const double reach = std::max(glm::length(eyeRelative), glm::length(pose.target - origin));
-    if (reach > 8.0 * glm::length(pose.target - pose.eye)) view = glm::vec3(pose.target - pose.eye);
+    if (reach > 4096.0 * glm::length(pose.target - pose.eye)) view = glm::vec3(pose.target - pose.eye);
     if (!(glm::length(view) > 0.0f)) throw Error("camera: eye and target are the same point");
     glm::vec3 forward = glm::normalize(view);
     glm::vec3 side = glm::cross(forward, pose.up);
