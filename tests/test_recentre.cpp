@@ -78,14 +78,22 @@ void addModel(fixtures::GltfBuilder& b) {
 
 // The model at each of `copies` (a parent node translated there, the mesh on its child). Animated:
 // every child moves from y = 0 to y = 1 over 2 s (animation 0), so the triangles are posed on the GPU.
-std::string writeScene(const std::string& dir, const std::string& name, const std::vector<glm::dvec3>& copies, bool animated = false) {
+// With `light`, each copy has a point light of its own at (1.3, 3.1, 0.7) above it (KHR_lights_punctual).
+std::string writeScene(const std::string& dir, const std::string& name, const std::vector<glm::dvec3>& copies, bool animated = false,
+                       bool light = false) {
     fixtures::GltfBuilder b;
     addModel(b);
+    if (light) {
+        b.doc["extensionsUsed"] = {"KHR_lights_punctual"};
+        b.doc["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"intensity", 40.0}, {"color", {1.0, 0.9, 0.8}}}};
+    }
     std::vector<int> roots;
     std::vector<fixtures::GltfBuilder::Channel> channels;
     for (const glm::dvec3& at : copies) {
         const int child = b.node({{"mesh", 0}});
-        roots.push_back(b.node({{"translation", {at.x, at.y, at.z}}, {"children", {child}}}));
+        std::vector<int> children{child};
+        if (light) children.push_back(b.node({{"translation", {1.3, 3.1, 0.7}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}}));
+        roots.push_back(b.node({{"translation", {at.x, at.y, at.z}}, {"children", children}}));
         if (animated) channels.push_back({child, "translation", {0.0f, 2.0f}, {0, 0, 0, 0, 1, 0}});
     }
     if (animated) b.animation("rise", channels);
@@ -237,6 +245,26 @@ TEST_F(Recentre, FarCopyRendersAsTheModelAtTheOrigin) {
     const ImageMetrics mk = compareImages(kept.image, origin.image, kPixelThreshold);
     writePng(dir + "/kept.png", kept.image);
     EXPECT_GT(mk.fractionOver, 10 * kRegressionOver) << "without re-centring the image should be far off: " << metricsText(mk);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+// Point lights are re-expressed with the triangles: the far copy's own light, about the new
+// centre, is where the model's light is at the origin, and lights the copy as it does the model.
+TEST_F(Recentre, PointLightsAreReexpressedWithTheTriangles) {
+    const Scene lit = loadScene(writeScene(dir, "lit_alone", {glm::dvec3(0.0)}, false, true));
+    const Scene litPair = loadScene(writeScene(dir, "lit_pair", {glm::dvec3(0.0), kFar}, false, true));
+    ASSERT_EQ(lit.lights.size(), 1u);
+    ASSERT_EQ(litPair.lights.size(), 2u);
+    ASSERT_TRUE(canRecentre(litPair));
+    std::vector<gpu::Light> about;
+    reexpressLights(litPair, kFar, about);
+    EXPECT_EQ(about[1].position, lit.lights[0].position);
+    EXPECT_NE(glm::vec3(glm::dvec3(litPair.lights[1].position) - kFar), lit.lights[0].position) << "rounded at 1e7 at import";
+    const Frame origin = renderOnce(lit, glm::dvec3(0.0)), far = renderOnce(litPair, kFar);
+    EXPECT_EQ(far.stats.recentres, 1u);
+    const ImageMetrics m = compareImages(far.image, origin.image, kPixelThreshold);
+    EXPECT_LE(m.rmse, kRegressionRmse) << metricsText(m);
+    EXPECT_LE(m.fractionOver, kRegressionOver) << metricsText(m);
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
