@@ -90,6 +90,7 @@ public:
         a.rayCount = rays.count;
         a.stepCap = wideStepCap(*in_.ctx, in_.scene->triangleCount);
         a.raysPerId = rays.raysPerId;
+        a.stackLimit = stackLimit_;
         const ComputeProgram& program = programVariant(
             *in_.ctx, traverse_, {rays.anyHit ? 1u : 0u, countVisits_ ? 1u : 0u, triangleFlags(*in_.scene) ? 1u : 0u});
         recordPass(*in_.ctx, cmd, in_.renderer->timer, rays.anyHit ? "traverse_shadow" : "traverse", program, rays.count, a,
@@ -122,6 +123,7 @@ public:
         levels_ = levels;
         collapsed_ = false;
     }
+    void setStackLimit(uint32_t entries) { stackLimit_ = entries; }
 
 private:
     TracerInputs in_;
@@ -131,6 +133,7 @@ private:
     bool collapsed_ = false;
     uint64_t collapsedOf_ = 0;   ///< the LBVH build the wide tree was collapsed from
     uint32_t levels_ = 0;        ///< level dispatches before the tail (0: the tracer's choice)
+    uint32_t stackLimit_ = 0;    ///< stack entries the traversal may use (0: kWideStackSize)
     bool countVisits_ = false;
     bool sahBuilt_ = false;
     uint32_t sahLevels_ = 1;
@@ -152,6 +155,10 @@ const WideCollapse* wideCollapseOf(Tracer& tracer) {
 
 void setWideCollapseLevels(Tracer& tracer, uint32_t levels) {
     if (auto* t = dynamic_cast<WideTracing*>(&tracer)) t->setLevels(levels);
+}
+
+void setWideStackLimit(Tracer& tracer, uint32_t entries) {
+    if (auto* t = dynamic_cast<WideTracing*>(&tracer)) t->setStackLimit(entries);
 }
 
 reference::SahOptions wideSahOptions() { return {16, gpu::kWideLeafMax, 1.0f}; }

@@ -20,6 +20,12 @@ CANOPY_CONST uint kWideArity = 8u;
 CANOPY_CONST uint kWideLeafMax = 3u;        // triangles of one leaf child
 CANOPY_CONST uint kWideInnerMeta = 0x20u;   // meta of an internal child: 0b001 << 5 | (24 + slot)
 CANOPY_CONST uint kWideMaxLevels = 96u;     // level dispatches the collapse may record (then its tail loops on)
+// traverse_wide's stack: node groups (a node's remaining hit children) and postponed triangle groups,
+// 8 bytes each. A ray pushes at most one node group per wide level it descends and postpones a
+// triangle group only while half the stack is free, so a wide tree of up to 24 levels never
+// overflows it (the corpus trees have at most 14: docs/benchmarks.md); a deeper one raises
+// kErrorStackOverflow, as the stack traversal's 64 entries do.
+CANOPY_CONST uint kWideStackSize = 24u;
 
 // One node, 80 bytes, read as five 16-byte words by the traversal.
 //  origin, exponents: child box plane = origin + q * 2^(e - 127), q one byte; e per axis, one byte
@@ -106,7 +112,7 @@ struct WideTraverseArgs {
     uint rayCount;
     uint stepCap;
     uint raysPerId;
-    uint pad;
+    uint stackLimit;                          // entries of the stack used: 0 all kWideStackSize (tests: fewer)
 };
 
 #ifdef __cplusplus
