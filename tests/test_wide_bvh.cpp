@@ -144,6 +144,39 @@ void expectGpuCollapseMatches(const Scene& scene, const std::string& name, const
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
+// wide_costs' tables (read back after the collapse) against the CPU's, bit for bit.
+void expectGpuCostTablesMatch(const Scene& scene, const std::string& name, const reference::LbvhOptions& lbvh = {}) {
+    auto gpu = buildOnGpu(scene, lbvh);
+    for (TreeKind tree : {TreeKind::Lbvh, TreeKind::Sah}) {
+        auto t = wideTracer(*gpu, tree);
+        const reference::Bvh binary = tree == TreeKind::Sah ? reference::buildBinnedSah(scene.triangles, wideSahOptions())
+                                                            : readbackBuiltBvh(*gpu->ctx, gpu->builder, gpu->scene.triangleCount);
+        const std::vector<gpu::WideCost> cpu = reference::wideCostTables(binary, scene.triangles);
+        ASSERT_FALSE(cpu.empty()) << name;
+        const std::vector<gpu::WideCost> g = readbackVector<gpu::WideCost>(*gpu->ctx, wideCollapseOf(*t)->costs, cpu.size());
+        uint32_t differing = 0;
+        std::string first;
+        for (size_t i = 0; i < cpu.size(); ++i)
+            if (std::memcmp(&cpu[i], &g[i], sizeof(gpu::WideCost)) != 0) {
+                if (!differing++)
+                    first = "node " + std::to_string(i) + ": cost[0] " + std::to_string(g[i].cost[0]) + " / " +
+                            std::to_string(cpu[i].cost[0]) + ", range " + std::to_string(g[i].range) + " / " +
+                            std::to_string(cpu[i].range);
+            }
+        EXPECT_EQ(differing, 0u) << name << " " << treeName(tree) << " of " << cpu.size() << ", first " << first;
+    }
+    gpu.reset();
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST(WideCollapseGpu, CostTablesEqualTheCpus) {
+    expectGpuCostTablesMatch(loadScene(scenePathOf("cornell_box")), "cornell_box");
+    expectGpuCostTablesMatch(hard::needlesAndDegenerates(3000, 5), "needles");
+    reference::LbvhOptions big;
+    big.maxLeafSize = 16;
+    expectGpuCostTablesMatch(hard::sharedCentroid(5000, glm::vec3(0.25f, -0.5f, 2.0f), 9), "shared_centroid_leaf16", big);
+}
+
 TEST(WideCollapseGpu, EqualsTheCpuCollapseAndPassesTheChecker) {
     expectGpuCollapseMatches(loadScene(scenePathOf("cornell_box")), "cornell_box");
     expectGpuCollapseMatches(oneTriangleScene(), "one_triangle");
