@@ -21,10 +21,10 @@ CANOPY_CONST uint kWideLeafMax = 3u;        // triangles of one leaf child
 CANOPY_CONST uint kWideInnerMeta = 0x20u;   // meta of an internal child: 0b001 << 5 | (24 + slot)
 CANOPY_CONST uint kWideMaxLevels = 96u;     // level dispatches the collapse may record (then its tail loops on)
 // traverse_wide's stack: node groups (a node's remaining hit children) and postponed triangle groups,
-// 8 bytes each. A ray pushes at most one node group per wide level it descends and postpones a
-// triangle group only while half the stack is free, so a wide tree of up to 24 levels never
-// overflows it (the corpus trees have at most 14: docs/benchmarks.md); a deeper one raises
-// kErrorStackOverflow, as the stack traversal's 64 entries do.
+// 8 bytes each. A ray pushes at most one node group per wide level below the root and postpones a
+// triangle group only into the stack's lowest third, so a wide tree of up to 17 levels never
+// overflows it (the corpus scenes' trees have at most 12, tests/test_wide_bvh.cpp's
+// WideCollapseCorpus); a deeper one raises kErrorStackOverflow, as the stack traversal's 64 do.
 CANOPY_CONST uint kWideStackSize = 24u;
 
 // One node, 80 bytes, read as five 16-byte words by the traversal.
