@@ -11,12 +11,13 @@
 // Closest hit, or with ANY_HIT the first hit found.
 //
 // The child boxes: the paper's decoding, one fused multiply-add per plane in ray space (t = q *
-// (2^e / d) + (origin - o) / d) with the near and far planes picked per axis by the ray's direction
-// (no min/max per slot), the meta bytes of four slots decoded at once into hit bits, an empty half
-// of the node skipped. The test is conservative: each axis's near and far constants are widened by
-// a bound on the rounding of that form against the exact plane the collapse checked (see
-// `axisSlack`), so a box the exact ray enters is never missed. Triangles with intersect.glsl's
-// watertight test and, with TRIANGLE_FLAGS, surface.glsl's filter. The step cap and the stack
+// (2^e / d) + (origin - o) / d, the byte q read as 1 + q/256 without a conversion: unitByte),
+// the near and far planes picked per axis by the ray's direction (no min/max per slot), the meta
+// bytes of four slots decoded at once into hit bits, an empty half of the node skipped. The test
+// is conservative: each axis's near and far constants are widened by a bound on the rounding of
+// that form against the exact plane the collapse checked (see `axisSlack`), so a box the exact
+// ray enters is never missed. Triangles with intersect.glsl's watertight test and, with
+// TRIANGLE_FLAGS, surface.glsl's filter. The step cap and the stack
 // bound raise the same error flags as traverse_stack.comp.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
@@ -48,22 +49,25 @@ void countVisits() {
     }
 }
 
-// Bytes j (0..3) of a word as a float.
-float byteOf(uint w, uint j) { return float(bitfieldExtract(w, int(8u * j), 8)); }
+// 1 + q / 256 for byte q = j (0..3) of w: the byte put in the top bits of the mantissa of 1.0, an
+// integer shift and mask in the place of an int-to-float conversion (a quarter-rate instruction on
+// NVIDIA's GPUs, and the child test needs 48 per node). t = q s + c = fma(1 + q/256, 256 s, c - 256 s).
+float unitByte(uint w, uint j) { return uintBitsToFloat(((w >> (8u * j)) << 15 & 0x007F8000u) | 0x3F800000u); }
 
-// The slack of one axis's plane distances. t = fma(q, s, c) with s = 2^e * invDir (exact: a power
-// of two times a float), c = (origin - o) * invDir (two roundings, and invDir's own, up to 2.5 ulp
-// in Vulkan) and the fma's rounding (or a multiply and an add's, where a driver splits it) differs
-// from the exact distance of the plane the collapse checked, origin + q * 2^e rounded to float, by
-// less than 10 units of roundoff of |c| + 255 |s| (taken as 16), plus that plane's own rounding, one
-// unit of |origin| (taken as 4) and an absolute floor for flushed denormals. Widening the near and
-// far distances by it keeps the test conservative: at worst a box is entered that the exact ray
-// only grazes. (A node more than ~1e18 wide met by a ray with a direction component below 1e-20
-// would overflow s: no scene comes near it.)
+// The slack of one axis's plane distances. t = fma(1 + q/256, 256 s, c - 256 s) with s = 2^e *
+// invDir (exact: a power of two times a float), c = (origin - o) * invDir (two roundings, and
+// invDir's own, up to 2.5 ulp in Vulkan), the shifted constant's two roundings and the fma's (or a
+// multiply and an add's, where a driver splits it) differs from the exact distance of the plane the
+// collapse checked, origin + q * 2^e rounded to float, by less than 11 units of roundoff of |c| and
+// 2300 of |s| (taken as 16 of |c| + 512 |s|), plus that plane's own rounding, one unit of
+// |origin| (taken as 4 of |origin * invDir|), and an absolute floor for flushed denormals. Widening
+// the near and far distances by it keeps the test conservative: at worst a box is entered that
+// the exact ray only grazes. (A node more than ~1e18 wide met by a ray with a direction component
+// below 1e-20 would overflow s: no scene comes near it.)
 float axisSlack(float c, float s, float originTimesInv) {
     const float g16 = 16.0 * 5.9604645e-8 / (1.0 - 16.0 * 5.9604645e-8);
     const float g4 = 4.0 * 5.9604645e-8 / (1.0 - 4.0 * 5.9604645e-8);
-    return g16 * (abs(c) + 255.0 * abs(s)) + g4 * abs(originTimesInv) + 1e-30;
+    return g16 * (abs(c) + 512.0 * abs(s)) + g4 * abs(originTimesInv) + 1e-30;
 }
 
 void trace(uint index) {
@@ -140,14 +144,15 @@ void trace(uint index) {
             uvec4 w0 = words.v[5u * node], w1 = words.v[5u * node + 1u];
             uvec4 wx = words.v[5u * node + 2u], wy = words.v[5u * node + 3u], wz = words.v[5u * node + 4u];
             vec3 origin = uintBitsToFloat(w0.xyz);
-            // Per axis: t = fma(q, s, c), s = 2^e / d, c = (origin - o) / d, the near constant
-            // lowered and the far one raised by the axis's slack.
+            // Per axis: t = q s + c, s = 2^e / d, c = (origin - o) / d, the near constant lowered
+            // and the far one raised by the axis's slack, then shifted for unitByte's 1 + q/256.
             vec3 s = vec3(uintBitsToFloat((w0.w & 0xFFu) << 23), uintBitsToFloat(((w0.w >> 8) & 0xFFu) << 23),
                           uintBitsToFloat(((w0.w >> 16) & 0xFFu) << 23)) * rs.invDir;
             vec3 originInv = origin * rs.invDir;
             vec3 c = (origin - rs.origin) * rs.invDir;
             vec3 slack = vec3(axisSlack(c.x, s.x, originInv.x), axisSlack(c.y, s.y, originInv.y), axisSlack(c.z, s.z, originInv.z));
-            vec3 cNear = c - slack, cFar = c + slack;
+            vec3 s256 = s * 256.0;
+            vec3 cNear = (c - slack) - s256, cFar = (c + slack) - s256;
             uint hits = 0u;
             for (uint h = 0u; h < 2u; ++h) {
                 uint meta4 = w1[2u + h];
@@ -162,10 +167,10 @@ void trace(uint index) {
                 uint nearY = negative.y ? wy[2u + h] : wy[h], farY = negative.y ? wy[h] : wy[2u + h];
                 uint nearZ = negative.z ? wz[2u + h] : wz[h], farZ = negative.z ? wz[h] : wz[2u + h];
                 for (uint j = 0u; j < 4u; ++j) {
-                    float enter = max(max(fma(byteOf(nearX, j), s.x, cNear.x), fma(byteOf(nearY, j), s.y, cNear.y)),
-                                      max(fma(byteOf(nearZ, j), s.z, cNear.z), ray.tmin));
-                    float leave = min(min(fma(byteOf(farX, j), s.x, cFar.x), fma(byteOf(farY, j), s.y, cFar.y)),
-                                      min(fma(byteOf(farZ, j), s.z, cFar.z), best.t));
+                    float enter = max(max(fma(unitByte(nearX, j), s256.x, cNear.x), fma(unitByte(nearY, j), s256.y, cNear.y)),
+                                      max(fma(unitByte(nearZ, j), s256.z, cNear.z), ray.tmin));
+                    float leave = min(min(fma(unitByte(farX, j), s256.x, cFar.x), fma(unitByte(farY, j), s256.y, cFar.y)),
+                                      min(fma(unitByte(farZ, j), s256.z, cFar.z), best.t));
                     if (enter <= leave)
                         hits |= bitfieldExtract(childBits4, int(8u * j), 8) << bitfieldExtract(bitIndex4, int(8u * j), 8);
                 }
