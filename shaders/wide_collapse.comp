@@ -4,8 +4,8 @@
 // wide nodes per dispatch, one invocation per node. A node's source waits in `tasks` at the node's
 // own index; the node takes its up to 8 children from the SAH-optimal choice of the paper's section
 // 3.1 (wide_costs' tables, shared/wide_sah.glsl; a range of a large binary leaf is cut in halves,
-// the largest box first), gives them slots by octant, quantizes their boxes, allocates its internal children (contiguous, atomically) and
-// queues them for the next level, and copies its leaves' triangles into the wide triangle array.
+// the largest box first), gives them slots by octant, quantizes their boxes, allocates its
+// internal children (contiguous, atomically) and queues them for the next level, and copies its leaves' triangles into the wide triangle array.
 // The last workgroup of a level writes the next level's range and grid (no host round trip). With
 // `tail`, one workgroup finishes every level left, a level per loop round between barriers.
 // The same steps in the same float operations as engine/reference/wide_collapse.cpp (precise: no
