@@ -81,21 +81,22 @@ for r in rows:
     print("%-30s %-11s %-19s %10.1f %10.3f %12s %9s %9s %6s" % (scene_name(r)[-30:], "build" if "build" in r["tag"] else r["config"].get("rays"),
           r["tag"], ray.get("mrays_per_s") or 0.0, f.get("gpu_ms") or 0.0, "%.3f" % c if c is not None else "-",
           w.get("nodes", "-"), "%.2f" % w["children_per_node"] if "children_per_node" in w else "-", w.get("depth", "-")))
-# Old against new, one row per scene and ray set: M rays/s (frames: GPU ms) and the wide trees' fill.
+# Old against new, one row per scene and ray set: M rays/s (frames: GPU ms), the ratios (above 1:
+# wide-sah faster) and the wide trees' fill.
 cells = {}
 for r in rows:
     if "build" in r["tag"]: continue
     cells.setdefault((scene_name(r), r["config"].get("rays")), {})[r["tag"]] = r
 print()
-print("| scene | rays | stack-sah | old-wide-sah | wide-sah | driver | wide-sah / stack-sah | wide-sah / driver | children per node old -> new | depth old -> new |")
-print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+print("| scene | rays | stack-sah | old-wide-sah | wide-sah | driver | wide-sah / old | wide-sah / stack-sah | wide-sah / driver | children per node old -> new | depth old -> new |")
+print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 for (name, rays), t in cells.items():
     frame = rays == "frame"
     def v(tag):
         r = t.get(tag)
         if r is None: return None
         return (r.get("frame") or {}).get("gpu_ms") if frame else (r.get("rays") or {}).get("mrays_per_s")
-    def fmt(x): return "-" if x is None else ("%.3f" % x if frame else "%.0f" % x)
+    def fmt(x): return "-" if x is None else ("%.3f" % x if frame or x < 10 else "%.0f" % x)
     def ratio(a, b):
         if a is None or b is None or not a or not b: return "-"
         return "%.2fx" % ((b / a) if frame else (a / b))  # > 1: wide faster
@@ -103,8 +104,8 @@ for (name, rays), t in cells.items():
         w = wide(t[tag]) if tag in t else {}
         return ("%.2f" % w["children_per_node"], str(w.get("depth", "-"))) if "children_per_node" in w else ("-", "-")
     (fo, do), (fn, dn) = fill("old-wide-sah"), fill("wide-sah")
-    print("| %s | %s | %s | %s | %s | %s | %s | %s | %s -> %s | %s -> %s |" % (name, rays + (" ms" if frame else ""), fmt(v("stack-sah")),
-          fmt(v("old-wide-sah")), fmt(v("wide-sah")), fmt(v("driver")), ratio(v("wide-sah"), v("stack-sah")),
+    print("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s -> %s | %s -> %s |" % (name, rays + (" ms" if frame else ""), fmt(v("stack-sah")),
+          fmt(v("old-wide-sah")), fmt(v("wide-sah")), fmt(v("driver")), ratio(v("wide-sah"), v("old-wide-sah")), ratio(v("wide-sah"), v("stack-sah")),
           ratio(v("wide-sah"), v("driver")), fo, fn, do, dn))
 PY
 rm -rf "$OUT/tmp"
