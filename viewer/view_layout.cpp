@@ -24,7 +24,7 @@ ViewLayout layoutWindow(uint32_t width, uint32_t height, bool overlay, bool pane
 }
 
 FileKind fileKindOf(const std::string& path) {
-    if (path.rfind("soup:", 0) == 0 || path.rfind("skinned:", 0) == 0) return FileKind::Scene; // generated scenes
+    if (path.rfind("soup:", 0) == 0 || path.rfind("skinned:", 0) == 0 || path.rfind("city:", 0) == 0) return FileKind::Scene; // generated scenes
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext) c = char(std::tolower((unsigned char)c));
     if (ext == ".gltf" || ext == ".glb") return FileKind::Scene;

@@ -11,6 +11,11 @@ std::optional<Scene> generatedScene(const std::string& name) {
         if (!n) throw Error(name + ": expected skinned:N with N in [0, 2^25]");
         return skinnedScene(name, *n);
     }
+    if (name.rfind("city:", 0) == 0) {
+        std::optional<uint64_t> n = parseUnsigned(name.substr(5), 1ull << 26);
+        if (!n) throw Error(name + ": expected city:N with N in [0, 2^26]");
+        return cityScene(name, *n);
+    }
     if (name.rfind("soup:", 0) != 0) return std::nullopt;
     std::optional<uint64_t> count = parseUnsigned(name.substr(5), 1ull << 26);
     if (!count) throw Error(name + ": expected soup:N with N in [0, 2^26]");

@@ -1,6 +1,7 @@
 // Generated scenes for benchmarks and stress tests, named on the command line as
-// "soup:N" (N random small triangles in a unit cube, seeded) and "skinned:N" (about N triangles
-// of skinned tubes swaying over 2 s, engine/scene/skinned_scene.cpp) — no file involved.
+// "soup:N" (N random small triangles in a unit cube, seeded), "skinned:N" (about N triangles
+// of skinned tubes swaying over 2 s, engine/scene/skinned_scene.cpp) and "city:N" (exactly N
+// triangles of procedural buildings, trees and ground, engine/scene/city_scene.cpp) — no file involved.
 #pragma once
 #include <optional>
 #include <string>
@@ -14,6 +15,9 @@ std::optional<Scene> generatedScene(const std::string& name);
 
 /// The "skinned:N" scene (called by generatedScene).
 Scene skinnedScene(const std::string& name, uint64_t triangles);
+
+/// The "city:N" scene (called by generatedScene): exactly N triangles.
+Scene cityScene(const std::string& name, uint64_t triangles);
 
 /// A file or a generated scene.
 Scene loadAnyScene(const std::string& name);

@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "frame_options.h"
 #include "engine/core/error.h"
+#include "engine/scene/generated_scene.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_summary.h"
 
@@ -19,7 +20,7 @@ int runInfo(int argc, char** argv) {
     const double time = parseTime(args);
     const std::string animation = args.getOr("animation", "");
     if (args.has("animation") && animation.empty()) throw UsageError("option --animation: empty value (a number or a name)");
-    Scene scene = loadScene(pos[0]);
+    Scene scene = loadAnyScene(pos[0]);
     for (const auto& w : scene.warnings) std::fprintf(stderr, "%s\n", w.c_str());
     // With --time or --animation, also the bounds of that pose (the CPU reference of the animate pass).
     std::string pose;

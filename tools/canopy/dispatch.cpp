@@ -117,9 +117,11 @@ std::vector<Command> toolCommands() {
          "through ffmpeg ($CANOPY_FFMPEG names another binary).\n"},
         {"info", "  info    SCENE                            what the scene holds, or what is wrong\n", runInfo,
          &infoOptions, "info SCENE [--animation N|NAME] [--time T]",
-         "What the scene holds (stdout) and its warnings (stderr), or one line saying what is wrong with it.\n"},
+         "What the scene holds (stdout) and its warnings (stderr), or one line saying what is wrong with it.\n"
+         "SCENE is a .gltf/.glb file or a generated scene: soup:N (N random triangles), skinned:N (about N\n"
+         "skinned triangles, animated), city:N (exactly N triangles of procedural buildings; README).\n"},
         {"bench", "  bench   SCENE|soup:N [--sweep NAME=v1,v2,...]... [options]   GPU times, rays, error per run\n",
-         runBench, &benchOptions, "bench SCENE|soup:N|skinned:N [--sweep NAME=v1,v2,...]... [options]",
+         runBench, &benchOptions, "bench SCENE|soup:N|skinned:N|city:N [--sweep NAME=v1,v2,...]... [options]",
          "Warm-up frames, then timed frames: the median and spread of every pass's GPU time, rays, BVH statistics\n"
          "and the error against the most exact render, for every combination of the swept options.\n"},
         {"compare", "  compare A B [--json] [--diff D.png] [--tolerance RMSE]   two .png, .hdr or .pfm images\n",
