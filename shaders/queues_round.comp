@@ -25,6 +25,8 @@ void setGrids(uint count, uint tailCount) {
     args.control.c.groupsY = 1u;
     args.control.c.groupsZ = 1u;
     args.control.c.queueCount = 0u;
+    args.control.c.cursor = 0u;
+    args.control.c.doneGroups = 0u;
     uvec3 rays = grid((count + kWorkgroupSize - 1u) / kWorkgroupSize);
     uvec3 tiles = grid((count + args.tileSize - 1u) / args.tileSize);
     uvec3 tail = grid((tailCount + kWorkgroupSize - 1u) / kWorkgroupSize);

@@ -36,6 +36,7 @@ void main() {
         uint total = q + flag;
         uint groupsY = (total + 65534u) / 65535u;
         args.control.c.queueCount = total;
+        args.control.c.cursor = 0u; // the persistent traversal's first queue
         if (total > 0u) args.control.c.rounds += 1u;
         args.control.c.groupsX = groupsY == 0u ? 0u : (total + groupsY - 1u) / groupsY;
         args.control.c.groupsY = groupsY;

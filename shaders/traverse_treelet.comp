@@ -15,6 +15,12 @@
 // TAIL = 1 is the same walk for the last few rays of a batch: one invocation per ray of the list,
 // nodes read from global memory, and the ray goes on into the next treelet instead of waiting for
 // another round (a round costs about 17 dispatches whatever its ray count).
+//
+// PERSISTENT = 1 (--treelet-persistent on; the report's future work on scheduling): a fixed grid
+// of workgroups, each taking the round's queues one after another from an atomic cursor
+// (control.cursor) until none is left, instead of one workgroup launched per queue. At most
+// QUEUES_PER_GROUP queues per workgroup (under a driver's shader loop limit: the host sizes the
+// grid so that the queues still all get taken).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -32,12 +38,15 @@ layout(constant_id = 3) const uint MAX_NODES = 1;   // largest treelet of the la
 layout(constant_id = 4) const uint MAX_LEAVES = 1;
 layout(constant_id = 5) const uint TAIL = 0;
 layout(constant_id = 6) const uint TRIANGLE_FLAGS = 0; // the scene has alpha-masked or single-sided triangles
+layout(constant_id = 7) const uint PERSISTENT = 0;
+layout(constant_id = 8) const uint QUEUES_PER_GROUP = 0xFFFFFFFFu;
 
 layout(push_constant, scalar) uniform Push { TraverseTreeletArgs args; };
 
 // A node as 4 vec4: (lmin, left), (lmax, right), (rmin, parent), (rmax, global index).
 shared vec4 sNode[MAX_NODES * 4u];
 shared uvec2 sLeaf[MAX_LEAVES];
+shared uint sQueue; // PERSISTENT: the queue the workgroup took
 
 const uint kDescend = 0u, kBacktrack = 1u, kLeaf = 2u, kDone = 3u, kLeave = 4u, kSuspend = 5u;
 // TAIL: after args.tailSteps node steps a ray stops at its next back-track and waits for another
@@ -73,48 +82,85 @@ uvec2 leafAt(uint k) {
 // memory and ray state): a bad one flags an error that the host reports, never a stray write.
 void outOfBounds() { atomicOr(args.control.c.outOfBounds, 1u); }
 
+// Queue `queue`'s treelet and leaf table into shared memory (the whole workgroup); false, with
+// the error flagged, where the queue or its treelet is out of range (the same for every lane).
+bool loadQueue(uint queue, out WorkQueue wq) {
+    wq = args.queues.v[queue];
+    if (wq.treelet >= args.treeletCount || wq.count > gl_WorkGroupSize.x || wq.start + wq.count > args.listCapacity) {
+        if (gl_LocalInvocationID.x == 0u) outOfBounds();
+        return false;
+    }
+    treeletId = wq.treelet;
+    tl = args.treelets.v[treeletId];
+    if (tl.nodeCount > MAX_NODES || tl.leafCount > MAX_LEAVES) {
+        if (gl_LocalInvocationID.x == 0u) outOfBounds();
+        return false;
+    }
+    uint lid = gl_LocalInvocationID.x;
+    for (uint k = lid; k < tl.nodeCount; k += gl_WorkGroupSize.x) {
+        TreeletNode n = args.nodes.v[tl.nodeBase + k];
+        sNode[4u * k + 0u] = vec4(n.lmin, uintBitsToFloat(n.left));
+        sNode[4u * k + 1u] = vec4(n.lmax, uintBitsToFloat(n.right));
+        sNode[4u * k + 2u] = vec4(n.rmin, uintBitsToFloat(n.parent));
+        sNode[4u * k + 3u] = vec4(n.rmax, uintBitsToFloat(n.globalNode));
+    }
+    for (uint k = lid; k < tl.leafCount; k += gl_WorkGroupSize.x) {
+        TreeletLeaf leaf = args.leaves.v[tl.leafBase + k];
+        sLeaf[k] = uvec2(leaf.first, leaf.count);
+    }
+    return true;
+}
+
+void walk(uint rayId);
+
 void main() {
-    uint rayId;
     if (TAIL != 0u) {
         uint index = threadIndex();
         if (index >= args.control.c.count) return; // queues_round: the tail's list (its live rays go on)
-        rayId = args.rayIds.v[index];
+        uint rayId = args.rayIds.v[index];
         if (rayId >= args.rayCount) { outOfBounds(); return; }
         uint treelet = args.states.v[rayId].treelet;
         if (treelet == kTreeletDone) return;
         if (treelet >= args.treeletCount) { outOfBounds(); return; }
-    } else {
-        uint queue = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-        if (queue >= args.control.c.queueCount) return; // the fold into Y overshoots (whole workgroups)
-        WorkQueue wq = args.queues.v[queue];
-        // The same for the whole workgroup, so returning here keeps barrier() uniform.
-        if (wq.treelet >= args.treeletCount || wq.count > gl_WorkGroupSize.x || wq.start + wq.count > args.listCapacity) {
-            if (gl_LocalInvocationID.x == 0u) outOfBounds();
-            return;
-        }
-        treeletId = wq.treelet;
-        tl = args.treelets.v[treeletId];
-        if (tl.nodeCount > MAX_NODES || tl.leafCount > MAX_LEAVES) {
-            if (gl_LocalInvocationID.x == 0u) outOfBounds();
-            return;
-        }
-        uint lid = gl_LocalInvocationID.x;
-        for (uint k = lid; k < tl.nodeCount; k += gl_WorkGroupSize.x) {
-            TreeletNode n = args.nodes.v[tl.nodeBase + k];
-            sNode[4u * k + 0u] = vec4(n.lmin, uintBitsToFloat(n.left));
-            sNode[4u * k + 1u] = vec4(n.lmax, uintBitsToFloat(n.right));
-            sNode[4u * k + 2u] = vec4(n.rmin, uintBitsToFloat(n.parent));
-            sNode[4u * k + 3u] = vec4(n.rmax, uintBitsToFloat(n.globalNode));
-        }
-        for (uint k = lid; k < tl.leafCount; k += gl_WorkGroupSize.x) {
-            TreeletLeaf leaf = args.leaves.v[tl.leafBase + k];
-            sLeaf[k] = uvec2(leaf.first, leaf.count);
-        }
-        barrier();
-        if (lid >= wq.count) return;
-        rayId = args.rayIds.v[wq.start + lid];
-        if (rayId >= args.rayCount) { outOfBounds(); return; }
+        walk(rayId);
+        return;
     }
+    uint lid = gl_LocalInvocationID.x;
+    if (PERSISTENT != 0u) {
+        // Every branch below depends on sQueue or the queue it names alone: uniform over the
+        // workgroup, so the barriers are reached by every invocation or by none.
+        for (uint taken = 0u; taken < QUEUES_PER_GROUP; ++taken) {
+            if (lid == 0u) sQueue = atomicAdd(args.control.c.cursor, 1u);
+            barrier();
+            uint queue = sQueue;
+            if (queue >= args.control.c.queueCount) break;
+            WorkQueue wq;
+            if (!loadQueue(queue, wq)) break;
+            barrier();
+            if (lid < wq.count) {
+                uint rayId = args.rayIds.v[wq.start + lid];
+                if (rayId >= args.rayCount) outOfBounds();
+                else walk(rayId);
+            }
+            barrier(); // the shared treelet and sQueue are rewritten for the next queue
+        }
+        return;
+    }
+    uint queue = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    if (queue >= args.control.c.queueCount) return; // the fold into Y overshoots (whole workgroups)
+    WorkQueue wq;
+    // The same for the whole workgroup, so returning here keeps barrier() uniform.
+    if (!loadQueue(queue, wq)) return;
+    barrier();
+    if (lid >= wq.count) return;
+    uint rayId = args.rayIds.v[wq.start + lid];
+    if (rayId >= args.rayCount) { outOfBounds(); return; }
+    walk(rayId);
+}
+
+// One ray through the current treelet (TAIL: on through the treelets after it): its state and
+// closest hit written back, the finished count and the counters added.
+void walk(uint rayId) {
     Ray ray = args.rays.v[rayId];
     Hit best = args.hits.v[rayId];
     TraversalState st = args.states.v[rayId];

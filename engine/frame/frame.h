@@ -122,6 +122,8 @@ struct TreeletSettings {
     uint32_t minNodes = 8;    ///< treelets with fewer internal nodes merge into the one above
     uint32_t batch = 0;       ///< rays in flight per traversal (0: all rays of the pass at once)
     bool rayHash = false;     ///< sort rays by a hash of origin and direction within each treelet
+    bool persistent = false;  ///< a fixed grid of workgroups pulls the round's queues from an atomic cursor
+    bool fusedQueues = false; ///< flags, slots and work queues in one dispatch (queues.build) after the sort
     bool operator==(const TreeletSettings&) const = default;
 };
 

@@ -182,7 +182,7 @@ public:
         // hash and the counters (a stats frame in bench must not cut the tree again).
         bool recut = !cut_ || cutOf_ != in_.lbvh->builds || made_.depth != want.depth || made_.minNodes != want.minNodes;
         bool remake = recut || !tracer_ || tracer_->queues.maxRays != batch || tracer_->rayCapacity < maxRays ||
-                      stats_ != settings.stats || made_.rayHash != want.rayHash;
+                      stats_ != settings.stats || !(made_ == want);
         if (!remake) return;
         vkDeviceWaitIdle(ctx.device);
         release();

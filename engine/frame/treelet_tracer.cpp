@@ -69,10 +69,23 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
         t.queuePrograms = createQueuePrograms(ctx);
         uint32_t stats = countStats ? 1u : 0u, flags = triangleFlags ? 1u : 0u;
         t.triangleFlags = triangleFlags;
+        if (settings.persistent) {
+            // A persistent workgroup's loops run over all its queues: under a loop limit, no more
+            // queues each than fit below it, and a grid large enough for a round of one-ray queues.
+            const uint64_t perQueue = roundSteps + (maxNodes + maxLeaves) / q.queueSize + 4;
+            const uint32_t safe = loopSafeSteps(ctx, maxLeafSize);
+            t.queuesPerGroup = safe == UINT32_MAX ? UINT32_MAX : uint32_t(std::max<uint64_t>(1, safe / perQueue));
+            t.persistentGroups = kPersistentGroups;
+            if (const char* env = std::getenv("CANOPY_TREELET_PERSISTENT_GROUPS"))
+                t.persistentGroups = std::clamp(uint32_t(std::atoi(env)), 1u, 1u << 22);
+            if (t.queuesPerGroup != UINT32_MAX)
+                t.persistentGroups = std::max(t.persistentGroups, (maxRays + t.queuesPerGroup - 1) / t.queuesPerGroup);
+        }
+        const uint32_t persistent = settings.persistent ? 1u : 0u;
         t.traverseClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
-                                              {0u, stats, maxNodes, maxLeaves, 0u, flags});
+                                          {0u, stats, maxNodes, maxLeaves, 0u, flags, persistent, t.queuesPerGroup});
         t.traverseAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
-                                      {1u, stats, maxNodes, maxLeaves, 0u, flags});
+                                      {1u, stats, maxNodes, maxLeaves, 0u, flags, persistent, t.queuesPerGroup});
         t.tailClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
                                       {0u, stats, 1u, 1u, 1u, flags});
         t.tailAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
@@ -187,8 +200,9 @@ void recordTreeletTrace(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer
             tag.firstRound = round == 0 ? 1u : 0u;
             tag.doneTreelet = t.treeletCount;
             tag.hashBits = hashBits;
-            recordQueues(ctx, cmd, timer, t.queuePrograms, t.queues, tag, keyBits);
-            recordTraverseTreelet(ctx, cmd, timer, rays.anyHit ? t.traverseAny : t.traverseClosest, t.queues, rays.anyHit, trav);
+            recordQueues(ctx, cmd, timer, t.queuePrograms, t.queues, tag, keyBits, t.settings.fusedQueues);
+            recordTraverseTreelet(ctx, cmd, timer, rays.anyHit ? t.traverseAny : t.traverseClosest, t.queues, rays.anyHit, trav,
+                                  t.persistentGroups);
         }
         // The few rays left (or all that the rounds ahead did not finish) go on in the tail,
         // crossing treelets in global memory.

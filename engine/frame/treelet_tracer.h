@@ -19,6 +19,9 @@ namespace canopy {
 constexpr uint32_t kFirstRoundsAhead = 6;
 /// Traces per frame whose rounds the log keeps (2 per ray stack iteration, and the bench's ray sets).
 constexpr uint32_t kRoundLogTraces = 2 * kMaxShadeIterations + 2;
+/// Workgroups of the persistent traversal's grid on a GPU: about what an H100's 132 SMs hold at
+/// once with a 64-invocation workgroup and a treelet of up to 32 KiB of shared memory each.
+constexpr uint32_t kPersistentGroups = 1024;
 
 struct TreeletTracer {
     GpuBuffer treelets, nodes, leaves;   ///< the layout
@@ -41,6 +44,11 @@ struct TreeletTracer {
     std::vector<uint32_t> roundsSeen;    ///< per trace of the last collected frame, rounds that had work
                                          ///< (| gpu::kRoundsCutShort where they ran out before the tail)
     uint32_t traces = 0;                 ///< traces of a sample recorded since recordTreeletBegin (TraceRays::trace + 1 at most)
+    /// --treelet-persistent on: workgroups of the traversal's fixed grid (0: one per queue). On a
+    /// GPU kPersistentGroups (CANOPY_TREELET_PERSISTENT_GROUPS overrides, for measurements); under
+    /// a shader loop limit enough that queuesPerGroup each take every queue a round can have.
+    uint32_t persistentGroups = 0;
+    uint32_t queuesPerGroup = UINT32_MAX; ///< queues one persistent workgroup takes at most (the loop limit)
     TreeletSettings settings;
     bool countStats = false;
     bool triangleFlags = false;  ///< traversal variant with the alpha test and back-face culling

@@ -62,6 +62,11 @@ std::vector<Tunable> makeTable() {
                        1, INT_MAX));
     t.push_back(row("ray-hash", "sort rays by origin and direction within each treelet", K::OnOff,
                     CANOPY_FIELD(settings.treelet.rayHash)));
+    t.push_back(row("treelet-persistent", "a fixed grid of workgroups takes the treelet rounds' queues from an atomic cursor, "
+                                          "instead of one workgroup per queue", K::OnOff,
+                    CANOPY_FIELD(settings.treelet.persistent)));
+    t.push_back(row("treelet-fused-queues", "the treelet queues' flags, scan and write in one dispatch (queues.build)",
+                    K::OnOff, CANOPY_FIELD(settings.treelet.fusedQueues)));
     t.push_back(row("zorder", "eye rays in Z-order (Morton) pixel order", K::OnOff, CANOPY_FIELD(settings.zorder)));
     t.push_back(ranged(row("depth", "bounces at most (reflection and refraction)", K::Int, CANOPY_FIELD(settings.depth)),
                        0, kMaxDepth));

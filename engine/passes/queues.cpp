@@ -14,11 +14,12 @@ QueuePrograms createQueuePrograms(const VulkanContext& ctx) {
     p.flags = createProgram(ctx, "queues_flags", sizeof(gpu::QueuesFlagsArgs), gpu::kWorkgroupSize);
     p.write = createProgram(ctx, "queues_write", sizeof(gpu::QueuesWriteArgs), gpu::kWorkgroupSize);
     p.round = createProgram(ctx, "queues_round", sizeof(gpu::QueuesRoundArgs), gpu::kWorkgroupSize);
+    p.build = createProgram(ctx, "queues_build", sizeof(gpu::QueuesWriteArgs), gpu::kWorkgroupSize);
     return p;
 }
 
 void destroyQueuePrograms(const VulkanContext& ctx, QueuePrograms& p) {
-    for (ComputeProgram* program : {&p.tag, &p.flags, &p.write, &p.round}) destroyProgram(ctx, *program);
+    for (ComputeProgram* program : {&p.tag, &p.flags, &p.write, &p.round, &p.build}) destroyProgram(ctx, *program);
 }
 
 namespace {
@@ -34,7 +35,7 @@ void recordRoundStep(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t
 }
 
 uint32_t recordQueues(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const QueuePrograms& p,
-                      QueueBuffers& b, gpu::QueuesTagArgs tag, uint32_t keyBits) {
+                      QueueBuffers& b, gpu::QueuesTagArgs tag, uint32_t keyBits, bool fused) {
     // Every pass reads the round's list length (control.count) and runs the grid queues_round
     // wrote: a round with nothing to do dispatches empty grids. The scans' grids are their largest,
     // their workgroups past the count return at once.
@@ -46,6 +47,18 @@ uint32_t recordQueues(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& 
 
     uint32_t sorted = recordRadixSort(ctx, cmd, timer, b.sort, b.control.address + offsetof(gpu::QueueControl, count),
                                       gridAt(b, offsetof(gpu::QueueControl, tileGroups)), keyBits);
+
+    if (fused) { // flags, slots (an atomic counter for the scan) and queues in one dispatch
+        gpu::QueuesWriteArgs build{};
+        build.keys = b.sort.keys[sorted].address;
+        build.queues = b.queues.address;
+        build.control = b.control.address;
+        build.hashBits = tag.hashBits;
+        build.queueSize = b.queueSize;
+        build.doneTreelet = tag.doneTreelet;
+        recordPass(ctx, cmd, timer, "queues.build", p.build, 0, build, rayGrid);
+        return sorted;
+    }
 
     gpu::QueuesFlagsArgs flags{};
     flags.keys = b.sort.keys[sorted].address;

@@ -20,7 +20,7 @@ struct QueueBuffers {
 };
 
 struct QueuePrograms {
-    ComputeProgram tag, flags, write, round;
+    ComputeProgram tag, flags, write, round, build; ///< build: flags + scan + write fused (--treelet-fused-queues)
 };
 
 QueuePrograms createQueuePrograms(const VulkanContext& ctx);
@@ -31,13 +31,17 @@ void recordRoundStep(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& t
                      const QueueBuffers& buffers, gpu::QueuesRoundArgs args);
 
 /// One round's queues over the list queues_round sized (control.count): tag -> sort -> flags ->
-/// scan -> write. Returns which of sort.values[] holds the sorted ray list (the traversal's and
-/// the next round's input).
+/// scan -> write, or with `fused` tag -> sort -> build (queues_build.comp: the last three in one
+/// dispatch, the queues in no fixed order). Returns which of sort.values[] holds the sorted ray
+/// list (the traversal's and the next round's input).
 uint32_t recordQueues(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const QueuePrograms& programs,
-                      QueueBuffers& buffers, gpu::QueuesTagArgs tag, uint32_t keyBits);
+                      QueueBuffers& buffers, gpu::QueuesTagArgs tag, uint32_t keyBits, bool fused = false);
 
-/// The traversal of every queue the round wrote (indirect dispatch, one workgroup per queue).
+/// The traversal of every queue the round wrote: one workgroup per queue (indirect dispatch,
+/// pass `traverse`), or with persistentGroups > 0 that many workgroups of a PERSISTENT program
+/// pulling the queues (pass `traverse.persistent`).
 void recordTraverseTreelet(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const ComputeProgram& program,
-                           const QueueBuffers& buffers, bool anyHit, const gpu::TraverseTreeletArgs& args);
+                           const QueueBuffers& buffers, bool anyHit, const gpu::TraverseTreeletArgs& args,
+                           uint32_t persistentGroups = 0);
 
 } // namespace canopy

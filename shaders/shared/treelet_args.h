@@ -51,7 +51,8 @@ struct QueueControl {
     uint tileGroups[3]; // the sort's histogram and scatter: one group per tile of count keys
     uint tailGroups[3]; // traverse.tail: one thread per entry of the tail's list
     uint cutShort;     // 1: the rounds recorded ran out before the batch reached its tail
-    uint pad1, pad2;
+    uint cursor;       // --treelet-persistent on: the next queue a persistent workgroup takes
+    uint doneGroups;   // --treelet-fused-queues on: queues_build's workgroups finished this round
 };
 
 CANOPY_CONST uint kRoundsActive = 0u;
@@ -129,7 +130,8 @@ struct QueuesFlagsArgs {
 };
 
 // queues.write: after the exclusive scan of the flags, one WorkQueue per flag; the last position
-// writes the queue count and the indirect dispatch arguments.
+// writes the queue count and the indirect dispatch arguments. queues.build (--treelet-fused-queues
+// on) takes the same arguments but flags and queueIndex: flags, slots and queues in one dispatch.
 struct QueuesWriteArgs {
     CANOPY_REF(Uint64Buffer) keys;             // sorted
     CANOPY_REF(UintBuffer) flags;
