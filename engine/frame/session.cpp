@@ -220,4 +220,11 @@ FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSet
     return stats;
 }
 
+std::vector<gpu::Hit> FrameSession::traceHits(const std::vector<gpu::Ray>& rays, const FrameSettings& settings) {
+    trace(rays, settings);
+    std::vector<gpu::Hit> hits = readbackVector<gpu::Hit>(ctx, query.hits, query.count);
+    queryRays = nullptr; // `rays` may go before the next set comes at its address: upload that one anew
+    return hits;
+}
+
 } // namespace canopy

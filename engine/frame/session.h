@@ -56,6 +56,8 @@ public:
     /// Traces rays (bench ray sets, closest hit) through the structure the settings ask for, built
     /// as render builds it; the rays are uploaded once per set. Returns the trace's pass times alone.
     FrameStats trace(const std::vector<gpu::Ray>& rays, const FrameSettings& settings);
+    /// trace, then the hits read back (bench's diffuse ray set starts from the eye rays' hits).
+    std::vector<gpu::Hit> traceHits(const std::vector<gpu::Ray>& rays, const FrameSettings& settings);
     /// New frame buffers of another size (the viewer's window was resized); the tree stays.
     void resize(uint32_t width, uint32_t height);
     /// A new LBVH builder (other --morton-bits, --leaf-bits, --max-leaf-size): the tree is built again.

@@ -184,6 +184,16 @@ void fitSession(std::unique_ptr<FrameSession>& session, const FrameOptions* curr
     session->resize(next.width, next.height);
 }
 
+/// The eye rays of `camera`, in Z-order unless --zorder off (the order raygen makes them).
+std::vector<gpu::Ray> zorderedEyeRays(const gpu::CameraGpu& camera, const FrameOptions& options) {
+    std::vector<gpu::Ray> rays = eyeRays(camera);
+    if (!options.settings.zorder) return rays;
+    std::vector<gpu::Ray> ordered(rays.size());
+    std::vector<uint32_t> pixelOfRay = zorderPixels(options.width, options.height);
+    for (size_t i = 0; i < rays.size(); ++i) ordered[i] = rays[pixelOfRay[i]];
+    return ordered;
+}
+
 /// `references`: where the error's references come from (null: --error off).
 BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, uint32_t frames, uint32_t warmup,
                      bool buildOnly, const std::string& raySet, const std::string& label, ReferenceCache* references) {
@@ -201,17 +211,20 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     gpu::CameraGpu camera = cameraToGpu(run.pose, options.width, options.height, scene.origin);
     // --rays eye|incoherent: width x height rays traced without shading (the driver baseline's sets).
     std::vector<gpu::Ray> rays;
-    if (raySet == "eye") {
-        rays = eyeRays(camera);
-        if (options.settings.zorder) { // in the order raygen makes them
-            std::vector<gpu::Ray> ordered(rays.size());
-            std::vector<uint32_t> pixelOfRay = zorderPixels(options.width, options.height);
-            for (size_t i = 0; i < rays.size(); ++i) ordered[i] = rays[pixelOfRay[i]];
-            rays.swap(ordered);
-        }
-    }
+    if (raySet == "eye") rays = zorderedEyeRays(camera, options);
     if (raySet == "incoherent")
         rays = incoherentRays(scene.boundsMin, scene.boundsMax, options.width * options.height, 12345u);
+    if (raySet == "diffuse") { // one bounce from each eye hit, found by the stack traversal over the LBVH
+        FrameSettings eyeSettings = options.settings;
+        eyeSettings.traversal = Traversal::Stack;
+        eyeSettings.tree = TreeKind::Lbvh;
+        eyeSettings.stats = false;
+        const std::vector<gpu::Ray> eye = zorderedEyeRays(camera, options);
+        const std::vector<gpu::Hit> hits = session.traceHits(eye, eyeSettings);
+        const auto triangles = readbackVector<gpu::Triangle>(ctx, session.scene.triangles, session.scene.triangleCount);
+        rays = diffuseRays(eye, hits, triangles, 12345u);
+        if (rays.empty()) throw Error("--rays diffuse: no eye ray hits the scene, so there is no bounce to trace");
+    }
     auto oneFrame = [&](const FrameSettings& settings) {
         if (rays.empty()) return session.render(camera, settings);
         return session.trace(rays, settings);

@@ -164,8 +164,9 @@ std::vector<ToolTable> makeToolTables() {
               o.repeatable = true;
               return o;
           }(),
-          choiceOption("rays", "whole frames, or width x height rays of a set traced without shading",
-                       {"frame", "eye", "incoherent"}, "frame"),
+          choiceOption("rays", "whole frames, or width x height rays of a set traced without shading (diffuse: one "
+                               "cosine bounce from each eye hit)",
+                       {"frame", "eye", "incoherent", "diffuse"}, "frame"),
           onOffOption("error", "each whole-frame run's error against the most exact render (PSNR, RMSE, FLIP)", true),
           realOption("reference-flip", "F",
                      "the error's reference doubles its samples until a doubling changes FLIP by under F", 0.0, 1.0,
