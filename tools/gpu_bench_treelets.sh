@@ -2,7 +2,7 @@
 # Treelets beyond the L2 (issue 19, point 5) in one device call: scenes whose tree and triangles
 # are many times the GPU's 50 MB L2 (soup:4000000, soup:16000000, city:4000000 and, while the
 # time allows, city:16000000), with eye, incoherent and diffuse (secondary: one bounce from each
-# eye hit) rays, closest hit, 1920x1080 rays per set; the stack and wide traversals over the LBVH
+# eye hit) rays, closest hit, 1920x1080 rays per set (the 16M regimes while the call's time allows); the stack and wide traversals over the LBVH
 # against the treelet traversal (the report's rounds) with each knob of its future work
 # (--treelet-persistent, --treelet-fused-queues, both). M rays/s by the GPU's timestamps; a
 # Markdown table with a verdict per regime (the best treelet variant against the better of stack
@@ -12,7 +12,8 @@
 # /tmp/canopy-bench), QUICK=1 (a dry run: small scenes, 64x48 rays, lavapipe), SAH=1 (also the
 # stack traversal over the CPU-built SAH tree at 4M: its build costs ~3 s per 1M triangles of
 # host time on the development machine, once per process, so it is off by default), BUDGET (the
-# seconds after which city:16000000 is skipped; default 60).
+# seconds the call may take: a 16M regime runs only where its predicted time, the slower 4M
+# regime's times 4, ends before it; default 110; QUICK=1 runs every regime).
 # Usage on the device: bash tools/gpu_bench_treelets.sh   (after the loader lines of the GPU README);
 # on lavapipe: QUICK=1 bash tools/gpu_bench_treelets.sh
 set -uo pipefail
@@ -24,7 +25,7 @@ jsonl=$OUT/treelets.jsonl
 failures=0
 if [ "${QUICK:-0}" = 1 ]; then
   DEVICE=${DEVICE:-lavapipe}; WIDTH=${WIDTH:-64}; HEIGHT=${HEIGHT:-48}; FRAMES=${FRAMES:-1}; WARMUP=${WARMUP:-0}
-  SMALL=${SMALL:-20000}; LARGE=${LARGE:-60000}
+  SMALL=${SMALL:-20000}; LARGE=${LARGE:-60000}; BUDGET=${BUDGET:-100000}
 else
   DEVICE=${DEVICE:-gpu}; WIDTH=${WIDTH:-1920}; HEIGHT=${HEIGHT:-1080}; FRAMES=${FRAMES:-5}; WARMUP=${WARMUP:-2}
   SMALL=${SMALL:-4000000}; LARGE=${LARGE:-16000000}
@@ -44,10 +45,15 @@ regime() { # scene: every ray set; stack, wide, then treelet with each knob (the
   done
   echo "$1: done at ${SECONDS}s" >&2
 }
-regime soup:$SMALL
-regime city:$SMALL
-regime soup:$LARGE
-if [ "$SECONDS" -lt "${BUDGET:-60}" ]; then regime city:$LARGE; else echo "city:$LARGE skipped: ${SECONDS}s spent (BUDGET ${BUDGET:-60})" >&2; fi
+# The 4M regimes always; a 16M regime only where the call's time allows it: predicted as the
+# slower 4M regime's time scaled by the triangle ratio, it must end before BUDGET seconds.
+start=$SECONDS; regime soup:$SMALL; d1=$((SECONDS - start))
+start=$SECONDS; regime city:$SMALL; d2=$((SECONDS - start))
+per=$(( (d1 > d2 ? d1 : d2) * LARGE / SMALL ))
+for s in soup:$LARGE city:$LARGE; do
+  if [ $((SECONDS + per)) -lt "${BUDGET:-110}" ]; then regime $s
+  else echo "$s skipped: ${SECONDS}s spent, ~${per}s more predicted (BUDGET ${BUDGET:-110})" >&2; fi
+done
 python3 - "$jsonl" > "$OUT/treelets.md" <<'PY'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
