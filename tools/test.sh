@@ -40,7 +40,7 @@ ctest --test-dir "$build" --output-on-failure -j"$test_jobs" --timeout 900 | tee
 # Each kind of pass once (the per-scene corpus sweeps add scenes, not passes).
 stage "GPU tests again with synchronization validation"
 CANOPY_SYNC_VALIDATION=1 ctest --test-dir "$build" --output-on-failure -j"$test_jobs" --timeout 900 -E 'Corpus' \
-  -R '^(Frame|StackTraversal|Scenes/StackTraversal|Corpus/StackTraversal|TreeletTraversal|ShadingGpu|Scenes/ShadingGpuScenes|Corpus/ShadingGpuScenes|Corpus/AnimateGpu|Fixtures/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer|DriverTraversal|DriverCli|FramesInFlight|WideCollapseGpu|WideFrames|LightsGpu|MaterialsGpu|OrthographicCamera)\.'
+  -R '^(Frame|StackTraversal|Scenes/StackTraversal|Corpus/StackTraversal|TreeletTraversal|TreeletKnobs|Scenes/TreeletKnobs|ShadingGpu|Scenes/ShadingGpuScenes|Corpus/ShadingGpuScenes|Corpus/AnimateGpu|Fixtures/AnimateGpu|Made/AnimateGpuMade|Zorder|BvhBuildGpu|LbvhGpu|MortonGpu|RadixSort|PrefixScan|GpuBuffer|DriverTraversal|DriverCli|FramesInFlight|WideCollapseGpu|WideFrames|LightsGpu|MaterialsGpu|OrthographicCamera)\.'
 
 stage "the importer under libFuzzer for 20 s"
 bash tools/fuzz_import.sh 20 > "$build/fuzz.log" 2>&1 || { tail -40 "$build/fuzz.log"; exit 1; }
