@@ -38,6 +38,6 @@ for r in rows:
     f = r["frame"]; ray = r.get("rays", {})
     print("%-32s %-10s %-7s %10.1f %10.3f %9s %8.1f" % (name[-32:], r["config"].get("rays"), r["tag"], ray.get("mrays_per_s") or 0.0,
           f.get("gpu_ms") or 0.0, "%.1f" % r["bvh"]["sah_cost"] if r.get("bvh", {}).get("sah_cost") else "-",
-          f.get("treelets_cpu_ms") or 0.0))
+          (f.get("sah_cpu_ms") or 0.0) + (f.get("treelets_cpu_ms") or 0.0)))
 PY
 rm -rf "$OUT/tmp"

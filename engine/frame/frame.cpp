@@ -468,6 +468,7 @@ FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot) {
     stats.passes = slot.prefix.passes;
     stats.gpuMs = slot.prefix.gpuMs;
     stats.treeletCpuMs = slot.prefix.treeletCpuMs;
+    stats.sahCpuMs = slot.prefix.sahCpuMs;
     stats.treelets = slot.prefix.treelets;
     stats.recordMs = slot.prefix.recordMs;
     const double prefixMs = slot.prefix.gpuMs; // a build run before the frame, alone

@@ -184,7 +184,8 @@ struct FrameStats {
     uint32_t queueRounds = 0;          ///< treelet traversal: rounds over every ray kind
     gpu::TraversalCounters counters{}; ///< treelet traversal with FrameSettings::stats
     uint32_t treelets = 0;             ///< treelet traversal: treelets of the layout traced
-    double treeletCpuMs = 0.0;         ///< host time to cut the treelets (or build the --bvh sah tree), when this frame did
+    double treeletCpuMs = 0.0;         ///< host time to cut the treelets, when this frame did
+    double sahCpuMs = 0.0;             ///< host time to build the --bvh sah tree (read back, build, upload), when this frame did
 };
 
 /// The scene has alpha-masked or single-sided triangles: the traversals' variant that tests them.

@@ -47,6 +47,7 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
                       {"treelets_per_ray", frame.treelets ? perRay(c.treeletVisits) : json(nullptr)},
                       {"queue_rounds", frame.treelets ? json(frame.queueRounds) : json(nullptr)}};
     if (frame.treeletCpuMs > 0.0) j["frame"]["treelets_cpu_ms"] = frame.treeletCpuMs;
+    if (frame.sahCpuMs > 0.0) j["frame"]["sah_cpu_ms"] = frame.sahCpuMs;
     j["frame"]["shade_iterations"] = frame.shadeIterations;
     j["frame"]["nan_pixels"] = frame.nanPixels;
     return j;

@@ -139,7 +139,7 @@ public:
         uploaded_ = uploadBvh(*in_.ctx, tree_);
         view_ = viewOf(uploaded_);
         built_ = true;
-        stats.treeletCpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        stats.sahCpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     }
     void recordBegin(VkCommandBuffer cmd) override { stack_.recordBegin(cmd); }
     void recordTrace(VkCommandBuffer cmd, const TraceRays& rays) override { stack_.recordTrace(cmd, view_, rays); }

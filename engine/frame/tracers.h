@@ -48,7 +48,7 @@ public:
     virtual void recordBuild(VkCommandBuffer cmd) = 0;
     /// Fits the tracer to the settings and to traces of at most maxRays rays, after the build (the
     /// treelet cut and its queues, made here when they change; the host time of a cut goes into
-    /// stats.treeletCpuMs). Before the frame or query is recorded.
+    /// stats.treeletCpuMs, that of a CPU tree build into stats.sahCpuMs). Before the frame or query is recorded.
     virtual void prepare(const FrameSettings& settings, uint32_t maxRays, FrameStats& stats) = 0;
     /// Before a frame's or query's first trace: the tracer's counters cleared.
     virtual void recordBegin(VkCommandBuffer) {}

@@ -69,7 +69,7 @@ public:
     }
     void prepare(const FrameSettings& settings, uint32_t, FrameStats& stats) override {
         countVisits_ = settings.stats;
-        if (cpuMs_ > 0.0) stats.treeletCpuMs = cpuMs_; // the CPU SAH build, reported by the frame after it
+        if (cpuMs_ > 0.0) stats.sahCpuMs = cpuMs_; // the CPU SAH build, reported by the frame after it
         cpuMs_ = 0.0;
     }
     void recordBegin(VkCommandBuffer cmd) override {
