@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstdint>
 #include <cstdio>
+#include <string>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include "args.h"
 #include "commands.h"
@@ -47,13 +50,28 @@ static int verdict(bool pass, double rmse, double tolerance) {
     return 1;
 }
 
+static void checkSameSize(const std::string& pathA, uint32_t widthA, uint32_t heightA, const std::string& pathB,
+                          uint32_t widthB, uint32_t heightB) {
+    if (widthA != widthB || heightA != heightB)
+        throw Error(pathA + " (" + std::to_string(widthA) + "x" + std::to_string(heightA) + ") and " + pathB + " (" +
+                    std::to_string(widthB) + "x" + std::to_string(heightB) + ") differ in size");
+}
+
+// --json: the metrics `j` of either kind, with the --tolerance verdict and the --diff path, on stdout.
+static void printJson(nlohmann::json j, const Args& args, bool hasTolerance, double tolerance, bool pass) {
+    if (hasTolerance) {
+        j["tolerance"] = tolerance;
+        j["pass"] = pass;
+    }
+    if (auto diffPath = args.get("diff")) j["diff"] = *diffPath;
+    std::printf("%s\n", j.dump(2).c_str());
+}
+
 static int compareLinearFiles(const Args& args, const std::string& pathA, const std::string& pathB, double threshold,
                               bool hasTolerance, double tolerance) {
     ImageF a = readLinearImage(pathA);
     ImageF b = readLinearImage(pathB);
-    if (a.width != b.width || a.height != b.height)
-        throw Error(pathA + " (" + std::to_string(a.width) + "x" + std::to_string(a.height) + ") and " + pathB + " (" +
-                    std::to_string(b.width) + "x" + std::to_string(b.height) + ") differ in size");
+    checkSameSize(pathA, a.width, a.height, pathB, b.width, b.height);
     LinearMetrics m = compareLinear(a, b, threshold);
     bool pass = !hasTolerance || m.relativeRmse <= tolerance;
     if (auto diffPath = args.get("diff")) writePng(*diffPath, linearDifferenceImage(a, b, kLinearDiffGain));
@@ -67,12 +85,7 @@ static int compareLinearFiles(const Args& args, const std::string& pathA, const 
             {"fraction_over", m.fractionOver}, {"threshold", threshold},
             {"identical", a.data == b.data},
         };
-        if (hasTolerance) {
-            j["tolerance"] = tolerance;
-            j["pass"] = pass;
-        }
-        if (auto diffPath = args.get("diff")) j["diff"] = *diffPath;
-        std::printf("%s\n", j.dump(2).c_str());
+        printJson(std::move(j), args, hasTolerance, tolerance, pass);
     } else {
         std::printf("linear: relative rmse %.6f  max relative %.6f  pixels over %g: %.4f%%%s\n", m.relativeRmse,
                     m.maxRelative, threshold, m.fractionOver * 100.0, a.data == b.data ? "  (identical)" : "");
@@ -101,9 +114,7 @@ int runCompare(int argc, char** argv) {
 
     Image8 a = readPng(pathA);
     Image8 b = readPng(pathB);
-    if (a.width != b.width || a.height != b.height)
-        throw Error(pathA + " (" + std::to_string(a.width) + "x" + std::to_string(a.height) + ") and " + pathB + " (" +
-                    std::to_string(b.width) + "x" + std::to_string(b.height) + ") differ in size");
+    checkSameSize(pathA, a.width, a.height, pathB, b.width, b.height);
     ImageMetrics m = compareImages(a, b, threshold);
     double flipMean = flip(a, b);
     bool pass = !hasTolerance || m.rmse <= tolerance;
@@ -120,12 +131,7 @@ int runCompare(int argc, char** argv) {
             {"threshold", threshold}, {"identical", m.rmse == 0.0},
         };
         if (std::isfinite(m.psnr)) j["psnr"] = m.psnr; // JSON has no infinity: identical -> null
-        if (hasTolerance) {
-            j["tolerance"] = tolerance;
-            j["pass"] = pass;
-        }
-        if (auto diffPath = args.get("diff")) j["diff"] = *diffPath;
-        std::printf("%s\n", j.dump(2).c_str());
+        printJson(std::move(j), args, hasTolerance, tolerance, pass);
     } else {
         char psnr[32] = "inf (identical)";
         if (std::isfinite(m.psnr)) std::snprintf(psnr, sizeof psnr, "%.2f dB", m.psnr);
