@@ -11,7 +11,8 @@ endif()
 # The test support in two halves: the CPU half (paths, the CLI runner, fixtures, ray sets) links the
 # engine's CPU side alone, so that the CPU tests below (the sanitizer run of tools/test.sh) build
 # without the GPU side; the GPU half adds the tests' Vulkan context and the built scenes.
-set(CANOPY_TEST_GPU_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR}/support/built_scene.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/lavapipe_context.cpp)
+set(CANOPY_TEST_GPU_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR}/support/built_scene.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/lavapipe_context.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/support/reference_settings.cpp)
 file(GLOB CANOPY_TEST_CPU_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 list(REMOVE_ITEM CANOPY_TEST_CPU_SUPPORT ${CANOPY_TEST_GPU_SUPPORT})
 # The canopy binary the tests run (runCanopy); the sanitizer run points it at the main build's.
@@ -78,9 +79,12 @@ add_test(NAME BenchPlots.EverySweptOptionIsPlottedOrNamed
 set_tests_properties(BenchPlots.EverySweptOptionIsPlottedOrNamed PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                      ENVIRONMENT "CANOPY_VALIDATION=1")
 
-# test_viewer drives the viewer's window-free parts (fly camera, stats history) directly too.
+# test_viewer drives the viewer's window-free parts (fly camera, stats history) directly too; its
+# tests are split over tests/viewer/*.cpp (one binary, as test_import below).
 if(TARGET test_viewer)
   target_link_libraries(test_viewer PRIVATE canopy_viewer)
+  file(GLOB CANOPY_VIEWER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/*.cpp)
+  target_sources(test_viewer PRIVATE ${CANOPY_VIEWER_TEST_SOURCES})
 endif()
 
 # The driver ray tracing path on Mesa 25's lavapipe (tools/get_mesa25.sh unpacks it; never

@@ -11,6 +11,7 @@
 #include "engine/scene/animation.h"
 #include "engine/scene/scene.h"
 #include "import/gltf_fixture.h"
+#include "support/cli_errors.h"
 #include "support/test_support.h"
 
 using namespace canopy;
@@ -200,20 +201,6 @@ TEST(AnimationScenesStatic, SimpleMorphRestsAtItsMeshWeights) {
 
 // ---- canopy info --animation / --time --------------------------------------------------------------
 
-int lineCount(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n + (!s.empty() && s.back() != '\n');
-}
-
-// exitCode: 2 for a mistake of the command line itself, 1 where the scene cannot honour it.
-void expectCliError(const std::string& args, const std::string& mustMention, int exitCode = 1) {
-    test::CommandResult r = test::runCanopy(args);
-    EXPECT_EQ(r.exitCode, exitCode) << args << "\n" << r.err;
-    EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
-    EXPECT_NE(r.err.find(mustMention), std::string::npos) << args << ": '" << r.err << "' should name " << mustMention;
-}
-
 // tools/make_fixtures.cpp: trs_animation's 'Move' (2 s) and 'Spin' (1 s) move four cubes of 24
 // vertices and 12 triangles each; its rest bounds are those of cubes at (+-2, 0, 0), (0, +-2, 0), 0.
 TEST(AnimationCli, InfoListsAnimationsAndDynamicInstances) {
@@ -249,17 +236,17 @@ TEST(AnimationCli, InfoPosesAtATime) {
 
 TEST(AnimationCli, BadTimesAndAnimations) {
     const std::string truck = "info '" + test::fixturePath("trs_animation") + "'";
-    expectCliError(truck + " --time -1", "option --time: -1 is negative", 2);
-    expectCliError(truck + " --time nan", "option --time: 'nan' is not a finite number", 2);
-    expectCliError(truck + " --time inf", "option --time", 2);
-    expectCliError(truck + " --animation Drive", "option --animation Drive: no animation of that number or name (the scene has 2: 0 'Move', 1 'Spin')");
-    expectCliError(truck + " --animation 2", "--animation 2: ");
-    expectCliError(truck + " --animation=", "option --animation: empty value", 2);
-    expectCliError("info '" + test::fixturePath("box") + "' --animation 0", "option --animation 0: ");
-    expectCliError("info '" + test::fixturePath("box") + "' --animation 0", "is static");
+    test::expectOneLineError(truck + " --time -1", "option --time: -1 is negative", 2);
+    test::expectOneLineError(truck + " --time nan", "option --time: 'nan' is not a finite number", 2);
+    test::expectOneLineError(truck + " --time inf", "option --time", 2);
+    test::expectOneLineError(truck + " --animation Drive", "option --animation Drive: no animation of that number or name (the scene has 2: 0 'Move', 1 'Spin')");
+    test::expectOneLineError(truck + " --animation 2", "--animation 2: ");
+    test::expectOneLineError(truck + " --animation=", "option --animation: empty value", 2);
+    test::expectOneLineError("info '" + test::fixturePath("box") + "' --animation 0", "option --animation 0: ");
+    test::expectOneLineError("info '" + test::fixturePath("box") + "' --animation 0", "is static");
     // bench takes both as frame options (and so as sweeps); values are checked before any GPU work.
-    expectCliError("bench soup:10 --sweep time=0,-2", "option --sweep time=-2: option --time: -2 is negative", 2);
-    expectCliError("bench soup:10 --time x", "option --time: 'x' is not a finite number", 2);
+    test::expectOneLineError("bench soup:10 --sweep time=0,-2", "option --sweep time=-2: option --time: -2 is negative", 2);
+    test::expectOneLineError("bench soup:10 --time x", "option --time: 'x' is not a finite number", 2);
 }
 
 } // namespace

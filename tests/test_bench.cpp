@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
+#include "support/cli_errors.h"
 #include "support/test_support.h"
 
 using namespace canopy::test;
@@ -26,11 +27,6 @@ const std::string kLavapipe = " --device lavapipe --validate --width 32 --height
 const std::string kOneSampleReference = " --reference-spp 1";
 const double kPsnrCapDb = 150.0; // tools/canopy/bench_error.h: PSNR of identical images
 const char* kSmallestMinWeight = "1.17549435e-38"; // FLT_MIN: the reference's --min-weight
-
-nlohmann::json readJson(const std::string& path) {
-    std::ifstream f(path);
-    return nlohmann::json::parse(f);
-}
 
 std::vector<std::string> splitCsv(const std::string& line) { // the fields of one row (quotes as writeCsv makes them)
     std::vector<std::string> fields(1);

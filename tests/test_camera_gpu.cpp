@@ -21,6 +21,7 @@
 #include "engine/image/image.h"
 #include "engine/reference/cpu_render.h"
 #include "engine/scene/scene.h"
+#include "support/image_tolerance.h"
 #include "support/shading_scenes.h"
 #include "support/test_support.h"
 
@@ -31,16 +32,7 @@ namespace ref = canopy::reference;
 namespace {
 
 constexpr uint32_t kW = 96, kH = 72;
-constexpr double kPixelThreshold = 8.0 / 255.0; // GPU against CPU, as tests/test_shading_gpu.cpp
-constexpr double kMaxFractionOver = 0.01;
-constexpr double kMaxRmse = 2.0 / 255.0;
 const std::string kCommon = " --device lavapipe --validate --width 96 --height 72";
-
-std::string metricsText(const ImageMetrics& m) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "rmse %.3f/255, fraction over 8/255 %.4f", m.rmse * 255.0, m.fractionOver);
-    return buf;
-}
 
 glm::dquat turn(glm::dvec3 axis, double degrees) { return glm::angleAxis(glm::radians(degrees), glm::normalize(axis)); }
 

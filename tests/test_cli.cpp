@@ -10,6 +10,7 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 #include "engine/frame/tunables.h"
+#include "support/cli_errors.h"
 #include "support/test_support.h"
 
 using namespace canopy;
@@ -17,24 +18,6 @@ using namespace canopy::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-int lineCount(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n + (!s.empty() && s.back() != '\n');
-}
-
-void expectOneLineError(const std::string& args, const std::string& mustMention, int exitCode = 1) {
-    CommandResult r = runCanopy(args);
-    EXPECT_EQ(r.exitCode, exitCode) << args << "\n" << r.err;
-    EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
-    EXPECT_NE(r.err.find(mustMention), std::string::npos) << args << ": '" << r.err << "' should name " << mustMention;
-}
-
-// A mistake in the command line itself: exit 2.
-void expectUsageError(const std::string& args, const std::string& mustMention) { expectOneLineError(args, mustMention, 2); }
-
-std::string cornell() { return sourcePath("assets/cornell_box.gltf"); }
 
 TEST(Cli, UsageAndUnknownCommand) {
     CommandResult none = runCanopy("");
@@ -73,8 +56,7 @@ TEST(Cli, RenderWritesImageAovsAndStats) {
     for (const char* f : {"c.png", "c.depth.pfm", "c.normal.pfm", "c.prim.bin", "c.json"})
         EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
     EXPECT_EQ(fs::file_size(dir + "/c.prim.bin"), 64u * 48u * 4u);
-    std::ifstream f(dir + "/c.json");
-    nlohmann::json j = nlohmann::json::parse(f);
+    nlohmann::json j = readJson(dir + "/c.json");
     // Every key of DESIGN.md's stats schema is present.
     const std::map<std::string, std::vector<std::string>> schema = {
         {"device", {"name", "driver", "subgroup_size"}},
@@ -105,8 +87,7 @@ TEST(Cli, BenchWritesJsonAndCsvWithMediansAndSpread) {
     CommandResult r = runCanopy("bench " + cornell() + " --device lavapipe --validate --width 32 --height 32 --frames 3" +
                                 " --warmup 1 --bvh lbvh --json " + dir + "/b.json --csv " + dir + "/b.csv");
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    std::ifstream f(dir + "/b.json");
-    nlohmann::json j = nlohmann::json::parse(f);
+    nlohmann::json j = readJson(dir + "/b.json");
     ASSERT_TRUE(j.is_array());
     ASSERT_EQ(j.size(), 1u);
     const nlohmann::json& rec = j[0];
@@ -140,8 +121,7 @@ TEST(Cli, BenchBuildOnlyOnAGeneratedSoup) {
     CommandResult r = runCanopy("bench soup:5000 --device lavapipe --validate --build-only --frames 2 --warmup 0 --json " +
                                 dir + "/s.json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    std::ifstream f(dir + "/s.json");
-    nlohmann::json rec = nlohmann::json::parse(f)[0];
+    nlohmann::json rec = readJson(dir + "/s.json")[0];
     EXPECT_EQ(rec["scene"]["triangles"], 5000);
     EXPECT_EQ(rec["rays"]["primary"], 0) << "--build-only traces nothing";
     EXPECT_EQ(rec["bvh"]["nodes"].get<int>() + 1, rec["bvh"]["leaves"].get<int>());
@@ -159,11 +139,6 @@ std::vector<std::string> csvLines(const std::string& path) {
     std::vector<std::string> lines;
     for (std::string line; std::getline(f, line);) lines.push_back(line);
     return lines;
-}
-
-nlohmann::json readJson(const std::string& path) {
-    std::ifstream f(path);
-    return nlohmann::json::parse(f);
 }
 
 TEST(Cli, TunableErrorsNameTheOptionAndTheValue) {

@@ -12,6 +12,7 @@
 #include "engine/frame/tunables.h"
 #include "help.h"
 #include "option_table.h"
+#include "support/cli_errors.h"
 #include "support/test_support.h"
 #ifdef CANOPY_TEST_VIEWER
 #include "view_option_table.h"
@@ -38,12 +39,6 @@ std::vector<CommandTable> commands() {
     c.push_back({"view", &viewer::viewOptionSections(), true});
 #endif
     return c;
-}
-
-int lineCount(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n + (!s.empty() && s.back() != '\n');
 }
 
 /// The options a help text lists: (flag, value) of each line "  --name VALUE   help".
@@ -165,10 +160,7 @@ TEST(CliHelp, DidYouMean) {
              {"compare a.png b.png --jsn", "(did you mean --json?)"},
              {"record " + cornell + " --frams 2 -o d/", "(did you mean --frames?)"},
              {"bench soup:8 --sweep treelet-dept=1,2", "did you mean treelet-depth?"}}) {
-        CommandResult r = runCanopy(args);
-        EXPECT_EQ(r.exitCode, 2) << args << ": " << r.err;
-        EXPECT_EQ(lineCount(r.err), 1) << r.err;
-        EXPECT_NE(r.err.find(want), std::string::npos) << args << ": " << r.err;
+        expectUsageError(args, want);
     }
     CommandResult none = runCanopy("render " + cornell + " -o x.png --frobnicate 1");
     EXPECT_EQ(none.err.find("did you mean"), std::string::npos) << none.err;

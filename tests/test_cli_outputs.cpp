@@ -1,7 +1,8 @@
 // What the commands write: the image format by the extension of -o (an extension Canopy cannot
 // write is a usage error before the scene is read), every output path checked before the render,
 // `canopy compare` on Canopy's own linear files (the depth AOV's +inf misses, 3-channel normals,
-// RGBE), the layout of prim.bin, and bench's --json (one document) against --jsonl (JSON lines).
+// RGBE), the layout of prim.bin, bench's --json (one document) against --jsonl (JSON lines), and
+// the stats' host times of the CPU SAH build and of the treelet cut, each in a field of its own.
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 #include "engine/image/image.h"
+#include "support/cli_errors.h"
 #include "support/test_support.h"
 
 using namespace canopy;
@@ -21,14 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int lineCount(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n + (!s.empty() && s.back() != '\n');
-}
-
-std::string cornell() { return sourcePath("assets/cornell_box.gltf"); }
-
 std::string head(const std::string& path, size_t n) {
     std::ifstream f(path, std::ios::binary);
     std::string s(n, '\0');
@@ -36,12 +30,9 @@ std::string head(const std::string& path, size_t n) {
     return s.substr(0, size_t(f.gcount()));
 }
 
+// The one-line error of an output path or format, found before anything is rendered.
 void expectError(const std::string& args, int exitCode, const std::string& mention) {
-    CommandResult r = runCanopy(args);
-    EXPECT_EQ(r.exitCode, exitCode) << args << ": " << r.err;
-    EXPECT_EQ(lineCount(r.err), 1) << r.err;
-    EXPECT_NE(r.err.find(mention), std::string::npos) << args << ": '" << r.err << "' should name " << mention;
-    EXPECT_EQ(r.out, "") << "nothing rendered";
+    EXPECT_EQ(expectOneLineError(args, mention, exitCode).out, "") << args << ": nothing rendered";
 }
 
 TEST(CliOutputs, TheExtensionPicksTheFormat) {
@@ -158,8 +149,7 @@ TEST(CliOutputs, BenchJsonIsOneDocumentAndJsonlOneRecordPerLine) {
     CommandResult r = runCanopy("bench soup:64 --device lavapipe --width 8 --height 8 --frames 1 --warmup 0 --error off"
                                 " --sweep zorder=on,off --json " + dir + "/b.json --jsonl " + dir + "/b.jsonl");
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    std::ifstream json(dir + "/b.json");
-    nlohmann::json array = nlohmann::json::parse(json);
+    nlohmann::json array = readJson(dir + "/b.json");
     ASSERT_TRUE(array.is_array());
     ASSERT_EQ(array.size(), 2u);
     std::ifstream jsonl(dir + "/b.jsonl");
@@ -172,6 +162,32 @@ TEST(CliOutputs, BenchJsonIsOneDocumentAndJsonlOneRecordPerLine) {
     }
     EXPECT_EQ(lines[0]["config"]["sweep"]["zorder"], "on");
     EXPECT_EQ(lines[1]["config"]["sweep"]["zorder"], "off");
+}
+
+// The host's work before a frame, timed apart: the CPU SAH build (--bvh sah, for the stack and the
+// wide traversals; also the default tree of a static scene) as frame.sah_cpu_ms, the treelet cut
+// as frame.treelets_cpu_ms; neither for the GPU's LBVH traced by the stack.
+TEST(CliOutputs, StatsTimeTheSahBuildApartFromTheTreeletCut) {
+    const std::string dir = tempDir("cli-outputs-host-times");
+    const std::string render = "render " + cornell() + " --width 8 --height 8 -o " + dir + "/x.png --stats " + dir + "/s.json";
+    struct Case {
+        const char* args;
+        std::vector<std::string> timed, absent;
+    };
+    for (const Case& c : {Case{"", {"sah_cpu_ms"}, {"treelets_cpu_ms"}}, Case{" --bvh sah", {"sah_cpu_ms"}, {"treelets_cpu_ms"}},
+                          Case{" --bvh sah --traversal wide", {"sah_cpu_ms"}, {"treelets_cpu_ms"}},
+                          Case{" --traversal treelet", {"treelets_cpu_ms"}, {"sah_cpu_ms"}},
+                          Case{" --bvh lbvh", {}, {"sah_cpu_ms", "treelets_cpu_ms"}}}) {
+        SCOPED_TRACE(c.args);
+        CommandResult r = runCanopy(render + c.args);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const nlohmann::json frame = readJson(dir + "/s.json")["frame"];
+        for (const std::string& key : c.timed) {
+            ASSERT_TRUE(frame.contains(key)) << key << " missing: " << frame.dump();
+            EXPECT_GT(frame[key].get<double>(), 0.0) << key;
+        }
+        for (const std::string& key : c.absent) EXPECT_FALSE(frame.contains(key)) << key << ": " << frame.dump();
+    }
 }
 
 } // namespace

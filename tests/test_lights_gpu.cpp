@@ -18,6 +18,8 @@
 #include "engine/scene/environment_map.h"
 #include "engine/scene/scene.h"
 #include "support/built_scene.h"
+#include "support/image_tolerance.h"
+#include "support/reference_settings.h"
 #include "support/shading_scenes.h"
 #include "support/test_support.h"
 
@@ -27,25 +29,6 @@ namespace ref = canopy::reference;
 using glm::vec3;
 
 namespace {
-
-// As test_shading_gpu's real scenes: pixels off by over 8/255 under 1%, RMSE under 2/255.
-constexpr double kPixelThreshold = 8.0 / 255.0;
-constexpr double kMaxFractionOver = 0.01;
-constexpr double kMaxRmse = 2.0 / 255.0;
-// The regression tolerance (tests/test_regression.cpp).
-constexpr double kRegressionRmse = 1.0 / 255.0;
-constexpr double kRegressionFraction = 0.001;
-
-ref::CpuRenderSettings cpuSettings(const FrameSettings& s) {
-    ref::CpuRenderSettings c;
-    c.depth = s.depth;
-    c.minWeight = s.minWeight;
-    c.ambient = s.ambient;
-    c.exposure = s.exposure;
-    c.toneMap = s.toneMap;
-    c.spp = s.spp;
-    return c;
-}
 
 FrameSettings withSpp(uint32_t spp) {
     FrameSettings s;
@@ -254,7 +237,7 @@ TEST(LightsGpu, MeasuredCornellBoxIsLitByItsCeiling) {
     ASSERT_FALSE(emissiveLightTable(s).empty());
     const uint32_t w = 40, h = 40;
     const Compared c = renderBoth(s, sceneCamera(s, w, h), withSpp(64), "cornell_ceiling");
-    expectMatch(c, "measured Cornell box, ceiling light", kRegressionRmse, kRegressionFraction);
+    expectMatch(c, "measured Cornell box, ceiling light", kRegressionRmse, kRegressionFractionOver);
     // The walls are lit unevenly (no longer all the ambient term's one value).
     std::vector<uint8_t> values;
     for (uint32_t y = h / 4; y < 3 * h / 4; y += 4) values.push_back(c.gpu.image.rgba[(size_t(y) * w + w / 2) * 4]);

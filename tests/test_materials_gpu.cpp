@@ -21,6 +21,8 @@
 #include "engine/reference/cpu_render.h"
 #include "engine/scene/scene.h"
 #include "support/built_scene.h"
+#include "support/image_tolerance.h"
+#include "support/reference_settings.h"
 #include "support/shading_scenes.h"
 #include "support/test_support.h"
 
@@ -30,34 +32,12 @@ namespace ref = canopy::reference;
 
 namespace {
 
-constexpr double kOneLevel = 1.0 / 255.0;
-constexpr double kPixelThreshold = 8.0 / 255.0; // pixels off by more than this ...
-constexpr double kMaxFractionOver = 0.01;       // ... under 1% of the image (the real scenes' tolerance)
-constexpr double kMaxRmse = 2.0 / 255.0;
 constexpr uint32_t kSize = 64;
 
 // Shade specialization constants (shaders/shade.comp), as indices into ShadeVariant::constants().
 // Indices in ShadeVariant::constants() (constant_id - 1): after the sampled lights' 10-12.
 constexpr size_t kSpecularConstant = 12, kClearcoatConstant = 13, kVolumeConstant = 14, kBlendConstant = 15,
                  kShadowsConstant = 16;
-
-std::string metricsText(const ImageMetrics& m) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "rmse %.3f/255, fraction over 8/255 %.4f, max diff %.0f/255", m.rmse * 255.0,
-                  m.fractionOver, m.maxDiff * 255.0);
-    return buf;
-}
-
-ref::CpuRenderSettings cpuSettings(const FrameSettings& s) {
-    ref::CpuRenderSettings c;
-    c.depth = s.depth;
-    c.minWeight = s.minWeight;
-    c.ambient = s.ambient;
-    c.exposure = s.exposure;
-    c.toneMap = s.toneMap;
-    c.opaqueShadows = s.opaqueShadows;
-    return c;
-}
 
 Scene asset(const std::string& name) { return loadScene(sourcePath("assets/" + name + ".gltf")); }
 

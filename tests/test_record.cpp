@@ -10,6 +10,8 @@
 #include <sstream>
 #include <sys/stat.h>
 #include "engine/image/image.h"
+#include "support/image_tolerance.h"
+#include "support/cli_errors.h"
 #include "support/test_support.h"
 
 using namespace canopy;
@@ -17,19 +19,6 @@ using namespace canopy::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-// The regression tolerance of tests/test_regression.cpp.
-const double kMaxRmse = 1.0 / 255.0;
-const double kMaxFractionOver = 0.001;
-const double kPixelThreshold = 8.0 / 255.0;
-
-int lineCount(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n + (!s.empty() && s.back() != '\n');
-}
-
-std::string cornell() { return sourcePath("assets/cornell_box.gltf"); }
 
 std::string frameName(int k) {
     char buf[32];
@@ -41,14 +30,6 @@ std::string timeOf(int k, double fps) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.17g", double(k) / fps);
     return buf;
-}
-
-void expectSameImage(const Image8& a, const Image8& b, const std::string& what) {
-    ASSERT_EQ(a.width, b.width) << what;
-    ASSERT_EQ(a.height, b.height) << what;
-    ImageMetrics m = compareImages(a, b, kPixelThreshold);
-    EXPECT_LE(m.rmse, kMaxRmse) << what;
-    EXPECT_LE(m.fractionOver, kMaxFractionOver) << what;
 }
 
 /// Records `frames` frames of `scene` at `fps` with `camera` (and `recordOptions`); checks that
@@ -174,9 +155,6 @@ TEST(Record, BadOptionsAreOneLineErrors) {
         {"/nonexistent/scene.gltf --frames 2 -o " + dir + "/a/", "/nonexistent/scene.gltf", 1},
     };
     for (const Case& c : cases) {
-        CommandResult r = runCanopy("record " + c.args);
-        EXPECT_EQ(r.exitCode, c.exitCode) << c.args << "\n" << r.err;
-        EXPECT_EQ(lineCount(r.err), 1) << c.args << "\n" << r.err;
-        EXPECT_NE(r.err.find(c.mention), std::string::npos) << c.args << ": " << r.err;
+        expectOneLineError("record " + c.args, c.mention, c.exitCode);
     }
 }

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include "engine/frame/stats_json.h"
 #include "engine/image/image.h"
+#include "support/image_tolerance.h"
 #include "support/test_support.h"
 
 using namespace canopy;
@@ -27,10 +28,6 @@ struct Case {
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
-
-const double kMaxRmse = 1.0 / 255.0;
-const double kMaxFractionOver = 0.001;
-const double kPixelThreshold = 8.0 / 255.0;
 
 class Regression : public ::testing::TestWithParam<Case> {};
 
@@ -56,13 +53,13 @@ TEST_P(Regression, MatchesReference) {
                                        << " (regenerate: CANOPY_UPDATE_REFERENCES=1 ctest --test-dir build -R Regression)";
     Image8 got = readPng(image), want = readPng(reference);
     ImageMetrics m = compareImages(got, want, kPixelThreshold);
-    bool ok = m.rmse <= kMaxRmse && m.fractionOver <= kMaxFractionOver;
+    bool ok = m.rmse <= kRegressionRmse && m.fractionOver <= kRegressionFractionOver;
     if (!ok) {
         writePng(outDir + "/" + c.name + ".diff.png", differenceImage(got, want, 4.0));
         fs::copy_file(reference, outDir + "/" + c.name + ".reference.png", fs::copy_options::overwrite_existing);
     }
-    EXPECT_TRUE(ok) << c.name << ": rmse " << m.rmse << " (max " << kMaxRmse << "), fraction over 8/255 "
-                    << m.fractionOver << " (max " << kMaxFractionOver << "); see " << outDir;
+    EXPECT_TRUE(ok) << c.name << ": rmse " << m.rmse << " (max " << kRegressionRmse << "), fraction over 8/255 "
+                    << m.fractionOver << " (max " << kRegressionFractionOver << "); see " << outDir;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -182,7 +179,8 @@ TEST_P(FarFromTheOrigin, RendersLikeTheBoxAtTheOrigin) {
     // that into scattered pixels of its image (0.2-0.3% of the frame measured). The plain box has
     // flat walls that rounding keeps flat, and meets the regression tolerance itself.
     const bool glass = std::string(asset).find("glass") != std::string::npos;
-    const double maxRmse = glass ? 3.0 * kMaxRmse : kMaxRmse, maxOver = glass ? 5.0 * kMaxFractionOver : kMaxFractionOver;
+    const double maxRmse = glass ? 3.0 * kRegressionRmse : kRegressionRmse;
+    const double maxOver = glass ? 5.0 * kRegressionFractionOver : kRegressionFractionOver;
     if (!(m.rmse <= maxRmse && m.fractionOver <= maxOver)) writePng(dir + "/diff.png", differenceImage(far, origin, 4.0));
     EXPECT_LE(m.rmse, maxRmse) << asset << " at " << offset << "; see " << dir;
     EXPECT_LE(m.fractionOver, maxOver) << asset << " at " << offset << "; see " << dir;

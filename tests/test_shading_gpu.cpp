@@ -3,7 +3,8 @@
 // on the analytic scenes of tests/support/shading_scenes.h and on real scenes: ray counts by
 // kind equal the reference's exactly with both traversals, images match, a mirror shows what it
 // mirrors, glass of IOR 1 is invisible, total internal reflection past the critical angle, the
-// shade variants a scene selects, no NaN at any depth, and --depth / --min-weight on the CLI.
+// shade variants a scene selects, no NaN at any depth, and --depth / --min-weight on the CLI. And
+// that the tests' reference settings of a frame's (cpuSettings) copy every field the reference models.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,6 +28,9 @@
 #include "engine/scene/scene.h"
 #include "engine/reference/texture_sampling.h"
 #include "support/built_scene.h"
+#include "support/cli_errors.h"
+#include "support/image_tolerance.h"
+#include "support/reference_settings.h"
 #include "support/shading_scenes.h"
 #include "support/test_support.h"
 #include "tools/fixtures/gltf_builder.h"
@@ -37,11 +41,6 @@ namespace ref = canopy::reference;
 using glm::vec3;
 
 namespace {
-
-constexpr double kOneLevel = 1.0 / 255.0;
-constexpr double kPixelThreshold = 8.0 / 255.0;  // real scenes: pixels off by more than this ...
-constexpr double kMaxFractionOver = 0.01;        // ... under 1% of the image
-constexpr double kMaxRmse = 2.0 / 255.0;
 
 struct GpuFrame {
     Image8 image;
@@ -60,16 +59,6 @@ GpuFrame renderGpu(BuiltScene& b, const gpu::CameraGpu& cam, const FrameSettings
 /// The treelet traversal with batches that hold every ray of a pass (the shadow pass: pixels x lights).
 void useTreelets(BuiltScene& b, const gpu::CameraGpu& cam) {
     b.useTreelets(TreeletSettings{}, cam.width * cam.height * std::max(b.scene.shadowsPerSlot, 1u));
-}
-
-ref::CpuRenderSettings cpuSettings(const FrameSettings& s) {
-    ref::CpuRenderSettings c;
-    c.depth = s.depth;
-    c.minWeight = s.minWeight;
-    c.ambient = s.ambient;
-    c.exposure = s.exposure;
-    c.toneMap = s.toneMap;
-    return c;
 }
 
 FrameSettings depthSettings(uint32_t depth) {
@@ -99,11 +88,60 @@ void expectCountsEqual(const FrameStats& gpu, const ref::CpuRender& cpu, const s
         << countsText(cpu.rays.primary, cpu.rays.shadow, cpu.rays.reflection, cpu.rays.refraction);
 }
 
-std::string metricsText(const ImageMetrics& m) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "rmse %.3f/255, fraction over 8/255 %.4f, max diff %.0f/255", m.rmse * 255.0,
-                  m.fractionOver, m.maxDiff * 255.0);
-    return buf;
+// ---- the reference's settings of a frame's (tests/support/reference_settings.h) -----------------
+
+/// A struct's fields, counted as the initialisers its aggregate initialisation takes.
+struct AnyField {
+    template <class T>
+    operator T() const;
+};
+template <class T, class... Fields>
+constexpr size_t fieldCount() {
+    if constexpr (requires { T{Fields{}..., AnyField{}}; }) return fieldCount<T, Fields..., AnyField>();
+    else return sizeof...(Fields);
+}
+
+TEST(ReferenceSettings, CpuSettingsCopiesEveryFieldTheReferenceModels) {
+    // A field added to either struct fails here until cpuSettings copies it or its comment names
+    // it as one the reference does not model.
+    EXPECT_EQ(fieldCount<FrameSettings>(), 15u)
+        << "FrameSettings gained or lost a field: copy it in tests/support/reference_settings.cpp where the CPU "
+           "reference models it, and count it here";
+    EXPECT_EQ(fieldCount<ref::CpuRenderSettings>(), 9u)
+        << "CpuRenderSettings gained or lost a field: copy its FrameSettings equivalent in "
+           "tests/support/reference_settings.cpp, and count it here";
+    // Every modelled field off both defaults, so that one not copied shows.
+    FrameSettings f;
+    f.depth = 7;
+    f.minWeight = 0.125f;
+    f.ambient = 0.25f;
+    f.exposure = -1.5f;
+    f.toneMap = ToneMap::Aces;
+    f.opaqueShadows = true;
+    f.spp = 3;
+    const ref::CpuRenderSettings d{};
+    ASSERT_TRUE(d.depth != 7 && d.minWeight != 0.125f && d.ambient != 0.25f && d.exposure != -1.5f &&
+                d.toneMap != ToneMap::Aces && !d.opaqueShadows && d.spp != 3)
+        << "the values below must differ from the reference's defaults";
+    const ref::CpuRenderSettings c = cpuSettings(f);
+    EXPECT_EQ(c.depth, 7u);
+    EXPECT_EQ(c.minWeight, 0.125f);
+    EXPECT_EQ(c.ambient, 0.25f);
+    EXPECT_EQ(c.exposure, -1.5f);
+    EXPECT_EQ(c.toneMap, ToneMap::Aces);
+    EXPECT_TRUE(c.opaqueShadows);
+    EXPECT_EQ(c.spp, 3u);
+    EXPECT_FALSE(c.reflection.has_value()) << "picked from the scene's features, as the frame does";
+    EXPECT_FALSE(c.transmission.has_value());
+    // The two structs' defaults agree: a default frame is the default reference.
+    const FrameSettings g{};
+    EXPECT_EQ(g.depth, d.depth);
+    EXPECT_EQ(g.minWeight, d.minWeight);
+    EXPECT_EQ(g.ambient, d.ambient);
+    EXPECT_EQ(g.exposure, d.exposure);
+    EXPECT_EQ(g.toneMap, d.toneMap);
+    EXPECT_EQ(g.opaqueShadows, d.opaqueShadows);
+    EXPECT_EQ(g.spp, d.spp);
 }
 
 // ---- the analytic scenes -----------------------------------------------------------------
@@ -541,12 +579,6 @@ TEST(ShadingGpu, NoNanAtAnyDepthAndCountsGrowWithDepth) {
 
 // ---- the CLI -----------------------------------------------------------------------------
 
-int lineCount(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n + (!s.empty() && s.back() != '\n');
-}
-
 TEST(ShadingGpuCli, DepthAndMinWeight) {
     const std::string dir = tempDir("shading-gpu-cli");
     const std::string base = "render " + sourcePath("assets/cornell_box_glass.gltf") + " -o " + dir +
@@ -554,16 +586,12 @@ TEST(ShadingGpuCli, DepthAndMinWeight) {
     for (const auto& [args, option] : {std::pair<std::string, std::string>{" --depth 9", "--depth"},
                                        {" --min-weight 0", "--min-weight"}}) {
         SCOPED_TRACE(args);
-        const CommandResult r = runCanopy(base + args);
-        EXPECT_EQ(r.exitCode, 2) << "a usage error: " << r.err;
-        EXPECT_EQ(lineCount(r.err), 1) << r.err;
-        EXPECT_NE(r.err.find(option), std::string::npos) << "'" << r.err << "' should name " << option;
+        expectUsageError(base + args, option);
     }
     auto raysOf = [&](const std::string& args) {
         const CommandResult r = runCanopy(base + args + " --stats " + dir + "/s.json");
         EXPECT_EQ(r.exitCode, 0) << r.err;
-        std::ifstream f(dir + "/s.json");
-        return nlohmann::json::parse(f).at("rays");
+        return readJson(dir + "/s.json").at("rays");
     };
     const nlohmann::json zero = raysOf(" --depth 0");
     EXPECT_EQ(zero.at("reflection").get<uint64_t>(), 0u) << zero.dump();

@@ -26,6 +26,8 @@
 #include "engine/scene/scene.h"
 #include "shaders/shared/sample_sequence.h"
 #include "support/built_scene.h"
+#include "support/cli_errors.h"
+#include "support/image_tolerance.h"
 #include "support/test_support.h"
 
 using namespace canopy;
@@ -33,13 +35,6 @@ using namespace canopy::test;
 namespace ref = canopy::reference;
 
 namespace {
-
-// test_shading_gpu's tolerance for real scenes.
-constexpr double kPixelThreshold = 8.0 / 255.0;
-constexpr double kMaxFractionOver = 0.01;
-constexpr double kMaxRmse = 2.0 / 255.0;
-
-std::string cornell() { return sourcePath("assets/cornell_box.gltf"); }
 
 FrameSettings withSpp(uint32_t spp) {
     FrameSettings s;
@@ -67,13 +62,6 @@ int contrast(const Image8& img, uint32_t x, uint32_t y) {
             for (size_t c = 0; c < 3; ++c) d = std::max(d, std::abs(int(img.rgba[centre * 4 + c]) - int(img.rgba[n * 4 + c])));
         }
     return d;
-}
-
-std::string metricsText(const ImageMetrics& m) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "rmse %.3f/255, fraction over 8/255 %.4f, max diff %.0f/255", m.rmse * 255.0,
-                  m.fractionOver, m.maxDiff * 255.0);
-    return buf;
 }
 
 } // namespace

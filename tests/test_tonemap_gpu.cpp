@@ -22,6 +22,9 @@
 #include "engine/reference/texture_sampling.h"
 #include "engine/scene/scene.h"
 #include "support/built_scene.h"
+#include "support/cli_errors.h"
+#include "support/image_tolerance.h"
+#include "support/reference_settings.h"
 #include "support/shading_scenes.h"
 #include "support/test_support.h"
 
@@ -32,7 +35,6 @@ using glm::vec3;
 
 namespace {
 
-constexpr double kOneLevel = 1.0 / 255.0;
 const char* const kOperatorNames[] = {"clamp", "aces", "khr-neutral"}; // enum class ToneMap
 
 struct GpuFrame {
@@ -57,23 +59,6 @@ FrameSettings settingsOf(ToneMap op, float ev) {
     s.toneMap = op;
     s.exposure = ev;
     return s;
-}
-
-ref::CpuRenderSettings cpuSettings(const FrameSettings& s) {
-    ref::CpuRenderSettings c;
-    c.depth = s.depth;
-    c.minWeight = s.minWeight;
-    c.ambient = s.ambient;
-    c.exposure = s.exposure;
-    c.toneMap = s.toneMap;
-    return c;
-}
-
-std::string metricsText(const ImageMetrics& m) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "rmse %.3f/255, fraction over %.4f, max diff %.0f/255", m.rmse * 255.0, m.fractionOver,
-                  m.maxDiff * 255.0);
-    return buf;
 }
 
 float peakOf(vec3 c) { return std::max(c.r, std::max(c.g, c.b)); }
@@ -112,9 +97,9 @@ TEST(ToneMapGpu, CornellBoxLightMatchesTheReference) {
             for (const vec3& c : cpu.linear) hot += peakOf(c) > 2.0f;
             EXPECT_GT(hot, 16u) << "the light is in view";
             const GpuFrame g = renderGpu(*b, cam, settings);
-            const ImageMetrics m = compareImages(g.image, cpu.image, 8.0 / 255.0);
-            EXPECT_LT(m.fractionOver, 0.01) << metricsText(m);
-            EXPECT_LT(m.rmse, 2.0 / 255.0) << metricsText(m);
+            const ImageMetrics m = compareImages(g.image, cpu.image, kPixelThreshold);
+            EXPECT_LT(m.fractionOver, kMaxFractionOver) << metricsText(m);
+            EXPECT_LT(m.rmse, kMaxRmse) << metricsText(m);
         }
     EXPECT_EQ(validationMessageCount(), 0u);
 }
@@ -180,29 +165,15 @@ TEST(ToneMapGpu, ClampMakesNoOperatorVariantAndTheLinearImageIsTheReferences) {
 
 // ---- the CLI -----------------------------------------------------------------------------
 
-int lineCount(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n + (!s.empty() && s.back() != '\n');
-}
-
-// exitCode 2: a usage error (a bad value, an output format Canopy cannot write).
-void expectOneLineError(const std::string& args, const std::string& mustMention, int exitCode = 2) {
-    const CommandResult r = runCanopy(args);
-    EXPECT_EQ(r.exitCode, exitCode) << args << "\n" << r.err;
-    EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
-    EXPECT_NE(r.err.find(mustMention), std::string::npos) << args << ": '" << r.err << "' should name " << mustMention;
-}
-
 TEST(ToneMapCli, ErrorsAreOneLine) {
     const std::string dir = tempDir("tonemap-cli-errors");
     const std::string render = "render " + sourcePath("assets/cornell_box.gltf") + " --device lavapipe -o " + dir;
-    expectOneLineError(render + "/x.png --tonemap bogus", "--tonemap");
-    expectOneLineError(render + "/x.png --tonemap bogus", "khr-neutral");
-    expectOneLineError(render + "/x.png --exposure 21", "--exposure");
-    expectOneLineError(render + "/x.png --exposure one", "--exposure");
-    expectOneLineError(render + "/x.exr", ".hdr");
-    expectOneLineError("compare " + dir + "/a.hdr " + dir + "/b.png", "one kind");
+    expectUsageError(render + "/x.png --tonemap bogus", "--tonemap");
+    expectUsageError(render + "/x.png --tonemap bogus", "khr-neutral");
+    expectUsageError(render + "/x.png --exposure 21", "--exposure");
+    expectUsageError(render + "/x.png --exposure one", "--exposure");
+    expectUsageError(render + "/x.exr", ".hdr");
+    expectUsageError("compare " + dir + "/a.hdr " + dir + "/b.png", "one kind");
     expectOneLineError("compare " + dir + "/a.hdr " + dir + "/b.hdr", dir + "/a.hdr", 1); // no such file
     EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
     EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
