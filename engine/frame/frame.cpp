@@ -470,6 +470,7 @@ FrameStats collectFrame(const VulkanContext& ctx, FrameSlot& slot) {
     stats.passes = slot.prefix.passes;
     stats.gpuMs = slot.prefix.gpuMs;
     stats.treeletCpuMs = slot.prefix.treeletCpuMs;
+    stats.sahCpuMs = slot.prefix.sahCpuMs;
     stats.treelets = slot.prefix.treelets;
     stats.recentres = slot.prefix.recentres;
     stats.recordMs = slot.prefix.recordMs;
