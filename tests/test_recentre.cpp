@@ -157,7 +157,7 @@ DepthDiff compareDepth(const std::vector<gpu::Hit>& a, const std::vector<gpu::Hi
 bool builtTree(const FrameStats& s) {
     for (const PassTime& p : s.passes)
         if (p.name == "hierarchy" || p.name == "wide_collapse" || p.name == "as_blas") return true;
-    return s.treeletCpuMs > 0.0;
+    return s.treeletCpuMs > 0.0 || s.sahCpuMs > 0.0; // the treelet cut, or the CPU SAH build
 }
 
 class Recentre : public ::testing::Test {

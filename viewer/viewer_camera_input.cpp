@@ -168,7 +168,9 @@ std::optional<glm::vec3> Viewer::pickPoint(glm::vec2 cursor) {
     std::vector<gpu::Ray> rays = readPrimaryRays(session_->ctx, t);
     size_t i = size_t(py) * t.width + px;
     if (i >= hits.size() || i >= rays.size() || hits[i].prim == gpu::kInvalid) return std::nullopt;
-    return rays[i].origin + rays[i].dir * hits[i].t; // eye rays are unit length: t is the distance
+    // Eye rays are unit length: t is the distance. The traced coordinates are relative to the
+    // session's centre (re-centred as the camera flies), the pivot to the scene's origin.
+    return glm::vec3((session_->centre() - session_->origin) + glm::dvec3(rays[i].origin + rays[i].dir * hits[i].t));
 }
 
 void Viewer::applyPointer(const PointerInput& in) {

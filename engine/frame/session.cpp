@@ -258,6 +258,7 @@ FrameStats FrameSession::trace(const std::vector<gpu::Ray>& rays, const FrameSet
     traceQuery(ctx, renderer, t, query, false, &stats);
     stats.treelets = t.treelets();
     stats.treeletCpuMs = build.treeletCpuMs;
+    stats.sahCpuMs = build.sahCpuMs;
     stats.recentres = recentres_;
     return stats;
 }

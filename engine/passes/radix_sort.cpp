@@ -22,13 +22,14 @@ namespace {
 //   8 keys per invocation, reorder   0.28 / 0.82 / 8.1 ms
 //   8 keys per invocation, no reorder 0.33 / 1.12 / 17.4 ms
 // The look-back scatter pays per tile (256 status words published and read), so it wants larger
-// tiles than that sort did: 8 keys per invocation until tools/gpu_bench_sort.sh's sweep says
-// otherwise. lavapipe (2 shared CPU cores, noisy): 16 keys per invocation and no reorder ran
+// tiles than that sort did. tools/gpu_bench_sort.sh's sweep on an NVIDIA H100 (30-bit codes,
+// whole sort in ms, 4 / 8 / 12 / 16 keys per invocation): 4M keys 0.664 / 0.618 / 0.487 / 0.799,
+// 16M keys 2.538 / 2.331 / 1.816 / 3.036: 12. lavapipe (2 shared CPU cores, noisy): 16 keys per invocation and no reorder ran
 // fastest (its shared memory is ordinary cache: reordering is only extra work there).
 constexpr uint32_t kDefaultWorkgroupSize = 256;
 constexpr uint32_t kCpuItemsPerThread = 16;
 constexpr bool kCpuReorder = false;
-constexpr uint32_t kGpuItemsPerThread = 8;
+constexpr uint32_t kGpuItemsPerThread = 12;
 constexpr bool kGpuReorder = true;
 // The histogram pass: at most this many workgroups (each then counts several tiles), enough to
 // fill an H100 (132 SMs x 8 workgroups of 256), few enough that the global atomics stay cheap.
