@@ -28,7 +28,7 @@ target_compile_definitions(canopy_test_cpu_support PUBLIC
 add_library(canopy_test_support STATIC ${CANOPY_TEST_GPU_SUPPORT})
 target_link_libraries(canopy_test_support PUBLIC canopy_test_cpu_support canopy_engine GTest::gtest canopy_warnings)
 # The tests that need no Vulkan device: import, the CPU reference, images, FLIP, malformed files.
-set(CANOPY_CPU_TESTS test_import test_reference test_image test_flip test_malformed test_tonemap)
+set(CANOPY_CPU_TESTS test_import test_reference test_image test_flip test_malformed test_tonemap test_owen_sobol)
 
 # The tests' own files compile at -O1 (their loops are glue; the oracles they call live in
 # support/ and the engine, which keep the build type's level), with one precompiled header of

@@ -76,12 +76,12 @@ SampledShadow emissiveShadow(const CpuScene& cpuScene, const HitShading& h, glm:
     uint32_t lo = 0, hi = uint32_t(cpuScene.emissive.size()) - 1;
     while (lo < hi) {
         const uint32_t mid = (lo + hi) >> 1;
-        if (cpuScene.emissive[mid].cdf > r.x) hi = mid;
+        if (cpuScene.emissive[mid].cdf > r.z) hi = mid;
         else lo = mid + 1;
     }
     const gpu::EmissiveTriangle& e = cpuScene.emissive[lo];
     const gpu::Triangle& lt = scene.triangles[e.prim];
-    const glm::vec2 b = gpu::uniformTriangleUv(glm::vec2(r.y, r.z));
+    const glm::vec2 b = gpu::uniformTriangleUv(glm::vec2(r.x, r.y));
     const glm::vec3 q = lt.v0 * (1.0f - b.x - b.y) + lt.v1 * b.x + lt.v2 * b.y;
     const glm::vec3 c = glm::cross(lt.v1 - lt.v0, lt.v2 - lt.v0);
     const float len = glm::length(c);

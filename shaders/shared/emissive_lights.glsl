@@ -1,5 +1,6 @@
 // Emissive triangles as lights (docs/shading.md, "Sampled lights"): a triangle chosen by its power
-// (the CDF of engine/scene/emissive_lights.cpp), a point uniform on it, a shadow ray that ends just
+// (the CDF of engine/scene/emissive_lights.cpp) with r.z, a point uniform on it with r.xy (the
+// random numbers' best-stratified pair, owen_sobol.h), a shadow ray that ends just
 // short of it. Needs light_sampling.h, surface.glsl (offsetOrigin, materialTexture) and SceneRefs.
 
 // The first triangle whose cdf is above x.
@@ -21,9 +22,9 @@ uint searchEmissive(SceneRefs refs, float x) {
 bool sampleEmissive(SceneRefs refs, vec4 r, vec3 p, vec3 ns, vec3 ng, vec3 up, bool textures, out Ray ray, out vec3 f) {
     f = vec3(0.0);
     ray = Ray(vec3(0.0), 0.0, vec3(0.0, 0.0, 1.0), -1.0);
-    EmissiveTriangle e = refs.emissiveTriangles.v[searchEmissive(refs, r.x)];
+    EmissiveTriangle e = refs.emissiveTriangles.v[searchEmissive(refs, r.z)];
     Triangle lt = refs.triangles.v[e.prim];
-    vec2 b = uniformTriangleUv(r.yz);
+    vec2 b = uniformTriangleUv(r.xy);
     vec3 q = lt.v0 * (1.0 - b.x - b.y) + lt.v1 * b.x + lt.v2 * b.y;
     vec3 c = cross(lt.v1 - lt.v0, lt.v2 - lt.v0);
     float len = length(c);

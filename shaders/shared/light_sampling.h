@@ -1,14 +1,16 @@
 // The sampled lights' arithmetic (docs/shading.md, "Sampled lights"), one definition for
 // shaders/shade.comp and the CPU reference: their random numbers, the environment's
 // equirectangular mapping, the cosine-weighted hemisphere and the uniform point on a triangle.
-// Random numbers: Jarzynski & Olano 2020, "Hash Functions for GPU Rendering" (JCGT 9(3)), pcg4d,
-// hashing (pixel, sample, the slot's ray index, stream) into four 32-bit words; each becomes a
-// float in [0, 1) from its top 24 bits, exactly, so every device and the CPU draw the same numbers.
+// Random numbers: Owen-scrambled Sobol points (owen_sobol.h, Burley 2020) indexed by the sample,
+// seeded by Jarzynski & Olano 2020, "Hash Functions for GPU Rendering" (JCGT 9(3)), pcg4d, of
+// (pixel, the slot's ray index, stream); each 32-bit word becomes a float in [0, 1) from its top
+// 24 bits, exactly, so every device and the CPU draw the same numbers.
 // Uniform triangle point: Shirley & Chiu / Arvo (PBRT v3, 13.6.5); basis about a normal: Duff et
 // al. 2017, "Building an Orthonormal Basis, Revisited" (JCGT 6(1)).
 #ifndef CANOPY_LIGHT_SAMPLING_H
 #define CANOPY_LIGHT_SAMPLING_H
 #include "gpu_layout.h"
+#include "owen_sobol.h"
 
 #ifdef __cplusplus
 #include <cmath>
@@ -51,9 +53,13 @@ CANOPY_FN uvec4 pcg4d(uvec4 v) {
 }
 
 /// Four numbers in [0, 1) of pixel (row-major index), sample s, the slot's ray `ray` (0 the eye
-/// ray, then one per iteration of the ray stack) and a stream (kStream*).
+/// ray, then one per iteration of the ray stack) and a stream (kStream*): point s of the
+/// Owen-scrambled Sobol sequence (owen_sobol.h) whose shuffle and scrambles are pcg4d hashes of
+/// (pixel, ray, stream), so that a pixel's samples of one ray and stream are stratified.
 CANOPY_FN vec4 lightRandoms(uint pixel, uint s, uint ray, uint stream) {
-    uvec4 h = pcg4d(uvec4(pixel, s, ray, stream));
+    uvec4 seeds = pcg4d(uvec4(pixel, ray, stream, 0u));
+    uint shuffle = pcg4d(uvec4(pixel, ray, stream, 1u)).x;
+    uvec4 h = owenSobol4(s, shuffle, seeds);
     return vec4(float(h.x >> 8u), float(h.y >> 8u), float(h.z >> 8u), float(h.w >> 8u)) * 5.9604645e-8f; // 2^-24
 }
 
