@@ -106,9 +106,20 @@ TEST(SampleSequence, StartsAtThePixelCentreAndSpreadsOverThePixel) {
         quarters[(o.x >= 0.5f ? 1 : 0) + (o.y >= 0.5f ? 2 : 0)]++;
     }
     for (int q : quarters) EXPECT_TRUE(q >= 3 && q <= 5) << q;
-    // R2's first steps (Roberts 2018): fract(0.5 + s / g), fract(0.5 + s / g^2).
-    EXPECT_NEAR(gpu::samplePixelOffset(1).x, 0.25487767f, 1e-6f);
-    EXPECT_NEAR(gpu::samplePixelOffset(1).y, 0.06984029f, 1e-6f);
+    // Sobol's first points shifted by 1/2: (1/2, 1/2), (0, 0), (3/4, 1/4), (1/4, 3/4).
+    EXPECT_EQ(gpu::samplePixelOffset(1), glm::vec2(0.0f, 0.0f));
+    EXPECT_EQ(gpu::samplePixelOffset(2), glm::vec2(0.75f, 0.25f));
+    EXPECT_EQ(gpu::samplePixelOffset(3), glm::vec2(0.25f, 0.75f));
+    // The first 2^k offsets are a (0, k, 2)-net: every box of 2^j by 2^(k-j) cells holds one.
+    for (uint32_t k = 1; k <= 12; ++k)
+        for (uint32_t j = 0; j <= k; ++j) {
+            std::vector<uint8_t> cells(size_t(1) << k, 0);
+            for (uint32_t s = 0; s < (1u << k); ++s) {
+                const glm::vec2 o = gpu::samplePixelOffset(s);
+                cells[(uint32_t(o.x * float(1u << j)) << (k - j)) + uint32_t(o.y * float(1u << (k - j)))]++;
+            }
+            for (uint8_t c : cells) ASSERT_EQ(c, 1) << "2^" << k << " samples, boxes of 2^" << j << " columns";
+        }
 }
 
 TEST(SampleSequence, ReferenceAveragesItsSamples) {

@@ -71,7 +71,7 @@ std::vector<Tunable> makeTable() {
     t.push_back(ranged(row("min-weight", "rays and shadow contributions below this weight are never traced", K::Real,
                            CANOPY_FIELD(settings.minWeight)),
                        0.0, 1.0, true));
-    t.push_back(ranged(row("spp", "samples per pixel: eye rays at sub-pixel offsets (R2 sequence), their radiance averaged", K::Int,
+    t.push_back(ranged(row("spp", "samples per pixel: eye rays at sub-pixel offsets (Sobol sequence), their radiance averaged", K::Int,
                            CANOPY_FIELD(settings.spp)),
                        1, kMaxSamplesPerPixel));
     t.push_back(ranged(row("exposure", "radiance times 2^EV before the tone mapping (EV stops; a .hdr/.pfm image is written without it)",
