@@ -208,6 +208,11 @@ TEST(Bench, TheDefaultReferenceIsConvergedAndErrorFallsWithSamples) {
     EXPECT_GT(refSpp, 16) << "more samples than any run";
     EXPECT_EQ(refSpp & (refSpp - 1), 0) << "a rung of the doubling ladder";
     EXPECT_LT(ref["converged_flip"].get<double>(), 0.02);
+    // The ladder's every doubling: log2(spp) of them, falling below the bound at the last alone.
+    const nlohmann::json& ladder = ref["ladder"];
+    ASSERT_EQ(ladder.size(), size_t(std::log2(refSpp)));
+    EXPECT_EQ(ladder.back().get<double>(), ref["converged_flip"].get<double>());
+    for (size_t i = 0; i + 1 < ladder.size(); ++i) EXPECT_GE(ladder[i].get<double>(), 0.02) << "rung " << i;
     std::vector<double> flip;
     for (const nlohmann::json& rec : records) {
         EXPECT_EQ(rec["error"]["reference"], ref) << "one reference for every --spp";

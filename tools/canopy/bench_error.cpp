@@ -56,6 +56,7 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
         e.image = readFrameImage(session.ctx, session.targets);
         config["spp"] = fixedSpp_;
         config["converged_flip"] = nullptr;
+        config["ladder"] = nullptr;
     } else {
         // The rungs 1, 2, 4, ... each a frame of its own up to kChunk samples; past it, frames of
         // kChunk samples accumulate onto the rung before (the sample sequence goes on), so the
@@ -64,6 +65,7 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
         Image8 previous;
         uint32_t samples = 0;
         double change = 1.0;
+        nlohmann::json ladder = nlohmann::json::array();
         for (uint32_t rung = 1; rung <= kReferenceMaxSpp; rung *= 2) {
             ref.settings.spp = std::min(rung, kChunk);
             session.accumulate = rung > kChunk;
@@ -71,7 +73,10 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
                 session.render(camera, ref.settings);
             samples = rung;
             Image8 next = readFrameImage(session.ctx, session.targets);
-            if (rung > 1) change = flip(previous, next);
+            if (rung > 1) {
+                change = flip(previous, next);
+                ladder.push_back(change);
+            }
             previous = std::move(next);
             if (rung > 1 && change < convergedFlip_) break;
         }
@@ -81,6 +86,7 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
         e.image = std::move(previous);
         config["spp"] = samples;
         config["converged_flip"] = change;
+        config["ladder"] = std::move(ladder);
     }
     session.accumulate = savedAccumulate;
     session.time = savedTime;

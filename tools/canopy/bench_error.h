@@ -3,10 +3,31 @@
 // of the same view (size, camera, animation time, ambient, exposure and tone mapping) on the same
 // device, converged over samples per pixel: the reference accumulates 1, 2, 4, ... samples until
 // one more doubling changes its FLIP by under kConvergedFlip (`bench --reference-flip F` sets
-// another bound; at most kReferenceMaxSpp samples, and a warning says when that is not enough). So the error of a run measures what its --spp,
-// --depth and --min-weight lose together. `bench --reference-spp N` fixes the reference's samples
-// instead (N = the run's --spp compares a run with its own exact settings). A reference is
-// rendered once per view and kept for the whole bench.
+// another bound; at most kReferenceMaxSpp samples, and a warning says when that is not enough).
+// So the error of a run measures what its --spp, --depth and --min-weight lose together.
+// `bench --reference-spp N` fixes the reference's samples instead (N = the run's --spp compares a
+// run with its own exact settings). A reference is rendered once per view and kept for the whole
+// bench.
+//
+// What the convergence test compares, exactly (ReferenceCache::get):
+// - Rung N is the image of samples 0..N-1 of the pixel's sequence (docs/shading.md, "Samples per
+//   pixel"): up to 64 samples one frame of --spp N; past that, frames of 64 samples accumulated
+//   onto rung N/2's sum (FrameSession::accumulate, the same settings and camera, so the sequence
+//   goes on at s = N/2), which is bit for bit one frame of --spp N. So rung 2N holds rung N's
+//   samples and N more: FLIP(rung N, rung 2N) sees half the difference between the means of two
+//   disjoint halves, the reference's own noise at N samples, not that of another estimate.
+// - The sums are float (the accumulation buffer), the mean is sum x (1 / n) in float; at 4096
+//   samples a sum's rounding is under 4096 x 2^-24 of it, far below one 8-bit code.
+// - The images compared are the displayed ones, as the runs' are: exposed, tone mapped, clamped
+//   and rounded to 8-bit sRGB, then LDR-FLIP at 67 pixels per degree (engine/image/flip.h) over
+//   the whole image. The 8-bit rounding hides differences under half a code value (a pixel
+//   whose mean stays in one code is unchanged), so it never makes a rung look less converged
+//   than its linear image is; FLIP's colour term grows as the difference^0.7 and its feature term
+//   sharpens noise on edges, so the change per doubling falls more slowly than the RMSE's
+//   1 / sqrt(2) for independent samples (by 2^-0.35 per doubling where the colour term rules).
+// - The bound is the reference's own change per doubling (issue 18, point 9), never loosened to
+//   what a scene reaches; a ladder that stops at the cap says so and records its last change
+//   ("converged_flip"), so a plot's reader sees how far the reference is from converged.
 #pragma once
 #include <map>
 #include <string>
@@ -51,7 +72,8 @@ public:
     struct Entry {
         Image8 image;
         nlohmann::json config; ///< configJson of the options that rendered it; "spp" its samples,
-                               ///< "converged_flip" the FLIP of its last doubling (null: fixed spp)
+                               ///< "converged_flip" the FLIP of its last doubling (null: fixed spp),
+                               ///< "ladder" every doubling's: FLIP(rung 2^(i+1), rung 2^i) at i
     };
     /// The reference of `run`'s view at animation time `time` (that of the image it is compared
     /// with), rendered in `session` (whose targets have the run's size) the first time.
