@@ -41,6 +41,10 @@ TEST(OwenSobol, SobolPointsAreTheSequencesOwn) {
         const glm::uvec4 x = gpu::sobol4(i);
         for (int d = 0; d < 4; ++d) EXPECT_EQ(double(x[d]) / 4294967296.0, expect[i][d]) << "point " << i << " dimension " << d;
     }
+    for (uint32_t i : {0u, 1u, 5u, 4095u, 123456789u, 0xFFFFFFFFu}) {
+        const glm::uvec4 x = gpu::sobol4(i);
+        EXPECT_EQ(gpu::sobol2(i), glm::uvec2(x.x, x.y)) << "point " << i;
+    }
     EXPECT_EQ(gpu::reverseBits32(1u), 0x80000000u);
     EXPECT_EQ(gpu::reverseBits32(0x12345678u), 0x1E6A2C48u);
 }

@@ -66,6 +66,17 @@ CANOPY_FN uvec4 sobol4(uint index) {
     return x;
 }
 
+/// Sobol point `index` in its first two dimensions alone (sobol4's x and y): the van der Corput
+/// sequence is the reversed bits; x + 1's direction numbers run only over the index's set bits.
+CANOPY_FN uvec2 sobol2(uint index) {
+    uint y = 0u, v = 0x80000000u;
+    for (uint rest = index; rest != 0u; rest >>= 1u) {
+        if ((rest & 1u) != 0u) y ^= v;
+        v ^= v >> 1u;
+    }
+    return uvec2(reverseBits32(index), y);
+}
+
 /// Point `index` of the shuffled, scrambled sequence of the key whose seeds are `shuffle` (the
 /// index's) and `seeds` (one per dimension), as 32-bit fractions (Burley 2020, Listing 5).
 CANOPY_FN uvec4 owenSobol4(uint index, uint shuffle, uvec4 seeds) {
