@@ -33,7 +33,6 @@
 layout(constant_id = 1) const uint ANY_HIT = 0;
 layout(constant_id = 2) const uint STATS = 0;          // count triangle tests and node visits
 layout(constant_id = 3) const uint TRIANGLE_FLAGS = 0; // the scene has alpha-masked or single-sided triangles
-layout(constant_id = 4) const uint POSTPONE = 1;       // the paper's postponing of triangle groups (CANOPY_WIDE_POSTPONE)
 
 layout(push_constant, scalar) uniform Push { WideTraverseArgs args; };
 
@@ -103,13 +102,11 @@ void trace(uint index) {
         // Postponing (the paper's section 4): while a node group waits too and fewer than a fifth
         // of the subgroup's lanes have triangles to test, the triangle group goes to the stack,
         // only into its lowest third (so at most kWideStackSize / 3 entries are triangle groups).
-        if (POSTPONE != 0u) {
-            uint lanes = subgroupBallotBitCount(subgroupBallot(true));
-            uint testing = subgroupBallotBitCount(subgroupBallot(triGroup.y != 0u));
-            if (triGroup.y != 0u && nodeGroup.y > 0x00FFFFFFu && 5u * testing < lanes && sp < stackLimit / 3u) {
-                stack[sp++] = triGroup;
-                triGroup.y = 0u;
-            }
+        uint lanes = subgroupBallotBitCount(subgroupBallot(true));
+        uint testing = subgroupBallotBitCount(subgroupBallot(triGroup.y != 0u));
+        if (triGroup.y != 0u && nodeGroup.y > 0x00FFFFFFu && 5u * testing < lanes && sp < stackLimit / 3u) {
+            stack[sp++] = triGroup;
+            triGroup.y = 0u;
         }
         if (triGroup.y != 0u) {
             uint bit = uint(findMSB(triGroup.y));

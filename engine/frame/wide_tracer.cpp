@@ -1,7 +1,6 @@
 #include "wide_tracer.h"
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cstring>
 #include "core/error.h"
 #include "passes/wide_collapse.h"
@@ -15,16 +14,6 @@ namespace {
 /// takes ~3 binary levels, so 16 cover the LBVH of any scene measured (docs/benchmarks.md); the
 /// tail finishes deeper ones in one workgroup.
 constexpr uint32_t kLbvhLevels = 16;
-
-/// The paper's postponing of triangle groups (traverse_wide.comp's POSTPONE): on unless
-/// CANOPY_WIDE_POSTPONE=0, a measurement knob (docs/benchmarks.md, "The wide BVH").
-bool postponeTriangles() {
-    const char* env = std::getenv("CANOPY_WIDE_POSTPONE");
-    if (!env) return true;
-    if (std::strcmp(env, "0") == 0) return false;
-    if (std::strcmp(env, "1") == 0) return true;
-    throw Error(std::string("CANOPY_WIDE_POSTPONE: '") + env + "' is not 0 or 1");
-}
 
 class WideTracing final : public Tracer {
 public:
@@ -103,7 +92,7 @@ public:
         a.raysPerId = rays.raysPerId;
         a.stackLimit = stackLimit_;
         const ComputeProgram& program = programVariant(
-            *in_.ctx, traverse_, {rays.anyHit ? 1u : 0u, countVisits_ ? 1u : 0u, triangleFlags(*in_.scene) ? 1u : 0u, postponeTriangles() ? 1u : 0u});
+            *in_.ctx, traverse_, {rays.anyHit ? 1u : 0u, countVisits_ ? 1u : 0u, triangleFlags(*in_.scene) ? 1u : 0u});
         recordPass(*in_.ctx, cmd, in_.renderer->timer, rays.anyHit ? "traverse_shadow" : "traverse", program, rays.count, a,
                    rays.grid);
     }
