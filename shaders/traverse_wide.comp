@@ -1,24 +1,15 @@
 #version 460
 // traverse_wide: one ray per thread over the 8-wide compressed BVH (Ylitie, Karras & Laine 2017,
-// "Efficient Incoherent Ray Traversal on GPUs Through Compressed Wide BVHs", section 4 and
-// Algorithm 1; layout shared/wide_bvh.h). The traversal state is a node group (a node's child base
-// and a hit mask of its internal children, one bit per slot XOR the ray's octant, so the highest bit
-// is the nearest child by the collapse's octant order, with the node's imask in the low byte) and a
-// triangle group (a triangle base and a 24-bit mask of the hit leaves' triangles), both in
-// registers; the stack (kWideStackSize entries of 8 bytes) holds node groups with children left and
-// triangle groups postponed while few lanes of the subgroup have triangles to test (the paper's
-// postponing, its threshold 20% of the lanes). Each loop step tests one triangle or visits one node.
-// Closest hit, or with ANY_HIT the first hit found.
-//
-// The child boxes: the paper's decoding, one fused multiply-add per plane in ray space (t = q *
-// (2^e / d) + (origin - o) / d, the byte q read as 1 + q/256 without a conversion: unitByte),
-// the near and far planes picked per axis by the ray's direction (no min/max per slot), the meta
-// bytes of four slots decoded at once into hit bits, an empty half of the node skipped. The test
-// is conservative: each axis's near and far constants are widened by a bound on the rounding of
-// that form against the exact plane the collapse checked (see `axisSlack`), so a box the exact
-// ray enters is never missed. Triangles with intersect.glsl's watertight test and, with
-// TRIANGLE_FLAGS, surface.glsl's filter. The step cap and the stack
-// bound raise the same error flags as traverse_stack.comp.
+// "Efficient Incoherent Ray Traversal on GPUs Through Compressed Wide BVHs", Algorithm 1; layout
+// shared/wide_bvh.h). The traversal state is a node group (a node's child base and a hit mask of
+// its internal children, one bit per slot XOR the ray's octant, so the highest bit is the nearest
+// child by the collapse's octant order) and a triangle group (a triangle base and a 24-bit mask of
+// the hit leaves' triangles); the stack holds node groups with children left. Each loop step tests
+// one triangle or visits one node. Closest hit, or with ANY_HIT the first hit found. Child boxes
+// are dequantized (no fused multiply-add, as the collapse checked them) and tested with the stack
+// traversal's conservative slab test; triangles with intersect.glsl's watertight test and, with
+// TRIANGLE_FLAGS, surface.glsl's filter. The step cap and the stack bound raise the same error
+// flags as traverse_stack.comp.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -49,25 +40,10 @@ void countVisits() {
     }
 }
 
-// 1 + q / 256 for byte q = j (0..3) of w: the byte put in the top bits of the mantissa of 1.0, an
-// integer shift and mask in the place of an int-to-float conversion (a quarter-rate instruction on
-// NVIDIA's GPUs, and the child test needs 48 per node). t = q s + c = fma(1 + q/256, 256 s, c - 256 s).
-float unitByte(uint w, uint j) { return uintBitsToFloat(((w >> (8u * j)) << 15 & 0x007F8000u) | 0x3F800000u); }
-
-// The slack of one axis's plane distances. t = fma(1 + q/256, 256 s, c - 256 s) with s = 2^e *
-// invDir (exact: a power of two times a float), c = (origin - o) * invDir (two roundings, and
-// invDir's own, up to 2.5 ulp in Vulkan), the shifted constant's two roundings and the fma's (or a
-// multiply and an add's, where a driver splits it) differs from the exact distance of the plane the
-// collapse checked, origin + q * 2^e rounded to float, by less than 11 units of roundoff of |c| and
-// 2300 of |s| (taken as 16 of |c| + 512 |s|), plus that plane's own rounding, one unit of
-// |origin| (taken as 4 of |origin * invDir|), and an absolute floor for flushed denormals. Widening
-// the near and far distances by it keeps the test conservative: at worst a box is entered that
-// the exact ray only grazes. (A node more than ~1e18 wide met by a ray with a direction component
-// below 1e-20 would overflow s: no scene comes near it.)
-float axisSlack(float c, float s, float originTimesInv) {
-    const float g16 = 16.0 * 5.9604645e-8 / (1.0 - 16.0 * 5.9604645e-8);
-    const float g4 = 4.0 * 5.9604645e-8 / (1.0 - 4.0 * 5.9604645e-8);
-    return g16 * (abs(c) + 512.0 * abs(s)) + g4 * abs(originTimesInv) + 1e-30;
+float dequantize(float origin, uint q, float scale) {
+    precise float scaled = float(q) * scale;
+    precise float plane = origin + scaled;
+    return plane;
 }
 
 void trace(uint index) {
@@ -78,15 +54,10 @@ void trace(uint index) {
         return;
     }
     RaySetup rs = setupRay(ray.origin, ray.dir, ray.tmin);
-    // Which of a slot's planes the ray meets first, per axis: the upper one where invDir < 0; the
-    // same signs give the ray's octant.
-    bvec3 negative = lessThan(rs.invDir, vec3(0.0));
-    uint octant = (negative.x ? 4u : 0u) | (negative.y ? 2u : 0u) | (negative.z ? 1u : 0u);
+    uint octant = (ray.dir.x < 0.0 ? 4u : 0u) | (ray.dir.y < 0.0 ? 2u : 0u) | (ray.dir.z < 0.0 ? 1u : 0u);
     uint octantInv = 7u - octant;
-    uint octantInv4 = octantInv * 0x01010101u;
-    uint stackLimit = args.stackLimit == 0u ? kWideStackSize : min(args.stackLimit, kWideStackSize);
 
-    uvec2 stack[kWideStackSize];
+    uvec2 stack[kStackSize];
     uint sp = 0u;
     uvec2 nodeGroup = uvec2(0u, 0x80000000u); // the root: node 0, one hit bit
     uvec2 triGroup = uvec2(0u);
@@ -98,15 +69,6 @@ void trace(uint index) {
         if (++steps > args.stepCap) {
             atomicOr(args.counters.c.errorFlags, kErrorStepCap);
             break;
-        }
-        // Postponing (the paper's section 4): while a node group waits too and fewer than a fifth
-        // of the subgroup's lanes have triangles to test, the triangle group goes to the stack,
-        // only into its lowest third (so at most kWideStackSize / 3 entries are triangle groups).
-        uint lanes = subgroupBallotBitCount(subgroupBallot(true));
-        uint testing = subgroupBallotBitCount(subgroupBallot(triGroup.y != 0u));
-        if (triGroup.y != 0u && nodeGroup.y > 0x00FFFFFFu && 5u * testing < lanes && sp < stackLimit / 3u) {
-            stack[sp++] = triGroup;
-            triGroup.y = 0u;
         }
         if (triGroup.y != 0u) {
             uint bit = uint(findMSB(triGroup.y));
@@ -134,7 +96,7 @@ void trace(uint index) {
             uint node = nodeGroup.x + bitCount(nodeGroup.y & ((1u << slot) - 1u)); // internal children before it
             nodeGroup.y &= ~(1u << bit);
             if (nodeGroup.y > 0x00FFFFFFu) {
-                if (sp >= stackLimit) {
+                if (sp >= kStackSize) {
                     atomicOr(args.counters.c.errorFlags, kErrorStackOverflow);
                     break;
                 }
@@ -144,45 +106,30 @@ void trace(uint index) {
             uvec4 w0 = words.v[5u * node], w1 = words.v[5u * node + 1u];
             uvec4 wx = words.v[5u * node + 2u], wy = words.v[5u * node + 3u], wz = words.v[5u * node + 4u];
             vec3 origin = uintBitsToFloat(w0.xyz);
-            // Per axis: t = q s + c, s = 2^e / d, c = (origin - o) / d, the near constant lowered
-            // and the far one raised by the axis's slack, then shifted for unitByte's 1 + q/256.
-            vec3 s = vec3(uintBitsToFloat((w0.w & 0xFFu) << 23), uintBitsToFloat(((w0.w >> 8) & 0xFFu) << 23),
-                          uintBitsToFloat(((w0.w >> 16) & 0xFFu) << 23)) * rs.invDir;
-            vec3 originInv = origin * rs.invDir;
-            vec3 c = (origin - rs.origin) * rs.invDir;
-            vec3 slack = vec3(axisSlack(c.x, s.x, originInv.x), axisSlack(c.y, s.y, originInv.y), axisSlack(c.z, s.z, originInv.z));
-            vec3 s256 = s * 256.0;
-            vec3 cNear = (c - slack) - s256, cFar = (c + slack) - s256;
+            vec3 scale = vec3(uintBitsToFloat((w0.w & 0xFFu) << 23), uintBitsToFloat(((w0.w >> 8) & 0xFFu) << 23),
+                              uintBitsToFloat(((w0.w >> 16) & 0xFFu) << 23));
             uint hits = 0u;
-            for (uint h = 0u; h < 2u; ++h) {
-                uint meta4 = w1[2u + h];
-                if (meta4 == 0u) continue; // four empty slots
-                // Four slots at once: an internal child (meta 0b001 11sss) gives its octant bit
-                // 24 + (slot ^ octantInv), a leaf its unary triangle count at its offset.
-                uint inner4 = (meta4 & (meta4 << 1)) & 0x10101010u;
-                uint innerBytes4 = (inner4 >> 4) * 0xFFu;
-                uint bitIndex4 = (meta4 ^ (octantInv4 & innerBytes4)) & 0x1F1F1F1Fu;
-                uint childBits4 = (meta4 >> 5) & 0x07070707u;
-                uint nearX = negative.x ? wx[2u + h] : wx[h], farX = negative.x ? wx[h] : wx[2u + h];
-                uint nearY = negative.y ? wy[2u + h] : wy[h], farY = negative.y ? wy[h] : wy[2u + h];
-                uint nearZ = negative.z ? wz[2u + h] : wz[h], farZ = negative.z ? wz[h] : wz[2u + h];
-                for (uint j = 0u; j < 4u; ++j) {
-                    float enter = max(max(fma(unitByte(nearX, j), s256.x, cNear.x), fma(unitByte(nearY, j), s256.y, cNear.y)),
-                                      max(fma(unitByte(nearZ, j), s256.z, cNear.z), ray.tmin));
-                    float leave = min(min(fma(unitByte(farX, j), s256.x, cFar.x), fma(unitByte(farY, j), s256.y, cFar.y)),
-                                      min(fma(unitByte(farZ, j), s256.z, cFar.z), best.t));
-                    if (enter <= leave)
-                        hits |= bitfieldExtract(childBits4, int(8u * j), 8) << bitfieldExtract(bitIndex4, int(8u * j), 8);
-                }
+            for (uint s = 0u; s < 8u; ++s) {
+                uint shift = 8u * (s & 3u), word = s >> 2;
+                uint meta = (w1[2u + word] >> shift) & 0xFFu;
+                if (meta == 0u) continue;
+                vec3 lo = vec3(dequantize(origin.x, (wx[word] >> shift) & 0xFFu, scale.x),
+                               dequantize(origin.y, (wy[word] >> shift) & 0xFFu, scale.y),
+                               dequantize(origin.z, (wz[word] >> shift) & 0xFFu, scale.z));
+                vec3 hi = vec3(dequantize(origin.x, (wx[word + 2u] >> shift) & 0xFFu, scale.x),
+                               dequantize(origin.y, (wy[word + 2u] >> shift) & 0xFFu, scale.y),
+                               dequantize(origin.z, (wz[word + 2u] >> shift) & 0xFFu, scale.z));
+                float tEnter;
+                if (!intersectBox(rs, lo, hi, ray.tmin, best.t, tEnter)) continue;
+                if ((meta & 0x18u) == 0x18u) hits |= 1u << (24u + (s ^ octantInv)); // internal: its octant bit
+                else hits |= (meta >> 5) << (meta & 31u);                          // leaf: its triangles
             }
             nodeGroup = uvec2(w1.x, (hits & 0xFF000000u) | (w0.w >> 24));
             triGroup = uvec2(w1.y, hits & 0x00FFFFFFu);
             continue;
         }
         if (sp == 0u) break;
-        uvec2 popped = stack[--sp];
-        if (popped.y > 0x00FFFFFFu) nodeGroup = popped;
-        else triGroup = popped;
+        nodeGroup = stack[--sp];
     }
     if (best.prim == kInvalid) best.t = kBig;
     storeHit(args.hits, index, best);

@@ -2,10 +2,9 @@
 // wide_collapse: the binary tree (the GPU's LBVH or an uploaded SAH tree) collapsed into the 8-wide
 // compressed BVH of Ylitie, Karras & Laine 2017 (layout: shared/wide_bvh.h), top-down, one level of
 // wide nodes per dispatch, one invocation per node. A node's source waits in `tasks` at the node's
-// own index; the node takes its up to 8 children from the SAH-optimal choice of the paper's section
-// 3.1 (wide_costs' tables, shared/wide_sah.glsl; a range of a large binary leaf is cut in halves,
-// the largest box first), gives them slots by octant, quantizes their boxes, allocates its
-// internal children (contiguous, atomically) and queues them for the next level, and copies its leaves' triangles into the wide triangle array.
+// own index; the node gathers up to 8 children by opening the largest box first, gives them slots
+// by octant, quantizes their boxes, allocates its internal children (contiguous, atomically) and
+// queues them for the next level, and copies its leaves' triangles into the wide triangle array.
 // The last workgroup of a level writes the next level's range and grid (no host round trip). With
 // `tail`, one workgroup finishes every level left, a level per loop round between barriers.
 // The same steps in the same float operations as engine/reference/wide_collapse.cpp (precise: no
@@ -14,7 +13,6 @@
 #include "shared/compute.glsl"
 #include "shared/lbvh_args.h"
 #include "shared/wide_bvh.h"
-#include "shared/wide_sah.glsl"
 
 layout(push_constant, scalar) uniform Push { WideCollapseArgs args; };
 
@@ -32,6 +30,39 @@ float halfArea(Entry e) {
     return a;
 }
 
+// A leaf's range; an internal node's only when both children are leaves whose ranges follow each other.
+bool refRange(uint ref, out uint first, out uint count) {
+    first = 0u;
+    count = 0u;
+    if ((ref & kLeafBit) != 0u) {
+        BvhLeaf leaf = args.binaryLeaves.v[ref & ~kLeafBit];
+        first = leaf.first;
+        count = leaf.count;
+        return true;
+    }
+    BvhNode n = args.binaryNodes.v[ref];
+    if ((n.left & kLeafBit) == 0u || (n.right & kLeafBit) == 0u) return false;
+    BvhLeaf l = args.binaryLeaves.v[n.left & ~kLeafBit], r = args.binaryLeaves.v[n.right & ~kLeafBit];
+    if (l.first + l.count != r.first) return false;
+    first = l.first;
+    count = l.count + r.count;
+    return true;
+}
+
+// A subtree of at most 3 triangles in consecutive positions becomes one leaf; larger ones stay nodes.
+Entry childEntry(uint ref, vec3 lo, vec3 hi) {
+    uint first, count;
+    if ((ref & kLeafBit) != 0u) {
+        refRange(ref, first, count);
+        return Entry(first, count, lo, hi);
+    }
+    BvhNode n = args.binaryNodes.v[ref];
+    uint lf, lc, rf, rc;
+    if (refRange(n.left, lf, lc) && refRange(n.right, rf, rc) && lf + lc == rf && lc + rc <= kWideLeafMax)
+        return Entry(lf, lc + rc, lo, hi);
+    return Entry(ref, kInvalid, lo, hi);
+}
+
 Entry rangeEntry(uint first, uint count) {
     Triangle t0 = args.triangles.v[args.prims.v[first]];
     Entry e = Entry(first, count, t0.v0, t0.v0);
@@ -43,11 +74,16 @@ Entry rangeEntry(uint first, uint count) {
     return e;
 }
 
-// A range's halves.
 void openEntry(Entry e, out Entry first, out Entry second) {
-    uint h = e.b / 2u;
-    first = rangeEntry(e.a, h);
-    second = rangeEntry(e.a + h, e.b - h);
+    if (e.b == kInvalid) {
+        BvhNode n = args.binaryNodes.v[e.a];
+        first = childEntry(n.left, n.lmin, n.lmax);
+        second = childEntry(n.right, n.rmin, n.rmax);
+    } else {
+        uint h = e.b / 2u;
+        first = rangeEntry(e.a, h);
+        second = rangeEntry(e.a + h, e.b - h);
+    }
 }
 
 float powerOfTwo(int e) { return uintBitsToFloat(uint(e + 127) << 23); }
@@ -92,87 +128,31 @@ uint quantizeHigh(float c, float origin, int e) {
     return q;
 }
 
-WideTable tableOf(uint ref, vec3 lo, vec3 hi) {
-    return wideChildTable(args.binaryLeaves, args.prims, args.triangles, args.costs, ref, lo, hi);
-}
-
-struct Pending {
-    uint ref, slots;
-    vec3 lo, hi;
-};
-
-// The children of the wide node rooted at binary internal node `root`, by wide_costs' tables: its
-// 8 slots distributed over its two subtrees, each subtree given k slots either split again
-// (distribute(k) no dearer than one child) or taken as one child, a leaf where that is cheapest.
-// Depth first, the left subtree first.
-uint sahChildren(uint root, out Entry e[8]) {
-    Pending pending[8];
-    uint top = 0u, n = 0u;
-    pending[top++] = Pending(root, 8u, vec3(0.0), vec3(0.0));
-    while (top > 0u) {
-        Pending p = pending[--top];
-        if ((p.ref & kLeafBit) != 0u) {
-            BvhLeaf leaf = args.binaryLeaves.v[p.ref & ~kLeafBit];
-            uint c = leaf.count;
-            if (c > kWideLeafMax && c <= 2u * kWideLeafMax && p.slots >= 2u) { // its halves, two leaves
-                uint h = c / 2u;
-                e[n++] = rangeEntry(leaf.first, h);
-                e[n++] = rangeEntry(leaf.first + h, c - h);
-            } else {
-                e[n++] = Entry(leaf.first, c, p.lo, p.hi); // a leaf, or a range cut greedily below
-            }
-            continue;
-        }
-        BvhNode node = args.binaryNodes.v[p.ref];
-        uint k = 0u;
-        bool split = p.ref == root;
-        WideCost own = args.costs.v[p.ref];
-        if (p.slots >= 2u) {
-            WideTable l = tableOf(node.left, node.lmin, node.lmax), r = tableOf(node.right, node.rmin, node.rmax);
-            float d = wideDistribute(l, r, p.slots, k);
-            split = split || d <= own.cost[0];
-        }
-        if (split) {
-            pending[top++] = Pending(node.right, p.slots - k, node.rmin, node.rmax);
-            pending[top++] = Pending(node.left, k, node.lmin, node.lmax);
-        } else if ((own.range & kWideLeafWins) != 0u) {
-            e[n++] = Entry(own.range & 0x0FFFFFFFu, (own.range >> 28) & 3u, p.lo, p.hi);
-        } else {
-            e[n++] = Entry(p.ref, kInvalid, p.lo, p.hi);
-        }
-    }
-    return n;
-}
-
 void collapseNode(uvec2 task, uint index, uint level) {
     Entry e[8];
     uint n;
     Entry self = Entry(task.x, task.y, vec3(0.0), vec3(0.0));
-    if (task.y == kInvalid) {
-        n = sahChildren(task.x, e);
-    } else if (openable(self)) {
-        // A range of more than 3 triangles (a large binary leaf): cut in halves, the largest box
-        // first, while a slot is free.
+    if (openable(self)) {
         openEntry(self, e[0], e[1]);
         n = 2u;
-        while (n < 8u) {
-            int best = -1;
-            float bestArea = -1.0;
-            for (uint i = 0u; i < n; ++i) {
-                if (!openable(e[i])) continue;
-                float a = halfArea(e[i]);
-                if (a > bestArea) { bestArea = a; best = int(i); }
-            }
-            if (best < 0) break;
-            Entry c0, c1;
-            openEntry(e[best], c0, c1);
-            e[best] = c0;
-            e[n] = c1;
-            ++n;
-        }
     } else {
         e[0] = rangeEntry(self.a, self.b); // the root of a tree that is one small leaf
         n = 1u;
+    }
+    while (n < 8u) {
+        int best = -1;
+        float bestArea = -1.0;
+        for (uint i = 0u; i < n; ++i) {
+            if (!openable(e[i])) continue;
+            float a = halfArea(e[i]);
+            if (a > bestArea) { bestArea = a; best = int(i); }
+        }
+        if (best < 0) break;
+        Entry c0, c1;
+        openEntry(e[best], c0, c1);
+        e[best] = c0;
+        e[n] = c1;
+        ++n;
     }
     vec3 lo = e[0].lo, hi = e[0].hi;
     for (uint i = 1u; i < n; ++i) {

@@ -88,72 +88,14 @@ TEST(WideCollapseCpu, FillsItsNodesAndCutsTheTree) {
     for (TreeKind tree : {TreeKind::Lbvh, TreeKind::Sah}) {
         const reference::Bvh bvh = binaryTree(scene, tree);
         const reference::WideStats s = reference::wideStats(reference::collapseWide(bvh, scene.triangles));
-        const reference::WideStats g =
-            reference::wideStats(reference::collapseWide(bvh, scene.triangles, reference::WideCollapseKind::Greedy));
         const reference::BvhStats b = reference::bvhStats(bvh);
-        std::printf("sphere %s: SAH-optimal %.2f children/node, %.2f triangles/leaf, %u nodes, depth %u; greedy %.2f, %.2f, %u, %u\n",
-                    treeName(tree), s.childrenPerNode, s.trianglesPerLeaf, s.nodes, s.depth, g.childrenPerNode,
-                    g.trianglesPerLeaf, g.nodes, g.depth);
-        // Measured: LBVH 7.5 children per node against the greedy's 4.3 (2329 nodes against 2815,
-        // depth 6 both); SAH 6.9 against 3.2 (1802 nodes against 3713, depth 6 against 5).
-        EXPECT_GT(s.childrenPerNode, g.childrenPerNode + 2.0) << treeName(tree);
-        EXPECT_LT(s.nodes, g.nodes) << treeName(tree);
-        EXPECT_LE(s.depth, g.depth + 1) << treeName(tree);
+        // Measured: LBVH 4.3 children and 2.2 triangles per leaf, 2815 nodes for 20479; SAH 3.2, 2.5.
+        EXPECT_GT(s.childrenPerNode, 3.0) << treeName(tree);
+        EXPECT_GT(s.trianglesPerLeaf, 2.0) << treeName(tree) << ": subtrees of up to 3 triangles become one leaf";
         EXPECT_LT(s.depth, b.depth / 2) << treeName(tree) << ": a wide level should take more than two binary levels";
-        EXPECT_LE(s.nodes, b.nodes / 4) << treeName(tree);
+        EXPECT_LE(s.nodes, b.nodes / 3) << treeName(tree);
     }
 }
-
-// The SAH-optimal collapse is optimal by its own cost model (reference::wideSahCost, over the
-// true boxes) among the collapses of the same binary tree: never dearer than the greedy one.
-void expectSahNoDearerThanGreedy(const Scene& scene, const std::string& name, uint32_t leaf) {
-    for (TreeKind tree : {TreeKind::Lbvh, TreeKind::Sah}) {
-        const reference::Bvh bvh = binaryTree(scene, tree, leaf);
-        const WideBvh s = reference::collapseWide(bvh, scene.triangles);
-        const WideBvh g = reference::collapseWide(bvh, scene.triangles, reference::WideCollapseKind::Greedy);
-        ASSERT_EQ(reference::validateWideBvh(s, scene.triangles), "") << name;
-        const double cs = reference::wideSahCost(s), cg = reference::wideSahCost(g);
-        // float sums in the tables against double ones here: a relative 1e-5
-        EXPECT_LE(cs, cg * (1.0 + 1e-5)) << name << " " << treeName(tree) << " leaves " << leaf;
-        EXPECT_GT(cs, 0.0) << name;
-    }
-}
-
-TEST(WideCollapseCpu, SahCollapseIsNoDearerThanTheGreedyOne) {
-    uint32_t i = 0;
-    for (const Scene& scene : smallScenes())
-        for (uint32_t leaf : {1u, 3u, 4u}) expectSahNoDearerThanGreedy(scene, "small scene " + std::to_string(i++), leaf);
-    expectSahNoDearerThanGreedy(loadScene(scenePathOf("cornell_box")), "cornell_box", 4);
-    expectSahNoDearerThanGreedy(hard::closedSphere({148376.0, 1234.0, -223423.0}, 2.0, 5), "far_sphere", 4);
-}
-
-class WideCollapseCorpus : public ::testing::TestWithParam<SceneCase> {};
-
-// On the scenes of tools/gpu_bench_wide.sh: cheaper and fuller than the greedy collapse, and no
-// deeper than the traversal's stack allows (kWideStackSize).
-TEST_P(WideCollapseCorpus, SahCollapseBeatsTheGreedyOne) {
-    CANOPY_SCENE(path, GetParam().name);
-    const Scene scene = loadScene(path);
-    for (TreeKind tree : {TreeKind::Lbvh, TreeKind::Sah}) {
-        const reference::Bvh bvh = binaryTree(scene, tree, tree == TreeKind::Sah ? gpu::kWideLeafMax : 4u);
-        const WideBvh s = reference::collapseWide(bvh, scene.triangles);
-        const WideBvh g = reference::collapseWide(bvh, scene.triangles, reference::WideCollapseKind::Greedy);
-        const reference::WideStats ss = reference::wideStats(s), gs = reference::wideStats(g);
-        const double cs = reference::wideSahCost(s), cg = reference::wideSahCost(g);
-        std::printf("%s %s: SAH-optimal %.2f children/node, %.2f triangles/leaf, %u nodes, depth %u, cost %.4g; "
-                    "greedy %.2f, %.2f, %u, %u, %.4g\n",
-                    GetParam().name, treeName(tree), ss.childrenPerNode, ss.trianglesPerLeaf, ss.nodes, ss.depth, cs,
-                    gs.childrenPerNode, gs.trianglesPerLeaf, gs.nodes, gs.depth, cg);
-        EXPECT_LE(cs, cg * (1.0 + 1e-5)) << treeName(tree);
-        EXPECT_GT(ss.childrenPerNode, gs.childrenPerNode) << treeName(tree);
-        EXPECT_LE(ss.depth, gpu::kWideStackSize - gpu::kWideStackSize / 3) << treeName(tree);
-    }
-}
-
-INSTANTIATE_TEST_SUITE_P(Corpus, WideCollapseCorpus,
-                         ::testing::Values(SceneCase{"StanfordBunny"}, SceneCase{"2CylinderEngine"},
-                                           SceneCase{"TransmissionTest"}, SceneCase{"MetalRoughSpheresNoTextures"}),
-                         sceneCaseName);
 
 TEST(WideCollapseCpu, TheCheckerCatchesBrokenTrees) {
     const Scene scene = hard::closedSphere({0.0, 0.0, 0.0}, 1.0, 3);
@@ -200,39 +142,6 @@ void expectGpuCollapseMatches(const Scene& scene, const std::string& name, const
         }
     gpu.reset();
     EXPECT_EQ(validationMessageCount(), 0u);
-}
-
-// wide_costs' tables (read back after the collapse) against the CPU's, bit for bit.
-void expectGpuCostTablesMatch(const Scene& scene, const std::string& name, const reference::LbvhOptions& lbvh = {}) {
-    auto gpu = buildOnGpu(scene, lbvh);
-    for (TreeKind tree : {TreeKind::Lbvh, TreeKind::Sah}) {
-        auto t = wideTracer(*gpu, tree);
-        const reference::Bvh binary = tree == TreeKind::Sah ? reference::buildBinnedSah(scene.triangles, wideSahOptions())
-                                                            : readbackBuiltBvh(*gpu->ctx, gpu->builder, gpu->scene.triangleCount);
-        const std::vector<gpu::WideCost> cpu = reference::wideCostTables(binary, scene.triangles);
-        ASSERT_FALSE(cpu.empty()) << name;
-        const std::vector<gpu::WideCost> g = readbackVector<gpu::WideCost>(*gpu->ctx, wideCollapseOf(*t)->costs, cpu.size());
-        uint32_t differing = 0;
-        std::string first;
-        for (size_t i = 0; i < cpu.size(); ++i)
-            if (std::memcmp(&cpu[i], &g[i], sizeof(gpu::WideCost)) != 0) {
-                if (!differing++)
-                    first = "node " + std::to_string(i) + ": cost[0] " + std::to_string(g[i].cost[0]) + " / " +
-                            std::to_string(cpu[i].cost[0]) + ", range " + std::to_string(g[i].range) + " / " +
-                            std::to_string(cpu[i].range);
-            }
-        EXPECT_EQ(differing, 0u) << name << " " << treeName(tree) << " of " << cpu.size() << ", first " << first;
-    }
-    gpu.reset();
-    EXPECT_EQ(validationMessageCount(), 0u);
-}
-
-TEST(WideCollapseGpu, CostTablesEqualTheCpus) {
-    expectGpuCostTablesMatch(loadScene(scenePathOf("cornell_box")), "cornell_box");
-    expectGpuCostTablesMatch(hard::needlesAndDegenerates(3000, 5), "needles");
-    reference::LbvhOptions big;
-    big.maxLeafSize = 16;
-    expectGpuCostTablesMatch(hard::sharedCentroid(5000, glm::vec3(0.25f, -0.5f, 2.0f), 9), "shared_centroid_leaf16", big);
 }
 
 TEST(WideCollapseGpu, EqualsTheCpuCollapseAndPassesTheChecker) {
@@ -366,62 +275,6 @@ TEST(WideTraversalHard, NoRayFromInsideAClosedSphereLeaks) {
         for (const gpu::Hit& h : traceRays(*gpu->ctx, gpu->renderer, *t, rays, false)) leaks += h.prim == gpu::kInvalid;
         EXPECT_EQ(leaks, 0u) << treeName(tree);
     }
-    gpu.reset();
-    EXPECT_EQ(validationMessageCount(), 0u);
-}
-
-// The traversal orders a node's children by the ray's octant (its direction's signs, taken from
-// the safe reciprocal, so -0.0 counts as positive): rays of each octant on their own, with
-// components of +-0.0 and +-1e-30 among them, give the brute force's closest hits on the hard cases.
-TEST(WideTraversalHard, EveryOctantMatchesTheOracle) {
-    for (const auto& [scene, name] : {std::pair{hard::closedSphere({148376.0, 1234.0, -223423.0}, 2.0, 4), "far_sphere"},
-                                      std::pair{hard::wideExtents(), "wide_extents"},
-                                      std::pair{hard::needlesAndDegenerates(5000, 5), "needles_degenerate"},
-                                      std::pair{hard::subdividedSquare(1024, 3), "subdivided_square"}}) {
-        auto gpu = buildOnGpu(scene);
-        for (TreeKind tree : {TreeKind::Lbvh, TreeKind::Sah}) {
-            auto t = wideTracer(*gpu, tree);
-            for (uint32_t octant = 0; octant < 8; ++octant) {
-                std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Random, 1500, 40 + octant);
-                for (size_t i = 0; i < rays.size(); ++i) {
-                    glm::vec3& d = rays[i].dir;
-                    for (int k = 0; k < 3; ++k) {
-                        const float sign = (octant >> (2 - k)) & 1u ? -1.0f : 1.0f;
-                        d[k] = sign * std::fabs(d[k]);
-                        if (i % 8 == size_t(k)) d[k] = sign * 0.0f;          // -0.0 in a "negative" octant
-                        if (i % 8 == size_t(k) + 3) d[k] = sign * 1e-30f;    // below the safe reciprocal's floor
-                    }
-                    if (d == glm::vec3(0.0f)) d.z = 1.0f;
-                }
-                const HitComparison c = compareWithOracle(scene, rays, traceRays(*gpu->ctx, gpu->renderer, *t, rays, false), true);
-                EXPECT_EQ(c.mismatches, 0u) << name << " " << treeName(tree) << " octant " << octant << ": " << c.firstMismatch;
-                EXPECT_GT(c.hits, 0u) << name << " octant " << octant;
-            }
-        }
-        gpu.reset();
-    }
-    EXPECT_EQ(validationMessageCount(), 0u);
-}
-
-// The wide traversal's stack guard: with room for one entry the stack overflows on a sphere's
-// rays, and the trace says so (as the stack traversal's guard does); with the whole stack the same
-// rays give the oracle's hits.
-TEST(WideTraversalHard, StackOverflowIsReported) {
-    const Scene scene = hard::closedSphere({0.0, 0.0, 0.0}, 1.0, 5);
-    auto gpu = buildOnGpu(scene);
-    auto t = wideTracer(*gpu, TreeKind::Lbvh);
-    const std::vector<gpu::Ray> rays = makeRays(scene, RayKind::Random, 2000, 17);
-    setWideStackLimit(*t, 1);
-    try {
-        traceRays(*gpu->ctx, gpu->renderer, *t, rays, false);
-        ADD_FAILURE() << "a one-entry stack must overflow on a wide tree of depth > 2";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("stack overflowed"), std::string::npos) << e.what();
-    }
-    setWideStackLimit(*t, 0);
-    const HitComparison c = compareWithOracle(scene, rays, traceRays(*gpu->ctx, gpu->renderer, *t, rays, false), true);
-    EXPECT_EQ(c.mismatches, 0u) << c.firstMismatch;
-    t.reset();
     gpu.reset();
     EXPECT_EQ(validationMessageCount(), 0u);
 }

@@ -6,7 +6,6 @@
 #include "core/scope_exit.h"
 #include "scene/emissive_lights.h"
 #include "shaders/shared/lbvh_args.h"
-#include "shaders/shared/wide_bvh.h"
 #include "tracers.h"
 #include "zorder.h"
 
@@ -244,8 +243,7 @@ static void throwOnErrorFlags(const VulkanContext& ctx, const gpu::FrameCounters
                               " iterations per invocation; lavapipe); --traversal treelet splits the work; frame abandoned"
                         : std::string("traversal ran past its step cap (a malformed BVH?); frame abandoned"));
     if (out.errorFlags & gpu::kErrorStackOverflow)
-        throw Error("traversal stack overflowed (BVH deeper than the traversal's stack: " + std::to_string(gpu::kStackSize) +
-                    " binary levels, or " + std::to_string(gpu::kWideStackSize) + " entries of --traversal wide)");
+        throw Error("traversal stack overflowed (BVH deeper than " + std::to_string(gpu::kStackSize) + ")");
     if (out.errorFlags & gpu::kErrorTreeletBounds)
         throw Error("treelet traversal: a work queue, ray id, treelet index or round count outside its range (a "
                     "malformed treelet layout?); frame abandoned");

@@ -90,7 +90,6 @@ public:
         a.rayCount = rays.count;
         a.stepCap = wideStepCap(*in_.ctx, in_.scene->triangleCount);
         a.raysPerId = rays.raysPerId;
-        a.stackLimit = stackLimit_;
         const ComputeProgram& program = programVariant(
             *in_.ctx, traverse_, {rays.anyHit ? 1u : 0u, countVisits_ ? 1u : 0u, triangleFlags(*in_.scene) ? 1u : 0u});
         recordPass(*in_.ctx, cmd, in_.renderer->timer, rays.anyHit ? "traverse_shadow" : "traverse", program, rays.count, a,
@@ -123,7 +122,6 @@ public:
         levels_ = levels;
         collapsed_ = false;
     }
-    void setStackLimit(uint32_t entries) { stackLimit_ = entries; }
 
 private:
     /// The session's GPU tree is built, as this tracer's kind (the LBVH or PLOC share its buffers).
@@ -135,7 +133,6 @@ private:
     bool collapsed_ = false;
     uint64_t collapsedOf_ = 0;   ///< the LBVH build the wide tree was collapsed from
     uint32_t levels_ = 0;        ///< level dispatches before the tail (0: the tracer's choice)
-    uint32_t stackLimit_ = 0;    ///< stack entries the traversal may use (0: kWideStackSize)
     bool countVisits_ = false;
     bool sahBuilt_ = false;
     uint32_t sahLevels_ = 1;
@@ -157,10 +154,6 @@ const WideCollapse* wideCollapseOf(Tracer& tracer) {
 
 void setWideCollapseLevels(Tracer& tracer, uint32_t levels) {
     if (auto* t = dynamic_cast<WideTracing*>(&tracer)) t->setLevels(levels);
-}
-
-void setWideStackLimit(Tracer& tracer, uint32_t entries) {
-    if (auto* t = dynamic_cast<WideTracing*>(&tracer)) t->setStackLimit(entries);
 }
 
 reference::SahOptions wideSahOptions() { return {16, gpu::kWideLeafMax, 1.0f}; }

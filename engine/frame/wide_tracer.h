@@ -22,10 +22,6 @@ const WideCollapse* wideCollapseOf(Tracer& tracer);
 /// level below the root to the tail); 0 restores the tracer's own choice. Marks the tree stale.
 void setWideCollapseLevels(Tracer& tracer, uint32_t levels);
 
-/// Stack entries the wide traversal may use (tests: a small limit makes its overflow guard fire);
-/// 0 restores all kWideStackSize.
-void setWideStackLimit(Tracer& tracer, uint32_t entries);
-
 /// The binned SAH tree the wide tracer collapses (--bvh sah): leaves of at most 3 triangles, the
 /// wide layout's own limit, so that the SAH decides them rather than the collapse cutting larger ones.
 reference::SahOptions wideSahOptions();

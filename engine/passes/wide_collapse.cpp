@@ -15,18 +15,12 @@ WideCollapse createWideCollapse(const VulkanContext& ctx, uint32_t maxTriangles)
     c.tasks = createBuffer(ctx, VkDeviceSize(c.capacity) * 8, "wide collapse tasks");
     c.header = createBuffer(ctx, sizeof(gpu::WideHeader), "wide header");
     c.levels = createBuffer(ctx, (gpu::kWideMaxLevels + 1) * sizeof(gpu::WideLevel), "wide collapse levels");
-    c.costProgram = createProgram(ctx, "wide_costs", sizeof(gpu::WideCostArgs), gpu::kWorkgroupSize);
-    c.costs = createBuffer(ctx, VkDeviceSize(c.capacity) * sizeof(gpu::WideCost), "wide collapse costs");
-    c.parents = createBuffer(ctx, VkDeviceSize(c.capacity) * 4, "wide collapse parents");
-    c.arrivals = createBuffer(ctx, VkDeviceSize(c.capacity) * 4, "wide collapse arrivals");
     return c;
 }
 
 void destroyWideCollapse(const VulkanContext& ctx, WideCollapse& c) {
     destroyProgram(ctx, c.program);
-    destroyProgram(ctx, c.costProgram);
-    for (GpuBuffer* b : {&c.nodes, &c.triangles, &c.tasks, &c.header, &c.levels, &c.costs, &c.parents, &c.arrivals})
-        destroyBuffer(ctx, *b);
+    for (GpuBuffer* b : {&c.nodes, &c.triangles, &c.tasks, &c.header, &c.levels}) destroyBuffer(ctx, *b);
 }
 
 void recordWideCollapse(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, WideCollapse& c,
@@ -43,30 +37,12 @@ void recordWideCollapse(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer
     a.tasks = c.tasks.address;
     a.header = c.header.address;
     a.levels = c.levels.address;
-    a.costs = c.costs.address;
     a.capacity = c.capacity;
     a.localSize = c.program.localSize;
     const uint32_t pair = beginPass(ctx, cmd, timer, "wide_collapse");
     vkCmdFillBuffer(cmd, c.header.buffer, 0, VK_WHOLE_SIZE, 0);
     vkCmdFillBuffer(cmd, c.levels.buffer, 0, VK_WHOLE_SIZE, 0);
-    vkCmdFillBuffer(cmd, c.arrivals.buffer, 0, VK_WHOLE_SIZE, 0);
     computeBarrier(cmd);
-    // The cost tables: parents, then the climb (one invocation per binary internal node each).
-    gpu::WideCostArgs k{};
-    k.binaryNodes = tree.nodes;
-    k.binaryLeaves = tree.leaves;
-    k.prims = tree.prims;
-    k.triangles = tree.triangles;
-    k.binaryHeader = tree.header;
-    k.costs = c.costs.address;
-    k.parents = c.parents.address;
-    k.arrivals = c.arrivals.address;
-    k.capacity = c.capacity;
-    for (uint32_t mode : {0u, 1u}) {
-        k.mode = mode;
-        dispatch(cmd, c.costProgram, c.capacity, k);
-        computeBarrier(cmd);
-    }
     a.level = 0;
     dispatch(cmd, c.program, 1, a);
     computeBarrier(cmd);
@@ -79,7 +55,7 @@ void recordWideCollapse(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer
     a.level = levels;
     a.tail = 1;
     dispatch(cmd, c.program, c.program.localSize, a);
-    endPass(ctx, cmd, timer, pair, levels + 3);
+    endPass(ctx, cmd, timer, pair, levels + 1);
     computeBarrier(cmd);
 }
 

@@ -1,7 +1,6 @@
 // wide_collapse: the binary tree collapsed into the 8-wide compressed BVH on the GPU (Ylitie,
 // Karras & Laine 2017; shaders/wide_collapse.comp, its CPU oracle engine/reference/wide_bvh.h).
-// First the SAH-optimal collapse's cost tables (wide_costs: parents, then bottom up); level 0 (the
-// root) is a dispatch of one workgroup; levels 1 .. levels-1 are indirect dispatches
+// Level 0 (the root) is a dispatch of one workgroup; levels 1 .. levels-1 are indirect dispatches
 // whose grids the level before wrote; then one workgroup finishes whatever levels are left. The
 // whole collapse is one timed pass, "wide_collapse"; nothing is read back.
 #pragma once
@@ -18,15 +17,11 @@ namespace canopy {
 struct WideCollapse {
     uint32_t capacity = 0; ///< nodes and triangles the buffers hold: max(triangles, 1)
     ComputeProgram program;
-    ComputeProgram costProgram; ///< wide_costs
     GpuBuffer nodes;       ///< gpu::WideNode
     GpuBuffer triangles;   ///< gpu::WideTriangle, leaf order
     GpuBuffer tasks;       ///< uvec2 per node: its binary source while it waits for its level
     GpuBuffer header;      ///< gpu::WideHeader
     GpuBuffer levels;      ///< gpu::WideLevel, kWideMaxLevels + 1
-    GpuBuffer costs;       ///< gpu::WideCost per binary internal node
-    GpuBuffer parents;     ///< uint per binary internal node
-    GpuBuffer arrivals;    ///< uint per binary internal node (wide_costs' climb)
 };
 
 WideCollapse createWideCollapse(const VulkanContext& ctx, uint32_t maxTriangles);

@@ -3,13 +3,9 @@
 // collapse of a binary tree (the LBVH or the binned SAH tree) exactly as wide_collapse.comp does
 // it, the oracle of that GPU pass, and the validity checker of any wide tree (the GPU's read back).
 //
-// The collapse, per wide node (top-down, level by level): its children are the SAH-optimal choice
-// of the paper's section 3.1 (cost tables bottom up over the binary tree, shaders/shared/
-// wide_sah.glsl; then the root's 8 slots distributed over its subtrees by the tables), a range of
-// more than 3 triangles (a large binary leaf) cut in halves, the largest first; or, with
-// WideCollapseKind::Greedy (the yardstick: what the GPU did before), start from the binary node's
-// two children and, while fewer than 8, open the child of largest surface area that can be opened
-// (a binary internal node, or a range of more than 3 triangles); then give each child
+// The collapse, per wide node (top-down, level by level): start from the binary node's two
+// children; while fewer than 8, open the child of largest surface area that can be opened (a
+// binary internal node, or a range of more than 3 triangles, cut in halves); then give each child
 // a slot by octant (slot s holds the child nearest along octant s's direction, greedily by the
 // smallest dot(child centre - node centre, direction)), and quantize the child boxes
 // conservatively (dequantized as the traversal does, every plane lies on or outside the child).
@@ -29,20 +25,8 @@ struct WideBvh {
     uint32_t depth = 0;                        ///< levels of nodes
 };
 
-enum class WideCollapseKind { Sah, Greedy };
-
-/// The wide tree of a binary tree over `triangles` (the scene's, flattened order); Sah is what
-/// wide_collapse.comp does.
-WideBvh collapseWide(const Bvh& binary, const std::vector<gpu::Triangle>& triangles,
-                     WideCollapseKind kind = WideCollapseKind::Sah);
-
-/// wide_costs.comp's tables: one per binary internal node (none for a tree of one leaf).
-std::vector<gpu::WideCost> wideCostTables(const Bvh& binary, const std::vector<gpu::Triangle>& triangles);
-
-/// The SAH cost of a wide tree by the collapse's own model, over the true boxes of its subtrees
-/// (from the triangles, not the quantized ones): kWideNodeCost times the box's half area per node,
-/// kWidePrimCost times the box's half area per triangle of a leaf.
-double wideSahCost(const WideBvh& wide);
+/// The wide tree of a binary tree over `triangles` (the scene's, flattened order).
+WideBvh collapseWide(const Bvh& binary, const std::vector<gpu::Triangle>& triangles);
 
 /// A child plane as the traversal dequantizes it: origin + q * 2^(e - 127), no fused multiply-add.
 float wideDequantize(float origin, uint32_t q, uint32_t biasedExponent);

@@ -1,9 +1,7 @@
 // The CPU collapse of a binary tree into the 8-wide compressed BVH (Ylitie, Karras & Laine 2017),
-// step for step as shaders/wide_costs.comp and shaders/wide_collapse.comp: the same cost tables
-// (shared/wide_sah.glsl), children, slot order and quantization, in the same float operations (no
-// fused multiply-add on either side: the shaders mark them precise), so that the two trees are
-// equal node for node (compareWideBvh). The greedy collapse the GPU used before (open the largest
-// box until 8 children) stays here as the SAH-optimal one's yardstick (WideCollapseKind::Greedy).
+// step for step as shaders/wide_collapse.comp: the same greedy opening, slot order and
+// quantization, in the same float operations (no fused multiply-add on either side: the shader
+// marks them precise), so that the two trees are equal node for node (compareWideBvh).
 #include "wide_bvh.h"
 
 #include <algorithm>
@@ -36,33 +34,19 @@ struct Entry {
 
 bool openable(const Entry& e) { return e.b == kInvalid || e.b > kWideLeafMax; }
 
-float halfArea(glm::vec3 lo, glm::vec3 hi) {
-    const float dx = hi.x - lo.x, dy = hi.y - lo.y, dz = hi.z - lo.z;
+float halfArea(const Entry& e) {
+    const float dx = e.hi.x - e.lo.x, dy = e.hi.y - e.lo.y, dz = e.hi.z - e.lo.z;
     const float xy = dx * dy, yz = dy * dz, zx = dz * dx;
     return (xy + yz) + zx;
 }
-float halfArea(const Entry& e) { return halfArea(e.lo, e.hi); }
-glm::vec3 min3(glm::vec3 a, glm::vec3 b) { return {fmin2(a.x, b.x), fmin2(a.y, b.y), fmin2(a.z, b.z)}; }
-glm::vec3 max3(glm::vec3 a, glm::vec3 b) { return {fmax2(a.x, b.x), fmax2(a.y, b.y), fmax2(a.z, b.z)}; }
-
-// A subtree's cost table (shared/wide_sah.glsl's WideTable).
-struct Table {
-    float c[7] = {};
-    uint32_t range = 0;
-};
 
 class Collapse {
 public:
-    Collapse(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, WideCollapseKind kind)
-        : bvh_(bvh), tris_(tris), kind_(kind) {}
+    Collapse(const Bvh& bvh, const std::vector<gpu::Triangle>& tris) : bvh_(bvh), tris_(tris) {}
 
     WideBvh run() {
         WideBvh out;
         if (bvh_.root == kInvalid) return out;
-        if (kind_ == WideCollapseKind::Sah && !(bvh_.root & kLeafBit)) {
-            costs_.resize(bvh_.nodes.size());
-            tables(bvh_.root);
-        }
         std::vector<uint32_t> taskA{0}, taskB{kInvalid};
         if (bvh_.root & kLeafBit) {
             const gpu::BvhLeaf& leaf = bvh_.leaves[bvh_.root & ~kLeafBit];
@@ -138,168 +122,19 @@ private:
         }
     }
 
-public:
-    std::vector<gpu::WideCost> costTables() {
-        std::vector<gpu::WideCost> out;
-        if (bvh_.root == kInvalid || (bvh_.root & kLeafBit)) return out;
-        costs_.resize(bvh_.nodes.size());
-        tables(bvh_.root);
-        for (const Table& t : costs_) {
-            gpu::WideCost w{};
-            std::copy(t.c, t.c + 7, w.cost);
-            w.range = t.range;
-            out.push_back(w);
-        }
-        return out;
-    }
-
-private:
-    // --- The SAH-optimal collapse's tables (wide_sah.glsl, wide_costs.comp) ---
-    void rangeBox(uint32_t first, uint32_t count, glm::vec3& lo, glm::vec3& hi) const {
-        const Entry e = range(first, count);
-        lo = e.lo;
-        hi = e.hi;
-    }
-    Table childTable(uint32_t ref, glm::vec3 lo, glm::vec3 hi) const {
-        if (!(ref & kLeafBit)) return costs_[ref];
-        Table t;
-        const gpu::BvhLeaf& leaf = bvh_.leaves[ref & ~kLeafBit];
-        const uint32_t n = leaf.count;
-        const float a = halfArea(lo, hi);
-        if (n <= kWideLeafMax) {
-            const float x = (a * float(n)) * gpu::kWidePrimCost;
-            std::fill(t.c, t.c + 7, x);
-            t.range = leaf.first | n << 28 | gpu::kWideLeafWins;
-        } else if (n <= 2 * kWideLeafMax) {
-            const uint32_t h = n / 2;
-            glm::vec3 lo0, hi0, lo1, hi1;
-            rangeBox(leaf.first, h, lo0, hi0);
-            rangeBox(leaf.first + h, n - h, lo1, hi1);
-            const float a0 = halfArea(lo0, hi0), a1 = halfArea(lo1, hi1);
-            const float x0 = (a0 * float(h)) * gpu::kWidePrimCost, x1 = (a1 * float(n - h)) * gpu::kWidePrimCost;
-            const float d = x0 + x1;
-            const float node = a * gpu::kWideNodeCost;
-            t.c[0] = node + d;
-            std::fill(t.c + 1, t.c + 7, d);
-        } else {
-            const float node = a * gpu::kWideNodeCost;
-            const float tests = (a * float(n)) * gpu::kWidePrimCost;
-            std::fill(t.c, t.c + 7, node + tests);
-        }
-        return t;
-    }
-    static float distribute(const Table& l, const Table& r, uint32_t j, uint32_t& bestK) {
-        float best = 0.0f;
-        bestK = 0;
-        for (uint32_t k = 1; k < j; ++k) {
-            const float s = l.c[k - 1] + r.c[j - k - 1];
-            if (bestK == 0 || s < best) {
-                best = s;
-                bestK = k;
-            }
-        }
-        return best;
-    }
-    // Post-order: the tables of n's subtree, then n's (wide_costs.comp's computeTable).
-    void tables(uint32_t root) {
-        std::vector<std::pair<uint32_t, bool>> todo{{root, false}};
-        while (!todo.empty()) {
-            auto [n, childrenDone] = todo.back();
-            todo.pop_back();
-            const gpu::BvhNode& node = bvh_.nodes[n];
-            if (!childrenDone) {
-                todo.push_back({n, true});
-                if (!(node.right & kLeafBit)) todo.push_back({node.right, false});
-                if (!(node.left & kLeafBit)) todo.push_back({node.left, false});
-                continue;
-            }
-            const Table l = childTable(node.left, node.lmin, node.lmax), r = childTable(node.right, node.rmin, node.rmax);
-            const float a = halfArea(min3(node.lmin, node.rmin), max3(node.lmax, node.rmax));
-            uint32_t k = 0;
-            const float nodeCost = a * gpu::kWideNodeCost;
-            const float internal = nodeCost + distribute(l, r, 8, k);
-            const uint32_t cl = (l.range >> 28) & 3u, cr = (r.range >> 28) & 3u;
-            const uint32_t fl = l.range & 0x0FFFFFFFu, fr = r.range & 0x0FFFFFFFu;
-            const bool small = cl != 0 && cr != 0 && fl + cl == fr && cl + cr <= kWideLeafMax;
-            Table w;
-            w.range = small ? fl | (cl + cr) << 28 : 0u;
-            float one = internal;
-            if (small) {
-                const float leaf = (a * float(cl + cr)) * gpu::kWidePrimCost;
-                if (leaf <= internal) {
-                    one = leaf;
-                    w.range |= gpu::kWideLeafWins;
-                }
-            }
-            w.c[0] = one;
-            for (uint32_t j = 2; j <= 7; ++j) {
-                const float d = distribute(l, r, j, k);
-                w.c[j - 1] = d <= one ? d : one;
-            }
-            costs_[n] = w;
-        }
-    }
-    // wide_collapse.comp's sahChildren: the children of the wide node rooted at binary node `root`.
-    uint32_t sahChildren(uint32_t root, Entry (&e)[8]) const {
-        struct Pending {
-            uint32_t ref, slots;
-            glm::vec3 lo, hi;
-        };
-        Pending pending[8];
-        uint32_t top = 0, n = 0;
-        pending[top++] = {root, 8, glm::vec3(0.0f), glm::vec3(0.0f)};
-        while (top > 0) {
-            const Pending p = pending[--top];
-            if (p.ref & kLeafBit) {
-                const gpu::BvhLeaf& leaf = bvh_.leaves[p.ref & ~kLeafBit];
-                const uint32_t c = leaf.count;
-                if (c > kWideLeafMax && c <= 2 * kWideLeafMax && p.slots >= 2) {
-                    const uint32_t h = c / 2;
-                    e[n++] = range(leaf.first, h);
-                    e[n++] = range(leaf.first + h, c - h);
-                } else {
-                    e[n++] = {leaf.first, c, p.lo, p.hi};
-                }
-                continue;
-            }
-            const gpu::BvhNode& node = bvh_.nodes[p.ref];
-            uint32_t k = 0;
-            bool split = p.ref == root;
-            const Table& own = costs_[p.ref];
-            if (p.slots >= 2) {
-                const Table l = childTable(node.left, node.lmin, node.lmax), r = childTable(node.right, node.rmin, node.rmax);
-                const float d = distribute(l, r, p.slots, k);
-                split = split || d <= own.c[0];
-            }
-            if (split) {
-                pending[top++] = {node.right, p.slots - k, node.rmin, node.rmax};
-                pending[top++] = {node.left, k, node.lmin, node.lmax};
-            } else if (own.range & gpu::kWideLeafWins) {
-                e[n++] = {own.range & 0x0FFFFFFFu, (own.range >> 28) & 3u, p.lo, p.hi};
-            } else {
-                e[n++] = {p.ref, kInvalid, p.lo, p.hi};
-            }
-        }
-        return n;
-    }
-
     void node(WideBvh& out, std::vector<uint32_t>& taskA, std::vector<uint32_t>& taskB, uint32_t index) {
         Entry e[8];
         uint32_t n = 0;
         const Entry self{taskA[index], taskB[index]};
-        const bool sah = kind_ == WideCollapseKind::Sah && self.b == kInvalid;
-        if (sah) {
-            n = sahChildren(self.a, e);
-        } else if (openable(self)) {
+        if (openable(self)) {
             open(self, e[0], e[1]);
             n = 2;
         } else {
             e[0] = range(self.a, self.b); // the root of a tree that is one small leaf
             n = 1;
         }
-        // Greedy (and a range of a large binary leaf in either kind): open the largest openable
-        // child while a slot is free.
-        while (!sah && n < 8) {
+        // Open the largest openable child while a slot is free.
+        while (n < 8) {
             int best = -1;
             float bestArea = -1.0f;
             for (uint32_t i = 0; i < n; ++i) {
@@ -432,8 +267,6 @@ public:
 private:
     const Bvh& bvh_;
     const std::vector<gpu::Triangle>& tris_;
-    WideCollapseKind kind_;
-    std::vector<Table> costs_;   ///< per binary internal node (Sah)
     uint32_t triangleCount_ = 0;
 };
 
@@ -444,12 +277,8 @@ float wideDequantize(float origin, uint32_t q, uint32_t biasedExponent) {
     return origin + scaled;
 }
 
-std::vector<gpu::WideCost> wideCostTables(const Bvh& binary, const std::vector<gpu::Triangle>& triangles) {
-    return Collapse(binary, triangles, WideCollapseKind::Sah).costTables();
-}
-
-WideBvh collapseWide(const Bvh& binary, const std::vector<gpu::Triangle>& triangles, WideCollapseKind kind) {
-    return Collapse(binary, triangles, kind).run();
+WideBvh collapseWide(const Bvh& binary, const std::vector<gpu::Triangle>& triangles) {
+    return Collapse(binary, triangles).run();
 }
 
 } // namespace canopy::reference

@@ -155,43 +155,7 @@ std::string compareNode(const WideBvh& a, uint32_t ia, const WideBvh& b, uint32_
     return "";
 }
 
-double halfAreaOf(const Box& b) {
-    const double dx = double(b.hi.x) - b.lo.x, dy = double(b.hi.y) - b.lo.y, dz = double(b.hi.z) - b.lo.z;
-    return dx * dy + dy * dz + dz * dx;
-}
-
-// The SAH cost of node `index`'s subtree; its true bounds into `bounds`.
-double subtreeCost(const WideBvh& w, uint32_t index, Box& bounds) {
-    const gpu::WideNode& n = w.nodes[index];
-    double cost = 0.0;
-    uint32_t inner = 0;
-    for (uint32_t s = 0; s < 8; ++s) {
-        const uint32_t meta = metaOf(n, s);
-        if (meta == 0) continue;
-        Box sub;
-        if (isInner(meta)) {
-            cost += subtreeCost(w, n.childBase + inner++, sub);
-        } else {
-            for (uint32_t t = 0; t < leafCount(meta); ++t) {
-                const gpu::WideTriangle& tri = w.triangles[n.triangleBase + (meta & 31u) + t];
-                sub.add(tri.v0);
-                sub.add(tri.v1);
-                sub.add(tri.v2);
-            }
-            cost += double(gpu::kWidePrimCost) * leafCount(meta) * halfAreaOf(sub);
-        }
-        bounds.add(sub);
-    }
-    return cost + double(gpu::kWideNodeCost) * halfAreaOf(bounds);
-}
-
 } // namespace
-
-double wideSahCost(const WideBvh& wide) {
-    if (wide.root == kInvalid || wide.nodes.empty()) return 0.0;
-    Box root;
-    return subtreeCost(wide, 0, root);
-}
 
 std::string validateWideBvh(const WideBvh& wide, const std::vector<gpu::Triangle>& triangles) {
     return Checker(wide, triangles).run();

@@ -20,12 +20,6 @@ CANOPY_CONST uint kWideArity = 8u;
 CANOPY_CONST uint kWideLeafMax = 3u;        // triangles of one leaf child
 CANOPY_CONST uint kWideInnerMeta = 0x20u;   // meta of an internal child: 0b001 << 5 | (24 + slot)
 CANOPY_CONST uint kWideMaxLevels = 96u;     // level dispatches the collapse may record (then its tail loops on)
-// traverse_wide's stack: node groups (a node's remaining hit children) and postponed triangle groups,
-// 8 bytes each. A ray pushes at most one node group per wide level below the root and postpones a
-// triangle group only into the stack's lowest third, so a wide tree of up to 17 levels never
-// overflows it (the corpus scenes' trees have at most 12, tests/test_wide_bvh.cpp's
-// WideCollapseCorpus); a deeper one raises kErrorStackOverflow, as the stack traversal's 64 do.
-CANOPY_CONST uint kWideStackSize = 24u;
 
 // One node, 80 bytes, read as five 16-byte words by the traversal.
 //  origin, exponents: child box plane = origin + q * 2^(e - 127), q one byte; e per axis, one byte
@@ -67,21 +61,7 @@ struct WideLevel {
     uint gridX; uint gridY; uint gridZ; uint pad1;
 };
 
-// The SAH-optimal collapse (the paper's section 3.1): per binary internal node, cost[i - 1] is the
-// least SAH cost of its subtree as at most i (1..7) children of a wide node (cNode per wide node's
-// box area, cPrim per triangle times its leaf's box area). `range`: bits 0..27 the first sorted
-// position and bits 28..29 the count (1..3) when the subtree is at most 3 triangles in consecutive
-// positions (0: it is not), bit 31 set when as one child it is cheapest as a leaf. 32 bytes
-CANOPY_CONST float kWideNodeCost = 1.0;   // a wide node visit: 8 quantized box tests
-CANOPY_CONST float kWidePrimCost = 0.3;   // one triangle test against it
-CANOPY_CONST uint kWideLeafWins = 0x80000000u;
-struct WideCost {
-    float cost[7];
-    uint range;
-};
-
 #ifndef __cplusplus
-layout(buffer_reference, scalar, buffer_reference_align = 4) coherent buffer WideCostBuffer { WideCost v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer WideNodeBuffer { WideNode v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer WideTriangleBuffer { WideTriangle v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) coherent buffer WideHeaderBuffer { WideHeader h; };
@@ -105,28 +85,10 @@ struct WideCollapseArgs {
     CANOPY_REF(WideTaskBuffer) tasks;         // one per node
     CANOPY_REF(WideHeaderBuffer) header;
     CANOPY_REF(WideLevelBuffer) levels;       // kWideMaxLevels + 1
-    CANOPY_REF(WideCostBuffer) costs;         // wide_costs' table, one per binary internal node
     uint level;
     uint tail;                                // 1: one workgroup finishes every level from `level` on
     uint capacity;                            // nodes and triangles the buffers hold
     uint localSize;
-};
-
-// wide_costs: the cost table of the SAH-optimal collapse, bottom up over the binary tree. Mode 0:
-// one invocation per binary internal node writes its internal children's parent (the builders'
-// own parent links are not relied on); mode 1: every node whose children are leaves starts a climb,
-// the last of a node's internal children to arrive (one atomic counter per node) computes it.
-struct WideCostArgs {
-    CANOPY_REF(NodeBuffer) binaryNodes;
-    CANOPY_REF(LeafBuffer) binaryLeaves;
-    CANOPY_REF(UintBuffer) prims;
-    CANOPY_REF(TriangleBuffer) triangles;
-    CANOPY_REF(LbvhHeaderBuffer) binaryHeader;
-    CANOPY_REF(WideCostBuffer) costs;
-    CANOPY_REF(UintBuffer) parents;           // one per binary internal node
-    CANOPY_REF(UintBuffer) arrivals;          // one per binary internal node, 0 at the start
-    uint mode;
-    uint capacity;                            // binary internal nodes the buffers hold
 };
 
 // traverse_wide: closest hit or any hit per ray (as TraverseArgs, over the wide tree).
@@ -144,7 +106,7 @@ struct WideTraverseArgs {
     uint rayCount;
     uint stepCap;
     uint raysPerId;
-    uint stackLimit;                          // entries of the stack used: 0 all kWideStackSize (tests: fewer)
+    uint pad;
 };
 
 #ifdef __cplusplus
@@ -152,9 +114,7 @@ static_assert(sizeof(WideNode) == 80, "WideNode layout");
 static_assert(sizeof(WideTriangle) == 48, "WideTriangle layout");
 static_assert(sizeof(WideHeader) == 16, "WideHeader layout");
 static_assert(sizeof(WideLevel) == 32, "WideLevel layout");
-static_assert(sizeof(WideCollapseArgs) == 104, "WideCollapseArgs layout");
-static_assert(sizeof(WideCost) == 32, "WideCost layout");
-static_assert(sizeof(WideCostArgs) == 72, "WideCostArgs layout");
+static_assert(sizeof(WideCollapseArgs) == 96, "WideCollapseArgs layout");
 static_assert(sizeof(WideTraverseArgs) == 96, "WideTraverseArgs layout");
 } // namespace canopy::gpu
 #endif
