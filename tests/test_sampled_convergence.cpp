@@ -11,6 +11,7 @@
 #include "engine/reference/cpu_render.h"
 #include "engine/scene/environment_map.h"
 #include "support/built_scene.h"
+#include "support/reference_settings.h"
 #include "support/shading_scenes.h"
 #include "support/test_support.h"
 
@@ -114,14 +115,7 @@ TEST(SampledConvergence, GpuFrameOfTheRoomMatchesTheReference) {
                                       vec3(1.0f, 0.0f, 0.0f), 70.0f, w, h);
     FrameSettings fs;
     fs.spp = 16;
-    ref::CpuRenderSettings c;
-    c.depth = fs.depth;
-    c.minWeight = fs.minWeight;
-    c.ambient = fs.ambient;
-    c.exposure = fs.exposure;
-    c.toneMap = fs.toneMap;
-    c.spp = fs.spp;
-    const ref::CpuRender cpu = ref::renderReference(s, cam, c);
+    const ref::CpuRender cpu = ref::renderReference(s, cam, cpuSettings(fs));
     auto b = buildOnGpu(s);
     const BuiltScene::Rendered g = b->renderFresh(cam, fs);
     writePng(outDir() + "/skylight_room.gpu.png", g.image);

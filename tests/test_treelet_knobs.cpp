@@ -18,21 +18,6 @@ using namespace canopy::test;
 
 namespace {
 
-/// Rays whose hit differs from the stack traversal's (a tie at the same t between two triangles
-/// is no difference: the traversal order picks one).
-uint32_t differencesFromStack(const std::vector<gpu::Hit>& stack, const std::vector<gpu::Hit>& treelet, std::string& first) {
-    uint32_t diff = 0;
-    for (size_t i = 0; i < stack.size(); ++i) {
-        bool same = stack[i].prim == treelet[i].prim ? stack[i].t == treelet[i].t
-                                                     : stack[i].t == treelet[i].t && stack[i].prim != gpu::kInvalid &&
-                                                           treelet[i].prim != gpu::kInvalid;
-        if (!same && diff++ == 0)
-            first = "ray " + std::to_string(i) + ": stack prim " + std::to_string(stack[i].prim) + " t " +
-                    std::to_string(stack[i].t) + ", treelet prim " + std::to_string(treelet[i].prim) + " t " +
-                    std::to_string(treelet[i].t);
-    }
-    return diff;
-}
 
 struct Knobs {
     bool persistent, fused;

@@ -226,4 +226,18 @@ HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>&
     return c;
 }
 
+uint32_t differencesFromStack(const std::vector<gpu::Hit>& stack, const std::vector<gpu::Hit>& other, std::string& first) {
+    uint32_t diff = 0;
+    for (size_t i = 0; i < stack.size(); ++i) {
+        bool same = stack[i].prim == other[i].prim ? stack[i].t == other[i].t
+                                                   : stack[i].t == other[i].t && stack[i].prim != gpu::kInvalid &&
+                                                         other[i].prim != gpu::kInvalid;
+        if (!same && diff++ == 0)
+            first = "ray " + std::to_string(i) + ": stack prim " + std::to_string(stack[i].prim) + " t " +
+                    std::to_string(stack[i].t) + ", other prim " + std::to_string(other[i].prim) + " t " +
+                    std::to_string(other[i].t);
+    }
+    return diff;
+}
+
 } // namespace canopy::test

@@ -2,6 +2,7 @@
 // start inside the scene, axis-parallel rays.
 #pragma once
 #include <cstdint>
+#include <string>
 #include <vector>
 #include "engine/scene/scene.h"
 
@@ -29,5 +30,10 @@ struct HitComparison {
 HitComparison compareWithOracle(const Scene& scene, const std::vector<gpu::Ray>& rays,
                                 const std::vector<gpu::Hit>& gpuHits, bool closest, double relTol = 1e-5,
                                 double tieMargin = 1e-6);
+
+/// Rays whose hit differs from the stack traversal's: another triangle or another t, except where
+/// two triangles are hit at exactly the same t and the traversal order picks one. `first`
+/// describes the first such ray.
+uint32_t differencesFromStack(const std::vector<gpu::Hit>& stack, const std::vector<gpu::Hit>& other, std::string& first);
 
 } // namespace canopy::test
