@@ -227,6 +227,25 @@ TEST(Bench, TheDefaultReferenceIsConvergedAndErrorFallsWithSamples) {
     EXPECT_EQ(s["error"]["rmse"].get<double>(), 0.0) << "the converged reference is the reference settings' image";
 }
 
+TEST(Bench, TheReferenceLadderGoesPastOneFramesSamplesWithReferenceMaxSpp) {
+    // A bound no ladder reaches: it runs to its last rung, the largest power of two up to
+    // --reference-max-spp. 8192 is past what one frame (--spp) and the viewer's sum take (4096),
+    // so the accumulation must go on past its usual cap; a doubling that added no samples would
+    // change nothing and end the ladder early with a FLIP change of 0.
+    std::string dir = tempDir("bench-max-spp");
+    const std::string box = sourcePath("assets/cornell_box.gltf");
+    CommandResult r = runCanopy("bench " + box + " --device lavapipe --width 2 --height 2 --frames 1 --warmup 0 "
+                                "--reference-flip 1e-9 --reference-max-spp 12000 --json " + dir + "/b.json", 600);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("did not converge by 8192 samples"), std::string::npos) << r.err;
+    const nlohmann::json ref = readJson(dir + "/b.json")[0]["error"]["reference"];
+    EXPECT_EQ(ref["spp"].get<int>(), 8192);
+    ASSERT_EQ(ref["ladder"].size(), 13u);
+    CommandResult bad = runCanopy("bench " + box + " --device lavapipe --reference-max-spp 65537", 60);
+    EXPECT_NE(bad.exitCode, 0);
+    EXPECT_NE(bad.err.find("--reference-max-spp"), std::string::npos) << bad.err;
+}
+
 TEST(Bench, AnAnimatedSceneIsComparedAtItsImagesTime) {
     // Frames of an animated scene advance 1/60 s each; the image of the last timed frame (frame 2
     // of 3 here) is compared with a reference at that same time, so a scene without mirrors has

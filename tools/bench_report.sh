@@ -4,7 +4,8 @@
 #   CANOPY DEVICE WIDTH HEIGHT FRAMES WARMUP TIMEOUT OUT
 #   SCENES PARETO_SCENES BATCH_SCENES COHERENCE_SCENES (arrays of scene files; missing ones are
 #   skipped with a line on stderr), PARETO_DEPTHS PARETO_MIN_WEIGHTS PARETO_SPPS BATCHES (sweep
-#   value lists), REFERENCE_FLIP (the converged reference's bound, bench --reference-flip)
+#   value lists), REFERENCE_FLIP (the converged reference's bound, bench --reference-flip),
+#   REFERENCE_MAX_SPP (its ladder's last rung, bench --reference-max-spp)
 # Experiments (each record of $OUT/report.jsonl carries its name as "experiment"):
 #   scenes     every scene, default settings, stack and treelet traversal (per-pass bars, Fig. 8)
 #   pareto     scenes with mirrors or glass, every --spp x --depth x --min-weight against the
@@ -47,7 +48,7 @@ want() { [[ " ${EXPERIMENTS:-scenes pareto batch coherence} " == *" $1 "* ]]; }
 want scenes && for s in "${SCENES[@]}"; do run scenes "$s" --sweep traversal=stack,treelet; done
 want pareto && for s in "${PARETO_SCENES[@]}"; do
   run pareto "$s" --sweep spp="${PARETO_SPPS:-1}" --sweep depth="$PARETO_DEPTHS" --sweep min-weight="$PARETO_MIN_WEIGHTS" \
-    --reference-flip "${REFERENCE_FLIP:-0.001}"
+    --reference-flip "${REFERENCE_FLIP:-0.001}" --reference-max-spp "${REFERENCE_MAX_SPP:-4096}"
 done
 want batch && for s in "${BATCH_SCENES[@]}"; do run batch "$s" --traversal treelet --sweep batch="$BATCHES"; done
 want coherence && for s in "${COHERENCE_SCENES[@]}"; do

@@ -28,6 +28,12 @@ SCENES=("$G"/assets/*.gltf "$S/Duck/Duck.glb" "$S/StanfordBunny/StanfordBunny.gl
 PARETO_SCENES=("$G/assets/cornell_box_glass.gltf" "$G/assets/glass_prism.gltf" "$S/TransmissionTest/TransmissionTest.glb"
                "$S/TransmissionRoughnessTest/TransmissionRoughnessTest.glb"
                "$S/MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb")
+# PARETO_ONLY="glass_prism TransmissionTest ...": those of the Pareto scenes alone (by file name).
+if [ -n "${PARETO_ONLY:-}" ]; then
+  kept=()
+  for s in "${PARETO_SCENES[@]}"; do n=$(basename "$s"); [[ " $PARETO_ONLY " == *" ${n%.*} "* ]] && kept+=("$s"); done
+  PARETO_SCENES=("${kept[@]}")
+fi
 PARETO_DEPTHS=${PARETO_DEPTHS:-0,1,2,4,8}
 PARETO_MIN_WEIGHTS=${PARETO_MIN_WEIGHTS:-0.1,0.01,0.0001}
 PARETO_SPPS=${PARETO_SPPS:-1,2,4,8}

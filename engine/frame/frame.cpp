@@ -354,10 +354,10 @@ void submitFrame(const VulkanContext& ctx, Renderer& r, const GpuScene& s, Trace
     accumulate.shadows = variant.shadows;
 
     // The sum goes on from the samples of the frames before (recorded before this one, so run
-    // before it) or restarts; a sum of kMaxAccumulatedSamples takes no more.
+    // before it) or restarts; a sum of slot.accumulationCap samples takes no more.
     if (!slot.accumulate) t.samplesInSum = 0;
     const uint32_t firstSample = t.samplesInSum;
-    const uint32_t samples = std::min(settings.spp, kMaxAccumulatedSamples - firstSample);
+    const uint32_t samples = std::min(settings.spp, slot.accumulationCap - std::min(firstSample, slot.accumulationCap));
 
     // Bulk synchronous and driven by the GPU: every live slot's ray is traced, shaded (which
     // writes its shadow rays and its next ray, and lists the slot when it has one), its shadow

@@ -212,6 +212,7 @@ struct FrameSlot {
     /// Set by the caller: the frame adds its samples to the targets' sum (FrameTargets::samplesInSum),
     /// continuing their sample sequence; else the sum restarts with sample 0.
     bool accumulate = false;
+    uint32_t accumulationCap = kMaxAccumulatedSamples; ///< set by the caller: the most samples the sum takes
     GpuBuffer image;          ///< host-visible copy of the frame's image (made on first use)
     uint32_t imageWidth = 0, imageHeight = 0;
     FrameStats partial;       ///< what the host knew when it submitted (treelet rounds, iterations)

@@ -176,6 +176,7 @@ void FrameSession::record(const gpu::CameraGpu& given, const FrameSettings& sett
     // Frames reach the GPU in the order they are recorded (each behind the one before), so the
     // frame recorded after this one sees the sum this one leaves.
     slot.accumulate = accumulate && sameAsLastFrame(camera, settings);
+    slot.accumulationCap = accumulationCap;
     last_.reset(); // set again once the frame is submitted: a frame that fails restarts the sum
     Tracer& t = tracerFor(settings);
     FrameStats build;

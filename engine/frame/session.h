@@ -101,6 +101,10 @@ public:
     /// equal the frame before adds its samples to the image's running sum, with the sample
     /// sequence going on from there; any change restarts the sum (FrameStats::samples counts it).
     bool accumulate = false;
+    /// The most samples a pixel's sum takes (the viewer's and record's kMaxAccumulatedSamples, so
+    /// that one frame of --spp N renders any accumulated image again); bench's converging
+    /// reference raises it to --reference-max-spp.
+    uint32_t accumulationCap = kMaxAccumulatedSamples;
 
 private:
     void release();

@@ -46,6 +46,8 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
     if (found != entries_.end()) return found->second;
     const double savedTime = session.time;
     const bool savedAccumulate = session.accumulate;
+    const uint32_t savedCap = session.accumulationCap;
+    session.accumulationCap = std::max(maxSpp_, kMaxAccumulatedSamples);
     session.time = time;
     const gpu::CameraGpu camera = cameraToGpu(pose, run.width, run.height, session.origin);
     Entry& e = entries_[id];
@@ -66,12 +68,15 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
         uint32_t samples = 0;
         double change = 1.0;
         nlohmann::json ladder = nlohmann::json::array();
-        for (uint32_t rung = 1; rung <= kReferenceMaxSpp; rung *= 2) {
+        for (uint32_t rung = 1; rung <= maxSpp_; rung *= 2) {
             ref.settings.spp = std::min(rung, kChunk);
             session.accumulate = rung > kChunk;
             for (uint32_t done = rung > kChunk ? samples : 0; done < rung; done += ref.settings.spp)
                 session.render(camera, ref.settings);
             samples = rung;
+            if (session.targets.samplesInSum != rung) // the sum stopped at a cap: no rung past it would change
+                throw Error("bench: the reference's sum holds " + std::to_string(session.targets.samplesInSum) +
+                            " samples, not the rung's " + std::to_string(rung));
             Image8 next = readFrameImage(session.ctx, session.targets);
             if (rung > 1) {
                 change = flip(previous, next);
@@ -89,6 +94,7 @@ const ReferenceCache::Entry& ReferenceCache::get(FrameSession& session, const Fr
         config["ladder"] = std::move(ladder);
     }
     session.accumulate = savedAccumulate;
+    session.accumulationCap = savedCap;
     session.time = savedTime;
     e.config = std::move(config);
     return e;

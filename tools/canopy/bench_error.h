@@ -3,7 +3,7 @@
 // of the same view (size, camera, animation time, ambient, exposure and tone mapping) on the same
 // device, converged over samples per pixel: the reference accumulates 1, 2, 4, ... samples until
 // one more doubling changes its FLIP by under kConvergedFlip (`bench --reference-flip F` sets
-// another bound; at most kReferenceMaxSpp samples, and a warning says when that is not enough).
+// another bound; at most kReferenceMaxSpp samples or --reference-max-spp, and a warning says when that is not enough).
 // So the error of a run measures what its --spp, --depth and --min-weight lose together.
 // `bench --reference-spp N` fixes the reference's samples instead (N = the run's --spp compares a
 // run with its own exact settings). A reference is rendered once per view and kept for the whole
@@ -16,8 +16,10 @@
 //   goes on at s = N/2), which is bit for bit one frame of --spp N. So rung 2N holds rung N's
 //   samples and N more: FLIP(rung N, rung 2N) sees half the difference between the means of two
 //   disjoint halves, the reference's own noise at N samples, not that of another estimate.
-// - The sums are float (the accumulation buffer), the mean is sum x (1 / n) in float; at 4096
-//   samples a sum's rounding is under 4096 x 2^-24 of it, far below one 8-bit code.
+// - The sums are float (the accumulation buffer, one addition per sample), the mean is sum x (1 / n)
+//   in float: n additions move the mean by at most n / 2 x 2^-24 of it (0.012% at 4096 samples,
+//   0.2% at --reference-max-spp's 65536), under one 8-bit code (0.8% of the value at the top of
+//   the sRGB range, more below).
 // - The images compared are the displayed ones, as the runs' are: exposed, tone mapped, clamped
 //   and rounded to 8-bit sRGB, then LDR-FLIP at 67 pixels per degree (engine/image/flip.h) over
 //   the whole image. The 8-bit rounding hides differences under half a code value (a pixel
@@ -59,7 +61,8 @@ FrameOptions referenceOptions(const FrameOptions& run);
 
 /// A doubling of the reference's samples that changes its FLIP by less than this ends the ladder.
 inline constexpr double kConvergedFlip = 0.001;
-/// The most samples a converging reference accumulates (the ladder's last rung).
+/// The most samples a converging reference accumulates by default (the ladder's last rung;
+/// `bench --reference-max-spp N` takes it up to 65536).
 inline constexpr uint32_t kReferenceMaxSpp = 4096;
 
 /// References rendered so far in one bench, by view.
@@ -67,8 +70,9 @@ class ReferenceCache {
 public:
     /// fixedSpp 0: converge each reference (the ladder above, until a doubling changes FLIP by
     /// under convergedFlip); else render it at fixedSpp samples.
-    explicit ReferenceCache(uint32_t fixedSpp = 0, double convergedFlip = kConvergedFlip)
-        : fixedSpp_(fixedSpp), convergedFlip_(convergedFlip) {}
+    explicit ReferenceCache(uint32_t fixedSpp = 0, double convergedFlip = kConvergedFlip,
+                            uint32_t maxSpp = kReferenceMaxSpp)
+        : fixedSpp_(fixedSpp), convergedFlip_(convergedFlip), maxSpp_(maxSpp) {}
     struct Entry {
         Image8 image;
         nlohmann::json config; ///< configJson of the options that rendered it; "spp" its samples,
@@ -84,6 +88,7 @@ private:
     std::map<std::string, Entry> entries_;
     uint32_t fixedSpp_ = 0;
     double convergedFlip_ = kConvergedFlip;
+    uint32_t maxSpp_ = kReferenceMaxSpp;
 };
 
 } // namespace canopy::cli

@@ -497,7 +497,8 @@ int runBench(int argc, char** argv) {
     std::vector<BenchResult> results;
     // One reference per view for the whole bench (a new device: a new reference); converged unless
     // --reference-spp fixes its samples.
-    ReferenceCache references(uint32_t(args.integer("reference-spp")), args.number("reference-flip"));
+    ReferenceCache references(uint32_t(args.integer("reference-spp")), args.number("reference-flip"),
+                              uint32_t(args.integer("reference-max-spp")));
     for (size_t i = 0; i < runs.size(); ++i) {
         fitSession(session, i ? &runs[i - 1].options : nullptr, runs[i].options, scene);
         if (anyDriver) session->requireDriver(); // before any run, not after the first few

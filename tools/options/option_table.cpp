@@ -173,6 +173,10 @@ std::vector<ToolTable> makeToolTables() {
                      0.001, true, true),
           intOption("reference-spp", "N", "the reference's samples per pixel, fixed (0: converged, --reference-flip)", 0,
                     4096, 0),
+          intOption("reference-max-spp", "N",
+                    "the converging reference's most samples per pixel (its last rung: the largest power of two up "
+                    "to N)",
+                    2, 65536, 4096),
           flagOption("build-only", "time the GPU's LBVH build alone")}}};
     t.push_back({"bench", bench, withFrame(bench)});
 
