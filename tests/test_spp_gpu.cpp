@@ -23,6 +23,7 @@
 #include "engine/frame/session.h"
 #include "engine/image/image.h"
 #include "engine/reference/cpu_render.h"
+#include "engine/scene/environment_map.h"
 #include "engine/scene/scene.h"
 #include "shaders/shared/sample_sequence.h"
 #include "support/built_scene.h"
@@ -121,9 +122,9 @@ TEST(SampleSequence, ReferenceAveragesItsSamples) {
     const ref::CpuScene cpuScene = ref::prepareCpuScene(scene);
     for (uint32_t i : {0u, 77u, 143u}) {
         const uint32_t x = i % 12, y = i / 12;
-        glm::vec3 sum(0.0f);
-        for (uint32_t s = 0; s < 4; ++s) sum += ref::shadePixel(cpuScene, cam, four, x, y, s).radiance;
-        EXPECT_EQ(b.linear[i], sum * 0.25f) << i;
+        ref::SampleSum sum;
+        for (uint32_t s = 0; s < 4; ++s) sum.add(ref::shadePixel(cpuScene, cam, four, x, y, s).radiance, s == 0);
+        EXPECT_EQ(b.linear[i], sum.sum * 0.25f) << i;
         EXPECT_EQ(a.linear[i], ref::shadePixel(cpuScene, cam, one, x, y, 0).radiance) << i;
     }
     ref::CpuRenderSettings none;
@@ -317,6 +318,48 @@ TEST(Accumulation, StopsAtItsCap) {
     EXPECT_EQ(after.samples, kMaxAccumulatedSamples);
     EXPECT_EQ(after.primaryRays, 0u);
     EXPECT_TRUE(readFrameImage(session.ctx, session.targets).rgba == image.rgba);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+// accumulate.comp sums with Kahan's compensation (SampleSum on the CPU): n equal samples mean
+// that sample within a float's rounding. A plain float sum of 16384 equal samples is 1.4e-4 to
+// 1.6e-4 of itself off (enough to move a converged image's 8-bit codes: the bench's ladder past
+// 4096 samples); the compensated one stays within 2^-23.
+TEST(Accumulation, ALongSumOfEqualSamplesKeepsItsMean) {
+    const glm::vec3 value(0.7f, 0.123f, 0.31f);
+    ref::SampleSum cpu;
+    glm::vec3 plain(0.0f);
+    for (uint32_t s = 0; s < 16384; ++s) {
+        cpu.add(value, s == 0);
+        plain = s == 0 ? value : plain + value;
+    }
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(cpu.sum[c] / 16384.0f, value[c], value[c] * 1.2e-7f) << c;
+        EXPECT_GT(std::abs(plain[c] / 16384.0f - value[c]), value[c] * 1e-4f) << c << ": the plain sum drifts";
+    }
+
+    // The GPU: a view of a constant environment alone (the camera looks away from the box), every
+    // sample of every pixel the same radiance, 8192 samples in two frames past the viewer's cap.
+    Scene scene = loadScene(cornell());
+    ImageF sky;
+    sky.width = sky.height = 1;
+    sky.channels = 3;
+    sky.data = {value.r, value.g, value.b};
+    scene.environment = environmentFromImage(sky, "constant sky");
+    CameraPose pose;
+    pose.eye = glm::dvec3(0.0, 0.0, 1e3);
+    pose.target = glm::dvec3(0.0, 0.0, 2e3);
+    const gpu::CameraGpu cam = cameraToGpu(pose, 2, 2);
+    FrameSession session(lavapipeSession(scene, 2, 2), scene);
+    session.accumulate = true;
+    session.accumulationCap = 8192;
+    FrameSettings settings = withSpp(4096);
+    settings.linearImage = true;
+    session.render(cam, settings);
+    EXPECT_EQ(session.render(cam, settings).samples, 8192u);
+    const ImageF linear = readFrameLinear(session.ctx, session.targets);
+    ASSERT_EQ(linear.data.size(), 12u);
+    for (size_t i = 0; i < 12; ++i) EXPECT_NEAR(linear.data[i], value[i % 3], value[i % 3] * 2.5e-7f) << i;
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 

@@ -148,7 +148,7 @@ FrameTargets createFrameTargets(const VulkanContext& ctx, uint32_t width, uint32
     t.shadowHits = createBuffer(ctx, shadows * sizeof(gpu::Hit), "shadow hits");
     t.shadowContribution = createBuffer(ctx, shadows * sizeof(glm::vec3), "shadow contributions");
     t.image = createBuffer(ctx, pixels * sizeof(uint32_t), "image");
-    t.sum = createBuffer(ctx, pixels * sizeof(glm::vec3), "radiance sum");
+    t.sum = createBuffer(ctx, 2 * pixels * sizeof(glm::vec3), "radiance sum"); // sums, then their compensations (accumulate.comp)
     t.counters = createBuffer(ctx, sizeof(gpu::FrameCounters), "frame counters");
     t.states = createBuffer(ctx, pixels * sizeof(gpu::PathState), "ray slots");
     t.live = createBuffer(ctx, kMaxShadeIterations * sizeof(uint32_t), "live slots per iteration");

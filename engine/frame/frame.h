@@ -95,7 +95,7 @@ struct FrameTargets {
     GpuBuffer liveGrids;                   ///< per iteration the grids live_dispatch wrote (6 uint32)
     GpuBuffer pixelOfRay;                  ///< uint32 per ray: zorderPixels(width, height)
     GpuBuffer linear;                      ///< vec3 per pixel, with FrameSettings::linearImage (made on first use)
-    GpuBuffer sum;                         ///< vec3 per pixel: the radiance summed over the samples (accumulate.comp)
+    GpuBuffer sum;                         ///< vec3 per pixel: the radiance summed over the samples, then per pixel its Kahan compensation (accumulate.comp)
     /// Samples in `sum`, as the frames recorded so far leave it (frames run in the order they were
     /// recorded, so the host's count is the GPU's); 0: the next frame restarts the sum.
     uint32_t samplesInSum = 0;

@@ -179,18 +179,19 @@ CpuRender renderReference(const Scene& scene, const gpu::CameraGpu& camera, cons
     const float mean = sampleScale(settings.spp);
     for (uint32_t y = 0; y < camera.height; ++y)
         for (uint32_t x = 0; x < camera.width; ++x) {
-            // The samples in order, the first written and the rest added, as accumulate.comp sums them.
-            glm::vec3 sum(0.0f);
+            // The samples in order, the first written and the rest added with Kahan's compensation,
+            // as accumulate.comp sums them (the same float operations in the same order).
+            SampleSum total;
             for (uint32_t sample = 0; sample < settings.spp; ++sample) {
                 const CpuPath path = shadePixel(cpuScene, camera, settings, x, y, sample);
-                sum = sample == 0 ? path.radiance : sum + path.radiance;
+                total.add(path.radiance, sample == 0);
                 out.rays.primary += path.rays.primary;
                 out.rays.shadow += path.rays.shadow;
                 out.rays.reflection += path.rays.reflection;
                 out.rays.refraction += path.rays.refraction;
             }
             const size_t i = size_t(y) * camera.width + x;
-            glm::vec3 c = sum * mean;
+            glm::vec3 c = total.sum * mean;
             out.linear[i] = c;
             if (std::isnan(c.r) || std::isnan(c.g) || std::isnan(c.b)) {
                 out.nanFound = true;

@@ -32,6 +32,23 @@ struct CpuRenderSettings {
     std::optional<bool> reflection, transmission;
 };
 
+/// A pixel's sum of samples as accumulate.comp keeps it: the first sample written, every later one
+/// added with Kahan's compensation (the low bits the float additions lost, added back with the next).
+struct SampleSum {
+    glm::vec3 sum{0.0f}, lost{0.0f};
+    void add(const glm::vec3& radiance, bool first) {
+        if (first) {
+            sum = radiance;
+            lost = glm::vec3(0.0f);
+            return;
+        }
+        const glm::vec3 y = radiance - lost;
+        const glm::vec3 next = sum + y;
+        lost = (next - sum) - y;
+        sum = next;
+    }
+};
+
 struct CpuRayCounts {
     uint64_t primary = 0, shadow = 0, reflection = 0, refraction = 0;
     uint64_t total() const { return primary + shadow + reflection + refraction; }

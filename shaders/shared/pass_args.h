@@ -141,7 +141,7 @@ struct AccumulateArgs {           // accumulate: one sample's slots, their last 
     CANOPY_REF(HitBuffer) shadowHits;
     CANOPY_REF(Vec3Buffer) shadowContribution;
     CANOPY_REF(UintBuffer) pixelOfRay;   // raygen's table (0: ray i is pixel i); slots and shadows per ray
-    CANOPY_REF(Vec3Buffer) sum;          // row-major: the radiance summed over the samples since the sum restarted
+    CANOPY_REF(Vec3Buffer) sum;          // row-major: the radiance summed over the samples since the sum restarted; then slotCount compensations
     uint slotCount;
     uint lightCount;                     // shadow entries per slot (ShadeVariant::shadowsPerSlot)
     uint restart;                        // 1: this sample starts the sum (written, not added)
