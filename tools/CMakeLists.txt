@@ -41,6 +41,10 @@ foreach(src ${CANOPY_GENERATORS})
   target_link_libraries(${name} PRIVATE canopy_cpu canopy_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
 endforeach()
+# sbvh_table: SAH cost and references of the binned SAH tree against the SBVH (docs/benchmarks.md).
+add_executable(sbvh_table sbvh_table.cpp)
+target_link_libraries(sbvh_table PRIVATE canopy_cpu canopy_warnings)
+set_target_properties(sbvh_table PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
 # make_shading_scenes embeds its PNG textures, written with stb_image_write (libstb-dev); its
 # geometry, images, glTF document and scenes are in tools/shading_scenes/.
 file(GLOB CANOPY_SHADING_SCENES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shading_scenes/*.cpp)

@@ -115,7 +115,7 @@ enum class Traversal { Stack, Treelet, Wide, Driver };
 /// a binned SAH tree built once on the CPU for a static scene (engine/reference/cpu_sah.h), or the
 /// PLOC tree the GPU builds over the LBVH's leaves (engine/passes/ploc_build.h, as often as the LBVH);
 /// Auto: the SAH tree where it can be used (a static scene, the stack traversal), else the LBVH.
-enum class TreeKind { Auto, Lbvh, Sah, Ploc };
+enum class TreeKind { Auto, Lbvh, Sah, Ploc, Sbvh };
 
 /// Tunables of the treelet traversal (DESIGN.md: --treelet-depth, --treelet-min, --batch, --ray-hash).
 struct TreeletSettings {

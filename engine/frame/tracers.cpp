@@ -124,18 +124,21 @@ private:
     StackTraversal stack_;
 };
 
-/// The stack traversal of a binned SAH tree built once on the CPU from the scene's triangles (read
-/// back from the GPU at the first prepare), for static scenes.
+/// The stack traversal of a binned SAH tree (or with TreeKind::Sbvh the SBVH, whose leaves may
+/// share triangles: the stack traversal reads them through primIndices, of any length) built once
+/// on the CPU from the scene's triangles (read back from the GPU at the first prepare), for static
+/// scenes.
 class SahTracer final : public Tracer {
 public:
-    explicit SahTracer(const TracerInputs& in) : in_(in), stack_(*in.ctx, *in.renderer, *in.scene) {
+    explicit SahTracer(const TracerInputs& in, TreeKind kind = TreeKind::Sah)
+        : in_(in), stack_(*in.ctx, *in.renderer, *in.scene), kind_(kind) {
         if (in.animated)
-            throw Error("--bvh sah: the SAH tree is built once on the CPU, for static scenes; this scene is animated "
+            throw Error(std::string("--bvh ") + name() + ": the SAH tree is built once on the CPU, for static scenes; this scene is animated "
                         "(--bvh lbvh rebuilds on the GPU every frame)");
     }
     ~SahTracer() override { destroyUploadedBvh(*in_.ctx, uploaded_); }
     Traversal traversal() const override { return Traversal::Stack; }
-    TreeKind tree() const override { return TreeKind::Sah; }
+    TreeKind tree() const override { return kind_; }
     bool stale() const override { return false; }
     void recordBuild(VkCommandBuffer) override {}
     void prepare(const FrameSettings& settings, uint32_t, FrameStats& stats) override {
@@ -143,7 +146,7 @@ public:
         if (built_) return;
         const auto start = std::chrono::steady_clock::now();
         const auto triangles = readbackVector<gpu::Triangle>(*in_.ctx, in_.scene->triangles, in_.scene->triangleCount);
-        tree_ = reference::buildBinnedSah(triangles);
+        tree_ = reference::buildBinnedSah(triangles, kind_ == TreeKind::Sbvh ? reference::sbvhOptions() : reference::SahOptions{});
         uploaded_ = uploadBvh(*in_.ctx, tree_);
         view_ = viewOf(uploaded_);
         built_ = true;
@@ -157,14 +160,17 @@ public:
     void readResults(const void* results, FrameStats& stats) override { stack_.readResults(results, stats); }
     nlohmann::json treeJson(uint32_t treelets) const override {
         nlohmann::json j = bvhJson(treeStats(), treelets);
-        j["structure"] = "sah";
+        j["structure"] = name();
+        j["references"] = tree_.primIndices.size();
         return j;
     }
     reference::BvhStats treeStats() const override { return reference::bvhStats(tree_); }
 
 private:
+    const char* name() const { return kind_ == TreeKind::Sbvh ? "sbvh" : "sah"; }
     TracerInputs in_;
     StackTraversal stack_;
+    TreeKind kind_;
     bool built_ = false;
     reference::Bvh tree_;
     UploadedBvh uploaded_;
@@ -286,6 +292,12 @@ TreeKind treeFor(const FrameSettings& settings, bool animated) {
 }
 
 std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal, TreeKind tree) {
+    if (tree == TreeKind::Sbvh) {
+        if (traversal != Traversal::Stack)
+            throw Error("--bvh sbvh: traced by --traversal stack only (its leaves share triangles, which the wide collapse "
+                        "stores once each; the treelets are cut from the LBVH, the driver builds its own)");
+        return std::make_unique<SahTracer>(inputs, TreeKind::Sbvh);
+    }
     if (traversal == Traversal::Wide)
         return makeWideTracer(inputs, tree == TreeKind::Sah || tree == TreeKind::Ploc ? tree : TreeKind::Lbvh);
     if (tree == TreeKind::Ploc) {

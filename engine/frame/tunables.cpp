@@ -44,9 +44,10 @@ std::vector<Tunable> makeTable() {
     traversal.choices = {"stack", "treelet", "wide", "driver"}; // the order of enum class Traversal
     t.push_back(traversal);
     Tunable tree = row("bvh", "the stack and wide traversals' tree: the LBVH built on the GPU, a binned SAH tree built once on the CPU "
-                              "(static scenes), PLOC's clustering built on the GPU (as often as the LBVH), or auto: sah where it can "
-                              "be used, else lbvh", K::Choice, CANOPY_FIELD(settings.tree));
-    tree.choices = {"auto", "lbvh", "sah", "ploc"}; // the order of enum class TreeKind
+                              "(static scenes), PLOC's clustering built on the GPU (as often as the LBVH), the SAH tree with spatial "
+                              "splits (SBVH: static scenes, stack traversal), or auto: sah where it can be used, else lbvh",
+                       K::Choice, CANOPY_FIELD(settings.tree));
+    tree.choices = {"auto", "lbvh", "sah", "ploc", "sbvh"}; // the order of enum class TreeKind
     t.push_back(tree);
     Tunable build = row("driver-build", "the driver's acceleration structure build flag (--traversal driver)", K::Choice,
                         CANOPY_FIELD(settings.driverFastBuild));
@@ -213,6 +214,9 @@ void checkTunables(const Tunables& v) {
         v.settings.traversal != Traversal::Wide)
         throw Error(std::string("option --bvh: ") + (v.settings.tree == TreeKind::Sah ? "sah" : "ploc") +
                     " is traced by --traversal stack or wide only (the treelets are cut from the LBVH, the driver builds its own)");
+    if (v.settings.tree == TreeKind::Sbvh && v.settings.traversal != Traversal::Stack)
+        throw Error("option --bvh: sbvh is traced by --traversal stack only (its leaves share triangles, which the wide "
+                    "collapse stores once each; the treelets are cut from the LBVH, the driver builds its own)");
 }
 
 double tunableDefault(const Tunable& t, const Tunables& values) {

@@ -52,6 +52,8 @@ std::string refName(uint32_t ref) {
 // Checks the arrays' sizes and the primitive side: primIndices a permutation, codes sorted, leaf
 // ranges partitioning [0, N) in order, leaf boxes equal to their triangles' bounds.
 // (codes sorted only where the tree has codes)
+std::string checkSplitLeaves(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, std::vector<Box>& leafBoxes);
+
 std::string checkLeaves(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, std::vector<Box>& leafBoxes) {
     const size_t n = tris.size();
     auto sizeError = [](const char* what, size_t got, size_t expected) {
@@ -96,6 +98,83 @@ std::string checkLeaves(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, 
     return "";
 }
 
+// The leaves of a tree with split references (the SBVH): leaf ranges partitioning primIndices in
+// order, a triangle at most once per leaf and a shadow-transmit one in one leaf only, each leaf box within
+// the hull of its triangles' boxes and meeting each of them, and every triangle covered by its
+// leaves' boxes: the hull of (leaf box meet triangle box) over its leaves is exactly its box, and its
+// vertices and 45 barycentric sample points each lie in one of them (to 1e-6 of the coordinates'
+// magnitude, the rounding of the clipped parts' bounds).
+std::string checkSplitLeaves(const Bvh& bvh, const std::vector<gpu::Triangle>& tris, std::vector<Box>& leafBoxes) {
+    const size_t n = tris.size(), refs = bvh.primIndices.size();
+    if (refs < n) return "primIndices has " + std::to_string(refs) + " entries, fewer than the " + std::to_string(n) + " triangles";
+    if (!bvh.mortonCodes.empty()) return "a tree with split references has Morton codes";
+    const size_t numLeaves = bvh.leaves.size();
+    if (numLeaves == 0) return "no leaves for " + std::to_string(n) + " triangles";
+    if (bvh.nodes.size() != numLeaves - 1)
+        return "nodes has " + std::to_string(bvh.nodes.size()) + " entries, expected " + std::to_string(numLeaves - 1);
+    if (bvh.leafParent.size() != numLeaves) return "leafParent has the wrong size";
+    std::vector<std::vector<uint32_t>> leavesOf(n);
+    uint64_t next = 0;
+    leafBoxes.resize(numLeaves);
+    for (size_t k = 0; k < numLeaves; ++k) {
+        const gpu::BvhLeaf& leaf = bvh.leaves[k];
+        auto name = [k] { return "leaf " + std::to_string(k); };
+        if (leaf.count == 0) return name() + " is empty";
+        if (leaf.first != next) return name() + " starts at " + std::to_string(leaf.first) + ", expected " + std::to_string(next);
+        next += leaf.count;
+        if (next > refs) return name() + " runs past the end of primIndices";
+        const Box stored{leaf.bmin, leaf.bmax};
+        Box hull{};
+        for (uint32_t i = leaf.first; i < leaf.first + leaf.count; ++i) {
+            const uint32_t p = bvh.primIndices[i];
+            if (p >= n) return "primIndices[" + std::to_string(i) + "] = " + std::to_string(p) + " is out of range";
+            if (!leavesOf[p].empty() && leavesOf[p].back() == k) return name() + " holds triangle " + std::to_string(p) + " twice";
+            leavesOf[p].push_back(uint32_t(k));
+            const Box t = triangleBox(tris[p]);
+            hull = i == leaf.first ? t : unite(hull, t);
+            const Box meet{glm::max(stored.lo, t.lo), glm::min(stored.hi, t.hi)};
+            if (!(meet.lo.x <= meet.hi.x && meet.lo.y <= meet.hi.y && meet.lo.z <= meet.hi.z))
+                return name() + " box " + str(stored) + " misses its triangle " + std::to_string(p) + " " + str(t);
+        }
+        if (!contains(hull, stored)) return name() + " box " + str(stored) + " is not within its triangles' bounds " + str(hull);
+        leafBoxes[k] = stored;
+    }
+    if (next != refs) return "leaves cover " + std::to_string(next) + " of " + std::to_string(refs) + " references";
+    for (size_t p = 0; p < n; ++p) {
+        const std::vector<uint32_t>& in = leavesOf[p];
+        auto name = [p] { return "triangle " + std::to_string(p); };
+        if (in.empty()) return name() + " is in no leaf";
+        if ((tris[p].flags & gpu::kTriangleShadowTransmit) != 0u && in.size() > 1)
+            return name() + " is shadow-transmit and in " + std::to_string(in.size()) + " leaves";
+        const Box t = triangleBox(tris[p]);
+        Box hull{};
+        for (size_t j = 0; j < in.size(); ++j) {
+            const Box meet{glm::max(leafBoxes[in[j]].lo, t.lo), glm::min(leafBoxes[in[j]].hi, t.hi)};
+            hull = j == 0 ? meet : unite(hull, meet);
+        }
+        if (!equal(hull, t)) return name() + " box " + str(t) + " is not covered by its leaves' boxes " + str(hull);
+        const glm::dvec3 a(tris[p].v0), b(tris[p].v1), c(tris[p].v2);
+        const double scale = std::max({glm::length(a), glm::length(b), glm::length(c), 1e-30});
+        const double tol = 1e-6 * scale;
+        constexpr int kSteps = 8;
+        for (int i = 0; i <= kSteps; ++i)
+            for (int j = 0; i + j <= kSteps; ++j) {
+                const double u = double(i) / kSteps, v = double(j) / kSteps;
+                const glm::dvec3 q = a * (1.0 - u - v) + b * u + c * v;
+                bool covered = false;
+                for (uint32_t k : in) {
+                    const Box& l = leafBoxes[k];
+                    covered = covered || (q.x >= l.lo.x - tol && q.y >= l.lo.y - tol && q.z >= l.lo.z - tol &&
+                                          q.x <= l.hi.x + tol && q.y <= l.hi.y + tol && q.z <= l.hi.z + tol);
+                }
+                if (!covered)
+                    return name() + " point (" + std::to_string(q.x) + "," + std::to_string(q.y) + "," + std::to_string(q.z) +
+                           ") is in none of its " + std::to_string(in.size()) + " leaves' boxes";
+            }
+    }
+    return "";
+}
+
 // Walks from the root: every child reference in range, reached once, its parent link pointing
 // back. Fills the pre-order of internal nodes.
 std::string checkLinks(const Bvh& bvh, std::vector<uint32_t>& preorder) {
@@ -136,7 +215,7 @@ std::string checkLinks(const Bvh& bvh, std::vector<uint32_t>& preorder) {
 
 } // namespace
 
-std::string validateBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& triangles) {
+std::string validateBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& triangles, bool splitReferences) {
     if (triangles.empty()) {
         if (bvh.root != gpu::kInvalid) return "no triangles but root is " + refName(bvh.root);
         if (!bvh.nodes.empty() || !bvh.leaves.empty() || !bvh.primIndices.empty() || !bvh.mortonCodes.empty() ||
@@ -145,7 +224,9 @@ std::string validateBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& triang
         return "";
     }
     std::vector<Box> leafBoxes;
-    if (std::string e = checkLeaves(bvh, triangles, leafBoxes); !e.empty()) return e;
+    if (std::string e = splitReferences ? checkSplitLeaves(bvh, triangles, leafBoxes) : checkLeaves(bvh, triangles, leafBoxes);
+        !e.empty())
+        return e;
     std::vector<uint32_t> preorder;
     if (std::string e = checkLinks(bvh, preorder); !e.empty()) return e;
 

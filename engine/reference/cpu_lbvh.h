@@ -42,6 +42,10 @@ BvhStats bvhStats(const Bvh& bvh);
 /// Checks every invariant: every triangle in exactly one leaf, parents contain children (and the
 /// triangles of each leaf), root bounds equal scene bounds, parent/child links consistent, no
 /// cycles. Returns "" when valid, else the first violation found.
-std::string validateBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& triangles);
+/// With splitReferences (the SBVH, cpu_sah.h buildSbvh): a triangle may be in several leaves (at
+/// most once per leaf, a shadow-transmit one in one leaf only), a leaf's box lies within its triangles'
+/// boxes, and every triangle is covered by the union of its leaves' boxes (checked at its
+/// vertices, its edges' and its interior's sample points, and by their hull equal to its box).
+std::string validateBvh(const Bvh& bvh, const std::vector<gpu::Triangle>& triangles, bool splitReferences = false);
 
 } // namespace canopy::reference

@@ -38,6 +38,7 @@ struct Range {
 } // namespace
 
 Bvh buildBinnedSah(const std::vector<gpu::Triangle>& triangles, const SahOptions& options) {
+    if (options.spatialSplits) return buildSbvh(triangles, options);
     Bvh bvh;
     const uint32_t n = uint32_t(triangles.size());
     if (n == 0) return bvh;

@@ -203,6 +203,8 @@ BenchResult benchOne(FrameSession& session, const Scene& scene, const Run& run, 
     // and with --traversal wide the collapse (of the SAH tree too: the build then records it alone).
     if (buildOnly && options.settings.tree == TreeKind::Sah && options.settings.traversal != Traversal::Wide)
         throw UsageError("--build-only times the GPU's build; --bvh sah is built once on the CPU");
+    if (buildOnly && options.settings.tree == TreeKind::Sbvh)
+        throw UsageError("--build-only times the GPU's build; --bvh sbvh is built once on the CPU");
     if (buildOnly && options.settings.tree == TreeKind::Auto) options.settings.tree = TreeKind::Lbvh;
     if (session.moving) { // each run starts at its own --time and --animation (both may be swept)
         session.time = options.time;

@@ -171,7 +171,7 @@ nlohmann::json configJson(const FrameOptions& o, const CameraPose& pose) {
             {"time", o.time},
             {"animation", o.animation},
             {"environment", o.environment},
-            {"bvh_build", o.settings.traversal == Traversal::Driver ? "driver" : o.settings.tree == TreeKind::Sah ? "cpu"
+            {"bvh_build", o.settings.traversal == Traversal::Driver ? "driver" : o.settings.tree == TreeKind::Sah || o.settings.tree == TreeKind::Sbvh ? "cpu"
                               : o.settings.tree == TreeKind::Auto ? "auto" : "gpu"}};
     const Tunables values{o.settings, o.lbvh};
     for (const Tunable& t : tunableTable()) {
