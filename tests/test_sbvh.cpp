@@ -98,6 +98,27 @@ TEST(Sbvh, ValidTreesWithSharedTrianglesWithinTheReferenceBudget) {
     EXPECT_EQ(ref::buildSbvh({}).root, gpu::kInvalid);
 }
 
+// The subtrees built on threads and stitched give the one thread's tree: the same leaves in the
+// same order over the same references.
+TEST(Sbvh, ThreadsBuildTheOneThreadsTree) {
+    const Scene slivers = sliverScene(40000, 12);
+    ref::SahOptions one = ref::sbvhOptions(), four = ref::sbvhOptions();
+    one.threads = 1;
+    four.threads = 4;
+    const ref::Bvh a = ref::buildSbvh(slivers.triangles, one), b = ref::buildSbvh(slivers.triangles, four);
+    ASSERT_EQ(ref::validateBvh(b, slivers.triangles, true), "");
+    ASSERT_GT(a.primIndices.size(), slivers.triangles.size());
+    EXPECT_EQ(a.primIndices, b.primIndices);
+    ASSERT_EQ(a.leaves.size(), b.leaves.size());
+    for (size_t k = 0; k < a.leaves.size(); ++k) {
+        ASSERT_EQ(a.leaves[k].first, b.leaves[k].first) << k;
+        ASSERT_EQ(a.leaves[k].count, b.leaves[k].count) << k;
+        ASSERT_TRUE(a.leaves[k].bmin == b.leaves[k].bmin && a.leaves[k].bmax == b.leaves[k].bmax) << k;
+    }
+    EXPECT_NEAR(ref::bvhStats(a).sahCost, ref::bvhStats(b).sahCost, 1e-9 * ref::bvhStats(a).sahCost); // summed in another node order
+    EXPECT_EQ(ref::bvhStats(a).depth, ref::bvhStats(b).depth);
+}
+
 TEST(Sbvh, TheValidatorFindsAnUncoveredTriangle) {
     const Scene slivers = sliverScene(2000, 3);
     ref::Bvh bvh = ref::buildSbvh(slivers.triangles, ref::sbvhOptions());
@@ -131,7 +152,9 @@ TEST(Sbvh, ShadowTransmitTrianglesAreNeverSplit) {
     const std::vector<uint32_t> counts = referenceCounts(bvh, slivers.triangles.size());
     uint32_t split = 0, maskedSplit = 0;
     for (size_t i = 0; i < counts.size(); ++i) {
-        if (slivers.triangles[i].flags & gpu::kTriangleShadowTransmit) ASSERT_EQ(counts[i], 1u) << "shadow-transmit triangle " << i;
+        if (slivers.triangles[i].flags & gpu::kTriangleShadowTransmit) {
+            ASSERT_EQ(counts[i], 1u) << "shadow-transmit triangle " << i;
+        }
         split += counts[i] > 1;
         maskedSplit += counts[i] > 1 && (slivers.triangles[i].flags & (gpu::kTriangleAlphaMask | gpu::kTriangleCullBack));
     }
@@ -169,7 +192,9 @@ TEST(Sbvh, CpuTraversalGivesTheBruteForceHits) {
             for (const gpu::Ray& r : makeRays(scene, kind, 400, seed++)) {
                 const ref::RefHit a = ref::closestHitBvh(bvh, scene.triangles, r), b = ref::closestHit(scene.triangles, r);
                 ASSERT_EQ(a.prim, b.prim) << name << " kind " << int(kind);
-                if (b.prim != gpu::kInvalid) ASSERT_EQ(a.t, b.t) << name;
+                if (b.prim != gpu::kInvalid) {
+                    ASSERT_EQ(a.t, b.t) << name;
+                }
                 ASSERT_EQ(ref::anyHitBvh(bvh, scene.triangles, r), ref::anyHit(scene.triangles, r)) << name;
             }
     }
@@ -196,7 +221,9 @@ TEST(SbvhGpu, StackHitsMatchTheBruteForce) {
         auto t = sbvhTracer(*gpu, perKind);
         const nlohmann::json tree = t->treeJson(0);
         EXPECT_EQ(tree["structure"], "sbvh");
-        if (name == "slivers") EXPECT_GT(tree["references"].get<size_t>(), scene.triangles.size()) << "spatial splits made";
+        if (name == "slivers") {
+            EXPECT_GT(tree["references"].get<size_t>(), scene.triangles.size()) << "spatial splits made";
+        }
         uint32_t seed = 1, hits = 0, rays = 0;
         for (RayKind kind : {RayKind::Eye, RayKind::Random, RayKind::Inside, RayKind::AxisParallel}) {
             const std::vector<gpu::Ray> r = makeRays(scene, kind, perKind, seed++);

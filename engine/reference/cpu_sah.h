@@ -18,6 +18,7 @@ struct SahOptions {
     bool spatialSplits = false;
     float splitAlpha = 1e-5f;        ///< spatial splits are tried where the object split's children overlap by more than this share of the root's area
     float maxReferenceRatio = 1.5f;  ///< references at most this many times the triangles
+    uint32_t threads = 0;            ///< the SBVH's subtrees are built on this many threads (0: the hardware's)
 };
 
 /// The binned SAH tree of the triangles (with options.spatialSplits: buildSbvh's). Empty input

@@ -21,9 +21,11 @@
 // ends an any-hit ray the first time, and a hit refused the first time is refused again, leaving
 // no trace. (Most real scenes are single-sided: glTF's doubleSided is false by default.)
 #include <algorithm>
+#include <atomic>
 #include <cfloat>
 #include <cmath>
 #include <limits>
+#include <thread>
 #include "cpu_sah.h"
 
 namespace canopy::reference {
@@ -70,6 +72,9 @@ struct Task {
 
 /// Spatial splits stop this deep: the traversals' stacks hold 64 entries (pass_args.h kStackSize).
 constexpr uint32_t kMaxSplitDepth = 48;
+/// Nodes of at most this many references try no spatial split: their references span most bins,
+/// so the clipping is most of the build's time there, for little (docs/benchmarks.md "Spatial splits").
+constexpr uint32_t kMinSplitRefs = 8;
 
 /// The parts of reference `r` of triangle `t` on either side of the plane `axis` = pos (the
 /// paper's section 4.3: the vertices on each side and the edges' crossings, within r's box).
@@ -109,9 +114,18 @@ bool splitReference(const Ref& r, const gpu::Triangle& t, int axis, float pos, B
 
 class Builder {
 public:
-    Builder(const std::vector<gpu::Triangle>& tris, const SahOptions& o)
+    Builder(const std::vector<gpu::Triangle>& tris, const SahOptions& o, float alphaArea)
         : tris_(tris), bins_(std::clamp(o.bins, 2u, 64u)), maxLeaf_(std::max(o.maxLeafSize, 1u)),
-          traversalCost_(o.traversalCost) {
+          traversalCost_(o.traversalCost), alphaArea_(alphaArea) {
+        binBoxes_.resize(bins_);
+        binCounts_.resize(bins_);
+        exits_.resize(bins_);
+        rightArea_.resize(bins_);
+        rightCount_.resize(bins_);
+    }
+
+    /// Every triangle's reference, with the whole budget; alphaArea: splitAlpha of the root's area.
+    static Task rootTask(const std::vector<gpu::Triangle>& tris, const SahOptions& o, float& alphaArea) {
         const uint32_t n = uint32_t(tris.size());
         std::vector<Ref> refs(n);
         Box scene;
@@ -122,28 +136,28 @@ public:
             refs[i].box.grow(tris[i].v2);
             scene.grow(refs[i].box);
         }
-        alphaArea_ = o.splitAlpha * scene.area();
+        alphaArea = o.splitAlpha * scene.area();
         const double extra = std::max(0.0, double(o.maxReferenceRatio) - 1.0) * double(n);
-        root_ = Task{std::move(refs), gpu::kInvalid, true, 0, uint64_t(extra)};
-        bvh_.primIndices.reserve(size_t(n + extra));
-        binBoxes_.resize(bins_);
-        binCounts_.resize(bins_);
-        exits_.resize(bins_);
-        rightArea_.resize(bins_);
-        rightCount_.resize(bins_);
+        return Task{std::move(refs), gpu::kInvalid, true, 0, uint64_t(extra)};
     }
 
-    Bvh build() {
-        if (tris_.empty()) return std::move(bvh_);
+    /// Builds the subtree of `root` into this builder's tree. With `deferred`, tasks at cutDepth
+    /// and tasks that would be leaves are set aside there instead (in leaf order), their parents made.
+    void run(Task root, std::vector<Task>* deferred = nullptr, uint32_t cutDepth = 0) {
         std::vector<Task> stack;
-        stack.push_back(std::move(root_));
+        stack.push_back(std::move(root));
         while (!stack.empty()) {
             Task task = std::move(stack.back());
             stack.pop_back();
-            node(std::move(task), stack);
+            node(std::move(task), stack, deferred, cutDepth);
         }
-        if (bvh_.nodes.empty()) bvh_.root = gpu::kLeafBit | 0u;
-        return std::move(bvh_);
+    }
+
+    Bvh take() {
+        if (bvh_.nodes.empty() && !bvh_.leaves.empty()) bvh_.root = gpu::kLeafBit | 0u;
+        Bvh out = std::move(bvh_);
+        bvh_ = Bvh{};
+        return out;
     }
 
 private:
@@ -155,7 +169,7 @@ private:
     };
     struct SpatialSplit {
         int axis = -1;
-        uint32_t border = 0;
+        uint32_t border = 0, bins = 0;
         float cost = std::numeric_limits<float>::max();
     };
 
@@ -163,18 +177,19 @@ private:
 
     uint32_t centroidBin(const Ref& r, int axis, float lo, float scale) const {
         const float c = r.box.centre()[axis];
-        return std::min(uint32_t(std::max(0.0f, (c - lo) * scale)), bins_ - 1);
+        return std::min(uint32_t(std::max(0.0f, (c - lo) * scale)), n_ - 1);
     }
 
     /// The binned object split over the references' centroids (cpu_sah.cpp's, with the children's boxes).
     ObjectSplit objectSplit(const std::vector<Ref>& refs, const Box& cbox) {
         ObjectSplit best;
+        n_ = bins_;
         for (int axis = 0; axis < 3; ++axis) {
             const float lo = cbox.lo[axis], extent = cbox.hi[axis] - lo;
             if (!(extent > 0.0f)) continue;
-            const float scale = float(bins_) / extent;
-            std::fill(binBoxes_.begin(), binBoxes_.end(), Box{});
-            std::fill(binCounts_.begin(), binCounts_.end(), 0u);
+            const float scale = float(n_) / extent;
+            std::fill(binBoxes_.begin(), binBoxes_.begin() + n_, Box{});
+            std::fill(binCounts_.begin(), binCounts_.begin() + n_, 0u);
             for (const Ref& r : refs) {
                 const uint32_t b = centroidBin(r, axis, lo, scale);
                 binBoxes_[b].grow(r.box);
@@ -192,7 +207,7 @@ private:
     void sweep(int, const std::vector<uint32_t>& entries, const std::vector<uint32_t>& exits, const Take& take) {
         Box acc;
         uint32_t accCount = 0;
-        for (uint32_t b = bins_ - 1; b > 0; --b) {
+        for (uint32_t b = n_ - 1; b > 0; --b) {
             acc.grow(binBoxes_[b]);
             accCount += exits[b];
             rightBox_[b] = acc;
@@ -201,7 +216,7 @@ private:
         }
         acc = Box{};
         accCount = 0;
-        for (uint32_t b = 1; b < bins_; ++b) {
+        for (uint32_t b = 1; b < n_; ++b) {
             acc.grow(binBoxes_[b - 1]);
             accCount += entries[b - 1];
             if (accCount == 0 || rightCount_[b] == 0) continue;
@@ -218,13 +233,16 @@ private:
     /// centroid's bin (shadow-transmit triangles).
     SpatialSplit spatialSplit(const std::vector<Ref>& refs, const Box& box) {
         SpatialSplit best;
+        // A node of few references has few useful planes, and its references span most bins: as
+        // many bins as twice its references (each reference clipped once per bin it spans).
+        n_ = std::min(bins_, std::max(4u, 2 * uint32_t(refs.size())));
         for (int axis = 0; axis < 3; ++axis) {
             const float lo = box.lo[axis], extent = box.hi[axis] - lo;
             if (!(extent > 0.0f)) continue;
-            const float scale = float(bins_) / extent;
-            std::fill(binBoxes_.begin(), binBoxes_.end(), Box{});
-            std::fill(binCounts_.begin(), binCounts_.end(), 0u);
-            std::fill(exits_.begin(), exits_.end(), 0u);
+            const float scale = float(n_) / extent;
+            std::fill(binBoxes_.begin(), binBoxes_.begin() + n_, Box{});
+            std::fill(binCounts_.begin(), binCounts_.begin() + n_, 0u);
+            std::fill(exits_.begin(), exits_.begin() + n_, 0u);
             for (const Ref& r : refs) {
                 if (!splittable(r.prim)) {
                     const uint32_t b = centroidBin(r, axis, lo, scale);
@@ -233,13 +251,13 @@ private:
                     ++exits_[b];
                     continue;
                 }
-                const uint32_t first = std::min(uint32_t(std::max(0.0f, (r.box.lo[axis] - lo) * scale)), bins_ - 1);
+                const uint32_t first = std::min(uint32_t(std::max(0.0f, (r.box.lo[axis] - lo) * scale)), n_ - 1);
                 const uint32_t last =
-                    std::max(first, std::min(uint32_t(std::max(0.0f, (r.box.hi[axis] - lo) * scale)), bins_ - 1));
+                    std::max(first, std::min(uint32_t(std::max(0.0f, (r.box.hi[axis] - lo) * scale)), n_ - 1));
                 Ref rest = r;
                 for (uint32_t b = first; b < last; ++b) {
                     Box l, rt;
-                    const float pos = plane(box, axis, b + 1, bins_);
+                    const float pos = plane(box, axis, b + 1, n_);
                     if (!(rest.box.lo[axis] < pos)) continue;     // rounding: nothing of it left of this plane
                     if (!(rest.box.hi[axis] > pos)) break;        // nothing right of it
                     if (!splitReference(rest, tris_[r.prim], axis, pos, l, rt)) break;
@@ -251,7 +269,7 @@ private:
                 ++exits_[last];
             }
             sweep(axis, binCounts_, exits_, [&](uint32_t border, float cost, const Box&, const Box&) {
-                if (cost < best.cost) best = SpatialSplit{axis, border, cost};
+                if (cost < best.cost) best = SpatialSplit{axis, border, n_, cost};
             });
         }
         return best;
@@ -263,8 +281,9 @@ private:
     bool partitionSpatial(std::vector<Ref>& refs, const Box& box, const SpatialSplit& s, uint64_t budget,
                           std::vector<Ref>& left, std::vector<Ref>& right) {
         const int axis = s.axis;
-        const float pos = plane(box, axis, s.border, bins_);
-        const float scale = float(bins_) / (box.hi[axis] - box.lo[axis]);
+        n_ = s.bins;
+        const float pos = plane(box, axis, s.border, n_);
+        const float scale = float(n_) / (box.hi[axis] - box.lo[axis]);
         Box lbox, rbox;
         struct Straddler { uint32_t index; Box l, r; };
         std::vector<Straddler> straddlers;
@@ -352,7 +371,11 @@ private:
         }
     }
 
-    void node(Task task, std::vector<Task>& stack) {
+    void node(Task task, std::vector<Task>& stack, std::vector<Task>* deferred, uint32_t cutDepth) {
+        if (deferred && task.depth >= cutDepth) {
+            deferred->push_back(std::move(task));
+            return;
+        }
         std::vector<Ref>& refs = task.refs;
         const uint32_t count = uint32_t(refs.size());
         Box box, cbox;
@@ -364,7 +387,7 @@ private:
         ObjectSplit object;
         if (count > 1) object = objectSplit(refs, cbox);
         SpatialSplit spatial;
-        if (count > 1 && task.budget > 0 && task.depth < kMaxSplitDepth) {
+        if (count > kMinSplitRefs && task.budget > 0 && task.depth < kMaxSplitDepth) {
             const float overlap = object.axis < 0 ? std::numeric_limits<float>::max() : intersect(object.left, object.right).area();
             if (overlap > alphaArea_) spatial = spatialSplit(refs, box);
         }
@@ -372,6 +395,10 @@ private:
         const bool anySplit = object.axis >= 0 || spatial.axis >= 0;
         const float splitCost = traversalCost_ + (area > 0.0f ? bestCost / area : 0.0f);
         if (count == 1 || (count <= maxLeaf_ && (!anySplit || splitCost >= float(count)))) {
+            if (deferred) {
+                deferred->push_back(std::move(task));
+                return;
+            }
             const uint32_t k = uint32_t(bvh_.leaves.size());
             bvh_.leaves.push_back(gpu::BvhLeaf{box.lo, uint32_t(bvh_.primIndices.size()), box.hi, count});
             for (const Ref& r : refs) bvh_.primIndices.push_back(r.prim);
@@ -385,7 +412,8 @@ private:
         if (!spatialTaken) {
             uint32_t mid = count / 2; // halved by index where no border separates the centroids
             if (object.axis >= 0) {
-                const float lo = cbox.lo[object.axis], scale = float(bins_) / (cbox.hi[object.axis] - lo);
+                n_ = bins_;
+                const float lo = cbox.lo[object.axis], scale = float(n_) / (cbox.hi[object.axis] - lo);
                 auto isLeft = [&](const Ref& r) { return centroidBin(r, object.axis, lo, scale) < object.border; };
                 mid = uint32_t(std::partition(refs.begin(), refs.end(), isLeft) - refs.begin());
                 if (mid == 0 || mid == count) mid = count / 2;
@@ -409,9 +437,9 @@ private:
 
     const std::vector<gpu::Triangle>& tris_;
     const uint32_t bins_, maxLeaf_;
+    uint32_t n_ = 2; ///< the bins of the split being found or made (bins_ for object splits)
     const float traversalCost_;
-    float alphaArea_ = 0.0f;
-    Task root_;
+    const float alphaArea_;
     Bvh bvh_;
     std::vector<Box> binBoxes_, rightBox_ = std::vector<Box>(64);
     std::vector<uint32_t> binCounts_, exits_, rightCount_;
@@ -420,8 +448,80 @@ private:
 
 } // namespace
 
+// Threads: the tree's top levels are built first, on this thread, down to a depth of about 4 tasks
+// per thread; those tasks' subtrees are built on the threads, each into a tree of its own, and
+// stitched in leaf order. Each task's work does not depend on the others', so the tree is the one
+// thread's, node for node up to the nodes' numbering.
 Bvh buildSbvh(const std::vector<gpu::Triangle>& triangles, const SahOptions& options) {
-    return Builder(triangles, options).build();
+    if (triangles.empty()) return Bvh{};
+    float alphaArea = 0.0f;
+    Task root = Builder::rootTask(triangles, options, alphaArea);
+    const uint32_t hardware = std::max(1u, std::thread::hardware_concurrency());
+    const uint32_t threads = triangles.size() < 20000 ? 1u : std::min(options.threads ? options.threads : hardware, 16u);
+    Builder top(triangles, options, alphaArea);
+    if (threads == 1) {
+        top.run(std::move(root));
+        return top.take();
+    }
+    uint32_t cutDepth = 0;
+    while ((1u << cutDepth) < 4 * threads) ++cutDepth;
+    std::vector<Task> deferred;
+    top.run(std::move(root), &deferred, cutDepth);
+    std::vector<std::pair<uint32_t, bool>> slots; // each deferred task's parent and side
+    for (Task& t : deferred) {
+        slots.emplace_back(t.parent, t.left);
+        t.parent = gpu::kInvalid; // the root of a tree of its own
+    }
+    std::vector<Bvh> parts(deferred.size());
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+        Builder b(triangles, options, alphaArea);
+        for (size_t i; (i = next++) < deferred.size();) {
+            b.run(std::move(deferred[i]));
+            parts[i] = b.take();
+        }
+    };
+    std::vector<std::thread> helpers;
+    for (uint32_t i = 1; i < threads; ++i) helpers.emplace_back(work);
+    work();
+    for (std::thread& h : helpers) h.join();
+
+    Bvh out = top.take();
+    for (size_t i = 0; i < parts.size(); ++i) {
+        const Bvh& f = parts[i];
+        const uint32_t nodeBase = uint32_t(out.nodes.size()), leafBase = uint32_t(out.leaves.size()),
+                       primBase = uint32_t(out.primIndices.size());
+        const uint32_t parent = slots[i].first;
+        auto remap = [&](uint32_t ref) { return ref & gpu::kLeafBit ? gpu::kLeafBit | ((ref & ~gpu::kLeafBit) + leafBase) : ref + nodeBase; };
+        auto remapParent = [&](uint32_t p) { return p == gpu::kInvalid ? parent : p + nodeBase; };
+        for (gpu::BvhNode n : f.nodes) {
+            n.left = remap(n.left);
+            n.right = remap(n.right);
+            n.parent = remapParent(n.parent);
+            out.nodes.push_back(n);
+        }
+        for (gpu::BvhLeaf l : f.leaves) {
+            l.first += primBase;
+            out.leaves.push_back(l);
+        }
+        for (uint32_t p : f.leafParent) out.leafParent.push_back(remapParent(p));
+        out.primIndices.insert(out.primIndices.end(), f.primIndices.begin(), f.primIndices.end());
+        const uint32_t ref = remap(f.root);
+        if (parent == gpu::kInvalid) {
+            out.root = ref;
+            out.boundsMin = f.boundsMin;
+            out.boundsMax = f.boundsMax;
+        } else if (slots[i].second) {
+            out.nodes[parent].left = ref;
+            out.nodes[parent].lmin = f.boundsMin;
+            out.nodes[parent].lmax = f.boundsMax;
+        } else {
+            out.nodes[parent].right = ref;
+            out.nodes[parent].rmin = f.boundsMin;
+            out.nodes[parent].rmax = f.boundsMax;
+        }
+    }
+    return out;
 }
 
 SahOptions sbvhOptions() {
