@@ -232,7 +232,7 @@ TEST(SbvhGpu, StackHitsMatchTheBruteForce) {
             hits += c.hits;
             rays += c.rays;
         }
-        EXPECT_GT(hits, rays / 10) << "too few rays hit anything";
+        EXPECT_GT(hits, rays / (name == "slivers" ? 50 : 10)) << "too few rays hit anything"; // slivers are 10^-3 wide
         std::vector<gpu::Ray> segments = makeRays(scene, RayKind::Random, perKind, 99);
         const float diag = glm::length(scene.boundsMax - scene.boundsMin);
         for (size_t i = 0; i < segments.size(); ++i) segments[i].tmax = diag * (0.05f + 0.5f * float(i % 7) / 7.0f);
@@ -245,11 +245,10 @@ TEST(SbvhGpu, StackHitsMatchTheBruteForce) {
 }
 
 // Shadow rays multiply the transmittance of every transmissive hit in one traversal: over the
-// SBVH (its glass never split, its walls split) the image is the CPU reference's, and the binned
-// SAH tree's.
-TEST(SbvhGpu, TransmissiveShadowsMatchTheReference) {
-    const Scene scene = withoutEnvironment(loadScene(sourcePath("assets/glass_lantern.gltf")));
-    ASSERT_TRUE(scene.features.shadowTransmit);
+// SBVH (its glass never split, the rest split where it pays) the image is the CPU reference's, and
+// the binned SAH tree's. Returns the SBVH's references.
+size_t expectShadowsMatchTheReference(const Scene& scene, const std::string& what) {
+    EXPECT_TRUE(scene.features.shadowTransmit) << what;
     const uint32_t w = 64, h = 64;
     const gpu::CameraGpu cam = sceneCamera(scene, w, h);
     FrameSettings sbvh;
@@ -258,20 +257,33 @@ TEST(SbvhGpu, TransmissiveShadowsMatchTheReference) {
     FrameSession session(lavapipeSession(scene, w, h), scene);
     const FrameStats stats = session.render(cam, sbvh);
     const Image8 image = readFrameImage(session.ctx, session.targets);
-    ASSERT_EQ(session.tracer()->tree(), TreeKind::Sbvh);
+    EXPECT_EQ(session.tracer()->tree(), TreeKind::Sbvh) << what;
     const nlohmann::json tree = session.treeJson(sbvh, 0);
-    EXPECT_EQ(tree["structure"], "sbvh");
+    EXPECT_EQ(tree["structure"], "sbvh") << what;
     const ImageMetrics m = compareImages(image, cpu.image, kPixelThreshold);
-    std::printf("glass_lantern over the SBVH (%zu references, %zu triangles): %s\n", tree["references"].get<size_t>(),
-                scene.triangles.size(), metricsText(m).c_str());
-    EXPECT_TRUE(m.fractionOver < kMaxFractionOver && m.rmse < kMaxRmse) << metricsText(m);
-    EXPECT_EQ(stats.shadowRays, cpu.rays.shadow);
+    const size_t refs = tree["references"].get<size_t>();
+    std::printf("%s over the SBVH (%zu references, %zu triangles): %s\n", what.c_str(), refs, scene.triangles.size(),
+                metricsText(m).c_str());
+    EXPECT_TRUE(m.fractionOver < kMaxFractionOver && m.rmse < kMaxRmse) << what << ": " << metricsText(m);
+    EXPECT_EQ(stats.shadowRays, cpu.rays.shadow) << what;
     FrameSettings sah;
     sah.tree = TreeKind::Sah;
     session.render(cam, sah);
-    expectSameImage(image, readFrameImage(session.ctx, session.targets), "glass_lantern, SBVH against binned SAH");
-    if (std::getenv("CANOPY_SBVH_DUMP")) writePng(binaryPath("test-output") + "/sbvh_glass_lantern.png", image);
-    EXPECT_EQ(validationMessageCount(), 0u);
+    expectSameImage(image, readFrameImage(session.ctx, session.targets), what + ", SBVH against binned SAH");
+    if (std::getenv("CANOPY_SBVH_DUMP")) writePng(binaryPath("test-output") + "/sbvh_" + what + ".png", image);
+    EXPECT_EQ(validationMessageCount(), 0u) << what;
+    return refs;
+}
+
+TEST(SbvhGpu, TransmissiveShadowsMatchTheReference) {
+    expectShadowsMatchTheReference(withoutEnvironment(loadScene(sourcePath("assets/glass_lantern.gltf"))), "glass_lantern");
+}
+
+// TransmissionTest: glass spheres on a split-worthy base (its SBVH has more references than triangles).
+TEST(SbvhGpu, TransmissiveShadowsMatchTheReferenceOnTransmissionTest) {
+    CANOPY_SCENE(path, "TransmissionTest");
+    const Scene scene = loadScene(path);
+    EXPECT_GT(expectShadowsMatchTheReference(scene, "TransmissionTest"), scene.triangles.size()) << "spatial splits made";
 }
 
 TEST(SbvhGpu, OtherTraversalsAndAnimatedScenesAreOneLineErrors) {

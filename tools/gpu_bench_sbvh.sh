@@ -6,12 +6,14 @@
 # references, against the driver's ray tracing (--traversal driver) on the same rays.
 # Writes $OUT/sbvh.jsonl (one bench record per line, with "tag") and prints a Markdown table.
 # Usage on the device: G=<bundle with canopy and shaders> SCENES=<corpus dir> OUT=<dir> bash tools/gpu_bench_sbvh.sh
-# A dry run on lavapipe (what QUICK=1 sets; the driver is left out there): DEVICE=lavapipe WIDTH=64 HEIGHT=48 FRAMES=2
+# A dry run on lavapipe (what QUICK=1 sets; the driver is left out there): DEVICE=lavapipe WIDTH=64 HEIGHT=48 FRAMES=2 SOUP=20000
+# With sbvh_table in the bundle ($G/sbvh_table or $G/tools/sbvh_table) it also prints the CPU builds'
+# table (SAH cost, references, build ms; the four scenes and soup:${SOUP:-1000000}).
 set -uo pipefail
 G=${G:-$PWD/.gpu}
 OUT=${OUT:-/tmp/canopy-bench}
 if [ "${QUICK:-0}" = 1 ]; then
-  DEVICE=${DEVICE:-lavapipe} WIDTH=${WIDTH:-64} HEIGHT=${HEIGHT:-48} FRAMES=${FRAMES:-2} WARMUP=${WARMUP:-1}
+  DEVICE=${DEVICE:-lavapipe} WIDTH=${WIDTH:-64} HEIGHT=${HEIGHT:-48} FRAMES=${FRAMES:-2} WARMUP=${WARMUP:-1} SOUP=${SOUP:-20000}
 fi
 mkdir -p "$OUT/tmp"
 jsonl=$OUT/sbvh.jsonl
@@ -66,6 +68,15 @@ for n in order:
     refs = "%s / %s" % (f(bv("sah", "references"), "%d"), f(bv("sbvh", "references"), "%d"))
     print("| %s | %s | %s | %s | %s | %s | %s |" % (n, cols[0], cols[1], cols[2], cols[3], sah, refs))
 PY
+# The CPU build (SAH cost, references and build ms of both trees, and a 10^6-triangle soup's build
+# time) where the bundle carries tools/sbvh_table (build/tools/sbvh_table).
+for t in "$G/sbvh_table" "$G/tools/sbvh_table"; do
+  if [ -x "$t" ]; then
+    echo; echo "### CPU builds on this host ($(nproc) cores): binned SAH against SBVH"; echo
+    timeout ${RUN_TIMEOUT:-240} "$t" "${scenes[@]}" soup:${SOUP:-1000000} || failures=$((failures + 1))
+    break
+  fi
+done
 rm -rf "$OUT/tmp"
 echo "records: $(wc -l < "$jsonl") in $jsonl; failed runs: $failures"
 [ "$failures" -eq 0 ]
