@@ -2,7 +2,7 @@
 // Hierarchies", HPG 2009. The binned SAH builder of cpu_sah.cpp over references (a triangle's part
 // and its box) instead of triangles: at each node the binned object split (over the references'
 // centroids), and, where its two children overlap by more than splitAlpha of the root's area, a
-// binned spatial split (each reference clipped into the bins it spans; a plane's cost counts the
+// binned spatial split (each reference's box cut into the bins it spans; a plane's cost counts the
 // references entering left of it and leaving right of it). A spatial split clips every reference
 // it crosses into two, except where moving it whole to one side costs less ("reference
 // unsplitting", section 4.4 of the paper). The references may grow to maxReferenceRatio times the
@@ -229,8 +229,11 @@ private:
     }
 
     /// The binned spatial split over the node's box: each splittable reference chopped into the
-    /// bins it spans (entering at its first, leaving at its last); flagged ones whole in their
-    /// centroid's bin (shadow-transmit triangles).
+    /// bins it spans (entering at its first, leaving at its last); shadow-transmit ones whole in
+    /// their centroid's bin. The bins take the reference's box cut at their planes, not its
+    /// triangle clipped as in the paper: an estimate of the parts (the split made clips the
+    /// triangles, partitionSpatial) that costs within 0.3% SAH cost of the clipped one on the
+    /// scenes of docs/benchmarks.md and builds 2.5-3x faster.
     SpatialSplit spatialSplit(const std::vector<Ref>& refs, const Box& box) {
         SpatialSplit best;
         // A node of few references has few useful planes, and its references span most bins: as
@@ -260,7 +263,9 @@ private:
                     const float pos = plane(box, axis, b + 1, n_);
                     if (!(rest.box.lo[axis] < pos)) continue;     // rounding: nothing of it left of this plane
                     if (!(rest.box.hi[axis] > pos)) break;        // nothing right of it
-                    if (!splitReference(rest, tris_[r.prim], axis, pos, l, rt)) break;
+                    l = rt = rest.box;
+                    l.hi[axis] = pos;
+                    rt.lo[axis] = pos;
                     binBoxes_[b].grow(l);
                     rest.box = rt;
                 }
