@@ -8,7 +8,7 @@
 # Usage on the device: G=<bundle with canopy and shaders> SCENES=<corpus dir> OUT=<dir> bash tools/gpu_bench_sbvh.sh
 # A dry run on lavapipe (what QUICK=1 sets; the driver is left out there): DEVICE=lavapipe WIDTH=64 HEIGHT=48 FRAMES=2 SOUP=20000
 # With sbvh_table in the bundle ($G/sbvh_table or $G/tools/sbvh_table) it also prints the CPU builds'
-# table (SAH cost, references, build ms; the four scenes and soup:${SOUP:-1000000}).
+# table (SAH cost, references, build ms; the four scenes, and soup:$SOUP where SOUP is set).
 set -uo pipefail
 G=${G:-$PWD/.gpu}
 OUT=${OUT:-/tmp/canopy-bench}
@@ -73,7 +73,7 @@ PY
 for t in "$G/sbvh_table" "$G/tools/sbvh_table"; do
   if [ -x "$t" ]; then
     echo; echo "### CPU builds on this host ($(nproc) cores): binned SAH against SBVH"; echo
-    timeout ${RUN_TIMEOUT:-240} "$t" "${scenes[@]}" soup:${SOUP:-1000000} || failures=$((failures + 1))
+    timeout ${RUN_TIMEOUT:-240} "$t" "${scenes[@]}" ${SOUP:+soup:$SOUP} || failures=$((failures + 1))
     break
   fi
 done
