@@ -306,13 +306,15 @@ TEST_P(RecentreTraversal, FlightToTheFarCopyRecentresOnceAndRebuildsOnce) {
 INSTANTIATE_TEST_SUITE_P(Trees, RecentreTraversal,
                          ::testing::Values(std::make_tuple(Traversal::Stack, TreeKind::Lbvh),
                                            std::make_tuple(Traversal::Stack, TreeKind::Sah),
+                                           std::make_tuple(Traversal::Stack, TreeKind::Sbvh),
                                            std::make_tuple(Traversal::Treelet, TreeKind::Lbvh),
                                            std::make_tuple(Traversal::Wide, TreeKind::Lbvh),
                                            std::make_tuple(Traversal::Wide, TreeKind::Sah)),
                          [](const auto& p) {
                              const Traversal k = std::get<0>(p.param);
                              const char* name = k == Traversal::Stack ? "stack" : k == Traversal::Treelet ? "treelet" : "wide";
-                             return std::string(name) + (std::get<1>(p.param) == TreeKind::Sah ? "_sah" : "_lbvh");
+                             const TreeKind tree = std::get<1>(p.param);
+                             return std::string(name) + (tree == TreeKind::Sah ? "_sah" : tree == TreeKind::Sbvh ? "_sbvh" : "_lbvh");
                          });
 
 // Frames in flight (the viewer's and record's path): the re-centring frame waits for the frames
