@@ -17,7 +17,7 @@ layout(push_constant, scalar) uniform Push { SortHistogramArgs args; };
 
 const uint kRadix = 1u << SORT_DIGIT_BITS;
 const uint kTileSize = gl_WorkGroupSize.x * SORT_ITEMS;
-const uint kPasses = (64u + SORT_DIGIT_BITS - 1u) / SORT_DIGIT_BITS;
+const uint kPasses = ((SORT_KEY64 != 0u ? 64u : 32u) + SORT_DIGIT_BITS - 1u) / SORT_DIGIT_BITS;
 shared uint counts[kPasses * kRadix];
 
 void main() {
@@ -30,7 +30,7 @@ void main() {
     if (group == 0u)
         for (uint p = gl_LocalInvocationID.x; p < passes; p += gl_WorkGroupSize.x) args.tileCounters.v[p] = 0u;
     uint endTile = min(firstTile + args.tilesPerGroup, tiles);
-    for (uint i = firstTile * kSortRadixStride + gl_LocalInvocationID.x; i < endTile * kSortRadixStride; i += gl_WorkGroupSize.x)
+    for (uint i = firstTile * kRadix + gl_LocalInvocationID.x; i < endTile * kRadix; i += gl_WorkGroupSize.x)
         args.status.v[i] = 0u;
     for (uint i = gl_LocalInvocationID.x; i < passes * kRadix; i += gl_WorkGroupSize.x) counts[i] = 0u;
     barrier();
@@ -48,6 +48,6 @@ void main() {
     barrier();
     for (uint i = gl_LocalInvocationID.x; i < passes * kRadix; i += gl_WorkGroupSize.x) {
         uint c = counts[i];
-        if (c != 0u) atomicAdd(args.histogram.v[(i / kRadix) * kSortRadixStride + i % kRadix], c);
+        if (c != 0u) atomicAdd(args.histogram.v[i], c);
     }
 }

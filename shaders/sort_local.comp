@@ -27,7 +27,11 @@ void main() {
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
         uint p = rankPosition(i);
         bool valid = p < count;
-        rKeys[i] = !valid ? 0ul : SORT_KEY64 != 0u ? args.keysIn.v[p] : uint64_t(keys32.v[p]);
+        if (SORT_KEY64 != 0u) {
+            uvec2 k = valid ? unpackUint2x32(args.keysIn.v[p]) : uvec2(0u);
+            rankSetKey(i, k.x, k.y);
+        } else
+            rankSetKey(i, valid ? keys32.v[p] : 0u, 0u);
         rValues[i] = valid ? args.valuesIn.v[p] : 0u;
     }
     const uint valueWords = SORT_KEY64 != 0u ? 2u * kTileSize : kTileSize;
@@ -43,10 +47,34 @@ void main() {
         uint local[SORT_ITEMS];
         for (uint i = 0u; i < SORT_ITEMS; ++i) local[i] = rankLocalPosition(i, radix);
         barrier(); // the counters are read: the pool becomes the tile
+        if (SORT_KEY_WORDS != 0u && SORT_KEY64 != 0u) {
+            // The variant's uint64 keys: keys, then values through the pool (2 words a key).
+            for (uint i = 0u; i < SORT_ITEMS; ++i) {
+                if (rankPosition(i) < count) {
+                    pool[local[i]] = rankKeyLo(i);
+                    pool[kTileSize + local[i]] = rankKeyHi(i);
+                }
+            }
+            barrier();
+            for (uint i = 0u; i < SORT_ITEMS; ++i) {
+                uint p = rankPosition(i);
+                if (p < count) rankSetKey(i, pool[p], pool[kTileSize + p]);
+            }
+            barrier();
+            for (uint i = 0u; i < SORT_ITEMS; ++i)
+                if (rankPosition(i) < count) pool[local[i]] = rValues[i];
+            barrier();
+            for (uint i = 0u; i < SORT_ITEMS; ++i) {
+                uint p = rankPosition(i);
+                if (p < count) rValues[i] = pool[p];
+            }
+            barrier(); // the tile is read: the pool becomes the counters
+            continue;
+        }
         for (uint i = 0u; i < SORT_ITEMS; ++i) {
             if (rankPosition(i) < count) {
-                pool[local[i]] = uint(rKeys[i]);
-                if (SORT_KEY64 != 0u) pool[kTileSize + local[i]] = uint(rKeys[i] >> 32);
+                pool[local[i]] = rankKeyLo(i);
+                if (SORT_KEY64 != 0u) pool[kTileSize + local[i]] = rankKeyHi(i);
                 pool[valueWords + local[i]] = rValues[i];
             }
         }
@@ -54,7 +82,7 @@ void main() {
         for (uint i = 0u; i < SORT_ITEMS; ++i) {
             uint p = rankPosition(i);
             if (p < count) {
-                rKeys[i] = SORT_KEY64 != 0u ? uint64_t(pool[p]) | (uint64_t(pool[kTileSize + p]) << 32) : uint64_t(pool[p]);
+                rankSetKey(i, pool[p], SORT_KEY64 != 0u ? pool[kTileSize + p] : 0u);
                 rValues[i] = pool[valueWords + p];
             }
         }
@@ -64,8 +92,8 @@ void main() {
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
         uint p = rankPosition(i);
         if (p < count) {
-            if (SORT_KEY64 != 0u) args.keysOut.v[p] = rKeys[i];
-            else keysOut32.v[p] = uint(rKeys[i]);
+            if (SORT_KEY64 != 0u) args.keysOut.v[p] = packUint2x32(uvec2(rankKeyLo(i), rankKeyHi(i)));
+            else keysOut32.v[p] = rankKeyLo(i);
             args.valuesOut.v[p] = rValues[i];
         }
     }

@@ -25,6 +25,7 @@ layout(constant_id = 4) const uint SORT_REORDER = 1;
 layout(constant_id = 5) const uint SORT_POOL_WORDS = 8192;
 layout(constant_id = 6) const uint SORT_KEY64 = 1;
 layout(constant_id = 7) const uint SORT_FALLBACK_POLLS = 64;
+// 8 SORT_RANK_ATOMIC and 9 SORT_KEY_WORDS: shared/sort_rank.glsl
 
 #include "shared/sort_rank.glsl"
 
@@ -83,8 +84,8 @@ void main() {
     rankClear(radix);
     barrier();
     uint tile = tileIndex;
-    for (uint d = gl_LocalInvocationID.x; d < kSortRadixStride; d += gl_WorkGroupSize.x)
-        args.nextStatus.v[tile * kSortRadixStride + d] = 0u;
+    for (uint d = gl_LocalInvocationID.x; d < kRadix; d += gl_WorkGroupSize.x)
+        args.nextStatus.v[tile * kRadix + d] = 0u;
 
     // All loads first: the ranking loop's subgroup barriers also order global memory, so loads
     // inside it would wait one memory latency per round.
@@ -94,7 +95,11 @@ void main() {
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
         uint p = rankPosition(i);
         bool valid = p < tileCount;
-        rKeys[i] = !valid ? 0ul : SORT_KEY64 != 0u ? args.keysIn.v[tileBase + p] : uint64_t(keys32.v[tileBase + p]);
+        if (SORT_KEY64 != 0u) {
+            uvec2 k = valid ? unpackUint2x32(args.keysIn.v[tileBase + p]) : uvec2(0u);
+            rankSetKey(i, k.x, k.y);
+        } else
+            rankSetKey(i, valid ? keys32.v[tileBase + p] : 0u, 0u);
         rValues[i] = valid ? args.valuesIn.v[tileBase + p] : 0u;
     }
     rankKeys(tileCount, args.shift, args.bits);
@@ -102,7 +107,7 @@ void main() {
     // Publish the tile's counts at once, so that later tiles' look-backs can pass over this one.
     if (tile != 0u)
         for (uint d = gl_LocalInvocationID.x; d < radix; d += gl_WorkGroupSize.x)
-            statusStore(tile * kSortRadixStride + d, kSortStatusAggregate | digitCount[d]);
+            statusStore(tile * kRadix + d, kSortStatusAggregate | digitCount[d]);
     else {
         // Tile 0: each digit's global start, the exclusive scan of the pass's histogram row.
         uint perThread = (radix + gl_WorkGroupSize.x - 1u) / gl_WorkGroupSize.x;
@@ -132,7 +137,7 @@ void main() {
         bool done = tile == 0u;
         uint polls = 0u;
         while (!done) {
-            uint s = statusLoad((j - 1u) * kSortRadixStride + d);
+            uint s = statusLoad((j - 1u) * kRadix + d);
             // Tile j - 1 has started but not published: wait, or after SORT_FALLBACK_POLLS polls
             // count its keys of the digit here (tile 0: from the digit's global start).
             if (s == kSortStatusNone && ++polls >= SORT_FALLBACK_POLLS)
@@ -144,7 +149,7 @@ void main() {
             j -= ready ? 1u : 0u;
             polls = ready ? 0u : polls;
         }
-        statusStore(tile * kSortRadixStride + d, kSortStatusInclusive | (prefix + digitCount[d]));
+        statusStore(tile * kRadix + d, kSortStatusInclusive | (prefix + digitCount[d]));
         digitDelta[d] = SORT_REORDER != 0u ? prefix - digitStart[d] : prefix;
     }
     barrier();
@@ -154,8 +159,8 @@ void main() {
         for (uint i = 0u; i < SORT_ITEMS; ++i) {
             if (rankPosition(i) < tileCount) {
                 uint dst = digitDelta[rDigits[i]] + pool[gl_SubgroupID * radix + rDigits[i]] + rRanks[i];
-                if (SORT_KEY64 != 0u) args.keysOut.v[dst] = rKeys[i];
-                else keysOut32.v[dst] = uint(rKeys[i]);
+                if (SORT_KEY64 != 0u) args.keysOut.v[dst] = packUint2x32(uvec2(rankKeyLo(i), rankKeyHi(i)));
+                else keysOut32.v[dst] = rankKeyLo(i);
                 args.valuesOut.v[dst] = rValues[i];
             }
         }
@@ -165,11 +170,42 @@ void main() {
     uint local[SORT_ITEMS];
     for (uint i = 0u; i < SORT_ITEMS; ++i) local[i] = rankLocalPosition(i, radix);
     barrier(); // the counters are read: the pool becomes the tile
+    if (SORT_KEY_WORDS != 0u && SORT_KEY64 != 0u) {
+        // The variant's uint64 keys pass through the pool in two rounds, keys then values, so that
+        // it holds 2 words a key (the tile of more keys per invocation fits).
+        for (uint i = 0u; i < SORT_ITEMS; ++i) {
+            if (rankPosition(i) < tileCount) {
+                pool[local[i]] = rankKeyLo(i);
+                pool[kTileSize + local[i]] = rankKeyHi(i);
+            }
+        }
+        barrier();
+        uint dsts[SORT_ITEMS];
+        for (uint k = 0u; k < SORT_ITEMS; ++k) {
+            uint p = gl_LocalInvocationID.x + k * gl_WorkGroupSize.x;
+            if (p < tileCount) {
+                uint lo = pool[p], hi = pool[kTileSize + p];
+                uint shift = args.shift;
+                uint d = shift >= 32u ? hi >> (shift - 32u) : shift == 0u ? lo : (lo >> shift) | (hi << (32u - shift));
+                dsts[k] = digitDelta[d & (radix - 1u)] + p;
+                args.keysOut.v[dsts[k]] = packUint2x32(uvec2(lo, hi));
+            }
+        }
+        barrier(); // the keys are read: the pool takes the values
+        for (uint i = 0u; i < SORT_ITEMS; ++i)
+            if (rankPosition(i) < tileCount) pool[local[i]] = rValues[i];
+        barrier();
+        for (uint k = 0u; k < SORT_ITEMS; ++k) {
+            uint p = gl_LocalInvocationID.x + k * gl_WorkGroupSize.x;
+            if (p < tileCount) args.valuesOut.v[dsts[k]] = pool[p];
+        }
+        return;
+    }
     const uint valueWords = SORT_KEY64 != 0u ? 2u * kTileSize : kTileSize;
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
         if (rankPosition(i) < tileCount) {
-            pool[local[i]] = uint(rKeys[i]);
-            if (SORT_KEY64 != 0u) pool[kTileSize + local[i]] = uint(rKeys[i] >> 32);
+            pool[local[i]] = rankKeyLo(i);
+            if (SORT_KEY64 != 0u) pool[kTileSize + local[i]] = rankKeyHi(i);
             pool[valueWords + local[i]] = rValues[i];
         }
     }

@@ -360,6 +360,113 @@ TEST(RadixSort, OtherDigitWidthsAndTiles) {
     EXPECT_EQ(validationMessageCount(), 0u);
 }
 
+// ---- the variants under measurement (tools/gpu_bench_sort.sh): each through the same checks ----
+
+struct SortVariant {
+    const char* name;
+    RadixSortOptions options;
+};
+
+std::vector<SortVariant> sortVariants() {
+    using O = RadixSortOptions;
+    return {
+        {"AtomicRank", O{.atomicRank = true, .keyWords = false}},
+        {"KeyWords", O{.atomicRank = false, .keyWords = true}},
+        {"AtomicRankKeyWords", O{.atomicRank = true, .keyWords = true}},
+        {"KeyWords16Items", O{.itemsPerThread = 16, .atomicRank = true, .keyWords = true}},
+        {"KeyWords20Items", O{.itemsPerThread = 20, .atomicRank = true, .keyWords = true}},
+        {"Digits10", O{.digitBits = 10, .atomicRank = false, .keyWords = false}},
+        {"Digits10AtomicRankKeyWords", O{.digitBits = 10, .atomicRank = true, .keyWords = true}},
+        {"Digits9NoReorderKeyWords", O{.digitBits = 9, .reorder = false, .atomicRank = true, .keyWords = true}},
+        {"Digits10Wg32AtomicRank", O{.digitBits = 10, .workgroupSize = 32, .itemsPerThread = 5, .atomicRank = true, .keyWords = false}},
+    };
+}
+
+void PrintTo(const SortVariant& v, std::ostream* os) { *os << v.name; }
+
+class RadixSortVariant : public ::testing::TestWithParam<SortVariant> {};
+
+TEST_P(RadixSortVariant, MatchesStableSortAroundTheTiles) {
+    // uint64 and uint32 keys (narrowKeys), counts around the tile and the local tile, key widths
+    // around 32 and 64 bits, random, equal, few distinct keys and bits above keyBits.
+    VulkanContext& ctx = lavapipe();
+    uint64_t seed = 900;
+    for (bool narrow : {false, true}) {
+        RadixSortOptions o = GetParam().options;
+        o.narrowKeys = narrow;
+        RadixSort sort = createRadixSort(ctx, 40 * 4096, o);
+        EXPECT_EQ(sort.atomicRank, *o.atomicRank);
+        EXPECT_EQ(sort.keyWords, *o.keyWords);
+        if (o.digitBits) {
+            EXPECT_EQ(sort.digitBits, o.digitBits);
+        }
+        const uint32_t t = sort.tileSize, l = sort.localTileSize;
+        std::vector<uint32_t> counts{0u, 1u, 2u, t - 1, t, t + 1, 2 * t - 1, 5 * t + 3};
+        if (l) counts.insert(counts.end(), {l - 1, l, l + 1});
+        for (uint32_t n : counts)
+            for (uint32_t keyBits : {30u, 32u, 33u, 64u})
+                for (Keys kind : {Keys::Random, Keys::AllEqual}) expectSorted(ctx, sort, kind, n, keyBits, seed++);
+        for (uint32_t keyBits : {1u, 9u, 17u, 21u, 63u}) {
+            expectSorted(ctx, sort, Keys::HighBitsSet, 3 * t + 17, keyBits, seed++);
+            expectSorted(ctx, sort, Keys::FewDistinct, l ? l - 3 : 100, keyBits, seed++);
+        }
+        expectSorted(ctx, sort, Keys::Random, 40 * 4096, 30, seed++);
+        destroyRadixSort(ctx, sort);
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+TEST_P(RadixSortVariant, LookBackFallback) {
+    VulkanContext& ctx = lavapipe();
+    uint64_t seed = 1000;
+    for (bool narrow : {false, true}) {
+        RadixSortOptions o = GetParam().options;
+        o.narrowKeys = narrow;
+        o.fallbackPolls = 1;
+        RadixSort sort = createRadixSort(ctx, 100000, o);
+        for (Keys kind : {Keys::Random, Keys::FewDistinct})
+            for (uint32_t keyBits : {30u, 64u}) expectSorted(ctx, sort, kind, 100000, keyBits, seed++);
+        destroyRadixSort(ctx, sort);
+    }
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, RadixSortVariant, ::testing::ValuesIn(sortVariants()),
+                         [](const ::testing::TestParamInfo<SortVariant>& p) { return std::string(p.param.name); });
+
+TEST(RadixSort, VariantKnobsFromTheEnvironment) {
+    // The bench script's knobs: CANOPY_SORT_RANK, CANOPY_SORT_WORDS, CANOPY_SORT_DIGIT_BITS pick
+    // the variants where the options leave them unset; a bad value is a one-line error.
+    VulkanContext& ctx = lavapipe();
+    ::setenv("CANOPY_SORT_RANK", "atomic", 1);
+    ::setenv("CANOPY_SORT_WORDS", "1", 1);
+    ::setenv("CANOPY_SORT_DIGIT_BITS", "10", 1);
+    RadixSort sort = createRadixSort(ctx, 20000, RadixSortOptions{.narrowKeys = true});
+    EXPECT_TRUE(sort.atomicRank);
+    EXPECT_TRUE(sort.keyWords);
+    EXPECT_EQ(sort.digitBits, 10u);
+    expectSorted(ctx, sort, Keys::Random, 20000, 30, 77);
+    std::vector<PassTime> passes;
+    gpuSort(ctx, sort, makeKeys(Keys::Random, 20000, 30, 78), 30, &passes);
+    ASSERT_EQ(passes.size(), 2u);
+    EXPECT_EQ(passes[1].dispatches, 3u); // 30 bits in 10-bit digits
+    destroyRadixSort(ctx, sort);
+    ::setenv("CANOPY_SORT_RANK", "fast", 1);
+    EXPECT_THROW(createRadixSort(ctx, 10), Error);
+    ::setenv("CANOPY_SORT_RANK", "ballot", 1);
+    ::setenv("CANOPY_SORT_DIGIT_BITS", "11", 1);
+    EXPECT_THROW(createRadixSort(ctx, 10), Error);
+    ::unsetenv("CANOPY_SORT_RANK");
+    ::unsetenv("CANOPY_SORT_WORDS");
+    ::unsetenv("CANOPY_SORT_DIGIT_BITS");
+    RadixSort plain = createRadixSort(ctx, 10);
+    EXPECT_FALSE(plain.atomicRank);
+    EXPECT_FALSE(plain.keyWords);
+    EXPECT_EQ(plain.digitBits, 8u);
+    destroyRadixSort(ctx, plain);
+    EXPECT_EQ(validationMessageCount(), 0u);
+}
+
 TEST(RadixSort, FourMillionKeys) {
     VulkanContext& ctx = lavapipe();
     const uint32_t n = 1u << 22;
@@ -371,8 +478,8 @@ TEST(RadixSort, FourMillionKeys) {
 
 TEST(RadixSort, RejectsBadArguments) {
     VulkanContext& ctx = lavapipe();
-    EXPECT_THROW(createRadixSort(ctx, 10, RadixSortOptions{.digitBits = 0}), Error);
-    EXPECT_THROW(createRadixSort(ctx, 10, RadixSortOptions{.digitBits = 9}), Error);
+    EXPECT_THROW(createRadixSort(ctx, 10, RadixSortOptions{.digitBits = 11}), Error);
+    EXPECT_THROW(createRadixSort(ctx, 10, RadixSortOptions{.digitBits = 12}), Error);
     // A tile too large for shared memory is refused with a message, not left to the driver.
     EXPECT_THROW(createRadixSort(ctx, 10, RadixSortOptions{.workgroupSize = 1024, .itemsPerThread = 64}), Error);
     RadixSort sort = createRadixSort(ctx, 10);

@@ -66,6 +66,23 @@ uint32_t minSubgroupSize(const VulkanContext& ctx) {
 
 uint32_t passesOf(uint32_t keyBits, uint32_t digitBits) { return (keyBits + digitBits - 1) / digitBits; }
 
+// A variant's switch: the option where set, else the environment variable (one of two words), else off.
+bool variantOf(const std::optional<bool>& option, const char* env, const char* off, const char* on) {
+    if (option) return *option;
+    const char* v = std::getenv(env);
+    if (!v || !*v || !std::strcmp(v, off)) return false;
+    if (!std::strcmp(v, on)) return true;
+    throw Error(std::string(env) + ": '" + v + "' is not " + off + " or " + on);
+}
+
+bool hasSubgroupShuffle(const VulkanContext& ctx) {
+    VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+    VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    props.pNext = &subgroup;
+    vkGetPhysicalDeviceProperties2(ctx.physical, &props);
+    return (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_SHUFFLE_BIT) != 0;
+}
+
 void destroyPrograms(const VulkanContext& ctx, RadixSortPrograms& p) {
     destroyProgram(ctx, p.histogram);
     destroyProgram(ctx, p.scatter);
@@ -76,13 +93,26 @@ void destroyPrograms(const VulkanContext& ctx, RadixSortPrograms& p) {
 
 RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const RadixSortOptions& options) {
     requireSubgroupOperations(ctx, "radix sort");
-    if (options.digitBits < 1 || options.digitBits > gpu::kSortMaxDigitBits)
-        throw Error("radix sort: digitBits " + std::to_string(options.digitBits) + " outside 1.." +
+    uint32_t digitBits = options.digitBits ? options.digitBits : 8;
+    // A measurement knob (tools/gpu_bench_sort.sh): the default digit width.
+    if (const char* env = std::getenv("CANOPY_SORT_DIGIT_BITS"); env && *env && !options.digitBits) {
+        std::optional<uint64_t> n = parseUnsigned(env, gpu::kSortMaxDigitBits);
+        if (!n || *n == 0)
+            throw Error(std::string("CANOPY_SORT_DIGIT_BITS: '") + env + "' is not a digit width in 1.." +
+                        std::to_string(gpu::kSortMaxDigitBits));
+        digitBits = uint32_t(*n);
+    }
+    if (digitBits < 1 || digitBits > gpu::kSortMaxDigitBits)
+        throw Error("radix sort: digitBits " + std::to_string(digitBits) + " outside 1.." +
                     std::to_string(gpu::kSortMaxDigitBits));
+    const bool atomicRank = variantOf(options.atomicRank, "CANOPY_SORT_RANK", "ballot", "atomic");
+    const bool keyWords = variantOf(options.keyWords, "CANOPY_SORT_WORDS", "0", "1");
+    if (atomicRank && !hasSubgroupShuffle(ctx))
+        throw Error("radix sort: the atomic ranking needs subgroup shuffles, which device '" + ctx.deviceName + "' lacks");
     // The look-back's status words hold positions in 30 bits.
     if (maxCount > gpu::kSortStatusValueMask)
         throw Error("radix sort: maxCount " + std::to_string(maxCount) + " beyond 2^30 - 1");
-    const uint32_t radix = 1u << options.digitBits;
+    const uint32_t radix = 1u << digitBits;
     const uint32_t subgroup = std::max(ctx.limits.subgroupSize, 1u);
     const uint32_t minSubgroup = minSubgroupSize(ctx);
     uint32_t items = options.itemsPerThread ? options.itemsPerThread : ctx.isCpu ? kCpuItemsPerThread : kGpuItemsPerThread;
@@ -96,10 +126,11 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     if (items > 64) throw Error("radix sort: itemsPerThread " + std::to_string(items) + " beyond 64");
     auto slotsOf = [&](uint32_t wg) { return std::max(1u, wg / minSubgroup); };
     // The ranking's pool: its counters, aliased with the reordered tile (3 words a uint64 key and
-    // its value, sized for the wider keys).
+    // its value, sized for the wider keys; 2 with keyWords, whose uint64 keys go keys then values).
+    const uint32_t tileWords = keyWords ? 2 : 3;
     auto poolWordsOf = [&](uint32_t wg, uint32_t keys, bool tile) {
         uint32_t counters = slotsOf(wg) * radix;
-        return tile ? std::max(counters, 3 * wg * keys) : counters;
+        return tile ? std::max(counters, tileWords * wg * keys) : counters;
     };
     // Pool, digitCount, digitStart, digitDelta, the workgroup scan's partials and total, the tile
     // index (shaders/shared/sort_rank.glsl, sort_scatter.comp).
@@ -118,7 +149,7 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     if (sharedBytesOf(wg, items, reorder) > ctx.limits.maxSharedMemory)
         throw Error("radix sort: the scatter needs " + std::to_string(sharedBytesOf(wg, items, reorder)) +
                     " bytes of shared memory (workgroup " + std::to_string(wg) + ", " + std::to_string(items) +
-                    " keys per invocation, " + std::to_string(options.digitBits) + "-bit digits), more than the device's " +
+                    " keys per invocation, " + std::to_string(digitBits) + "-bit digits), more than the device's " +
                     std::to_string(ctx.limits.maxSharedMemory));
     // The local sort always reorders: as many keys per invocation as its shared memory holds.
     uint32_t localItems = 0;
@@ -129,22 +160,27 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     RadixSort sort;
     OnFailure release([&] { destroyRadixSort(ctx, sort); });
     sort.maxCount = maxCount;
-    sort.digitBits = options.digitBits;
+    sort.digitBits = digitBits;
+    sort.radix = radix;
+    sort.atomicRank = atomicRank;
+    sort.keyWords = keyWords;
     sort.tileSize = wg * items;
     sort.localTileSize = wg * localItems;
     sort.narrowKeys = options.narrowKeys;
     sort.maxTiles = tilesOf(maxCount, sort.tileSize);
-    const uint64_t statusWords = 2 * uint64_t(std::max(sort.maxTiles, 1u)) * gpu::kSortRadixStride;
+    const uint64_t statusWords = 2 * uint64_t(std::max(sort.maxTiles, 1u)) * radix;
     for (uint32_t key64 = options.narrowKeys ? 0 : 1; key64 < 2; ++key64) {
         RadixSortPrograms& p = sort.programs[key64];
-        std::vector<uint32_t> spec{items, options.digitBits, slotsOf(wg), reorder ? 1u : 0u, poolWordsOf(wg, items, reorder), key64,
+        std::vector<uint32_t> spec{items, digitBits, slotsOf(wg), reorder ? 1u : 0u, poolWordsOf(wg, items, reorder), key64,
                                    options.fallbackPolls       ? options.fallbackPolls
                                    : ctx.limits.shaderLoopLimit ? kLoopLimitedFallbackPolls
-                                                                : kFallbackPolls};
+                                                                : kFallbackPolls,
+                                   atomicRank ? 1u : 0u, keyWords ? 1u : 0u};
         p.histogram = createProgram(ctx, "sort_histogram", sizeof(gpu::SortHistogramArgs), wg, spec);
         p.scatter = createProgram(ctx, "sort_scatter", sizeof(gpu::SortScatterArgs), wg, spec);
         if (localItems) {
-            std::vector<uint32_t> local{localItems, options.digitBits, slotsOf(wg), 1u, poolWordsOf(wg, localItems, true), key64};
+            std::vector<uint32_t> local{localItems, digitBits, slotsOf(wg), 1u, poolWordsOf(wg, localItems, true), key64,
+                                        0u, atomicRank ? 1u : 0u, keyWords ? 1u : 0u};
             p.local = createProgram(ctx, "sort_local", sizeof(gpu::SortLocalArgs), wg, local);
         }
     }
@@ -152,7 +188,7 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
         sort.keys[i] = createBuffer(ctx, uint64_t(std::max(maxCount, 1u)) * 8, "sort.keys" + std::to_string(i));
         sort.values[i] = createBuffer(ctx, uint64_t(std::max(maxCount, 1u)) * 4, "sort.values" + std::to_string(i));
     }
-    const VkDeviceSize histogramBytes = uint64_t(gpu::kSortMaxPasses) * gpu::kSortRadixStride * 4;
+    const VkDeviceSize histogramBytes = uint64_t(passesOf(64, digitBits)) * radix * 4;
     sort.digitCounts = createBuffer(ctx, histogramBytes, "sort.digitCounts");
     sort.status = createBuffer(ctx, statusWords * 4, "sort.status");
     sort.tileCounters = createBuffer(ctx, gpu::kSortMaxPasses * 4, "sort.tileCounters");
@@ -189,7 +225,7 @@ uint32_t recordSortPasses(const VulkanContext& ctx, VkCommandBuffer cmd, PassTim
     const RadixSortPrograms& p = sort.programs[radixSortKeyBytes(sort, keyBits) == 8 ? 1 : 0];
     const bool local = !gpuCount && count <= sort.localTileSize;
     // The histogram pass adds into zeroed rows (made visible by the barrier with the keys).
-    if (!local) vkCmdFillBuffer(cmd, sort.digitCounts.buffer, 0, VkDeviceSize(passes) * gpu::kSortRadixStride * 4, 0u);
+    if (!local) vkCmdFillBuffer(cmd, sort.digitCounts.buffer, 0, VkDeviceSize(passes) * sort.radix * 4, 0u);
     computeBarrier(cmd);
     if (local) {
         gpu::SortLocalArgs args{};
@@ -203,7 +239,7 @@ uint32_t recordSortPasses(const VulkanContext& ctx, VkCommandBuffer cmd, PassTim
         return result;
     }
     const uint32_t tiles = tilesOf(count, sort.tileSize);
-    const VkDeviceSize statusBytes = VkDeviceSize(std::max(sort.maxTiles, 1u)) * gpu::kSortRadixStride * 4;
+    const VkDeviceSize statusBytes = VkDeviceSize(std::max(sort.maxTiles, 1u)) * sort.radix * 4;
     gpu::SortHistogramArgs h{};
     h.keys = sort.keys[0].address;
     h.histogram = sort.digitCounts.address;
@@ -223,7 +259,7 @@ uint32_t recordSortPasses(const VulkanContext& ctx, VkCommandBuffer cmd, PassTim
         args.valuesIn = sort.values[from].address;
         args.keysOut = sort.keys[to].address;
         args.valuesOut = sort.values[to].address;
-        args.histogram = sort.digitCounts.address + VkDeviceSize(pass) * gpu::kSortRadixStride * 4;
+        args.histogram = sort.digitCounts.address + VkDeviceSize(pass) * sort.radix * 4;
         args.status = sort.status.address + from * statusBytes;
         args.nextStatus = sort.status.address + to * statusBytes;
         args.tileCounter = sort.tileCounters.address + pass * 4;

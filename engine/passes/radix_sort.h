@@ -39,7 +39,8 @@ namespace canopy {
 /// Tunables of the sort, chosen by measurement (0 / unset = the default for the device; the
 /// measurements behind the defaults are in radix_sort.cpp).
 struct RadixSortOptions {
-    uint32_t digitBits = 8;       ///< 1..8 bits per pass: fewer passes vs a bigger histogram table
+    uint32_t digitBits = 0;       ///< 1..10 bits per pass: fewer passes vs bigger tables; 0: 8, or
+                                  ///< $CANOPY_SORT_DIGIT_BITS (a measurement knob)
     uint32_t workgroupSize = 0;   ///< 0: 256, halved until the scatter's shared memory fits
     uint32_t itemsPerThread = 0;  ///< keys per invocation (tile = workgroup x items); 0: by device,
                                   ///< or $CANOPY_SORT_ITEMS (a measurement knob)
@@ -48,6 +49,11 @@ struct RadixSortOptions {
     bool narrowKeys = false;      ///< sorts of keyBits <= 32 take uint32 keys in keys[] (the caller
                                   ///< writes and reads them so); wider ones uint64 keys
     bool localSort = true;        ///< counts up to localTileSize: one workgroup, one dispatch
+    // Variants under measurement (tools/gpu_bench_sort.sh; sort_args.h's SORT_RANK_ATOMIC and
+    // SORT_KEY_WORDS); unset: $CANOPY_SORT_RANK (ballot | atomic) and $CANOPY_SORT_WORDS (0 | 1),
+    // else off.
+    std::optional<bool> atomicRank; ///< the ranking bumps counters by atomics and shuffles, no subgroup barriers
+    std::optional<bool> keyWords; ///< keys in 32-bit registers; uint64 keys reordered keys then values
     uint32_t fallbackPolls = 0;   ///< polls of an unpublished tile before the look-back counts its
                                   ///< keys itself; 0: by device (tests force the fallback with 1)
 };
@@ -63,12 +69,15 @@ struct RadixSort {
     RadixSortPrograms programs[2];///< [0] uint32 keys (narrowKeys only), [1] uint64 keys
     GpuBuffer keys[2];            ///< ping-pong (uint64, or uint32: radixSortKeyBytes); the caller writes keys[0]
     GpuBuffer values[2];          ///< uint32 ping-pong; the caller writes values[0]
-    GpuBuffer digitCounts;        ///< the upfront histogram, [pass * 256 + digit] (filled with 0 by each sort)
-    GpuBuffer status;             ///< look-back status words, two arrays of [tile * 256 + digit]
+    GpuBuffer digitCounts;        ///< the upfront histogram, [pass * radix + digit] (filled with 0 by each sort)
+    GpuBuffer status;             ///< look-back status words, two arrays of [tile * radix + digit]
     GpuBuffer tileCounters;       ///< per pass, the next tile index
     uint32_t maxCount = 0;
     uint32_t maxTiles = 0;
     uint32_t digitBits = 0;
+    uint32_t radix = 0;           ///< 2^digitBits: words per tile in status, per pass in digitCounts
+    bool atomicRank = false;      ///< the variants it was created with (RadixSortOptions)
+    bool keyWords = false;
     uint32_t tileSize = 0;        ///< keys per workgroup
     uint32_t localTileSize = 0;   ///< the most keys sort_local sorts (0: never)
     bool narrowKeys = false;

@@ -6,10 +6,15 @@
 // tile positions [s * SORT_ITEMS * gl_SubgroupSize, ...), taken gl_SubgroupSize at a time, so tile
 // order = (subgroup, round, lane) order.
 //
-// The includer declares SORT_ITEMS, SORT_DIGIT_BITS, SORT_POOL_WORDS (specialization constants,
-// sort_args.h) and includes workgroup_scan.glsl first.
+// The includer declares SORT_ITEMS, SORT_DIGIT_BITS, SORT_POOL_WORDS, SORT_KEY64 (specialization
+// constants, sort_args.h) and includes workgroup_scan.glsl first; the two variants' constants are
+// declared here (sort_args.h: SORT_RANK_ATOMIC, SORT_KEY_WORDS).
 #ifndef CANOPY_SORT_RANK_GLSL
 #define CANOPY_SORT_RANK_GLSL
+#extension GL_KHR_shader_subgroup_shuffle : require
+
+layout(constant_id = 8) const uint SORT_RANK_ATOMIC = 0;
+layout(constant_id = 9) const uint SORT_KEY_WORDS = 0;
 
 const uint kRadix = 1u << SORT_DIGIT_BITS;
 const uint kTileSize = gl_WorkGroupSize.x * SORT_ITEMS;
@@ -21,10 +26,33 @@ shared uint pool[SORT_POOL_WORDS];
 shared uint digitCount[kRadix];  // the tile's keys of each digit
 shared uint digitStart[kRadix];  // rankLocalStarts: the digit's first position in the digit-sorted tile
 
+// The keys: uint64 registers (SORT_KEY_WORDS 0, uint32 keys widened), or 32-bit words (SORT_KEY_WORDS
+// 1: rKeyLo alone for uint32 keys, so a uint32 sort holds no 64-bit register and shifts no pair).
+// Read and written only through rankSetKey, rankKeyLo, rankKeyHi and rankDigitOf.
 uint64_t rKeys[SORT_ITEMS];
+uint rKeyLo[SORT_ITEMS];
+uint rKeyHi[SORT_ITEMS];
 uint rValues[SORT_ITEMS];
 uint rDigits[SORT_ITEMS];
 uint rRanks[SORT_ITEMS]; // among the subgroup's earlier keys of the same digit
+
+void rankSetKey(uint i, uint lo, uint hi) {
+    if (SORT_KEY_WORDS == 0u) rKeys[i] = uint64_t(lo) | (SORT_KEY64 != 0u ? uint64_t(hi) << 32 : 0ul);
+    else {
+        rKeyLo[i] = lo;
+        if (SORT_KEY64 != 0u) rKeyHi[i] = hi;
+    }
+}
+uint rankKeyLo(uint i) { return SORT_KEY_WORDS == 0u ? uint(rKeys[i]) : rKeyLo[i]; }
+uint rankKeyHi(uint i) { return SORT_KEY64 == 0u ? 0u : SORT_KEY_WORDS == 0u ? uint(rKeys[i] >> 32) : rKeyHi[i]; }
+// (key >> shift) & mask of key i; uint32 keys only ever have shift < 32.
+uint rankDigitOf(uint i, uint shift, uint mask) {
+    if (SORT_KEY_WORDS == 0u) return uint(rKeys[i] >> shift) & mask;
+    if (SORT_KEY64 == 0u) return (rKeyLo[i] >> shift) & mask;
+    uint lo = rKeyLo[i], hi = rKeyHi[i];
+    uint d = shift >= 32u ? hi >> (shift - 32u) : shift == 0u ? lo : (lo >> shift) | (hi << (32u - shift));
+    return d & mask;
+}
 
 // The tile position of the invocation's key i.
 uint rankPosition(uint i) {
@@ -44,7 +72,7 @@ void rankKeys(uint tileCount, uint shift, uint bits) {
     uint row = gl_SubgroupID * radix;
     for (uint i = 0u; i < SORT_ITEMS; ++i) {
         bool valid = rankPosition(i) < tileCount;
-        uint digit = uint(rKeys[i] >> shift) & (radix - 1u);
+        uint digit = rankDigitOf(i, shift, radix - 1u);
         rDigits[i] = digit;
         // Lanes with the same digit: intersect the ballots of each digit bit (or their complement).
         uvec4 peers = subgroupBallot(valid);
@@ -53,12 +81,23 @@ void rankKeys(uint tileCount, uint shift, uint bits) {
             uvec4 ballot = subgroupBallot(set);
             peers &= set ? ballot : ~ballot;
         }
-        uint before = valid ? pool[row + digit] : 0u;
-        subgroupBarrier(); // every peer has read the counter before its leader bumps it
-        if (valid && subgroupBallotFindLSB(peers) == gl_SubgroupInvocationID)
-            pool[row + digit] = before + subgroupBallotBitCount(peers);
-        subgroupBarrier();
-        rRanks[i] = before + subgroupBallotExclusiveBitCount(peers);
+        if (SORT_RANK_ATOMIC != 0u) {
+            // The variant: each peer group's leader bumps its counter by an atomic add and hands the
+            // old value to its peers by a shuffle; no subgroup barrier. A leader's add has returned
+            // before the shuffle does, so the next key's adds come after it.
+            uint leader = valid ? subgroupBallotFindLSB(peers) : gl_SubgroupInvocationID;
+            uint before = 0u;
+            if (valid && leader == gl_SubgroupInvocationID) before = atomicAdd(pool[row + digit], subgroupBallotBitCount(peers));
+            before = subgroupShuffle(before, leader);
+            rRanks[i] = before + subgroupBallotExclusiveBitCount(peers);
+        } else {
+            uint before = valid ? pool[row + digit] : 0u;
+            subgroupBarrier(); // every peer has read the counter before its leader bumps it
+            if (valid && subgroupBallotFindLSB(peers) == gl_SubgroupInvocationID)
+                pool[row + digit] = before + subgroupBallotBitCount(peers);
+            subgroupBarrier();
+            rRanks[i] = before + subgroupBallotExclusiveBitCount(peers);
+        }
     }
     barrier();
     // Per digit, an exclusive scan over subgroups.
