@@ -14,6 +14,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_memory_scope_semantics : require
 #include "shared/compute.glsl"
 #include "shared/sort_args.h"
 #include "shared/workgroup_scan.glsl"
@@ -26,6 +27,7 @@ layout(constant_id = 5) const uint SORT_POOL_WORDS = 8192;
 layout(constant_id = 6) const uint SORT_KEY64 = 1;
 layout(constant_id = 7) const uint SORT_FALLBACK_POLLS = 64;
 // 8 SORT_RANK_ATOMIC and 9 SORT_KEY_WORDS: shared/sort_rank.glsl
+layout(constant_id = 10) const uint SORT_POLL_LOAD = 0;
 
 #include "shared/sort_rank.glsl"
 
@@ -36,7 +38,13 @@ shared uint tileIndex;
 
 // Read-modify-write atomics, not atomicLoad/atomicStore: lavapipe (Mesa 22) returned stale
 // values for the latter across workgroups, and the look-back then summed too little.
+// SORT_POLL_LOAD 1 (a variant, for GPUs): the polls are relaxed atomic loads, which a GPU's L2
+// serves without serialising the many tiles that poll one tile's words as RMW atomics do. A stale
+// load can only return an earlier state of the word in this pass (the words were cleared a
+// dispatch before): none (the poll waits, or falls back to counting) or the aggregate (the walk
+// goes on further back), both correct.
 uint statusLoad(uint i) {
+    if (SORT_POLL_LOAD != 0u) return atomicLoad(args.status.v[i], gl_ScopeDevice, gl_StorageSemanticsBuffer, gl_SemanticsRelaxed);
     return atomicOr(args.status.v[i], 0u);
 }
 void statusStore(uint i, uint value) {

@@ -378,6 +378,8 @@ std::vector<SortVariant> sortVariants() {
         {"Digits10", O{.digitBits = 10, .atomicRank = false, .keyWords = false}},
         {"Digits10AtomicRankKeyWords", O{.digitBits = 10, .atomicRank = true, .keyWords = true}},
         {"Digits9NoReorderKeyWords", O{.digitBits = 9, .reorder = false, .atomicRank = true, .keyWords = true}},
+        {"PollLoads", O{.atomicRank = false, .keyWords = false, .pollLoads = true}},
+        {"AtomicRankKeyWordsPollLoads16Items", O{.itemsPerThread = 16, .atomicRank = true, .keyWords = true, .pollLoads = true}},
         {"Digits10Wg32AtomicRank", O{.digitBits = 10, .workgroupSize = 32, .itemsPerThread = 5, .atomicRank = true, .keyWords = false}},
     };
 }
@@ -397,6 +399,7 @@ TEST_P(RadixSortVariant, MatchesStableSortAroundTheTiles) {
         RadixSort sort = createRadixSort(ctx, 40 * 4096, o);
         EXPECT_EQ(sort.atomicRank, *o.atomicRank);
         EXPECT_EQ(sort.keyWords, *o.keyWords);
+        EXPECT_EQ(sort.pollLoads, o.pollLoads.value_or(false));
         if (o.digitBits) {
             EXPECT_EQ(sort.digitBits, o.digitBits);
         }
@@ -435,16 +438,18 @@ INSTANTIATE_TEST_SUITE_P(Variants, RadixSortVariant, ::testing::ValuesIn(sortVar
                          [](const ::testing::TestParamInfo<SortVariant>& p) { return std::string(p.param.name); });
 
 TEST(RadixSort, VariantKnobsFromTheEnvironment) {
-    // The bench script's knobs: CANOPY_SORT_RANK, CANOPY_SORT_WORDS, CANOPY_SORT_DIGIT_BITS pick
+    // The bench script's knobs: CANOPY_SORT_RANK, CANOPY_SORT_WORDS, CANOPY_SORT_DIGIT_BITS, CANOPY_SORT_POLL pick
     // the variants where the options leave them unset; a bad value is a one-line error.
     VulkanContext& ctx = lavapipe();
     ::setenv("CANOPY_SORT_RANK", "atomic", 1);
     ::setenv("CANOPY_SORT_WORDS", "1", 1);
     ::setenv("CANOPY_SORT_DIGIT_BITS", "10", 1);
+    ::setenv("CANOPY_SORT_POLL", "load", 1);
     RadixSort sort = createRadixSort(ctx, 20000, RadixSortOptions{.narrowKeys = true});
     EXPECT_TRUE(sort.atomicRank);
     EXPECT_TRUE(sort.keyWords);
     EXPECT_EQ(sort.digitBits, 10u);
+    EXPECT_TRUE(sort.pollLoads);
     expectSorted(ctx, sort, Keys::Random, 20000, 30, 77);
     std::vector<PassTime> passes;
     gpuSort(ctx, sort, makeKeys(Keys::Random, 20000, 30, 78), 30, &passes);
@@ -459,9 +464,13 @@ TEST(RadixSort, VariantKnobsFromTheEnvironment) {
     ::unsetenv("CANOPY_SORT_RANK");
     ::unsetenv("CANOPY_SORT_WORDS");
     ::unsetenv("CANOPY_SORT_DIGIT_BITS");
+    ::setenv("CANOPY_SORT_POLL", "relaxed", 1);
+    EXPECT_THROW(createRadixSort(ctx, 10), Error);
+    ::unsetenv("CANOPY_SORT_POLL");
     RadixSort plain = createRadixSort(ctx, 10);
     EXPECT_FALSE(plain.atomicRank);
     EXPECT_FALSE(plain.keyWords);
+    EXPECT_FALSE(plain.pollLoads);
     EXPECT_EQ(plain.digitBits, 8u);
     destroyRadixSort(ctx, plain);
     EXPECT_EQ(validationMessageCount(), 0u);

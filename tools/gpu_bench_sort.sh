@@ -24,19 +24,20 @@ mkdir -p "$OUT/tmp"
 jsonl=$OUT/sort.jsonl
 : > "$jsonl"
 failures=0
-if [ "${QUICK:-0}" = 1 ]; then sizes="20000 65536"; frames=2; warmup=1
-else sizes="1048576 4194304 16777216"; frames=10; warmup=3; fi
+if [ "${QUICK:-0}" = 1 ]; then sizes="20000 65536"; frames=2; warmup=1; budget=${BUDGET_S:-600}
+else sizes="1048576 4194304 16777216"; frames=10; warmup=3; budget=${BUDGET_S:-140}; fi
 # The variants (docs/benchmarks.md, "The radix sort"): RANK = the ranking (ballot: read, subgroup
 # barrier, write; atomic: the peer leader's shared atomic add and a shuffle), WORDS = keys in
-# 32-bit registers (1), DIGIT_BITS = bits per pass (10: 3 passes for 30-bit codes, 7 for 63-bit),
-# ITEMS = keys per invocation (the default 12).
-VARIANTS=${VARIANTS:-"default: atomic:CANOPY_SORT_RANK=atomic words:CANOPY_SORT_WORDS=1 \
-atomic-words:CANOPY_SORT_RANK=atomic,CANOPY_SORT_WORDS=1 \
-atomic-words-16:CANOPY_SORT_RANK=atomic,CANOPY_SORT_WORDS=1,CANOPY_SORT_ITEMS=16 \
-atomic-words-20:CANOPY_SORT_RANK=atomic,CANOPY_SORT_WORDS=1,CANOPY_SORT_ITEMS=20 \
-digits10:CANOPY_SORT_DIGIT_BITS=10 \
-atomic-words-digits10:CANOPY_SORT_RANK=atomic,CANOPY_SORT_WORDS=1,CANOPY_SORT_DIGIT_BITS=10 \
-atomic-words-digits10-16:CANOPY_SORT_RANK=atomic,CANOPY_SORT_WORDS=1,CANOPY_SORT_DIGIT_BITS=10,CANOPY_SORT_ITEMS=16"}
+# 32-bit registers (1), POLL = the look-back's polls (atomic: atomicOr; load: relaxed loads),
+# DIGIT_BITS = bits per pass (10: 3 passes for 30-bit codes, 7 for 63-bit), ITEMS = keys per
+# invocation (the default 12). The likeliest winners first: the runs go count by count, and past
+# BUDGET_S seconds (default 140; QUICK 600) the rest are skipped and counted as failures.
+AW=CANOPY_SORT_RANK=atomic,CANOPY_SORT_WORDS=1
+VARIANTS=${VARIANTS:-"default: atomic-words:$AW atomic-words-16:$AW,CANOPY_SORT_ITEMS=16 \
+atomic-words-poll:$AW,CANOPY_SORT_POLL=load atomic-words-16-poll:$AW,CANOPY_SORT_ITEMS=16,CANOPY_SORT_POLL=load \
+atomic-words-20:$AW,CANOPY_SORT_ITEMS=20 atomic-words-digits10:$AW,CANOPY_SORT_DIGIT_BITS=10 \
+atomic-words-digits10-16:$AW,CANOPY_SORT_DIGIT_BITS=10,CANOPY_SORT_ITEMS=16 \
+atomic:CANOPY_SORT_RANK=atomic words:CANOPY_SORT_WORDS=1 poll:CANOPY_SORT_POLL=load digits10:CANOPY_SORT_DIGIT_BITS=10"}
 run() { # tag, "KNOB=V,KNOB=V", scene
   local knobs=()
   [ -n "$2" ] && IFS=, read -ra knobs <<< "$2"
@@ -52,9 +53,14 @@ else
   rm -f "$OUT/cub.json"; echo "no CuPy (or CUB=0): no CUB column" >&2
 fi
 start=$SECONDS
-for v in $VARIANTS; do
-  for n in $sizes; do run "${v%%:*}" "${v#*:}" "soup:$n"; done
-  echo "variant ${v%%:*}: done at $((SECONDS - start)) s" >&2
+for n in $sizes; do
+  for v in $VARIANTS; do
+    if [ $((SECONDS - start)) -ge $budget ]; then
+      echo "skipped: ${v%%:*} soup:$n (past BUDGET_S=$budget s)" >&2; failures=$((failures + 1)); continue
+    fi
+    run "${v%%:*}" "${v#*:}" "soup:$n"
+  done
+  echo "soup:$n: done at $((SECONDS - start)) s" >&2
 done
 python3 - "$jsonl" "$OUT/cub.json" <<'PY' | tee "$OUT/sort.md"
 import json, os, sys

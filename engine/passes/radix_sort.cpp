@@ -107,6 +107,7 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
                     std::to_string(gpu::kSortMaxDigitBits));
     const bool atomicRank = variantOf(options.atomicRank, "CANOPY_SORT_RANK", "ballot", "atomic");
     const bool keyWords = variantOf(options.keyWords, "CANOPY_SORT_WORDS", "0", "1");
+    const bool pollLoads = variantOf(options.pollLoads, "CANOPY_SORT_POLL", "atomic", "load");
     if (atomicRank && !hasSubgroupShuffle(ctx))
         throw Error("radix sort: the atomic ranking needs subgroup shuffles, which device '" + ctx.deviceName + "' lacks");
     // The look-back's status words hold positions in 30 bits.
@@ -164,6 +165,7 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     sort.radix = radix;
     sort.atomicRank = atomicRank;
     sort.keyWords = keyWords;
+    sort.pollLoads = pollLoads;
     sort.tileSize = wg * items;
     sort.localTileSize = wg * localItems;
     sort.narrowKeys = options.narrowKeys;
@@ -175,7 +177,7 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
                                    options.fallbackPolls       ? options.fallbackPolls
                                    : ctx.limits.shaderLoopLimit ? kLoopLimitedFallbackPolls
                                                                 : kFallbackPolls,
-                                   atomicRank ? 1u : 0u, keyWords ? 1u : 0u};
+                                   atomicRank ? 1u : 0u, keyWords ? 1u : 0u, pollLoads ? 1u : 0u};
         p.histogram = createProgram(ctx, "sort_histogram", sizeof(gpu::SortHistogramArgs), wg, spec);
         p.scatter = createProgram(ctx, "sort_scatter", sizeof(gpu::SortScatterArgs), wg, spec);
         if (localItems) {

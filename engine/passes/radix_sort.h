@@ -23,7 +23,8 @@
 // one workgroup in shared memory, one dispatch ("sort.local"). Before them: Satish, Harris &
 // Garland, "Designing Efficient Sorting Algorithms for Manycore GPUs" (IPDPS 2009) and Merrill &
 // Grimshaw, "High Performance and Scalable Radix Sorting" (2011), whose per-pass histogram, scan
-// and scatter this sort replaced.
+// and scatter this sort replaced. Variants under measurement (RadixSortOptions' atomicRank,
+// keyWords, pollLoads, digitBits up to 10; docs/benchmarks.md) are off unless asked for.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -50,10 +51,11 @@ struct RadixSortOptions {
                                   ///< writes and reads them so); wider ones uint64 keys
     bool localSort = true;        ///< counts up to localTileSize: one workgroup, one dispatch
     // Variants under measurement (tools/gpu_bench_sort.sh; sort_args.h's SORT_RANK_ATOMIC and
-    // SORT_KEY_WORDS); unset: $CANOPY_SORT_RANK (ballot | atomic) and $CANOPY_SORT_WORDS (0 | 1),
-    // else off.
+    // SORT_KEY_WORDS, SORT_POLL_LOAD); unset: $CANOPY_SORT_RANK (ballot | atomic),
+    // $CANOPY_SORT_WORDS (0 | 1), $CANOPY_SORT_POLL (atomic | load), else off.
     std::optional<bool> atomicRank; ///< the ranking bumps counters by atomics and shuffles, no subgroup barriers
     std::optional<bool> keyWords; ///< keys in 32-bit registers; uint64 keys reordered keys then values
+    std::optional<bool> pollLoads;///< the look-back polls by relaxed atomic loads ($CANOPY_SORT_POLL: atomic | load)
     uint32_t fallbackPolls = 0;   ///< polls of an unpublished tile before the look-back counts its
                                   ///< keys itself; 0: by device (tests force the fallback with 1)
 };
@@ -78,6 +80,7 @@ struct RadixSort {
     uint32_t radix = 0;           ///< 2^digitBits: words per tile in status, per pass in digitCounts
     bool atomicRank = false;      ///< the variants it was created with (RadixSortOptions)
     bool keyWords = false;
+    bool pollLoads = false;
     uint32_t tileSize = 0;        ///< keys per workgroup
     uint32_t localTileSize = 0;   ///< the most keys sort_local sorts (0: never)
     bool narrowKeys = false;

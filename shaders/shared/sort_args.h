@@ -21,6 +21,8 @@
 //   9 SORT_KEY_WORDS   1 (a variant): keys held as 32-bit words in registers (uint32 keys: one
 //                      register, no 64-bit shifts), and uint64 keys reordered in two rounds (keys,
 //                      then values) so that the pool holds 2 words a key; 0: uint64 registers
+//  10 SORT_POLL_LOAD   sort_scatter, 1 (a variant): the look-back polls by relaxed atomic loads;
+//                      0: by atomicOr(word, 0)
 //
 // Rows: the status arrays hold radix (2^SORT_DIGIT_BITS) words per tile, the histogram radix
 // words per pass.
