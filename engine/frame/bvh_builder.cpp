@@ -21,6 +21,7 @@ void destroyBvhBuilder(const VulkanContext& ctx, BvhBuilder& b) {
     destroyRadixSort(ctx, b.sort);
     destroyGpuLbvh(ctx, b.lbvh);
     destroyGpuPloc(ctx, b.ploc);
+    destroyGpuHploc(ctx, b.hploc);
     b = BvhBuilder{};
 }
 
@@ -30,23 +31,28 @@ void recordBvhBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& ti
     recordMorton(ctx, cmd, timer, b.morton, triangles, count, b.options.mortonBits, b.sort.keys[0].address,
                  b.sort.values[0].address, codeBytes);
     uint32_t r = recordRadixSort(ctx, cmd, timer, b.sort, count, b.options.mortonBits);
-    if (tree != TreeKind::Ploc) {
+    if (!clusteredTree(tree)) {
         recordLbvhTopology(ctx, cmd, timer, b.lbvh, b.sort.keys[r].address, b.sort.values[r].address, triangles, count,
                            b.options, codeBytes);
         b.built = TreeKind::Lbvh;
         return;
     }
     if (count > b.lbvh.maxTriangles)
-        throw Error("PLOC build of " + std::to_string(count) + " triangles: buffers sized for " +
+        throw Error(std::string(treeName(tree)) + " build of " + std::to_string(count) + " triangles: buffers sized for " +
                     std::to_string(b.lbvh.maxTriangles));
-    if (b.ploc.init.pipeline == VK_NULL_HANDLE) {
+    if (tree == TreeKind::Ploc && b.ploc.init.pipeline == VK_NULL_HANDLE) {
         destroyGpuPloc(ctx, b.ploc);
         b.ploc = createGpuPloc(ctx, b.maxTriangles);
     }
+    if (tree == TreeKind::Hploc && b.hploc.program.pipeline == VK_NULL_HANDLE) {
+        destroyGpuHploc(ctx, b.hploc);
+        b.hploc = createGpuHploc(ctx, b.maxTriangles);
+    }
     recordLeaves(ctx, cmd, timer, b.lbvh, b.sort.keys[r].address, b.sort.values[r].address, triangles, count, b.options,
                  codeBytes);
-    recordPloc(ctx, cmd, timer, b.ploc, b.lbvh, count);
-    b.built = TreeKind::Ploc;
+    if (tree == TreeKind::Ploc) recordPloc(ctx, cmd, timer, b.ploc, b.lbvh, count);
+    else recordHploc(ctx, cmd, timer, b.hploc, b.lbvh, count);
+    b.built = tree;
 }
 
 BvhView viewOf(const BvhBuilder& b) {

@@ -7,6 +7,7 @@
 #include "frame.h"
 #include "passes/lbvh_build.h"
 #include "passes/morton.h"
+#include "passes/hploc_build.h"
 #include "passes/ploc_build.h"
 #include "passes/radix_sort.h"
 
@@ -18,15 +19,16 @@ struct BvhBuilder {
     RadixSort sort;
     GpuLbvh lbvh;
     GpuPloc ploc;             ///< made on the first PLOC build (maxTriangles 0 until then)
+    GpuHploc hploc;           ///< made on the first H-PLOC build (maxTriangles 0 until then)
     reference::LbvhOptions options;
-    TreeKind built = TreeKind::Lbvh; ///< what the last build made: Lbvh or Ploc
+    TreeKind built = TreeKind::Lbvh; ///< what the last build made: Lbvh, Ploc or Hploc
 };
 
 BvhBuilder createBvhBuilder(const VulkanContext& ctx, uint32_t maxTriangles, const reference::LbvhOptions& options);
 void destroyBvhBuilder(const VulkanContext& ctx, BvhBuilder& builder);
 
 /// Records the whole build of `count` triangles (count <= maxTriangles): the LBVH, or with
-/// tree == TreeKind::Ploc the PLOC tree over the same leaves.
+/// tree == TreeKind::Ploc (Hploc) the PLOC (H-PLOC) tree over the same leaves.
 void recordBvhBuild(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, BvhBuilder& builder,
                     VkDeviceAddress triangles, uint32_t count, TreeKind tree = TreeKind::Lbvh);
 

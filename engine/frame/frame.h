@@ -113,9 +113,16 @@ enum class Traversal { Stack, Treelet, Wide, Driver };
 
 /// The tree the stack traversal walks: the LBVH the GPU builds (every frame of an animated scene),
 /// a binned SAH tree built once on the CPU for a static scene (engine/reference/cpu_sah.h), or the
-/// PLOC tree the GPU builds over the LBVH's leaves (engine/passes/ploc_build.h, as often as the LBVH);
+/// PLOC tree the GPU builds over the LBVH's leaves (engine/passes/ploc_build.h, as often as the LBVH),
+/// or the H-PLOC tree, PLOC's clustering in one dispatch (engine/passes/hploc_build.h);
 /// Auto: the SAH tree where it can be used (a static scene, the stack traversal), else the LBVH.
-enum class TreeKind { Auto, Lbvh, Sah, Ploc };
+enum class TreeKind { Auto, Lbvh, Sah, Ploc, Hploc };
+
+/// The GPU-built trees that are not the LBVH (traced by the stack and wide traversals only).
+inline bool clusteredTree(TreeKind t) { return t == TreeKind::Ploc || t == TreeKind::Hploc; }
+inline const char* treeName(TreeKind t) {
+    return t == TreeKind::Sah ? "sah" : t == TreeKind::Ploc ? "ploc" : t == TreeKind::Hploc ? "hploc" : t == TreeKind::Lbvh ? "lbvh" : "auto";
+}
 
 /// Tunables of the treelet traversal (DESIGN.md: --treelet-depth, --treelet-min, --batch, --ray-hash).
 struct TreeletSettings {

@@ -74,7 +74,7 @@ public:
     }
     nlohmann::json treeJson(uint32_t treelets) const override {
         nlohmann::json j = bvhJson(treeStats(), treelets);
-        if (tree_ == TreeKind::Ploc) j["structure"] = "ploc";
+        if (clusteredTree(tree_)) j["structure"] = treeName(tree_);
         return j;
     }
     reference::BvhStats treeStats() const override {
@@ -287,11 +287,12 @@ TreeKind treeFor(const FrameSettings& settings, bool animated) {
 
 std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal, TreeKind tree) {
     if (traversal == Traversal::Wide)
-        return makeWideTracer(inputs, tree == TreeKind::Sah || tree == TreeKind::Ploc ? tree : TreeKind::Lbvh);
-    if (tree == TreeKind::Ploc) {
+        return makeWideTracer(inputs, tree == TreeKind::Sah || clusteredTree(tree) ? tree : TreeKind::Lbvh);
+    if (clusteredTree(tree)) {
         if (traversal != Traversal::Stack)
-            throw Error("--bvh ploc: traced by --traversal stack or wide only (the treelets are cut from the LBVH, the driver builds its own)");
-        return std::make_unique<StackTracer>(inputs, TreeKind::Ploc);
+            throw Error(std::string("--bvh ") + treeName(tree) +
+                        ": traced by --traversal stack or wide only (the treelets are cut from the LBVH, the driver builds its own)");
+        return std::make_unique<StackTracer>(inputs, tree);
     }
     if (tree == TreeKind::Sah) {
         if (traversal != Traversal::Stack)

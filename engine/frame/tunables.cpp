@@ -44,9 +44,10 @@ std::vector<Tunable> makeTable() {
     traversal.choices = {"stack", "treelet", "wide", "driver"}; // the order of enum class Traversal
     t.push_back(traversal);
     Tunable tree = row("bvh", "the stack and wide traversals' tree: the LBVH built on the GPU, a binned SAH tree built once on the CPU "
-                              "(static scenes), PLOC's clustering built on the GPU (as often as the LBVH), or auto: sah where it can "
-                              "be used, else lbvh", K::Choice, CANOPY_FIELD(settings.tree));
-    tree.choices = {"auto", "lbvh", "sah", "ploc"}; // the order of enum class TreeKind
+                              "(static scenes), PLOC's clustering built on the GPU (as often as the LBVH), H-PLOC (PLOC's clustering "
+                              "in one GPU dispatch), or auto: sah where it can be used, else lbvh", K::Choice,
+                       CANOPY_FIELD(settings.tree));
+    tree.choices = {"auto", "lbvh", "sah", "ploc", "hploc"}; // the order of enum class TreeKind
     t.push_back(tree);
     Tunable build = row("driver-build", "the driver's acceleration structure build flag (--traversal driver)", K::Choice,
                         CANOPY_FIELD(settings.driverFastBuild));
@@ -209,9 +210,9 @@ void checkTunables(const Tunables& v) {
     if (v.lbvh.leafBits > v.lbvh.mortonBits)
         throw Error("option --leaf-bits: " + std::to_string(v.lbvh.leafBits) + " is outside [1, " +
                     std::to_string(v.lbvh.mortonBits) + "] (at most --morton-bits)");
-    if ((v.settings.tree == TreeKind::Sah || v.settings.tree == TreeKind::Ploc) && v.settings.traversal != Traversal::Stack &&
+    if ((v.settings.tree == TreeKind::Sah || clusteredTree(v.settings.tree)) && v.settings.traversal != Traversal::Stack &&
         v.settings.traversal != Traversal::Wide)
-        throw Error(std::string("option --bvh: ") + (v.settings.tree == TreeKind::Sah ? "sah" : "ploc") +
+        throw Error(std::string("option --bvh: ") + treeName(v.settings.tree) +
                     " is traced by --traversal stack or wide only (the treelets are cut from the LBVH, the driver builds its own)");
 }
 

@@ -106,7 +106,7 @@ public:
     nlohmann::json treeJson(uint32_t treelets) const override {
         nlohmann::json j = bvhJson(treeStats(), treelets);
         j["structure"] = "wide";
-        j["binary"] = tree_ == TreeKind::Sah ? "sah" : tree_ == TreeKind::Ploc ? "ploc" : "lbvh";
+        j["binary"] = treeName(tree_);
         const reference::WideStats w = reference::wideStats(readbackWide(*in_.ctx, collapse_));
         j["wide"] = {{"nodes", w.nodes}, {"leaves", w.leaves}, {"depth", w.depth},
                      {"children_per_node", w.childrenPerNode}, {"triangles_per_leaf", w.trianglesPerLeaf},

@@ -43,8 +43,10 @@ void setParent(Bvh& bvh, uint32_t child, uint32_t parent) {
     else bvh.nodes[child].parent = parent;
 }
 
+} // namespace
+
 // Rule 5, as ploc_tail.comp's last invocation does it.
-void swapRootToZero(Bvh& bvh, uint32_t r) {
+void plocSwapRootToZero(Bvh& bvh, uint32_t r) {
     if (r == 0) return;
     auto rename = [r](uint32_t c) { return (c & kLeafBit) || c == kInvalid ? c : c == 0 ? r : c == r ? 0 : c; };
     gpu::BvhNode a = bvh.nodes[r], b = bvh.nodes[0];
@@ -67,7 +69,39 @@ void swapRootToZero(Bvh& bvh, uint32_t r) {
     }
 }
 
-} // namespace
+void plocIteration(Bvh& bvh, std::vector<gpu::PlocCluster>& c, uint32_t radius, std::vector<uint32_t>& nearest,
+                   std::vector<gpu::PlocCluster>& next) {
+    const int64_t n = int64_t(c.size());
+    const int64_t r = std::max<int64_t>(radius, 1);
+    nearest.assign(size_t(n), kInvalid);
+    for (int64_t i = 0; i < n; ++i) { // rule 3a
+        float best = 0.0f;
+        for (int64_t j = std::max<int64_t>(0, i - r); j <= std::min(n - 1, i + r); ++j) {
+            if (j == i) continue;
+            const float d = gpu::plocArea(vmin(c[i].bmin, c[j].bmin), vmax(c[i].bmax, c[j].bmax));
+            if (nearest[i] == kInvalid || d < best) { best = d; nearest[i] = uint32_t(j); }
+        }
+    }
+    next.clear();
+    for (int64_t i = 0; i < n; ++i) { // rules 3b, 3c
+        const uint32_t j = nearest[i];
+        const bool mutual = nearest[j] == uint32_t(i);
+        if (mutual && j < uint32_t(i)) continue;
+        if (!mutual) { next.push_back(c[i]); continue; }
+        const gpu::PlocCluster& a = c[i];
+        const gpu::PlocCluster& b = c[j];
+        const uint32_t k = b.rep - 1u;
+        gpu::BvhNode& node = bvh.nodes[k];
+        node.lmin = a.bmin; node.lmax = a.bmax; node.left = a.id;
+        node.rmin = b.bmin; node.rmax = b.bmax; node.right = b.id;
+        node.parent = kInvalid;
+        node.pad = 0;
+        setParent(bvh, a.id, k);
+        setParent(bvh, b.id, k);
+        next.push_back({vmin(a.bmin, b.bmin), k, vmax(a.bmax, b.bmax), a.rep});
+    }
+    c.swap(next);
+}
 
 Bvh plocOverLeaves(Bvh bvh, uint32_t radius, PlocBuildInfo* info) {
     const size_t L = bvh.leaves.size();
@@ -81,47 +115,20 @@ Bvh plocOverLeaves(Bvh bvh, uint32_t radius, PlocBuildInfo* info) {
         bvh.boundsMax = bvh.leaves[0].bmax;
         return bvh;
     }
-    const int64_t r = std::max<int64_t>(radius, 1);
+    const uint32_t r = std::max<uint32_t>(radius, 1);
     bvh.nodes.assign(L - 1, gpu::BvhNode{});
-    std::vector<gpu::PlocCluster> c(L), next;
+    std::vector<gpu::PlocCluster> c(L);
     for (size_t i = 0; i < L; ++i) c[i] = {bvh.leaves[i].bmin, kLeafBit | uint32_t(i), bvh.leaves[i].bmax, uint32_t(i)};
+    std::vector<gpu::PlocCluster> scratch;
     std::vector<uint32_t> nearest;
     while (c.size() > 1) {
-        const int64_t n = int64_t(c.size());
-        if (info) info->clustersPerIteration.push_back(uint32_t(n));
-        nearest.assign(size_t(n), kInvalid);
-        for (int64_t i = 0; i < n; ++i) { // rule 3a
-            float best = 0.0f;
-            for (int64_t j = std::max<int64_t>(0, i - r); j <= std::min(n - 1, i + r); ++j) {
-                if (j == i) continue;
-                const float d = gpu::plocArea(vmin(c[i].bmin, c[j].bmin), vmax(c[i].bmax, c[j].bmax));
-                if (nearest[i] == kInvalid || d < best) { best = d; nearest[i] = uint32_t(j); }
-            }
-        }
-        next.clear();
-        for (int64_t i = 0; i < n; ++i) { // rules 3b, 3c
-            const uint32_t j = nearest[i];
-            const bool mutual = nearest[j] == uint32_t(i);
-            if (mutual && j < uint32_t(i)) continue;
-            if (!mutual) { next.push_back(c[i]); continue; }
-            const gpu::PlocCluster& a = c[i];
-            const gpu::PlocCluster& b = c[j];
-            const uint32_t k = b.rep - 1u;
-            gpu::BvhNode& node = bvh.nodes[k];
-            node.lmin = a.bmin; node.lmax = a.bmax; node.left = a.id;
-            node.rmin = b.bmin; node.rmax = b.bmax; node.right = b.id;
-            node.parent = kInvalid;
-            node.pad = 0;
-            setParent(bvh, a.id, k);
-            setParent(bvh, b.id, k);
-            next.push_back({vmin(a.bmin, b.bmin), k, vmax(a.bmax, b.bmax), a.rep});
-        }
-        c.swap(next);
+        if (info) info->clustersPerIteration.push_back(uint32_t(c.size()));
+        plocIteration(bvh, c, uint32_t(r), nearest, scratch);
     }
     bvh.root = 0;
     bvh.boundsMin = c[0].bmin;
     bvh.boundsMax = c[0].bmax;
-    swapRootToZero(bvh, c[0].id);
+    plocSwapRootToZero(bvh, c[0].id);
     return bvh;
 }
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 #include "cpu_lbvh.h"
+#include "../../shaders/shared/ploc_args.h"
 
 namespace canopy::reference {
 
@@ -22,5 +23,14 @@ Bvh buildPloc(const std::vector<gpu::Triangle>& triangles, const LbvhOptions& op
 /// The same clustering over the leaves of `leavesOf` (its nodes are replaced): the tree's
 /// leaves, primIndices and codes are kept.
 Bvh plocOverLeaves(Bvh leavesOf, uint32_t radius, PlocBuildInfo* info = nullptr);
+
+/// One iteration (rules 3a-3c) over the clusters `c` (at least 2, in order), its nodes written into
+/// bvh.nodes (sized for every leaf already); `c` becomes the survivors. nearest and next are scratch.
+/// The H-PLOC oracle (cpu_hploc.cpp) runs the same iterations over each range's cluster list.
+void plocIteration(Bvh& bvh, std::vector<gpu::PlocCluster>& c, uint32_t radius, std::vector<uint32_t>& nearest,
+                   std::vector<gpu::PlocCluster>& next);
+
+/// Rule 5: node r (the root) and node 0 swap places, every reference to either renamed.
+void plocSwapRootToZero(Bvh& bvh, uint32_t r);
 
 } // namespace canopy::reference
