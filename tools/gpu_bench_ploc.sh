@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# The PLOC builder (issue 19, point 2) in one device call: per scene (StanfordBunny, 2CylinderEngine,
-# TransmissionTest, MetalRoughSpheresNoTextures from ${SCENES:-$G/shared/scenes}, and a static soup
-# of 10^6 triangles) the GPU build alone (bench --build-only, morton + sort + leaves + hierarchy +
-# bounds, or + ploc) of --bvh lbvh against --bvh ploc, and the stack traversal's M rays/s on eye
-# and incoherent rays (closest hit, 1920x1080) over the LBVH, the PLOC tree and the CPU's binned
-# SAH tree, with each tree's SAH cost; then skinned:1000000 (rebuilt every frame): the rebuild
-# alone and the whole frame (rebuild + trace + shade, depth 4) with lbvh against ploc, and the
-# driver's fast-build + trace of the same frames.
+# The PLOC and H-PLOC builders (issue 19, point 2) in one device call: per scene (StanfordBunny,
+# 2CylinderEngine, TransmissionTest, MetalRoughSpheresNoTextures from ${SCENES:-$G/shared/scenes},
+# and a static soup of 10^6 triangles) the GPU build alone (bench --build-only, morton + sort +
+# leaves + hierarchy + bounds, or + ploc, or + hploc) of --bvh lbvh, ploc and hploc, and the stack
+# traversal's M rays/s on eye and incoherent rays (closest hit, 1920x1080) over the LBVH, the PLOC
+# and H-PLOC trees and the CPU's binned SAH tree, with each tree's SAH cost; then skinned:1000000
+# (rebuilt every frame): the rebuild alone and the whole frame (rebuild + trace + shade, depth 4)
+# with lbvh, ploc and hploc, and the driver's fast-build + trace of the same frames.
 # Writes $OUT/ploc.jsonl (one bench record per line, with "tag") and prints a Markdown table.
 # Usage on the device: G=<bundle with canopy and shaders> SCENES=<corpus dir> OUT=<dir> bash tools/gpu_bench_ploc.sh
 # A dry run on lavapipe (what QUICK=1 sets): DEVICE=lavapipe WIDTH=64 HEIGHT=48 SOUP=20000 SKINNED=20000 FRAMES=2
@@ -32,14 +32,14 @@ for n in StanfordBunny 2CylinderEngine TransmissionTest MetalRoughSpheresNoTextu
 done
 scenes+=(soup:${SOUP:-1000000})
 for s in "${scenes[@]}"; do
-  run build- "$s" --build-only --traversal stack --sweep bvh=lbvh,ploc
+  run build- "$s" --build-only --traversal stack --sweep bvh=lbvh,ploc,hploc
   for rays in eye incoherent; do
-    run $rays- "$s" --rays $rays --traversal stack --sweep bvh=lbvh,ploc,sah
+    run $rays- "$s" --rays $rays --traversal stack --sweep bvh=lbvh,ploc,hploc,sah
   done
 done
 sk=skinned:${SKINNED:-1000000}
-run build- $sk --build-only --traversal stack --sweep bvh=lbvh,ploc
-run frame- $sk --rays frame --depth 4 --traversal stack --sweep bvh=lbvh,ploc
+run build- $sk --build-only --traversal stack --sweep bvh=lbvh,ploc,hploc
+run frame- $sk --rays frame --depth 4 --traversal stack --sweep bvh=lbvh,ploc,hploc
 # The driver's fast-build + trace of the same frames (the issue's bar: Canopy at most 0.5x of it).
 [ "${DEVICE:-gpu}" = gpu ] && run frame- $sk --rays frame --depth 4 --traversal driver --driver-build fast-build
 python3 - "$jsonl" <<'PY'
@@ -59,28 +59,32 @@ for r in rows:
 dev = rows[0]["device"]["name"] if rows else "?"
 def f(x, fmt="%.3f"): return fmt % x if x is not None else "-"
 def rate(x): return "-" if x is None else "%.0f" % x if x >= 100 else "%.3g" % x
-print("\n### PLOC against the LBVH (%s, stack traversal)\n" % dev)
-print("| scene | build ms lbvh | build ms ploc | of it ploc ms | eye Mrays/s lbvh / ploc / sah | incoherent Mrays/s lbvh / ploc / sah | SAH cost lbvh / ploc / sah |")
-print("|---|---:|---:|---:|---:|---:|---:|")
+trees = ("lbvh", "ploc", "hploc")
+clusterMs = lambda r, b: passMs(r, b) if b in ("ploc", "hploc") else None
+print("\n### PLOC and H-PLOC against the LBVH (%s, stack traversal)\n" % dev)
+print("| scene | build ms lbvh / ploc / hploc | of it ploc / hploc ms | eye Mrays/s lbvh / ploc / hploc / sah | incoherent Mrays/s lbvh / ploc / hploc / sah | SAH cost lbvh / ploc / hploc / sah |")
+print("|---|---:|---:|---:|---:|---:|")
 for n in order:
     t = table[n]
     if "frame-lbvh" in t: continue
     g = lambda k, fn: fn(t[k]) if k in t else None
-    bl = g("build-lbvh", lambda r: r["frame"]["gpu_ms"]); bp = g("build-ploc", lambda r: r["frame"]["gpu_ms"])
-    pp = g("build-ploc", lambda r: passMs(r, "ploc"))
-    mr = lambda rays: " / ".join(rate(g("%s-%s" % (rays, b), lambda r: r["rays"]["mrays_per_s"])) for b in ("lbvh", "ploc", "sah"))
-    sah = " / ".join(f(g("eye-%s" % b, lambda r: r["bvh"]["sah_cost"]), "%.1f") for b in ("lbvh", "ploc", "sah"))
-    print("| %s | %s | %s | %s | %s | %s | %s |" % (n, f(bl), f(bp), f(pp), mr("eye"), mr("incoherent"), sah))
+    build = " / ".join(f(g("build-" + b, lambda r: r["frame"]["gpu_ms"])) for b in trees)
+    own = " / ".join(f(g("build-" + b, lambda r: passMs(r, b))) for b in ("ploc", "hploc"))
+    mr = lambda rays: " / ".join(rate(g("%s-%s" % (rays, b), lambda r: r["rays"]["mrays_per_s"])) for b in trees + ("sah",))
+    sah = " / ".join(f(g("eye-%s" % b, lambda r: r["bvh"]["sah_cost"]), "%.1f") for b in trees + ("sah",))
+    print("| %s | %s | %s | %s | %s | %s |" % (n, build, own, mr("eye"), mr("incoherent"), sah))
 for n in order:
     t = table[n]
     if "frame-lbvh" not in t: continue
-    print("\n| %s (animated) | rebuild ms | of it ploc ms | frame ms (rebuild + trace + shade, depth 4) | SAH cost |" % n)
-    print("|---|---:|---:|---:|---:|")
-    for b in ("lbvh", "ploc", "driver"):
+    drv = t.get("frame-driver")
+    print("\n| %s (animated) | rebuild ms | of it ploc / hploc ms | frame ms (rebuild + trace + shade, depth 4) | frame / driver's | SAH cost |" % n)
+    print("|---|---:|---:|---:|---:|---:|")
+    for b in trees + ("driver",):
         br = t.get("build-" + b); fr = t.get("frame-" + b)
         if not br and not fr: continue
-        print("| %s | %s | %s | %s | %s |" % (b, f(br["frame"]["gpu_ms"] if br else None), f(passMs(br, "ploc") if br else None),
-              f(fr["frame"]["gpu_ms"] if fr else None), f((fr.get("bvh") or {}).get("sah_cost") if fr else None, "%.1f")))
+        ratio = fr["frame"]["gpu_ms"] / drv["frame"]["gpu_ms"] if fr and drv else None
+        print("| %s | %s | %s | %s | %s | %s |" % (b, f(br["frame"]["gpu_ms"] if br else None), f(clusterMs(br, b) if br else None),
+              f(fr["frame"]["gpu_ms"] if fr else None), f(ratio, "%.2fx"), f((fr.get("bvh") or {}).get("sah_cost") if fr else None, "%.1f")))
 PY
 rm -rf "$OUT/tmp"
 echo "records: $(wc -l < "$jsonl") in $jsonl; failed runs: $failures"
