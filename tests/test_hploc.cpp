@@ -8,6 +8,7 @@
 // animated scene rebuilds it every frame.
 #include <gtest/gtest.h>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include "engine/frame/session.h"
 #include "engine/frame/tunables.h"
@@ -86,7 +87,7 @@ TEST(HplocCpu, TheTreeIsValidAndEveryListFitsTheWorkgroup) {
     for (const Scene& scene : {soupScene(5000, 3), sliverScene(3000, 4), hard::needlesAndDegenerates(4000, 5),
                                hard::sharedCentroid(2000, glm::vec3(0.25f, -0.5f, 2.0f), 9), hard::wideExtents(),
                                soupScene(17, 2), soupScene(33, 3)}) {
-        for (uint32_t radius : {1u, gpu::kHplocRadius, 16u}) {
+        for (uint32_t radius : {1u, 8u, gpu::kHplocRadius}) {
             reference::HplocBuildInfo info;
             const reference::Bvh bvh = reference::buildHploc(scene.triangles, {}, radius, &info);
             const std::string what = std::to_string(scene.triangles.size()) + " triangles, radius " + std::to_string(radius);
@@ -120,7 +121,9 @@ TEST(HplocCpu, SahCostTable) {
     scenes.emplace_back("slivers 30000", sliverScene(30000, 6));
     for (const char* name : {"StanfordBunny", "2CylinderEngine", "TransmissionTest", "MetalRoughSpheresNoTextures"})
         if (std::string path = corpusScene(name); !path.empty()) scenes.emplace_back(name, loadScene(path));
-    if (std::getenv("CANOPY_SAH_TABLE_BIG")) scenes.emplace_back("skinned:1000000", loadAnyScene("skinned:1000000"));
+    // The 10^6-triangle scenes of the table (about a minute on two cores): CANOPY_SAH_TABLE_BIG=1.
+    if (std::getenv("CANOPY_SAH_TABLE_BIG"))
+        for (const char* name : {"soup:1000000", "skinned:1000000"}) scenes.emplace_back(name, loadAnyScene(name));
     std::printf("| scene | triangles | LBVH | PLOC | H-PLOC | CPU binned SAH |\n|---|---:|---:|---:|---:|---:|\n");
     for (const auto& [name, scene] : scenes) {
         const double lbvh = reference::bvhStats(reference::buildLbvh(scene.triangles, {})).sahCost;
@@ -155,7 +158,7 @@ TEST(HplocGpu, SizesEqualTheOracle) {
 
 TEST(HplocGpu, OtherRadiiEqualTheOracle) {
     const Scene scene = sliverScene(8000, 14);
-    for (uint32_t radius : {1u, 3u, 16u}) expectGpuEqualsOracle(scene, "radius " + std::to_string(radius), {}, radius);
+    for (uint32_t radius : {1u, 3u, 8u}) expectGpuEqualsOracle(scene, "radius " + std::to_string(radius), {}, radius);
 }
 
 TEST(HplocGpu, HardCasesEqualTheOracle) {

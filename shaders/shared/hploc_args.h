@@ -18,8 +18,10 @@ namespace canopy::gpu {
 // included, runs the same rules).
 CANOPY_CONST uint kHplocThreshold = 16u;
 CANOPY_CONST uint kHplocCapacity = 32u;
-// The search radius within a merge's cluster list (the lists are at most 32 long).
-CANOPY_CONST uint kHplocRadius = 8u;
+// The search radius within a merge's cluster list (the lists are at most 32 long). 16 by the CPU
+// oracle's SAH costs (docs/benchmarks.md): r = 8 costs skinned:1000000 10% more (58.8 against
+// 53.6, PLOC's own), r = 31 (the whole list) no less; 16 also needs the fewest iterations there.
+CANOPY_CONST uint kHplocRadius = 16u;
 
 #ifndef __cplusplus
 layout(buffer_reference, scalar, buffer_reference_align = 4) coherent buffer HplocClusterBuffer { PlocCluster v[]; };
