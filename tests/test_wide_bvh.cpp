@@ -30,7 +30,6 @@ reference::Bvh binaryTree(const Scene& scene, TreeKind tree, uint32_t maxLeafSiz
     return reference::buildLbvh(scene.triangles, o);
 }
 
-const char* treeName(TreeKind tree) { return tree == TreeKind::Sah ? "sah" : "lbvh"; }
 
 /// The wide tracer over `tree` on the built scene (its LBVH already built there), collapsed.
 std::unique_ptr<Tracer> wideTracer(BuiltScene& gpu, TreeKind tree, uint32_t levels = 0) {
