@@ -1,10 +1,10 @@
 // The whole GPU build (morton -> radix sort -> leaves -> hierarchy -> bounds) equals the CPU
 // reference tree exactly: same codes, same order, same topology, same bounds, and it is valid.
 #include <gtest/gtest.h>
-#include <random>
 #include "engine/reference/cpu_lbvh.h"
 #include "support/built_scene.h"
 #include "support/test_support.h"
+#include "support/triangle_soup.h"
 
 using namespace canopy;
 using namespace canopy::test;
@@ -38,20 +38,6 @@ void expectSameTree(const Scene& scene, const reference::LbvhOptions& options, c
     EXPECT_EQ(g.leafParent, c.leafParent) << what;
     EXPECT_TRUE(sameBox(g.boundsMin, c.boundsMin) && sameBox(g.boundsMax, c.boundsMax)) << what;
     EXPECT_EQ(reference::validateBvh(g, scene.triangles), "") << what;
-}
-
-Scene soupScene(uint32_t n, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(-10.0f, 10.0f), e(-0.2f, 0.2f);
-    Scene s;
-    s.triangles.resize(n);
-    for (auto& t : s.triangles) {
-        glm::vec3 c(u(rng), u(rng), u(rng));
-        t.v0 = c + glm::vec3(e(rng), e(rng), e(rng));
-        t.v1 = c + glm::vec3(e(rng), e(rng), e(rng));
-        t.v2 = c + glm::vec3(e(rng), e(rng), e(rng));
-    }
-    return s;
 }
 
 TEST(BvhBuildGpu, ProjectScenesEqualTheReference) {

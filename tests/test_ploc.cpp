@@ -17,6 +17,7 @@
 #include "support/built_scene.h"
 #include "support/ray_sets.h"
 #include "support/test_support.h"
+#include "support/triangle_soup.h"
 
 using namespace canopy;
 using namespace canopy::test;
@@ -76,21 +77,6 @@ reference::Bvh expectGpuEqualsOracle(const Scene& scene, const std::string& what
     gpu.reset();
     EXPECT_EQ(validationMessageCount(), 0u) << what;
     return g;
-}
-
-Scene soupScene(uint32_t n, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(-10.0f, 10.0f), e(-0.2f, 0.2f);
-    Scene s;
-    s.triangles.resize(n);
-    for (auto& t : s.triangles) {
-        glm::vec3 c(u(rng), u(rng), u(rng));
-        t.v0 = c + glm::vec3(e(rng), e(rng), e(rng));
-        t.v1 = c + glm::vec3(e(rng), e(rng), e(rng));
-        t.v2 = c + glm::vec3(e(rng), e(rng), e(rng));
-    }
-    hard::finishScene(s);
-    return s;
 }
 
 /// A CAD-like scene where Morton order of centroids is poor: long thin slivers (length 1 to 4,

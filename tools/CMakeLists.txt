@@ -41,11 +41,10 @@ foreach(src ${CANOPY_GENERATORS})
   target_link_libraries(${name} PRIVATE canopy_cpu canopy_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
 endforeach()
-# make_shading_scenes embeds its PNG textures, written with stb_image_write (libstb-dev); its
+# make_shading_scenes embeds its PNG textures, encoded by the engine (engine/image/image.h); its
 # geometry, images, glTF document and scenes are in tools/shading_scenes/.
 file(GLOB CANOPY_SHADING_SCENES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shading_scenes/*.cpp)
 target_sources(make_shading_scenes PRIVATE ${CANOPY_SHADING_SCENES_SOURCES})
-target_include_directories(make_shading_scenes SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 # The fixture scenes of the tests (tools/make_fixtures.cpp), written into build/fixtures at build
 # time.
 add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/fixtures/written

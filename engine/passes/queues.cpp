@@ -25,6 +25,19 @@ void destroyQueuePrograms(const VulkanContext& ctx, QueuePrograms& p) {
 namespace {
 /// The grid queues_round wrote at `field` of the control block.
 IndirectGrid gridAt(const QueueBuffers& b, VkDeviceSize field) { return {b.control.buffer, field}; }
+
+/// The fields that queues.flags, queues.write and queues.build share: the sorted keys, the control
+/// block and the key layout of the tag pass.
+template <class Args>
+Args sortedKeyArgs(const QueueBuffers& b, const gpu::QueuesTagArgs& tag, uint32_t sorted) {
+    Args a{};
+    a.keys = b.sort.keys[sorted].address;
+    a.control = b.control.address;
+    a.hashBits = tag.hashBits;
+    a.queueSize = b.queueSize;
+    a.doneTreelet = tag.doneTreelet;
+    return a;
+}
 } // namespace
 
 void recordRoundStep(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& timer, const QueuePrograms& p,
@@ -49,38 +62,23 @@ uint32_t recordQueues(const VulkanContext& ctx, VkCommandBuffer cmd, PassTimer& 
                                       gridAt(b, offsetof(gpu::QueueControl, tileGroups)), keyBits);
 
     if (fused) { // flags, slots (an atomic counter for the scan) and queues in one dispatch
-        gpu::QueuesWriteArgs build{};
-        build.keys = b.sort.keys[sorted].address;
+        auto build = sortedKeyArgs<gpu::QueuesWriteArgs>(b, tag, sorted);
         build.queues = b.queues.address;
-        build.control = b.control.address;
-        build.hashBits = tag.hashBits;
-        build.queueSize = b.queueSize;
-        build.doneTreelet = tag.doneTreelet;
         recordPass(ctx, cmd, timer, "queues.build", p.build, 0, build, rayGrid);
         return sorted;
     }
 
-    gpu::QueuesFlagsArgs flags{};
-    flags.keys = b.sort.keys[sorted].address;
+    auto flags = sortedKeyArgs<gpu::QueuesFlagsArgs>(b, tag, sorted);
     flags.flags = b.flags.address;
-    flags.control = b.control.address;
-    flags.hashBits = tag.hashBits;
-    flags.queueSize = b.queueSize;
-    flags.doneTreelet = tag.doneTreelet;
     recordPass(ctx, cmd, timer, "queues.flags", p.flags, 0, flags, rayGrid);
 
     recordScan(ctx, cmd, timer, b.scan, b.flags.address, b.queueIndex.address, b.maxRays, false, "queues.scan",
                GpuScanCount{b.control.address + offsetof(gpu::QueueControl, count)});
 
-    gpu::QueuesWriteArgs write{};
-    write.keys = flags.keys;
+    auto write = sortedKeyArgs<gpu::QueuesWriteArgs>(b, tag, sorted);
     write.flags = b.flags.address;
     write.queueIndex = b.queueIndex.address;
     write.queues = b.queues.address;
-    write.control = b.control.address;
-    write.hashBits = tag.hashBits;
-    write.queueSize = b.queueSize;
-    write.doneTreelet = tag.doneTreelet;
     recordPass(ctx, cmd, timer, "queues.write", p.write, 0, write, rayGrid);
     return sorted;
 }

@@ -252,17 +252,7 @@ Scene cityScene(const std::string& name, uint64_t n) {
     ground(b, 0.0f, 0.0f, extent, extent, rest);
     if (s.triangles.size() != n)
         throw Error(name + ": generated " + std::to_string(s.triangles.size()) + " triangles (a bug in city_scene.cpp)");
-    s.lights.push_back(defaultSunLight());
-    s.defaultLight = true;
-    if (n) {
-        s.boundsMin = s.boundsMax = s.triangles[0].v0;
-        for (auto& t : s.triangles)
-            for (const glm::vec3& v : {t.v0, t.v1, t.v2}) {
-                s.boundsMin = glm::min(s.boundsMin, v);
-                s.boundsMax = glm::max(s.boundsMax, v);
-            }
-    }
-    computeFeatures(s);
+    finishGeneratedScene(s);
     return s;
 }
 

@@ -37,10 +37,15 @@ std::optional<Scene> generatedScene(const std::string& name) {
     gpu::Material grey{glm::vec4(0.8f, 0.8f, 0.8f, 1.0f)};
     grey.doubleSided = 1; // a soup has no outside: both faces are hit
     s.materials.push_back(grey);
+    s.meshCount = 1;
+    finishGeneratedScene(s);
+    return s;
+}
+
+void finishGeneratedScene(Scene& s) {
     s.lights.push_back(defaultSunLight());
     s.defaultLight = true;
-    s.meshCount = 1;
-    if (n) {
+    if (!s.triangles.empty()) {
         s.boundsMin = s.boundsMax = s.triangles[0].v0;
         for (auto& t : s.triangles)
             for (const glm::vec3& v : {t.v0, t.v1, t.v2}) {
@@ -49,7 +54,6 @@ std::optional<Scene> generatedScene(const std::string& name) {
             }
     }
     computeFeatures(s);
-    return s;
 }
 
 Scene loadAnyScene(const std::string& name) {

@@ -19,6 +19,11 @@ Scene skinnedScene(const std::string& name, uint64_t triangles);
 /// The "city:N" scene (called by generatedScene): exactly N triangles.
 Scene cityScene(const std::string& name, uint64_t triangles);
 
+/// The end of soup:N and city:N (skinned:N sets bounds of its own for the whole animation): the
+/// default sun light, the bounds of the triangles (left as they are when there are none) and
+/// computeFeatures.
+void finishGeneratedScene(Scene& scene);
+
 /// A file or a generated scene.
 Scene loadAnyScene(const std::string& name);
 

@@ -3,35 +3,27 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wshadow"
-#endif
-#include <stb_image_write.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+#include <cstring>
+#include "engine/core/error.h"
+#include "engine/image/image.h"
 
 namespace shading_scenes {
 
 uint8_t unorm(double x) { return uint8_t(std::lround(std::clamp(x, 0.0, 1.0) * 255.0)); }
 
 std::vector<uint8_t> encodePng(const Picture& pic) {
-    std::vector<uint8_t> png;
-    auto sink = [](void* context, void* data, int size) {
-        auto* out = static_cast<std::vector<uint8_t>*>(context);
-        out->insert(out->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
-    };
-    if (!stbi_write_png_to_func(sink, &png, pic.width, pic.height, 4, pic.texels.data(), pic.width * 4)) {
-        std::fprintf(stderr, "make_shading_scenes: PNG encoding failed\n");
+    static_assert(sizeof(Rgba) == 4, "a picture's texels are packed RGBA8");
+    canopy::Image8 image;
+    image.width = uint32_t(pic.width);
+    image.height = uint32_t(pic.height);
+    image.rgba.resize(pic.texels.size() * 4);
+    std::memcpy(image.rgba.data(), pic.texels.data(), image.rgba.size());
+    try {
+        return canopy::encodePng(image);
+    } catch (const canopy::Error& e) {
+        std::fprintf(stderr, "make_shading_scenes: %s\n", e.what());
         std::exit(1);
     }
-    return png;
 }
 
 // 32 x 32: a checker of 8-pixel cells, orange cells opaque (a darker 1-pixel rim), the others
