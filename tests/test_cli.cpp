@@ -19,6 +19,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The error's reference of one sample a pixel: these tests check what bench writes, not the
+// error itself (test_bench checks the converged reference, which can take thousands of samples).
+const std::string kOneSampleReference = " --reference-spp 1";
+
 TEST(Cli, UsageAndUnknownCommand) {
     CommandResult none = runCanopy("");
     EXPECT_EQ(none.exitCode, 2);
@@ -85,7 +89,7 @@ namespace {
 TEST(Cli, BenchWritesJsonAndCsvWithMediansAndSpread) {
     std::string dir = tempDir("cli-bench");
     CommandResult r = runCanopy("bench " + cornell() + " --device lavapipe --validate --width 32 --height 32 --frames 3" +
-                                " --warmup 1 --bvh lbvh --json " + dir + "/b.json --csv " + dir + "/b.csv");
+                                " --warmup 1 --bvh lbvh" + kOneSampleReference + " --json " + dir + "/b.json --csv " + dir + "/b.csv");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     nlohmann::json j = readJson(dir + "/b.json");
     ASSERT_TRUE(j.is_array());
@@ -186,7 +190,7 @@ TEST(Cli, TunablesReachTheConfig) {
                                 tunables + " --stats " + dir + "/t.json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     CommandResult b = runCanopy("bench " + cornell() + " --device lavapipe --validate --width 16 --height 16" +
-                                " --frames 1 --warmup 0" + tunables + " --json " + dir + "/b.json");
+                                " --frames 1 --warmup 0" + kOneSampleReference + tunables + " --json " + dir + "/b.json");
     ASSERT_EQ(b.exitCode, 0) << b.err;
     nlohmann::json render = readJson(dir + "/t.json")["config"], bench = readJson(dir + "/b.json")[0]["config"];
     for (const nlohmann::json& c : {render, bench}) {
@@ -267,7 +271,7 @@ TEST(Tunables, EveryRowRoundTripsAndReachesTheConfig) {
 TEST(Cli, BenchSweepRunsEveryCombination) {
     std::string dir = tempDir("cli-sweep");
     CommandResult r = runCanopy("bench soup:64 --device lavapipe --validate --width 16 --height 16 --frames 1 --warmup 0" +
-                                std::string(" --sweep treelet-depth=1,2 --sweep zorder=on,off") + " --json " + dir +
+                                kOneSampleReference + " --sweep treelet-depth=1,2 --sweep zorder=on,off --json " + dir +
                                 "/s.json --csv " + dir + "/s.csv");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     nlohmann::json j = readJson(dir + "/s.json");
@@ -293,7 +297,7 @@ TEST(Cli, BenchSweepRunsEveryCombination) {
 TEST(Cli, BenchSweepRebuildsTheTreeAndTheTargets) {
     std::string dir = tempDir("cli-sweep-rebuild");
     CommandResult r = runCanopy("bench " + cornell() + " --device lavapipe --validate --frames 1 --warmup 0" +
-                                " --bvh lbvh --sweep morton-bits=30,63 --sweep width=8,16 --height 8 --json " + dir + "/s.json");
+                                kOneSampleReference + " --bvh lbvh --sweep morton-bits=30,63 --sweep width=8,16 --height 8 --json " + dir + "/s.json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     nlohmann::json j = readJson(dir + "/s.json");
     ASSERT_EQ(j.size(), 4u);

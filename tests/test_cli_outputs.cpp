@@ -174,7 +174,9 @@ TEST(CliOutputs, StatsTimeTheSahBuildApartFromTheTreeletCut) {
         const char* args;
         std::vector<std::string> timed, absent;
     };
-    for (const Case& c : {Case{"", {"sah_cpu_ms"}, {"treelets_cpu_ms"}}, Case{" --bvh sah", {"sah_cpu_ms"}, {"treelets_cpu_ms"}},
+    // The default (--bvh auto) is the SAH tree of a static scene for the stack traversal: no run
+    // of --bvh sah alone besides it.
+    for (const Case& c : {Case{"", {"sah_cpu_ms"}, {"treelets_cpu_ms"}},
                           Case{" --bvh sah --traversal wide", {"sah_cpu_ms"}, {"treelets_cpu_ms"}},
                           Case{" --traversal treelet", {"treelets_cpu_ms"}, {"sah_cpu_ms"}},
                           Case{" --bvh lbvh", {}, {"sah_cpu_ms", "treelets_cpu_ms"}}}) {

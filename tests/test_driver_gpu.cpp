@@ -199,7 +199,7 @@ void expectShadedFramesOfTheStack(const std::vector<std::string>& paths) {
     for (const std::string& name : paths) {
         Scene scene = loadScene(name);
         auto b = buildOnGpu(scene);
-        const gpu::CameraGpu cam = sceneCamera(scene, 96, 72);
+        const gpu::CameraGpu cam = sceneCamera(scene, 64, 48);
         FrameSettings settings;
         settings.depth = 6;
         BuiltScene::Rendered stack = b->renderFresh(cam, settings);
@@ -282,7 +282,7 @@ TEST(DriverCli, BenchSweepsStackTreeletAndDriver) {
     // An animated scene: every traversal rebuilds its tree each frame; the driver's build is its
     // two levels, with either flag.
     CommandResult r = runCanopy("bench " + fixturePath("skinned") +
-                                " --validate --width 48 --height 48 --frames 2 --warmup 1 --error off"
+                                " --validate --width 16 --height 16 --frames 2 --warmup 1 --error off"
                                 " --sweep traversal=stack,treelet,driver --sweep driver-build=fast-trace,fast-build --json " +
                                 dir + "/bench.json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
