@@ -191,10 +191,12 @@ TEST(Bench, ErrorFallsAsDepthRisesOnAMirrorScene) {
 TEST(Bench, TheDefaultReferenceIsConvergedAndErrorFallsWithSamples) {
     // The box's edges alias at one sample: the converged reference keeps doubling its samples
     // until a doubling changes FLIP by under the bound (0.001 by default; 0.02 here, which this
-    // 32x32 box reaches at about 128 samples on lavapipe), and the runs' error falls as --spp rises.
+    // 16x16 box reaches at about 256 samples on lavapipe), and the runs' error falls as --spp rises.
+    // 16x16 rather than kLavapipe's 32x32: the two ladders of this test are most of its time.
     std::string dir = tempDir("bench-converged");
     const std::string box = sourcePath("assets/cornell_box.gltf");
-    CommandResult r = runCanopy("bench " + box + kLavapipe + " --reference-flip 0.02 --sweep spp=1,4,16 --json " + dir + "/b.json");
+    const std::string small = " --device lavapipe --validate --width 16 --height 16 --frames 2 --warmup 1";
+    CommandResult r = runCanopy("bench " + box + small + " --reference-flip 0.02 --sweep spp=1,4,16 --json " + dir + "/b.json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(r.err.find("did not converge"), std::string::npos) << r.err;
     nlohmann::json records = readJson(dir + "/b.json");
@@ -219,7 +221,7 @@ TEST(Bench, TheDefaultReferenceIsConvergedAndErrorFallsWithSamples) {
     EXPECT_LT(flip[2], flip[1]);
     // The reference's own settings at its samples in one frame: the same image (the sample
     // sequence of one frame of N samples is that of N accumulated frames of one).
-    CommandResult self = runCanopy("bench " + box + kLavapipe + " --reference-flip 0.02 --traversal stack --depth 8 --min-weight " +
+    CommandResult self = runCanopy("bench " + box + small + " --reference-flip 0.02 --traversal stack --depth 8 --min-weight " +
                                    kSmallestMinWeight + " --spp " + std::to_string(refSpp) + " --json " + dir + "/s.json");
     ASSERT_EQ(self.exitCode, 0) << self.err;
     nlohmann::json s = readJson(dir + "/s.json")[0];

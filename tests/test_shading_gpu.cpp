@@ -151,13 +151,15 @@ struct AnalyticCase {
     Scene scene;
     gpu::CameraGpu camera;
     uint32_t depth;
+    bool sameSceneAsBefore = false; ///< the case before's scene and camera at another depth
 };
 
 std::vector<AnalyticCase> analyticCases(uint32_t w, uint32_t h) {
     std::vector<AnalyticCase> cases;
     const Scene glassMetal = glassBeforeMetalScene();
     for (uint32_t depth : {1u, 2u, 3u})
-        cases.push_back({"glass before metal, depth " + std::to_string(depth), glassMetal, glassBeforeMetalCamera(w, h), depth});
+        cases.push_back({"glass before metal, depth " + std::to_string(depth), glassMetal, glassBeforeMetalCamera(w, h), depth,
+                         depth > 1});
     // Centred on the critical angle: about half the pixels are past it.
     cases.push_back({"total internal reflection", withLight(tirScene()), tirCamera(41.81, 30.0f, w, h), 4});
     const MirrorScenes mirror = mirrorScenes();
@@ -172,20 +174,28 @@ std::vector<AnalyticCase> analyticCases(uint32_t w, uint32_t h) {
 
 TEST(ShadingGpu, RayCountsByKindEqualTheReference) {
     const uint32_t w = 24, h = 24;
-    for (const AnalyticCase& c : analyticCases(w, h)) {
-        SCOPED_TRACE(c.name);
-        const FrameSettings settings = depthSettings(c.depth);
-        const ref::CpuRender cpu = ref::renderReference(c.scene, c.camera, cpuSettings(settings));
-        ASSERT_FALSE(cpu.nanFound);
-        auto b = buildOnGpu(c.scene);
-        const GpuFrame stack = renderGpu(*b, c.camera, settings);
-        expectCountsEqual(stack.stats, cpu, c.name + ", stack traversal");
-        EXPECT_EQ(stack.stats.nanPixels, 0u);
-        useTreelets(*b, c.camera);
-        const GpuFrame treelet = renderGpu(*b, c.camera, settings);
-        expectCountsEqual(treelet.stats, cpu, c.name + ", treelet traversal");
-        EXPECT_EQ(treelet.stats.nanPixels, 0u);
-        EXPECT_EQ(treelet.image.rgba, stack.image.rgba) << "the two traversals find the same hits";
+    const std::vector<AnalyticCase> cases = analyticCases(w, h);
+    // The cases of one scene (glass before metal at three depths) share its build and each
+    // traversal's tracer: all their stack frames, then all their treelet frames.
+    for (size_t first = 0, end = 0; first < cases.size(); first = end) {
+        for (end = first + 1; end < cases.size() && cases[end].sameSceneAsBefore;) ++end;
+        auto b = buildOnGpu(cases[first].scene);
+        std::vector<GpuFrame> stack;
+        for (size_t i = first; i < end; ++i) stack.push_back(renderGpu(*b, cases[i].camera, depthSettings(cases[i].depth)));
+        useTreelets(*b, cases[first].camera);
+        for (size_t i = first; i < end; ++i) {
+            const AnalyticCase& c = cases[i];
+            SCOPED_TRACE(c.name);
+            const FrameSettings settings = depthSettings(c.depth);
+            const ref::CpuRender cpu = ref::renderReference(c.scene, c.camera, cpuSettings(settings));
+            ASSERT_FALSE(cpu.nanFound);
+            expectCountsEqual(stack[i - first].stats, cpu, c.name + ", stack traversal");
+            EXPECT_EQ(stack[i - first].stats.nanPixels, 0u);
+            const GpuFrame treelet = renderGpu(*b, c.camera, settings);
+            expectCountsEqual(treelet.stats, cpu, c.name + ", treelet traversal");
+            EXPECT_EQ(treelet.stats.nanPixels, 0u);
+            EXPECT_EQ(treelet.image.rgba, stack[i - first].image.rgba) << "the two traversals find the same hits";
+        }
     }
     // The glass-before-metal counts per pixel worked out by hand (test_cpu_render) hold on the GPU.
     auto b = buildOnGpu(withoutEnvironment(glassBeforeMetalScene())); // the light's shadow ray alone
