@@ -20,6 +20,7 @@
 #include <vector>
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
+#include "fixtures/base64.h"
 
 using nlohmann::json;
 using Quad = std::array<glm::vec3, 4>;
@@ -147,18 +148,7 @@ Mesh buildMesh(const Part& part) {
     return mesh;
 }
 
-std::string base64(const std::vector<uint8_t>& bytes) {
-    static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (size_t i = 0; i < bytes.size(); i += 3) {
-        uint32_t chunk = uint32_t(bytes[i]) << 16;
-        if (i + 1 < bytes.size()) chunk |= uint32_t(bytes[i + 1]) << 8;
-        if (i + 2 < bytes.size()) chunk |= bytes[i + 2];
-        for (size_t k = 0; k < 4; ++k)
-            out += i + k <= bytes.size() ? digits[(chunk >> (18 - 6 * k)) & 63] : '=';
-    }
-    return out;
-}
+using canopy::fixtures::base64;
 
 template <typename T> void append(std::vector<uint8_t>& buffer, const std::vector<T>& values) {
     size_t at = buffer.size();

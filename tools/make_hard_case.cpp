@@ -21,29 +21,11 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 #include "engine/scene/hard_cases.h"
+#include "fixtures/base64.h"
 
 using nlohmann::json;
 
 namespace {
-
-std::string encodeBase64(const std::vector<uint8_t>& in) {
-    static const char table[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    out.reserve((in.size() + 2) / 3 * 4);
-    size_t i = 0;
-    for (; i + 2 < in.size(); i += 3) {
-        uint32_t v = uint32_t(in[i]) << 16 | uint32_t(in[i + 1]) << 8 | in[i + 2];
-        for (int s = 18; s >= 0; s -= 6) out += table[(v >> s) & 63];
-    }
-    if (size_t rest = in.size() - i; rest > 0) {
-        uint32_t v = uint32_t(in[i]) << 16 | (rest == 2 ? uint32_t(in[i + 1]) << 8 : 0u);
-        out += table[(v >> 18) & 63];
-        out += table[(v >> 12) & 63];
-        out += rest == 2 ? table[(v >> 6) & 63] : '=';
-        out += '=';
-    }
-    return out;
-}
 
 double number(int argc, char** argv, int i, const char* what) {
     if (i >= argc) {
@@ -76,7 +58,7 @@ json toGltf(const canopy::Scene& scene, const std::string& name) {
     const size_t vertexBytes = positions.size() * 4;
     json g;
     g["asset"] = {{"version", "2.0"}, {"generator", "Canopy tools/make_hard_case"}};
-    g["buffers"] = {{{"byteLength", buffer.size()}, {"uri", "data:application/octet-stream;base64," + encodeBase64(buffer)}}};
+    g["buffers"] = {{{"byteLength", buffer.size()}, {"uri", "data:application/octet-stream;base64," + canopy::fixtures::base64(buffer)}}};
     g["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", vertexBytes}, {"target", 34962}},
                         {{"buffer", 0}, {"byteOffset", vertexBytes}, {"byteLength", indices.size() * 4}, {"target", 34963}}};
     g["accessors"] = {{{"bufferView", 0},

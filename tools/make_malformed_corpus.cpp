@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
+#include "fixtures/base64.h"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -37,20 +38,7 @@ void writeText(const std::string& name, const std::string& text) {
 
 void writeJson(const std::string& name, const json& doc) { writeText(name, doc.dump(1) + "\n"); }
 
-std::string base64(const std::vector<unsigned char>& in) {
-    static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (size_t i = 0; i < in.size(); i += 3) {
-        uint32_t v = uint32_t(in[i]) << 16;
-        if (i + 1 < in.size()) v |= uint32_t(in[i + 1]) << 8;
-        if (i + 2 < in.size()) v |= uint32_t(in[i + 2]);
-        out += kAlphabet[(v >> 18) & 63];
-        out += kAlphabet[(v >> 12) & 63];
-        out += i + 1 < in.size() ? kAlphabet[(v >> 6) & 63] : '=';
-        out += i + 2 < in.size() ? kAlphabet[v & 63] : '=';
-    }
-    return out;
-}
+using canopy::fixtures::base64;
 
 std::string dataUri(const std::vector<unsigned char>& bytes) {
     return "data:application/octet-stream;base64," + base64(bytes);

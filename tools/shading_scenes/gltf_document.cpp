@@ -1,19 +1,10 @@
 #include "gltf_document.h"
 #include <glm/gtc/quaternion.hpp>
+#include "tools/fixtures/base64.h"
 
 namespace shading_scenes {
 
-std::string base64(const std::vector<uint8_t>& bytes) {
-    static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (size_t i = 0; i < bytes.size(); i += 3) {
-        uint32_t chunk = uint32_t(bytes[i]) << 16;
-        if (i + 1 < bytes.size()) chunk |= uint32_t(bytes[i + 1]) << 8;
-        if (i + 2 < bytes.size()) chunk |= bytes[i + 2];
-        for (size_t k = 0; k < 4; ++k) out += i + k <= bytes.size() ? digits[(chunk >> (18 - 6 * k)) & 63] : '=';
-    }
-    return out;
-}
+std::string base64(const std::vector<uint8_t>& bytes) { return canopy::fixtures::base64(bytes); }
 
 json dvec(glm::dvec3 v) { return json::array({v.x, v.y, v.z}); }
 
