@@ -199,7 +199,7 @@ void expectShadedFramesOfTheStack(const std::vector<std::string>& paths) {
     for (const std::string& name : paths) {
         Scene scene = loadScene(name);
         auto b = buildOnGpu(scene);
-        const gpu::CameraGpu cam = sceneCamera(scene, 64, 48);
+        const gpu::CameraGpu cam = sceneCamera(scene, 96, 72);
         FrameSettings settings;
         settings.depth = 6;
         BuiltScene::Rendered stack = b->renderFresh(cam, settings);

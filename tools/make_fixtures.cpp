@@ -54,6 +54,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -332,17 +333,23 @@ GltfBuilder cameras() {
     return g;
 }
 
-GltfBuilder lights() {
-    GltfBuilder g;
+/// The lights' and the moving camera's stage: an 8x8 grey floor at y = 0 (mesh "Floor") and a unit
+/// cube (mesh "Cube") of the given pbrMetallicRoughness; returns the two meshes.
+std::pair<int, int> floorAndCube(GltfBuilder& g, const json& cubePbr) {
     int floorMat = g.material({{"name", "Floor"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.8, 0.8, 1}}, {"metallicFactor", 0.0}}}});
-    int cubeMat = g.material({{"name", "Cube"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.4, 0.2, 1}}, {"metallicFactor", 0.0}}}});
+    int cubeMat = g.material({{"name", "Cube"}, {"pbrMetallicRoughness", cubePbr}});
     int fl = g.mesh({{"attributes", {{"POSITION", g.positions({{-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}})},
                                      {"NORMAL", g.attribute(std::vector<glm::vec3>(4, {0, 1, 0}), kFloat, 4, "VEC3")}}},
                      {"indices", g.indices({0, 1, 2, 0, 2, 3})}, {"material", floorMat}},
                     "Floor");
     json c = cube(g);
     c["material"] = cubeMat;
-    int cm = g.mesh(c, "Cube");
+    return {fl, g.mesh(c, "Cube")};
+}
+
+GltfBuilder lights() {
+    GltfBuilder g;
+    const auto [fl, cm] = floorAndCube(g, {{"baseColorFactor", {0.9, 0.4, 0.2, 1}}, {"metallicFactor", 0.0}});
     g.doc["extensionsUsed"] = {"KHR_lights_punctual"};
     g.doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array({
         {{"name", "Point"}, {"type", "point"}, {"color", {1.0, 0.5, 0.25}}, {"intensity", 20.0}, {"range", 10.0}},
@@ -362,15 +369,7 @@ GltfBuilder lights() {
 
 GltfBuilder movingCamera() {
     GltfBuilder g;
-    int floorMat = g.material({{"name", "Floor"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.8, 0.8, 1}}, {"metallicFactor", 0.0}}}});
-    int cubeMat = g.material({{"name", "Cube"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.5, 0.9, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}}});
-    int fl = g.mesh({{"attributes", {{"POSITION", g.positions({{-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}})},
-                                     {"NORMAL", g.attribute(std::vector<glm::vec3>(4, {0, 1, 0}), kFloat, 4, "VEC3")}}},
-                     {"indices", g.indices({0, 1, 2, 0, 2, 3})}, {"material", floorMat}},
-                    "Floor");
-    json c = cube(g);
-    c["material"] = cubeMat;
-    int cm = g.mesh(c, "Cube");
+    const auto [fl, cm] = floorAndCube(g, {{"baseColorFactor", {0.2, 0.5, 0.9, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}});
     g.doc["extensionsUsed"] = {"KHR_lights_punctual"};
     g.doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array(
         {{{"name", "Spot"}, {"type", "spot"}, {"intensity", 40.0}, {"spot", {{"innerConeAngle", 0.3}, {"outerConeAngle", 0.5}}}}});
