@@ -276,7 +276,9 @@ TEST(Bench, PlotsAndTablesFromTheRecords) {
     if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0)
         GTEST_SKIP() << "no python3-matplotlib for /usr/bin/python3";
     std::string dir = tempDir("bench-plots");
-    CommandResult r = runCanopy("bench " + glassBox() + kLavapipe + kOneSampleReference + " --sweep depth=0,2,4 --sweep min-weight=0.01,0.0001" +
+    // 16x16: the plots and tables need the records, not their images.
+    CommandResult r = runCanopy("bench " + glassBox() + " --device lavapipe --validate --width 16 --height 16 --frames 2 --warmup 1" +
+                                kOneSampleReference + " --sweep depth=0,2,4 --sweep min-weight=0.01,0.0001" +
                                 " --json " + dir + "/p.json --csv " + dir + "/p.csv");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     std::string plots = sourcePath("tools/bench_plots.py");
