@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include "engine/reference/cpu_lbvh.h"
 #include "support/built_scene.h"
+#include "support/bvh_compare.h"
 #include "support/test_support.h"
 #include "support/triangle_soup.h"
 
@@ -11,32 +12,12 @@ using namespace canopy::test;
 
 namespace {
 
-bool sameBox(glm::vec3 a, glm::vec3 b) { return a == b; }
-
 void expectSameTree(const Scene& scene, const reference::LbvhOptions& options, const std::string& what) {
     auto gpu = buildOnGpu(scene, options);
     reference::Bvh g = readbackBuiltBvh(*gpu->ctx, gpu->builder, gpu->scene.triangleCount);
     reference::Bvh c = reference::buildLbvh(scene.triangles, options);
     ASSERT_EQ(g.mortonCodes, c.mortonCodes) << what;
-    ASSERT_EQ(g.primIndices, c.primIndices) << what;
-    ASSERT_EQ(g.root, c.root) << what;
-    ASSERT_EQ(g.leaves.size(), c.leaves.size()) << what;
-    ASSERT_EQ(g.nodes.size(), c.nodes.size()) << what;
-    for (size_t i = 0; i < c.leaves.size(); ++i) {
-        ASSERT_EQ(g.leaves[i].first, c.leaves[i].first) << what << " leaf " << i;
-        ASSERT_EQ(g.leaves[i].count, c.leaves[i].count) << what << " leaf " << i;
-        ASSERT_TRUE(sameBox(g.leaves[i].bmin, c.leaves[i].bmin) && sameBox(g.leaves[i].bmax, c.leaves[i].bmax))
-            << what << " leaf " << i;
-    }
-    for (size_t i = 0; i < c.nodes.size(); ++i) {
-        const gpu::BvhNode &a = g.nodes[i], &b = c.nodes[i];
-        ASSERT_TRUE(a.left == b.left && a.right == b.right && a.parent == b.parent) << what << " node " << i;
-        ASSERT_TRUE(sameBox(a.lmin, b.lmin) && sameBox(a.lmax, b.lmax) && sameBox(a.rmin, b.rmin) &&
-                    sameBox(a.rmax, b.rmax))
-            << what << " node " << i;
-    }
-    EXPECT_EQ(g.leafParent, c.leafParent) << what;
-    EXPECT_TRUE(sameBox(g.boundsMin, c.boundsMin) && sameBox(g.boundsMax, c.boundsMax)) << what;
+    expectSameBvh(g, c, what);
     EXPECT_EQ(reference::validateBvh(g, scene.triangles), "") << what;
 }
 
