@@ -15,9 +15,14 @@
 #include "engine/scene/hard_cases.h"
 #include "shaders/shared/ploc_args.h"
 #include "support/built_scene.h"
+<<<<<<< HEAD
 #include "support/cluster_scenes.h"
+=======
+#include "support/bvh_compare.h"
+>>>>>>> tidy2
 #include "support/ray_sets.h"
 #include "support/test_support.h"
+#include "support/triangle_soup.h"
 
 using namespace canopy;
 using namespace canopy::test;
@@ -43,28 +48,6 @@ std::unique_ptr<Tracer> plocTracer(BuiltScene& gpu, Traversal traversal, uint32_
     return t;
 }
 
-void expectSameBvh(const reference::Bvh& g, const reference::Bvh& c, const std::string& what) {
-    ASSERT_EQ(g.primIndices, c.primIndices) << what;
-    ASSERT_EQ(g.root, c.root) << what;
-    ASSERT_EQ(g.leaves.size(), c.leaves.size()) << what;
-    ASSERT_EQ(g.nodes.size(), c.nodes.size()) << what;
-    for (size_t i = 0; i < c.leaves.size(); ++i) {
-        ASSERT_EQ(g.leaves[i].first, c.leaves[i].first) << what << " leaf " << i;
-        ASSERT_EQ(g.leaves[i].count, c.leaves[i].count) << what << " leaf " << i;
-        ASSERT_TRUE(g.leaves[i].bmin == c.leaves[i].bmin && g.leaves[i].bmax == c.leaves[i].bmax) << what << " leaf " << i;
-    }
-    for (size_t i = 0; i < c.nodes.size(); ++i) {
-        const gpu::BvhNode &a = g.nodes[i], &b = c.nodes[i];
-        ASSERT_TRUE(a.left == b.left && a.right == b.right && a.parent == b.parent)
-            << what << " node " << i << ": gpu " << a.left << "/" << a.right << "/" << a.parent << ", cpu " << b.left << "/"
-            << b.right << "/" << b.parent;
-        // Boxes compare with == (the sign of a zero bound is unspecified, cpu_lbvh.cpp rule 7).
-        ASSERT_TRUE(a.lmin == b.lmin && a.lmax == b.lmax && a.rmin == b.rmin && a.rmax == b.rmax) << what << " node " << i;
-    }
-    EXPECT_EQ(g.leafParent, c.leafParent) << what;
-    EXPECT_TRUE(g.boundsMin == c.boundsMin && g.boundsMax == c.boundsMax) << what;
-}
-
 /// The GPU's PLOC tree of the scene equals the oracle's bit for bit and is valid; returns it.
 reference::Bvh expectGpuEqualsOracle(const Scene& scene, const std::string& what, const reference::LbvhOptions& options = {}) {
     auto gpu = buildOnGpu(scene, options);
@@ -79,6 +62,31 @@ reference::Bvh expectGpuEqualsOracle(const Scene& scene, const std::string& what
     return g;
 }
 
+<<<<<<< HEAD
+=======
+/// A CAD-like scene where Morton order of centroids is poor: long thin slivers (length 1 to 4,
+/// width 10^-3) along the three axes, their centroids scattered in a 4-unit cube, so that
+/// centroids close in Morton order belong to boxes that overlap little.
+Scene sliverScene(uint32_t n, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, 4.0f), len(1.0f, 4.0f);
+    Scene s;
+    s.triangles.resize(n);
+    for (uint32_t i = 0; i < n; ++i) {
+        const glm::vec3 c(u(rng), u(rng), u(rng));
+        glm::vec3 axis(0.0f), side(0.0f);
+        axis[i % 3] = 0.5f * len(rng);
+        side[(i + 1) % 3] = 1e-3f;
+        gpu::Triangle& t = s.triangles[i];
+        t.v0 = c - axis;
+        t.v1 = c + axis;
+        t.v2 = c + side;
+    }
+    hard::finishScene(s);
+    return s;
+}
+
+>>>>>>> tidy2
 // --- CPU: the oracle itself ----------------------------------------------------------------------
 
 TEST(PlocCpu, EveryIterationMergesAndTheTreeIsValid) {
