@@ -5,7 +5,7 @@
 #include "support/built_scene.h"
 #include "support/bvh_compare.h"
 #include "support/test_support.h"
-#include "support/triangle_soup.h"
+#include "support/cluster_scenes.h"
 
 using namespace canopy;
 using namespace canopy::test;

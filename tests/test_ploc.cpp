@@ -15,14 +15,10 @@
 #include "engine/scene/hard_cases.h"
 #include "shaders/shared/ploc_args.h"
 #include "support/built_scene.h"
-<<<<<<< HEAD
-#include "support/cluster_scenes.h"
-=======
 #include "support/bvh_compare.h"
->>>>>>> tidy2
+#include "support/cluster_scenes.h"
 #include "support/ray_sets.h"
 #include "support/test_support.h"
-#include "support/triangle_soup.h"
 
 using namespace canopy;
 using namespace canopy::test;
@@ -62,31 +58,6 @@ reference::Bvh expectGpuEqualsOracle(const Scene& scene, const std::string& what
     return g;
 }
 
-<<<<<<< HEAD
-=======
-/// A CAD-like scene where Morton order of centroids is poor: long thin slivers (length 1 to 4,
-/// width 10^-3) along the three axes, their centroids scattered in a 4-unit cube, so that
-/// centroids close in Morton order belong to boxes that overlap little.
-Scene sliverScene(uint32_t n, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.0f, 4.0f), len(1.0f, 4.0f);
-    Scene s;
-    s.triangles.resize(n);
-    for (uint32_t i = 0; i < n; ++i) {
-        const glm::vec3 c(u(rng), u(rng), u(rng));
-        glm::vec3 axis(0.0f), side(0.0f);
-        axis[i % 3] = 0.5f * len(rng);
-        side[(i + 1) % 3] = 1e-3f;
-        gpu::Triangle& t = s.triangles[i];
-        t.v0 = c - axis;
-        t.v1 = c + axis;
-        t.v2 = c + side;
-    }
-    hard::finishScene(s);
-    return s;
-}
-
->>>>>>> tidy2
 // --- CPU: the oracle itself ----------------------------------------------------------------------
 
 TEST(PlocCpu, EveryIterationMergesAndTheTreeIsValid) {
