@@ -21,10 +21,20 @@
 // (control.cursor) until none is left, instead of one workgroup launched per queue. At most
 // QUEUES_PER_GROUP queues per workgroup (under a driver's shader loop limit: the host sizes the
 // grid so that the queues still all get taken).
+//
+// LEAF_SHUFFLE = 1 (--treelet-leaf-shuffle on; the report's future work on leaf intersections):
+// the subgroup pools the (ray, triangle) pairs of the leaves its lanes reached and intersects them
+// with every lane (shared/leaf_pool.glsl), the hits the same bit for bit. For that, every lane of a
+// subgroup takes part to the end of the walk: lanes without a ray, or whose ray is done, stay in
+// the loop (whose condition is then the subgroup's) as helpers. A subgroup that is not full
+// (a workgroup size that is no multiple of the subgroup size) takes the one-lane loop. With
+// LEAF_SHUFFLE = 0 this is the shader without the pool.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_KHR_shader_subgroup_vote : require
 #include "shared/compute.glsl"
 #include "shared/intersect.glsl"
 #include "shared/lbvh_args.h"
@@ -40,6 +50,8 @@ layout(constant_id = 5) const uint TAIL = 0;
 layout(constant_id = 6) const uint TRIANGLE_FLAGS = 0; // the scene has alpha-masked or single-sided triangles
 layout(constant_id = 7) const uint PERSISTENT = 0;
 layout(constant_id = 8) const uint QUEUES_PER_GROUP = 0xFFFFFFFFu;
+layout(constant_id = 9) const uint LEAF_SHUFFLE = 0;
+#include "shared/leaf_pool.glsl" // after ANY_HIT and TRIANGLE_FLAGS
 
 layout(push_constant, scalar) uniform Push { TraverseTreeletArgs args; };
 
@@ -111,9 +123,11 @@ bool loadQueue(uint queue, out WorkQueue wq) {
     return true;
 }
 
-void walk(uint rayId);
+void walk(uint rayId, bool live);
+void mainPooled();
 
 void main() {
+    if (LEAF_SHUFFLE != 0u) { mainPooled(); return; }
     if (TAIL != 0u) {
         uint index = threadIndex();
         if (index >= args.control.c.count) return; // queues_round: the tail's list (its live rays go on)
@@ -122,7 +136,7 @@ void main() {
         uint treelet = args.states.v[rayId].treelet;
         if (treelet == kTreeletDone) return;
         if (treelet >= args.treeletCount) { outOfBounds(); return; }
-        walk(rayId);
+        walk(rayId, true);
         return;
     }
     uint lid = gl_LocalInvocationID.x;
@@ -140,7 +154,7 @@ void main() {
             if (lid < wq.count) {
                 uint rayId = args.rayIds.v[wq.start + lid];
                 if (rayId >= args.rayCount) outOfBounds();
-                else walk(rayId);
+                else walk(rayId, true);
             }
             barrier(); // the shared treelet and sQueue are rewritten for the next queue
         }
@@ -155,22 +169,75 @@ void main() {
     if (lid >= wq.count) return;
     uint rayId = args.rayIds.v[wq.start + lid];
     if (rayId >= args.rayCount) { outOfBounds(); return; }
-    walk(rayId);
+    walk(rayId, true);
 }
 
-// One ray through the current treelet (TAIL: on through the treelets after it): its state and
-// closest hit written back, the finished count and the counters added.
-void walk(uint rayId) {
-    Ray ray = args.rays.v[rayId];
-    Hit best = args.hits.v[rayId];
-    TraversalState st = args.states.v[rayId];
+// main with LEAF_SHUFFLE: the same checks, but a lane without a ray walks with live = false (a
+// helper in its subgroup's leaf pool) instead of returning.
+void mainPooled() {
     if (TAIL != 0u) {
-        treeletId = st.treelet;
-        tl = args.treelets.v[treeletId];
+        uint index = threadIndex();
+        bool live = index < args.control.c.count;
+        uint rayId = live ? args.rayIds.v[index] : 0u;
+        if (live && rayId >= args.rayCount) { outOfBounds(); live = false; }
+        uint treelet = live ? args.states.v[rayId].treelet : kTreeletDone;
+        if (treelet != kTreeletDone && treelet >= args.treeletCount) { outOfBounds(); live = false; }
+        walk(rayId, live && treelet != kTreeletDone);
+        return;
+    }
+    uint lid = gl_LocalInvocationID.x;
+    if (PERSISTENT != 0u) {
+        for (uint taken = 0u; taken < QUEUES_PER_GROUP; ++taken) { // uniform, as in main
+            if (lid == 0u) sQueue = atomicAdd(args.control.c.cursor, 1u);
+            barrier();
+            uint queue = sQueue;
+            if (queue >= args.control.c.queueCount) break;
+            WorkQueue wq;
+            if (!loadQueue(queue, wq)) break;
+            barrier();
+            bool live = lid < wq.count;
+            uint rayId = live ? args.rayIds.v[wq.start + lid] : 0u;
+            if (live && rayId >= args.rayCount) { outOfBounds(); live = false; }
+            walk(rayId, live);
+            barrier();
+        }
+        return;
+    }
+    uint queue = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    if (queue >= args.control.c.queueCount) return;
+    WorkQueue wq;
+    if (!loadQueue(queue, wq)) return;
+    barrier();
+    bool live = lid < wq.count;
+    uint rayId = live ? args.rayIds.v[wq.start + lid] : 0u;
+    if (live && rayId >= args.rayCount) { outOfBounds(); live = false; }
+    walk(rayId, live);
+}
+
+// Whether a ray goes on walking (TAIL: on into the next treelet too).
+bool walking(uint mode) { return mode < kDone || (TAIL != 0u && mode == kLeave); }
+
+// One ray through the current treelet (TAIL: on through the treelets after it): its state and
+// closest hit written back, the finished count and the counters added. live = false (only with
+// LEAF_SHUFFLE): no ray; the lane helps its subgroup's leaf pool and writes nothing.
+void walk(uint rayId, bool live) {
+    bool hasRay = LEAF_SHUFFLE == 0u || live;
+    Ray ray = Ray(vec3(0.0), 0.0, vec3(0.0, 0.0, 1.0), 0.0);
+    Hit best = Hit(kBig, kInvalid, 0.0, 0.0);
+    TraversalState st = TraversalState(kTreeletDone, kInvalid, kInvalid, 0u, uvec2(0u));
+    if (hasRay) {
+        ray = args.rays.v[rayId];
+        best = args.hits.v[rayId];
+        st = args.states.v[rayId];
+        if (TAIL != 0u) {
+            treeletId = st.treelet;
+            tl = args.treelets.v[treeletId];
+        }
     }
     RaySetup rs = setupRay(ray.origin, ray.dir, ray.tmin);
     uint64_t trail = pack64(st.trail);
-    uint leafVisits = 0u, nodeVisits = 0u, treeletVisits = 1u, work = 0u;
+    uint leafVisits = 0u, nodeVisits = 0u, treeletVisits = hasRay ? 1u : 0u, work = 0u;
+    uint pooledPairs = 0u, pooledRounds = 0u;
 
     uint w, p, mode;
     if (tl.nodeCount == 0u) {          // the one-leaf tree: its leaf is the whole tree
@@ -180,12 +247,14 @@ void walk(uint rayId) {
     } else {                           // back from a child treelet
         w = st.from; p = st.node; mode = kBacktrack;
     }
+    if (!hasRay) mode = kDone;
     // Each node is descended into and climbed out of at most once per visit; the cap only
     // guards against a malformed layout (lavapipe has no watchdog).
     uint stepCap = 4u * (tl.nodeCount + tl.leafCount) + 16u, steps = 0u;
 
-    while (mode < kDone || (TAIL != 0u && mode == kLeave)) {
-        if (mode == kLeave) { // TAIL only: on into the next treelet at once
+    // With LEAF_SHUFFLE the subgroup walks until its last ray is done (the others help its pools).
+    while (LEAF_SHUFFLE != 0u ? subgroupAny(walking(mode)) : walking(mode)) {
+        if (TAIL != 0u && mode == kLeave) { // TAIL only: on into the next treelet at once
             if (st.treelet >= args.treeletCount) { outOfBounds(); mode = kDone; break; }
             treeletId = st.treelet;
             tl = args.treelets.v[treeletId];
@@ -267,7 +336,21 @@ void walk(uint rayId) {
                 mode = kBacktrack;
             }
         }
-        if (mode == kLeaf) {
+        if (LEAF_SHUFFLE != 0u && subgroupIsFull()) {
+            bool hasLeaf = mode == kLeaf, found = false;
+            uvec2 leaf = uvec2(0u);
+            if (hasLeaf) {
+                leaf = leafAt(w & kChildIndexMask);
+                ++leafVisits;
+            }
+            poolLeafTriangles(hasLeaf, leaf, rs, ray.dir, ray.tmin, best, found, args.prims, args.triangles, args.scene,
+                              pooledPairs, pooledRounds);
+            if (hasLeaf) {
+                if (ANY_HIT != 0u && found) mode = kDone;
+                else if (tl.nodeCount == 0u) mode = kDone;
+                else mode = kBacktrack;
+            }
+        } else if (mode == kLeaf) {
             uvec2 leaf = leafAt(w & kChildIndexMask);
             ++leafVisits;
             bool found = false;
@@ -291,19 +374,21 @@ void walk(uint rayId) {
         }
     }
 
-    if (mode == kLeave || mode == kSuspend) {
-        st.trail = unpack32(trail);
-    } else {
-        st = TraversalState(kTreeletDone, kInvalid, kInvalid, 0u, uvec2(0u));
-        if (best.prim == kInvalid) best.t = kBig;
+    if (hasRay) {
+        if (mode == kLeave || mode == kSuspend) {
+            st.trail = unpack32(trail);
+        } else {
+            st = TraversalState(kTreeletDone, kInvalid, kInvalid, 0u, uvec2(0u));
+            if (best.prim == kInvalid) best.t = kBig;
+        }
+        args.states.v[rayId] = st;
+        args.hits.v[rayId] = best;
     }
-    args.states.v[rayId] = st;
-    args.hits.v[rayId] = best;
-    uint finishing = subgroupBallotBitCount(subgroupBallot(mode == kDone));
+    uint finishing = subgroupBallotBitCount(subgroupBallot(hasRay && mode == kDone));
     if (subgroupElect() && finishing != 0u) atomicAdd(args.control.c.finished, finishing);
 
     if (STATS != 0u) {
-        uint lanes = subgroupBallotBitCount(subgroupBallot(true));
+        uint lanes = subgroupBallotBitCount(subgroupBallot(hasRay));
         uint sumLeaves = subgroupAdd(leafVisits), maxLeaves = subgroupMax(leafVisits);
         uint sumNodes = subgroupAdd(nodeVisits), sumTreelets = subgroupAdd(treeletVisits);
         if (subgroupElect()) {
@@ -311,6 +396,13 @@ void walk(uint rayId) {
             atomicAdd(args.stats.c.leafSlots, maxLeaves * lanes);
             atomicAdd(args.stats.c.nodeVisits, sumNodes);
             atomicAdd(args.stats.c.treeletVisits, sumTreelets);
+        }
+        if (LEAF_SHUFFLE != 0u) {
+            uint sumPairs = subgroupAdd(pooledPairs), sumSlots = subgroupAdd(pooledRounds);
+            if (subgroupElect() && sumSlots != 0u) {
+                atomicAdd(args.stats.c.pooledPairs, sumPairs);
+                atomicAdd(args.stats.c.pooledSlots, sumSlots);
+            }
         }
     }
 }

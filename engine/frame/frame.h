@@ -125,6 +125,7 @@ struct TreeletSettings {
     bool rayHash = false;     ///< sort rays by a hash of origin and direction within each treelet
     bool persistent = false;  ///< a fixed grid of workgroups pulls the round's queues from an atomic cursor
     bool fusedQueues = false; ///< flags, slots and work queues in one dispatch (queues.build) after the sort
+    bool leafShuffle = false; ///< the subgroup pools its lanes' leaf triangles and intersects them with every lane
     bool operator==(const TreeletSettings&) const = default;
 };
 

@@ -45,6 +45,8 @@ nlohmann::json statsJson(const VulkanContext& ctx, const Scene& scene, const nlo
                       {"nodes_per_ray", perRay(c.nodeVisits)},
                       {"leaves_per_ray", perRay(c.leafVisits)},
                       {"treelets_per_ray", frame.treelets ? perRay(c.treeletVisits) : json(nullptr)},
+                      // --treelet-leaf-shuffle on: pooled (ray, triangle) pairs per lane slot of the pool
+                      {"leaf_pool_occupancy", c.pooledSlots ? json(double(c.pooledPairs) / c.pooledSlots) : json(nullptr)},
                       {"queue_rounds", frame.treelets ? json(frame.queueRounds) : json(nullptr)}};
     if (frame.treeletCpuMs > 0.0) j["frame"]["treelets_cpu_ms"] = frame.treeletCpuMs;
     if (frame.sahCpuMs > 0.0) j["frame"]["sah_cpu_ms"] = frame.sahCpuMs;

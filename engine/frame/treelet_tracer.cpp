@@ -18,6 +18,12 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
     t.settings = settings;
     t.countStats = countStats;
     t.treeletCount = uint32_t(layout.treelets.size());
+    // The loop iterations a leaf costs under a loop limit: its triangles, or with the leaf pool
+    // (shared/leaf_pool.glsl) up to maxLeafSize rounds of a binary search over the subgroup and a
+    // read-back of maxLeafSize results each.
+    const uint32_t leafSize = std::max(maxLeafSize, 1u);
+    const uint32_t leafIterations =
+        settings.leafShuffle ? leafSize * (1 + uint32_t(std::bit_width(std::max(ctx.limits.subgroupSize, 1u))) + leafSize) : leafSize;
     t.roundCap = 2 * t.treeletCount + 2;
     uint32_t maxNodes = std::max(layout.maxNodeCount, 1u), maxLeaves = std::max(layout.maxLeafCount, 1u);
     uint64_t shared = uint64_t(maxNodes) * 64 + uint64_t(maxLeaves) * 8;
@@ -26,15 +32,16 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
                     " bytes of shared memory; " + ctx.deviceName + " has " + std::to_string(ctx.limits.maxSharedMemory));
     // A round's walk through one treelet takes at most the shader's step cap of that treelet.
     uint32_t roundSteps = 4 * (maxNodes + maxLeaves) + 16;
-    if (roundSteps > loopSafeSteps(ctx, maxLeafSize))
+    if (roundSteps > loopSafeSteps(ctx, leafIterations))
         throw Error("treelets of " + std::to_string(maxNodes) + " nodes with leaves of up to " +
                     std::to_string(maxLeafSize) + " triangles could run past " + ctx.deviceName +
-                    "'s shader loop limit (" + std::to_string(ctx.limits.shaderLoopLimit) +
-                    " iterations); lower --treelet-depth, --treelet-min or --max-leaf-size");
+                    "'s shader loop limit (" + std::to_string(ctx.limits.shaderLoopLimit) + " iterations" +
+                    (settings.leafShuffle ? " with --treelet-leaf-shuffle on" : "") +
+                    "); lower --treelet-depth, --treelet-min or --max-leaf-size");
     // Without a loop limit one tail dispatch finishes every ray. Under one (lavapipe), each ray
     // stops after tailSteps and goes on in the next tail: enough tails for a walk through every
     // treelet of the layout (the tails past the last live ray are empty dispatches).
-    t.tailSteps = loopSafeSteps(ctx, maxLeafSize);
+    t.tailSteps = loopSafeSteps(ctx, leafIterations);
     if (t.tailSteps != UINT32_MAX) {
         const uint64_t walk = 4ull * (layout.nodes.size() + layout.leaves.size()) + 16ull * (t.treeletCount + 1);
         t.tails = uint32_t(std::clamp<uint64_t>((walk + t.tailSteps - 1) / t.tailSteps, 1, 4096));
@@ -73,7 +80,7 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
             // A persistent workgroup's loops run over all its queues: under a loop limit, no more
             // queues each than fit below it, and a grid large enough for a round of one-ray queues.
             const uint64_t perQueue = roundSteps + (maxNodes + maxLeaves) / q.queueSize + 4;
-            const uint32_t safe = loopSafeSteps(ctx, maxLeafSize);
+            const uint32_t safe = loopSafeSteps(ctx, leafIterations);
             t.queuesPerGroup = safe == UINT32_MAX ? UINT32_MAX : uint32_t(std::max<uint64_t>(1, safe / perQueue));
             t.persistentGroups = kPersistentGroups;
             if (const char* env = std::getenv("CANOPY_TREELET_PERSISTENT_GROUPS"))
@@ -81,15 +88,15 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
             if (t.queuesPerGroup != UINT32_MAX)
                 t.persistentGroups = std::max(t.persistentGroups, (maxRays + t.queuesPerGroup - 1) / t.queuesPerGroup);
         }
-        const uint32_t persistent = settings.persistent ? 1u : 0u;
+        const uint32_t persistent = settings.persistent ? 1u : 0u, shuffle = settings.leafShuffle ? 1u : 0u;
         t.traverseClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
-                                          {0u, stats, maxNodes, maxLeaves, 0u, flags, persistent, t.queuesPerGroup});
+                                          {0u, stats, maxNodes, maxLeaves, 0u, flags, persistent, t.queuesPerGroup, shuffle});
         t.traverseAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), q.queueSize,
-                                      {1u, stats, maxNodes, maxLeaves, 0u, flags, persistent, t.queuesPerGroup});
+                                      {1u, stats, maxNodes, maxLeaves, 0u, flags, persistent, t.queuesPerGroup, shuffle});
         t.tailClosest = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
-                                      {0u, stats, 1u, 1u, 1u, flags});
+                                      {0u, stats, 1u, 1u, 1u, flags, 0u, UINT32_MAX, shuffle});
         t.tailAny = createProgram(ctx, "traverse_treelet", sizeof(gpu::TraverseTreeletArgs), gpu::kWorkgroupSize,
-                                  {1u, stats, 1u, 1u, 1u, flags});
+                                  {1u, stats, 1u, 1u, 1u, flags, 0u, UINT32_MAX, shuffle});
         if (const char* env = std::getenv("CANOPY_TREELET_TAIL_FRACTION")) t.tailFraction = float(std::atof(env));
     } catch (...) {
         destroyTreeletTracer(ctx, t);
@@ -241,6 +248,8 @@ void readTreeletResults(TreeletTracer& t, const void* results, FrameStats& stats
         stats.counters.leafSlots += c.leafSlots;
         stats.counters.nodeVisits += c.nodeVisits;
         stats.counters.treeletVisits += c.treeletVisits;
+        stats.counters.pooledPairs += c.pooledPairs;
+        stats.counters.pooledSlots += c.pooledSlots;
     }
 }
 

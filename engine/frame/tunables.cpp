@@ -68,6 +68,9 @@ std::vector<Tunable> makeTable() {
                     CANOPY_FIELD(settings.treelet.persistent)));
     t.push_back(row("treelet-fused-queues", "the treelet queues' flags, scan and write in one dispatch (queues.build)",
                     K::OnOff, CANOPY_FIELD(settings.treelet.fusedQueues)));
+    t.push_back(row("treelet-leaf-shuffle", "the treelet traversal's subgroups pool the leaf triangles their lanes reached and "
+                                            "intersect them with every lane (shuffles), the hits the same", K::OnOff,
+                    CANOPY_FIELD(settings.treelet.leafShuffle)));
     t.push_back(row("zorder", "eye rays in Z-order (Morton) pixel order", K::OnOff, CANOPY_FIELD(settings.zorder)));
     t.push_back(ranged(row("depth", "bounces at most (reflection and refraction)", K::Int, CANOPY_FIELD(settings.depth)),
                        0, kMaxDepth));

@@ -161,14 +161,24 @@ vec3 surfaceTransmittance(SceneRefs refs, Material m, Triangle tri, uint prim, v
     return (1.0 - a) + a * through;
 }
 
-// The filter of a shadow ray (any hit): acceptFlaggedHit, then a kTriangleShadowTransmit surface
-// attenuates the ray's record and is no hit (unless it lets nothing through: then it blocks).
-bool acceptShadowHit(SceneRefsBuffer scene, Triangle tri, uint prim, vec3 dir, float u, float v, inout Hit record) {
-    if (!acceptFlaggedHit(scene, tri, prim, dir, u, v)) return false;
-    if ((tri.flags & kTriangleShadowTransmit) == 0u) return true;
+// What a shadow ray's hit on a flagged triangle is: ignored (the alpha test or culling rejects
+// it), a blocker, or a kTriangleShadowTransmit surface that lets tau through (no hit; unless it
+// lets nothing through: then it blocks).
+const uint kShadowIgnored = 0u, kShadowBlocks = 1u, kShadowTransmits = 2u;
+uint shadowHitKind(SceneRefsBuffer scene, Triangle tri, uint prim, vec3 dir, float u, float v, out vec3 tau) {
+    tau = vec3(1.0);
+    if (!acceptFlaggedHit(scene, tri, prim, dir, u, v)) return kShadowIgnored;
+    if ((tri.flags & kTriangleShadowTransmit) == 0u) return kShadowBlocks;
     SceneRefs refs = scene.s;
-    vec3 tau = surfaceTransmittance(refs, refs.materials.v[tri.material], tri, prim, dir, u, v);
-    if (!(max(tau.r, max(tau.g, tau.b)) > 0.0)) return true;
-    attenuateShadow(record, tau);
-    return false;
+    tau = surfaceTransmittance(refs, refs.materials.v[tri.material], tri, prim, dir, u, v);
+    return max(tau.r, max(tau.g, tau.b)) > 0.0 ? kShadowTransmits : kShadowBlocks;
+}
+
+// The filter of a shadow ray (any hit): shadowHitKind, a transmitting surface attenuating the
+// ray's record.
+bool acceptShadowHit(SceneRefsBuffer scene, Triangle tri, uint prim, vec3 dir, float u, float v, inout Hit record) {
+    vec3 tau;
+    uint kind = shadowHitKind(scene, tri, prim, dir, u, v, tau);
+    if (kind == kShadowTransmits) attenuateShadow(record, tau);
+    return kind == kShadowBlocks;
 }

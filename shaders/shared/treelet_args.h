@@ -93,7 +93,9 @@ struct TraversalCounters {
     uint nodeVisits;       // internal nodes whose child boxes were tested
     uint treeletVisits;    // ray-treelet visits (one per ray per round)
     uint rounds;           // rounds with at least one queue (host-counted; here for the record)
-    uint pad0, pad1, pad2;
+    uint pooledPairs;      // --treelet-leaf-shuffle on: (ray, triangle) pairs intersected through the leaf pool
+    uint pooledSlots;      // its lane slots (rounds * lanes): pooledPairs / pooledSlots is the pool's occupancy
+    uint pad2;
 };
 
 // queues.tag: one thread per ray of the round's list (control.count). In the first round, every
