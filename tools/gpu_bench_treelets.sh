@@ -2,18 +2,25 @@
 # Treelets beyond the L2 (issue 19, point 5) in one device call: scenes whose tree and triangles
 # are many times the GPU's 50 MB L2 (soup:4000000, soup:16000000, city:4000000 and, while the
 # time allows, city:16000000), with eye, incoherent and diffuse (secondary: one bounce from each
-# eye hit) rays, closest hit, 1920x1080 rays per set (the 16M regimes while the call's time allows); the stack and wide traversals over the LBVH
-# against the treelet traversal (the report's rounds) with each knob of its future work
-# (--treelet-persistent, --treelet-fused-queues, both). M rays/s by the GPU's timestamps; a
-# Markdown table with a verdict per regime (the best treelet variant against the better of stack
-# and wide). Writes $OUT/treelets.jsonl (one bench record per line) and $OUT/treelets.md.
+# eye hit) rays, closest hit, 1920x1080 rays per set (the 16M regimes while the call's time allows); the stack traversal over the LBVH
+# against the treelet traversal (the report's rounds) with the knobs of its future work off and
+# on: by default --treelet-leaf-shuffle (the leaf pool; persistent workgroups and fused queue
+# building were measured before, docs/benchmarks.md). M rays/s by the GPU's timestamps; a
+# Markdown table with a verdict per regime (the best treelet variant against the best other
+# traversal) and each knob's ratio on / off. Writes $OUT/treelets.jsonl (one bench record per
+# line) and $OUT/treelets.md.
 #
 # Inputs: G (the bundle dir holding canopy and shaders; default $PWD/.gpu), OUT (default
 # /tmp/canopy-bench), QUICK=1 (a dry run: small scenes, 64x48 rays, lavapipe), SAH=1 (also the
 # stack traversal over the CPU-built SAH tree at 4M: its build costs ~3 s per 1M triangles of
 # host time on the development machine, once per process, so it is off by default), BUDGET (the
 # seconds the call may take: a 16M regime runs only where its predicted time, the slower 4M
-# regime's times 4, ends before it; default 110; QUICK=1 runs every regime).
+# regime's times 4, ends before it; default 110; QUICK=1 runs every regime), TRAVERSALS (default
+# stack,treelet; stack,wide,treelet adds the wide traversal), KNOBS (the treelet knobs swept off
+# and on, default treelet-leaf-shuffle; "treelet-persistent treelet-fused-queues
+# treelet-leaf-shuffle" sweeps all three, every combination: eight treelet runs per ray set, and
+# the other traversals run as often, so the 4M regimes alone take ~4x as long), EXTRA (more
+# canopy bench arguments for every run, e.g. "--treelet-fused-queues on").
 # Usage on the device: bash tools/gpu_bench_treelets.sh   (after the loader lines of the GPU README);
 # on lavapipe: QUICK=1 bash tools/gpu_bench_treelets.sh
 set -uo pipefail
@@ -36,11 +43,14 @@ run() { # scene, rays, extra args; one process, the sweeps inside (the scene mad
     && python3 -c "import json; [print(json.dumps(r)) for r in json.load(open('$OUT/tmp/r.json'))]" >> "$jsonl" \
     || { echo "failed: $1 $2 ${*:3} :: $(tail -1 "$OUT/tmp/log")" >&2; failures=$((failures + 1)); }
 }
-regime() { # scene: every ray set; stack, wide, then treelet with each knob (the traversal varies slowest,
-           # so the treelets are cut once; the stack and wide runs of the knob sweep are the same run, kept once)
+TRAVERSALS=${TRAVERSALS:-stack,treelet}
+KNOBS=${KNOBS:-treelet-leaf-shuffle}
+sweeps=()
+for k in $KNOBS; do sweeps+=(--sweep "$k=off,on"); done
+regime() { # scene: every ray set; the traversals, treelet with each knob (the traversal varies slowest,
+           # so the treelets are cut once; the other traversals' runs of the knob sweep are the same run, kept once)
   for rays in eye incoherent diffuse; do
-    run "$1" $rays --bvh lbvh --sweep traversal=stack,wide,treelet --sweep treelet-persistent=off,on \
-        --sweep treelet-fused-queues=off,on
+    run "$1" $rays --bvh lbvh --sweep traversal=$TRAVERSALS "${sweeps[@]}" ${EXTRA:-}
     [ "${SAH:-0}" = 1 ] && [ "$1" = "soup:$SMALL" -o "$1" = "city:$SMALL" ] && run "$1" $rays --bvh sah --traversal stack
   done
   echo "$1: done at ${SECONDS}s" >&2
@@ -59,12 +69,15 @@ import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 if not rows:
     sys.exit("no records")
+knobs = [("treelet_persistent", "persistent"), ("treelet_fused_queues", "fused"), ("treelet_leaf_shuffle", "shuffle")]
 def variant(r):
     c = r["config"]
     if c["traversal"] != "treelet":
-        return None if (c.get("treelet_persistent") or c.get("treelet_fused_queues")) else c["traversal"] + "-" + c["bvh"]
-    return "treelet" + ("+persistent" if c.get("treelet_persistent") else "") + ("+fused" if c.get("treelet_fused_queues") else "")
-cols = ["stack-lbvh", "stack-sah", "wide-lbvh", "treelet", "treelet+persistent", "treelet+fused", "treelet+persistent+fused"]
+        return None if any(c.get(k) for k, _ in knobs) else c["traversal"] + "-" + c["bvh"]
+    return "treelet" + "".join("+" + short for k, short in knobs if c.get(k))
+cols = ["stack-lbvh", "stack-sah", "wide-lbvh"]
+for mask in range(8):
+    cols.append("treelet" + "".join("+" + knobs[i][1] for i in range(3) if mask >> i & 1))
 regimes, order = {}, []
 for r in rows:
     v = variant(r)
@@ -84,8 +97,16 @@ print("Device: %s (%s), %sx%s rays per set, median of %s frames after %s warm-up
     rows[0]["config"]["frames"], rows[0]["config"]["warmup"]))
 print()
 present = [c for c in cols if any(c in regimes[k] for k in order)]
-print("| scene | triangles | tree + triangles MB | rays | " + " | ".join(present) + " | best treelet / best other | verdict |")
-print("|---|---:|---:|---|" + "---:|" * len(present) + "---:|---|")
+# Each knob's effect: the geometric mean over the other knobs' settings of (knob on / knob off).
+swept = [short for k, short in knobs if any(("+" + short) in c for c in present)]
+def effect(g, short):
+    import math
+    logs = [math.log(g[c] / g[c.replace("+" + short, "")]) for c in present
+            if ("+" + short) in c and c in g and g.get(c.replace("+" + short, ""), 0) > 0 and g[c] > 0]
+    return "%.2f" % math.exp(sum(logs) / len(logs)) if logs else "-"
+print("| scene | triangles | tree + triangles MB | rays | " + " | ".join(present) + "".join(" | %s on / off" % s for s in swept) +
+      " | best treelet / best other | verdict |")
+print("|---|---:|---:|---|" + "---:|" * (len(present) + len(swept)) + "---:|---|")
 for k in order:
     g = regimes[k]
     b = g["bvh"]
@@ -100,7 +121,8 @@ for k in order:
         rtext = "%.2f" % ratio
     else:
         rtext, verdict = "-", "-"
-    print("| %s | %d | %.0f | %s | %s | %s | %s |" % (k[0], k[1], mb, k[2], " | ".join(cells), rtext, verdict))
+    print("| %s | %d | %.0f | %s | %s | %s%s | %s |" % (k[0], k[1], mb, k[2], " | ".join(cells),
+          "".join(effect(g, s) + " | " for s in swept), rtext, verdict))
 PY
 cat "$OUT/treelets.md"
 rm -rf "$OUT/tmp"
