@@ -19,11 +19,11 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
     t.countStats = countStats;
     t.treeletCount = uint32_t(layout.treelets.size());
     // The loop iterations a leaf costs under a loop limit: its triangles, or with the leaf pool
-    // (shared/leaf_pool.glsl) up to maxLeafSize rounds of a binary search over the subgroup and a
-    // read-back of maxLeafSize results each.
+    // (shared/leaf_pool.glsl) up to maxLeafSize rounds, each a binary search over the subgroup
+    // and a read-back of up to maxLeafSize results.
     const uint32_t leafSize = std::max(maxLeafSize, 1u);
-    const uint32_t leafIterations =
-        settings.leafShuffle ? leafSize * (1 + uint32_t(std::bit_width(std::max(ctx.limits.subgroupSize, 1u))) + leafSize) : leafSize;
+    const uint64_t poolRound = 1 + uint32_t(std::bit_width(std::max(ctx.limits.subgroupSize, 1u))) + leafSize;
+    const uint32_t leafIterations = settings.leafShuffle ? uint32_t(leafSize * poolRound) : leafSize;
     t.roundCap = 2 * t.treeletCount + 2;
     uint32_t maxNodes = std::max(layout.maxNodeCount, 1u), maxLeaves = std::max(layout.maxLeafCount, 1u);
     uint64_t shared = uint64_t(maxNodes) * 64 + uint64_t(maxLeaves) * 8;
@@ -32,7 +32,14 @@ TreeletTracer createTreeletTracer(const VulkanContext& ctx, const TreeletLayout&
                     " bytes of shared memory; " + ctx.deviceName + " has " + std::to_string(ctx.limits.maxSharedMemory));
     // A round's walk through one treelet takes at most the shader's step cap of that treelet.
     uint32_t roundSteps = 4 * (maxNodes + maxLeaves) + 16;
-    if (roundSteps > loopSafeSteps(ctx, leafIterations))
+    // With the pool, a round's pool rounds are bounded more tightly than per step: one per outer
+    // iteration (at most roundSteps) plus the pairs of a lane's leaves (each leaf of the treelet at
+    // most once: maxLeaves * maxLeafSize) spread over the subgroup.
+    const bool roundFits = !settings.leafShuffle ? roundSteps <= loopSafeSteps(ctx, maxLeafSize)
+                           : ctx.limits.shaderLoopLimit == 0 ||
+                                 2ull * roundSteps + (uint64_t(roundSteps) + uint64_t(maxLeaves) * leafSize) * poolRound + 64 <=
+                                     ctx.limits.shaderLoopLimit;
+    if (!roundFits)
         throw Error("treelets of " + std::to_string(maxNodes) + " nodes with leaves of up to " +
                     std::to_string(maxLeafSize) + " triangles could run past " + ctx.deviceName +
                     "'s shader loop limit (" + std::to_string(ctx.limits.shaderLoopLimit) + " iterations" +
