@@ -114,8 +114,10 @@ enum class Traversal { Stack, Treelet, Wide, Driver };
 /// The tree the stack traversal walks: the LBVH the GPU builds (every frame of an animated scene),
 /// a binned SAH tree built once on the CPU for a static scene (engine/reference/cpu_sah.h), or the
 /// PLOC tree the GPU builds over the LBVH's leaves (engine/passes/ploc_build.h, as often as the LBVH),
-/// or the H-PLOC tree, PLOC's clustering in one dispatch (engine/passes/hploc_build.h);
-/// Auto: the SAH tree where it can be used (a static scene, the stack traversal), else the LBVH.
+/// or the H-PLOC tree, PLOC's clustering in one dispatch (engine/passes/hploc_build.h), or the SAH
+/// tree with spatial splits (engine/reference/cpu_sbvh.cpp, static scenes, the stack traversal);
+/// Auto (treeFor): the SBVH for a static scene's stack traversal, the SAH tree for its wide one,
+/// else the LBVH.
 enum class TreeKind { Auto, Lbvh, Sah, Ploc, Sbvh, Hploc };
 
 /// The GPU-built trees that are not the LBVH (traced by the stack and wide traversals only).

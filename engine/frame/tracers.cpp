@@ -287,8 +287,13 @@ private:
 
 TreeKind treeFor(const FrameSettings& settings, bool animated) {
     if (settings.tree != TreeKind::Auto) return settings.tree;
-    const bool sahTraced = settings.traversal == Traversal::Stack || settings.traversal == Traversal::Wide;
-    return animated || !sahTraced ? TreeKind::Lbvh : TreeKind::Sah;
+    // Measured (docs/benchmarks.md, "Spatial splits"): the SBVH traces fastest of every tree on every
+    // static scene through the stack traversal (2CylinderEngine's incoherent rays 1.64x the SAH
+    // tree's); the wide collapse stores each triangle once, so it takes the SAH tree. Animated
+    // scenes rebuild every frame: the LBVH's build + trace beats PLOC's and H-PLOC's there.
+    if (animated) return TreeKind::Lbvh;
+    if (settings.traversal == Traversal::Stack) return TreeKind::Sbvh;
+    return settings.traversal == Traversal::Wide ? TreeKind::Sah : TreeKind::Lbvh;
 }
 
 std::unique_ptr<Tracer> makeTracer(const TracerInputs& inputs, Traversal traversal, TreeKind tree) {

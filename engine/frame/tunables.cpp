@@ -46,7 +46,7 @@ std::vector<Tunable> makeTable() {
     Tunable tree = row("bvh", "the stack and wide traversals' tree: the LBVH built on the GPU, a binned SAH tree built once on the CPU "
                               "(static scenes), PLOC's clustering built on the GPU (as often as the LBVH), the SAH tree with spatial "
                               "splits (SBVH: static scenes, stack traversal), H-PLOC (PLOC's clustering in one GPU dispatch), or "
-                              "auto: sah where it can be used, else lbvh",
+                              "auto: sbvh for a static scene traced by the stack traversal, sah for the wide one, else lbvh",
                        K::Choice, CANOPY_FIELD(settings.tree));
     tree.choices = {"auto", "lbvh", "sah", "ploc", "sbvh", "hploc"}; // the order of enum class TreeKind
     t.push_back(tree);

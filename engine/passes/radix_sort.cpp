@@ -30,6 +30,12 @@ constexpr uint32_t kDefaultWorkgroupSize = 256;
 constexpr uint32_t kCpuItemsPerThread = 16;
 constexpr bool kCpuReorder = false;
 constexpr uint32_t kGpuItemsPerThread = 12;
+// With the atomic ranking and 32-bit key words (fewer registers and less shared memory a key), the
+// variant sweep on the same H100 (docs/benchmarks.md, "The variants measured"; whole sort in ms,
+// 30-bit codes at 1M / 4M / 16M keys, CUB 0.133 / 0.320 / 0.962): 12 keys 0.158 / 0.486 / 1.770,
+// 16 keys 0.141 / 0.439 / 1.544, 20 keys 0.151 / 0.416 / 1.450 (and 63-bit: 20 the best at 4M and
+// 16M): 20. The relaxed-load polling was unstable at 16 keys (63-bit 16M: 9.1 ms): not taken.
+constexpr uint32_t kGpuWordItemsPerThread = 20;
 constexpr bool kGpuReorder = true;
 // The histogram pass: at most this many workgroups (each then counts several tiles), enough to
 // fill an H100 (132 SMs x 8 workgroups of 256), few enough that the global atomics stay cheap.
@@ -67,10 +73,11 @@ uint32_t minSubgroupSize(const VulkanContext& ctx) {
 uint32_t passesOf(uint32_t keyBits, uint32_t digitBits) { return (keyBits + digitBits - 1) / digitBits; }
 
 // A variant's switch: the option where set, else the environment variable (one of two words), else off.
-bool variantOf(const std::optional<bool>& option, const char* env, const char* off, const char* on) {
+bool variantOf(const std::optional<bool>& option, const char* env, const char* off, const char* on, bool byDefault) {
     if (option) return *option;
     const char* v = std::getenv(env);
-    if (!v || !*v || !std::strcmp(v, off)) return false;
+    if (!v || !*v) return byDefault;
+    if (!std::strcmp(v, off)) return false;
     if (!std::strcmp(v, on)) return true;
     throw Error(std::string(env) + ": '" + v + "' is not " + off + " or " + on);
 }
@@ -105,9 +112,12 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     if (digitBits < 1 || digitBits > gpu::kSortMaxDigitBits)
         throw Error("radix sort: digitBits " + std::to_string(digitBits) + " outside 1.." +
                     std::to_string(gpu::kSortMaxDigitBits));
-    const bool atomicRank = variantOf(options.atomicRank, "CANOPY_SORT_RANK", "ballot", "atomic");
-    const bool keyWords = variantOf(options.keyWords, "CANOPY_SORT_WORDS", "0", "1");
-    const bool pollLoads = variantOf(options.pollLoads, "CANOPY_SORT_POLL", "atomic", "load");
+    // GPUs rank by atomics and shuffles and hold keys in 32-bit words, 20 keys per invocation
+    // (kGpuWordItemsPerThread); lavapipe keeps the ballot ranking (both are tested there).
+    const bool gpuVariant = !ctx.isCpu && hasSubgroupShuffle(ctx);
+    const bool atomicRank = variantOf(options.atomicRank, "CANOPY_SORT_RANK", "ballot", "atomic", gpuVariant);
+    const bool keyWords = variantOf(options.keyWords, "CANOPY_SORT_WORDS", "0", "1", gpuVariant);
+    const bool pollLoads = variantOf(options.pollLoads, "CANOPY_SORT_POLL", "atomic", "load", false);
     if (atomicRank && !hasSubgroupShuffle(ctx))
         throw Error("radix sort: the atomic ranking needs subgroup shuffles, which device '" + ctx.deviceName + "' lacks");
     // The look-back's status words hold positions in 30 bits.
@@ -116,7 +126,10 @@ RadixSort createRadixSort(const VulkanContext& ctx, uint32_t maxCount, const Rad
     const uint32_t radix = 1u << digitBits;
     const uint32_t subgroup = std::max(ctx.limits.subgroupSize, 1u);
     const uint32_t minSubgroup = minSubgroupSize(ctx);
-    uint32_t items = options.itemsPerThread ? options.itemsPerThread : ctx.isCpu ? kCpuItemsPerThread : kGpuItemsPerThread;
+    uint32_t items = options.itemsPerThread ? options.itemsPerThread
+                     : ctx.isCpu                ? kCpuItemsPerThread
+                     : keyWords                 ? kGpuWordItemsPerThread
+                                                : kGpuItemsPerThread;
     // A measurement knob (tools/gpu_bench_sort.sh sweeps it): the default keys per invocation.
     if (const char* env = std::getenv("CANOPY_SORT_ITEMS"); env && !options.itemsPerThread) {
         std::optional<uint64_t> n = parseUnsigned(env, 64);

@@ -24,7 +24,9 @@
 // Garland, "Designing Efficient Sorting Algorithms for Manycore GPUs" (IPDPS 2009) and Merrill &
 // Grimshaw, "High Performance and Scalable Radix Sorting" (2011), whose per-pass histogram, scan
 // and scatter this sort replaced. Variants under measurement (RadixSortOptions' atomicRank,
-// keyWords, pollLoads, digitBits up to 10; docs/benchmarks.md) are off unless asked for.
+// keyWords, pollLoads, digitBits up to 10; docs/benchmarks.md): on a GPU with subgroup shuffles the
+// atomic ranking and 32-bit key words are the default (measured fastest); the others are off unless
+// asked for.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -52,7 +54,8 @@ struct RadixSortOptions {
     bool localSort = true;        ///< counts up to localTileSize: one workgroup, one dispatch
     // Variants under measurement (tools/gpu_bench_sort.sh; sort_args.h's SORT_RANK_ATOMIC and
     // SORT_KEY_WORDS, SORT_POLL_LOAD); unset: $CANOPY_SORT_RANK (ballot | atomic),
-    // $CANOPY_SORT_WORDS (0 | 1), $CANOPY_SORT_POLL (atomic | load), else off.
+    // $CANOPY_SORT_WORDS (0 | 1), $CANOPY_SORT_POLL (atomic | load), else the device's default
+    // (atomic ranking and key words on a GPU with subgroup shuffles, off on lavapipe; no polling loads).
     std::optional<bool> atomicRank; ///< the ranking bumps counters by atomics and shuffles, no subgroup barriers
     std::optional<bool> keyWords; ///< keys in 32-bit registers; uint64 keys reordered keys then values
     std::optional<bool> pollLoads;///< the look-back polls by relaxed atomic loads ($CANOPY_SORT_POLL: atomic | load)
