@@ -19,6 +19,7 @@
 #include "engine/scene/hard_cases.h"
 #include "shaders/shared/hploc_args.h"
 #include "support/built_scene.h"
+#include "support/bvh_compare.h"
 #include "support/cluster_scenes.h"
 #include "support/ray_sets.h"
 #include "support/test_support.h"
@@ -45,23 +46,6 @@ std::unique_ptr<Tracer> hplocTracer(BuiltScene& gpu, Traversal traversal, uint32
     FrameStats ignored;
     t->prepare(s, maxRays, ignored);
     return t;
-}
-
-void expectSameBvh(const reference::Bvh& g, const reference::Bvh& c, const std::string& what) {
-    ASSERT_EQ(g.primIndices, c.primIndices) << what;
-    ASSERT_EQ(g.root, c.root) << what;
-    ASSERT_EQ(g.leaves.size(), c.leaves.size()) << what;
-    ASSERT_EQ(g.nodes.size(), c.nodes.size()) << what;
-    for (size_t i = 0; i < c.nodes.size(); ++i) {
-        const gpu::BvhNode &a = g.nodes[i], &b = c.nodes[i];
-        ASSERT_TRUE(a.left == b.left && a.right == b.right && a.parent == b.parent)
-            << what << " node " << i << ": gpu " << a.left << "/" << a.right << "/" << a.parent << ", cpu " << b.left << "/"
-            << b.right << "/" << b.parent;
-        // Boxes compare with == (the sign of a zero bound is unspecified, cpu_lbvh.cpp rule 7).
-        ASSERT_TRUE(a.lmin == b.lmin && a.lmax == b.lmax && a.rmin == b.rmin && a.rmax == b.rmax) << what << " node " << i;
-    }
-    EXPECT_EQ(g.leafParent, c.leafParent) << what;
-    EXPECT_TRUE(g.boundsMin == c.boundsMin && g.boundsMax == c.boundsMax) << what;
 }
 
 /// The GPU's H-PLOC tree of the scene equals the oracle's bit for bit and is valid; returns it.

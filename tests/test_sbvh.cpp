@@ -15,6 +15,7 @@
 #include "engine/reference/cpu_sah.h"
 #include "engine/scene/hard_cases.h"
 #include "support/built_scene.h"
+#include "support/cluster_scenes.h"
 #include "support/image_tolerance.h"
 #include "support/ray_sets.h"
 #include "support/reference_settings.h"
@@ -27,26 +28,6 @@ namespace ref = canopy::reference;
 
 namespace {
 
-/// Long thin slivers (length 1 to 4, width 10^-3) along the three axes in a 4-unit cube: the
-/// CAD-like case where object splits leave children that overlap (as in tests/test_ploc.cpp).
-Scene sliverScene(uint32_t n, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.0f, 4.0f), len(1.0f, 4.0f);
-    Scene s;
-    s.triangles.resize(n);
-    for (uint32_t i = 0; i < n; ++i) {
-        const glm::vec3 c(u(rng), u(rng), u(rng));
-        glm::vec3 axis(0.0f), side(0.0f);
-        axis[i % 3] = 0.5f * len(rng);
-        side[(i + 1) % 3] = 1e-3f;
-        gpu::Triangle& t = s.triangles[i];
-        t.v0 = c - axis;
-        t.v1 = c + axis;
-        t.v2 = c + side;
-    }
-    hard::finishScene(s);
-    return s;
-}
 
 std::vector<std::pair<std::string, Scene>> hardScenes() {
     std::vector<std::pair<std::string, Scene>> s;

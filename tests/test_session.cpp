@@ -119,7 +119,10 @@ TEST(SahTree, RendersTheImageOfTheLbvhWithACheaperTree) {
     FrameSettings automatic;
     automatic.tree = TreeKind::Auto;
     session.render(cam, automatic);
-    EXPECT_EQ(session.tracer()->tree(), TreeKind::Sah) << "--bvh auto on a static scene";
+    EXPECT_EQ(session.tracer()->tree(), TreeKind::Sbvh) << "--bvh auto on a static scene: the SBVH (measured fastest)";
+    automatic.traversal = Traversal::Wide;
+    session.render(cam, automatic);
+    EXPECT_EQ(session.tracer()->tree(), TreeKind::Sah) << "--bvh auto with the wide traversal (it stores each triangle once)";
     automatic.traversal = Traversal::Treelet;
     session.render(cam, automatic);
     EXPECT_EQ(session.tracer()->tree(), TreeKind::Lbvh) << "--bvh auto with the treelet traversal";
