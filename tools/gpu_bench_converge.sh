@@ -2,7 +2,7 @@
 # The converged reference of the speed-against-error report (issue 18, point 9) in one device call:
 # for each Pareto scene of tools/gpu_bench_report.sh, the reference's ladder (tools/canopy/
 # bench_error.h: 1, 2, 4, ... samples at --depth 8 and the smallest --min-weight, until a doubling
-# changes FLIP by under 0.001, at most 4096 samples) and the FLIP change of every doubling, with
+# changes FLIP by under 0.001, at most MAX_SPP samples, default 65536) and the FLIP change of every doubling, with
 # the sampled lights' Owen-scrambled Sobol numbers and the Sobol sub-pixel offsets
 # (docs/shading.md). 640x360: up to 4096 depth-8 samples and 12 FLIPs on the host per scene, which
 # at 1080p would take the five scenes past two minutes; one bench run per scene at the defaults.
@@ -16,7 +16,7 @@ G=${G:-$PWD/.gpu}
 SCENES=${SCENES:-$G/shared/scenes}
 OUT=${OUT:-/tmp/canopy-bench}
 DEVICE=${DEVICE:-gpu}
-WIDTH=${WIDTH:-640} HEIGHT=${HEIGHT:-360} BOUND=${BOUND:-0.001}
+WIDTH=${WIDTH:-640} HEIGHT=${HEIGHT:-360} BOUND=${BOUND:-0.001} MAX_SPP=${MAX_SPP:-65536}
 if [ "${QUICK:-0}" = 1 ]; then WIDTH=32 HEIGHT=32 BOUND=0.05; fi
 ASSETS=$G/assets
 [ -d "$ASSETS" ] || ASSETS=assets
@@ -30,7 +30,7 @@ for s in "$ASSETS/cornell_box_glass.gltf" "$ASSETS/glass_prism.gltf" "$SCENES/Tr
   [ -f "$s" ] || { echo "skipped (not here): $s" >&2; continue; }
   t0=$SECONDS
   if timeout ${RUN_TIMEOUT:-100} "$G/canopy" bench "$s" --device "$DEVICE" --width "$WIDTH" --height "$HEIGHT" --frames 1 \
-       --warmup 0 --reference-flip "$BOUND" --json "$OUT/tmp/r.json" > "$OUT/tmp/log" 2>&1; then
+       --warmup 0 --reference-flip "$BOUND" --reference-max-spp "$MAX_SPP" --json "$OUT/tmp/r.json" > "$OUT/tmp/log" 2>&1; then
     python3 -c "import json, sys; [print(json.dumps({**r, 'wall_s': int(sys.argv[2])})) for r in json.load(open(sys.argv[1]))]" \
       "$OUT/tmp/r.json" $((SECONDS - t0)) >> "$jsonl"
   else
