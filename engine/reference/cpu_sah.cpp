@@ -4,6 +4,7 @@
 // split leaves one side empty, are halved by index. Ranges are taken depth first, left first, so
 // the leaves come out in order over primIndices as the validator and the traversals expect.
 #include "cpu_sah.h"
+#include "sah_box.h"
 #include <algorithm>
 #include <array>
 #include <limits>
@@ -11,23 +12,7 @@
 namespace canopy::reference {
 namespace {
 
-struct Box {
-    glm::vec3 lo{std::numeric_limits<float>::max()}, hi{-std::numeric_limits<float>::max()};
-    void grow(const Box& b) {
-        lo = glm::min(lo, b.lo);
-        hi = glm::max(hi, b.hi);
-    }
-    void grow(glm::vec3 p) {
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
-    }
-    bool empty() const { return lo.x > hi.x; }
-    float area() const {
-        if (empty()) return 0.0f;
-        glm::vec3 d = hi - lo;
-        return 2.0f * (d.x * d.y + d.y * d.z + d.z * d.x);
-    }
-};
+using sah::Box;
 
 struct Range {
     uint32_t begin, end;
@@ -59,24 +44,7 @@ Bvh buildBinnedSah(const std::vector<gpu::Triangle>& triangles, const SahOptions
     std::vector<uint32_t>& order = bvh.primIndices;
 
     // Links a finished child (an internal node or a leaf reference) to its parent with its box.
-    auto link = [&](const Range& r, uint32_t ref, const Box& box) {
-        if (r.parent == gpu::kInvalid) {
-            bvh.root = ref;
-            bvh.boundsMin = box.lo;
-            bvh.boundsMax = box.hi;
-            return;
-        }
-        gpu::BvhNode& p = bvh.nodes[r.parent];
-        if (r.left) {
-            p.left = ref;
-            p.lmin = box.lo;
-            p.lmax = box.hi;
-        } else {
-            p.right = ref;
-            p.rmin = box.lo;
-            p.rmax = box.hi;
-        }
-    };
+    auto link = [&](const Range& r, uint32_t ref, const Box& box) { sah::linkChild(bvh, r.parent, r.left, ref, box); };
 
     std::vector<Range> stack{{0, n, gpu::kInvalid, true}};
     std::vector<Box> binBoxes(bins);

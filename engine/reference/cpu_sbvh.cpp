@@ -27,28 +27,12 @@
 #include <limits>
 #include <thread>
 #include "cpu_sah.h"
+#include "sah_box.h"
 
 namespace canopy::reference {
 namespace {
 
-struct Box {
-    glm::vec3 lo{std::numeric_limits<float>::max()}, hi{-std::numeric_limits<float>::max()};
-    void grow(const Box& b) {
-        lo = glm::min(lo, b.lo);
-        hi = glm::max(hi, b.hi);
-    }
-    void grow(glm::vec3 p) {
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
-    }
-    bool empty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
-    float area() const {
-        if (empty()) return 0.0f;
-        glm::vec3 d = hi - lo;
-        return 2.0f * (d.x * d.y + d.y * d.z + d.z * d.x);
-    }
-    glm::vec3 centre() const { return (lo + hi) * 0.5f; }
-};
+using sah::Box;
 
 Box intersect(const Box& a, const Box& b) {
     Box r;
@@ -357,24 +341,7 @@ private:
         return true;
     }
 
-    void link(const Task& t, uint32_t ref, const Box& box) {
-        if (t.parent == gpu::kInvalid) {
-            bvh_.root = ref;
-            bvh_.boundsMin = box.lo;
-            bvh_.boundsMax = box.hi;
-            return;
-        }
-        gpu::BvhNode& p = bvh_.nodes[t.parent];
-        if (t.left) {
-            p.left = ref;
-            p.lmin = box.lo;
-            p.lmax = box.hi;
-        } else {
-            p.right = ref;
-            p.rmin = box.lo;
-            p.rmax = box.hi;
-        }
-    }
+    void link(const Task& t, uint32_t ref, const Box& box) { sah::linkChild(bvh_, t.parent, t.left, ref, box); }
 
     void node(Task task, std::vector<Task>& stack, std::vector<Task>* deferred, uint32_t cutDepth) {
         if (deferred && task.depth >= cutDepth) {
